@@ -53,7 +53,11 @@ impl Grid2 {
         for (y, row) in rows.iter().enumerate() {
             let n = row.chars().count();
             if n != width {
-                return Err(GridError::parse(file, y + 1, format!("row has {n} cells, expected {width} like the first row")));
+                return Err(GridError::parse(
+                    file,
+                    y + 1,
+                    format!("row has {n} cells, expected {width} like the first row"),
+                ));
             }
             for (x, ch) in row.chars().enumerate() {
                 let cell = Cell2::new(x as u32, y as u32);

@@ -325,7 +325,11 @@ impl Grid3 {
                     continue;
                 }
             }
-            let t = self.index(Cell3::new((x + i64::from(dx)) as u32, (y + i64::from(dy)) as u32, (z + i64::from(dz)) as u32));
+            let t = self.index(Cell3::new(
+                (x + i64::from(dx)) as u32,
+                (y + i64::from(dy)) as u32,
+                (z + i64::from(dz)) as u32,
+            ));
             f(t, len * f64::from(self.cost_index(t)));
         }
     }

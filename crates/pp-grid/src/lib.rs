@@ -21,10 +21,12 @@
 pub mod ascii;
 mod bits;
 mod error;
+mod files;
 mod grid2;
 mod grid3;
 mod limits;
 mod movement;
+pub mod movingai;
 
 pub use error::GridError;
 pub use grid2::{Cell2, Grid2};
