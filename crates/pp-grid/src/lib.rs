@@ -27,6 +27,7 @@ mod grid3;
 mod limits;
 mod movement;
 pub mod movingai;
+pub mod voxel;
 
 pub use error::GridError;
 pub use grid2::{Cell2, Grid2};

@@ -62,3 +62,45 @@ fn every_movingai_2d_scenario_fits_its_map() {
     // The README's totals for this subset.
     assert_eq!((maps.len(), n_rows), (26, 64102));
 }
+
+fn octile3(a: pp_grid::Cell3, b: pp_grid::Cell3) -> f64 {
+    let mut d = [a.x.abs_diff(b.x), a.y.abs_diff(b.y), a.z.abs_diff(b.z)].map(f64::from);
+    d.sort_by(f64::total_cmp);
+    d[0] * pp_grid::SQRT_3 + (d[1] - d[0]) * std::f64::consts::SQRT_2 + (d[2] - d[1])
+}
+
+#[test]
+fn every_movingai_voxel_scenario_fits_its_map() {
+    use pp_grid::voxel::{check_3dscen_row, read_3dmap, read_3dscen};
+    let dir = shared("movingai-voxel");
+    if !dir.is_dir() {
+        println!("skipped: {} not found", dir.display());
+        return;
+    }
+    let mut maps = Vec::new();
+    files_with_suffix(&dir, ".3dmap", &mut maps);
+    assert!(!maps.is_empty(), "no .3dmap files under {}", dir.display());
+    let mut n_rows = 0;
+    for map_path in &maps {
+        let grid = read_3dmap(map_path).unwrap();
+        let scen_path = PathBuf::from(format!("{}.3dscen", map_path.display()));
+        let scen = read_3dscen(&scen_path).unwrap();
+        assert!(map_name_matches(&scen.map, map_path), "{}: map {}", scen_path.display(), scen.map);
+        for row in &scen.rows {
+            check_3dscen_row(row, &scen_path, &grid).unwrap();
+            assert!(!grid.is_blocked(row.start) && !grid.is_blocked(row.goal), "{}:{}", scen_path.display(), row.line);
+            // The ratio column is optimal / octile distance, printed with 3 decimals.
+            let octile = octile3(row.start, row.goal);
+            if 0.0 < octile {
+                assert!(
+                    (row.optimal / octile - row.ratio).abs() <= 0.0005 + 1e-9,
+                    "{}:{}",
+                    scen_path.display(),
+                    row.line
+                );
+            }
+        }
+        n_rows += scen.rows.len();
+    }
+    println!("checked {} voxel maps, {n_rows} scenarios", maps.len());
+}
