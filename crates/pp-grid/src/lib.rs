@@ -24,6 +24,7 @@ mod error;
 mod files;
 mod grid2;
 mod grid3;
+pub mod inflate;
 mod limits;
 mod movement;
 pub mod movingai;
