@@ -1,6 +1,10 @@
 //! The pp command line. `cargo xtask <command>`; see `cargo xtask --help`.
 
 mod gen_city;
+mod movingai;
+mod problems;
+mod proptest;
+mod scen;
 
 use clap::{Parser, Subcommand};
 
@@ -15,12 +19,21 @@ struct Cli {
 enum Command {
     /// Regenerate the embedded default city map and its scenario in fixtures/.
     GenCity(gen_city::Args),
+    /// Run every problem of one Moving AI scenario file (2D or 3D).
+    Scen(scen::Args),
+    /// Check every Moving AI scenario file under a folder against its optimal lengths.
+    Movingai(movingai::Args),
+    /// Run the property tests with PROPTEST_CASES >= 2000.
+    Proptest(proptest::Args),
 }
 
 fn main() -> std::process::ExitCode {
     let cli = Cli::parse();
     let result = match &cli.command {
         Command::GenCity(args) => gen_city::run(args).map(|()| std::process::ExitCode::SUCCESS),
+        Command::Scen(args) => scen::run(args),
+        Command::Movingai(args) => movingai::run(args),
+        Command::Proptest(args) => proptest::run(args),
     };
     match result {
         Ok(code) => code,
