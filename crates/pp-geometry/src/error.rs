@@ -1,0 +1,100 @@
+//! The error type of this crate.
+
+use std::path::PathBuf;
+
+/// Everything that can go wrong when building a world, an arm or reading a mesh file.
+///
+/// Each variant names the offending value and, for obstacles, the obstacle's index in
+/// insertion order (rects, circles and polygons share one counter), so a user can fix the input.
+#[derive(Debug, thiserror::Error, Clone, PartialEq)]
+pub enum GeometryError {
+    /// A coordinate, radius or length is NaN or infinite.
+    #[error("{what} is not finite: {value}")]
+    NonFinite {
+        /// What the value was, e.g. "obstacle 3 vertex 1 x".
+        what: String,
+        /// The offending value.
+        value: f64,
+    },
+    /// A radius (obstacle, robot or link) is negative.
+    #[error("{what} must be >= 0, got {value}")]
+    NegativeRadius {
+        /// What the radius belonged to, e.g. "obstacle 2 (circle)".
+        what: String,
+        /// The offending value.
+        value: f64,
+    },
+    /// The bounds are empty: some `min >= max`.
+    #[error("bounds must have min < max on every axis, got {bounds:?}")]
+    EmptyBounds {
+        /// The bounds as given (`[xmin, ymin, xmax, ymax]` or six numbers in 3D).
+        bounds: Vec<f64>,
+    },
+    /// An axis-aligned rectangle or box has `min > max` on some axis.
+    #[error("obstacle {index}: box min {min:?} exceeds max {max:?}")]
+    InvertedBox {
+        /// Obstacle index.
+        index: usize,
+        /// The min corner as given.
+        min: Vec<f64>,
+        /// The max corner as given.
+        max: Vec<f64>,
+    },
+    /// A polygon has fewer than three vertices, a zero-length edge or zero area.
+    #[error("obstacle {index}: degenerate polygon ({reason})")]
+    DegeneratePolygon {
+        /// Obstacle index.
+        index: usize,
+        /// What is degenerate.
+        reason: String,
+    },
+    /// Two edges of a polygon intersect (the polygon is not simple).
+    #[error("obstacle {index}: polygon edges {edge_a} and {edge_b} intersect")]
+    SelfIntersectingPolygon {
+        /// Obstacle index.
+        index: usize,
+        /// First edge (edge i joins vertex i and i + 1).
+        edge_a: usize,
+        /// Second edge.
+        edge_b: usize,
+    },
+    /// A planar arm parameter is invalid (no links, negative length, lo > hi, wrong count).
+    #[error("arm: {reason}")]
+    InvalidArm {
+        /// What is wrong, with the value.
+        reason: String,
+    },
+    /// A parameter such as a resolution or an iteration count is out of range.
+    #[error("{what} must be {expected}, got {value}")]
+    InvalidParameter {
+        /// Parameter name.
+        what: &'static str,
+        /// The accepted range.
+        expected: &'static str,
+        /// The offending value.
+        value: f64,
+    },
+    /// A file could not be read.
+    #[error("{path}: {message}")]
+    Io {
+        /// The file.
+        path: PathBuf,
+        /// The operating-system error text.
+        message: String,
+    },
+    /// A file is malformed.
+    #[error("{path}:{line}: {message}")]
+    Parse {
+        /// The file.
+        path: PathBuf,
+        /// 1-based line number.
+        line: usize,
+        /// What was expected and what was found.
+        message: String,
+    },
+}
+
+/// Checks that `value` is finite, naming it in the error.
+pub(crate) fn finite(what: impl FnOnce() -> String, value: f64) -> Result<f64, GeometryError> {
+    if value.is_finite() { Ok(value) } else { Err(GeometryError::NonFinite { what: what(), value }) }
+}

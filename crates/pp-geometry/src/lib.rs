@@ -1,0 +1,33 @@
+//! Continuous worlds for path planning: planar and spatial obstacles, disc and sphere robots,
+//! a planar N-link arm, path shortcutting and visibility graphs, with exact collision queries.
+//!
+//! # Precision: f64 throughout
+//! Planner states are `f64`, and the collision geometry is built on `parry2d-f64` /
+//! `parry3d-f64` (glam `DVec2` / `DVec3`). The f32 build of parry is not good enough here: its
+//! GJK intersection test is conservative by about 1e-3 at coordinates around 100, which would
+//! make exact checks (a path touching an obstacle at distance `r`, a property test comparing
+//! two checkers) flake. The narrow phase is this crate's own closed-form math (no iteration),
+//! so results are exact up to f64 rounding (about 1e-13 at coordinates around 100).
+//!
+//! # Collision rule
+//! A robot of radius `r` collides when its distance to an obstacle is **at most** `r`, or
+//! when its centre leaves the bounds. Obstacles may overlap and stick out of the bounds.
+//!
+//! ```
+//! use pp_geometry::World2;
+//! let world = World2::builder([0.0, 0.0, 10.0, 10.0])
+//!     .rect([4.0, 0.0], [6.0, 7.0])
+//!     .build()
+//!     .unwrap();
+//! assert!(!world.segment_valid([1.0, 1.0], [9.0, 1.0], 0.5));
+//! assert!(world.segment_valid([1.0, 8.0], [9.0, 8.0], 0.5));
+//! ```
+
+mod error;
+mod polygon;
+mod primitives;
+pub mod world2;
+
+pub use error::GeometryError;
+pub use polygon::Polygon;
+pub use world2::{Clearance, Obstacle2, World2, World2Builder};
