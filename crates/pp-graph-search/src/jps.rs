@@ -1,0 +1,324 @@
+//! Jump Point Search (Harabor and Grastien 2011) on 8-connected grids without corner
+//! cutting, and the search loop it shares with block JPS and JPS+.
+//!
+//! ```text
+//! movement: 8-connected, diagonal √2, a diagonal (x,y)→(x+dx,y+dy) needs (x+dx,y) and
+//!           (x,y+dy) free (the Moving AI / GPPC rule); unit cell costs only
+//! pruning (arrival direction d = sign(node − parent)):
+//!   start             all 8 directions
+//!   diagonal (dx,dy)  natural (dx,0), (0,dy), (dx,dy)            no forced neighbours:
+//!                     arriving diagonally proves (x−dx,y), (x,y−dy) free
+//!   straight (dx,0)   natural (dx,0); for s = ±1, when (x−dx,y+s) is blocked and
+//!                     (x,y+s) free: forced (0,s) and (dx,s)
+//! jump (straight)     step until blocked (no jump point), the goal, or a cell with a forced
+//!                     neighbour
+//! jump (diagonal)     step while the diagonal step is legal; stop at the goal or at a cell
+//!                     whose straight jumps (dx,0) or (0,dy) reach a jump point
+//! ```
+//! This is the no-corner-cutting variant of the pruning rules (as in the JPS entry of the
+//! 2012 Grid-Based Path Planning Competition): with corner cutting forbidden, a diagonal
+//! arrival has no forced neighbours, and a straight one is forced where the cell behind on
+//! a side is blocked but the side cell is free.
+//!
+//! Every edge of the jump-point graph is a straight or diagonal segment whose cost is its
+//! octile length, so the octile heuristic stays consistent and closed nodes are never
+//! reopened; the returned path is expanded back into every cell it crosses.
+
+use crate::{Path, SearchError, SearchState, SearchStats, Trace};
+use pp_grid::{Cell2, Grid2};
+use std::f64::consts::SQRT_2;
+
+/// The eight directions `(dx, dy)`, orthogonal first: bit `i` of a direction mask is
+/// `DIRS[i]`.
+pub(crate) const DIRS: [(i32, i32); 8] = [(1, 0), (-1, 0), (0, 1), (0, -1), (1, 1), (-1, 1), (1, -1), (-1, -1)];
+
+/// The index of `(dx, dy)` in [`DIRS`].
+#[inline]
+pub(crate) fn dir_index(dx: i32, dy: i32) -> usize {
+    match (dx, dy) {
+        (1, 0) => 0,
+        (-1, 0) => 1,
+        (0, 1) => 2,
+        (0, -1) => 3,
+        (1, 1) => 4,
+        (-1, 1) => 5,
+        (1, -1) => 6,
+        _ => 7,
+    }
+}
+
+/// Read-only occupancy lookups with "outside = blocked", straight on the grid's bit words.
+#[derive(Clone, Copy)]
+pub(crate) struct Occupancy<'a> {
+    words: &'a [u64],
+    width: u32,
+    height: u32,
+}
+
+impl<'a> Occupancy<'a> {
+    pub(crate) fn new(grid: &'a Grid2) -> Self {
+        Occupancy { words: grid.blocked_words(), width: grid.width(), height: grid.height() }
+    }
+
+    /// Whether `(x, y)` is inside the grid and free.
+    #[inline(always)]
+    pub(crate) fn free(&self, x: i32, y: i32) -> bool {
+        if (x as u32) < self.width && (y as u32) < self.height {
+            let i = y as usize * self.width as usize + x as usize;
+            (self.words[i >> 6] >> (i & 63)) & 1 == 0
+        } else {
+            false
+        }
+    }
+
+    /// Whether the diagonal step from `(x, y)` by `(dx, dy)` is legal (target and both
+    /// orthogonal neighbours free).
+    #[inline(always)]
+    pub(crate) fn diagonal_ok(&self, x: i32, y: i32, dx: i32, dy: i32) -> bool {
+        self.free(x + dx, y) && self.free(x, y + dy) && self.free(x + dx, y + dy)
+    }
+
+    /// Whether a straight arrival at `(x, y)` in direction `(dx, dy)` has a forced neighbour.
+    #[inline(always)]
+    pub(crate) fn has_forced(&self, x: i32, y: i32, dx: i32, dy: i32) -> bool {
+        if dy == 0 {
+            (!self.free(x - dx, y - 1) && self.free(x, y - 1)) || (!self.free(x - dx, y + 1) && self.free(x, y + 1))
+        } else {
+            (!self.free(x - 1, y - dy) && self.free(x - 1, y)) || (!self.free(x + 1, y - dy) && self.free(x + 1, y))
+        }
+    }
+
+    /// The directions to search from `(x, y)` reached in direction `arrival` (`None` for the
+    /// start), as a bit mask over [`DIRS`].
+    #[inline]
+    pub(crate) fn successor_dirs(&self, x: i32, y: i32, arrival: Option<(i32, i32)>) -> u8 {
+        let Some((dx, dy)) = arrival else { return 0xff };
+        let bit = |dx: i32, dy: i32| 1u8 << dir_index(dx, dy);
+        if dx != 0 && dy != 0 {
+            return bit(dx, 0) | bit(0, dy) | bit(dx, dy);
+        }
+        let mut mask = bit(dx, dy);
+        for s in [-1, 1] {
+            // (sx, sy): the side offset; (bx, by): the cell behind on that side.
+            let (sx, sy, bx, by) = if dy == 0 { (0, s, -dx, s) } else { (s, 0, s, -dy) };
+            if !self.free(x + bx, y + by) && self.free(x + sx, y + sy) {
+                mask |= bit(sx, sy) | bit(dx + sx, dy + sy);
+            }
+        }
+        mask
+    }
+}
+
+/// How a JPS variant finds the next jump point; the search loop is [`search`].
+pub(crate) trait Jumper {
+    /// The grid searched.
+    fn grid(&self) -> &Grid2;
+
+    /// From `(x, y)` move in direction `(dx, dy)`; the first jump point or `goal` reached,
+    /// `None` when the ray ends at an obstacle first. `(x, y)` itself is not a candidate.
+    fn jump(&self, x: i32, y: i32, dx: i32, dy: i32, goal: (i32, i32)) -> Option<(i32, i32)>;
+}
+
+/// The textbook jumps: one cell at a time.
+struct CellJumper<'a> {
+    grid: &'a Grid2,
+    occ: Occupancy<'a>,
+}
+
+impl CellJumper<'_> {
+    #[inline]
+    fn straight(&self, mut x: i32, mut y: i32, dx: i32, dy: i32, goal: (i32, i32)) -> Option<(i32, i32)> {
+        loop {
+            x += dx;
+            y += dy;
+            if !self.occ.free(x, y) {
+                return None;
+            }
+            if (x, y) == goal || self.occ.has_forced(x, y, dx, dy) {
+                return Some((x, y));
+            }
+        }
+    }
+}
+
+impl Jumper for CellJumper<'_> {
+    fn grid(&self) -> &Grid2 {
+        self.grid
+    }
+
+    #[inline]
+    fn jump(&self, mut x: i32, mut y: i32, dx: i32, dy: i32, goal: (i32, i32)) -> Option<(i32, i32)> {
+        if dx == 0 || dy == 0 {
+            return self.straight(x, y, dx, dy, goal);
+        }
+        loop {
+            if !self.occ.diagonal_ok(x, y, dx, dy) {
+                return None;
+            }
+            x += dx;
+            y += dy;
+            if (x, y) == goal
+                || self.straight(x, y, dx, 0, goal).is_some()
+                || self.straight(x, y, 0, dy, goal).is_some()
+            {
+                return Some((x, y));
+            }
+        }
+    }
+}
+
+/// Checks what every JPS variant requires of its input: a grid without per-cell costs and
+/// a state that can index it.
+pub(crate) fn check_grid(grid: &Grid2) -> Result<(), SearchError> {
+    if grid.has_costs() {
+        return Err(SearchError::BadParameter {
+            name: "grid cost layer",
+            value: f64::from(grid.min_cost()),
+            expected: "a grid without per-cell costs (JPS, JPS+ and Theta* assume every cell costs 1; call Grid2::clear_costs or use A*)",
+        });
+    }
+    crate::state::check_node_count(grid.n_cells())
+}
+
+/// Octile distance between two cells.
+#[inline(always)]
+pub(crate) fn octile(ax: i32, ay: i32, bx: i32, by: i32) -> f64 {
+    let dx = (ax - bx).unsigned_abs();
+    let dy = (ay - by).unsigned_abs();
+    let (lo, hi) = if dx < dy { (dx, dy) } else { (dy, dx) };
+    f64::from(hi - lo) + SQRT_2 * f64::from(lo)
+}
+
+/// The JPS search loop over any [`Jumper`]: A* over jump points with the octile heuristic,
+/// ties toward larger `g`. `start` and `goal` must be free cells of `jumper.grid()`.
+pub(crate) fn search<J: Jumper, T: Trace>(
+    jumper: &J,
+    start: Cell2,
+    goal: Cell2,
+    state: &mut SearchState,
+    trace: &mut T,
+) -> (Option<Path>, SearchStats) {
+    let grid = jumper.grid();
+    let occ = Occupancy::new(grid);
+    let w = grid.width() as usize;
+    state.begin(grid.n_cells());
+    let mut stats = SearchStats::default();
+    let (s, t) = (grid.index(start), grid.index(goal));
+    let (gx, gy) = (goal.x as i32, goal.y as i32);
+    state.set(s, 0.0, None);
+    state.push(s, octile(start.x as i32, start.y as i32, gx, gy), 0.0);
+    stats.generated = 1;
+    trace.generated(s);
+    let mut found = false;
+    while let Some(node) = state.pop_open() {
+        state.close(node);
+        stats.expanded += 1;
+        trace.expanded(node);
+        if node == t {
+            found = true;
+            break;
+        }
+        let (x, y) = ((node % w) as i32, (node / w) as i32);
+        let g = state.g(node);
+        let arrival = state.parent(node).map(|p| {
+            let (px, py) = ((p % w) as i32, (p / w) as i32);
+            ((x - px).signum(), (y - py).signum())
+        });
+        let mut mask = occ.successor_dirs(x, y, arrival);
+        while mask != 0 {
+            let (dx, dy) = DIRS[mask.trailing_zeros() as usize];
+            mask &= mask - 1;
+            let Some((jx, jy)) = jumper.jump(x, y, dx, dy, (gx, gy)) else { continue };
+            let j = jy as usize * w + jx as usize;
+            if state.is_closed(j) {
+                continue;
+            }
+            let ng = g + octile(x, y, jx, jy);
+            if ng < state.g(j) {
+                state.set(j, ng, Some(node));
+                state.push(j, ng + octile(jx, jy, gx, gy), ng);
+                stats.generated += 1;
+                trace.generated(j);
+            }
+        }
+    }
+    stats.max_open = state.max_open();
+    if !found {
+        return (None, stats);
+    }
+    let nodes = expand_segments(&state.path_to(t), w);
+    stats.path_nodes = nodes.len();
+    (Some(Path { nodes, cost: state.g(t) }), stats)
+}
+
+/// Expands a chain of cell indices whose consecutive entries lie on a common row, column
+/// or diagonal into every cell in between (row-major indices, grid `width`).
+pub(crate) fn expand_segments(corners: &[usize], width: usize) -> Vec<usize> {
+    let mut out = Vec::with_capacity(corners.len());
+    let Some(&first) = corners.first() else { return out };
+    out.push(first);
+    for pair in corners.windows(2) {
+        let (ax, ay) = ((pair[0] % width) as i64, (pair[0] / width) as i64);
+        let (bx, by) = ((pair[1] % width) as i64, (pair[1] / width) as i64);
+        let (sx, sy) = ((bx - ax).signum(), (by - ay).signum());
+        let n = (bx - ax).abs().max((by - ay).abs());
+        for k in 1..=n {
+            out.push(((ay + k * sy) as usize) * width + (ax + k * sx) as usize);
+        }
+    }
+    out
+}
+
+/// Jump Point Search (Harabor and Grastien 2011): an optimal 8-connected path from `start`
+/// to `goal` without corner cutting, expanding only jump points.
+///
+/// Computes the same cost as A* / Dijkstra under the Moving AI rule (orthogonal step 1,
+/// diagonal √2, a diagonal needs both orthogonal neighbours free) while expanding far fewer
+/// nodes: symmetric paths are pruned and straight runs are scanned without touching the
+/// open list. The pruning and forced-neighbour rules are the no-corner-cutting variant
+/// (module docs). The result uses the crate's types: [`Path::nodes`] is every cell of the
+/// path as a row-major index (`grid.index(cell)`), start first; [`Path::cost`] its exact
+/// length; [`SearchStats::expanded`] counts jump points expanded (and the trace sees jump
+/// points only).
+///
+/// Input contract: a grid without per-cell costs (JPS's pruning assumes uniform cost). The
+/// state is reused across queries (O(1) reset).
+///
+/// # Complexity
+/// O(V log V) worst case like A*, where V is the number of jump points (at most the
+/// number of cells); each expansion scans at most the cells of its 8 rays.
+///
+/// # Errors
+/// [`SearchError::Grid`] when `start` or `goal` is outside the grid or blocked;
+/// [`SearchError::BadParameter`] when the grid has a cost layer;
+/// [`SearchError::TooManyNodes`] past `u32::MAX - 1` cells. No path is `Ok((None, _))`.
+///
+/// # Examples
+/// ```
+/// use pp_graph_search::{jps, NoTrace, SearchState};
+/// use pp_grid::{Cell2, Grid2};
+/// let grid = Grid2::from_ascii("\
+/// ......
+/// .####.
+/// ......
+/// ").unwrap();
+/// let (path, stats) = jps(&grid, Cell2::new(0, 2), Cell2::new(5, 0), &mut SearchState::new(), &mut NoTrace).unwrap();
+/// let path = path.unwrap();
+/// assert!((path.cost - 7.0).abs() < 1e-9); // around the wall: no diagonal may cut its corners
+/// assert_eq!(path.nodes.len(), 8); // every cell, start and goal included
+/// assert_eq!(path.nodes[0], grid.index(Cell2::new(0, 2)));
+/// assert!(stats.expanded <= 6);
+/// ```
+pub fn jps<T: Trace>(
+    grid: &Grid2,
+    start: Cell2,
+    goal: Cell2,
+    state: &mut SearchState,
+    trace: &mut T,
+) -> Result<(Option<Path>, SearchStats), SearchError> {
+    check_grid(grid)?;
+    let start = grid.check_free("start", i64::from(start.x), i64::from(start.y))?;
+    let goal = grid.check_free("goal", i64::from(goal.x), i64::from(goal.y))?;
+    let jumper = CellJumper { grid, occ: Occupancy::new(grid) };
+    Ok(search(&jumper, start, goal, state, trace))
+}

@@ -1,0 +1,190 @@
+//! JPS, block JPS and JPS+ against Dijkstra (the oracle) on random grids and on a sample
+//! of the Moving AI benchmark rows.
+//!
+//! `PROPTEST_CASES` sets the number of random grids (default 64).
+
+use pp_graph_search::{GridGraph2, JpsBlockMap, JpsPlusMap, jps_block, jps_plus};
+use pp_graph_search::{NoTrace, Path, RecordTrace, SearchError, SearchState, SearchStats, dijkstra, jps};
+use pp_grid::{Cell2, Grid2, Movement2};
+use proptest::prelude::*;
+
+type Outcome = Result<(Option<Path>, SearchStats), SearchError>;
+
+/// Every JPS variant on one query, by name. The preprocessed maps are built per call.
+fn all_variants(grid: &Grid2, s: Cell2, t: Cell2, state: &mut SearchState) -> Vec<(&'static str, Outcome)> {
+    let block = JpsBlockMap::new(grid).expect("unit-cost grid");
+    let plus = JpsPlusMap::new(grid).expect("unit-cost grid");
+    vec![
+        ("jps", jps(grid, s, t, state, &mut NoTrace)),
+        ("jps-block", jps_block(&block, s, t, state, &mut NoTrace)),
+        ("jps-plus", jps_plus(&plus, s, t, state, &mut NoTrace)),
+    ]
+}
+
+fn dijkstra_cost(grid: &Grid2, s: Cell2, t: Cell2) -> Option<f64> {
+    let g = GridGraph2::new(grid, Movement2::EIGHT);
+    dijkstra(&g, grid.index(s), &grid.index(t), &mut SearchState::new(), &mut NoTrace).0.map(|p| p.cost)
+}
+
+/// Checks that a path is a legal 8-connected walk without corner cutting from `s` to `t`
+/// whose step lengths add up to its reported cost; returns a message on failure.
+fn check_walk(grid: &Grid2, path: &Path, s: Cell2, t: Cell2) -> Result<(), String> {
+    let cells: Vec<Cell2> = path.nodes.iter().map(|&n| grid.cell(n)).collect();
+    if cells.first() != Some(&s) || cells.last() != Some(&t) {
+        return Err(format!("endpoints {:?} .. {:?}, expected {s} .. {t}", cells.first(), cells.last()));
+    }
+    let mut length = 0.0;
+    for w in cells.windows(2) {
+        let (dx, dy) = (i64::from(w[1].x) - i64::from(w[0].x), i64::from(w[1].y) - i64::from(w[0].y));
+        if dx.abs() > 1 || dy.abs() > 1 || !grid.can_step(w[0], dx as i32, dy as i32, Movement2::EIGHT) {
+            return Err(format!("illegal step {} -> {}", w[0], w[1]));
+        }
+        length += if dx != 0 && dy != 0 { std::f64::consts::SQRT_2 } else { 1.0 };
+    }
+    if (length - path.cost).abs() > 1e-9 * length.max(1.0) {
+        return Err(format!("reported cost {} but the cells add up to {length}", path.cost));
+    }
+    Ok(())
+}
+
+fn cases() -> u32 {
+    std::env::var("PROPTEST_CASES").ok().and_then(|v| v.parse().ok()).unwrap_or(64)
+}
+
+/// A random grid (1..=40 × 1..=40, obstacle density up to 45 %) and two free cells.
+fn grid_and_query() -> impl Strategy<Value = (Grid2, Cell2, Cell2)> {
+    (1u32..=40, 1u32..=40, 0.0f64..0.45)
+        .prop_flat_map(|(w, h, d)| {
+            (Just(w), Just(h), prop::collection::vec(prop::bool::weighted(d), (w * h) as usize), 0..w, 0..h, 0..w, 0..h)
+        })
+        .prop_map(|(w, h, blocked, sx, sy, tx, ty)| {
+            let mut grid = Grid2::new(w, h).unwrap();
+            for (i, b) in blocked.into_iter().enumerate() {
+                grid.set_blocked_index(i, b);
+            }
+            let (s, t) = (Cell2::new(sx, sy), Cell2::new(tx, ty));
+            grid.set_blocked(s, false);
+            grid.set_blocked(t, false);
+            (grid, s, t)
+        })
+}
+
+proptest! {
+    #![proptest_config(ProptestConfig { cases: cases(), ..ProptestConfig::default() })]
+
+    #[test]
+    fn jps_variants_match_dijkstra((grid, s, t) in grid_and_query()) {
+        let oracle = dijkstra_cost(&grid, s, t);
+        let mut state = SearchState::new();
+        for (name, outcome) in all_variants(&grid, s, t, &mut state) {
+            let (path, stats) = outcome.unwrap();
+            match (&path, oracle) {
+                (None, None) => prop_assert_eq!(stats.path_nodes, 0, "{}", name),
+                (Some(p), Some(c)) => {
+                    prop_assert!((p.cost - c).abs() <= 1e-9 * c.max(1.0), "{}: cost {} vs Dijkstra {}\n{}", name, p.cost, c, grid.to_ascii());
+                    if let Err(e) = check_walk(&grid, p, s, t) {
+                        prop_assert!(false, "{}: {}\n{}", name, e, grid.to_ascii());
+                    }
+                    prop_assert_eq!(stats.path_nodes, p.nodes.len());
+                }
+                _ => prop_assert!(false, "{}: found {:?}, Dijkstra {:?}\n{}", name, path.map(|p| p.cost), oracle, grid.to_ascii()),
+            }
+        }
+    }
+
+    #[test]
+    fn state_reuse_does_not_change_results((grid, s, t) in grid_and_query(), (grid2, s2, t2) in grid_and_query()) {
+        // A query on one grid must not leak into the next query on another grid.
+        let mut shared = SearchState::new();
+        let _ = all_variants(&grid, s, t, &mut shared);
+        let reused = all_variants(&grid2, s2, t2, &mut shared);
+        let fresh = all_variants(&grid2, s2, t2, &mut SearchState::new());
+        for ((name, a), (_, b)) in reused.into_iter().zip(fresh) {
+            prop_assert_eq!(a.unwrap(), b.unwrap(), "{}", name);
+        }
+    }
+}
+
+#[test]
+fn trace_records_exactly_the_expanded_jump_points() {
+    let grid = Grid2::from_ascii("........\n..####..\n........\n.#....#.\n........\n").unwrap();
+    let (s, t) = (Cell2::new(0, 0), Cell2::new(7, 4));
+    let mut trace = RecordTrace::default();
+    let (path, stats) = jps(&grid, s, t, &mut SearchState::new(), &mut trace).unwrap();
+    assert_eq!(trace.expanded.len(), stats.expanded);
+    assert_eq!(trace.generated.len(), stats.generated);
+    assert_eq!(trace.expanded.first(), Some(&grid.index(s)));
+    assert_eq!(trace.expanded.last(), Some(&grid.index(t)));
+    assert!((path.unwrap().cost - dijkstra_cost(&grid, s, t).unwrap()).abs() < 1e-9);
+}
+
+#[test]
+fn bad_input_is_a_typed_error() {
+    let mut grid = Grid2::from_ascii("..#\n...\n").unwrap();
+    let mut state = SearchState::new();
+    let blocked = jps(&grid, Cell2::new(0, 0), Cell2::new(2, 0), &mut state, &mut NoTrace);
+    assert!(matches!(blocked, Err(SearchError::Grid(pp_grid::GridError::Blocked { what: "goal", .. }))));
+    let outside = jps(&grid, Cell2::new(5, 0), Cell2::new(0, 0), &mut state, &mut NoTrace);
+    assert!(matches!(outside, Err(SearchError::Grid(pp_grid::GridError::OutOfBounds { what: "start", .. }))));
+    grid.set_cost(Cell2::new(1, 1), 3).unwrap();
+    let costs = jps(&grid, Cell2::new(0, 0), Cell2::new(1, 0), &mut state, &mut NoTrace);
+    assert!(matches!(costs, Err(SearchError::BadParameter { .. })));
+    assert!(JpsBlockMap::new(&grid).is_err());
+    assert!(JpsPlusMap::new(&grid).is_err());
+}
+
+#[test]
+fn start_equal_to_goal_is_a_one_cell_path() {
+    let grid = Grid2::from_ascii("...\n.#.\n").unwrap();
+    let c = Cell2::new(2, 1);
+    for (name, outcome) in all_variants(&grid, c, c, &mut SearchState::new()) {
+        let (path, stats) = outcome.unwrap();
+        let path = path.unwrap();
+        assert_eq!((path.nodes.clone(), path.cost, stats.path_nodes), (vec![grid.index(c)], 0.0, 1), "{name}");
+    }
+}
+
+/// Every 50th row of a few Moving AI maps of different families (skipped when the data is
+/// absent): every variant must reproduce the published optimal length.
+#[test]
+fn movingai_sample_matches_published_lengths() {
+    let dir = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("../../../shared/movingai");
+    if !dir.is_dir() {
+        eprintln!("skipped: {} not found", dir.display());
+        return;
+    }
+    let maps = [
+        "dao/arena2",
+        "dao/den520d",
+        "street/Berlin_0_256",
+        "mazes/maze512-32-0",
+        "random/random512-40-0",
+        "rooms/8room_000",
+    ];
+    let mut state = SearchState::new();
+    let mut checked = 0;
+    for name in maps {
+        let grid = pp_grid::movingai::read_map(&dir.join(format!("{name}.map"))).unwrap();
+        let rows = pp_grid::movingai::read_scen(&dir.join(format!("{name}.map.scen"))).unwrap();
+        let block = JpsBlockMap::new(&grid).unwrap();
+        let plus = JpsPlusMap::new(&grid).unwrap();
+        for row in rows.iter().step_by(50) {
+            let outcomes = [
+                ("jps", jps(&grid, row.start, row.goal, &mut state, &mut NoTrace)),
+                ("jps-block", jps_block(&block, row.start, row.goal, &mut state, &mut NoTrace)),
+                ("jps-plus", jps_plus(&plus, row.start, row.goal, &mut state, &mut NoTrace)),
+            ];
+            for (algo, outcome) in outcomes {
+                let cost = outcome.unwrap().0.map(|p| p.cost);
+                assert!(
+                    cost.is_some_and(|c| row.matches_optimal(c)),
+                    "{name} line {}: {algo} found {cost:?}, optimal {}",
+                    row.line,
+                    row.optimal
+                );
+            }
+            checked += 1;
+        }
+    }
+    assert!(checked > 100, "only {checked} rows checked");
+}
