@@ -1,0 +1,69 @@
+//! The best-first search loop shared by Dijkstra, A*, weighted A* and greedy best-first:
+//! they differ only in the priority `f(node, g)`.
+
+use crate::{Goal, Graph, Path, SearchState, SearchStats, Trace};
+
+/// The priority of a node reached with cost `g`.
+pub(crate) trait Priority {
+    /// `f(node, g)`: finite and ≥ 0.
+    fn priority(&self, node: usize, g: f64) -> f64;
+}
+
+/// Best-first search from `start` until a goal is expanded. Closed nodes are never reopened
+/// (optimal for consistent priorities; for weighted A* the w-bound still holds).
+///
+/// # Panics
+/// If `start` or a successor index is `>= graph.n_nodes()`.
+#[inline]
+pub(crate) fn best_first<G, Q, P, T>(
+    graph: &G,
+    start: usize,
+    goal: &Q,
+    priority: &P,
+    state: &mut SearchState,
+    trace: &mut T,
+) -> (Option<Path>, SearchStats)
+where
+    G: Graph + ?Sized,
+    Q: Goal + ?Sized,
+    P: Priority,
+    T: Trace,
+{
+    let n = graph.n_nodes();
+    assert!(start < n, "start node {start} is out of range for a graph of {n} nodes");
+    state.begin(n);
+    let mut stats = SearchStats::default();
+    state.set(start, 0.0, None);
+    state.push(start, priority.priority(start, 0.0), 0.0);
+    stats.generated = 1;
+    trace.generated(start);
+    while let Some(u) = state.pop_open() {
+        state.close(u);
+        stats.expanded += 1;
+        trace.expanded(u);
+        if goal.is_goal(u) {
+            let nodes = state.path_to(u);
+            stats.path_nodes = nodes.len();
+            stats.max_open = state.max_open();
+            return (Some(Path { nodes, cost: state.g(u) }), stats);
+        }
+        let gu = state.g(u);
+        let mut generated = 0;
+        graph.for_each_successor(u, |v, c| {
+            debug_assert!(c >= 0.0, "edge cost {c} from {u} to {v} is negative");
+            if state.is_closed(v) {
+                return;
+            }
+            let gv = gu + c;
+            if gv < state.g(v) {
+                state.set(v, gv, Some(u));
+                state.push(v, priority.priority(v, gv), gv);
+                generated += 1;
+                trace.generated(v);
+            }
+        });
+        stats.generated += generated;
+    }
+    stats.max_open = state.max_open();
+    (None, stats)
+}

@@ -1,0 +1,314 @@
+//! 2D and 3D grids as [`Graph`]s: node index = the grid's cell index.
+//!
+//! ```text
+//! cost(u → v) = |v − u|₂ · cost(v)        (pp-grid's rule: the entered cell's multiplier)
+//! ```
+//! With per-cell costs the graph is directed (`cost(u → v) ≠ cost(v → u)`), so
+//! [`ReverseGraph::for_each_predecessor`] charges the node's own multiplier.
+
+use crate::{Graph, Heuristic, Path, ReverseGraph, SearchError};
+use pp_grid::{Cell2, Cell3, Grid2, Grid3, Movement2, Movement3};
+
+/// What heuristics need from a grid graph: node ↔ cell and metric distances.
+///
+/// ```
+/// use pp_graph_search::{GridCoords, GridGraph2, Manhattan};
+/// use pp_grid::{Cell2, Grid2, Movement2};
+/// let grid = Grid2::new(4, 4).unwrap();
+/// let g = GridGraph2::new(&grid, Movement2::FOUR);
+/// let n = g.node_of(Cell2::new(1, 2));
+/// assert_eq!(g.cell_of(n), Cell2::new(1, 2));
+/// assert_eq!(g.distance(&Manhattan, n, Cell2::new(3, 3)), 3.0);
+/// assert_eq!(g.min_cost_multiplier(), 1.0);
+/// ```
+pub trait GridCoords: Graph {
+    /// The cell type ([`Cell2`] or [`Cell3`]).
+    type Cell: Copy + std::fmt::Debug;
+
+    /// The cell of a node index.
+    fn cell_of(&self, node: usize) -> Self::Cell;
+
+    /// The node index of a cell (in bounds).
+    fn node_of(&self, cell: Self::Cell) -> usize;
+
+    /// The metric's distance (unscaled, in cells) from `node` to `target`.
+    fn distance<H: Heuristic>(&self, metric: &H, node: usize, target: Self::Cell) -> f64;
+
+    /// The smallest cost multiplier of any cell (1 without costs): heuristics are scaled by
+    /// it to stay admissible.
+    fn min_cost_multiplier(&self) -> f64;
+}
+
+/// A [`Grid2`] under a [`Movement2`] as a graph. Blocked cells have no successors reachable
+/// from free ones; node indices are row-major cell indices.
+///
+/// Construction scans the cost layer once for its minimum (O(cells) when the grid has costs,
+/// O(1) otherwise): build one per grid and reuse it across queries.
+///
+/// ```
+/// use pp_graph_search::{Graph, GridGraph2};
+/// use pp_grid::{Cell2, Grid2, Movement2};
+/// let grid = Grid2::from_ascii("...\n.#.\n...\n").unwrap();
+/// let g = GridGraph2::new(&grid, Movement2::EIGHT);
+/// let mut n = 0;
+/// g.for_each_successor(grid.index(Cell2::new(0, 0)), |_, _| n += 1);
+/// assert_eq!(n, 2);
+/// assert_eq!(g.n_nodes(), 9);
+/// ```
+#[derive(Debug, Clone, Copy)]
+pub struct GridGraph2<'a> {
+    grid: &'a Grid2,
+    movement: Movement2,
+    min_cost: f64,
+}
+
+impl<'a> GridGraph2<'a> {
+    /// The graph of `grid` under `movement`.
+    #[must_use]
+    pub fn new(grid: &'a Grid2, movement: Movement2) -> Self {
+        GridGraph2 { grid, movement, min_cost: f64::from(grid.min_cost()) }
+    }
+
+    /// The grid.
+    #[must_use]
+    pub fn grid(&self) -> &'a Grid2 {
+        self.grid
+    }
+
+    /// The movement model.
+    #[must_use]
+    pub fn movement(&self) -> Movement2 {
+        self.movement
+    }
+
+    /// Checks that `cell` is inside the grid and free (pp-grid's `check_free`) and returns
+    /// its node index. `what` names it in the error ("start", "goal").
+    ///
+    /// # Errors
+    /// [`SearchError::Grid`] with `OutOfBounds` or `Blocked`.
+    ///
+    /// ```
+    /// use pp_graph_search::GridGraph2;
+    /// use pp_grid::{Cell2, Grid2, Movement2};
+    /// let grid = Grid2::from_ascii(".#\n").unwrap();
+    /// let g = GridGraph2::new(&grid, Movement2::EIGHT);
+    /// assert_eq!(g.free_node("start", Cell2::new(0, 0)), Ok(0));
+    /// assert!(g.free_node("goal", Cell2::new(1, 0)).is_err());
+    /// assert!(g.free_node("goal", Cell2::new(5, 0)).is_err());
+    /// ```
+    pub fn free_node(&self, what: &'static str, cell: Cell2) -> Result<usize, SearchError> {
+        let c = self.grid.check_free(what, i64::from(cell.x), i64::from(cell.y))?;
+        Ok(self.grid.index(c))
+    }
+
+    /// The cells of a path's nodes.
+    ///
+    /// ```
+    /// use pp_graph_search::{GridGraph2, Path};
+    /// use pp_grid::{Cell2, Grid2, Movement2};
+    /// let grid = Grid2::new(3, 3).unwrap();
+    /// let g = GridGraph2::new(&grid, Movement2::EIGHT);
+    /// let p = Path { nodes: vec![0, 4], cost: 2f64.sqrt() };
+    /// assert_eq!(g.path_cells(&p), vec![Cell2::new(0, 0), Cell2::new(1, 1)]);
+    /// ```
+    #[must_use]
+    pub fn path_cells(&self, path: &Path) -> Vec<Cell2> {
+        path.nodes.iter().map(|&n| self.grid.cell(n)).collect()
+    }
+}
+
+impl Graph for GridGraph2<'_> {
+    #[inline]
+    fn n_nodes(&self) -> usize {
+        self.grid.n_cells()
+    }
+
+    #[inline]
+    fn for_each_successor(&self, node: usize, f: impl FnMut(usize, f64)) {
+        self.grid.for_each_neighbor(node, self.movement, f);
+    }
+}
+
+impl ReverseGraph for GridGraph2<'_> {
+    /// The legality of a step is symmetric (same target-free and corner rules both ways), so
+    /// the predecessors of a free cell are its neighbours; the cost charges `node`'s multiplier.
+    #[inline]
+    fn for_each_predecessor(&self, node: usize, mut f: impl FnMut(usize, f64)) {
+        if !self.grid.has_costs() {
+            self.grid.for_each_neighbor(node, self.movement, f);
+            return;
+        }
+        let w = self.grid.width() as usize;
+        let own = f64::from(self.grid.cost_index(node));
+        self.grid.for_each_neighbor(node, self.movement, |u, _| {
+            let d = u.abs_diff(node);
+            let len = if d == 1 || d == w { 1.0 } else { std::f64::consts::SQRT_2 };
+            f(u, len * own);
+        });
+    }
+}
+
+impl GridCoords for GridGraph2<'_> {
+    type Cell = Cell2;
+
+    #[inline]
+    fn cell_of(&self, node: usize) -> Cell2 {
+        self.grid.cell(node)
+    }
+
+    #[inline]
+    fn node_of(&self, cell: Cell2) -> usize {
+        self.grid.index(cell)
+    }
+
+    #[inline]
+    fn distance<H: Heuristic>(&self, metric: &H, node: usize, target: Cell2) -> f64 {
+        // Cell counts are below 2³² (GridLimits), so u32 division is exact and cheaper.
+        let w = self.grid.width();
+        let n = node as u32;
+        let (x, y) = (n % w, n / w);
+        metric.distance2(f64::from(x.abs_diff(target.x)), f64::from(y.abs_diff(target.y)))
+    }
+
+    #[inline]
+    fn min_cost_multiplier(&self) -> f64 {
+        self.min_cost
+    }
+}
+
+/// A [`Grid3`] under a [`Movement3`] as a graph; node indices are the grid's voxel indices.
+///
+/// ```
+/// use pp_graph_search::{Graph, GridGraph3};
+/// use pp_grid::{Grid3, Movement3};
+/// let grid = Grid3::new(3, 3, 3).unwrap();
+/// let g = GridGraph3::new(&grid, Movement3::SIX);
+/// let mut n = 0;
+/// g.for_each_successor(13, |_, _| n += 1);
+/// assert_eq!(n, 6);
+/// ```
+#[derive(Debug, Clone, Copy)]
+pub struct GridGraph3<'a> {
+    grid: &'a Grid3,
+    movement: Movement3,
+    min_cost: f64,
+}
+
+impl<'a> GridGraph3<'a> {
+    /// The graph of `grid` under `movement` (scans the cost layer once for its minimum).
+    #[must_use]
+    pub fn new(grid: &'a Grid3, movement: Movement3) -> Self {
+        let min_cost =
+            if grid.has_costs() { (0..grid.n_cells()).map(|i| grid.cost_index(i)).min().unwrap_or(1) } else { 1 };
+        GridGraph3 { grid, movement, min_cost: f64::from(min_cost) }
+    }
+
+    /// The grid.
+    #[must_use]
+    pub fn grid(&self) -> &'a Grid3 {
+        self.grid
+    }
+
+    /// The movement model.
+    #[must_use]
+    pub fn movement(&self) -> Movement3 {
+        self.movement
+    }
+
+    /// Checks that `cell` is inside and free and returns its node index.
+    ///
+    /// # Errors
+    /// [`SearchError::Grid`] with `OutOfBounds` or `Blocked`.
+    ///
+    /// ```
+    /// use pp_graph_search::GridGraph3;
+    /// use pp_grid::{Cell3, Grid3, Movement3};
+    /// let grid = Grid3::new(2, 2, 2).unwrap();
+    /// let g = GridGraph3::new(&grid, Movement3::SIX);
+    /// assert_eq!(g.free_node("start", Cell3::new(1, 1, 1)), Ok(7));
+    /// assert!(g.free_node("goal", Cell3::new(2, 0, 0)).is_err());
+    /// ```
+    pub fn free_node(&self, what: &'static str, cell: Cell3) -> Result<usize, SearchError> {
+        let c = self.grid.check_free(what, i64::from(cell.x), i64::from(cell.y), i64::from(cell.z))?;
+        Ok(self.grid.index(c))
+    }
+
+    /// The voxels of a path's nodes.
+    ///
+    /// ```
+    /// use pp_graph_search::{GridGraph3, Path};
+    /// use pp_grid::{Cell3, Grid3, Movement3};
+    /// let grid = Grid3::new(2, 2, 2).unwrap();
+    /// let g = GridGraph3::new(&grid, Movement3::TWENTY_SIX);
+    /// let p = Path { nodes: vec![0, 7], cost: 3f64.sqrt() };
+    /// assert_eq!(g.path_cells(&p), vec![Cell3::new(0, 0, 0), Cell3::new(1, 1, 1)]);
+    /// ```
+    #[must_use]
+    pub fn path_cells(&self, path: &Path) -> Vec<Cell3> {
+        path.nodes.iter().map(|&n| self.grid.cell(n)).collect()
+    }
+}
+
+impl Graph for GridGraph3<'_> {
+    #[inline]
+    fn n_nodes(&self) -> usize {
+        self.grid.n_cells()
+    }
+
+    #[inline]
+    fn for_each_successor(&self, node: usize, f: impl FnMut(usize, f64)) {
+        self.grid.for_each_neighbor(node, self.movement, f);
+    }
+}
+
+impl ReverseGraph for GridGraph3<'_> {
+    /// Step legality is symmetric (bounding-box rule); the cost charges `node`'s multiplier.
+    #[inline]
+    fn for_each_predecessor(&self, node: usize, mut f: impl FnMut(usize, f64)) {
+        if !self.grid.has_costs() {
+            self.grid.for_each_neighbor(node, self.movement, f);
+            return;
+        }
+        let own = f64::from(self.grid.cost_index(node));
+        let c = self.grid.cell(node);
+        self.grid.for_each_neighbor(node, self.movement, |u, _| {
+            let d = self.grid.cell(u);
+            let order = u8::from(d.x != c.x) + u8::from(d.y != c.y) + u8::from(d.z != c.z);
+            let len = match order {
+                1 => 1.0,
+                2 => std::f64::consts::SQRT_2,
+                _ => pp_grid::SQRT_3,
+            };
+            f(u, len * own);
+        });
+    }
+}
+
+impl GridCoords for GridGraph3<'_> {
+    type Cell = Cell3;
+
+    #[inline]
+    fn cell_of(&self, node: usize) -> Cell3 {
+        self.grid.cell(node)
+    }
+
+    #[inline]
+    fn node_of(&self, cell: Cell3) -> usize {
+        self.grid.index(cell)
+    }
+
+    #[inline]
+    fn distance<H: Heuristic>(&self, metric: &H, node: usize, target: Cell3) -> f64 {
+        let c = self.grid.cell(node);
+        metric.distance3(
+            f64::from(c.x.abs_diff(target.x)),
+            f64::from(c.y.abs_diff(target.y)),
+            f64::from(c.z.abs_diff(target.z)),
+        )
+    }
+
+    #[inline]
+    fn min_cost_multiplier(&self) -> f64 {
+        self.min_cost
+    }
+}

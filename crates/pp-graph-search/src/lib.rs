@@ -1,0 +1,63 @@
+//! Graph and grid search: BFS, DFS, Dijkstra, A*, weighted A*, bidirectional A* and greedy
+//! best-first, generic over a small [`Graph`] trait with dense node indices.
+//!
+//! - Graphs: [`GridGraph2`], [`GridGraph3`] (pp-grid grids under a movement model) and
+//!   [`AdjacencyGraph`] (user edges, validated); or implement [`Graph`] yourself.
+//! - State: one [`SearchState`] (16 bytes per node, O(1) reset) reused across queries.
+//! - Goals: a node, a list of nodes or a predicate ([`Goal`]); the first one expanded wins.
+//! - Heuristics: unit types ([`Manhattan`], [`Euclidean`], [`Octile`], [`Chebyshev`],
+//!   [`Zero`]) turned into per-node estimates by [`GridHeuristic`] (min over goals).
+//! - Observers: [`NoTrace`] (free) or [`RecordTrace`] (expansion order, for animation).
+//! - One call for the command line: [`search_grid2`] / [`search_grid3`] with an [`Algorithm`].
+//!
+//! ```
+//! use pp_graph_search::{search_grid2, Algorithm, GridSearchParams, NoTrace, SearchState};
+//! use pp_grid::{Cell2, Grid2, Movement2};
+//! let grid = Grid2::from_ascii("S...\n###.\nG...\n").unwrap();
+//! let (path, stats) = search_grid2(&grid, Movement2::EIGHT, Cell2::new(0, 0), &[Cell2::new(0, 2)],
+//!     Algorithm::Astar, &GridSearchParams::default(), &mut SearchState::new(), &mut NoTrace).unwrap();
+//! let path = path.unwrap();
+//! assert_eq!(path.cost, 8.0); // around the wall: diagonals may not cut its corner
+//! assert_eq!(stats.path_nodes, 9);
+//! ```
+
+mod best_first;
+
+pub mod algorithm;
+pub mod astar;
+pub mod bfs;
+pub mod bidirectional_astar;
+pub mod dfs;
+pub mod dijkstra;
+pub mod error;
+pub mod goal;
+pub mod graph;
+pub mod greedy;
+pub mod grid_graph;
+pub mod grid_search;
+pub mod heuristic;
+pub mod path;
+pub mod state;
+pub mod stats;
+pub mod trace;
+pub mod weighted_astar;
+
+pub use algorithm::{Algorithm, HeuristicKind};
+pub use astar::astar;
+pub use bfs::bfs;
+pub use bidirectional_astar::bidirectional_astar;
+pub use dfs::dfs;
+pub use dijkstra::dijkstra;
+pub use error::SearchError;
+pub use goal::{Goal, GoalFn};
+pub use graph::{AdjacencyGraph, AdjacencyGraphBuilder, Graph, ReverseGraph};
+pub use greedy::greedy;
+pub use grid_graph::{GridCoords, GridGraph2, GridGraph3};
+pub use grid_search::{GridSearchParams, search_grid2, search_grid3};
+pub use heuristic::{Chebyshev, Euclidean, GridHeuristic, Heuristic, Manhattan, NodeHeuristic, Octile, Zero};
+pub use path::Path;
+pub use state::SearchState;
+pub use stats::SearchStats;
+pub use trace::{NoTrace, RecordTrace, Trace};
+pub use weighted_astar::{Weight, weighted_astar};
+
