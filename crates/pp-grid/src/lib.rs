@@ -26,6 +26,7 @@ mod grid2;
 mod grid3;
 pub mod inflate;
 mod limits;
+pub mod los;
 mod movement;
 pub mod movingai;
 pub mod voxel;
