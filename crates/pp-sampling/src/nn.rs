@@ -1,0 +1,102 @@
+//! Nearest-neighbour index over tree vertices: a kiddo `MutableKdTree` plus a linear-scan
+//! overflow list.
+//!
+//! kiddo 6's `MutableKdTree::add` fails for good (`UnsplittableBucket`) when a full bucket holds
+//! points that all share the coordinate of the split axis (repeated or clamped coordinates).
+//! Such a point is kept in `overflow` and every query also scans that list, so no point is ever
+//! lost and answers stay exact. With continuous random samples the list stays empty or tiny.
+
+use kiddo::{MutableKdTree, SquaredEuclidean};
+
+pub(crate) struct NearIndex<const D: usize> {
+    tree: MutableKdTree<f64, D>,
+    overflow: Vec<(u32, [f64; D])>,
+    len: usize,
+}
+
+impl<const D: usize> NearIndex<D> {
+    pub(crate) fn new() -> Self {
+        Self { tree: MutableKdTree::default(), overflow: Vec::new(), len: 0 }
+    }
+
+    pub(crate) fn add(&mut self, p: &[f64; D], id: u32) {
+        if self.tree.add(p, id).is_err() {
+            self.overflow.push((id, *p));
+        }
+        self.len += 1;
+    }
+
+    /// The nearest point's id and squared distance, or `None` when empty.
+    pub(crate) fn nearest(&self, q: &[f64; D]) -> Option<(u32, f64)> {
+        let mut best: Option<(u32, f64)> = None;
+        if self.len > self.overflow.len() {
+            let nn = self.tree.query(q).nearest_one::<SquaredEuclidean<f64>>().execute();
+            if nn.distance.is_finite() {
+                best = Some((nn.item, nn.distance));
+            }
+        }
+        for (id, p) in &self.overflow {
+            let d2 = crate::space::squared_euclidean(p, q);
+            if best.is_none_or(|(_, b)| d2 < b) {
+                best = Some((*id, d2));
+            }
+        }
+        best
+    }
+
+    /// Calls `f(id, squared distance)` for every point within distance `radius` of `q`.
+    pub(crate) fn within(&self, q: &[f64; D], radius: f64, mut f: impl FnMut(u32, f64)) {
+        let r2 = radius * radius;
+        if self.len > self.overflow.len() {
+            self.tree.query(q).within::<SquaredEuclidean<f64>>(r2).unsorted().visit(|r| f(r.item, r.distance));
+        }
+        for (id, p) in &self.overflow {
+            let d2 = crate::space::squared_euclidean(p, q);
+            if d2 <= r2 {
+                f(*id, d2);
+            }
+        }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn brute_nearest(pts: &[[f64; 2]], q: &[f64; 2]) -> f64 {
+        pts.iter().map(|p| crate::space::squared_euclidean(p, q)).fold(f64::INFINITY, f64::min)
+    }
+
+    #[test]
+    fn lattice_in_column_order_loses_no_point() {
+        // Column-by-column lattice: the case where kiddo's add fails with UnsplittableBucket.
+        let mut idx = NearIndex::<2>::new();
+        let mut pts = Vec::new();
+        for x in 0..40 {
+            for y in 0..40 {
+                let p = [x as f64, y as f64];
+                idx.add(&p, pts.len() as u32);
+                pts.push(p);
+            }
+        }
+        assert!(!idx.overflow.is_empty(), "the lattice should have triggered kiddo's unsplittable bucket");
+        for (k, q) in [[3.3, 7.9], [39.5, -2.0], [20.0, 20.0], [-5.0, 45.0]].iter().enumerate() {
+            let (id, d2) = idx.nearest(q).unwrap();
+            assert!((d2 - brute_nearest(&pts, q)).abs() < 1e-12, "query {k}");
+            assert!((crate::space::squared_euclidean(&pts[id as usize], q) - d2).abs() < 1e-12);
+            let mut got = Vec::new();
+            idx.within(q, 3.5, |i, _| got.push(i));
+            got.sort_unstable();
+            let want: Vec<u32> = (0..pts.len() as u32)
+                .filter(|&i| crate::space::squared_euclidean(&pts[i as usize], q) <= 3.5 * 3.5)
+                .collect();
+            assert_eq!(got, want, "query {k}");
+        }
+    }
+
+    #[test]
+    fn empty_index_has_no_nearest() {
+        let idx = NearIndex::<3>::new();
+        assert_eq!(idx.nearest(&[0.0; 3]), None);
+    }
+}

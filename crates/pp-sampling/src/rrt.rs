@@ -1,0 +1,147 @@
+//! RRT: Rapidly-exploring Random Tree (LaValle 1998, "Rapidly-exploring random trees: a new tool
+//! for path planning").
+
+use crate::nn::NearIndex;
+use crate::tree::{NO_PARENT, trace_to_root, tree_edges};
+use crate::{
+    Budget, Checker, Path, SamplingError, SamplingResult, SamplingStats, StateSpace, record_cost, sample_box, steer,
+    validate_goal_bias, validate_problem, validate_step, validate_tolerance,
+};
+use rand::{RngExt, SeedableRng};
+use rand_chacha::ChaCha8Rng;
+use std::time::Duration;
+
+/// Parameters of [`rrt()`].
+#[derive(Debug, Clone, PartialEq)]
+pub struct RrtConfig {
+    /// Longest edge added in one extension, in state units (metres, or radians for joint
+    /// space). Must be > 0. Default: 1.0.
+    pub step: f64,
+    /// Probability in [0, 1] that a sample is the goal itself. Default: 0.1.
+    pub goal_bias: f64,
+    /// A new vertex within this distance of the goal tries a straight connection to the goal,
+    /// in state units; ≥ 0. Default: 1.0.
+    pub goal_tolerance: f64,
+    /// Most samples drawn. Default: 100 000.
+    pub max_iterations: u64,
+    /// Wall-clock budget (`None`: unlimited). Default: `None`.
+    pub max_time: Option<Duration>,
+    /// Copy the tree's edges into [`SamplingResult::tree_edges`]. Default: false.
+    pub record_tree: bool,
+}
+
+impl Default for RrtConfig {
+    fn default() -> Self {
+        Self {
+            step: 1.0,
+            goal_bias: 0.1,
+            goal_tolerance: 1.0,
+            max_iterations: 100_000,
+            max_time: None,
+            record_tree: false,
+        }
+    }
+}
+
+/// Plans a path from `start` to `goal` with RRT and returns the first one found.
+///
+/// Each iteration samples the goal (probability `goal_bias`) or a uniform state in the bounds,
+/// finds the nearest vertex (k-d tree), steers at most `step` towards the sample and adds the
+/// new state if the motion is valid. The first vertex within `goal_tolerance` of the goal whose
+/// straight motion to the goal is valid ends the search. The path is not optimised.
+///
+/// # Input contract
+/// `start` and `goal` must be finite, inside the bounds and valid states.
+///
+/// # Complexity
+/// O(n log n) time for n iterations (nearest queries), plus one motion check per iteration;
+/// O(n) memory.
+///
+/// # Errors
+/// [`SamplingError`] for non-finite, out-of-bounds or colliding start/goal, empty bounds, a
+/// non-positive step, a goal bias outside [0, 1] or a negative tolerance.
+///
+/// # Examples
+/// ```
+/// use pp_sampling::{rrt, RrtConfig, StateSpace};
+/// struct Open;
+/// impl StateSpace<2> for Open {
+///     fn bounds(&self) -> ([f64; 2], [f64; 2]) { ([0.0, 0.0], [10.0, 10.0]) }
+///     fn is_valid(&self, _s: &[f64; 2]) -> bool { true }
+///     fn motion_valid(&self, _a: &[f64; 2], _b: &[f64; 2]) -> bool { true }
+/// }
+/// let r = rrt(&Open, [1.0, 1.0], [9.0, 9.0], &RrtConfig::default(), 1).unwrap();
+/// let path = r.path.unwrap();
+/// assert_eq!(path.states.first(), Some(&[1.0, 1.0]));
+/// assert_eq!(path.states.last(), Some(&[9.0, 9.0]));
+/// assert_eq!(r.stats.final_cost, Some(path.cost));
+/// assert!(rrt(&Open, [1.0, 1.0], [11.0, 9.0], &RrtConfig::default(), 1).is_err()); // goal out of bounds
+/// ```
+pub fn rrt<const D: usize, S: StateSpace<D> + ?Sized>(
+    space: &S,
+    start: [f64; D],
+    goal: [f64; D],
+    config: &RrtConfig,
+    seed: u64,
+) -> Result<SamplingResult<D>, SamplingError> {
+    validate_step(config.step)?;
+    validate_goal_bias(config.goal_bias)?;
+    validate_tolerance(config.goal_tolerance)?;
+    let (lo, hi) = validate_problem(space, &start, &goal)?;
+    let budget = Budget::new(config.max_iterations, config.max_time);
+    let mut rng = ChaCha8Rng::seed_from_u64(seed);
+    let mut check = Checker::new(space);
+    let mut stats = SamplingStats::default();
+
+    let mut pos: Vec<[f64; D]> = vec![start];
+    let mut parent: Vec<u32> = vec![NO_PARENT];
+    let mut index = NearIndex::new();
+    index.add(&start, 0);
+    let mut goal_vertex = None;
+
+    if start == goal {
+        goal_vertex = Some(0);
+    } else if space.distance(&start, &goal) <= config.goal_tolerance && check.motion(&start, &goal) {
+        pos.push(goal);
+        parent.push(0);
+        goal_vertex = Some(1);
+    }
+
+    let mut it = 0;
+    while goal_vertex.is_none() && budget.allows(it) {
+        it += 1;
+        let target = if rng.random::<f64>() < config.goal_bias { goal } else { sample_box(&mut rng, &lo, &hi) };
+        let Some((near, d2)) = index.nearest(&target) else { break };
+        if d2 == 0.0 {
+            continue;
+        }
+        let from = pos[near as usize];
+        let new = steer(&from, &target, d2.sqrt(), config.step);
+        if !check.motion(&from, &new) {
+            continue;
+        }
+        let id = pos.len() as u32;
+        pos.push(new);
+        parent.push(near);
+        index.add(&new, id);
+        if new == goal {
+            goal_vertex = Some(id);
+        } else if space.distance(&new, &goal) <= config.goal_tolerance && check.motion(&new, &goal) {
+            pos.push(goal);
+            parent.push(id);
+            goal_vertex = Some(id + 1);
+        }
+    }
+
+    let path = goal_vertex.map(|g| Path::from_states(space, trace_to_root(&pos, &parent, g)));
+    if let Some(p) = &path {
+        record_cost(&mut stats, &budget, it, p.cost);
+        stats.final_cost = Some(p.cost);
+    }
+    stats.iterations = it;
+    stats.tree_size = pos.len();
+    stats.collision_checks = check.checks;
+    stats.time_us = budget.elapsed_us();
+    let tree_edges = if config.record_tree { tree_edges(&pos, &parent) } else { Vec::new() };
+    Ok(SamplingResult { path, stats, tree_edges })
+}

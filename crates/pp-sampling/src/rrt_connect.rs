@@ -1,0 +1,174 @@
+//! RRT-Connect (Kuffner & LaValle 2000, "RRT-Connect: An efficient approach to single-query path
+//! planning").
+
+use crate::nn::NearIndex;
+use crate::tree::{NO_PARENT, trace_to_root, tree_edges};
+use crate::{
+    Budget, Checker, Path, SamplingError, SamplingResult, SamplingStats, StateSpace, record_cost, sample_box, steer,
+    validate_problem, validate_step,
+};
+use rand::SeedableRng;
+use rand_chacha::ChaCha8Rng;
+use std::time::Duration;
+
+/// Parameters of [`rrt_connect()`].
+#[derive(Debug, Clone, PartialEq)]
+pub struct RrtConnectConfig {
+    /// Longest edge added in one extension, in state units (metres, or radians for joint
+    /// space; the seed arm case uses π/25). Must be > 0. Default: 1.0.
+    pub step: f64,
+    /// Most samples drawn (each one EXTENDs one tree and CONNECTs the other). Default: 100 000.
+    pub max_iterations: u64,
+    /// Wall-clock budget (`None`: unlimited). Default: `None`.
+    pub max_time: Option<Duration>,
+    /// Copy both trees' edges into [`SamplingResult::tree_edges`]. Default: false.
+    pub record_tree: bool,
+}
+
+impl Default for RrtConnectConfig {
+    fn default() -> Self {
+        Self { step: 1.0, max_iterations: 100_000, max_time: None, record_tree: false }
+    }
+}
+
+struct Half<const D: usize> {
+    pos: Vec<[f64; D]>,
+    parent: Vec<u32>,
+    index: NearIndex<D>,
+}
+
+impl<const D: usize> Half<D> {
+    fn new(root: [f64; D]) -> Self {
+        let mut index = NearIndex::new();
+        index.add(&root, 0);
+        Self { pos: vec![root], parent: vec![NO_PARENT], index }
+    }
+
+    fn push(&mut self, p: [f64; D], parent: u32) -> u32 {
+        let id = self.pos.len() as u32;
+        self.pos.push(p);
+        self.parent.push(parent);
+        self.index.add(&p, id);
+        id
+    }
+}
+
+/// Plans a path from `start` to `goal` with RRT-Connect: two trees, rooted at start and goal,
+/// take turns; one EXTENDs one step towards a uniform sample, then the other CONNECTs (extends
+/// repeatedly, `step` at a time) towards the new vertex until it reaches it or is blocked. The
+/// trees meeting ends the search. The path is the first one found, not optimised.
+///
+/// There is no goal bias or tolerance: the goal tree is rooted exactly at `goal`.
+/// During CONNECT the newest vertex is always the nearest one to the target (it is closer
+/// than the previous nearest), so only the first step queries the k-d tree.
+///
+/// # Input contract
+/// `start` and `goal` must be finite, inside the bounds and valid states.
+///
+/// # Complexity
+/// O(n log n) for n vertices (one nearest query per EXTEND and per CONNECT), one motion check
+/// per step; O(n) memory.
+///
+/// # Errors
+/// [`SamplingError`] for non-finite, out-of-bounds or colliding start/goal, empty bounds or a
+/// non-positive step.
+///
+/// # Examples
+/// ```
+/// use pp_sampling::{rrt_connect, RrtConnectConfig, StateSpace};
+/// struct Open;
+/// impl StateSpace<3> for Open {
+///     fn bounds(&self) -> ([f64; 3], [f64; 3]) { ([0.0; 3], [10.0; 3]) }
+///     fn is_valid(&self, _s: &[f64; 3]) -> bool { true }
+///     fn motion_valid(&self, _a: &[f64; 3], _b: &[f64; 3]) -> bool { true }
+/// }
+/// let r = rrt_connect(&Open, [1.0; 3], [9.0; 3], &RrtConnectConfig::default(), 5).unwrap();
+/// let path = r.path.unwrap();
+/// assert_eq!((path.states[0], *path.states.last().unwrap()), ([1.0; 3], [9.0; 3]));
+/// // every edge is at most one step long
+/// assert!(path.states.windows(2).all(|w| pp_sampling::euclidean(&w[0], &w[1]) <= 1.0 + 1e-12));
+/// ```
+pub fn rrt_connect<const D: usize, S: StateSpace<D> + ?Sized>(
+    space: &S,
+    start: [f64; D],
+    goal: [f64; D],
+    config: &RrtConnectConfig,
+    seed: u64,
+) -> Result<SamplingResult<D>, SamplingError> {
+    validate_step(config.step)?;
+    let (lo, hi) = validate_problem(space, &start, &goal)?;
+    let budget = Budget::new(config.max_iterations, config.max_time);
+    let mut rng = ChaCha8Rng::seed_from_u64(seed);
+    let mut check = Checker::new(space);
+    let mut stats = SamplingStats::default();
+    let step = config.step;
+
+    let mut trees = [Half::new(start), Half::new(goal)];
+    // (vertex in tree 0, vertex in tree 1) where the trees meet.
+    let mut meet: Option<(u32, u32)> = if start == goal { Some((0, 0)) } else { None };
+    let mut a = 0usize; // the tree that EXTENDs this iteration
+    let mut it = 0;
+    while meet.is_none() && budget.allows(it) {
+        it += 1;
+        let target = sample_box(&mut rng, &lo, &hi);
+        let (ta, tb) = if a == 0 {
+            let (x, y) = trees.split_at_mut(1);
+            (&mut x[0], &mut y[0])
+        } else {
+            let (x, y) = trees.split_at_mut(1);
+            (&mut y[0], &mut x[0])
+        };
+        // EXTEND tree a towards the sample.
+        let Some((near, d2)) = ta.index.nearest(&target) else { break };
+        if d2 > 0.0 {
+            let from = ta.pos[near as usize];
+            let new = steer(&from, &target, d2.sqrt(), step);
+            if check.motion(&from, &new) {
+                let new_a = ta.push(new, near);
+                // CONNECT tree b towards the new vertex.
+                if let Some((mut cur, e2)) = tb.index.nearest(&new) {
+                    let mut dist = e2.sqrt();
+                    loop {
+                        let from = tb.pos[cur as usize];
+                        if dist == 0.0 {
+                            meet = Some(if a == 0 { (new_a, cur) } else { (cur, new_a) });
+                            break;
+                        }
+                        let next = steer(&from, &new, dist, step);
+                        if !check.motion(&from, &next) {
+                            break;
+                        }
+                        cur = tb.push(next, cur);
+                        dist = if next == new { 0.0 } else { crate::euclidean(&next, &new) };
+                    }
+                }
+            }
+        }
+        a = 1 - a;
+    }
+
+    let path = meet.map(|(v0, v1)| {
+        let mut states = trace_to_root(&trees[0].pos, &trees[0].parent, v0);
+        let mut back = trace_to_root(&trees[1].pos, &trees[1].parent, v1);
+        back.reverse();
+        // Both halves contain the meeting state; keep it once.
+        states.extend(back.into_iter().skip(1));
+        Path::from_states(space, states)
+    });
+    if let Some(p) = &path {
+        record_cost(&mut stats, &budget, it, p.cost);
+        stats.final_cost = Some(p.cost);
+    }
+    stats.iterations = it;
+    stats.tree_size = trees[0].pos.len() + trees[1].pos.len();
+    stats.collision_checks = check.checks;
+    stats.time_us = budget.elapsed_us();
+    let tree_edges = if config.record_tree {
+        let mut e = tree_edges(&trees[0].pos, &trees[0].parent);
+        e.extend(tree_edges(&trees[1].pos, &trees[1].parent));
+        e
+    } else {
+        Vec::new()
+    };
+    Ok(SamplingResult { path, stats, tree_edges })
+}
