@@ -32,6 +32,7 @@
 //! ```
 
 mod bit_star;
+mod disc2;
 mod error;
 mod informed;
 mod informed_rrt_star;
@@ -43,6 +44,7 @@ mod space;
 mod tree;
 
 pub use bit_star::{BitStarConfig, bit_star};
+pub use disc2::DiscSpace;
 pub use error::SamplingError;
 pub use informed::{prolate_hyperspheroid_frame, sample_unit_ball};
 pub use informed_rrt_star::{InformedRrtStarConfig, informed_rrt_star};
