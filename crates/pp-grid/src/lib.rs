@@ -29,6 +29,7 @@ mod limits;
 pub mod los;
 mod movement;
 pub mod movingai;
+pub mod ros;
 pub mod voxel;
 
 pub use error::GridError;

@@ -1,0 +1,788 @@
+//! ROS `map_server` maps: a YAML description plus a PGM image.
+//!
+//! ```text
+//! image: room.pgm              # relative to the YAML file's folder
+//! resolution: 0.05             # metres per cell
+//! origin: [-1.0, -2.0, 0.0]    # pose (x, y, yaw) of the LOWER-left pixel, metres / radians
+//! occupied_thresh: 0.65
+//! free_thresh: 0.196
+//! negate: 0                    # optional here (default 0)
+//! mode: trinary                # optional: trinary (default), scale, raw
+//! ```
+//!
+//! Pixel value `v` of an image with maximum value `maxval` (255 for 8-bit) becomes an
+//! occupancy probability, then a cell, as in `map_server`:
+//!
+//! ```text
+//! p = (maxval − v) / maxval          (negate: p = v / maxval)
+//! trinary:  p > occupied_thresh → blocked;  p < free_thresh → free;  otherwise unknown
+//! scale:    as trinary, but "unknown" cells are free with occupancy o = 99·(p − free)/(occ − free)
+//! raw:      o = v;  0 ≤ o < 100 free (occupancy o),  o = 100 blocked,  o > 100 unknown
+//! occupancy o (scale, raw) → cost multiplier 1 + round((max_cost − 1) · o / 100)
+//! unknown → blocked unless RosReadOptions::unknown_is_blocked is false (then free, cost 1)
+//! ```
+//!
+//! Image row 0 is the top row, which is our `y = 0`: no flipping. `origin` refers to the
+//! bottom-left corner of the bottom-left pixel, so [`RosMapInfo::cell_to_world`] maps cell
+//! `(x, y)` to `origin + R(yaw) · ((x + ½)·res, (height − y − ½)·res)`.
+//!
+//! Supported images: binary (`P5`) and ASCII (`P2`) PGM with `maxval` up to 65535 (16-bit
+//! samples big-endian) and `#` comments. PNG and other formats are not read (convert with
+//! any image tool). The YAML reader understands the flat `key: value` subset above
+//! (comments, quoted strings, flow lists); other keys are ignored; nested YAML is an
+//! error. All errors name the file and line.
+//!
+//! ```
+//! use pp_grid::ros::{occupancy_from_pgm, parse_pgm, parse_ros_yaml, RosReadOptions};
+//! use pp_grid::{Cell2, GridLimits};
+//! let yaml = parse_ros_yaml("image: m.pgm\nresolution: 0.5\norigin: [1.0, 2.0, 0.0]\n\
+//!     occupied_thresh: 0.65\nfree_thresh: 0.196\nnegate: 0\n", "m.yaml").unwrap();
+//! let pgm = parse_pgm(b"P2\n3 1\n255\n0 254 205\n", "m.pgm", GridLimits::DEFAULT).unwrap();
+//! let (grid, info) = occupancy_from_pgm(&pgm, &yaml, &RosReadOptions::default()).unwrap();
+//! assert!(grid.is_blocked(Cell2::new(0, 0)) && !grid.is_blocked(Cell2::new(1, 0)));
+//! assert!(grid.is_blocked(Cell2::new(2, 0))); // unknown (205) counts as blocked by default
+//! assert_eq!(info.cell_to_world(Cell2::new(1, 0)), (1.75, 2.25));
+//! assert_eq!(info.world_to_cell(1.75, 2.25), Some(Cell2::new(1, 0)));
+//! ```
+
+use crate::files::{quote, read_bytes, read_text, write_bytes};
+use crate::{Cell2, Grid2, GridError, GridLimits};
+use std::path::Path;
+
+/// How `map_server` turns pixel values into occupancy (the YAML `mode` key).
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, Default)]
+pub enum RosMapMode {
+    /// Free, occupied or unknown by the two thresholds (the default).
+    #[default]
+    Trinary,
+    /// Between the thresholds the occupancy is scaled linearly (our cost multipliers).
+    Scale,
+    /// The pixel value is the occupancy percentage itself.
+    Raw,
+}
+
+/// The contents of a `map_server` YAML file.
+///
+/// ```
+/// use pp_grid::ros::{parse_ros_yaml, RosMapMode};
+/// let y = parse_ros_yaml("image: 'a b.pgm'\nresolution: 0.1\norigin: [0, 0, 0]\n\
+///     occupied_thresh: 0.7\nfree_thresh: 0.2\nmode: scale  # comment\n", "a.yaml").unwrap();
+/// assert_eq!((y.image.as_str(), y.mode, y.negate), ("a b.pgm", RosMapMode::Scale, false));
+/// ```
+#[derive(Debug, Clone, PartialEq)]
+pub struct RosMapYaml {
+    /// The image file, relative to the YAML file's folder unless absolute.
+    pub image: String,
+    /// Metres per cell (> 0).
+    pub resolution: f64,
+    /// Pose `[x, y, yaw]` of the lower-left pixel: metres, metres, radians.
+    pub origin: [f64; 3],
+    /// Occupancy probability above which a cell is occupied, in `[0, 1]`.
+    pub occupied_thresh: f64,
+    /// Occupancy probability below which a cell is free, in `[0, 1]`, ≤ `occupied_thresh`.
+    pub free_thresh: f64,
+    /// Whether white means occupied (`p = v / maxval`). Default: false.
+    pub negate: bool,
+    /// How pixel values are interpreted. Default: [`RosMapMode::Trinary`].
+    pub mode: RosMapMode,
+}
+
+/// Where a grid lies in the world: resolution, origin and size. Converts between world
+/// coordinates (metres) and cells.
+///
+/// ```
+/// use pp_grid::ros::RosMapInfo;
+/// use pp_grid::Cell2;
+/// let info = RosMapInfo { resolution: 0.1, origin: [0.0, 0.0, 0.0], width: 10, height: 5 };
+/// assert_eq!(info.world_to_cell(0.05, 0.05), Some(Cell2::new(0, 4))); // bottom-left cell
+/// assert_eq!(info.world_to_cell(0.95, 0.49), Some(Cell2::new(9, 0))); // top-right cell
+/// assert_eq!(info.world_to_cell(-0.01, 0.0), None);
+/// ```
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct RosMapInfo {
+    /// Metres per cell.
+    pub resolution: f64,
+    /// Pose `[x, y, yaw]` of the lower-left corner of the lower-left cell (metres, radians).
+    pub origin: [f64; 3],
+    /// Columns.
+    pub width: u32,
+    /// Rows.
+    pub height: u32,
+}
+
+impl RosMapInfo {
+    /// The world coordinates (metres) of a cell's centre.
+    ///
+    /// ```
+    /// use pp_grid::ros::RosMapInfo;
+    /// use pp_grid::Cell2;
+    /// let info = RosMapInfo { resolution: 2.0, origin: [10.0, 0.0, std::f64::consts::FRAC_PI_2], width: 3, height: 2 };
+    /// let (x, y) = info.cell_to_world(Cell2::new(0, 1)); // bottom-left cell: local (1, 1), rotated 90°
+    /// assert!((x - 9.0).abs() < 1e-12 && (y - 1.0).abs() < 1e-12);
+    /// ```
+    #[must_use]
+    pub fn cell_to_world(&self, cell: Cell2) -> (f64, f64) {
+        let lx = (f64::from(cell.x) + 0.5) * self.resolution;
+        let ly = (f64::from(self.height) - f64::from(cell.y) - 0.5) * self.resolution;
+        let (s, c) = self.origin[2].sin_cos();
+        (self.origin[0] + c * lx - s * ly, self.origin[1] + s * lx + c * ly)
+    }
+
+    /// The cell containing a world point (metres), `None` outside the map. A point on the
+    /// boundary between cells belongs to the cell with the larger x and the larger
+    /// world-y (the smaller row).
+    ///
+    /// ```
+    /// use pp_grid::ros::RosMapInfo;
+    /// use pp_grid::Cell2;
+    /// let info = RosMapInfo { resolution: 0.5, origin: [-1.0, -1.0, 0.3], width: 8, height: 6 };
+    /// for c in [Cell2::new(0, 0), Cell2::new(7, 5), Cell2::new(3, 2)] {
+    ///     let (x, y) = info.cell_to_world(c);
+    ///     assert_eq!(info.world_to_cell(x, y), Some(c));
+    /// }
+    /// ```
+    #[must_use]
+    pub fn world_to_cell(&self, x: f64, y: f64) -> Option<Cell2> {
+        let (dx, dy) = (x - self.origin[0], y - self.origin[1]);
+        let (s, c) = self.origin[2].sin_cos();
+        let (lx, ly) = (c * dx + s * dy, -s * dx + c * dy);
+        let col = (lx / self.resolution).floor();
+        let row_from_bottom = (ly / self.resolution).floor();
+        let inside =
+            (0.0..f64::from(self.width)).contains(&col) && (0.0..f64::from(self.height)).contains(&row_from_bottom);
+        inside.then(|| Cell2::new(col as u32, self.height - 1 - row_from_bottom as u32))
+    }
+}
+
+/// Options of [`occupancy_from_pgm`] and [`read_ros_map_with`].
+///
+/// ```
+/// let o = pp_grid::ros::RosReadOptions::default();
+/// assert!(o.unknown_is_blocked);
+/// assert_eq!(o.max_cost, 100);
+/// ```
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub struct RosReadOptions {
+    /// Whether unknown cells are blocked (otherwise free, cost 1). Default: true.
+    pub unknown_is_blocked: bool,
+    /// Cost multiplier of occupancy 100 % in `scale` and `raw` modes (1..=255; 1 ignores
+    /// occupancy). Default: 100 (occupancy o % costs about 1 + o).
+    pub max_cost: u8,
+    /// Size limits checked before allocating the image. Default: [`GridLimits::DEFAULT`].
+    pub limits: GridLimits,
+}
+
+impl Default for RosReadOptions {
+    fn default() -> Self {
+        RosReadOptions { unknown_is_blocked: true, max_cost: 100, limits: GridLimits::DEFAULT }
+    }
+}
+
+/// Removes a `#` comment that is not inside quotes.
+fn strip_comment(line: &str) -> &str {
+    let mut quote_char = None;
+    for (i, ch) in line.char_indices() {
+        match (quote_char, ch) {
+            (None, '\'' | '"') => quote_char = Some(ch),
+            (Some(q), c) if c == q => quote_char = None,
+            (None, '#') => return &line[..i],
+            _ => {}
+        }
+    }
+    line
+}
+
+fn unquote(value: &str) -> &str {
+    for q in ['\'', '"'] {
+        if let Some(inner) = value.strip_prefix(q).and_then(|v| v.strip_suffix(q)) {
+            return inner;
+        }
+    }
+    value
+}
+
+/// Parses the flat YAML subset of a `map_server` map file; `file` names it in errors.
+///
+/// Required keys: `image`, `resolution`, `origin`, `occupied_thresh`, `free_thresh`;
+/// optional: `negate` (0/1/true/false, default false), `mode` (default trinary). Unknown
+/// keys are ignored; a key given twice is an error.
+///
+/// # Errors
+/// [`GridError::Parse`] naming the file and line (0 for a missing key) and what was
+/// expected: a malformed line, a bad value, a missing key, `resolution` ≤ 0, thresholds
+/// outside `[0, 1]` or `free_thresh > occupied_thresh`.
+///
+/// ```
+/// use pp_grid::ros::parse_ros_yaml;
+/// let e = parse_ros_yaml("image: m.pgm\nresolution: fast\n", "m.yaml").unwrap_err();
+/// assert_eq!(e.to_string(), "m.yaml:2: `resolution`: expected a number, found \"fast\"");
+/// let e = parse_ros_yaml("image: m.pgm\n", "m.yaml").unwrap_err();
+/// assert_eq!(e.to_string(), "m.yaml:0: missing key `resolution`");
+/// ```
+pub fn parse_ros_yaml(text: &str, file: impl AsRef<Path>) -> Result<RosMapYaml, GridError> {
+    let file = file.as_ref();
+    let (mut image, mut resolution, mut origin, mut occ, mut free, mut negate, mut mode) =
+        (None, None, None, None, None, None, None);
+    let mut resolution_line = 0;
+    let mut thresh_line = 0;
+    for (i, raw) in text.lines().enumerate() {
+        let n = i + 1;
+        let raw = raw.strip_suffix('\r').unwrap_or(raw);
+        let line = strip_comment(raw).trim_end();
+        if line.trim().is_empty() || line == "---" {
+            continue;
+        }
+        if line.starts_with([' ', '\t']) {
+            return Err(GridError::parse(
+                file,
+                n,
+                format!("expected a top-level `key: value` line (nested YAML is not supported), found {}", quote(raw)),
+            ));
+        }
+        let Some((key, value)) = line.split_once(':') else {
+            return Err(GridError::parse(file, n, format!("expected `key: value`, found {}", quote(raw))));
+        };
+        let (key, value) = (key.trim(), value.trim());
+        let number = |v: &str| -> Result<f64, GridError> {
+            unquote(v)
+                .trim()
+                .parse::<f64>()
+                .ok()
+                .filter(|x| x.is_finite())
+                .ok_or_else(|| GridError::parse(file, n, format!("`{key}`: expected a number, found {}", quote(v))))
+        };
+        macro_rules! set {
+            ($slot:ident, $value:expr) => {{
+                if $slot.is_some() {
+                    return Err(GridError::parse(file, n, format!("key `{key}` given twice")));
+                }
+                $slot = Some($value);
+            }};
+        }
+        match key {
+            "image" => {
+                let v = unquote(value);
+                if v.is_empty() {
+                    return Err(GridError::parse(file, n, "`image`: expected a file name, found nothing"));
+                }
+                set!(image, v.to_string());
+            }
+            "resolution" => {
+                resolution_line = n;
+                set!(resolution, number(value)?);
+            }
+            "occupied_thresh" => {
+                thresh_line = n;
+                set!(occ, number(value)?);
+            }
+            "free_thresh" => {
+                thresh_line = n;
+                set!(free, number(value)?);
+            }
+            "origin" => {
+                let inner = value.strip_prefix('[').and_then(|v| v.strip_suffix(']')).ok_or_else(|| {
+                    GridError::parse(file, n, format!("`origin`: expected `[x, y, yaw]`, found {}", quote(value)))
+                })?;
+                let parts: Vec<&str> = inner.split(',').map(str::trim).collect();
+                if parts.len() != 3 {
+                    return Err(GridError::parse(
+                        file,
+                        n,
+                        format!("`origin`: expected 3 numbers `[x, y, yaw]`, found {}", quote(value)),
+                    ));
+                }
+                set!(origin, [number(parts[0])?, number(parts[1])?, number(parts[2])?]);
+            }
+            "negate" => {
+                let v = match unquote(value) {
+                    "0" | "false" | "False" | "FALSE" => false,
+                    "1" | "true" | "True" | "TRUE" => true,
+                    _ => {
+                        return Err(GridError::parse(
+                            file,
+                            n,
+                            format!("`negate`: expected 0, 1, true or false, found {}", quote(value)),
+                        ));
+                    }
+                };
+                set!(negate, v);
+            }
+            "mode" => {
+                let v = match unquote(value) {
+                    "trinary" => RosMapMode::Trinary,
+                    "scale" => RosMapMode::Scale,
+                    "raw" => RosMapMode::Raw,
+                    _ => {
+                        return Err(GridError::parse(
+                            file,
+                            n,
+                            format!("`mode`: expected trinary, scale or raw, found {}", quote(value)),
+                        ));
+                    }
+                };
+                set!(mode, v);
+            }
+            _ => {}
+        }
+    }
+    let missing = |key: &str| GridError::parse(file, 0, format!("missing key `{key}`"));
+    let yaml = RosMapYaml {
+        image: image.ok_or_else(|| missing("image"))?,
+        resolution: resolution.ok_or_else(|| missing("resolution"))?,
+        origin: origin.ok_or_else(|| missing("origin"))?,
+        occupied_thresh: occ.ok_or_else(|| missing("occupied_thresh"))?,
+        free_thresh: free.ok_or_else(|| missing("free_thresh"))?,
+        negate: negate.unwrap_or(false),
+        mode: mode.unwrap_or_default(),
+    };
+    if yaml.resolution <= 0.0 {
+        return Err(GridError::parse(
+            file,
+            resolution_line,
+            format!("`resolution`: expected metres per cell > 0, found {}", yaml.resolution),
+        ));
+    }
+    let unit = 0.0..=1.0;
+    if !unit.contains(&yaml.free_thresh)
+        || !unit.contains(&yaml.occupied_thresh)
+        || yaml.occupied_thresh < yaml.free_thresh
+    {
+        return Err(GridError::parse(
+            file,
+            thresh_line,
+            format!(
+                "expected 0 <= free_thresh <= occupied_thresh <= 1, found free_thresh {} and occupied_thresh {}",
+                yaml.free_thresh, yaml.occupied_thresh
+            ),
+        ));
+    }
+    Ok(yaml)
+}
+
+/// Writes the YAML of a `map_server` map (all keys, `negate` as 0/1).
+///
+/// ```
+/// use pp_grid::ros::{format_ros_yaml, parse_ros_yaml, RosMapMode, RosMapYaml};
+/// let y = RosMapYaml { image: "m.pgm".into(), resolution: 0.05, origin: [-1.5, 2.0, 0.0],
+///     occupied_thresh: 0.65, free_thresh: 0.196, negate: false, mode: RosMapMode::Trinary };
+/// assert_eq!(parse_ros_yaml(&format_ros_yaml(&y), "m.yaml").unwrap(), y);
+/// ```
+#[must_use]
+pub fn format_ros_yaml(yaml: &RosMapYaml) -> String {
+    let mode = match yaml.mode {
+        RosMapMode::Trinary => "trinary",
+        RosMapMode::Scale => "scale",
+        RosMapMode::Raw => "raw",
+    };
+    let [x, y, yaw] = yaml.origin;
+    format!(
+        "image: {}\nmode: {mode}\nresolution: {:?}\norigin: [{x:?}, {y:?}, {yaw:?}]\nnegate: {}\noccupied_thresh: {:?}\nfree_thresh: {:?}\n",
+        yaml.image,
+        yaml.resolution,
+        u8::from(yaml.negate),
+        yaml.occupied_thresh,
+        yaml.free_thresh
+    )
+}
+
+/// A greyscale PGM image.
+#[derive(Debug, Clone, PartialEq, Eq)]
+pub struct Pgm {
+    /// Columns.
+    pub width: u32,
+    /// Rows; row 0 is the top.
+    pub height: u32,
+    /// Largest sample value, 1..=65535 (white).
+    pub maxval: u16,
+    /// Samples, row-major from the top-left, each ≤ `maxval`.
+    pub samples: Vec<u16>,
+}
+
+/// Reads whitespace-separated PGM tokens, skipping `#` comments, counting lines.
+struct PgmTokens<'a> {
+    bytes: &'a [u8],
+    pos: usize,
+    line: usize,
+}
+
+impl<'a> PgmTokens<'a> {
+    fn next(&mut self) -> Option<&'a [u8]> {
+        loop {
+            match self.bytes.get(self.pos)? {
+                b'\n' => {
+                    self.line += 1;
+                    self.pos += 1;
+                }
+                b if b.is_ascii_whitespace() => self.pos += 1,
+                b'#' => {
+                    while self.bytes.get(self.pos).is_some_and(|&b| b != b'\n') {
+                        self.pos += 1;
+                    }
+                }
+                _ => break,
+            }
+        }
+        let start = self.pos;
+        while self.bytes.get(self.pos).is_some_and(|b| !b.is_ascii_whitespace() && *b != b'#') {
+            self.pos += 1;
+        }
+        Some(&self.bytes[start..self.pos])
+    }
+
+    fn number(&mut self, file: &Path, what: &str, max: u32) -> Result<u32, GridError> {
+        let line = self.line;
+        let Some(tok) = self.next() else {
+            return Err(GridError::parse(file, self.line, format!("unexpected end of file, expected {what}")));
+        };
+        std::str::from_utf8(tok).ok().and_then(|s| s.parse::<u32>().ok()).filter(|&v| v <= max).ok_or_else(|| {
+            GridError::parse(
+                file,
+                line.max(self.line),
+                format!("expected {what} (an integer <= {max}), found {}", quote(&String::from_utf8_lossy(tok))),
+            )
+        })
+    }
+}
+
+/// Parses a PGM image (`P5` binary or `P2` ASCII, `maxval` ≤ 65535, `#` comments in the
+/// header); `file` names it in errors. The size is checked against `limits` before the
+/// samples are allocated.
+///
+/// # Errors
+/// [`GridError::Parse`] naming the file and line for a bad magic number, header field,
+/// sample above `maxval` or a short raster; [`GridError::TooLarge`] past `limits`;
+/// [`GridError::ZeroSize`] for a zero width or height.
+///
+/// ```
+/// use pp_grid::ros::parse_pgm;
+/// use pp_grid::GridLimits;
+/// let p = parse_pgm(b"P5\n# made by hand\n2 1\n255\n\x00\xfe", "a.pgm", GridLimits::DEFAULT).unwrap();
+/// assert_eq!((p.width, p.height, p.maxval, p.samples.clone()), (2, 1, 255, vec![0, 254]));
+/// let e = parse_pgm(b"P6\n1 1\n255\n", "c.ppm", GridLimits::DEFAULT).unwrap_err();
+/// assert_eq!(e.to_string(), "c.ppm:1: expected a PGM image (`P2` or `P5`), found \"P6\"");
+/// ```
+pub fn parse_pgm(bytes: &[u8], file: impl AsRef<Path>, limits: GridLimits) -> Result<Pgm, GridError> {
+    let file = file.as_ref();
+    let mut t = PgmTokens { bytes, pos: 0, line: 1 };
+    let magic = t.next().unwrap_or_default();
+    let binary = match magic {
+        b"P5" => true,
+        b"P2" => false,
+        _ => {
+            let shown: String = String::from_utf8_lossy(&magic[..magic.len().min(8)]).into_owned();
+            return Err(GridError::parse(
+                file,
+                1,
+                format!("expected a PGM image (`P2` or `P5`), found {}", quote(&shown)),
+            ));
+        }
+    };
+    let width = t.number(file, "the image width", u32::MAX)?;
+    let height = t.number(file, "the image height", u32::MAX)?;
+    let maxval = t.number(file, "the maximum grey value", 65535)?;
+    if maxval == 0 {
+        return Err(GridError::parse(file, t.line, "expected a maximum grey value in 1..=65535, found 0"));
+    }
+    let n = limits.check(&[u64::from(width), u64::from(height)])? as usize;
+    let mut samples = Vec::with_capacity(n);
+    if binary {
+        // Exactly one whitespace byte separates the header from the raster.
+        if !bytes.get(t.pos).is_some_and(u8::is_ascii_whitespace) {
+            return Err(GridError::parse(file, t.line, "expected one whitespace byte after the maximum grey value"));
+        }
+        let raster = &bytes[t.pos + 1..];
+        let per = if maxval < 256 { 1 } else { 2 };
+        if raster.len() < n * per {
+            return Err(GridError::parse(
+                file,
+                t.line,
+                format!("expected {n} samples ({} bytes) after the header, found {} bytes", n * per, raster.len()),
+            ));
+        }
+        if per == 1 {
+            samples.extend(raster[..n].iter().map(|&b| u16::from(b)));
+        } else {
+            samples.extend(raster[..2 * n].chunks_exact(2).map(|c| u16::from_be_bytes([c[0], c[1]])));
+        }
+        if let Some(i) = samples.iter().position(|&s| u32::from(s) > maxval) {
+            return Err(GridError::parse(
+                file,
+                t.line,
+                format!("sample {} of the raster is {}, above the maximum grey value {maxval}", i + 1, samples[i]),
+            ));
+        }
+    } else {
+        for _ in 0..n {
+            samples.push(t.number(file, "a grey value", maxval)? as u16);
+        }
+    }
+    Ok(Pgm { width, height, maxval: maxval as u16, samples })
+}
+
+/// Writes a PGM: binary `P5`, one byte per sample when `maxval` < 256, else two
+/// (big-endian).
+///
+/// ```
+/// use pp_grid::ros::{parse_pgm, write_pgm, Pgm};
+/// use pp_grid::GridLimits;
+/// let p = Pgm { width: 2, height: 2, maxval: 1000, samples: vec![0, 1000, 500, 7] };
+/// assert_eq!(parse_pgm(&write_pgm(&p), "w.pgm", GridLimits::DEFAULT).unwrap(), p);
+/// ```
+#[must_use]
+pub fn write_pgm(pgm: &Pgm) -> Vec<u8> {
+    let mut out = format!("P5\n{} {}\n{}\n", pgm.width, pgm.height, pgm.maxval).into_bytes();
+    if pgm.maxval < 256 {
+        out.extend(pgm.samples.iter().map(|&s| s as u8));
+    } else {
+        out.extend(pgm.samples.iter().flat_map(|s| s.to_be_bytes()));
+    }
+    out
+}
+
+/// Builds the grid (and its placement) from an image and its YAML with `map_server`
+/// semantics (see the [module docs](crate::ros)).
+///
+/// # Errors
+/// [`GridError::BadCost`] when `options.max_cost` is 0; [`GridError::BadParameter`] when
+/// the image holds fewer samples than width × height.
+///
+/// ```
+/// use pp_grid::ros::{occupancy_from_pgm, parse_ros_yaml, Pgm, RosReadOptions};
+/// use pp_grid::Cell2;
+/// let yaml = parse_ros_yaml("image: m.pgm\nresolution: 1\norigin: [0,0,0]\noccupied_thresh: 0.65\n\
+///     free_thresh: 0.196\nmode: scale\n", "m.yaml").unwrap();
+/// let pgm = Pgm { width: 3, height: 1, maxval: 255, samples: vec![255, 128, 0] };
+/// let (g, _) = occupancy_from_pgm(&pgm, &yaml, &RosReadOptions::default()).unwrap();
+/// // p = 0.498 lies between the thresholds: o = 99·(0.498 − 0.196)/(0.65 − 0.196) = 65.9 %.
+/// assert_eq!((g.cost(Cell2::new(0, 0)), g.cost(Cell2::new(1, 0))), (1, 66));
+/// assert!(g.is_blocked(Cell2::new(2, 0)));
+/// ```
+pub fn occupancy_from_pgm(
+    pgm: &Pgm,
+    yaml: &RosMapYaml,
+    options: &RosReadOptions,
+) -> Result<(Grid2, RosMapInfo), GridError> {
+    if options.max_cost == 0 {
+        return Err(GridError::BadCost { cost: 0.0 });
+    }
+    let n = pgm.width as usize * pgm.height as usize;
+    if pgm.samples.len() < n {
+        return Err(GridError::BadParameter {
+            name: "pgm.samples",
+            value: pgm.samples.len() as f64,
+            expected: "at least width × height samples",
+        });
+    }
+    let mut grid = Grid2::with_limits(pgm.width, pgm.height, options.limits)?;
+    let maxval = f64::from(pgm.maxval);
+    let cost_of = |o: f64| -> u8 {
+        let c = 1.0 + ((f64::from(options.max_cost) - 1.0) * o / 100.0).round();
+        c.clamp(1.0, f64::from(options.max_cost)) as u8
+    };
+    enum Cell {
+        Free(u8),
+        Blocked,
+        Unknown,
+    }
+    for (i, &v) in pgm.samples[..n].iter().enumerate() {
+        let p = if yaml.negate { f64::from(v) / maxval } else { (maxval - f64::from(v)) / maxval };
+        let cell = match yaml.mode {
+            RosMapMode::Raw => match v {
+                0..=99 => Cell::Free(cost_of(f64::from(v))),
+                100 => Cell::Blocked,
+                _ => Cell::Unknown,
+            },
+            _ if yaml.occupied_thresh < p => Cell::Blocked,
+            _ if p < yaml.free_thresh => Cell::Free(1),
+            RosMapMode::Trinary => Cell::Unknown,
+            RosMapMode::Scale => {
+                let span = yaml.occupied_thresh - yaml.free_thresh;
+                let o = if 0.0 < span { 99.0 * (p - yaml.free_thresh) / span } else { 0.0 };
+                Cell::Free(cost_of(o))
+            }
+        };
+        match cell {
+            Cell::Blocked => grid.set_blocked_index(i, true),
+            Cell::Unknown if options.unknown_is_blocked => grid.set_blocked_index(i, true),
+            Cell::Unknown | Cell::Free(1) => {}
+            Cell::Free(c) => {
+                let cell = grid.cell(i);
+                grid.set_cost(cell, c)?;
+            }
+        }
+    }
+    let info = RosMapInfo { resolution: yaml.resolution, origin: yaml.origin, width: pgm.width, height: pgm.height };
+    Ok((grid, info))
+}
+
+/// Reads a `map_server` map (YAML + PGM) with [`RosReadOptions::default`].
+///
+/// # Errors
+/// As [`read_ros_map_with`].
+///
+/// ```
+/// use pp_grid::ros::{read_ros_map, write_ros_map, RosMapInfo};
+/// use pp_grid::Grid2;
+/// let g = Grid2::from_ascii("..#\n#..\n").unwrap();
+/// let info = RosMapInfo { resolution: 0.05, origin: [-1.0, 0.5, 0.0], width: 3, height: 2 };
+/// let dir = std::env::temp_dir();
+/// write_ros_map(&g, &info, &dir.join("pp_grid_doc_ros.yaml")).unwrap();
+/// assert_eq!(read_ros_map(&dir.join("pp_grid_doc_ros.yaml")).unwrap(), (g, info));
+/// ```
+pub fn read_ros_map(yaml_path: &Path) -> Result<(Grid2, RosMapInfo), GridError> {
+    read_ros_map_with(yaml_path, &RosReadOptions::default())
+}
+
+/// Reads a `map_server` map: the YAML, then the PGM it names (relative to the YAML's
+/// folder unless absolute).
+///
+/// # Errors
+/// [`GridError::Io`] naming the file that cannot be read; [`GridError::Parse`] naming the
+/// YAML or PGM file and line; [`GridError::TooLarge`] past `options.limits`.
+pub fn read_ros_map_with(yaml_path: &Path, options: &RosReadOptions) -> Result<(Grid2, RosMapInfo), GridError> {
+    let yaml = parse_ros_yaml(&read_text(yaml_path)?, yaml_path)?;
+    let image_path = yaml_path.parent().unwrap_or(Path::new("")).join(&yaml.image);
+    let pgm = parse_pgm(&read_bytes(&image_path)?, &image_path, options.limits)?;
+    occupancy_from_pgm(&pgm, &yaml, options)
+}
+
+/// Writes a grid as a `map_server` map: `yaml_path` and, beside it, a `P5` PGM with the
+/// same stem (`map.yaml` → `map.pgm`), `map_saver` style: free 254, blocked 0, trinary
+/// mode, thresholds 0.65 / 0.196. Costs are not written.
+///
+/// # Errors
+/// [`GridError::Io`] naming the file that cannot be written; [`GridError::BadParameter`]
+/// when `info`'s size differs from the grid's or `yaml_path` has no file name.
+pub fn write_ros_map(grid: &Grid2, info: &RosMapInfo, yaml_path: &Path) -> Result<(), GridError> {
+    if (info.width, info.height) != (grid.width(), grid.height()) {
+        return Err(GridError::BadParameter {
+            name: "info.width",
+            value: f64::from(info.width),
+            expected: "the grid's width and height",
+        });
+    }
+    let Some(stem) = yaml_path.file_stem().and_then(|s| s.to_str()) else {
+        return Err(GridError::BadParameter { name: "yaml_path", value: f64::NAN, expected: "a UTF-8 file name" });
+    };
+    let image = format!("{stem}.pgm");
+    let samples = (0..grid.n_cells()).map(|i| if grid.is_blocked_index(i) { 0 } else { 254 }).collect();
+    let pgm = Pgm { width: grid.width(), height: grid.height(), maxval: 255, samples };
+    let yaml = RosMapYaml {
+        image: image.clone(),
+        resolution: info.resolution,
+        origin: info.origin,
+        occupied_thresh: 0.65,
+        free_thresh: 0.196,
+        negate: false,
+        mode: RosMapMode::Trinary,
+    };
+    write_bytes(&yaml_path.with_file_name(image), &write_pgm(&pgm))?;
+    write_bytes(yaml_path, format_ros_yaml(&yaml).as_bytes())
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    const YAML: &str =
+        "image: m.pgm\nresolution: 0.05\norigin: [0.0, 0.0, 0.0]\noccupied_thresh: 0.65\nfree_thresh: 0.196\n";
+
+    fn yaml_err(text: &str) -> String {
+        parse_ros_yaml(text, "m.yaml").unwrap_err().to_string()
+    }
+
+    #[test]
+    fn yaml_errors_name_the_line() {
+        assert_eq!(yaml_err("image m.pgm\n"), "m.yaml:1: expected `key: value`, found \"image m.pgm\"");
+        assert_eq!(
+            yaml_err("image: m.pgm\norigin:\n  - 0\n"),
+            "m.yaml:2: `origin`: expected `[x, y, yaw]`, found \"\""
+        );
+        assert_eq!(
+            yaml_err("image: m.pgm\n  nested: 1\n"),
+            "m.yaml:2: expected a top-level `key: value` line (nested YAML is not supported), found \"  nested: 1\""
+        );
+        assert_eq!(
+            yaml_err("origin: [1, 2]\n"),
+            "m.yaml:1: `origin`: expected 3 numbers `[x, y, yaw]`, found \"[1, 2]\""
+        );
+        assert_eq!(yaml_err("negate: maybe\n"), "m.yaml:1: `negate`: expected 0, 1, true or false, found \"maybe\"");
+        assert_eq!(yaml_err("mode: fancy\n"), "m.yaml:1: `mode`: expected trinary, scale or raw, found \"fancy\"");
+        assert_eq!(yaml_err("image: a\nimage: b\n"), "m.yaml:2: key `image` given twice");
+        assert_eq!(
+            yaml_err(&YAML.replace("0.05", "0")),
+            "m.yaml:2: `resolution`: expected metres per cell > 0, found 0"
+        );
+        assert_eq!(
+            yaml_err(&YAML.replace("0.196", "0.9")),
+            "m.yaml:5: expected 0 <= free_thresh <= occupied_thresh <= 1, found free_thresh 0.9 and occupied_thresh 0.65"
+        );
+    }
+
+    #[test]
+    fn yaml_comments_quotes_crlf_and_unknown_keys() {
+        let text = "# saved by map_saver\r\nimage: \"my#map.pgm\" # the image\r\nresolution: 0.1\r\norigin: [ -1.5 , 2, 0.25 ]\r\n\
+            negate: true\r\noccupied_thresh: 0.7\r\nfree_thresh: 0.1\r\nextra_key: ignored\r\n";
+        let y = parse_ros_yaml(text, "m.yaml").unwrap();
+        assert_eq!(y.image, "my#map.pgm");
+        assert_eq!(y.origin, [-1.5, 2.0, 0.25]);
+        assert!(y.negate);
+        assert_eq!(y.mode, RosMapMode::Trinary);
+    }
+
+    #[test]
+    fn pgm_errors_name_the_line() {
+        let e = |b: &[u8]| parse_pgm(b, "i.pgm", GridLimits::DEFAULT).unwrap_err().to_string();
+        assert_eq!(e(b"P2\n# c\n3 x\n"), "i.pgm:3: expected the image height (an integer <= 4294967295), found \"x\"");
+        assert_eq!(e(b"P2\n2 1\n255\n1 256\n"), "i.pgm:4: expected a grey value (an integer <= 255), found \"256\"");
+        assert_eq!(e(b"P2\n2 1\n255\n1\n"), "i.pgm:5: unexpected end of file, expected a grey value");
+        assert_eq!(
+            e(b"P5\n2 2\n255\n\x01\x02\x03"),
+            "i.pgm:3: expected 4 samples (4 bytes) after the header, found 3 bytes"
+        );
+        assert_eq!(
+            e(b"P5\n2 1\n70000\n"),
+            "i.pgm:3: expected the maximum grey value (an integer <= 65535), found \"70000\""
+        );
+        assert_eq!(
+            e(b"P5\n1 1\n300\n\x01\x2d"),
+            "i.pgm:3: sample 1 of the raster is 301, above the maximum grey value 300"
+        );
+        assert_eq!(e(b""), "i.pgm:1: expected a PGM image (`P2` or `P5`), found \"\"");
+    }
+
+    #[test]
+    fn pgm_size_refused_before_allocation() {
+        let e = parse_pgm(b"P5\n100000 100000\n255\n", "i.pgm", GridLimits::DEFAULT).unwrap_err();
+        assert!(matches!(e, GridError::TooLarge { cells: 10_000_000_000, .. }));
+        let e = parse_pgm(b"P2\n3 3\n255\n", "i.pgm", GridLimits { max_cells: 8 }).unwrap_err();
+        assert_eq!(e, GridError::TooLarge { cells: 9, limit: 8 });
+    }
+
+    #[test]
+    fn thresholds_and_negate() {
+        // p = (255 − v)/255: v = 0 → 1.0, v = 90 → 0.647, v = 89 → 0.651, v = 205 → 0.196, v = 206 → 0.192.
+        let pgm = Pgm { width: 5, height: 1, maxval: 255, samples: vec![0, 90, 89, 205, 206] };
+        let yaml = parse_ros_yaml(YAML, "m.yaml").unwrap();
+        let known = RosReadOptions { unknown_is_blocked: false, ..RosReadOptions::default() };
+        let (g, _) = occupancy_from_pgm(&pgm, &yaml, &known).unwrap();
+        let blocked: Vec<bool> = (0..5).map(|i| g.is_blocked_index(i)).collect();
+        assert_eq!(blocked, [true, false, true, false, false]);
+        let (g, _) = occupancy_from_pgm(&pgm, &yaml, &RosReadOptions::default()).unwrap();
+        let blocked: Vec<bool> = (0..5).map(|i| g.is_blocked_index(i)).collect();
+        assert_eq!(blocked, [true, true, true, true, false]); // 90 and 205 are unknown
+        let negated = RosMapYaml { negate: true, ..yaml };
+        let (g, _) = occupancy_from_pgm(&pgm, &negated, &known).unwrap();
+        let blocked: Vec<bool> = (0..5).map(|i| g.is_blocked_index(i)).collect();
+        assert_eq!(blocked, [false, false, false, true, true]);
+    }
+
+    #[test]
+    fn raw_mode_reads_percentages() {
+        let pgm = Pgm { width: 4, height: 1, maxval: 255, samples: vec![0, 50, 100, 255] };
+        let yaml = RosMapYaml { mode: RosMapMode::Raw, ..parse_ros_yaml(YAML, "m.yaml").unwrap() };
+        let (g, _) = occupancy_from_pgm(&pgm, &yaml, &RosReadOptions::default()).unwrap();
+        assert_eq!((g.cost_index(0), g.cost_index(1)), (1, 1 + (99.0f64 * 0.5).round() as u8));
+        assert!(g.is_blocked_index(2) && g.is_blocked_index(3));
+    }
+}
