@@ -141,8 +141,10 @@ impl ReverseGraph for GridGraph2<'_> {
         let w = self.grid.width() as usize;
         let own = f64::from(self.grid.cost_index(node));
         self.grid.for_each_neighbor(node, self.movement, |u, _| {
-            let d = u.abs_diff(node);
-            let len = if d == 1 || d == w { 1.0 } else { std::f64::consts::SQRT_2 };
+            // Orthogonal when the two share a column or a row (an index difference of 1
+            // alone is not enough: on a 2-wide grid a diagonal also differs by 1).
+            let orthogonal = u % w == node % w || u / w == node / w;
+            let len = if orthogonal { 1.0 } else { std::f64::consts::SQRT_2 };
             f(u, len * own);
         });
     }
