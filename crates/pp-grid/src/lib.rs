@@ -17,6 +17,24 @@
 //! g.for_each_neighbor(g.index(Cell2::new(0, 0)), Movement2::EIGHT, |_, _| steps += 1);
 //! assert_eq!(steps, 2); // right and down; the diagonal would cut the corner of (1, 1)
 //! ```
+//!
+//! # Modules
+//!
+//! | module | what |
+//! |---|---|
+//! | [`Grid2`], [`Grid3`] (crate root) | occupancy bits plus optional per-cell cost multipliers 1..=255 |
+//! | [`Movement2`], [`Movement3`] (crate root) | connectivity and corner-cutting rule, step lengths |
+//! | [`GridLimits`], [`GridError`] (crate root) | size limit checked before allocation; the error type |
+//! | [`ascii`] | a small text format for tests and docs (`Grid2::from_ascii`, `Grid2::to_ascii`) |
+//! | [`movingai`] | Moving AI `.map` and `.map.scen` readers/writers, scenario tolerances and checks |
+//! | [`voxel`] | Moving AI `.3dmap` and `.3dscen` readers/writers |
+//! | [`ros`] | ROS `map_server` YAML + PGM maps, world ↔ cell conversion |
+//! | [`inflate`] | exact linear-time Euclidean distance transform, inflation, Nav2-style cost gradient |
+//! | [`los`] | exact supercover line of sight between cell centres (Theta*, smoothing) |
+//!
+//! Every reader takes a `&Path` (`read_*`) or text plus a file name for messages
+//! (`parse_*`); every malformed input is a [`GridError`] naming file, line and what was
+//! expected, and no input panics.
 
 pub mod ascii;
 mod bits;
@@ -35,5 +53,10 @@ pub mod voxel;
 pub use error::GridError;
 pub use grid2::{Cell2, Grid2};
 pub use grid3::{Cell3, Grid3};
+pub use inflate::{CostGradient, cost_gradient, distance_transform, squared_distance_transform};
 pub use limits::GridLimits;
+pub use los::{Supercover, line_of_sight, supercover};
 pub use movement::{Connectivity2, Connectivity3, Movement2, Movement3, SQRT_3};
+pub use movingai::{ScenRow, Terrain, TerrainMap};
+pub use ros::{Pgm, RosMapInfo, RosMapMode, RosMapYaml, RosReadOptions};
+pub use voxel::{Scen3Row, VoxelScen};
