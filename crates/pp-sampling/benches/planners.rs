@@ -1,0 +1,153 @@
+//! Benchmarks of every planner on fixture worlds.
+//!
+//! `cargo bench -p pp-sampling --bench planners` first prints, per fixture and planner, the
+//! success rate, the median time to first solution and the median final cost over
+//! `PP_BENCH_SEEDS` seeds (default 21), then divan times whole calls (seed rotating per call).
+//! The optimising planners run a fixed iteration budget; RRT and RRT-Connect stop at the first
+//! solution. `cargo test --benches` runs every bench once as a smoke test.
+
+use pp_geometry::World2;
+use pp_sampling::*;
+use rand::{RngExt, SeedableRng};
+use rand_chacha::ChaCha8Rng;
+use std::sync::LazyLock;
+use std::sync::atomic::{AtomicU64, Ordering};
+
+/// A 2D fixture: world, robot radius, start, goal, steering step.
+struct Fixture2 {
+    name: &'static str,
+    world: World2,
+    radius: f64,
+    start: [f64; 2],
+    goal: [f64; 2],
+    step: f64,
+}
+
+fn open_field() -> Fixture2 {
+    let world = World2::builder([0.0, 0.0, 100.0, 100.0]).build().unwrap();
+    Fixture2 { name: "open_field", world, radius: 0.5, start: [5.0, 5.0], goal: [95.0, 95.0], step: 5.0 }
+}
+
+fn wall_gap() -> Fixture2 {
+    let world = World2::builder([0.0, 0.0, 100.0, 100.0])
+        .rect([48.0, 0.0], [52.0, 47.0])
+        .rect([48.0, 53.0], [52.0, 100.0])
+        .build()
+        .unwrap();
+    Fixture2 { name: "wall_gap", world, radius: 0.5, start: [10.0, 10.0], goal: [90.0, 90.0], step: 5.0 }
+}
+
+/// Serpentine maze: four walls, each with a 3-wide passage at alternating ends.
+fn maze() -> Fixture2 {
+    let mut b = World2::builder([0.0, 0.0, 100.0, 100.0]);
+    for (k, x) in [20.0, 40.0, 60.0, 80.0].into_iter().enumerate() {
+        b = if k % 2 == 0 { b.rect([x - 1.0, 0.0], [x + 1.0, 97.0]) } else { b.rect([x - 1.0, 3.0], [x + 1.0, 100.0]) };
+    }
+    Fixture2 { name: "maze", world: b.build().unwrap(), radius: 0.5, start: [5.0, 5.0], goal: [95.0, 5.0], step: 5.0 }
+}
+
+/// 200 circles of radius 1 to 3 at seeded random places, none covering start or goal.
+fn forest() -> Fixture2 {
+    let mut rng = ChaCha8Rng::seed_from_u64(2024);
+    let (start, goal) = ([2.0, 2.0], [98.0, 98.0]);
+    let mut b = World2::builder([0.0, 0.0, 100.0, 100.0]);
+    let mut n = 0;
+    while n < 200 {
+        let c = [rng.random_range(0.0..100.0), rng.random_range(0.0..100.0)];
+        let r: f64 = rng.random_range(1.0..3.0);
+        let clear = |p: [f64; 2]| (p[0] - c[0]).hypot(p[1] - c[1]) > r + 1.5;
+        if clear(start) && clear(goal) {
+            b = b.circle(c, r);
+            n += 1;
+        }
+    }
+    Fixture2 { name: "forest200", world: b.build().unwrap(), radius: 0.5, start, goal, step: 5.0 }
+}
+
+static FIXTURES2: LazyLock<Vec<Fixture2>> = LazyLock::new(|| vec![open_field(), wall_gap(), maze(), forest()]);
+const NAMES2: [&str; 4] = ["open_field", "wall_gap", "maze", "forest200"];
+static SEED: AtomicU64 = AtomicU64::new(0);
+
+fn fixture2(name: &str) -> &'static Fixture2 {
+    FIXTURES2.iter().find(|f| f.name == name).unwrap()
+}
+
+const STAR_ITERATIONS: u64 = 3000;
+const BIT_BATCHES: u64 = 20;
+
+fn run2(planner: &str, f: &Fixture2, seed: u64) -> SamplingResult<2> {
+    let space = DiscSpace::new(&f.world, f.radius).unwrap();
+    let (s, g, step) = (f.start, f.goal, f.step);
+    let star = RrtStarConfig { step, goal_tolerance: step, max_iterations: STAR_ITERATIONS, ..Default::default() };
+    match planner {
+        "rrt" => rrt(&space, s, g, &RrtConfig { step, goal_tolerance: step, ..Default::default() }, seed),
+        "rrt_connect" => rrt_connect(&space, s, g, &RrtConnectConfig { step, ..Default::default() }, seed),
+        "rrt_star" => rrt_star(&space, s, g, &star, seed),
+        "informed_rrt_star" => informed_rrt_star(&space, s, g, &star, seed),
+        "bit_star" => bit_star(&space, s, g, &BitStarConfig { max_batches: BIT_BATCHES, ..Default::default() }, seed),
+        _ => unreachable!("unknown planner {planner}"),
+    }
+    .unwrap()
+}
+
+const PLANNERS: [&str; 5] = ["rrt", "rrt_connect", "rrt_star", "informed_rrt_star", "bit_star"];
+
+fn median(mut v: Vec<f64>) -> f64 {
+    if v.is_empty() {
+        return f64::NAN;
+    }
+    v.sort_by(f64::total_cmp);
+    v[v.len() / 2]
+}
+
+fn summary() {
+    let seeds: u64 = std::env::var("PP_BENCH_SEEDS").ok().and_then(|s| s.parse().ok()).unwrap_or(21);
+    println!("fixture      planner            solved  median_first_solution_us  median_final_cost  median_time_us");
+    for f in FIXTURES2.iter() {
+        for planner in PLANNERS {
+            let runs: Vec<SamplingResult<2>> = (0..seeds).map(|seed| run2(planner, f, seed)).collect();
+            let solved = runs.iter().filter(|r| r.path.is_some()).count();
+            let first = median(runs.iter().filter_map(|r| r.stats.first_solution_us.map(|t| t as f64)).collect());
+            let cost = median(runs.iter().filter_map(|r| r.stats.final_cost).collect());
+            let time = median(runs.iter().map(|r| r.stats.time_us as f64).collect());
+            println!("{:<12} {:<18} {solved:>3}/{seeds:<3} {first:>24.0} {cost:>18.3} {time:>15.0}", f.name, planner);
+        }
+    }
+}
+
+fn main() {
+    if std::env::args().any(|a| a == "--bench") {
+        summary();
+    }
+    divan::main();
+}
+
+fn bench2(planner: &str, name: &str) -> Option<f64> {
+    let seed = SEED.fetch_add(1, Ordering::Relaxed);
+    run2(planner, fixture2(divan::black_box(name)), seed).stats.final_cost
+}
+
+#[divan::bench(args = NAMES2)]
+fn rrt_2d(name: &str) -> Option<f64> {
+    bench2("rrt", name)
+}
+
+#[divan::bench(args = NAMES2)]
+fn rrt_connect_2d(name: &str) -> Option<f64> {
+    bench2("rrt_connect", name)
+}
+
+#[divan::bench(args = NAMES2, sample_count = 20)]
+fn rrt_star_2d(name: &str) -> Option<f64> {
+    bench2("rrt_star", name)
+}
+
+#[divan::bench(args = NAMES2, sample_count = 20)]
+fn informed_rrt_star_2d(name: &str) -> Option<f64> {
+    bench2("informed_rrt_star", name)
+}
+
+#[divan::bench(args = NAMES2, sample_count = 20)]
+fn bit_star_2d(name: &str) -> Option<f64> {
+    bench2("bit_star", name)
+}
