@@ -1,0 +1,351 @@
+//! `cargo xtask bench [--maps DIR] [--algorithm NAME]... [--every K] [--rounds R]`: times pp's
+//! grid planners against the `pathfinding` crate's A* (the peer, in its fastest
+//! configuration: see `peer.rs`) on the Moving AI maps, in the same run.
+//!
+//! Per map it prints queries, mean and median µs per query, nodes expanded per query, ns per
+//! expansion, the speed ratio to the peer and to pp A*, and mismatches against the published
+//! optimal lengths; then a summary per map family and the targets. Preprocessing
+//! (JPS+ tables, block-JPS bit layouts) is timed separately, once per map.
+//!
+//! Exit status 1 when an optimal planner misses a published length (or Theta* is longer
+//! than it), 0 otherwise.
+
+use anyhow::{Context, Result, bail};
+use pp_facade::grid::movingai::{ScenRow, read_map, read_scen};
+use pp_facade::grid::{Grid2, Movement2};
+use pp_facade::search::{
+    GridGraph2, GridHeuristic, JpsBlockMap, JpsPlusMap, NoTrace, Octile, SearchState, astar, dijkstra, jps, jps_block,
+    jps_plus, lazy_theta_star, theta_star,
+};
+use std::collections::BTreeMap;
+use std::path::{Path, PathBuf};
+use std::process::ExitCode;
+use std::time::{Duration, Instant};
+
+#[path = "../../crates/pp-graph-search/benches/support/peer.rs"]
+mod peer;
+
+/// Arguments of `cargo xtask bench`.
+#[derive(Debug, clap::Args)]
+pub struct Args {
+    /// Folder searched recursively for Moving AI `NAME.map` + `NAME.map.scen` pairs.
+    #[arg(long, value_name = "DIR", default_value = "../shared/movingai")]
+    pub maps: PathBuf,
+    /// Planner to time (repeatable): astar, dijkstra, jps, jps-block, jps-plus, theta-star,
+    /// lazy-theta-star. Default: astar jps jps-block jps-plus. The peer
+    /// (pathfinding-astar) and pp astar always run, as the ratios refer to them.
+    #[arg(long = "algorithm", value_name = "NAME")]
+    pub algorithms: Vec<String>,
+    /// Use rows 0, K, 2K, ... of each scenario file.
+    #[arg(long, value_name = "K", default_value_t = 1)]
+    pub every: usize,
+    /// Runs of every query; the fastest run counts (the machine is shared).
+    #[arg(long, value_name = "R", default_value_t = 1)]
+    pub rounds: usize,
+}
+
+#[derive(Debug, Clone, Copy, PartialEq, Eq, PartialOrd, Ord)]
+enum Planner {
+    Peer,
+    Astar,
+    Dijkstra,
+    Jps,
+    JpsBlock,
+    JpsPlus,
+    ThetaStar,
+    LazyThetaStar,
+}
+
+impl Planner {
+    const NAMED: [Planner; 7] = [
+        Planner::Astar,
+        Planner::Dijkstra,
+        Planner::Jps,
+        Planner::JpsBlock,
+        Planner::JpsPlus,
+        Planner::ThetaStar,
+        Planner::LazyThetaStar,
+    ];
+
+    fn name(self) -> &'static str {
+        match self {
+            Planner::Peer => "pathfinding-astar",
+            Planner::Astar => "astar",
+            Planner::Dijkstra => "dijkstra",
+            Planner::Jps => "jps",
+            Planner::JpsBlock => "jps-block",
+            Planner::JpsPlus => "jps-plus",
+            Planner::ThetaStar => "theta-star",
+            Planner::LazyThetaStar => "lazy-theta-star",
+        }
+    }
+
+    fn parse(name: &str) -> Result<Planner> {
+        Planner::NAMED.into_iter().find(|p| p.name() == name).with_context(|| {
+            let names: Vec<_> = Planner::NAMED.iter().map(|p| p.name()).collect();
+            format!("unknown algorithm `{name}`, expected one of: {}", names.join(", "))
+        })
+    }
+
+    /// Any-angle planners: their lengths must not exceed the grid optimum, not equal it.
+    fn any_angle(self) -> bool {
+        matches!(self, Planner::ThetaStar | Planner::LazyThetaStar)
+    }
+}
+
+/// Everything prepared once per map.
+struct MapContext {
+    grid: Grid2,
+    block: Option<JpsBlockMap>,
+    plus: Option<JpsPlusMap>,
+    peer: peer::PeerGrid,
+}
+
+impl MapContext {
+    /// One query: the cost found (if any) and the nodes expanded.
+    fn run(&self, planner: Planner, row: &ScenRow, state: &mut SearchState) -> Result<(Option<f64>, usize)> {
+        let grid = &self.grid;
+        let (s, t) = (row.start, row.goal);
+        let graph = GridGraph2::new(grid, Movement2::EIGHT);
+        let result = match planner {
+            Planner::Peer => {
+                let r = self.peer.astar((s.x, s.y), (t.x, t.y));
+                return Ok((r.as_ref().map(|r| r.cost), r.map_or(0, |r| r.expanded)));
+            }
+            Planner::Astar => {
+                let h = GridHeuristic::new(&graph, Octile, std::slice::from_ref(&t));
+                astar(&graph, grid.index(s), &grid.index(t), &h, state, &mut NoTrace)
+            }
+            Planner::Dijkstra => dijkstra(&graph, grid.index(s), &grid.index(t), state, &mut NoTrace),
+            Planner::Jps => jps(grid, s, t, state, &mut NoTrace)?,
+            Planner::JpsBlock => jps_block(self.block.as_ref().context("block map")?, s, t, state, &mut NoTrace)?,
+            Planner::JpsPlus => jps_plus(self.plus.as_ref().context("JPS+ map")?, s, t, state, &mut NoTrace)?,
+            Planner::ThetaStar => theta_star(grid, s, t, state, &mut NoTrace)?,
+            Planner::LazyThetaStar => lazy_theta_star(grid, s, t, state, &mut NoTrace)?,
+        };
+        Ok((result.0.map(|p| p.cost), result.1.expanded))
+    }
+}
+
+/// Measurements of one planner on one map.
+#[derive(Debug, Clone, Default)]
+struct Measured {
+    times: Vec<Duration>,
+    expanded: usize,
+    mismatches: usize,
+}
+
+impl Measured {
+    fn total(&self) -> Duration {
+        self.times.iter().sum()
+    }
+
+    fn mean_us(&self) -> f64 {
+        self.total().as_secs_f64() * 1e6 / self.times.len().max(1) as f64
+    }
+
+    fn median_us(&self) -> f64 {
+        let mut t = self.times.clone();
+        t.sort_unstable();
+        t.get(t.len() / 2).map_or(0.0, |d| d.as_secs_f64() * 1e6)
+    }
+}
+
+/// Runs the benchmark; see the module docs.
+///
+/// # Errors
+/// A missing or unreadable maps folder, a malformed map or scenario file, an unknown
+/// algorithm name, `--every 0` or `--rounds 0`.
+pub fn run(args: &Args) -> Result<ExitCode> {
+    if args.every == 0 || args.rounds == 0 {
+        bail!("--every and --rounds must be at least 1");
+    }
+    let mut planners = vec![Planner::Peer, Planner::Astar];
+    let requested: Vec<Planner> = if args.algorithms.is_empty() {
+        vec![Planner::Jps, Planner::JpsBlock, Planner::JpsPlus]
+    } else {
+        args.algorithms.iter().map(|a| Planner::parse(a)).collect::<Result<_>>()?
+    };
+    for p in requested {
+        if !planners.contains(&p) {
+            planners.push(p);
+        }
+    }
+    if !args.maps.is_dir() {
+        println!("skipped: maps folder {} not found", args.maps.display());
+        return Ok(ExitCode::SUCCESS);
+    }
+    let maps = find_maps(&args.maps)?;
+    println!(
+        "pp bench: {} maps under {}, every {} row(s), best of {} round(s); search state {} bytes/cell",
+        maps.len(),
+        args.maps.display(),
+        args.every,
+        args.rounds,
+        SearchState::BYTES_PER_NODE
+    );
+    let mut families: BTreeMap<String, BTreeMap<Planner, Measured>> = BTreeMap::new();
+    let mut any_mismatch = false;
+    let mut state = SearchState::new();
+    for map_file in &maps {
+        let results = bench_map(&args.maps, map_file, &planners, args, &mut state)?;
+        let family = map_file
+            .strip_prefix(&args.maps)
+            .ok()
+            .and_then(|p| p.components().next())
+            .map_or_else(String::new, |c| c.as_os_str().to_string_lossy().into_owned());
+        let totals = families.entry(family).or_default();
+        for (p, m) in results {
+            any_mismatch |= 0 < m.mismatches;
+            let t = totals.entry(p).or_default();
+            t.times.extend(m.times);
+            t.expanded += m.expanded;
+            t.mismatches += m.mismatches;
+        }
+    }
+    print_summary(&families, &planners);
+    Ok(if any_mismatch { ExitCode::from(1) } else { ExitCode::SUCCESS })
+}
+
+/// Every `*.map` under `dir` with a `*.map.scen` next to it, sorted.
+fn find_maps(dir: &Path) -> Result<Vec<PathBuf>> {
+    let mut out = Vec::new();
+    let mut stack = vec![dir.to_path_buf()];
+    while let Some(d) = stack.pop() {
+        for entry in std::fs::read_dir(&d).with_context(|| format!("reading {}", d.display()))? {
+            let path = entry?.path();
+            if path.is_dir() {
+                stack.push(path);
+            } else if path.extension().is_some_and(|e| e == "map") && path.with_extension("map.scen").is_file() {
+                out.push(path);
+            }
+        }
+    }
+    out.sort();
+    Ok(out)
+}
+
+fn bench_map(
+    root: &Path,
+    map_file: &Path,
+    planners: &[Planner],
+    args: &Args,
+    state: &mut SearchState,
+) -> Result<BTreeMap<Planner, Measured>> {
+    let grid = read_map(map_file)?;
+    let scen = read_scen(&map_file.with_extension("map.scen"))?;
+    // Problems that start or end in trees or water are for moving inside that terrain.
+    let free = |c: pp_facade::grid::Cell2| c.x < grid.width() && c.y < grid.height() && !grid.is_blocked(c);
+    let rows: Vec<&ScenRow> = scen.iter().step_by(args.every).filter(|r| free(r.start) && free(r.goal)).collect();
+    let t0 = Instant::now();
+    let block = planners.contains(&Planner::JpsBlock).then(|| JpsBlockMap::new(&grid)).transpose()?;
+    let block_ms = t0.elapsed().as_secs_f64() * 1e3;
+    let t0 = Instant::now();
+    let plus = planners.contains(&Planner::JpsPlus).then(|| JpsPlusMap::new(&grid)).transpose()?;
+    let plus_ms = t0.elapsed().as_secs_f64() * 1e3;
+    let peer = peer::PeerGrid::new(grid.width(), grid.height(), |x, y| {
+        grid.is_blocked_index(y as usize * grid.width() as usize + x as usize)
+    });
+    let ctx = MapContext { grid, block, plus, peer };
+    let name = map_file.strip_prefix(root).unwrap_or(map_file).display().to_string();
+    let mut results = BTreeMap::new();
+    for &p in planners {
+        let mut m = Measured { times: vec![Duration::MAX; rows.len()], ..Measured::default() };
+        for round in 0..args.rounds {
+            for (i, row) in rows.iter().enumerate() {
+                let t0 = Instant::now();
+                let (cost, expanded) = ctx.run(p, row, state)?;
+                m.times[i] = m.times[i].min(t0.elapsed());
+                if round == 0 {
+                    m.expanded += expanded;
+                    let ok = match cost {
+                        Some(c) if p.any_angle() => c <= row.optimal + row.tolerance,
+                        Some(c) => row.matches_optimal(c),
+                        None => false,
+                    };
+                    if !ok {
+                        m.mismatches += 1;
+                        if m.mismatches <= 3 {
+                            eprintln!("{name} line {}: {} found {cost:?}, optimal {}", row.line, p.name(), row.optimal);
+                        }
+                    }
+                }
+            }
+        }
+        results.insert(p, m);
+    }
+    println!(
+        "\n{name} ({}x{}, {} queries; prep: block {block_ms:.2} ms, jps+ {plus_ms:.2} ms)",
+        ctx.grid.width(),
+        ctx.grid.height(),
+        rows.len()
+    );
+    print_table(&results, planners);
+    Ok(results)
+}
+
+fn print_table(results: &BTreeMap<Planner, Measured>, planners: &[Planner]) {
+    println!(
+        "{:<18} {:>7} {:>10} {:>10} {:>11} {:>8} {:>8} {:>8} {:>10}",
+        "algorithm", "queries", "mean µs", "median µs", "expanded/q", "ns/exp", "vs peer", "vs astar", "mismatches"
+    );
+    let peer = results.get(&Planner::Peer).map(Measured::total);
+    let astar = results.get(&Planner::Astar).map(Measured::total);
+    let ratio = |base: Option<Duration>, m: &Measured| {
+        base.map_or(f64::NAN, |b| b.as_secs_f64() / m.total().as_secs_f64().max(1e-12))
+    };
+    for p in planners {
+        let Some(m) = results.get(p) else { continue };
+        let n = m.times.len().max(1) as f64;
+        println!(
+            "{:<18} {:>7} {:>10.2} {:>10.2} {:>11.1} {:>8.1} {:>7.2}x {:>7.2}x {:>10}",
+            p.name(),
+            m.times.len(),
+            m.mean_us(),
+            m.median_us(),
+            m.expanded as f64 / n,
+            m.total().as_secs_f64() * 1e9 / m.expanded.max(1) as f64,
+            ratio(peer, m),
+            ratio(astar, m),
+            m.mismatches
+        );
+    }
+}
+
+fn print_summary(families: &BTreeMap<String, BTreeMap<Planner, Measured>>, planners: &[Planner]) {
+    println!("\n== summary per family (ratios of total time; > 1 means faster than the reference)");
+    for (family, results) in families {
+        println!("\n{family}");
+        print_table(results, planners);
+    }
+    // The targets: pp A* vs the peer over game and city maps, JPS vs pp A* on dao.
+    let pooled = |names: &[&str], p: Planner| -> Measured {
+        let mut out = Measured::default();
+        for r in families.iter().filter(|(f, _)| names.contains(&f.as_str())).map(|(_, r)| r) {
+            if let Some(m) = r.get(&p) {
+                out.times.extend(&m.times);
+                out.expanded += m.expanded;
+            }
+        }
+        out
+    };
+    let speedup = |a: &Measured, b: &Measured| a.total().as_secs_f64() / b.total().as_secs_f64().max(1e-12);
+    let games = ["dao", "da2", "bg512", "sc1", "wc3maps512", "street"];
+    let (peer, astar) = (pooled(&games, Planner::Peer), pooled(&games, Planner::Astar));
+    println!("\n== targets");
+    if !peer.times.is_empty() {
+        println!(
+            "pp astar vs pathfinding astar, game + city maps: {:.2}x faster (target >= 5x), expansions {:.3} of the peer's",
+            speedup(&peer, &astar),
+            astar.expanded as f64 / peer.expanded.max(1) as f64
+        );
+    }
+    let dao_astar = pooled(&["dao"], Planner::Astar);
+    for p in planners.iter().filter(|p| matches!(p, Planner::Jps | Planner::JpsBlock | Planner::JpsPlus)) {
+        let m = pooled(&["dao"], *p);
+        if !m.times.is_empty() {
+            println!("{} vs pp astar, dao maps: {:.2}x faster (target >= 8x)", p.name(), speedup(&dao_astar, &m));
+        }
+    }
+    println!("search state: {} bytes per cell (target <= 16)", SearchState::BYTES_PER_NODE);
+}
