@@ -29,12 +29,13 @@ fn open_field() -> Fixture2 {
 }
 
 fn wall_gap() -> Fixture2 {
+    // The gap (y in [80, 86]) is far from the straight line y = 50 between start and goal.
     let world = World2::builder([0.0, 0.0, 100.0, 100.0])
-        .rect([48.0, 0.0], [52.0, 47.0])
-        .rect([48.0, 53.0], [52.0, 100.0])
+        .rect([48.0, 0.0], [52.0, 80.0])
+        .rect([48.0, 86.0], [52.0, 100.0])
         .build()
         .unwrap();
-    Fixture2 { name: "wall_gap", world, radius: 0.5, start: [10.0, 10.0], goal: [90.0, 90.0], step: 5.0 }
+    Fixture2 { name: "wall_gap", world, radius: 0.5, start: [10.0, 50.0], goal: [90.0, 50.0], step: 5.0 }
 }
 
 /// Serpentine maze: four walls, each with a 3-wide passage at alternating ends.
@@ -75,16 +76,26 @@ fn fixture2(name: &str) -> &'static Fixture2 {
 const STAR_ITERATIONS: u64 = 3000;
 const BIT_BATCHES: u64 = 20;
 
-fn run2(planner: &str, f: &Fixture2, seed: u64) -> SamplingResult<2> {
+/// Runs `planner` (a name from `PLANNERS`, optionally with a `+` suffix) on `f`; with a time
+/// budget the optimising planners run until it is spent instead of a fixed iteration count.
+fn run2(planner: &str, f: &Fixture2, seed: u64, budget: Option<std::time::Duration>) -> SamplingResult<2> {
     let space = DiscSpace::new(&f.world, f.radius).unwrap();
     let (s, g, step) = (f.start, f.goal, f.step);
-    let star = RrtStarConfig { step, goal_tolerance: step, max_iterations: STAR_ITERATIONS, ..Default::default() };
-    match planner {
+    let (iterations, batches) = if budget.is_some() { (u64::MAX, u64::MAX) } else { (STAR_ITERATIONS, BIT_BATCHES) };
+    let star = RrtStarConfig {
+        step,
+        goal_tolerance: step,
+        max_iterations: iterations,
+        max_time: budget,
+        ..Default::default()
+    };
+    let bit = BitStarConfig { max_batches: batches, max_time: budget, ..Default::default() };
+    match planner.trim_end_matches('+') {
         "rrt" => rrt(&space, s, g, &RrtConfig { step, goal_tolerance: step, ..Default::default() }, seed),
         "rrt_connect" => rrt_connect(&space, s, g, &RrtConnectConfig { step, ..Default::default() }, seed),
         "rrt_star" => rrt_star(&space, s, g, &star, seed),
         "informed_rrt_star" => informed_rrt_star(&space, s, g, &star, seed),
-        "bit_star" => bit_star(&space, s, g, &BitStarConfig { max_batches: BIT_BATCHES, ..Default::default() }, seed),
+        "bit_star" => bit_star(&space, s, g, &bit, seed),
         _ => unreachable!("unknown planner {planner}"),
     }
     .unwrap()
@@ -102,10 +113,16 @@ fn median(mut v: Vec<f64>) -> f64 {
 
 fn summary() {
     let seeds: u64 = std::env::var("PP_BENCH_SEEDS").ok().and_then(|s| s.parse().ok()).unwrap_or(21);
+    let budget_ms: u64 = std::env::var("PP_BENCH_BUDGET_MS").ok().and_then(|s| s.parse().ok()).unwrap_or(50);
+    println!(
+        "optimising planners: {STAR_ITERATIONS} iterations (BIT*: {BIT_BATCHES} batches of 100), or `+{budget_ms}ms`: a wall-clock budget"
+    );
     println!("fixture      planner            solved  median_first_solution_us  median_final_cost  median_time_us");
+    let timed = ["rrt_star+", "informed_rrt_star+", "bit_star+"];
     for f in FIXTURES2.iter() {
-        for planner in PLANNERS {
-            let runs: Vec<SamplingResult<2>> = (0..seeds).map(|seed| run2(planner, f, seed)).collect();
+        for planner in PLANNERS.iter().chain(timed.iter()) {
+            let budget = planner.strip_suffix('+').map(|_| std::time::Duration::from_millis(budget_ms));
+            let runs: Vec<SamplingResult<2>> = (0..seeds).map(|seed| run2(planner, f, seed, budget)).collect();
             let solved = runs.iter().filter(|r| r.path.is_some()).count();
             let first = median(runs.iter().filter_map(|r| r.stats.first_solution_us.map(|t| t as f64)).collect());
             let cost = median(runs.iter().filter_map(|r| r.stats.final_cost).collect());
@@ -115,7 +132,34 @@ fn summary() {
     }
 }
 
+/// Writes the 2D fixtures as text for the OMPL peer program (`benches/ompl/README.md`).
+fn dump_fixtures(path: &str) {
+    use pp_geometry::Obstacle2;
+    use std::fmt::Write as _;
+    let mut out = String::new();
+    for f in FIXTURES2.iter() {
+        let b = f.world.bounds();
+        writeln!(out, "fixture {}", f.name).unwrap();
+        writeln!(out, "bounds {} {} {} {}", b[0], b[1], b[2], b[3]).unwrap();
+        writeln!(out, "robot {} step {}", f.radius, f.step).unwrap();
+        writeln!(out, "query {} {} {} {}", f.start[0], f.start[1], f.goal[0], f.goal[1]).unwrap();
+        for o in f.world.obstacles() {
+            match o {
+                Obstacle2::Rect { min, max } => writeln!(out, "rect {} {} {} {}", min[0], min[1], max[0], max[1]),
+                Obstacle2::Circle { center, radius } => writeln!(out, "circle {} {} {}", center[0], center[1], radius),
+                Obstacle2::Polygon(_) => unreachable!("2D fixtures use rectangles and circles only"),
+            }
+            .unwrap();
+        }
+        writeln!(out, "end").unwrap();
+    }
+    std::fs::write(path, out).unwrap();
+}
+
 fn main() {
+    if let Ok(path) = std::env::var("PP_BENCH_FIXTURES_OUT") {
+        dump_fixtures(&path);
+    }
     if std::env::args().any(|a| a == "--bench") {
         summary();
     }
@@ -124,7 +168,7 @@ fn main() {
 
 fn bench2(planner: &str, name: &str) -> Option<f64> {
     let seed = SEED.fetch_add(1, Ordering::Relaxed);
-    run2(planner, fixture2(divan::black_box(name)), seed).stats.final_cost
+    run2(planner, fixture2(divan::black_box(name)), seed, None).stats.final_cost
 }
 
 #[divan::bench(args = NAMES2)]

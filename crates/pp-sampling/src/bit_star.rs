@@ -68,7 +68,8 @@ impl Ord for Key {
 const GOAL: u32 = 1;
 
 /// Plans a path from `start` to `goal` with BIT* and keeps improving it until the budget is spent
-/// (or until the first solution with `stop_at_first_solution`).
+/// (or until the first solution with `stop_at_first_solution`, or until the solution costs
+/// `distance(start, goal)`, a lower bound on every path: the straight motion is tried first).
 ///
 /// BIT* searches an implicit random geometric graph (RGG) built from batches of valid samples,
 /// in order of estimated solution cost, evaluating the expensive motion checks lazily:
@@ -111,11 +112,9 @@ const GOAL: u32 = 1;
 /// }
 /// let config = BitStarConfig { max_batches: 5, ..Default::default() };
 /// let r = bit_star(&Open, [1.0, 1.0], [9.0, 9.0], &config, 3).unwrap();
-/// let path = r.path.unwrap();
-/// assert_eq!((path.states[0], *path.states.last().unwrap()), ([1.0, 1.0], [9.0, 9.0]));
-/// // edges are at most the RGG radius long, so the path bends a little around the diagonal
-/// let straight = 8.0 * 2f64.sqrt();
-/// assert!(path.cost >= straight && path.cost < 1.01 * straight);
+/// // the straight motion is valid and provably optimal, so BIT* returns it at once
+/// assert_eq!(r.path.unwrap().states, vec![[1.0, 1.0], [9.0, 9.0]]);
+/// assert_eq!(r.stats.iterations, 0);
 /// ```
 pub fn bit_star<const D: usize, S: StateSpace<D> + ?Sized>(
     space: &S,
@@ -155,8 +154,13 @@ pub fn bit_star<const D: usize, S: StateSpace<D> + ?Sized>(
     let mut it: u64 = 0;
     let mut recorded_goal_cost = f64::INFINITY;
 
+    // Any path costs at least the straight distance; the straight motion is tried first and,
+    // once the solution costs that lower bound, the search stops.
+    let lower_bound = space.distance(&start, &goal);
     if start == goal {
         tree.reparent(GOAL, 0, 0.0);
+    } else if check.motion(&start, &goal) {
+        tree.reparent(GOAL, 0, lower_bound);
     }
     loop {
         let g_goal = tree.cost[GOAL as usize];
@@ -164,7 +168,8 @@ pub fn bit_star<const D: usize, S: StateSpace<D> + ?Sized>(
             record_cost(&mut stats, &budget, it, g_goal);
             recorded_goal_cost = g_goal;
         }
-        if (config.stop_at_first_solution && g_goal.is_finite()) || !budget.allows(it) {
+        let optimal = g_goal <= lower_bound;
+        if optimal || (config.stop_at_first_solution && g_goal.is_finite()) || !budget.allows(it) {
             break;
         }
         let best_vertex_key = vertex_queue.peek().map_or(f64::INFINITY, |Reverse((k, _))| k.0);

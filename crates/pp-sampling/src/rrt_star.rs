@@ -95,7 +95,9 @@ pub fn rrt_star_radius(
 }
 
 /// Plans a path from `start` to `goal` with RRT* and keeps improving it until the budget is
-/// spent (or until the first solution with `stop_at_first_solution`).
+/// spent (or until the first solution with `stop_at_first_solution`, or until the solution
+/// costs `distance(start, goal)`, a lower bound on every path: it first tries the straight
+/// motion from start to goal).
 ///
 /// Each iteration steers at most `step` from the nearest vertex towards a sample (the goal
 /// with probability `goal_bias`, else uniform), then, among the vertices within the radius of
@@ -176,11 +178,13 @@ pub(crate) fn rrt_star_loop<const D: usize, S: StateSpace<D> + ?Sized>(
     let mut best: Option<(u32, f64)> = None;
     let mut near: Vec<(u32, f64)> = Vec::new();
 
-    let d_start_goal = space.distance(&start, &goal);
+    // Any path costs at least distance(start, goal) (triangle inequality); once the best
+    // solution costs that, nothing can improve it. The straight motion is tried first.
+    let lower_bound = space.distance(&start, &goal);
     if start == goal {
         candidates.push((0, 0.0));
-    } else if d_start_goal <= config.goal_tolerance && check.motion(&start, &goal) {
-        candidates.push((0, d_start_goal));
+    } else if check.motion(&start, &goal) {
+        candidates.push((0, lower_bound));
     }
     let mut it = 0;
     let mut candidates_changed = !candidates.is_empty();
@@ -193,7 +197,8 @@ pub(crate) fn rrt_star_loop<const D: usize, S: StateSpace<D> + ?Sized>(
             }
             best = new_best;
         }
-        if (config.stop_at_first_solution && best.is_some()) || !budget.allows(it) {
+        let optimal = best.is_some_and(|b| b.1 <= lower_bound);
+        if optimal || (config.stop_at_first_solution && best.is_some()) || !budget.allows(it) {
             break;
         }
         it += 1;
