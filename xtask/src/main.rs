@@ -1,5 +1,7 @@
 //! The pp command line. `cargo xtask <command>`; see `cargo xtask --help`.
 
+mod compare;
+mod compare_images;
 mod gen_city;
 mod movingai;
 mod problems;
@@ -17,6 +19,8 @@ struct Cli {
 
 #[derive(Debug, Subcommand)]
 enum Command {
+    /// Run every planner on the same scenario and compare them (default: the city map).
+    Compare(compare::Args),
     /// Regenerate the embedded default city map and its scenario in fixtures/.
     GenCity(gen_city::Args),
     /// Run every problem of one Moving AI scenario file (2D or 3D).
@@ -30,6 +34,7 @@ enum Command {
 fn main() -> std::process::ExitCode {
     let cli = Cli::parse();
     let result = match &cli.command {
+        Command::Compare(args) => compare::run(args),
         Command::GenCity(args) => gen_city::run(args).map(|()| std::process::ExitCode::SUCCESS),
         Command::Scen(args) => scen::run(args),
         Command::Movingai(args) => movingai::run(args),

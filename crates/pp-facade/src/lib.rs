@@ -18,3 +18,13 @@ pub use pp_graph_search as search;
 pub use pp_grid as grid;
 pub use pp_reactive as reactive;
 pub use pp_sampling as sampling;
+
+mod error;
+mod registry;
+mod report;
+mod scenario;
+
+pub use error::FacadeError;
+pub use registry::{ParamDoc, PlannerInfo, RunOptions, SpaceKind, planner, planners, run};
+pub use report::{Exploration, Report};
+pub use scenario::{GridScenario, MapSpec, MovingSpec, QuerySpec, RobotSpec, Scenario, ScenarioFile, Space, WorldSpec};

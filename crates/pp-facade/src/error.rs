@@ -1,0 +1,50 @@
+//! The error type of the facade.
+
+use std::path::PathBuf;
+
+/// What can go wrong loading a scenario or running a planner through the facade.
+#[derive(Debug, thiserror::Error)]
+pub enum FacadeError {
+    /// A scenario file is malformed (TOML syntax, unknown key, wrong type or value).
+    #[error("{}:{line}: {message}", file.display())]
+    Scenario {
+        /// The scenario file.
+        file: PathBuf,
+        /// 1-based line (0 when not tied to a line).
+        line: usize,
+        /// What was wrong and what was expected.
+        message: String,
+    },
+    /// A map referenced by a scenario could not be read.
+    #[error(transparent)]
+    Grid(#[from] pp_grid::GridError),
+    /// A planner rejected its input.
+    #[error(transparent)]
+    Search(#[from] pp_graph_search::SearchError),
+    /// No planner has this name.
+    #[error("unknown algorithm `{name}`; known: {known}")]
+    UnknownAlgorithm {
+        /// The name asked for.
+        name: String,
+        /// The registered names, comma separated.
+        known: String,
+    },
+    /// A planner parameter has the wrong name, type or value.
+    #[error("parameter `{planner}.{key}`: {message}")]
+    Parameter {
+        /// The planner the parameter was given for.
+        planner: String,
+        /// The parameter.
+        key: String,
+        /// What was wrong.
+        message: String,
+    },
+    /// A planner does not apply to this kind of scenario.
+    #[error("algorithm `{algorithm}` does not apply to {kind} scenarios")]
+    NotApplicable {
+        /// The planner.
+        algorithm: String,
+        /// The scenario kind.
+        kind: &'static str,
+    },
+}

@@ -1,0 +1,53 @@
+//! The uniform result of running any planner on any scenario.
+
+use std::collections::BTreeMap;
+
+/// What one planner did on one query: the columns of every comparison table, plus what is
+/// needed to draw and animate the run.
+///
+/// ```
+/// let r = pp_facade::Report::default();
+/// assert!(!r.solved && r.path.is_empty() && r.path_length == 0.0);
+/// ```
+#[derive(Debug, Clone, Default, PartialEq, serde::Serialize)]
+pub struct Report {
+    /// The planner's registered name (`astar`, `rrt-connect`, ...).
+    pub algorithm: String,
+    /// Index of the query in the scenario.
+    pub query: usize,
+    /// Whether a path was found (for reactive planners: whether the goal was reached).
+    pub solved: bool,
+    /// The path: cells `[x, y]` on grids (each consecutive pair one move, or a straight
+    /// line-of-sight segment for any-angle planners), points or configurations otherwise.
+    pub path: Vec<Vec<f64>>,
+    /// Cost of the path: its length in cells times cell costs on grids, its Euclidean
+    /// length in continuous spaces. 0 when unsolved.
+    pub path_length: f64,
+    /// Nodes explored: grid cells expanded, or samples drawn by sampling planners, or
+    /// steps taken by reactive planners.
+    pub nodes_explored: usize,
+    /// Nodes in the returned path.
+    pub nodes_in_path: usize,
+    /// Wall time of the planning call, microseconds.
+    pub time_us: f64,
+    /// The planner's own counters (generated, max_open, collision_checks, tree_size, ...).
+    pub stats: BTreeMap<String, f64>,
+    /// What the planner explored, in order, for pictures and animations (empty unless
+    /// recording was asked for).
+    #[serde(skip)]
+    pub exploration: Exploration,
+}
+
+/// The order in which a planner explored, for drawing.
+#[derive(Debug, Clone, Default, PartialEq)]
+pub struct Exploration {
+    /// Grid cell indices in expansion order (forward and backward searches interleaved as
+    /// they happened).
+    pub expanded: Vec<u32>,
+    /// Tree edges of sampling planners, in insertion order.
+    pub tree: Vec<([f64; 2], [f64; 2])>,
+    /// The trajectory of reactive planners, one point per step.
+    pub trajectory: Vec<[f64; 2]>,
+    /// Force vectors `(position, force)` sampled over the world (potential fields).
+    pub arrows: Vec<([f64; 2], [f64; 2])>,
+}

@@ -1,0 +1,123 @@
+//! Pictures, animations and the HTML index of `cargo xtask compare`, drawn with pp-viz.
+
+use std::path::Path;
+use std::sync::Mutex;
+use std::sync::atomic::{AtomicUsize, Ordering};
+
+use anyhow::Context as _;
+use pp_facade::{Report, Scenario, Space};
+use pp_viz::{GifOptions, GridScene, Image, Overlay, Page, Section, SvgOptions, Table};
+
+use crate::compare::Comparison;
+
+/// Planners shown together in the side-by-side animation of each pair, when they ran.
+const SIDE_BY_SIDE: [&str; 4] = ["dijkstra", "astar", "bidirectional-astar", "jps"];
+
+/// File-name stem of a pair and planner.
+pub fn stem(query: usize, algorithm: &str) -> String {
+    format!("pair{query}_{algorithm}")
+}
+
+fn grid_scene(scenario: &Scenario) -> Option<GridScene> {
+    let Space::Grid(g) = &scenario.space else { return None };
+    let grid = &g.raw_grid;
+    let blocked = (0..grid.n_cells()).map(|i| grid.is_blocked_index(i)).collect();
+    GridScene::new(grid.width(), grid.height(), blocked).ok()
+}
+
+fn overlay(report: &Report, scenario: &Scenario) -> Overlay {
+    let centre = |p: &[f64]| (p[0] + 0.5, p[1] + 0.5);
+    let (start, goal) = match &scenario.space {
+        Space::Grid(g) => {
+            let (s, t) = g.queries[report.query];
+            (Some((f64::from(s.x) + 0.5, f64::from(s.y) + 0.5)), Some((f64::from(t.x) + 0.5, f64::from(t.y) + 0.5)))
+        }
+        Space::Continuous(_) => (None, None),
+    };
+    Overlay {
+        title: format!("{} — pair {} — {}", scenario.name, report.query, report.algorithm),
+        explored: report.exploration.expanded.clone(),
+        path: report.path.iter().map(|p| centre(p)).collect(),
+        start,
+        goal,
+        ..Overlay::default()
+    }
+}
+
+/// Writes an SVG and a GIF per pair and planner, a side-by-side GIF per pair, and
+/// `index.html` with the tables. Rendering runs on all cores.
+///
+/// # Errors
+/// When a file cannot be written or a renderer rejects its input.
+pub fn write_images(scenario: &Scenario, c: &Comparison, out: &Path) -> anyhow::Result<()> {
+    let Some(scene) = grid_scene(scenario) else {
+        return Ok(());
+    };
+    let svg_opts = SvgOptions::default();
+    let gif_opts = GifOptions { max_side_px: 500, frames: 40, ..GifOptions::default() };
+    let next = AtomicUsize::new(0);
+    let errors: Mutex<Vec<anyhow::Error>> = Mutex::new(Vec::new());
+    let threads = std::thread::available_parallelism().map_or(1, |n| n.get());
+    let scene_any: pp_viz::Scene = scene.clone().into();
+    std::thread::scope(|s| {
+        for _ in 0..threads {
+            s.spawn(|| {
+                loop {
+                    let i = next.fetch_add(1, Ordering::Relaxed);
+                    let Some(row) = c.rows.get(i) else { break };
+                    let r = &row.report;
+                    let o = overlay(r, scenario);
+                    let base = out.join(stem(r.query, &r.algorithm));
+                    let result = pp_viz::write_svg(&base.with_extension("svg"), &scene_any, &o, &svg_opts)
+                        .and_then(|()| pp_viz::exploration_gif(&scene, &o, &gif_opts))
+                        .and_then(|gif| pp_viz::save_bytes(&base.with_extension("gif"), &gif));
+                    if let Err(e) = result {
+                        errors.lock().unwrap_or_else(std::sync::PoisonError::into_inner).push(e.into());
+                    }
+                }
+            });
+        }
+    });
+    if let Some(e) = errors.into_inner().unwrap_or_else(std::sync::PoisonError::into_inner).pop() {
+        return Err(e);
+    }
+    let n_pairs = c.optimal.len();
+    let mut sections = Vec::new();
+    let (per_pair, avg) = crate::compare::table_strings(c);
+    sections.push(Section {
+        title: format!("Average over {n_pairs} pairs"),
+        tables: vec![Table { header: crate::compare::HEADER.map(str::to_owned).to_vec(), rows: avg }],
+        ..Section::default()
+    });
+    let side_opts = GifOptions { max_side_px: 320, frames: 40, ..GifOptions::default() };
+    for (q, (title, rows)) in per_pair.into_iter().enumerate() {
+        let mut images = Vec::new();
+        let chosen: Vec<&Report> = SIDE_BY_SIDE
+            .iter()
+            .filter_map(|name| c.rows.iter().map(|r| &r.report).find(|r| r.query == q && r.algorithm == *name))
+            .collect();
+        if 2 <= chosen.len() {
+            let overlays: Vec<Overlay> = chosen.iter().map(|r| overlay(r, scenario)).collect();
+            let runs: Vec<(&GridScene, &Overlay)> = overlays.iter().map(|o| (&scene, o)).collect();
+            let gif = pp_viz::exploration_gif_side_by_side(&runs, &side_opts)?;
+            let file = format!("pair{q}_side_by_side.gif");
+            pp_viz::save_bytes(&out.join(&file), &gif)?;
+            let names: Vec<&str> = chosen.iter().map(|r| r.algorithm.as_str()).collect();
+            images.push(Image { file, caption: format!("{} side by side", names.join(", ")) });
+        }
+        for row in c.rows.iter().filter(|r| r.report.query == q) {
+            let st = stem(q, &row.report.algorithm);
+            images.push(Image { file: format!("{st}.svg"), caption: row.report.algorithm.clone() });
+            images.push(Image { file: format!("{st}.gif"), caption: format!("{} exploring", row.report.algorithm) });
+        }
+        sections.push(Section {
+            title,
+            tables: vec![Table { header: crate::compare::HEADER.map(str::to_owned).to_vec(), rows }],
+            images,
+            ..Section::default()
+        });
+    }
+    let page = Page { title: format!("pp comparison on {}", c.scenario), sections };
+    pp_viz::write_index(out, &page).with_context(|| format!("writing {}/index.html", out.display()))?;
+    Ok(())
+}
