@@ -1,0 +1,299 @@
+//! D* Lite (Koenig and Likhachev 2002), the optimised version with the key modifier `km`.
+
+use super::{
+    CellChange, DynamicError, DynamicGraph, IncrementalTotals, Key, KeyQueue, apply_changes, follow, free_node,
+    key_before, key_less,
+};
+use crate::{Path, SearchStats};
+
+/// D* Lite: an incremental planner that keeps a cheapest path from a moving start (the
+/// robot) to a fixed goal while edge costs change.
+///
+/// It searches backward from the goal (`g(s)` = cost from `s` to the goal, `rhs(s)` the
+/// one-step lookahead `min over successors s'` of `c(s, s') + g(s')`), so a moving start
+/// only changes the heuristic; the key modifier `km` keeps queued keys valid lower bounds
+/// instead of re-keying the queue. This is the optimised version of the paper (Figure 4):
+/// `rhs` is lowered in O(1) on overconsistent expansions and on cheaper edges, recomputed
+/// only when the edge that supported it got dearer.
+///
+/// ```text
+/// key(s) = [min(g, rhs)(s) + h(s_start, s) + km,  min(g, rhs)(s)]
+/// after the robot moved from s_last to s_start and costs changed: km += h(s_last, s_start)
+/// compute_path expands while top key < key(s_start) or rhs(s_start) ≠ g(s_start)
+/// ```
+///
+/// Source: S. Koenig and M. Likhachev, "D* Lite", AAAI 2002 (Figure 4, optimised version).
+///
+/// Input contract: edge costs ≥ 0; the graph's [`DynamicGraph::estimate`] consistent and
+/// symmetric ([`super::DynamicGrid2`] / [`super::DynamicGrid3`] ensure it).
+///
+/// # Complexity
+/// The first `compute_path` is an A*-like search, O((V + E) log V); later calls expand only
+/// nodes whose cost-to-goal changed (and were relevant to the start). Memory: about 40
+/// bytes per node plus the queue.
+///
+/// # Errors
+/// Construction and `set_start` refuse cells outside the map or blocked; `update_cells`
+/// refuses cells outside the map or a cost of 0 (and then applies nothing).
+///
+/// # Examples
+/// ```
+/// use pp_graph_search::dynamic::{CellChange, DStarLite, DynamicGrid2};
+/// use pp_graph_search::Octile;
+/// use pp_grid::{Cell2, Grid2, Movement2};
+/// let grid = Grid2::from_ascii("\
+/// ......
+/// ......
+/// ").unwrap();
+/// let graph = DynamicGrid2::new(grid, Movement2::FOUR, pp_graph_search::Manhattan).unwrap();
+/// let mut p = DStarLite::new(graph, Cell2::new(0, 0), Cell2::new(5, 0)).unwrap();
+/// assert_eq!(p.compute_path().0.unwrap().cost, 5.0);
+/// p.set_start(Cell2::new(1, 0)).unwrap(); // the robot took a step
+/// p.update_cells(&[(Cell2::new(3, 0), CellChange::Block)]).unwrap();
+/// let (path, _) = p.compute_path();
+/// assert_eq!(path.unwrap().cost, 6.0);
+/// assert_eq!(p.totals().computes, 2);
+/// ```
+#[derive(Debug, Clone)]
+pub struct DStarLite<G: DynamicGraph> {
+    graph: G,
+    start: usize,
+    last: usize,
+    goal: usize,
+    km: f64,
+    g: Vec<f64>,
+    rhs: Vec<f64>,
+    queue: KeyQueue,
+    totals: IncrementalTotals,
+    scratch: Vec<(usize, f64)>,
+    generated: usize,
+}
+
+impl<G: DynamicGraph> DStarLite<G> {
+    /// A planner from `start` to `goal` on `graph`; nothing is searched until
+    /// [`DStarLite::compute_path`].
+    ///
+    /// # Errors
+    /// [`pp_grid::GridError::OutOfBounds`] or [`pp_grid::GridError::Blocked`] for the start or
+    /// goal (wrapped in [`DynamicError::Grid`]).
+    pub fn new(graph: G, start: G::Cell, goal: G::Cell) -> Result<Self, DynamicError> {
+        let start = free_node(&graph, "start", start)?;
+        let goal = free_node(&graph, "goal", goal)?;
+        let n = graph.n_nodes();
+        let mut p = DStarLite {
+            graph,
+            start,
+            last: start,
+            goal,
+            km: 0.0,
+            g: vec![f64::INFINITY; n],
+            rhs: vec![f64::INFINITY; n],
+            queue: KeyQueue::new(n),
+            totals: IncrementalTotals::default(),
+            scratch: Vec::new(),
+            generated: 0,
+        };
+        p.rhs[goal] = 0.0;
+        let k = p.key(goal);
+        p.queue.upsert(goal, k);
+        Ok(p)
+    }
+
+    /// The graph as the planner knows it (every reported change applied).
+    #[must_use]
+    pub fn graph(&self) -> &G {
+        &self.graph
+    }
+
+    /// The current start (robot) cell.
+    #[must_use]
+    pub fn start(&self) -> G::Cell {
+        self.graph.cell(self.start)
+    }
+
+    /// The goal cell.
+    #[must_use]
+    pub fn goal(&self) -> G::Cell {
+        self.graph.cell(self.goal)
+    }
+
+    /// Totals over the planner's lifetime.
+    #[must_use]
+    pub fn totals(&self) -> IncrementalTotals {
+        self.totals
+    }
+
+    /// The cost from `cell` to the goal as the last search left it (∞ when unknown or
+    /// unreachable); exact for the start and the nodes of the returned path.
+    ///
+    /// # Errors
+    /// [`pp_grid::GridError::OutOfBounds`] for a cell outside the map.
+    pub fn cost_to_goal(&self, cell: G::Cell) -> Result<f64, DynamicError> {
+        let n = self.graph.node("cell", cell)?;
+        Ok(self.g[n].min(self.rhs[n]))
+    }
+
+    /// Moves the start (the robot's position). The search is kept: the next
+    /// [`DStarLite::compute_path`] repairs it.
+    ///
+    /// # Errors
+    /// [`pp_grid::GridError::OutOfBounds`] or [`pp_grid::GridError::Blocked`].
+    pub fn set_start(&mut self, start: G::Cell) -> Result<(), DynamicError> {
+        self.start = free_node(&self.graph, "start", start)?;
+        Ok(())
+    }
+
+    /// Reports changed cells: applies them to the graph and updates the nodes whose edges
+    /// changed (no search yet). Returns the number of directed edges whose cost changed.
+    ///
+    /// # Errors
+    /// [`pp_grid::GridError::OutOfBounds`] for a cell outside the map,
+    /// [`pp_grid::GridError::BadCost`] for `CellChange::Cost(0)`; nothing is applied then.
+    pub fn update_cells(&mut self, changes: &[(G::Cell, CellChange)]) -> Result<usize, DynamicError> {
+        let edges = apply_changes(&mut self.graph, changes)?;
+        self.totals.cell_changes += changes.len();
+        self.totals.edge_changes += edges.len();
+        if edges.is_empty() {
+            return Ok(0);
+        }
+        self.sync_start();
+        for &(u, v, c_old, c_new) in &edges {
+            if c_new < c_old {
+                if u != self.goal {
+                    self.rhs[u] = self.rhs[u].min(c_new + self.g[v]);
+                }
+            } else if self.rhs[u] == c_old + self.g[v] && u != self.goal {
+                self.rhs[u] = self.best_successor(u).1;
+            }
+            self.update_vertex(u);
+        }
+        Ok(edges.len())
+    }
+
+    /// Repairs the search and returns a cheapest path from the start to the goal (`None`
+    /// when there is none), with the stats of this call.
+    pub fn compute_path(&mut self) -> (Option<Path>, SearchStats) {
+        self.sync_start();
+        self.queue.reset_max();
+        let mut stats = SearchStats::default();
+        self.generated = 0;
+        loop {
+            let Some((u, k_old)) = self.queue.top() else { break };
+            let k_start = self.key(self.start);
+            // The paper stops at an overconsistent start (rhs < g); we also expand it, as
+            // LPA* does with its goal: with floating-point keys a node whose k1 ties with
+            // the start's in exact arithmetic can sort an ulp behind it, and expanding the
+            // start lets the tolerant comparison reach that node.
+            if !(key_before(k_old, k_start) || self.g[self.start] != self.rhs[self.start]) {
+                break;
+            }
+            let k_new = self.key(u);
+            if key_less(k_old, k_new) {
+                self.queue.upsert(u, k_new);
+            } else if self.rhs[u] < self.g[u] {
+                stats.expanded += 1;
+                self.g[u] = self.rhs[u];
+                self.queue.remove(u);
+                let gu = self.g[u];
+                let mut preds = std::mem::take(&mut self.scratch);
+                preds.clear();
+                self.graph.for_each_predecessor(u, |s, c| preds.push((s, c)));
+                for &(s, c) in &preds {
+                    if s != self.goal {
+                        self.rhs[s] = self.rhs[s].min(c + gu);
+                    }
+                    self.update_vertex(s);
+                }
+                self.scratch = preds;
+            } else {
+                stats.expanded += 1;
+                let g_old = self.g[u];
+                self.g[u] = f64::INFINITY;
+                let mut preds = std::mem::take(&mut self.scratch);
+                preds.clear();
+                self.graph.for_each_predecessor(u, |s, c| preds.push((s, c)));
+                for &(s, c) in &preds {
+                    if self.rhs[s] == c + g_old && s != self.goal {
+                        self.rhs[s] = self.best_successor(s).1;
+                    }
+                    self.update_vertex(s);
+                }
+                self.scratch = preds;
+                if u != self.goal {
+                    self.rhs[u] = self.best_successor(u).1;
+                }
+                self.update_vertex(u);
+            }
+        }
+        stats.generated = self.generated;
+        stats.max_open = self.queue.max_len();
+        let path = if self.rhs[self.start].is_finite() || self.start == self.goal {
+            follow(&self.graph, self.start, self.goal, |s| {
+                let (best, cost) = self.best_successor(s);
+                cost.is_finite().then_some(best)
+            })
+        } else {
+            None
+        };
+        stats.path_nodes = path.as_ref().map_or(0, Path::len);
+        self.totals.computes += 1;
+        self.totals.expanded += stats.expanded;
+        self.totals.generated += stats.generated;
+        (path, stats)
+    }
+
+    /// Applies the km correction once the robot has moved since the last key computation.
+    fn sync_start(&mut self) {
+        if self.start != self.last {
+            self.km += self.graph.estimate(self.last, self.start);
+            self.last = self.start;
+        }
+    }
+
+    #[inline]
+    fn key(&self, s: usize) -> Key {
+        let m = self.g[s].min(self.rhs[s]);
+        [m + self.graph.estimate(self.start, s) + self.km, m]
+    }
+
+    #[inline]
+    fn update_vertex(&mut self, u: usize) {
+        if self.g[u] != self.rhs[u] {
+            let k = self.key(u);
+            if self.queue.upsert(u, k) {
+                self.generated += 1;
+            }
+        } else if self.queue.contains(u) {
+            self.queue.remove(u);
+        }
+    }
+
+    /// `argmin` and `min` over successors `s'` of `c(s, s') + g(s')` (ties: first listed).
+    fn best_successor(&self, s: usize) -> (usize, f64) {
+        let mut best = (usize::MAX, f64::INFINITY);
+        let g = &self.g;
+        self.graph.for_each_successor(s, |t, c| {
+            let v = c + g[t];
+            if v < best.1 {
+                best = (t, v);
+            }
+        });
+        best
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::Octile;
+    use crate::dynamic::DynamicGrid2;
+    use pp_grid::{Cell2, Grid2, Movement2};
+
+    #[test]
+    fn blocked_start_is_an_error() {
+        let grid = Grid2::from_ascii("#..\n").unwrap();
+        let g = DynamicGrid2::new(grid, Movement2::EIGHT, Octile).unwrap();
+        let e = DStarLite::new(g, Cell2::new(0, 0), Cell2::new(2, 0)).unwrap_err();
+        assert_eq!(e, DynamicError::Grid(pp_grid::GridError::Blocked { what: "start", cell: vec![0, 0] }));
+    }
+}
