@@ -3,9 +3,11 @@
 //! The distance transform gives every cell the Euclidean distance, in cells, from its
 //! centre to the centre of the nearest blocked cell. It is the squared-distance algorithm
 //! of Felzenszwalb & Huttenlocher ("Distance Transforms of Sampled Functions", Theory of
-//! Computing 8, 2012): one pass per axis, each computing for every line of cells the lower
-//! envelope of the parabolas `(q − p)² + f(p)` in linear time. Integer squared distances
-//! and exact rational breakpoints (`i128`) make the result exact, not approximate.
+//! Computing 8, 2012): a scan along each row for the nearest blocked cell, then one pass per
+//! further axis computing for every line of cells the lower envelope of the parabolas
+//! `(q − p)² + f(p)` in linear time (with the integer breakpoints of Meijster et al. 2000).
+//! Integer squared distances and integer breakpoints make the result exact, not
+//! approximate. The strided passes gather 32 lines at a time to stay cache friendly.
 //!
 //! ```text
 //! D²(x, y) = min over blocked (bx, by) of (x − bx)² + (y − by)²       (no blocked cell: ∞)
@@ -33,65 +35,114 @@ use crate::{Grid2, Grid3, GridError};
 /// The squared distance of a cell with no blocked cell anywhere in the grid.
 pub const NO_OBSTACLE: u64 = u64::MAX;
 
-/// Lower envelope of parabolas along one line (Felzenszwalb & Huttenlocher, algorithm DT(f)).
+/// Lower envelope of parabolas along one line (Felzenszwalb & Huttenlocher's DT(f), in
+/// the integer form of Meijster, Roerdink & Hesselink, "A general algorithm for computing
+/// distance transforms in linear time", 2000).
 ///
 /// `f[q]` is the squared distance found so far at position `q` ([`NO_OBSTACLE`] = none);
-/// on return `f[q] = min_p (q − p)² + f[p]`. `v` (parabola apexes) and `z` (left end of each
-/// parabola's interval as an exact fraction `num / den`, `den > 0`) are scratch buffers.
-fn envelope_1d(f: &mut [u64], v: &mut Vec<usize>, z: &mut Vec<(i128, i128)>) {
-    v.clear();
-    z.clear();
-    let key = |f: &[u64], p: usize| f[p] as i128 + (p as i128) * (p as i128);
-    for q in 0..f.len() {
-        if f[q] == NO_OBSTACLE {
+/// on return `f[q] = min_p (q − p)² + f[p]`. The breakpoint between parabolas `i < u` is
+/// `⌊((u² − i²) + f[u] − f[i]) / (2(u − i))⌋`, computed in `i128`, so the result is exact
+/// whenever the squared distances fit in `u64` (always under [`crate::GridLimits::DEFAULT`];
+/// beyond that they saturate rather than panic). `apex`, `start` and `g` are scratch.
+fn envelope_1d(f: &mut [u64], apex: &mut Vec<usize>, start: &mut Vec<usize>, g: &mut Vec<u64>) {
+    g.clear();
+    g.extend_from_slice(f);
+    apex.clear();
+    start.clear();
+    let m = f.len();
+    let val = |g: &[u64], x: usize, i: usize| -> u64 { (x.abs_diff(i) as u64).saturating_pow(2).saturating_add(g[i]) };
+    for u in 0..m {
+        if g[u] == NO_OBSTACLE {
             continue;
         }
-        let fq = key(f, q);
-        let mut s = (0i128, 1i128);
-        while let Some(&p) = v.last() {
-            // Abscissa where the parabolas of p and q meet.
-            s = (fq - key(f, p), 2 * (q as i128 - p as i128));
-            let k = v.len() - 1;
-            // Parabola p is hidden when the meeting point is left of where p starts.
-            if 0 < k && s.0 * z[k].1 <= z[k].0 * s.1 {
-                v.pop();
-                z.pop();
-            } else {
+        loop {
+            let (Some(&sq), Some(&tq)) = (apex.last(), start.last()) else {
+                apex.push(u);
+                start.push(0);
                 break;
+            };
+            if val(g, tq, u) < val(g, tq, sq) {
+                // u is lower where sq's interval starts: sq is hidden.
+                apex.pop();
+                start.pop();
+                continue;
             }
+            let (i, ui) = (sq as i128, u as i128);
+            let num = ui * ui - i * i + i128::from(g[u]) - i128::from(g[sq]);
+            // Where u becomes strictly lower than sq; > tq ≥ 0 since u is not lower at tq.
+            let w = num.div_euclid(2 * (ui - i)) + 1;
+            if w < m as i128 {
+                apex.push(u);
+                start.push(w as usize);
+            }
+            break;
         }
-        v.push(q);
-        z.push(s); // z[0] stands for −∞ and is never read.
     }
-    if v.is_empty() {
-        return;
-    }
-    let apex_values: Vec<u64> = v.iter().map(|&p| f[p]).collect();
-    let mut k = 0;
-    for (q, out) in f.iter_mut().enumerate() {
-        while k + 1 < v.len() && z[k + 1].0 < q as i128 * z[k + 1].1 {
-            k += 1;
+    let Some(mut k) = apex.len().checked_sub(1) else {
+        return; // no finite value on this line: it stays NO_OBSTACLE
+    };
+    for x in (0..m).rev() {
+        f[x] = val(g, x, apex[k]);
+        if x == start[k] && 0 < k {
+            k -= 1;
         }
-        let dq = q.abs_diff(v[k]) as u64;
-        *out = dq * dq + apex_values[k];
     }
 }
 
-/// Applies the 1D envelope along every axis of a row-major array (axis 0 fastest).
+/// First pass of a binary image along contiguous rows: squared distance to the nearest
+/// blocked cell in the same row.
+fn row_pass(values: &mut [u64], width: usize) {
+    for row in values.chunks_mut(width) {
+        let mut last: Option<usize> = None;
+        for (x, v) in row.iter_mut().enumerate() {
+            if *v == 0 {
+                last = Some(x);
+            } else if let Some(b) = last {
+                *v = ((x - b) as u64).saturating_pow(2);
+            }
+        }
+        let mut next: Option<usize> = None;
+        for (x, v) in row.iter_mut().enumerate().rev() {
+            if *v == 0 {
+                next = Some(x);
+            } else if let Some(b) = next {
+                *v = (*v).min(((b - x) as u64).saturating_pow(2));
+            }
+        }
+    }
+}
+
+/// Lines gathered at once on the strided axes (cache blocking).
+const BLOCK: usize = 32;
+
+/// Exact squared EDT of a binary row-major array (0 = blocked, [`NO_OBSTACLE`] = free),
+/// axis 0 fastest: a row scan, then the parabola envelope along every further axis.
 fn transform_axes(values: &mut [u64], dims: &[usize]) {
-    let mut line = Vec::new();
-    let (mut v, mut z) = (Vec::new(), Vec::new());
-    let mut stride = 1;
-    for &n in dims {
+    row_pass(values, dims[0]);
+    let (mut apex, mut start, mut g) = (Vec::new(), Vec::new(), Vec::new());
+    let mut lines = Vec::new();
+    let mut stride = dims[0];
+    for &n in &dims[1..] {
         let block = stride * n;
         for outer in (0..values.len()).step_by(block) {
-            for inner in 0..stride {
-                let base = outer + inner;
-                line.clear();
-                line.extend((0..n).map(|i| values[base + i * stride]));
-                envelope_1d(&mut line, &mut v, &mut z);
-                for (i, &d) in line.iter().enumerate() {
-                    values[base + i * stride] = d;
+            for inner0 in (0..stride).step_by(BLOCK) {
+                let width = BLOCK.min(stride - inner0);
+                lines.clear();
+                lines.resize(width * n, 0);
+                for i in 0..n {
+                    let src = &values[outer + i * stride + inner0..][..width];
+                    for (b, &v) in src.iter().enumerate() {
+                        lines[b * n + i] = v;
+                    }
+                }
+                for line in lines.chunks_mut(n) {
+                    envelope_1d(line, &mut apex, &mut start, &mut g);
+                }
+                for i in 0..n {
+                    let dst = &mut values[outer + i * stride + inner0..][..width];
+                    for (b, v) in dst.iter_mut().enumerate() {
+                        *v = lines[b * n + i];
+                    }
                 }
             }
         }
@@ -366,10 +417,17 @@ mod tests {
             &[100, NO_OBSTACLE, 100, NO_OBSTACLE, 1, 50, 2],
             &[4, 1, 0, 1, 4],
         ];
-        let (mut v, mut z) = (Vec::new(), Vec::new());
+        let (mut v, mut z, mut apex) = (Vec::new(), Vec::new(), Vec::new());
         for f in cases {
             let mut g = f.to_vec();
-            envelope_1d(&mut g, &mut v, &mut z);
+            envelope_1d(&mut g, &mut v, &mut z, &mut apex);
+            assert_eq!(g, brute_1d(f), "input {f:?}");
+            // The row scan handles binary lines.
+            if f.iter().all(|&x| x == 0 || x == NO_OBSTACLE) {
+                let mut r = f.to_vec();
+                row_pass(&mut r, f.len());
+                assert_eq!(r, brute_1d(f), "row pass {f:?}");
+            }
             assert_eq!(g, brute_1d(f), "input {f:?}");
         }
     }
@@ -380,7 +438,7 @@ mod tests {
         let big = 1u64 << 60;
         let f = [big, NO_OBSTACLE, big + 1, NO_OBSTACLE, big - 3];
         let mut g = f.to_vec();
-        envelope_1d(&mut g, &mut Vec::new(), &mut Vec::new());
+        envelope_1d(&mut g, &mut Vec::new(), &mut Vec::new(), &mut Vec::new());
         assert_eq!(g, brute_1d(&f));
     }
 

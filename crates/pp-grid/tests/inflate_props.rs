@@ -57,6 +57,12 @@ proptest! {
     }
 
     #[test]
+    fn edt2_wide_grids_equal_brute_force(g in common::grid2(100, 6)) {
+        // Wider than the 32-column cache block of the column pass.
+        prop_assert_eq!(&squared_distance_transform(&g), &brute2(&g));
+    }
+
+    #[test]
     fn edt3_equals_brute_force(g in common::grid3(9)) {
         let exact = brute3(&g);
         prop_assert_eq!(&squared_distance_transform3(&g), &exact);
