@@ -61,3 +61,17 @@ pub use stats::SearchStats;
 pub use trace::{NoTrace, RecordTrace, Trace};
 pub use weighted_astar::{Weight, weighted_astar};
 
+
+// Fast grid planners (JPS family, any-angle).
+pub mod jps;
+pub mod jps_block;
+pub mod jps_plus;
+pub use jps::jps;
+pub use jps_block::{JpsBlockMap, jps_block};
+pub use jps_plus::{JpsPlusMap, jps_plus};
+pub mod lazy_theta_star;
+pub mod smoothing;
+pub mod theta_star;
+pub use lazy_theta_star::lazy_theta_star;
+pub use smoothing::smooth_path;
+pub use theta_star::theta_star;
