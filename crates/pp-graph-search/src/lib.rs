@@ -61,7 +61,6 @@ pub use stats::SearchStats;
 pub use trace::{NoTrace, RecordTrace, Trace};
 pub use weighted_astar::{Weight, weighted_astar};
 
-
 // Fast grid planners (JPS family, any-angle).
 pub mod jps;
 pub mod jps_block;
