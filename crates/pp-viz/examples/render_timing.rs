@@ -27,7 +27,7 @@ fn city(side: u32) -> GridScene {
     GridScene::new(side, side, blocked).expect("sizes match")
 }
 
-/// Breadth-first expansion order from cell 0 and the path to the last cell.
+/// Breadth-first expansion order from cell 0 and the path to the last cell expanded.
 fn bfs(scene: &GridScene) -> (Vec<u32>, Vec<Point>) {
     let (w, h) = (scene.width as i64, scene.height as i64);
     let mut parent = vec![u32::MAX; scene.n_cells()];
@@ -50,8 +50,8 @@ fn bfs(scene: &GridScene) -> (Vec<u32>, Vec<Point>) {
         }
     }
     let mut path = Vec::new();
-    let mut c = (scene.n_cells() - 1) as u32;
-    if parent[c as usize] != u32::MAX {
+    let mut c = *order.last().expect("cell 0 is expanded");
+    {
         loop {
             path.push((f64::from(c % scene.width) + 0.5, f64::from(c / scene.width) + 0.5));
             if c == 0 {

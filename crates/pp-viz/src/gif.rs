@@ -14,7 +14,7 @@ use std::borrow::Cow;
 use crate::error::{Result, VizError};
 use crate::lzw;
 use crate::scene::{
-    ContinuousScene, GridScene, Obstacle, Overlay, Point, Scene, check_cells, check_point, check_points,
+    ContinuousScene, GridScene, Obstacle, Overlay, Point, Scene, arrow_strokes, check_cells, check_point, check_points,
 };
 use crate::style;
 
@@ -240,8 +240,8 @@ pub fn chunk_size(n_expansions: usize, frames: u32) -> usize {
 
 /// Marker radius and path width in pixels for a given pixel-per-unit scale.
 fn marker_px(scale: f64) -> (u32, u32) {
-    let radius = (scale * 0.6).round().clamp(2.0, 8.0) as u32;
-    let width = (scale * 0.6).round().clamp(1.0, 4.0) as u32;
+    let radius = (scale * 0.6).round().clamp(4.0, 10.0) as u32;
+    let width = (scale * 0.5).round().clamp(2.0, 4.0) as u32;
     (radius, width)
 }
 
@@ -256,6 +256,10 @@ fn markers(ops: &mut Vec<DrawOp>, overlay: &Overlay, radius_px: u32) {
 
 fn final_frame(overlay: &Overlay, scale: f64, opts: &GifOptions, mut ops: Vec<DrawOp>) -> Frame {
     let (radius, width) = marker_px(scale);
+    let arrows: Vec<(Point, Point)> = overlay.arrows.iter().filter_map(arrow_strokes).flatten().collect();
+    if !arrows.is_empty() {
+        ops.push(DrawOp::Segments { segments: arrows, ink: Ink::Arrow });
+    }
     if !overlay.trajectory.is_empty() {
         ops.push(DrawOp::Polyline { points: overlay.trajectory.clone(), width_px: 1, ink: Ink::Trajectory });
     }
@@ -268,7 +272,7 @@ fn final_frame(overlay: &Overlay, scale: f64, opts: &GifOptions, mut ops: Vec<Dr
 
 /// Frames of a grid search flooding the map: frame `i` paints expansions
 /// `i*chunk .. (i+1)*chunk` as [`Ink::Frontier`] and the previous chunk as [`Ink::Explored`];
-/// a final frame shows everything explored, the path and the markers, held for
+/// a final frame shows everything explored, the arrows, trajectory, path and markers, held for
 /// `final_delay_cs`. `chunk` is `chunk_size(overlay.explored.len(), opts.frames)` unless
 /// given (side-by-side runs share one). Returns `ceil(n / chunk) + 1` frames (2 when nothing
 /// was explored).
@@ -324,8 +328,8 @@ pub fn exploration_frames(
 }
 
 /// Frames of a sampling tree growing: each frame adds the next chunk of
-/// `overlay.tree_edges` (at most `opts.frames` frames), then a final frame shows the path and
-/// markers. Works on grid and continuous scenes. Returns `ceil(n / chunk) + 1` frames
+/// `overlay.tree_edges` (at most `opts.frames` frames), then a final frame shows the arrows,
+/// trajectory, path and markers. Works on grid and continuous scenes. Returns `ceil(n / chunk) + 1` frames
 /// (2 for an empty tree).
 ///
 /// # Errors

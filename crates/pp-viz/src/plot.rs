@@ -155,6 +155,24 @@ fn plot_err(e: impl std::fmt::Display) -> VizError {
     VizError::Plot(e.to_string())
 }
 
+/// A short tick label: three significant digits, no trailing zeros, exponent form beyond 1e6.
+fn tick_label(v: &f64) -> String {
+    let v = *v;
+    if v == 0.0 || !v.is_finite() {
+        return "0".to_string();
+    }
+    let magnitude = v.abs().log10().floor();
+    if !(-4.0..6.0).contains(&magnitude) {
+        return format!("{v:.2e}").replace(".00e", "e");
+    }
+    let decimals = (2.0 - magnitude).max(0.0) as usize;
+    let mut s = format!("{v:.decimals$}");
+    if s.contains('.') {
+        s = s.trim_end_matches('0').trim_end_matches('.').to_string();
+    }
+    s
+}
+
 /// Validated, sorted data with axis ranges.
 struct Prepared {
     series: Vec<(String, Vec<SeriesPoint>)>,
@@ -254,6 +272,10 @@ where
         .map_err(plot_err)?;
     chart
         .configure_mesh()
+        .x_labels(12)
+        .y_labels(10)
+        .x_label_formatter(&tick_label)
+        .y_label_formatter(&tick_label)
         .x_desc(opts.x_label.as_str())
         .y_desc(opts.y_label.as_str())
         .label_style(("sans-serif", 13))
@@ -371,4 +393,20 @@ pub fn write_line_chart_png(path: &Path, series: &[Series], opts: &PlotOptions) 
         });
     }
     draw(BitMapBackend::new(path, (opts.width, opts.height)).into_drawing_area(), &data, opts)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::tick_label;
+
+    #[test]
+    fn tick_labels_are_short() {
+        assert_eq!(tick_label(&100.0), "100");
+        assert_eq!(tick_label(&25.0), "25");
+        assert_eq!(tick_label(&0.125), "0.125");
+        assert_eq!(tick_label(&2.5), "2.5");
+        assert_eq!(tick_label(&0.0), "0");
+        assert_eq!(tick_label(&3.0e7), "3e7");
+        assert_eq!(tick_label(&-40.0), "-40");
+    }
 }

@@ -430,6 +430,23 @@ impl Overlay {
     }
 }
 
+/// The three strokes of an arrow (shaft and two head strokes of 30% of its length), or none
+/// for a zero vector.
+pub(crate) fn arrow_strokes(arrow: &Arrow) -> Option<[(Point, Point); 3]> {
+    let (vx, vy) = arrow.vector;
+    let len = vx.hypot(vy);
+    if len == 0.0 {
+        return None;
+    }
+    let tip = (arrow.at.0 + vx, arrow.at.1 + vy);
+    let head = 0.3 * len;
+    let (ux, uy) = (vx / len, vy / len);
+    let (c, s) = (0.4_f64.cos(), 0.4_f64.sin()); // about 23 degrees either side
+    let left = (tip.0 - head * (ux * c - uy * s), tip.1 - head * (uy * c + ux * s));
+    let right = (tip.0 - head * (ux * c + uy * s), tip.1 - head * (uy * c - ux * s));
+    Some([(arrow.at, tip), (left, tip), (right, tip)])
+}
+
 pub(crate) fn check_finite(what: &'static str, value: f64) -> Result<()> {
     if value.is_finite() { Ok(()) } else { Err(VizError::NonFinite { what, value }) }
 }

@@ -14,7 +14,7 @@ use std::fmt::Write as _;
 use std::path::Path;
 
 use crate::error::{Result, VizError, write_file};
-use crate::scene::{ContinuousScene, GridScene, Obstacle, Overlay, Point, Scene};
+use crate::scene::{ContinuousScene, GridScene, Obstacle, Overlay, Point, Scene, arrow_strokes};
 use crate::style::{self, escape, hex, num};
 
 /// Options for [`render_svg`]. Defaults: 750 px, 16 bins, 24 px title band.
@@ -315,32 +315,10 @@ fn overlay_layers(out: &mut String, overlay: &Overlay, marker_r: f64) {
     }
     if !overlay.arrows.is_empty() {
         let mut d = String::new();
-        for arrow in &overlay.arrows {
-            let (vx, vy) = arrow.vector;
-            let len = vx.hypot(vy);
-            if len == 0.0 {
-                continue;
+        for strokes in overlay.arrows.iter().filter_map(arrow_strokes) {
+            for (from, to) in strokes {
+                let _ = write!(d, "M{} {}L{} {}", num(from.0), num(from.1), num(to.0), num(to.1));
             }
-            let (tx, ty) = (arrow.at.0 + vx, arrow.at.1 + vy);
-            let head = 0.3 * len;
-            let (ux, uy) = (vx / len, vy / len);
-            let (c, s) = (0.4_f64.cos(), 0.4_f64.sin()); // about 23 degrees either side
-            let left = (tx - head * (ux * c - uy * s), ty - head * (uy * c + ux * s));
-            let right = (tx - head * (ux * c + uy * s), ty - head * (uy * c - ux * s));
-            let _ = write!(
-                d,
-                "M{} {}L{} {}M{} {}L{} {}L{} {}",
-                num(arrow.at.0),
-                num(arrow.at.1),
-                num(tx),
-                num(ty),
-                num(left.0),
-                num(left.1),
-                num(tx),
-                num(ty),
-                num(right.0),
-                num(right.1)
-            );
         }
         let _ = writeln!(
             out,

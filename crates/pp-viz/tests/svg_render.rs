@@ -115,8 +115,10 @@ fn path_markers_title_and_overlays() {
     assert_eq!(by_id(&doc, "goal").unwrap().attribute("cx"), Some("3.5"));
     assert_eq!(by_id(&doc, "title").unwrap().text(), Some("A* & <friends>"));
     assert_eq!(by_id(&doc, "tree").unwrap().attribute("d").unwrap().matches('M').count(), 2);
-    // The zero arrow is skipped; one arrow = shaft + two head strokes.
-    assert_eq!(by_id(&doc, "arrows").unwrap().attribute("d").unwrap().matches('M').count(), 2);
+    // The zero arrow is skipped; one arrow = shaft + two head strokes, all ending at the tip.
+    let d = by_id(&doc, "arrows").unwrap().attribute("d").unwrap();
+    assert_eq!(d.matches('M').count(), 3);
+    assert_eq!(d.matches("L1.5 2.5").count(), 3);
     assert_eq!(by_id(&doc, "trajectory").unwrap().attribute("points"), Some("0.5,0.5 1,0.7"));
     // 4 cells wide at 750 px, 3 high -> 562.5 rounded to 563, plus a 24 px title band.
     let root = doc.root_element();
