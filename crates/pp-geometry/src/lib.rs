@@ -24,10 +24,14 @@
 //! ```
 
 mod error;
+pub mod mesh;
 mod polygon;
 mod primitives;
+pub mod visibility;
 pub mod world2;
 
 pub use error::GeometryError;
+pub use mesh::{MeshFace, MeshScenario, NavMesh, parse_mesh_scenarios, read_mesh_scenarios};
 pub use polygon::Polygon;
+pub use visibility::{VisibilityConfig, VisibilityGraph};
 pub use world2::{Clearance, Obstacle2, World2, World2Builder};
