@@ -157,6 +157,8 @@ impl Iterator for Supercover {
     }
 }
 
+impl std::iter::FusedIterator for Supercover {}
+
 /// Whether the straight segment between the centres of `a` and `b` meets only free cells
 /// of `grid` (the supercover rule of the [module docs](crate::los)). A cell outside the
 /// grid counts as blocked, so `a` or `b` outside gives `false`; `a == b` gives whether `a`
