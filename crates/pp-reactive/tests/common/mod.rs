@@ -89,15 +89,10 @@ pub fn dist(a: [f64; 2], b: [f64; 2]) -> f64 {
     ((a[0] - b[0]).powi(2) + (a[1] - b[1]).powi(2)).sqrt()
 }
 
-/// Checks what every World2 run must satisfy: `steps + 1` points, starting at `start`, every
-/// point in bounds, the path length adding up, and the reported minimum clearance matching an
-/// independent sampled one (static obstacles only).
+/// [`check_trajectory`], and the reported minimum clearance matches an independent sampled one
+/// (for runs among static obstacles only).
 pub fn check_world_run(scene: &Scene, run: &ReactiveRun, start: [f64; 2], radius: f64) {
-    assert_eq!(run.trajectory.len(), run.steps + 1);
-    assert_eq!(run.trajectory[0], start);
-    assert!(run.trajectory.iter().all(|p| scene.in_bounds(*p)), "left the bounds");
-    let length: f64 = run.trajectory.windows(2).map(|w| dist(w[0], w[1])).sum();
-    assert!((length - run.path_length).abs() <= 1e-9 * (1.0 + length), "path length {length} vs {}", run.path_length);
+    check_trajectory(scene, run, start);
     let sampled = sampled_clearance(scene, &run.trajectory, radius);
     if sampled.is_infinite() {
         assert_eq!(run.min_clearance, f64::INFINITY);
@@ -106,6 +101,16 @@ pub fn check_world_run(scene: &Scene, run: &ReactiveRun, start: [f64; 2], radius
     let slack = longest_move(&run.trajectory) / (2.0 * SAMPLES as f64) + 1e-9;
     assert!(run.min_clearance <= sampled + 1e-9, "reported {} above sampled {sampled}", run.min_clearance);
     assert!(sampled - slack <= run.min_clearance, "reported {} far below sampled {sampled}", run.min_clearance);
+}
+
+/// Checks what every World2 run must satisfy: `steps + 1` points, starting at `start`, every
+/// point in bounds, the path length adding up.
+pub fn check_trajectory(scene: &Scene, run: &ReactiveRun, start: [f64; 2]) {
+    assert_eq!(run.trajectory.len(), run.steps + 1);
+    assert_eq!(run.trajectory[0], start);
+    assert!(run.trajectory.iter().all(|p| scene.in_bounds(*p)), "left the bounds");
+    let length: f64 = run.trajectory.windows(2).map(|w| dist(w[0], w[1])).sum();
+    assert!((length - run.path_length).abs() <= 1e-9 * (1.0 + length), "path length {length} vs {}", run.path_length);
 }
 
 /// Sampled minimum clearance to moving discs: each move of `time_step` seconds is sampled in
