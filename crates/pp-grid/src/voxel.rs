@@ -309,6 +309,22 @@ pub fn write_3dscen(scen: &VoxelScen) -> String {
     s
 }
 
+/// Writes a `.3dscen` file (see [`write_3dscen`]).
+///
+/// # Errors
+/// [`GridError::Io`] naming the file.
+///
+/// ```
+/// use pp_grid::voxel::{parse_3dscen, read_3dscen, write_3dscen_file};
+/// let scen = parse_3dscen("version 1\nm.3dmap\n0 0 0 0 0 2 2.00000000 1.000\n", "m").unwrap();
+/// let path = std::env::temp_dir().join("pp_grid_doc_write.3dscen");
+/// write_3dscen_file(&scen, &path).unwrap();
+/// assert_eq!(read_3dscen(&path).unwrap(), scen);
+/// ```
+pub fn write_3dscen_file(scen: &VoxelScen, path: &Path) -> Result<(), GridError> {
+    write_bytes(path, write_3dscen(scen).as_bytes())
+}
+
 /// Checks that a voxel scenario row's start and goal lie inside the grid.
 ///
 /// # Errors
