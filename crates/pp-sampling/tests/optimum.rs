@@ -16,11 +16,8 @@ fn optimum(world: &World2, start: [f64; 2], goal: [f64; 2]) -> f64 {
     let mut dist = vec![f64::INFINITY; n];
     let mut done = vec![false; n];
     dist[s] = 0.0;
-    loop {
-        let Some(u) = (0..n).filter(|&i| !done[i] && dist[i].is_finite()).min_by(|&a, &b| dist[a].total_cmp(&dist[b]))
-        else {
-            break;
-        };
+    while let Some(u) = (0..n).filter(|&i| !done[i] && dist[i].is_finite()).min_by(|&a, &b| dist[a].total_cmp(&dist[b]))
+    {
         done[u] = true;
         for &(v, w) in g.neighbors(u) {
             dist[v] = dist[v].min(dist[u] + w);
