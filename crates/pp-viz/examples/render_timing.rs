@@ -77,7 +77,11 @@ fn main() -> Result<()> {
         path,
         ..Overlay::default()
     };
-    let half = Overlay { explored: overlay.explored[..overlay.explored.len() / 2].to_vec(), ..overlay.clone() };
+    let half = Overlay {
+        title: "first half".into(),
+        explored: overlay.explored[..overlay.explored.len() / 2].to_vec(),
+        ..overlay.clone()
+    };
 
     let t = Instant::now();
     let svg = render_svg(&scene.clone().into(), &overlay, &SvgOptions::default())?;
@@ -85,14 +89,7 @@ fn main() -> Result<()> {
     save_bytes(&out.join("flood.svg"), svg.as_bytes())?;
 
     let t = Instant::now();
-    let frames = exploration_frames(&scene, &overlay, None, &GifOptions::default())?;
-    println!("frames: {:.1} ms", t.elapsed().as_secs_f64() * 1e3);
-    let t = Instant::now();
-    let gif = encode_gif(&scene.clone().into(), &frames, &GifOptions::default())?;
-    println!("encode: {:.1} ms", t.elapsed().as_secs_f64() * 1e3);
-    let t = Instant::now();
-    let gif2 = exploration_gif(&scene, &overlay, &GifOptions::default())?;
-    assert_eq!(gif, gif2);
+    let gif = exploration_gif(&scene, &overlay, &GifOptions::default())?;
     println!("gif: {:.1} ms, {} bytes", t.elapsed().as_secs_f64() * 1e3, gif.len());
     save_bytes(&out.join("flood.gif"), &gif)?;
 

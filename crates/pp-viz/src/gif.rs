@@ -75,6 +75,9 @@ const INKS: [Ink; 13] = [
 
 /// Palette index used for "unchanged" pixels in delta frames.
 const TRANSPARENT: u8 = 15;
+/// Palette indices for anti-aliased title text (light and dark grey); text cores use `Ink::Wall`.
+const TEXT_LIGHT: u8 = 13;
+const TEXT_DARK: u8 = 14;
 
 impl Ink {
     /// The colour as `(r, g, b)`.
@@ -109,6 +112,8 @@ fn palette() -> Vec<u8> {
         let i = ink as usize * 3;
         p[i..i + 3].copy_from_slice(&[r, g, b]);
     }
+    p[usize::from(TEXT_LIGHT) * 3..usize::from(TEXT_LIGHT) * 3 + 3].copy_from_slice(&[180, 180, 180]);
+    p[usize::from(TEXT_DARK) * 3..usize::from(TEXT_DARK) * 3 + 3].copy_from_slice(&[100, 100, 100]);
     p
 }
 
@@ -183,7 +188,7 @@ pub struct Frame {
 }
 
 /// Options for the GIF builders and encoders. Defaults: 750 px, 60 frames, 4 cs per frame,
-/// 300 cs on the final frame, walls shown.
+/// 300 cs on the final frame, walls shown, no titles.
 ///
 /// # Examples
 /// ```
@@ -192,9 +197,9 @@ pub struct Frame {
 /// ```
 #[derive(Debug, Clone, PartialEq)]
 pub struct GifOptions {
-    /// Upper bound on the longer side of the whole image in pixels. Grid cells are scaled by the
-    /// largest whole factor that fits (at least 1, so a map wider than this gives 1 px per cell).
-    /// Default 750.
+    /// Upper bound on the longer side of the panels in pixels (a title band adds `title_px`
+    /// to the height). Grid cells are scaled by the largest whole factor that fits (at least 1,
+    /// so a map wider than this gives 1 px per cell). Default 750.
     pub max_side_px: u32,
     /// Most frames a builder emits before the final one (at least 1). Default 60.
     pub frames: u32,
@@ -207,11 +212,26 @@ pub struct GifOptions {
     pub hide_walls: bool,
     /// Width in pixels of the gap between side-by-side panels. Default 4.
     pub gap_px: u32,
+    /// Panel titles (one per panel, left to right), drawn in a band of `title_px` above the
+    /// panels (DejaVu Sans, clipped to the panel width). Empty (default): the exploration
+    /// helpers use the overlays' titles, if any; no band when every title is empty.
+    pub titles: Vec<String>,
+    /// Height in pixels of the title band (text about 70% of it). Default 18.
+    pub title_px: u32,
 }
 
 impl Default for GifOptions {
     fn default() -> Self {
-        Self { max_side_px: 750, frames: 60, delay_cs: 4, final_delay_cs: 300, hide_walls: false, gap_px: 4 }
+        Self {
+            max_side_px: 750,
+            frames: 60,
+            delay_cs: 4,
+            final_delay_cs: 300,
+            hide_walls: false,
+            gap_px: 4,
+            titles: Vec::new(),
+            title_px: 18,
+        }
     }
 }
 
@@ -480,7 +500,8 @@ pub fn trajectory_frames(
 /// ```
 pub fn exploration_gif(scene: &GridScene, overlay: &Overlay, opts: &GifOptions) -> Result<Vec<u8>> {
     let frames = exploration_frames(scene, overlay, None, opts)?;
-    encode_gif(&Scene::Grid(scene.clone()), &frames, opts)
+    let opts = with_titles(opts, [overlay]);
+    encode_gif(&Scene::Grid(scene.clone()), &frames, &opts)
 }
 
 /// Side-by-side exploration animation: the runs are laid left to right in one GIF and advance
@@ -512,7 +533,8 @@ pub fn exploration_gif_side_by_side(runs: &[(&GridScene, &Overlay)], opts: &GifO
         scenes.push(Scene::Grid((*scene).clone()));
     }
     let panels: Vec<(&Scene, &[Frame])> = scenes.iter().zip(&all_frames).map(|(s, f)| (s, f.as_slice())).collect();
-    encode_gif_side_by_side(&panels, opts)
+    let opts = with_titles(opts, runs.iter().map(|(_, o)| *o));
+    encode_gif_side_by_side(&panels, &opts)
 }
 
 /// Encodes frames over one scene into GIF bytes (infinite loop, indexed palette).
@@ -577,9 +599,13 @@ pub fn encode_gif_side_by_side(panels: &[(&Scene, &[Frame])], opts: &GifOptions)
         height: layout.height,
         px: vec![Ink::Separator as u8; layout.width * layout.height],
     };
-    // Base picture of every panel, kept for frames that reset.
-    for (panel, (scene, _)) in layout.panels.iter().zip(panels) {
+    // Base picture of every panel (and its title), kept for frames that reset.
+    for (i, (panel, (scene, _))) in layout.panels.iter().zip(panels).enumerate() {
         draw_base(&mut canvas, panel, scene, opts.hide_walls);
+        if panel.top > 0 {
+            let title = opts.titles.get(i).map_or("", String::as_str);
+            draw_title(&mut canvas, panel, title)?;
+        }
     }
     let base = canvas.px.clone();
     let n_frames = panels.iter().map(|(_, f)| f.len()).max().unwrap_or(0);
@@ -625,6 +651,15 @@ pub fn encode_gif_side_by_side(panels: &[(&Scene, &[Frame])], opts: &GifOptions)
     }
     encoder.into_inner().map_err(gif_err)?;
     Ok(bytes)
+}
+
+/// `opts` with the overlays' titles when the caller gave none.
+fn with_titles<'a>(opts: &GifOptions, overlays: impl IntoIterator<Item = &'a Overlay>) -> GifOptions {
+    let mut opts = opts.clone();
+    if opts.titles.is_empty() {
+        opts.titles = overlays.into_iter().map(|o| o.title.clone()).collect();
+    }
+    opts
 }
 
 fn gif_err(e: ::gif::EncodingError) -> VizError {
@@ -678,6 +713,7 @@ fn delta_frame(prev: &[u8], canvas: &Canvas, delay: u16) -> ::gif::Frame<'static
 }
 
 /// Pixels per cell for grids laid side by side with gaps.
+/// (The title band, if any, comes on top of `max_side_px`.)
 fn grid_cell_px(sizes: &[(u32, u32)], opts: &GifOptions) -> u32 {
     let total_w: u64 = sizes.iter().map(|s| u64::from(s.0)).sum();
     let max_h: u64 = sizes.iter().map(|s| u64::from(s.1)).max().unwrap_or(1);
@@ -694,6 +730,7 @@ fn scene_scale(scene: &Scene, opts: &GifOptions) -> f64 {
 /// Where a scene's picture sits on the canvas and how world coordinates map to pixels.
 struct Panel {
     left: usize,
+    top: usize,
     width: usize,
     height: usize,
     mapping: Mapping,
@@ -747,6 +784,7 @@ impl Layout {
         let total_w: f64 = world.iter().map(|w| w.0).sum();
         let max_h = world.iter().map(|w| w.1).fold(0.0, f64::max);
         let avail = (f64::from(opts.max_side_px) - gaps).max(1.0);
+        let top = if opts.titles.iter().any(|t| !t.is_empty()) { opts.title_px } else { 0 };
         let k = (avail / total_w).min(f64::from(opts.max_side_px) / max_h);
         let all_grid = scenes.clone().all(|s| matches!(s, Scene::Grid(_)));
         let cell_px = if all_grid {
@@ -757,16 +795,19 @@ impl Layout {
         };
         let mut panels = Vec::with_capacity(n);
         let mut left = 0usize;
+        let top = top as usize;
         for scene in scenes {
             let panel = match scene {
                 Scene::Grid(g) => Panel {
                     left,
+                    top,
                     width: g.width as usize * cell_px,
                     height: g.height as usize * cell_px,
                     mapping: Mapping::Grid { cell_px, cells_w: g.width as usize },
                 },
                 Scene::Continuous(c) => Panel {
                     left,
+                    top,
                     width: (((c.max.0 - c.min.0) * k).round() as usize).max(1),
                     height: (((c.max.1 - c.min.1) * k).round() as usize).max(1),
                     mapping: Mapping::Continuous { k, min: c.min, max: c.max, y_up: c.y_up },
@@ -776,7 +817,7 @@ impl Layout {
             panels.push(panel);
         }
         let width = left.saturating_sub(opts.gap_px as usize).max(1);
-        let height = panels.iter().map(|p| p.height).max().unwrap_or(1).max(1);
+        let height = top + panels.iter().map(|p| p.height).max().unwrap_or(1).max(1);
         if width as u64 > GIF_LIMIT || height as u64 > GIF_LIMIT {
             return Err(VizError::ImageTooLarge { width: width as u64, height: height as u64, limit: GIF_LIMIT });
         }
@@ -793,7 +834,7 @@ struct Canvas {
 impl Canvas {
     fn restore(&mut self, base: &[u8], panel: &Panel) {
         for y in 0..panel.height {
-            let i = y * self.width + panel.left;
+            let i = (y + panel.top) * self.width + panel.left;
             self.px[i..i + panel.width].copy_from_slice(&base[i..i + panel.width]);
         }
     }
@@ -805,14 +846,14 @@ impl Canvas {
         let y0 = y0.clamp(0, panel.height as i64) as usize;
         let y1 = y1.clamp(0, panel.height as i64) as usize;
         for y in y0..y1 {
-            let i = y * self.width + panel.left;
+            let i = (y + panel.top) * self.width + panel.left;
             self.px[i + x0..i + x1].fill(ink);
         }
     }
 
     fn dot(&mut self, panel: &Panel, x: i64, y: i64, ink: u8) {
         if x >= 0 && y >= 0 && (x as usize) < panel.width && (y as usize) < panel.height {
-            self.px[y as usize * self.width + panel.left + x as usize] = ink;
+            self.px[(y as usize + panel.top) * self.width + panel.left + x as usize] = ink;
         }
     }
 }
@@ -853,7 +894,7 @@ fn draw_op(canvas: &mut Canvas, panel: &Panel, scene: &Scene, op: &DrawOp) -> Re
             for &cell in cells {
                 let (x, y) = (cell as usize % cells_w * s, cell as usize / cells_w * s);
                 for row in y..y + s {
-                    let i = row * canvas.width + panel.left + x;
+                    let i = (row + panel.top) * canvas.width + panel.left + x;
                     canvas.px[i..i + s].fill(*ink as u8);
                 }
             }
@@ -998,4 +1039,53 @@ fn draw_line(canvas: &mut Canvas, panel: &Panel, a: Point, b: Point, width: u32,
             y += sy;
         }
     }
+}
+
+/// Draws `text` in the band above `panel` (white background, dark anti-aliased glyphs),
+/// clipped to the panel's width.
+fn draw_title(canvas: &mut Canvas, panel: &Panel, text: &str) -> Result<()> {
+    use ab_glyph::{Font, FontRef, ScaleFont, point};
+    let band = panel.top;
+    for y in 0..band {
+        let i = y * canvas.width + panel.left;
+        canvas.px[i..i + panel.width].fill(Ink::Free as u8);
+    }
+    if text.is_empty() {
+        return Ok(());
+    }
+    let font = FontRef::try_from_slice(dejavu::sans::regular())
+        .map_err(|_| VizError::Gif("embedded DejaVu Sans font rejected".into()))?;
+    let scaled = font.as_scaled(band as f32 * 0.7);
+    let baseline = (band as f32 + scaled.ascent() + scaled.descent()) / 2.0;
+    let mut x = 3.0f32;
+    let mut previous = None;
+    for c in text.chars() {
+        let id = scaled.glyph_id(c);
+        if let Some(prev) = previous {
+            x += scaled.kern(prev, id);
+        }
+        let glyph = id.with_scale_and_position(scaled.scale(), point(x, baseline));
+        x += scaled.h_advance(id);
+        previous = Some(id);
+        let Some(outline) = font.outline_glyph(glyph) else { continue };
+        let bounds = outline.px_bounds();
+        outline.draw(|gx, gy, coverage| {
+            let px = bounds.min.x as i64 + i64::from(gx);
+            let py = bounds.min.y as i64 + i64::from(gy);
+            if px < 0 || py < 0 || px as usize >= panel.width || py as usize >= band {
+                return;
+            }
+            let ink = match coverage {
+                c if c > 0.7 => Ink::Wall as u8,
+                c if c > 0.4 => TEXT_DARK,
+                c if c > 0.15 => TEXT_LIGHT,
+                _ => return,
+            };
+            canvas.px[py as usize * canvas.width + panel.left + px as usize] = ink;
+        });
+        if x as usize > panel.width {
+            break;
+        }
+    }
+    Ok(())
 }

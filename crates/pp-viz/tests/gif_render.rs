@@ -247,3 +247,32 @@ fn bad_input_is_an_error_not_a_panic() {
     }];
     assert!(encode_gif(&continuous, &far, &GifOptions::default()).is_ok());
 }
+
+#[test]
+fn titles_get_a_band_above_each_panel() {
+    let scene = GridScene::from_ascii(&format!("{}\n", ".".repeat(20)).repeat(10)).unwrap();
+    let astar = Overlay { title: "A*".into(), explored: vec![0, 1, 2], ..Overlay::default() };
+    let dijkstra = Overlay { title: "Dijkstra".into(), explored: (0..50).collect(), ..Overlay::default() };
+    let opts = GifOptions { max_side_px: 204, gap_px: 4, ..GifOptions::default() };
+    let bytes = exploration_gif_side_by_side(&[(&scene, &astar), (&scene, &dijkstra)], &opts).unwrap();
+    let (w, h, frames, _) = composite_frames(&bytes);
+    // Two 20-cell panels at 5 px per cell, a 4 px gap, an 18 px title band.
+    assert_eq!((w, h), (204, 18 + 50));
+    let band_dark = |left: usize, width: usize| {
+        (0..18)
+            .flat_map(|y| (left..left + width).map(move |x| (x, y)))
+            .filter(|&(x, y)| frames[0][y * 204 + x] == rgb(Ink::Wall.rgb()))
+            .count()
+    };
+    let (left_text, right_text) = (band_dark(0, 100), band_dark(104, 100));
+    assert!(left_text > 5 && right_text > left_text, "{left_text} {right_text}");
+    // The map starts below the band: cell 0 of the right panel is explored at frame 0.
+    assert_ne!(frames[0][(18 + 2) * 204 + 104 + 2], rgb(Ink::Free.rgb()));
+    // Explicit titles win over the overlays' titles; no titles at all means no band.
+    let untitled = Overlay { title: String::new(), ..astar.clone() };
+    let one = exploration_gif(&scene, &untitled, &opts).unwrap();
+    assert_eq!(::gif::DecodeOptions::new().read_info(&one[..]).unwrap().height(), 100);
+    let titled = GifOptions { titles: vec!["x".into()], ..opts.clone() };
+    let one = exploration_gif(&scene, &untitled, &titled).unwrap();
+    assert_eq!(::gif::DecodeOptions::new().read_info(&one[..]).unwrap().height(), 100 + 18);
+}
