@@ -16,6 +16,8 @@ use std::str::FromStr;
 /// assert!("a-star".parse::<Algorithm>().is_err());
 /// assert!(Algorithm::Dijkstra.is_optimal() && !Algorithm::Greedy.is_optimal());
 /// assert_eq!(Algorithm::ALL.len(), 7);
+/// assert_eq!("jps-block".parse::<Algorithm>(), Ok(Algorithm::JpsBlock));
+/// assert!(Algorithm::Jps.is_optimal() && Algorithm::ThetaStar.needs_unit_grid2());
 /// ```
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, PartialOrd, Ord)]
 #[non_exhaustive]
@@ -34,10 +36,22 @@ pub enum Algorithm {
     BidirectionalAstar,
     /// Greedy best-first search ([`crate::greedy`]): fast, not optimal.
     Greedy,
+    /// Jump Point Search ([`crate::jps`]): cheapest path, expands jump points only. 2D
+    /// unit-cost grids, 8-connected without corner cutting (see [`Algorithm::UNIT_GRID2`]).
+    Jps,
+    /// Block-based JPS ([`crate::jps_block`]): JPS with 64-cell bit-parallel scans.
+    JpsBlock,
+    /// JPS+ ([`crate::jps_plus`]): JPS over precomputed jump distances.
+    JpsPlus,
+    /// Theta* ([`crate::theta_star`]): any-angle, at most the grid-optimal length.
+    ThetaStar,
+    /// Lazy Theta* ([`crate::lazy_theta_star`]): any-angle, fewer line-of-sight checks.
+    LazyThetaStar,
 }
 
 impl Algorithm {
-    /// Every algorithm, in declaration order.
+    /// The algorithms that run on every graph and movement model of [`crate::search_grid2`]
+    /// and [`crate::search_grid3`], in declaration order (see also [`Algorithm::UNIT_GRID2`]).
     pub const ALL: [Algorithm; 7] = [
         Algorithm::Bfs,
         Algorithm::Dfs,
@@ -47,6 +61,32 @@ impl Algorithm {
         Algorithm::BidirectionalAstar,
         Algorithm::Greedy,
     ];
+
+    /// The planners for 2D grids without per-cell costs under [`Movement2::EIGHT`] (8-connected,
+    /// no corner cutting) and one goal: JPS, block JPS, JPS+, Theta*, Lazy Theta*.
+    /// [`crate::search_grid2`] refuses other inputs for them with a typed error and
+    /// [`crate::search_grid3`] refuses them.
+    ///
+    /// ```
+    /// use pp_graph_search::Algorithm;
+    /// let names: Vec<_> = Algorithm::UNIT_GRID2.iter().map(|a| a.name()).collect();
+    /// assert_eq!(names, ["jps", "jps-block", "jps-plus", "theta-star", "lazy-theta-star"]);
+    /// ```
+    pub const UNIT_GRID2: [Algorithm; 5] =
+        [Algorithm::Jps, Algorithm::JpsBlock, Algorithm::JpsPlus, Algorithm::ThetaStar, Algorithm::LazyThetaStar];
+
+    /// Whether the algorithm is one of [`Algorithm::UNIT_GRID2`].
+    ///
+    /// ```
+    /// assert!(!pp_graph_search::Algorithm::Astar.needs_unit_grid2());
+    /// ```
+    #[must_use]
+    pub const fn needs_unit_grid2(self) -> bool {
+        matches!(
+            self,
+            Algorithm::Jps | Algorithm::JpsBlock | Algorithm::JpsPlus | Algorithm::ThetaStar | Algorithm::LazyThetaStar
+        )
+    }
 
     /// The kebab-case name used on the command line.
     ///
@@ -63,6 +103,11 @@ impl Algorithm {
             Algorithm::WeightedAstar => "weighted-astar",
             Algorithm::BidirectionalAstar => "bidirectional-astar",
             Algorithm::Greedy => "greedy",
+            Algorithm::Jps => "jps",
+            Algorithm::JpsBlock => "jps-block",
+            Algorithm::JpsPlus => "jps-plus",
+            Algorithm::ThetaStar => "theta-star",
+            Algorithm::LazyThetaStar => "lazy-theta-star",
         }
     }
 
@@ -76,7 +121,15 @@ impl Algorithm {
     /// ```
     #[must_use]
     pub const fn is_optimal(self) -> bool {
-        matches!(self, Algorithm::Dijkstra | Algorithm::Astar | Algorithm::BidirectionalAstar)
+        matches!(
+            self,
+            Algorithm::Dijkstra
+                | Algorithm::Astar
+                | Algorithm::BidirectionalAstar
+                | Algorithm::Jps
+                | Algorithm::JpsBlock
+                | Algorithm::JpsPlus
+        )
     }
 
     /// Whether the algorithm uses [`GridSearchParams::heuristic`](crate::GridSearchParams).
@@ -100,10 +153,11 @@ impl FromStr for Algorithm {
     type Err = SearchError;
 
     fn from_str(s: &str) -> Result<Self, Self::Err> {
-        Algorithm::ALL.iter().copied().find(|a| a.name() == s).ok_or_else(|| SearchError::UnknownName {
+        let known = || Algorithm::ALL.into_iter().chain(Algorithm::UNIT_GRID2);
+        known().find(|a| a.name() == s).ok_or_else(|| SearchError::UnknownName {
             what: "algorithm",
             name: s.to_string(),
-            expected: Algorithm::ALL.map(Algorithm::name).join(", "),
+            expected: known().map(Algorithm::name).collect::<Vec<_>>().join(", "),
         })
     }
 }

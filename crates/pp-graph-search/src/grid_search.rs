@@ -42,7 +42,10 @@ impl Default for GridSearchParams {
 ///
 /// # Errors
 /// [`SearchError::Grid`] (start or goal out of bounds or blocked), [`SearchError::NoGoal`],
-/// [`SearchError::BadParameter`] (weight).
+/// [`SearchError::BadParameter`] (weight). For the [`Algorithm::UNIT_GRID2`] planners also
+/// [`SearchError::UnknownName`] (a movement other than [`Movement2::EIGHT`]) and
+/// [`SearchError::BadParameter`] (a cost layer, or more than one goal); their preprocessed
+/// maps (block JPS, JPS+) are cached per thread for the last grid seen.
 ///
 /// # Examples
 /// ```
@@ -87,6 +90,10 @@ pub fn search_grid2<T: Trace>(
             }
         }
     }
+    if algorithm.needs_unit_grid2() {
+        state.goal_scratch = goal_nodes;
+        return crate::jps::search_unit_grid2(grid, movement, start, goals, algorithm, state, trace);
+    }
     let kind = params.heuristic.resolve2(movement);
     let result = run(&graph, start, start_node, goals, &goal_nodes, algorithm, kind, params.weight, state, trace);
     state.goal_scratch = goal_nodes;
@@ -98,7 +105,8 @@ pub fn search_grid2<T: Trace>(
 /// As [`search_grid2`]; path nodes are voxel indices (see [`GridGraph3::path_cells`]).
 ///
 /// # Errors
-/// [`SearchError::Grid`], [`SearchError::NoGoal`], [`SearchError::BadParameter`].
+/// [`SearchError::Grid`], [`SearchError::NoGoal`], [`SearchError::BadParameter`];
+/// [`SearchError::UnknownName`] for the 2D-only [`Algorithm::UNIT_GRID2`] planners.
 ///
 /// # Examples
 /// ```
@@ -120,6 +128,13 @@ pub fn search_grid3<T: Trace>(
     state: &mut SearchState,
     trace: &mut T,
 ) -> Result<(Option<Path>, SearchStats), SearchError> {
+    if algorithm.needs_unit_grid2() {
+        return Err(SearchError::UnknownName {
+            what: "algorithm for 3D grids",
+            name: algorithm.name().to_string(),
+            expected: Algorithm::ALL.map(Algorithm::name).join(", "),
+        });
+    }
     let graph = GridGraph3::new(grid, movement);
     let start_node = graph.free_node("start", start)?;
     let mut goal_nodes = std::mem::take(&mut state.goal_scratch);
@@ -211,6 +226,12 @@ impl<G: GridCoords + ReverseGraph> Query<'_, G> {
                 crate::bidirectional_astar(g, s, self.goal_nodes, &h, &back, state, trace)
             }
             Algorithm::Greedy => crate::greedy(g, s, goal, &h, state, trace),
+            // Dispatched by `search_grid2` before `run` and refused by `search_grid3`.
+            Algorithm::Jps
+            | Algorithm::JpsBlock
+            | Algorithm::JpsPlus
+            | Algorithm::ThetaStar
+            | Algorithm::LazyThetaStar => (None, SearchStats::default()),
         }
     }
 }

@@ -24,9 +24,11 @@
 //! octile length, so the octile heuristic stays consistent and closed nodes are never
 //! reopened; the returned path is expanded back into every cell it crosses.
 
-use crate::{Path, SearchError, SearchState, SearchStats, Trace};
-use pp_grid::{Cell2, Grid2};
+use crate::{Algorithm, JpsBlockMap, JpsPlusMap, Path, SearchError, SearchState, SearchStats, Trace};
+use pp_grid::{Cell2, Grid2, Movement2};
+use std::cell::RefCell;
 use std::f64::consts::SQRT_2;
+use std::rc::Rc;
 
 /// The eight directions `(dx, dy)`, orthogonal first: bit `i` of a direction mask is
 /// `DIRS[i]`.
@@ -321,4 +323,72 @@ pub fn jps<T: Trace>(
     let goal = grid.check_free("goal", i64::from(goal.x), i64::from(goal.y))?;
     let jumper = CellJumper { grid, occ: Occupancy::new(grid) };
     Ok(search(&jumper, start, goal, state, trace))
+}
+
+thread_local! {
+    static BLOCK_MAP: RefCell<Option<Rc<JpsBlockMap>>> = const { RefCell::new(None) };
+    static PLUS_MAP: RefCell<Option<Rc<JpsPlusMap>>> = const { RefCell::new(None) };
+}
+
+/// The map cached in `slot` when it was built from a grid equal to `grid` (an O(cells / 64)
+/// comparison), otherwise a new one, which replaces it.
+fn cached<M>(
+    slot: &'static std::thread::LocalKey<RefCell<Option<Rc<M>>>>,
+    grid: &Grid2,
+    grid_of: fn(&M) -> &Grid2,
+    build: fn(&Grid2) -> Result<M, SearchError>,
+) -> Result<Rc<M>, SearchError> {
+    slot.with(|cell| {
+        if let Some(m) = cell.borrow().as_ref().filter(|m| grid_of(m) == grid) {
+            return Ok(Rc::clone(m));
+        }
+        let m = Rc::new(build(grid)?);
+        *cell.borrow_mut() = Some(Rc::clone(&m));
+        Ok(m)
+    })
+}
+
+/// The [`Algorithm::UNIT_GRID2`] planners behind [`crate::search_grid2`]: checks the movement
+/// model and the single goal, then runs the planner (block JPS and JPS+ on a per-thread
+/// cached map of the last grid seen).
+pub(crate) fn search_unit_grid2<T: Trace>(
+    grid: &Grid2,
+    movement: Movement2,
+    start: Cell2,
+    goals: &[Cell2],
+    algorithm: Algorithm,
+    state: &mut SearchState,
+    trace: &mut T,
+) -> Result<(Option<Path>, SearchStats), SearchError> {
+    if movement != Movement2::EIGHT {
+        return Err(SearchError::UnknownName {
+            what: "movement model",
+            name: format!("{movement:?}"),
+            expected: format!("Movement2::EIGHT (8-connected, no corner cutting) for {algorithm}"),
+        });
+    }
+    let goal = match goals {
+        [] => return Err(SearchError::NoGoal),
+        [goal] => *goal,
+        _ => {
+            return Err(SearchError::BadParameter {
+                name: "number of goals",
+                value: goals.len() as f64,
+                expected: "exactly one goal for jps, jps-block, jps-plus, theta-star and lazy-theta-star",
+            });
+        }
+    };
+    match algorithm {
+        Algorithm::JpsBlock => {
+            let map = cached(&BLOCK_MAP, grid, JpsBlockMap::grid, JpsBlockMap::new)?;
+            crate::jps_block(&map, start, goal, state, trace)
+        }
+        Algorithm::JpsPlus => {
+            let map = cached(&PLUS_MAP, grid, JpsPlusMap::grid, JpsPlusMap::new)?;
+            crate::jps_plus(&map, start, goal, state, trace)
+        }
+        Algorithm::ThetaStar => crate::theta_star(grid, start, goal, state, trace),
+        Algorithm::LazyThetaStar => crate::lazy_theta_star(grid, start, goal, state, trace),
+        _ => jps(grid, start, goal, state, trace),
+    }
 }

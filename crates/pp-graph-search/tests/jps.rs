@@ -188,3 +188,55 @@ fn movingai_sample_matches_published_lengths() {
     }
     assert!(checked > 100, "only {checked} rows checked");
 }
+
+/// The command-line entry point runs the same planners: same costs as the direct calls on
+/// random grids (also for a second grid, which replaces the cached preprocessed maps), and
+/// typed errors for inputs they do not support.
+#[test]
+fn search_grid2_runs_the_unit_grid_planners_by_name() {
+    use pp_graph_search::{Algorithm, GridSearchParams, search_grid2, search_grid3};
+    let mut runner = proptest::test_runner::TestRunner::deterministic();
+    let mut state = SearchState::new();
+    let params = GridSearchParams::default();
+    for _ in 0..30 {
+        let (grid, s, t) = proptest::strategy::ValueTree::current(&grid_and_query().new_tree(&mut runner).unwrap());
+        let oracle = dijkstra_cost(&grid, s, t);
+        for algorithm in Algorithm::UNIT_GRID2 {
+            assert_eq!(algorithm.name().parse::<Algorithm>(), Ok(algorithm));
+            let (path, _) =
+                search_grid2(&grid, Movement2::EIGHT, s, &[t], algorithm, &params, &mut state, &mut NoTrace).unwrap();
+            let cost = path.map(|p| p.cost);
+            assert_eq!(cost.is_some(), oracle.is_some(), "{algorithm}");
+            if let (Some(c), Some(o)) = (cost, oracle) {
+                if algorithm.is_optimal() {
+                    assert!((c - o).abs() <= 1e-9 * o.max(1.0), "{algorithm}: {c} vs {o}");
+                } else {
+                    assert!(c <= o + 1e-9 || algorithm == Algorithm::LazyThetaStar, "{algorithm}: {c} vs {o}");
+                }
+            }
+        }
+    }
+    let grid = Grid2::new(4, 4).unwrap();
+    let (a, b) = (Cell2::new(0, 0), Cell2::new(3, 3));
+    let run = |algorithm, movement, goals: &[Cell2], state: &mut SearchState| {
+        search_grid2(&grid, movement, a, goals, algorithm, &params, state, &mut NoTrace)
+    };
+    for algorithm in Algorithm::UNIT_GRID2 {
+        assert!(matches!(run(algorithm, Movement2::FOUR, &[b], &mut state), Err(SearchError::UnknownName { .. })));
+        assert!(matches!(run(algorithm, Movement2::EIGHT, &[a, b], &mut state), Err(SearchError::BadParameter { .. })));
+        assert!(matches!(run(algorithm, Movement2::EIGHT, &[], &mut state), Err(SearchError::NoGoal)));
+        let voxels = pp_grid::Grid3::new(2, 2, 2).unwrap();
+        let (c0, c1) = (pp_grid::Cell3::new(0, 0, 0), pp_grid::Cell3::new(1, 1, 1));
+        let r = search_grid3(
+            &voxels,
+            pp_grid::Movement3::TWENTY_SIX,
+            c0,
+            &[c1],
+            algorithm,
+            &params,
+            &mut state,
+            &mut NoTrace,
+        );
+        assert!(matches!(r, Err(SearchError::UnknownName { .. })), "{algorithm}");
+    }
+}
