@@ -74,6 +74,18 @@ pub enum GeometryError {
         /// The offending value.
         value: f64,
     },
+    /// A query's start or goal is not a valid robot position (outside the bounds, in collision, or NaN).
+    #[error("{what} {point:?} is not a valid position for a robot of radius {radius}: {reason}")]
+    InvalidEndpoint {
+        /// "start" or "goal".
+        what: &'static str,
+        /// The point as given.
+        point: Vec<f64>,
+        /// The robot radius used.
+        radius: f64,
+        /// "outside the bounds", "collides with obstacle N" or "not finite".
+        reason: String,
+    },
     /// A file could not be read.
     #[error("{path}: {message}")]
     Io {

@@ -69,9 +69,10 @@ impl Default for VisibilityConfig {
 /// # Examples
 /// ```
 /// use pp_geometry::{VisibilityConfig, VisibilityGraph, World2};
-/// let world = World2::builder([0.0, 0.0, 10.0, 10.0]).rect([4.0, 0.0], [6.0, 8.0]).build().unwrap();
+/// // A wall from below the bounds up to y = 8.
+/// let world = World2::builder([0.0, 0.0, 10.0, 10.0]).rect([4.0, -1.0], [6.0, 8.0]).build().unwrap();
 /// let mut g = VisibilityGraph::from_world(&world, 0.0, &VisibilityConfig::default()).unwrap();
-/// assert_eq!(g.n_nodes(), 4); // the wall's corners (the bottom two lie on the bounds)
+/// assert_eq!(g.n_nodes(), 2); // the wall's top corners (the bottom ones lie outside the bounds)
 /// let s = g.insert_point([1.0, 1.0]);
 /// let t = g.insert_point([9.0, 1.0]);
 /// assert!(!g.neighbors(s).iter().any(|&(j, _)| j == t)); // the wall blocks the straight line

@@ -74,3 +74,4 @@ pub mod theta_star;
 pub use lazy_theta_star::lazy_theta_star;
 pub use smoothing::smooth_path;
 pub use theta_star::theta_star;
+pub mod visibility_graph;

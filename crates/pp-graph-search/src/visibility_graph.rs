@@ -1,0 +1,144 @@
+//! Shortest any-angle paths on pp-geometry's [`VisibilityGraph`]: the [`Graph`] impl and a
+//! planner function for a disc robot in a [`World2`].
+//!
+//! The visibility graph (Lozano-Pérez & Wesley 1979) holds every shortest path among polygonal
+//! obstacles, so A* on it with the straight-line heuristic returns the exact Euclidean optimum
+//! among the (grown) obstacles; see `pp_geometry::visibility` for how obstacles are grown for
+//! the robot radius and what the segment test allows.
+
+use pp_geometry::{GeometryError, VisibilityConfig, VisibilityGraph, World2};
+
+use crate::{Graph, NoTrace, ReverseGraph, SearchState, SearchStats, astar};
+
+impl Graph for VisibilityGraph {
+    #[inline]
+    fn n_nodes(&self) -> usize {
+        VisibilityGraph::n_nodes(self)
+    }
+
+    #[inline]
+    fn for_each_successor(&self, node: usize, mut f: impl FnMut(usize, f64)) {
+        for &(v, c) in self.neighbors(node) {
+            f(v, c);
+        }
+    }
+}
+
+/// Edges are undirected, so predecessors are the neighbours.
+impl ReverseGraph for VisibilityGraph {
+    #[inline]
+    fn for_each_predecessor(&self, node: usize, f: impl FnMut(usize, f64)) {
+        self.for_each_successor(node, f);
+    }
+}
+
+/// A path through the plane.
+#[derive(Debug, Clone, PartialEq)]
+pub struct VisibilityPath {
+    /// Waypoints, start first, goal last.
+    pub points: Vec<[f64; 2]>,
+    /// Euclidean length.
+    pub cost: f64,
+}
+
+/// Counters of one [`visibility_graph_path`] call.
+#[derive(Debug, Clone, Copy, Default, PartialEq)]
+pub struct VisibilityStats {
+    /// Nodes of the graph including start and goal.
+    pub graph_nodes: usize,
+    /// Undirected edges of the graph including those of start and goal.
+    pub graph_edges: usize,
+    /// The A* counters.
+    pub search: SearchStats,
+}
+
+/// Shortest path from `start` to `goal` on a prepared graph: clears earlier inserted points,
+/// inserts `start` and `goal`, runs A* with the straight-line heuristic (consistent, so the
+/// result is optimal on the graph). `None` when no path exists (or an end lies outside the
+/// graph's free space).
+///
+/// # Complexity
+/// `O(N · k)` to connect the two points (see `VisibilityGraph::insert_point`) plus
+/// `O((N + E) log N)` for A*.
+///
+/// # Examples
+/// ```
+/// use pp_geometry::{VisibilityConfig, VisibilityGraph, World2};
+/// use pp_graph_search::SearchState;
+/// use pp_graph_search::visibility_graph::visibility_graph_query;
+/// // A wall sticking out below the bounds, so no gap is left under it.
+/// let world = World2::builder([0.0, 0.0, 10.0, 10.0]).rect([4.0, -1.0], [6.0, 8.0]).build().unwrap();
+/// let mut g = VisibilityGraph::from_world(&world, 0.0, &VisibilityConfig::default()).unwrap();
+/// let (path, _) = visibility_graph_query(&mut g, [1.0, 1.0], [9.0, 1.0], &mut SearchState::new());
+/// let path = path.unwrap();
+/// assert_eq!(path.points, vec![[1.0, 1.0], [4.0, 8.0], [6.0, 8.0], [9.0, 1.0]]);
+/// assert!((path.cost - (2.0 * 58f64.sqrt() + 2.0)).abs() < 1e-12);
+/// ```
+pub fn visibility_graph_query(
+    graph: &mut VisibilityGraph,
+    start: [f64; 2],
+    goal: [f64; 2],
+    state: &mut SearchState,
+) -> (Option<VisibilityPath>, SearchStats) {
+    graph.clear_inserted();
+    let s = graph.insert_point(start);
+    let t = graph.insert_point(goal);
+    let g: &VisibilityGraph = graph;
+    let h = |n: usize| {
+        let p = g.node(n);
+        ((p[0] - goal[0]).powi(2) + (p[1] - goal[1]).powi(2)).sqrt()
+    };
+    let (path, stats) = astar(g, s, &t, &h, state, &mut NoTrace);
+    let path = path.map(|p| VisibilityPath { points: p.nodes.iter().map(|&i| g.node(i)).collect(), cost: p.cost });
+    (path, stats)
+}
+
+/// Visibility-graph planner for a disc robot of radius `radius` in `world`: grows the
+/// obstacles (see `VisibilityGraph::from_world` and `config`), connects start and goal and
+/// returns the shortest path on the graph. With `config.margin > 0` every segment of the
+/// returned path passes `world.segment_valid(a, b, radius)`.
+///
+/// # Errors
+/// [`GeometryError::InvalidEndpoint`] when `start` or `goal` is not a valid robot position
+/// (`world.point_valid(p, radius)` is false), and the errors of `VisibilityGraph::from_world`
+/// (negative or NaN radius, bad config). "No path" is `Ok((None, stats))`.
+///
+/// # Examples
+/// ```
+/// use pp_geometry::{VisibilityConfig, World2};
+/// use pp_graph_search::visibility_graph::visibility_graph_path;
+/// let world = World2::builder([0.0, 0.0, 10.0, 10.0]).circle([5.0, 5.0], 1.0).build().unwrap();
+/// let cfg = VisibilityConfig { margin: 1e-9, ..VisibilityConfig::default() };
+/// let (path, stats) = visibility_graph_path(&world, 0.5, [1.0, 5.0], [9.0, 5.0], &cfg).unwrap();
+/// let path = path.unwrap();
+/// // Exact optimum around the grown disc of radius 1.5: 2·√(4² − 1.5²) + 1.5·(π − 2·acos(1.5/4)) ≈ 8.5694;
+/// // the circumscribed 32-gon adds at most 0.49%.
+/// assert!(path.cost > 8.5693 && path.cost < 8.5694 / (std::f64::consts::PI / 32.0).cos());
+/// assert!(path.points.windows(2).all(|e| world.segment_valid(e[0], e[1], 0.5)));
+/// assert_eq!(stats.graph_nodes, 34); // 32 polygon vertices + start + goal
+/// ```
+pub fn visibility_graph_path(
+    world: &World2,
+    radius: f64,
+    start: [f64; 2],
+    goal: [f64; 2],
+    config: &VisibilityConfig,
+) -> Result<(Option<VisibilityPath>, VisibilityStats), GeometryError> {
+    let mut graph = VisibilityGraph::from_world(world, radius, config)?;
+    for (what, p) in [("start", start), ("goal", goal)] {
+        if !world.point_valid(p, radius) {
+            let reason = if !p.iter().all(|v| v.is_finite()) {
+                "not finite".to_string()
+            } else if !world.in_bounds(p) {
+                "outside the bounds".to_string()
+            } else {
+                let c = world.clearance(p);
+                format!("collides with obstacle {} (distance {})", c.obstacle.unwrap_or(usize::MAX), c.distance)
+            };
+            return Err(GeometryError::InvalidEndpoint { what, point: p.to_vec(), radius, reason });
+        }
+    }
+    let (path, search) = visibility_graph_query(&mut graph, start, goal, &mut SearchState::new());
+    let stats = VisibilityStats { graph_nodes: graph.n_nodes(), graph_edges: graph.n_edges(), search };
+    Ok((path, stats))
+}
