@@ -116,7 +116,8 @@ pub fn check_trajectory(scene: &Scene, run: &ReactiveRun, start: [f64; 2]) {
 /// Sampled minimum clearance to moving discs: each move of `time_step` seconds is sampled in
 /// time, robot and disc both interpolated linearly.
 pub fn sampled_moving_clearance(moving: &[MovingCircle], trajectory: &[[f64; 2]], radius: f64, time_step: f64) -> f64 {
-    let mut min = f64::INFINITY;
+    let at_start = moving.iter().map(|m| dist(trajectory[0], m.center) - m.radius - radius);
+    let mut min = at_start.fold(f64::INFINITY, f64::min);
     for (step, w) in trajectory.windows(2).enumerate() {
         for k in 0..=SAMPLES {
             let s = k as f64 / SAMPLES as f64;
