@@ -3,6 +3,14 @@
 use std::path::PathBuf;
 
 /// Everything that can go wrong while rendering. Bad input is reported, never panicked on.
+///
+/// # Examples
+/// ```
+/// use pp_viz::{GridScene, VizError};
+/// let err = GridScene::new(3, 2, vec![false; 5]).unwrap_err();
+/// assert!(matches!(err, VizError::LengthMismatch { expected: 6, actual: 5, .. }));
+/// assert_eq!(err.to_string(), "GridScene::blocked has length 5, expected 6");
+/// ```
 #[derive(Debug, thiserror::Error)]
 pub enum VizError {
     /// Reading or writing a file failed; `path` names the file.
@@ -74,6 +82,15 @@ pub enum VizError {
 }
 
 /// Shorthand for `Result<T, VizError>`.
+///
+/// # Examples
+/// ```
+/// fn side(scene: &pp_viz::GridScene) -> pp_viz::Result<u32> {
+///     scene.validate()?;
+///     Ok(scene.width.max(scene.height))
+/// }
+/// assert_eq!(side(&pp_viz::GridScene::from_ascii("...").unwrap()).unwrap(), 3);
+/// ```
 pub type Result<T> = std::result::Result<T, VizError>;
 
 /// Wraps an I/O error with the file it happened on.

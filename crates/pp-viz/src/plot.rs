@@ -241,15 +241,22 @@ fn prepare(series: &[Series], opts: &PlotOptions) -> Result<Prepared> {
     Ok(Prepared { series: out, x: pad(x_lo, x_hi, opts.x_log), y: pad(y_lo, y_hi, opts.y_log) })
 }
 
+/// A log axis. plotters labels only powers of the base inside the range, so a range of less
+/// than two decades (map sides 25..500) uses base 2 to get several labels.
+fn log_axis(range: &Range<f64>) -> LogCoord<f64> {
+    let base = if range.end / range.start < 100.0 { 2.0 } else { 10.0 };
+    range.clone().log_scale().base(base).into()
+}
+
 fn draw<DB: DrawingBackend>(root: DrawingArea<DB, Shift>, data: &Prepared, opts: &PlotOptions) -> Result<()>
 where
     DB::ErrorType: 'static,
 {
     match (opts.x_log, opts.y_log) {
         (false, false) => draw_with(root, data.x.clone(), data.y.clone(), data, opts),
-        (true, false) => draw_with(root, data.x.clone().log_scale(), data.y.clone(), data, opts),
-        (false, true) => draw_with(root, data.x.clone(), data.y.clone().log_scale(), data, opts),
-        (true, true) => draw_with(root, data.x.clone().log_scale(), data.y.clone().log_scale(), data, opts),
+        (true, false) => draw_with(root, log_axis(&data.x), data.y.clone(), data, opts),
+        (false, true) => draw_with(root, data.x.clone(), log_axis(&data.y), data, opts),
+        (true, true) => draw_with(root, log_axis(&data.x), log_axis(&data.y), data, opts),
     }
 }
 

@@ -129,6 +129,7 @@ fn large_map_is_bounded_and_loops() {
     let order: Vec<u32> = (0..side * side).filter(|&i| !scene.blocked[i as usize]).collect();
     let overlay = Overlay { explored: order, ..Overlay::default() };
     let bytes = exploration_gif(&scene, &overlay, &GifOptions::default()).unwrap();
+    assert!(bytes == exploration_gif(&scene, &overlay, &GifOptions::default()).unwrap(), "deterministic bytes");
     let dec = ::gif::DecodeOptions::new().read_info(&bytes[..]).unwrap();
     assert_eq!((dec.width(), dec.height()), (750, 750));
     assert_eq!(dec.repeat(), ::gif::Repeat::Infinite);
