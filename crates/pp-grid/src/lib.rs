@@ -55,7 +55,7 @@ pub use grid2::{Cell2, Grid2};
 pub use grid3::{Cell3, Grid3};
 pub use inflate::{CostGradient, cost_gradient, distance_transform, squared_distance_transform};
 pub use limits::GridLimits;
-pub use los::{Supercover, line_of_sight, supercover};
+pub use los::{Supercover, line_of_sight, line_of_sight_with, supercover};
 pub use movement::{Connectivity2, Connectivity3, Movement2, Movement3, SQRT_3};
 pub use movingai::{ScenRow, Terrain, TerrainMap};
 pub use ros::{Pgm, RosMapInfo, RosMapMode, RosMapYaml, RosReadOptions};

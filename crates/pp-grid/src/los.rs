@@ -20,6 +20,9 @@
 //! "Theta*: Any-Angle Path Planning on Grids" (AAAI 2007), which lets a line touch one
 //! blocked cell at a corner.
 //!
+//! [`line_of_sight_with`] applies the corner rule of a [`crate::Movement2`]: with corner
+//! cutting, a corner passage needs only one of its two side cells free.
+//!
 //! The traversal is exact integer arithmetic (an Amanatides–Woo walk comparing crossing
 //! parameters `(2k + 1)·|dy|` against `(2j + 1)·|dx|`), so corners are detected exactly.
 //!
@@ -41,7 +44,7 @@
 //! assert!(!line_of_sight(&g, Cell2::new(0, 2), Cell2::new(3, 1))); // through the corner (2, 2) of (1, 1)
 //! ```
 
-use crate::{Cell2, Grid2};
+use crate::{Cell2, Connectivity2, Grid2, Movement2};
 
 /// The cells met by the segment between two cell centres, in the order the segment first
 /// reaches them from `a` to `b`, each once: `a` first, `b` last. Where the segment passes
@@ -101,19 +104,20 @@ pub fn supercover(a: Cell2, b: Cell2) -> Supercover {
     }
 }
 
-impl Iterator for Supercover {
-    type Item = Cell2;
-
-    fn next(&mut self) -> Option<Cell2> {
+impl Supercover {
+    /// The next cell and whether it is one of the two cells the segment passes between at
+    /// a grid corner (met only at that corner point).
+    fn next_touch(&mut self) -> Option<(Cell2, bool)> {
         // Every cell lies in the bounding box of a and b, so the casts are lossless.
         let cell = |(x, y): (i64, i64)| Cell2::new(x as u32, y as u32);
         if self.queue_pos < self.queue_len {
             self.queue_pos += 1;
-            return Some(cell(self.queue[self.queue_pos - 1]));
+            // Queue slots 0 and 1 hold the corner's side cells, slot 2 the diagonal cell.
+            return Some((cell(self.queue[self.queue_pos - 1]), self.queue_pos < 3));
         }
         if !self.started {
             self.started = true;
-            return Some(cell((self.x, self.y)));
+            return Some((cell((self.x, self.y)), false));
         }
         let more_x = self.done_x < self.n_x;
         let more_y = self.done_y < self.n_y;
@@ -150,10 +154,18 @@ impl Iterator for Supercover {
                 self.done_y += 1;
                 self.queue_len = 3;
                 self.queue_pos = 1;
-                return Some(cell(self.queue[0]));
+                return Some((cell(self.queue[0]), true));
             }
         }
-        Some(cell((self.x, self.y)))
+        Some((cell((self.x, self.y)), false))
+    }
+}
+
+impl Iterator for Supercover {
+    type Item = Cell2;
+
+    fn next(&mut self) -> Option<Cell2> {
+        self.next_touch().map(|(c, _)| c)
     }
 }
 
@@ -179,6 +191,54 @@ impl std::iter::FusedIterator for Supercover {}
 pub fn line_of_sight(grid: &Grid2, a: Cell2, b: Cell2) -> bool {
     let inside = |c: Cell2| c.x < grid.width() && c.y < grid.height();
     inside(a) && inside(b) && supercover(a, b).all(|c| !grid.is_blocked(c))
+}
+
+/// Line of sight under a movement model's corner rule.
+///
+/// * `corner_cutting == false` (and [`crate::Connectivity2::Four`]): exactly
+///   [`line_of_sight`], the supercover rule.
+/// * `corner_cutting == true`: every cell whose interior the segment crosses must be free,
+///   and where it passes exactly through a grid corner, *at least one* of the two cells it
+///   passes between must be free (it may graze one blocked cell's corner, never squeeze
+///   between two), the rule of [`crate::Movement2::EIGHT_CUTTING`] extended to any angle.
+///
+/// For 8-neighbours `a`, `b` and an 8-connected `movement` this equals
+/// `!grid.is_blocked(a) && grid.can_step(a, dx, dy, movement)`.
+///
+/// ```
+/// use pp_grid::los::line_of_sight_with;
+/// use pp_grid::{Cell2, Grid2, Movement2};
+/// let g = Grid2::from_ascii("..\n#.\n").unwrap();
+/// let (a, b) = (Cell2::new(0, 0), Cell2::new(1, 1));
+/// assert!(!line_of_sight_with(&g, a, b, Movement2::EIGHT));
+/// assert!(line_of_sight_with(&g, a, b, Movement2::EIGHT_CUTTING));
+/// let squeeze = Grid2::from_ascii(".#\n#.\n").unwrap();
+/// assert!(!line_of_sight_with(&squeeze, a, b, Movement2::EIGHT_CUTTING));
+/// ```
+#[must_use]
+pub fn line_of_sight_with(grid: &Grid2, a: Cell2, b: Cell2, movement: Movement2) -> bool {
+    if !movement.corner_cutting || movement.connectivity == Connectivity2::Four {
+        return line_of_sight(grid, a, b);
+    }
+    let inside = |c: Cell2| c.x < grid.width() && c.y < grid.height();
+    if !inside(a) || !inside(b) {
+        return false;
+    }
+    let mut walk = supercover(a, b);
+    while let Some((c, beside_corner)) = walk.next_touch() {
+        if !beside_corner {
+            if grid.is_blocked(c) {
+                return false;
+            }
+            continue;
+        }
+        // Side cells come in pairs: this one and the next.
+        let Some((other, _)) = walk.next_touch() else { break };
+        if grid.is_blocked(c) && grid.is_blocked(other) {
+            return false;
+        }
+    }
+    true
 }
 
 /// The first blocked cell met going from `a` to `b` (in [`supercover`] order), or `None`
