@@ -23,15 +23,24 @@
 //! assert!(world.segment_valid([1.0, 8.0], [9.0, 8.0], 0.5));
 //! ```
 
+pub mod arm;
 mod error;
 pub mod mesh;
 mod polygon;
 mod primitives;
+pub mod shortcut;
 pub mod visibility;
 pub mod world2;
+pub mod world3;
 
+pub use arm::{DEFAULT_RESOLUTION, JointLimits, PlanarArm};
 pub use error::GeometryError;
 pub use mesh::{MeshFace, MeshScenario, NavMesh, parse_mesh_scenarios, read_mesh_scenarios};
 pub use polygon::Polygon;
+pub use shortcut::{
+    ShortcutConfig, ShortcutStats, SmoothConfig, path_length, path_valid, shortcut_greedy, shortcut_random,
+    smooth_corners,
+};
 pub use visibility::{VisibilityConfig, VisibilityGraph};
 pub use world2::{Clearance, Obstacle2, World2, World2Builder};
+pub use world3::{Clearance3, Obstacle3, World3, World3Builder};

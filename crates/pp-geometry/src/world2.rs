@@ -435,6 +435,25 @@ impl World2 {
         !self.any_obstacle(|lo, hi| segment_box_distance(a, b, lo, hi) <= r, |o| o.segment_within(a, b, r))
     }
 
+    /// Like [`World2::segment_valid`] but ignoring the bounds: whether the capsule of radius `r`
+    /// around `a`–`b` misses every obstacle. Used for arm links, which the bounds (a limit on a
+    /// disc robot's centre) do not constrain. Counts as one collision check.
+    ///
+    /// # Examples
+    /// ```
+    /// use pp_geometry::World2;
+    /// let w = World2::builder([0.0, 0.0, 1.0, 1.0]).circle([5.0, 0.0], 1.0).build().unwrap();
+    /// assert!(w.segment_obstacle_free([0.0, 3.0], [10.0, 3.0], 1.9)); // far outside the bounds
+    /// assert!(!w.segment_obstacle_free([0.0, 3.0], [10.0, 3.0], 2.0));
+    /// ```
+    pub fn segment_obstacle_free(&self, a: [f64; 2], b: [f64; 2], r: f64) -> bool {
+        self.checks.fetch_add(1, Ordering::Relaxed);
+        if !valid_radius(r) || !a.iter().chain(&b).all(|v| v.is_finite()) {
+            return false;
+        }
+        !self.any_obstacle(|lo, hi| segment_box_distance(a, b, lo, hi) <= r, |o| o.segment_within(a, b, r))
+    }
+
     /// Distance from the segment `a`–`b` to the nearest obstacle (0 if it touches one,
     /// `f64::INFINITY` without obstacles). Ignores the bounds. Brute force over obstacles;
     /// meant for reporting path clearance, not for inner loops.
