@@ -148,8 +148,7 @@ proptest! {
         let (x, y, z) = dims;
         let mut grid = Grid3::new(x, y, z).unwrap();
         let n = grid.n_cells();
-        for i in 0..n {
-            let v = seed_cells[i];
+        for (i, &v) in seed_cells.iter().enumerate().take(n) {
             if v < 3 {
                 grid.set_blocked_index(i, true);
             } else if v < 5 {

@@ -247,10 +247,14 @@ impl<G: DynamicGraph> DStar<G> {
             for &y in &nbrs {
                 let via_x = self.h[x] + self.graph.edge_cost(y, x);
                 let new = self.tag[y] == Tag::New;
-                if (new && via_x.is_finite())
-                    || (!new && self.back[y] == xb && self.h[y] != via_x)
-                    || (!new && self.back[y] != xb && via_x < self.h[y])
-                {
+                let lower = if new {
+                    via_x.is_finite()
+                } else if self.back[y] == xb {
+                    self.h[y] != via_x
+                } else {
+                    via_x < self.h[y]
+                };
+                if lower {
                     self.back[y] = xb;
                     self.insert(y, via_x);
                 }

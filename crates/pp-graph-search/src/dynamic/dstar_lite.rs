@@ -177,8 +177,7 @@ impl<G: DynamicGraph> DStarLite<G> {
         self.queue.reset_max();
         let mut stats = SearchStats::default();
         self.generated = 0;
-        loop {
-            let Some((u, k_old)) = self.queue.top() else { break };
+        while let Some((u, k_old)) = self.queue.top() {
             let k_start = self.key(self.start);
             // The paper stops at an overconsistent start (rhs < g); we also expand it, as
             // LPA* does with its goal: with floating-point keys a node whose k1 ties with

@@ -2,7 +2,7 @@
 
 use super::{
     CellChange, DynamicError, DynamicGraph, IncrementalTotals, Key, KeyQueue, apply_changes, follow, free_node,
-    key_before, key_less,
+    key_before,
 };
 use crate::{Path, SearchStats};
 
@@ -172,8 +172,7 @@ impl<G: DynamicGraph> LpaStar<G> {
         self.queue.reset_max();
         let mut stats = SearchStats::default();
         self.generated = 0;
-        loop {
-            let Some((u, k_top)) = self.queue.top() else { break };
+        while let Some((u, k_top)) = self.queue.top() {
             let k_goal = self.key(self.goal);
             if !(key_before(k_top, k_goal) || self.rhs[self.goal] != self.g[self.goal]) {
                 break;

@@ -39,13 +39,13 @@ pub mod dstar;
 pub mod dstar_lite;
 pub mod lpa_star;
 // pub mod moving_target;
-// pub mod simulate;
+pub mod simulate;
 
 pub use dstar::DStar;
 pub use dstar_lite::DStarLite;
 pub use lpa_star::LpaStar;
 // pub use moving_target::{ChaseConfig, ChaseOutcome, ChasePlanner, MovingTargetDStarLite, chase, validate_trajectory};
-// pub use simulate::{Replanner, SimulationConfig, SimulationOutcome, WalkRecord, WalkStep, hide_obstacles, simulate};
+pub use simulate::{Replanner, SimulationConfig, SimulationOutcome, WalkRecord, WalkStep, hide_obstacles, simulate};
 
 use crate::{Graph, Heuristic, ReverseGraph, SearchError};
 use pp_grid::{Cell2, Cell3, Grid2, Grid3, GridError, Movement2, Movement3};

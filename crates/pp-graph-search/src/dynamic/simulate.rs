@@ -1,0 +1,456 @@
+//! The sense–walk–replan simulation: a robot with a partly wrong map walks to its goal,
+//! discovers the true cells around it and replans with one of the incremental planners or
+//! with repeated A* from scratch.
+
+use super::{CellChange, DStar, DStarLite, DynamicError, DynamicGraph, DynamicGrid2, LpaStar};
+use crate::{GridGraph2, GridHeuristic, NoTrace, Octile, Path, SearchError, SearchState, astar};
+use pp_grid::{Cell2, Grid2, GridError, Movement2};
+use std::time::Instant;
+
+/// The planner a simulated robot replans with.
+///
+/// ```
+/// use pp_graph_search::dynamic::Replanner;
+/// assert_eq!(Replanner::from_name("dstar-lite").unwrap(), Replanner::DStarLite);
+/// assert_eq!(Replanner::AstarReplan.name(), "astar-replan");
+/// assert!(Replanner::from_name("dstar-heavy").is_err());
+/// ```
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash)]
+pub enum Replanner {
+    /// D* (Stentz 1994), the search kept and repaired, the start moved with the robot.
+    DStar,
+    /// D* Lite (Koenig and Likhachev 2002), the search kept and repaired.
+    DStarLite,
+    /// LPA*, restarted from the robot's position at every replan (its start is fixed).
+    LpaStar,
+    /// A* from scratch from the robot's position at every replan (the baseline).
+    AstarReplan,
+}
+
+impl Replanner {
+    /// Every planner, in command-line order.
+    pub const ALL: [Replanner; 4] =
+        [Replanner::DStar, Replanner::DStarLite, Replanner::LpaStar, Replanner::AstarReplan];
+
+    /// The command-line name: `dstar`, `dstar-lite`, `lpa-star`, `astar-replan`.
+    #[must_use]
+    pub fn name(self) -> &'static str {
+        match self {
+            Replanner::DStar => "dstar",
+            Replanner::DStarLite => "dstar-lite",
+            Replanner::LpaStar => "lpa-star",
+            Replanner::AstarReplan => "astar-replan",
+        }
+    }
+
+    /// The planner of a command-line name.
+    ///
+    /// # Errors
+    /// [`SearchError::UnknownName`] listing the accepted names.
+    pub fn from_name(name: &str) -> Result<Self, SearchError> {
+        Self::ALL.into_iter().find(|p| p.name() == name).ok_or_else(|| SearchError::UnknownName {
+            what: "replanner",
+            name: name.to_string(),
+            expected: Self::ALL.map(Replanner::name).join(", "),
+        })
+    }
+}
+
+/// Settings of [`simulate`].
+///
+/// ```
+/// let c = pp_graph_search::dynamic::SimulationConfig::default();
+/// assert_eq!(c.sensor_radius, 5.0);
+/// assert!(!c.record);
+/// ```
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct SimulationConfig {
+    /// Sensor range in cells: the robot sees every cell whose centre lies within this
+    /// Euclidean distance of its own. Default 5.0. Must be finite and ≥ 0.
+    pub sensor_radius: f64,
+    /// Movement model. Default [`Movement2::EIGHT`] (8-connected, no corner cutting).
+    pub movement: Movement2,
+    /// Step limit (a safety net; the walk is finite when the planners are correct). 0 means
+    /// 4 × the number of cells. Default 0.
+    pub max_steps: usize,
+    /// Whether to record every step for animation ([`SimulationOutcome::record`]).
+    /// Default `false`.
+    pub record: bool,
+}
+
+impl Default for SimulationConfig {
+    fn default() -> Self {
+        SimulationConfig { sensor_radius: 5.0, movement: Movement2::EIGHT, max_steps: 0, record: false }
+    }
+}
+
+/// One step of a recorded walk.
+#[derive(Debug, Clone, PartialEq)]
+pub struct WalkStep {
+    /// The robot's cell after the step.
+    pub position: Cell2,
+    /// Cells whose believed state the sensor corrected at this step, with the change.
+    pub discovered: Vec<(Cell2, CellChange)>,
+    /// The new plan (from `position` to the goal) when the robot replanned at this step;
+    /// `Some(vec![])` when replanning found no path.
+    pub plan: Option<Vec<Cell2>>,
+}
+
+/// A walk, recorded for animation: the initial sensing and plan, then one entry per step.
+#[derive(Debug, Clone, PartialEq, Default)]
+pub struct WalkRecord {
+    /// The start cell.
+    pub start: Cell2,
+    /// Cells corrected by the first sensing, before the first plan.
+    pub initial_discovered: Vec<(Cell2, CellChange)>,
+    /// The first plan (empty when there was none).
+    pub initial_plan: Vec<Cell2>,
+    /// The steps, in order.
+    pub steps: Vec<WalkStep>,
+}
+
+impl WalkRecord {
+    /// The plan the robot was following after step `step` (0 = before the first step):
+    /// the latest plan with the cells already walked removed.
+    ///
+    /// ```
+    /// use pp_graph_search::dynamic::{WalkRecord, WalkStep};
+    /// use pp_grid::Cell2;
+    /// let c = |x| Cell2::new(x, 0);
+    /// let r = WalkRecord {
+    ///     start: c(0),
+    ///     initial_discovered: vec![],
+    ///     initial_plan: vec![c(0), c(1), c(2)],
+    ///     steps: vec![WalkStep { position: c(1), discovered: vec![], plan: None }],
+    /// };
+    /// assert_eq!(r.plan_at(0), &[c(0), c(1), c(2)]);
+    /// assert_eq!(r.plan_at(1), &[c(1), c(2)]);
+    /// ```
+    #[must_use]
+    pub fn plan_at(&self, step: usize) -> &[Cell2] {
+        let mut plan: &[Cell2] = &self.initial_plan;
+        for s in self.steps.iter().take(step) {
+            if let Some(p) = &s.plan {
+                plan = p;
+            } else if let Some(i) = plan.iter().position(|&c| c == s.position) {
+                plan = &plan[i..];
+            }
+        }
+        plan
+    }
+}
+
+/// What one simulated walk did.
+#[derive(Debug, Clone, PartialEq)]
+pub struct SimulationOutcome {
+    /// The planner used.
+    pub planner: Replanner,
+    /// Whether the robot reached the goal.
+    pub reached: bool,
+    /// Steps walked.
+    pub steps: usize,
+    /// Cost walked on the true map (step length × the entered cell's cost).
+    pub cost_walked: f64,
+    /// Searches after the first plan.
+    pub replans: usize,
+    /// Nodes expanded over the first plan and every replan.
+    pub expanded_total: usize,
+    /// Wall time spent in the planner (change updates and searches), microseconds.
+    pub planning_us: u64,
+    /// The walk, when [`SimulationConfig::record`] was set.
+    pub record: Option<WalkRecord>,
+}
+
+/// A believed map: `truth` with the given obstacle cells removed (made free).
+///
+/// Picks `round(fraction × blocked cells)` of the true obstacles with a partial
+/// Fisher–Yates shuffle driven by `random` (any `u64` source, e.g. a seeded ChaCha8Rng's
+/// `next_u64`), so the same source gives the same map.
+///
+/// # Errors
+/// [`GridError::BadParameter`] when `fraction` is not in 0..=1.
+///
+/// ```
+/// use pp_graph_search::dynamic::hide_obstacles;
+/// use pp_grid::Grid2;
+/// let truth = Grid2::from_ascii("##..\n##..\n").unwrap();
+/// let mut x = 7u64;
+/// let believed = hide_obstacles(&truth, 0.5, &mut || { x = x.wrapping_mul(6364136223846793005).wrapping_add(1); x }).unwrap();
+/// assert_eq!(believed.n_blocked(), 2);
+/// assert!(hide_obstacles(&truth, 1.5, &mut || 0).is_err());
+/// ```
+pub fn hide_obstacles(truth: &Grid2, fraction: f64, random: &mut impl FnMut() -> u64) -> Result<Grid2, GridError> {
+    if !(0.0..=1.0).contains(&fraction) {
+        return Err(GridError::BadParameter {
+            name: "unknown fraction",
+            value: fraction,
+            expected: "a fraction in 0..=1",
+        });
+    }
+    let mut blocked: Vec<usize> = (0..truth.n_cells()).filter(|&i| truth.is_blocked_index(i)).collect();
+    let k = (fraction * blocked.len() as f64).round() as usize;
+    let mut believed = truth.clone();
+    for i in 0..k {
+        let j = i + (random() % (blocked.len() - i) as u64) as usize;
+        blocked.swap(i, j);
+        believed.set_blocked_index(blocked[i], false);
+    }
+    Ok(believed)
+}
+
+/// The planner being simulated, with its own copy of the believed map.
+enum Live {
+    DStar(Box<DStar<DynamicGrid2<Octile>>>),
+    Lite(Box<DStarLite<DynamicGrid2<Octile>>>),
+    Lpa(Box<LpaStar<DynamicGrid2<Octile>>>),
+    Astar { graph: Box<DynamicGrid2<Octile>>, state: SearchState, goal: Cell2 },
+}
+
+impl Live {
+    fn graph(&self) -> &DynamicGrid2<Octile> {
+        match self {
+            Live::DStar(p) => p.graph(),
+            Live::Lite(p) => p.graph(),
+            Live::Lpa(p) => p.graph(),
+            Live::Astar { graph, .. } => graph,
+        }
+    }
+
+    fn set_start(&mut self, at: Cell2) -> Result<(), DynamicError> {
+        match self {
+            Live::DStar(p) => p.set_start(at),
+            Live::Lite(p) => p.set_start(at),
+            // LPA* restarts at the replan (set_start discards its search).
+            Live::Lpa(_) | Live::Astar { .. } => Ok(()),
+        }
+    }
+
+    fn update(&mut self, changes: &[(Cell2, CellChange)]) -> Result<(), DynamicError> {
+        match self {
+            Live::DStar(p) => p.update_cells(changes).map(drop),
+            Live::Lite(p) => p.update_cells(changes).map(drop),
+            Live::Lpa(p) => p.update_cells(changes).map(drop),
+            Live::Astar { graph, .. } => super::apply_changes(graph.as_mut(), changes).map(drop),
+        }
+    }
+
+    fn plan(&mut self, at: Cell2) -> Result<(Option<Path>, usize), DynamicError> {
+        Ok(match self {
+            Live::DStar(p) => {
+                let (path, s) = p.compute_path();
+                (path, s.expanded)
+            }
+            Live::Lite(p) => {
+                let (path, s) = p.compute_path();
+                (path, s.expanded)
+            }
+            Live::Lpa(p) => {
+                p.set_start(at)?;
+                let (path, s) = p.compute_path();
+                (path, s.expanded)
+            }
+            Live::Astar { graph, state, goal } => {
+                let grid = graph.grid();
+                let g = GridGraph2::new(grid, graph.movement());
+                let targets = [*goal];
+                let h = GridHeuristic::new(&g, Octile, &targets);
+                let (path, s) = astar(&g, grid.index(at), &grid.index(*goal), &h, state, &mut NoTrace);
+                (path, s.expanded)
+            }
+        })
+    }
+}
+
+/// The cells within `radius` of `at` whose true state differs from the belief, as changes
+/// that turn the belief into the truth.
+fn sense(truth: &Grid2, belief: &Grid2, at: Cell2, radius: f64, out: &mut Vec<(Cell2, CellChange)>) {
+    out.clear();
+    let r = radius.floor() as i64;
+    let (x0, y0) = (i64::from(at.x), i64::from(at.y));
+    for dy in -r..=r {
+        for dx in -r..=r {
+            if radius * radius < (dx * dx + dy * dy) as f64 {
+                continue;
+            }
+            let Some(c) = truth.cell_at(x0 + dx, y0 + dy) else { continue };
+            if truth.cost(c) != belief.cost(c) {
+                out.push((c, CellChange::Cost(truth.cost(c))));
+            }
+            match (truth.is_blocked(c), belief.is_blocked(c)) {
+                (true, false) => out.push((c, CellChange::Block)),
+                (false, true) => out.push((c, CellChange::Free)),
+                _ => {}
+            }
+        }
+    }
+}
+
+/// Walks a robot from `start` to `goal` on `truth` while it believes `believed`.
+///
+/// ```text
+/// sense (true cells within the radius); plan
+/// repeat until at the goal, no plan, or max_steps:
+///     step to the next cell of the plan (if the sensor could not see it and it is blocked,
+///         the robot stays and learns that cell instead)
+///     sense; report corrected cells to the planner (they always are: the incremental
+///         planners must stay in sync)
+///     replan iff a correction freed a cell or changed a cost (either may open a cheaper way) or the
+///         rest of the plan got dearer or impassable under the new belief; otherwise the
+///         plan is still optimal (costs only rose, and not on it)
+/// ```
+///
+/// Each planner walks its own walk: planners with different tie-breaking may follow
+/// different, equally cheap paths and so discover different cells.
+///
+/// # Errors
+/// [`DynamicError::SizeMismatch`] when the maps differ in size; a start or goal outside
+/// the map or blocked on the true map ([`DynamicError::Grid`]); a sensor radius that is
+/// negative or not finite ([`GridError::BadParameter`]).
+///
+/// # Examples
+/// ```
+/// use pp_graph_search::dynamic::{simulate, Replanner, SimulationConfig};
+/// use pp_grid::{Cell2, Grid2};
+/// let truth = Grid2::from_ascii("\
+/// .......
+/// ...#...
+/// ...#...
+/// ...#...
+/// .......
+/// ").unwrap();
+/// let believed = Grid2::new(7, 5).unwrap(); // the robot thinks the room is empty
+/// let config = SimulationConfig { sensor_radius: 1.5, ..SimulationConfig::default() };
+/// let out = simulate(&truth, &believed, Cell2::new(0, 2), Cell2::new(6, 2), Replanner::DStarLite, &config).unwrap();
+/// assert!(out.reached);
+/// assert!(1 <= out.replans);
+/// assert!(6.0 < out.cost_walked);
+/// ```
+pub fn simulate(
+    truth: &Grid2,
+    believed: &Grid2,
+    start: Cell2,
+    goal: Cell2,
+    planner: Replanner,
+    config: &SimulationConfig,
+) -> Result<SimulationOutcome, DynamicError> {
+    if (truth.width(), truth.height()) != (believed.width(), believed.height()) {
+        return Err(DynamicError::SizeMismatch {
+            first: vec![u64::from(truth.width()), u64::from(truth.height())],
+            second: vec![u64::from(believed.width()), u64::from(believed.height())],
+        });
+    }
+    if !(config.sensor_radius.is_finite() && 0.0 <= config.sensor_radius) {
+        return Err(GridError::BadParameter {
+            name: "sensor_radius",
+            value: config.sensor_radius,
+            expected: "a finite radius >= 0 in cells",
+        }
+        .into());
+    }
+    truth.check_free("start", i64::from(start.x), i64::from(start.y))?;
+    truth.check_free("goal", i64::from(goal.x), i64::from(goal.y))?;
+    let max_steps = if config.max_steps == 0 { 4 * truth.n_cells() } else { config.max_steps };
+
+    // The robot knows where it stands and where it goes are free.
+    let mut belief = believed.clone();
+    belief.set_blocked(start, false);
+    belief.set_blocked(goal, false);
+    let mut changes = Vec::new();
+    sense(truth, &belief, start, config.sensor_radius, &mut changes);
+    apply_to(&mut belief, &changes);
+    let graph = DynamicGrid2::new(belief.clone(), config.movement, Octile)?;
+
+    let clock = Instant::now();
+    let mut live = match planner {
+        Replanner::DStar => Live::DStar(Box::new(DStar::new(graph, start, goal)?)),
+        Replanner::DStarLite => Live::Lite(Box::new(DStarLite::new(graph, start, goal)?)),
+        Replanner::LpaStar => Live::Lpa(Box::new(LpaStar::new(graph, start, goal)?)),
+        Replanner::AstarReplan => Live::Astar { graph: Box::new(graph), state: SearchState::new(), goal },
+    };
+    let (mut plan, mut expanded_total) = live.plan(start)?;
+    let mut planning = clock.elapsed();
+
+    let cells = |p: &Option<Path>| -> Vec<Cell2> {
+        p.as_ref().map_or_else(Vec::new, |p| p.nodes.iter().map(|&n| truth.cell(n)).collect())
+    };
+    let mut record = config.record.then(|| WalkRecord {
+        start,
+        initial_discovered: changes.clone(),
+        initial_plan: cells(&plan),
+        steps: Vec::new(),
+    });
+
+    let mut at = start;
+    let mut index = 0; // position of `at` in the current plan
+    let (mut steps, mut replans, mut cost_walked) = (0, 0, 0.0);
+    while at != goal && steps < max_steps {
+        let Some(path) = &plan else { break };
+        let next = truth.cell(path.nodes[index + 1]);
+        let mut discovered;
+        if truth.is_blocked(next) {
+            // Bumped into an obstacle the sensor could not see: learn it, stay.
+            discovered = vec![(next, CellChange::Block)];
+        } else {
+            let (dx, dy) = (i64::from(next.x) - i64::from(at.x), i64::from(next.y) - i64::from(at.y));
+            let len = if dx == 0 || dy == 0 { 1.0 } else { std::f64::consts::SQRT_2 };
+            cost_walked += len * f64::from(truth.cost(next));
+            at = next;
+            index += 1;
+            steps += 1;
+            discovered = Vec::new();
+            sense(truth, &belief, at, config.sensor_radius, &mut discovered);
+        }
+        let mut new_plan = None;
+        let t = Instant::now();
+        live.set_start(at)?;
+        if !discovered.is_empty() {
+            let old_rest = rest_cost(live.graph(), path, index);
+            apply_to(&mut belief, &discovered);
+            live.update(&discovered)?;
+            // Conservative: any freed cell or new cost may open a cheaper way.
+            let cheaper = discovered.iter().any(|&(_, ch)| ch != CellChange::Block);
+            let new_rest = rest_cost(live.graph(), path, index);
+            if cheaper || !new_rest.is_finite() || old_rest + 1e-9 * old_rest.max(1.0) < new_rest {
+                let (p, e) = live.plan(at)?;
+                expanded_total += e;
+                replans += 1;
+                index = 0;
+                new_plan = Some(cells(&p));
+                plan = p;
+            }
+        }
+        planning += t.elapsed();
+        if let Some(r) = &mut record {
+            r.steps.push(WalkStep { position: at, discovered: discovered.clone(), plan: new_plan });
+        }
+    }
+    Ok(SimulationOutcome {
+        planner,
+        reached: at == goal,
+        steps,
+        cost_walked,
+        replans,
+        expanded_total,
+        planning_us: planning.as_micros() as u64,
+        record,
+    })
+}
+
+/// Applies sensed corrections to a plain grid.
+fn apply_to(grid: &mut Grid2, changes: &[(Cell2, CellChange)]) {
+    for &(c, ch) in changes {
+        match ch {
+            CellChange::Block => grid.set_blocked(c, true),
+            CellChange::Free => grid.set_blocked(c, false),
+            // Sensed from the true grid: 1..=255.
+            CellChange::Cost(v) => {
+                let _ = grid.set_cost(c, v);
+            }
+        }
+    }
+}
+
+/// The cost of the plan from position `index` to its end under the graph's current costs.
+fn rest_cost(graph: &DynamicGrid2<Octile>, path: &Path, index: usize) -> f64 {
+    path.nodes[index..].windows(2).map(|w| graph.edge_cost(w[0], w[1])).sum()
+}
