@@ -386,6 +386,32 @@ pub fn tree_frames(scene: &Scene, overlay: &Overlay, opts: &GifOptions) -> Resul
     Ok(frames)
 }
 
+/// Tree-growth animation of one sampling run: [`tree_frames`] then [`encode_gif`], with the
+/// overlay's title as the panel title (unless `opts.titles` is set).
+///
+/// # Errors
+/// As the two functions.
+///
+/// # Examples
+/// ```
+/// use pp_viz::{ContinuousScene, GifOptions, Overlay, tree_gif};
+/// let scene = ContinuousScene { min: (0.0, 0.0), max: (4.0, 2.0), obstacles: vec![], y_up: true };
+/// let overlay = Overlay {
+///     title: "RRT".into(),
+///     tree_edges: vec![((0.5, 0.5), (1.5, 1.0)), ((1.5, 1.0), (3.5, 1.5))],
+///     path: vec![(0.5, 0.5), (1.5, 1.0), (3.5, 1.5)],
+///     ..Overlay::default()
+/// };
+/// let bytes = tree_gif(&scene.into(), &overlay, &GifOptions { max_side_px: 200, ..GifOptions::default() }).unwrap();
+/// let decoder = gif::DecodeOptions::new().read_info(&bytes[..]).unwrap();
+/// assert_eq!((decoder.width(), decoder.height()), (200, 100 + 18));
+/// ```
+pub fn tree_gif(scene: &Scene, overlay: &Overlay, opts: &GifOptions) -> Result<Vec<u8>> {
+    let frames = tree_frames(scene, overlay, opts)?;
+    let opts = with_titles(opts, [overlay]);
+    encode_gif(scene, &frames, &opts)
+}
+
 /// One step of a robot run (dynamic replanning or a reactive controller).
 ///
 /// # Examples

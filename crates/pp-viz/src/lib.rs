@@ -18,8 +18,10 @@
 //!
 //! 1. Build the scene once: `GridScene::new(width, height, blocked)` (or a [`ContinuousScene`]).
 //! 2. Per algorithm, fill an [`Overlay`] from the planner's report and write
-//!    [`write_svg`] (`<pair>_<algo>.svg`) and [`exploration_gif`] (or [`tree_frames`] +
-//!    [`encode_gif`] for sampling planners) saved with [`save_bytes`].
+//!    [`write_svg`] (`<pair>_<algo>.svg`) and [`exploration_gif`] (or [`tree_gif`] for
+//!    sampling planners; [`trajectory_frames`] + [`encode_gif`] with `hide_walls` for robot
+//!    runs) saved with [`save_bytes`]. Frames are plain data ([`Frame`], [`DrawOp`]), so other
+//!    animations can be built by hand.
 //! 3. Once per pair, [`exploration_gif_side_by_side`] for two or more runs on the same map.
 //! 4. For sweeps, [`write_line_chart_svg`] / [`write_line_chart_png`] with one [`Series`] per planner.
 //! 5. Finally [`write_index`] with one [`Section`] per pair; [`linked_files`] lists every file
@@ -78,7 +80,7 @@ pub mod svg;
 
 pub use crate::gif::{
     DrawOp, Frame, GifOptions, Ink, TrajectoryStep, chunk_size, encode_gif, encode_gif_side_by_side,
-    exploration_frames, exploration_gif, exploration_gif_side_by_side, trajectory_frames, tree_frames,
+    exploration_frames, exploration_gif, exploration_gif_side_by_side, trajectory_frames, tree_frames, tree_gif,
 };
 pub use error::{Result, VizError};
 pub use html::{Image, Link, Page, Section, Table, linked_files, render_html, write_index};
