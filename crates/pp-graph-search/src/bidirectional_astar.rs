@@ -11,7 +11,8 @@ use crate::{NodeHeuristic, Path, ReverseGraph, SearchState, SearchStats, Trace};
 /// stop when min f_forward ≥ μ or min f_backward ≥ μ (or either open list is empty)
 /// ```
 /// Each minimum f is a lower bound on every path not yet seen (closed nodes hold optimal
-/// g for consistent heuristics), so the stop rule returns an optimal path.
+/// g for consistent heuristics), so the stop rule returns an optimal path (to 2⁻³¹ relative:
+/// the open list orders priorities to 2⁻³², see [`SearchState`]).
 ///
 /// Input contract: edge costs finite and ≥ 0; `to_goal` consistent toward the goals
 /// (`h(u) ≤ c(u, v) + h(v)`), `to_start` consistent toward `start` on reversed edges
@@ -89,7 +90,9 @@ where
     let mut max_open = fwd.open_count() + bwd.open_count();
 
     while let (Some(ff), Some(fb)) = (fwd.min_open_priority(), bwd.min_open_priority()) {
-        if best.cost <= ff || best.cost <= fb {
+        // The open priorities are rounded down to 2⁻³² relative (see `SearchState`): stop
+        // when μ is within that rounding of a bound, or equal paths would keep the search going.
+        if best.cost <= ff * PRIORITY_SLACK || best.cost <= fb * PRIORITY_SLACK {
             break;
         }
         if fwd.open_count() <= bwd.open_count() {
@@ -115,6 +118,9 @@ where
     *fwd.backward_mut() = bwd;
     (path, stats)
 }
+
+/// 1 + the relative rounding of open-list priorities (plus one more unit for safety).
+const PRIORITY_SLACK: f64 = 1.0 + 1.0 / (1u64 << 31) as f64;
 
 /// The best meeting point so far.
 struct Meeting {

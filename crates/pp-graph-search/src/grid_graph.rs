@@ -117,15 +117,78 @@ impl<'a> GridGraph2<'a> {
     }
 }
 
+impl GridGraph2<'_> {
+    /// The legal moves out of `node` as a bit mask over [`STEPS2`] (same rule and order as
+    /// `Grid2::for_each_neighbor`: orthogonal moves first, then diagonals).
+    #[inline]
+    fn move_mask(&self, node: usize) -> u32 {
+        let grid = self.grid;
+        let w = grid.width() as usize;
+        let n = node as u32;
+        let (x, y) = ((n % grid.width()) as usize, (n / grid.width()) as usize);
+        let free = |i: usize| !grid.is_blocked_index(i);
+        let has_right = x + 1 < w;
+        let has_left = 0 < x;
+        let has_down = y + 1 < grid.height() as usize;
+        let has_up = 0 < y;
+        let r = has_right && free(node + 1);
+        let l = has_left && free(node - 1);
+        let d = has_down && free(node + w);
+        let u = has_up && free(node - w);
+        let mut mask = u32::from(r) | u32::from(l) << 1 | u32::from(d) << 2 | u32::from(u) << 3;
+        if self.movement.connectivity == pp_grid::Connectivity2::Eight {
+            let ok = |a: bool, b: bool| if self.movement.corner_cutting { a || b } else { a && b };
+            let rd = has_right && has_down && ok(r, d) && free(node + w + 1);
+            let ld = has_left && has_down && ok(l, d) && free(node + w - 1);
+            let ru = has_right && has_up && ok(r, u) && free(node - w + 1);
+            let lu = has_left && has_up && ok(l, u) && free(node - w - 1);
+            mask |= u32::from(rd) << 4 | u32::from(ld) << 5 | u32::from(ru) << 6 | u32::from(lu) << 7;
+        }
+        mask
+    }
+
+    /// Calls `f(neighbour, length)` for every legal move out of `node` (one call site, so
+    /// the search's closure is inlined into this loop).
+    #[inline]
+    fn for_each_move(&self, node: usize, mut f: impl FnMut(usize, f64)) {
+        let w = self.grid.width() as isize;
+        let mut mask = self.move_mask(node);
+        while mask != 0 {
+            let k = mask.trailing_zeros() as usize;
+            mask &= mask - 1;
+            let (dx, dy, len) = STEPS2[k];
+            f(node.wrapping_add_signed(dy * w + dx), len);
+        }
+    }
+}
+
+/// The 2D moves in `Grid2::for_each_neighbor`'s order: `(dx, dy, length)`.
+const STEPS2: [(isize, isize, f64); 8] = [
+    (1, 0, 1.0),
+    (-1, 0, 1.0),
+    (0, 1, 1.0),
+    (0, -1, 1.0),
+    (1, 1, std::f64::consts::SQRT_2),
+    (-1, 1, std::f64::consts::SQRT_2),
+    (1, -1, std::f64::consts::SQRT_2),
+    (-1, -1, std::f64::consts::SQRT_2),
+];
+
 impl Graph for GridGraph2<'_> {
     #[inline]
     fn n_nodes(&self) -> usize {
         self.grid.n_cells()
     }
 
+    /// Same moves, order and costs as `Grid2::for_each_neighbor` (checked by the tests).
     #[inline]
-    fn for_each_successor(&self, node: usize, f: impl FnMut(usize, f64)) {
-        self.grid.for_each_neighbor(node, self.movement, f);
+    fn for_each_successor(&self, node: usize, mut f: impl FnMut(usize, f64)) {
+        if self.grid.has_costs() {
+            let grid = self.grid;
+            self.for_each_move(node, |v, len| f(v, len * f64::from(grid.cost_index(v))));
+        } else {
+            self.for_each_move(node, f);
+        }
     }
 }
 
@@ -134,19 +197,12 @@ impl ReverseGraph for GridGraph2<'_> {
     /// the predecessors of a free cell are its neighbours; the cost charges `node`'s multiplier.
     #[inline]
     fn for_each_predecessor(&self, node: usize, mut f: impl FnMut(usize, f64)) {
-        if !self.grid.has_costs() {
-            self.grid.for_each_neighbor(node, self.movement, f);
-            return;
+        if self.grid.has_costs() {
+            let own = f64::from(self.grid.cost_index(node));
+            self.for_each_move(node, |u, len| f(u, len * own));
+        } else {
+            self.for_each_move(node, f);
         }
-        let w = self.grid.width() as usize;
-        let own = f64::from(self.grid.cost_index(node));
-        self.grid.for_each_neighbor(node, self.movement, |u, _| {
-            // Orthogonal when the two share a column or a row (an index difference of 1
-            // alone is not enough: on a 2-wide grid a diagonal also differs by 1).
-            let orthogonal = u % w == node % w || u / w == node / w;
-            let len = if orthogonal { 1.0 } else { std::f64::consts::SQRT_2 };
-            f(u, len * own);
-        });
     }
 }
 

@@ -9,11 +9,13 @@
 //! u32 counter wraps (once every 2³¹ queries)
 //! ```
 //!
-//! The open list is a binary min-heap of `u128` keys with lazy deletion:
-//! `key = f.to_bits() << 64 | !(g as f32).to_bits() << 32 | node`. For finite f ≥ 0 the
-//! IEEE bit pattern orders like the number, so one integer comparison orders by f, then
-//! larger g first (toward the goal, fewer expansions on ties), then the node index
-//! (deterministic). Lazy deletion (stale entries are skipped when popped, as their node is
+//! The open list is a 4-ary min-heap of `u128` keys with lazy deletion:
+//! `key = (f.to_bits() >> 20) << 84 | !(g.to_bits() >> 12) << 32 | node`. For finite f ≥ 0
+//! the IEEE bit pattern orders like the number, so one integer comparison orders by f (to
+//! 2⁻³² relative: values that differ only by rounding tie), then larger g first (toward the
+//! goal, fewer expansions on ties), then the node index (deterministic). An optimal search
+//! may so return a cost above the optimum by at most 2⁻³² relative, far below float noise
+//! of summing a path. Lazy deletion (stale entries are skipped when popped, as their node is
 //! already closed) keeps the per-node state at 16 bytes; an indexed heap would need 4 more
 //! bytes per node for heap positions and does more work per decrease-key on grids, where
 //! few nodes are improved after their first insertion.
@@ -44,13 +46,39 @@ struct NodeRecord {
 
 const UNSEEN: NodeRecord = NodeRecord { g: f64::INFINITY, parent: NONE, stamp: 0 };
 
-/// The heap key of a node: orders by `f`, then larger `g`, then node index.
+/// Children per heap node: a 4-ary heap has half the levels of a binary one and its four
+/// children (64 bytes) share a cache line.
+const ARITY: usize = 4;
+
+/// Low bits of `f` dropped from the key, so sums of the same step costs in different orders
+/// (which differ in the last bits) tie and the tie-break toward larger `g` applies.
+const F_DROP: u32 = 20;
+/// Low bits of `g` dropped from the key.
+const G_DROP: u32 = 12;
+
+/// The heap key of a node: orders by `f` (to 2⁻³² relative), then larger `g`, then node
+/// index.
+///
+/// ```text
+/// bits 127..84  f.to_bits() >> 20          (non-negative f orders like its bit pattern)
+/// bits  83..32  !(g.to_bits() >> 12)       (52 bits: larger g first)
+/// bits  31..0   node
+/// ```
 #[inline]
 fn key(f: f64, g: f64, node: usize) -> u128 {
     debug_assert!(f >= 0.0 && !f.is_nan(), "priority {f} must be a non-negative number");
-    let f_bits = (f + 0.0).to_bits() as u128;
-    let g_bits = !((g as f32) + 0.0).to_bits() as u128;
-    (f_bits << 64) | (g_bits << 32) | node as u128
+    let f_bits = u128::from((f + 0.0).to_bits() >> F_DROP);
+    let g_bits = u128::from(!((g + 0.0).to_bits() >> G_DROP) & ((1u64 << (64 - G_DROP)) - 1));
+    (f_bits << (128 - (64 - F_DROP))) | (g_bits << 32) | node as u128
+}
+
+/// No key: above every real key (node indices stop below `u32::MAX`).
+const EMPTY: u128 = u128::MAX;
+
+/// The priority stored in a key, rounded down to the kept bits (so still a lower bound).
+#[inline]
+fn key_priority(k: u128) -> f64 {
+    f64::from_bits(((k >> (128 - (64 - F_DROP))) as u64) << F_DROP)
 }
 
 /// Flat arrays for one search direction, reused across queries.
@@ -77,17 +105,38 @@ fn key(f: f64, g: f64, node: usize) -> u128 {
 /// assert!(!s.is_reached(3));
 /// assert_eq!(SearchState::BYTES_PER_NODE, 16);
 /// ```
-#[derive(Debug, Clone, Default)]
+#[derive(Debug, Clone)]
 pub struct SearchState {
     nodes: Vec<NodeRecord>,
     open_stamp: u32,
     heap: Vec<u128>,
+    /// The least key of the open list when it is below every heap key (`EMPTY` otherwise):
+    /// a node generated with the best priority (the usual case when A* walks straight at
+    /// its goal) is expanded next without a heap push and pop.
+    next: u128,
     open_count: usize,
     max_open: usize,
     pub(crate) fifo: Vec<u32>,
     pub(crate) stack: Vec<(u32, u32, f64)>,
     pub(crate) backward: Option<Box<SearchState>>,
     pub(crate) goal_scratch: Vec<usize>,
+}
+
+impl Default for SearchState {
+    fn default() -> Self {
+        SearchState {
+            nodes: Vec::new(),
+            open_stamp: 0,
+            heap: Vec::new(),
+            next: EMPTY,
+            open_count: 0,
+            max_open: 0,
+            fifo: Vec::new(),
+            stack: Vec::new(),
+            backward: None,
+            goal_scratch: Vec::new(),
+        }
+    }
 }
 
 impl SearchState {
@@ -128,6 +177,7 @@ impl SearchState {
         }
         self.open_stamp += 2;
         self.heap.clear();
+        self.next = EMPTY;
         self.fifo.clear();
         self.stack.clear();
         self.open_count = 0;
@@ -193,11 +243,28 @@ impl SearchState {
     #[inline]
     pub fn push(&mut self, node: usize, f: f64, g: f64) {
         let k = key(f, g, node);
+        if self.next == EMPTY {
+            if self.heap.first().is_none_or(|&top| k < top) {
+                self.next = k;
+            } else {
+                self.heap_push(k);
+            }
+        } else if k < self.next {
+            // k becomes the open list's least key; the old one goes to the heap.
+            let old = std::mem::replace(&mut self.next, k);
+            self.heap_push(old);
+        } else {
+            self.heap_push(k);
+        }
+    }
+
+    #[inline]
+    fn heap_push(&mut self, k: u128) {
         let heap = &mut self.heap;
         let mut i = heap.len();
         heap.push(k);
         while 0 < i {
-            let p = (i - 1) / 2;
+            let p = (i - 1) / ARITY;
             if heap[p] <= k {
                 break;
             }
@@ -220,48 +287,59 @@ impl SearchState {
         }
     }
 
-    /// The least priority `f` among open nodes, dropping stale entries on top; `None` when
-    /// the open list is empty.
+    /// A lower bound (within 2⁻³² relative) of the least priority `f` among open nodes,
+    /// dropping stale entries on top; `None` when the open list is empty.
     #[inline]
     pub fn min_open_priority(&mut self) -> Option<f64> {
-        while let Some(&k) = self.heap.first() {
+        loop {
+            let k = if self.next != EMPTY { self.next } else { *self.heap.first()? };
             let node = (k & 0xffff_ffff) as usize;
             if self.is_closed(node) {
                 self.pop_key();
             } else {
-                return Some(f64::from_bits((k >> 64) as u64));
+                return Some(key_priority(k));
             }
         }
-        None
     }
 
     #[inline]
     fn pop_key(&mut self) -> Option<u128> {
+        if self.next != EMPTY {
+            return Some(std::mem::replace(&mut self.next, EMPTY));
+        }
         let heap = &mut self.heap;
         let last = heap.pop()?;
         if heap.is_empty() {
             return Some(last);
         }
         let top = heap[0];
-        // Sift the hole at the root down to a leaf, then sift `last` up (fewer comparisons
-        // than the textbook sift-down, as the last element usually belongs near a leaf).
+        // Move the hole at the root down to a leaf along least children (selected without
+        // branches), then sift `last` up from there: fewer comparisons than the textbook
+        // sift-down, as the last element usually belongs near the leaves.
         let n = heap.len();
         let mut i = 0;
-        let mut c = 1;
-        while c + 1 < n {
-            if heap[c + 1] < heap[c] {
-                c += 1;
+        loop {
+            let c = ARITY * i + 1;
+            if n <= c + 3 {
+                if c < n {
+                    let mut m = c;
+                    for j in c + 1..n {
+                        m = if heap[j] < heap[m] { j } else { m };
+                    }
+                    heap[i] = heap[m];
+                    i = m;
+                }
+                break;
             }
-            heap[i] = heap[c];
-            i = c;
-            c = 2 * i + 1;
-        }
-        if c < n {
-            heap[i] = heap[c];
-            i = c;
+            let quad = &heap[c..c + 4];
+            let a = usize::from(quad[1] < quad[0]);
+            let b = 2 + usize::from(quad[3] < quad[2]);
+            let m = c + if quad[b] < quad[a] { b } else { a };
+            heap[i] = heap[m];
+            i = m;
         }
         while 0 < i {
-            let p = (i - 1) / 2;
+            let p = (i - 1) / ARITY;
             if heap[p] <= last {
                 break;
             }
@@ -275,7 +353,7 @@ impl SearchState {
     /// Number of entries in the open list, stale ones included.
     #[must_use]
     pub fn heap_len(&self) -> usize {
-        self.heap.len()
+        self.heap.len() + usize::from(self.next != EMPTY)
     }
 
     /// Number of distinct open nodes now.

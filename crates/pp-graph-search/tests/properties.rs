@@ -373,3 +373,36 @@ proptest! {
         }
     }
 }
+
+proptest! {
+    #![proptest_config(ProptestConfig::with_cases(cases()))]
+
+    /// GridGraph2's own successor loop lists exactly pp-grid's neighbours, in the same order
+    /// and with the same costs; predecessors are the reversed edges.
+    #[test]
+    fn grid_graph2_successors_equal_pp_grid_neighbours(c in case2()) {
+        use pp_graph_search::{Graph, GridGraph2, ReverseGraph};
+        let g = GridGraph2::new(&c.grid, c.movement);
+        let mut forward = Vec::new();
+        for u in 0..c.grid.n_cells() {
+            if c.grid.is_blocked_index(u) {
+                continue;
+            }
+            let (mut ours, mut theirs) = (Vec::new(), Vec::new());
+            g.for_each_successor(u, |v, w| ours.push((v, w)));
+            c.grid.for_each_neighbor(u, c.movement, |v, w| theirs.push((v, w)));
+            prop_assert_eq!(&ours, &theirs);
+            forward.extend(ours.into_iter().map(|(v, w)| (u, v, w)));
+        }
+        let mut backward = Vec::new();
+        for v in 0..c.grid.n_cells() {
+            if !c.grid.is_blocked_index(v) {
+                g.for_each_predecessor(v, |u, w| backward.push((u, v, w)));
+            }
+        }
+        let key = |e: &(usize, usize, f64)| (e.0, e.1);
+        forward.sort_by_key(key);
+        backward.sort_by_key(key);
+        prop_assert_eq!(forward, backward);
+    }
+}
