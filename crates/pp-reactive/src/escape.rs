@@ -90,13 +90,13 @@ pub fn potential_field_escape(
     seed: u64,
 ) -> Result<ReactiveRun, ReactiveError> {
     config.validate()?;
-    let scene = Scene { world, moving: &[], radius, config: &config.field };
+    let scene = Scene { world, moving: &[], radius };
     let (start, goal) = scene.check_endpoints(start, goal)?;
     let mut trace = Trace::new(start, scene.clearance_at(start, 0.0));
     let mut rng = ChaCha8Rng::seed_from_u64(seed);
     let mut escapes = 0;
     loop {
-        let outcome = descend(&scene, &mut trace, 0.0, goal_aim(goal, config.field.goal_tolerance));
+        let outcome = descend(&scene, &config.field, &mut trace, 0.0, goal_aim(goal, config.field.goal_tolerance));
         if !matches!(outcome, Outcome::Stuck { .. }) || config.max_escapes <= escapes {
             return Ok(trace.finish(outcome));
         }

@@ -64,7 +64,7 @@ pub fn force_field(
     at_least_one("columns", columns)?;
     at_least_one("rows", rows)?;
     let goal = finite_point("goal", goal)?;
-    let scene = Scene { world, moving: &[], radius, config };
+    let scene = Scene { world, moving: &[], radius };
     let b = world.bounds();
     let cell = DVec2::new((b[2] - b[0]) / columns as f64, (b[3] - b[1]) / rows as f64);
     let mut samples = Vec::with_capacity(columns * rows);
@@ -72,7 +72,7 @@ pub fn force_field(
         for column in 0..columns {
             let p = DVec2::new(b[0], b[1]) + (DVec2::new(column as f64, row as f64) + 0.5) * cell;
             let free = world.point_valid(p.to_array(), radius);
-            let force = if free { scene.force(p, goal, 0.0).0 } else { DVec2::ZERO };
+            let force = if free { scene.force(p, goal, 0.0, config).0 } else { DVec2::ZERO };
             samples.push(ForceSample { position: p.to_array(), force: force.to_array(), free });
         }
     }

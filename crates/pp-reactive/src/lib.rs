@@ -27,6 +27,10 @@
 //! U_att = ½ k_att ρ²  (ρ ≤ d*),   d* k_att ρ − ½ k_att d*²  (ρ > d*)
 //! U_rep = ½ k_rep (1/d − 1/d0)²  (d < d0),   0  (d ≥ d0)        F = −∇(U_att + U_rep)
 //! ```
+//! On a [`World2`](pp_geometry::World2) the nearest obstacle point repels (from
+//! [`World2::clearance`](pp_geometry::World2::clearance), exact), on a grid the nearest blocked
+//! cell centre (exact distance transform); each moving disc adds its own repulsion.
+//!
 //! Khatib, "Real-time obstacle avoidance for manipulators and mobile robots", IJRR 5(1), 1986;
 //! the conic/quadratic split as in Choset et al., "Principles of Robot Motion", ch. 4.
 //!
@@ -59,6 +63,15 @@ pub use navigation_function::{NavigationConfig, navigation_function, navigation_
 pub use potential_field::{PotentialFieldConfig, potential_field, potential_field_grid};
 
 use glam::DVec2;
+
+/// The command-line names of this crate's planners, in the order of the table above:
+/// `potential-field`, `potential-field-escape`, `navigation-function`.
+///
+/// # Examples
+/// ```
+/// assert_eq!(pp_reactive::PLANNER_NAMES, ["potential-field", "potential-field-escape", "navigation-function"]);
+/// ```
+pub const PLANNER_NAMES: [&str; 3] = ["potential-field", "potential-field-escape", "navigation-function"];
 
 /// How a reactive run ended.
 ///

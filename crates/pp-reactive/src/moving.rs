@@ -174,10 +174,11 @@ pub fn potential_field_moving(
 ) -> Result<ReactiveRun, ReactiveError> {
     config.validate()?;
     moving.iter().try_for_each(MovingCircle::validate)?;
-    let scene = Scene { world, moving, radius, config: &config.field };
+    let scene = Scene { world, moving, radius };
     let (start, goal) = scene.check_endpoints(start, goal)?;
     let mut trace = Trace::new(start, scene.clearance_at(start, 0.0));
-    let outcome = descend(&scene, &mut trace, config.time_step, goal_aim(goal, config.field.goal_tolerance));
+    let outcome =
+        descend(&scene, &config.field, &mut trace, config.time_step, goal_aim(goal, config.field.goal_tolerance));
     Ok(trace.finish(outcome))
 }
 
@@ -218,7 +219,7 @@ pub fn follow_path(
         _ => return Err(ReactiveError::EmptyPath),
     };
     validate_follow(config, moving)?;
-    let scene = Scene { world, moving, radius, config: &config.moving.field };
+    let scene = Scene { world, moving, radius };
     let (start, _) = scene.check_endpoints(first, last)?;
     let path = path_points(path)?;
     let mut trace = Trace::new(start, scene.clearance_at(start, 0.0));
@@ -263,7 +264,7 @@ pub fn follow_with_replanning(
     mut replan: impl FnMut([f64; 2]) -> Option<Vec<[f64; 2]>>,
 ) -> Result<ReplanRun, ReactiveError> {
     validate_follow(config, moving)?;
-    let scene = Scene { world, moving, radius, config: &config.moving.field };
+    let scene = Scene { world, moving, radius };
     let (start, goal) = scene.check_endpoints(start, goal)?;
     let mut trace = Trace::new(start, scene.clearance_at(start, 0.0));
     let mut plans = 0;
@@ -303,7 +304,7 @@ fn path_points(path: &[[f64; 2]]) -> Result<Vec<DVec2>, ReactiveError> {
 
 fn follow(scene: &Scene, trace: &mut Trace, path: &[DVec2], config: &FollowConfig) -> Outcome {
     let mut tracker = Tracker::new(path, config.lookahead, config.moving.field.goal_tolerance);
-    descend(scene, trace, config.moving.time_step, |p| tracker.aim(p))
+    descend(scene, &config.moving.field, trace, config.moving.time_step, |p| tracker.aim(p))
 }
 
 /// Carrot on a polyline: the robot's projection advances monotonically along the path.

@@ -41,7 +41,7 @@ use pp_grid::inflate::{distance_transform, inflate};
 use pp_grid::{Cell2, Grid2, GridLimits, Movement2};
 
 use crate::potential_field::{Scene, grid_endpoint};
-use crate::{Outcome, PotentialFieldConfig, ReactiveError, ReactiveRun, Trace, non_negative, positive};
+use crate::{Outcome, ReactiveError, ReactiveRun, Trace, non_negative, positive};
 
 /// Parameters of [`navigation_function()`] and [`navigation_function_grid()`].
 ///
@@ -99,9 +99,7 @@ pub fn navigation_function(
     config: &NavigationConfig,
 ) -> Result<ReactiveRun, ReactiveError> {
     positive("resolution", config.resolution)?;
-    // Only the endpoint checks of the scene are used: the field's parameters play no role here.
-    let unused = PotentialFieldConfig::default();
-    let scene = Scene { world, moving: &[], radius, config: &unused };
+    let scene = Scene { world, moving: &[], radius };
     let (start, goal) = scene.check_endpoints(start, goal)?;
     let lattice = Lattice::new(world, radius, config.resolution)?;
     let seeds = lattice.connections(goal);

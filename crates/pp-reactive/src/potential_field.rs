@@ -148,10 +148,10 @@ pub fn potential_field(
     config: &PotentialFieldConfig,
 ) -> Result<ReactiveRun, ReactiveError> {
     config.validate()?;
-    let scene = Scene { world, moving: &[], radius, config };
+    let scene = Scene { world, moving: &[], radius };
     let (start, goal) = scene.check_endpoints(start, goal)?;
     let mut trace = Trace::new(start, scene.clearance_at(start, 0.0));
-    let outcome = descend(&scene, &mut trace, 0.0, goal_aim(goal, config.goal_tolerance));
+    let outcome = descend(&scene, config, &mut trace, 0.0, goal_aim(goal, config.goal_tolerance));
     Ok(trace.finish(outcome))
 }
 
@@ -197,12 +197,11 @@ pub fn potential_field_grid(
     Ok(trace.finish(outcome))
 }
 
-/// The obstacles a continuous run reacts to: a static world and moving circles.
+/// What a continuous run reacts to: a static world, moving circles and the robot's radius.
 pub(crate) struct Scene<'a> {
     pub(crate) world: &'a World2,
     pub(crate) moving: &'a [MovingCircle],
     pub(crate) radius: f64,
-    pub(crate) config: &'a PotentialFieldConfig,
 }
 
 /// What a continuous run heads for at the current position.
@@ -259,9 +258,9 @@ impl Scene<'_> {
         moving.fold(self.static_clearance(p).0, f64::min)
     }
 
-    /// The force towards `target` at `p` at time `t`, and the static clearance there.
-    pub(crate) fn force(&self, p: DVec2, target: DVec2, t: f64) -> (DVec2, f64) {
-        let c = self.config;
+    /// The force of the field `c` towards `target` at `p` at time `t`, and the static clearance
+    /// there.
+    pub(crate) fn force(&self, p: DVec2, target: DVec2, t: f64, c: &PotentialFieldConfig) -> (DVec2, f64) {
         let (gain, d0) = (c.repulsion_gain, c.repulsion_radius);
         let mut f = attraction(p, target, c.attraction_gain, c.conic_distance);
         let (d, normal) = self.static_clearance(p);
@@ -284,11 +283,16 @@ impl Scene<'_> {
     }
 }
 
-/// Follows the field from the trace's last point until `aim` says done, the progress stalls or
-/// `scene.config.max_steps` (counted over the whole trace) is reached. Each step takes `dt`
-/// seconds of the moving obstacles' time.
-pub(crate) fn descend(scene: &Scene, trace: &mut Trace, dt: f64, mut aim: impl FnMut(DVec2) -> Aim) -> Outcome {
-    let config = scene.config;
+/// Follows the field of `config` from the trace's last point until `aim` says done, the
+/// progress stalls or `config.max_steps` (counted over the whole trace) is reached. Each step
+/// takes `dt` seconds of the moving obstacles' time.
+pub(crate) fn descend(
+    scene: &Scene,
+    config: &PotentialFieldConfig,
+    trace: &mut Trace,
+    dt: f64,
+    mut aim: impl FnMut(DVec2) -> Aim,
+) -> Outcome {
     let mut stall = Stall::new(config.stall_window, config.stall_progress);
     let b = scene.world.bounds();
     let (lo, hi) = (DVec2::new(b[0], b[1]), DVec2::new(b[2], b[3]));
@@ -301,7 +305,7 @@ pub(crate) fn descend(scene: &Scene, trace: &mut Trace, dt: f64, mut aim: impl F
         if config.max_steps <= trace.steps {
             return Outcome::StepLimit;
         }
-        let (f, static_clearance) = scene.force(p, target.point, trace.time);
+        let (f, static_clearance) = scene.force(p, target.point, trace.time, config);
         let norm = f.length();
         if stall.stalled(target.remaining) || !(norm.is_finite() && 0.0 < norm) {
             return Outcome::Stuck { at: p.to_array(), step: trace.steps };
