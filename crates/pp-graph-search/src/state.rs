@@ -406,3 +406,44 @@ impl SearchState {
         self.backward.get_or_insert_with(Box::default)
     }
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// When the generation counter wraps, every stamp is cleared: nodes reached in the last
+    /// query before the wrap are not seen as reached after it.
+    #[test]
+    fn generation_wrap_clears_stamps() {
+        let mut s = SearchState::new();
+        s.begin(4);
+        s.open_stamp = u32::MAX - 5;
+        s.begin(4);
+        s.set(1, 1.0, None);
+        s.close(1);
+        s.begin(4);
+        assert!(s.is_closed(1) || !s.is_reached(1));
+        assert!(!s.is_reached(1), "stale stamp survived");
+        s.set(2, 3.0, Some(1));
+        s.begin(4); // wraps here
+        assert!(s.open_stamp < 10);
+        assert!((0..4).all(|i| !s.is_reached(i) && s.g(i) == f64::INFINITY && s.parent(i).is_none()));
+    }
+
+    #[test]
+    fn heap_pops_in_key_order() {
+        let mut s = SearchState::new();
+        s.begin(100);
+        let mut expected = Vec::new();
+        for i in 0..100usize {
+            let f = ((i * 37) % 11) as f64;
+            let g = (i % 7) as f64;
+            s.set(i, g, None);
+            s.push(i, f, g);
+            expected.push((f, -g, i));
+        }
+        expected.sort_by(|a, b| a.partial_cmp(b).unwrap());
+        let popped: Vec<usize> = std::iter::from_fn(|| s.pop_open()).collect();
+        assert_eq!(popped, expected.iter().map(|e| e.2).collect::<Vec<_>>());
+    }
+}
