@@ -22,30 +22,30 @@ use std::str::FromStr;
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, PartialOrd, Ord)]
 #[non_exhaustive]
 pub enum Algorithm {
-    /// Breadth-first search ([`crate::bfs`]): fewest edges.
+    /// Breadth-first search ([`crate::bfs()`]): fewest edges.
     Bfs,
-    /// Depth-first search ([`crate::dfs`]): some path.
+    /// Depth-first search ([`crate::dfs()`]): some path.
     Dfs,
-    /// Dijkstra's algorithm ([`crate::dijkstra`]): cheapest path.
+    /// Dijkstra's algorithm ([`crate::dijkstra()`]): cheapest path.
     Dijkstra,
-    /// A* ([`crate::astar`]): cheapest path with an admissible heuristic.
+    /// A* ([`crate::astar()`]): cheapest path with an admissible heuristic.
     Astar,
-    /// Weighted A* ([`crate::weighted_astar`]): at most `w` times the cheapest cost.
+    /// Weighted A* ([`crate::weighted_astar()`]): at most `w` times the cheapest cost.
     WeightedAstar,
-    /// Bidirectional A* ([`crate::bidirectional_astar`]): cheapest path.
+    /// Bidirectional A* ([`crate::bidirectional_astar()`]): cheapest path.
     BidirectionalAstar,
-    /// Greedy best-first search ([`crate::greedy`]): fast, not optimal.
+    /// Greedy best-first search ([`crate::greedy()`]): fast, not optimal.
     Greedy,
-    /// Jump Point Search ([`crate::jps`]): cheapest path, expands jump points only. 2D
+    /// Jump Point Search ([`crate::jps()`]): cheapest path, expands jump points only. 2D
     /// unit-cost grids, 8-connected without corner cutting (see [`Algorithm::UNIT_GRID2`]).
     Jps,
-    /// Block-based JPS ([`crate::jps_block`]): JPS with 64-cell bit-parallel scans.
+    /// Block-based JPS ([`crate::jps_block()`]): JPS with 64-cell bit-parallel scans.
     JpsBlock,
-    /// JPS+ ([`crate::jps_plus`]): JPS over precomputed jump distances.
+    /// JPS+ ([`crate::jps_plus()`]): JPS over precomputed jump distances.
     JpsPlus,
-    /// Theta* ([`crate::theta_star`]): any-angle, at most the grid-optimal length.
+    /// Theta* ([`crate::theta_star()`]): any-angle, at most the grid-optimal length.
     ThetaStar,
-    /// Lazy Theta* ([`crate::lazy_theta_star`]): any-angle, fewer line-of-sight checks.
+    /// Lazy Theta* ([`crate::lazy_theta_star()`]): any-angle, fewer line-of-sight checks.
     LazyThetaStar,
 }
 

@@ -16,7 +16,7 @@ impl<H: NodeHeuristic + ?Sized> Priority for HOnly<'_, H> {
 /// looks closest to a goal by `heuristic` alone (`f = h`, ties toward larger `g`), ignoring
 /// the cost so far. Fast, complete on finite graphs, not optimal.
 ///
-/// The returned cost is the true cost of the returned path. Input contract as [`crate::astar`].
+/// The returned cost is the true cost of the returned path. Input contract as [`crate::astar()`].
 ///
 /// # Complexity
 /// O((V + E) log V) worst case; usually far fewer expansions than A*.

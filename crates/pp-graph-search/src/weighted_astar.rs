@@ -54,7 +54,7 @@ impl<H: NodeHeuristic + ?Sized> Priority for Weighted<'_, H> {
 /// the returned cost is at most `w` times the optimal cost, even without reopening closed
 /// nodes (Likhachev, Gordon and Thrun 2003); usually with far fewer expansions.
 ///
-/// Input contract as [`crate::astar`]. `w = 1` is A*.
+/// Input contract as [`crate::astar()`]. `w = 1` is A*.
 ///
 /// # Complexity
 /// O((V + E) log V) worst case.
