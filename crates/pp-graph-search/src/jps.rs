@@ -179,6 +179,15 @@ pub(crate) fn check_grid(grid: &Grid2) -> Result<(), SearchError> {
             expected: "a grid without per-cell costs (JPS, JPS+ and Theta* assume every cell costs 1; call Grid2::clear_costs or use A*)",
         });
     }
+    // Coordinates are i32 in the jump loops (with room for the 64-cell scan windows).
+    let side = grid.width().max(grid.height());
+    if (i32::MAX as u32) / 2 < side {
+        return Err(SearchError::BadParameter {
+            name: "grid side",
+            value: f64::from(side),
+            expected: "a width and height of at most 2^30 cells for JPS, JPS+ and Theta*",
+        });
+    }
     crate::state::check_node_count(grid.n_cells())
 }
 
@@ -292,7 +301,7 @@ pub(crate) fn expand_segments(corners: &[usize], width: usize) -> Vec<usize> {
 ///
 /// # Errors
 /// [`SearchError::Grid`] when `start` or `goal` is outside the grid or blocked;
-/// [`SearchError::BadParameter`] when the grid has a cost layer;
+/// [`SearchError::BadParameter`] when the grid has a cost layer (or a side above 2³⁰ cells);
 /// [`SearchError::TooManyNodes`] past `u32::MAX - 1` cells. No path is `Ok((None, _))`.
 ///
 /// # Examples

@@ -61,7 +61,7 @@ impl JpsPlusMap {
         let occ = Occupancy::new(grid);
         let (w, h) = (grid.width() as i32, grid.height() as i32);
         let mut dist = vec![[0i32; 8]; grid.n_cells()];
-        let at = |x: i32, y: i32| (y * w + x) as usize;
+        let at = |x: i32, y: i32| y as usize * w as usize + x as usize;
         let extend = |d: i32| if 0 < d { d + 1 } else { d - 1 };
         // Straight directions: sweep each line against the direction of travel.
         for (k, &(dx, dy)) in DIRS[..4].iter().enumerate() {
@@ -126,8 +126,8 @@ impl Jumper for PlusJumper<'_> {
 
     #[inline]
     fn jump(&self, x: i32, y: i32, dx: i32, dy: i32, goal: (i32, i32)) -> Option<(i32, i32)> {
-        let w = self.map.grid.width() as i32;
-        let d = self.map.dist[(y * w + x) as usize][dir_index(dx, dy)];
+        let w = self.map.grid.width() as usize;
+        let d = self.map.dist[y as usize * w + x as usize][dir_index(dx, dy)];
         let reach = d.abs();
         // Steps to the goal along each axis of the direction (> 0: ahead).
         let (ax, ay) = ((goal.0 - x) * dx, (goal.1 - y) * dy);
