@@ -398,3 +398,97 @@ pub fn run(args: &Args) -> anyhow::Result<std::process::ExitCode> {
     });
     Ok(if unsolved_optimal { std::process::ExitCode::from(1) } else { std::process::ExitCode::SUCCESS })
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// The deterministic columns of a comparison: everything but times.
+    fn deterministic_columns(c: &Comparison) -> String {
+        let mut s = String::new();
+        for r in &c.rows {
+            let _ = writeln!(
+                s,
+                "pair {} {:<20} solved={} explored={} in_path={} length={:.6} ratio={}",
+                r.report.query,
+                r.report.algorithm,
+                r.report.solved,
+                r.report.nodes_explored,
+                r.report.nodes_in_path,
+                r.report.path_length,
+                fmt_ratio(r.ratio_to_optimal)
+            );
+        }
+        s
+    }
+
+    #[test]
+    fn default_comparison_is_stable() {
+        let scenario = Scenario::load(&default_scenario()).unwrap();
+        let c = compare(&scenario, &[], &RunOptions::default(), 1, |_, _| {}).unwrap();
+        // Every planner solves every pair of the city map, and the optimal ones agree.
+        assert!(c.rows.iter().all(|r| r.report.solved), "{}", deterministic_columns(&c));
+        for r in &c.rows {
+            if pp_facade::planner(&r.report.algorithm).unwrap().optimal {
+                let ratio = r.ratio_to_optimal.unwrap();
+                assert!((ratio - 1.0).abs() < 1e-9, "{} on pair {}: ratio {ratio}", r.report.algorithm, r.report.query);
+            }
+        }
+        insta::assert_snapshot!(deterministic_columns(&c));
+    }
+
+    #[test]
+    fn same_seed_same_table() {
+        let scenario = Scenario::load(&default_scenario()).unwrap();
+        let names = vec!["astar".to_owned(), "greedy".to_owned()];
+        let opts = RunOptions { seed: 7, ..RunOptions::default() };
+        let a = compare(&scenario, &names, &opts, 1, |_, _| {}).unwrap();
+        let b = compare(&scenario, &names, &opts, 2, |_, _| {}).unwrap();
+        assert_eq!(deterministic_columns(&a), deterministic_columns(&b));
+    }
+
+    #[test]
+    fn params_from_the_command_line_reach_the_planner() {
+        let scenario = Scenario::load(&default_scenario()).unwrap();
+        let names = vec!["weighted-astar".to_owned()];
+        let w1 = RunOptions {
+            params: parse_params(&["weighted-astar.weight=1".to_owned()]).unwrap(),
+            ..RunOptions::default()
+        };
+        let w5 = RunOptions {
+            params: parse_params(&["weighted-astar.weight=5.0".to_owned()]).unwrap(),
+            ..RunOptions::default()
+        };
+        let a = compare(&scenario, &names, &w1, 1, |_, _| {}).unwrap();
+        let b = compare(&scenario, &names, &w5, 1, |_, _| {}).unwrap();
+        // w = 1 is A*: optimal on every pair; w = 5 stays within 5x.
+        assert!(a.rows.iter().all(|r| (r.ratio_to_optimal.unwrap() - 1.0).abs() < 1e-9));
+        assert!(b.rows.iter().all(|r| r.ratio_to_optimal.unwrap() <= 5.0));
+        let bad = RunOptions {
+            params: parse_params(&["weighted-astar.wieght=2".to_owned()]).unwrap(),
+            ..RunOptions::default()
+        };
+        let err = compare(&scenario, &names, &bad, 1, |_, _| {}).unwrap_err().to_string();
+        assert!(err.contains("wieght") && err.contains("weight"), "{err}");
+        assert!(parse_params(&["nodot=3".to_owned()]).is_err());
+    }
+
+    #[test]
+    fn reports_are_consistent_across_formats() {
+        let text = "[map]\nascii_inline = \"....\\n.##.\\n....\\n\"\n[[query]]\nstart = [0, 0]\ngoal = [3, 2]\n";
+        let scenario = Scenario::parse(text, Path::new("tiny.toml")).unwrap();
+        let c = compare(&scenario, &[], &RunOptions::default(), 1, |_, _| {}).unwrap();
+        let csv = render_csv(&c);
+        assert_eq!(csv.lines().count(), 1 + c.rows.len());
+        let jsonl = render_jsonl(&c).unwrap();
+        for (line, row) in jsonl.lines().zip(&c.rows) {
+            let v: serde_json::Value = serde_json::from_str(line).unwrap();
+            assert_eq!(v["algorithm"], row.report.algorithm.as_str());
+            assert_eq!(v["nodes_explored"], row.report.nodes_explored);
+        }
+        let md = render_md(&c);
+        assert!(md.contains("| astar |"));
+        let table = render_table(&c);
+        assert!(table.contains("average over 1 pairs"));
+    }
+}

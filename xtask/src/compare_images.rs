@@ -121,3 +121,52 @@ pub fn write_images(scenario: &Scenario, c: &Comparison, out: &Path) -> anyhow::
     pp_viz::write_index(out, &page).with_context(|| format!("writing {}/index.html", out.display()))?;
     Ok(())
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use pp_facade::RunOptions;
+
+    #[test]
+    fn images_are_well_formed_and_the_index_links_only_existing_files() {
+        let text = "[map]\nascii_inline = \"......\\n.####.\\n......\\n..#...\\n\"\n[[query]]\nstart = [0, 0]\ngoal = [5, 3]\n[[query]]\nstart = [5, 0]\ngoal = [0, 3]\n";
+        let scenario = Scenario::parse(text, Path::new("tiny.toml")).unwrap();
+        let c = crate::compare::compare(
+            &scenario,
+            &[],
+            &RunOptions { record: true, ..RunOptions::default() },
+            1,
+            |_, _| {},
+        )
+        .unwrap();
+        let out = std::env::temp_dir().join(format!("pp-compare-test-{}", std::process::id()));
+        std::fs::create_dir_all(&out).unwrap();
+        write_images(&scenario, &c, &out).unwrap();
+        let html = std::fs::read_to_string(out.join("index.html")).unwrap();
+        let mut linked = 0;
+        for piece in html.split("src=\"").skip(1) {
+            let file = &piece[..piece.find('"').unwrap()];
+            assert!(out.join(file).exists(), "index.html links missing {file}");
+            linked += 1;
+        }
+        // Per pair: a side-by-side animation, then an SVG and a GIF per planner.
+        assert_eq!(linked, 2 * (1 + 2 * c.planners.len()));
+        for r in &c.rows {
+            let base = out.join(stem(r.report.query, &r.report.algorithm));
+            let svg = std::fs::read_to_string(base.with_extension("svg")).unwrap();
+            let doc = roxmltree::Document::parse(&svg).unwrap();
+            assert_eq!(doc.root_element().tag_name().name(), "svg");
+            assert!(doc.descendants().any(|n| n.tag_name().name() == "polyline"), "the path is drawn");
+            let file = std::fs::File::open(base.with_extension("gif")).unwrap();
+            let mut decoder = gif::DecodeOptions::new().read_info(file).unwrap();
+            let mut frames = 0;
+            while decoder.read_next_frame().unwrap().is_some() {
+                frames += 1;
+            }
+            // One frame per chunk of expansions plus the final frame with the path.
+            let chunk = pp_viz::chunk_size(r.report.exploration.expanded.len(), 40);
+            assert_eq!(frames, r.report.exploration.expanded.len().div_ceil(chunk).max(1) + 1);
+        }
+        std::fs::remove_dir_all(&out).unwrap();
+    }
+}

@@ -1,12 +1,15 @@
 //! The pp command line. `cargo xtask <command>`; see `cargo xtask --help`.
 
+mod bench;
 mod compare;
 mod compare_images;
 mod gen_city;
 mod movingai;
 mod problems;
 mod proptest;
+mod replan;
 mod scen;
+mod sweep;
 
 use clap::{Parser, Subcommand};
 
@@ -27,8 +30,14 @@ enum Command {
     Scen(scen::Args),
     /// Check every Moving AI scenario file under a folder against its optimal lengths.
     Movingai(movingai::Args),
+    /// Random maps of growing size: time and nodes explored per planner, CSV and plots.
+    Sweep(sweep::Args),
     /// Run the property tests with PROPTEST_CASES >= 2000.
     Proptest(proptest::Args),
+    /// Replanning on a map whose obstacles are partly unknown: D*, D* Lite, LPA*, repeated A*.
+    Replan(replan::Args),
+    /// Benchmark grid planners on Moving AI maps against the `pathfinding` crate.
+    Bench(bench::Args),
 }
 
 fn main() -> std::process::ExitCode {
@@ -39,6 +48,9 @@ fn main() -> std::process::ExitCode {
         Command::Scen(args) => scen::run(args),
         Command::Movingai(args) => movingai::run(args),
         Command::Proptest(args) => proptest::run(args),
+        Command::Sweep(args) => sweep::run(args),
+        Command::Replan(args) => replan::run(args),
+        Command::Bench(args) => bench::run(args),
     };
     match result {
         Ok(code) => code,

@@ -222,6 +222,37 @@ impl Scenario {
         Self::parse(&text, path)
     }
 
+    /// A grid scenario built in memory (for generated maps): no inflation, no parameters.
+    ///
+    /// # Errors
+    /// [`FacadeError::Grid`] when a start or goal is out of bounds or blocked.
+    ///
+    /// ```
+    /// use pp_grid::{Cell2, Grid2, Movement2};
+    /// let grid = Grid2::from_ascii("...\n.#.\n...\n").unwrap();
+    /// let s = pp_facade::Scenario::from_grid("gen", grid, Movement2::EIGHT, vec![(Cell2::new(0, 0), Cell2::new(2, 2))]).unwrap();
+    /// assert_eq!(pp_facade::run(&s, 0, "dijkstra", &Default::default()).unwrap().path_length, 4.0);
+    /// assert!(pp_facade::Scenario::from_grid("bad", Grid2::new(2, 2).unwrap(), Movement2::EIGHT, vec![(Cell2::new(0, 0), Cell2::new(5, 5))]).is_err());
+    /// ```
+    pub fn from_grid(
+        name: &str,
+        grid: Grid2,
+        movement: Movement2,
+        queries: Vec<(Cell2, Cell2)>,
+    ) -> Result<Scenario, FacadeError> {
+        for &(s, g) in &queries {
+            grid.check_free("start", s.x.into(), s.y.into())?;
+            grid.check_free("goal", g.x.into(), g.y.into())?;
+        }
+        Ok(Scenario {
+            name: name.to_owned(),
+            file: PathBuf::from(format!("<{name}>")),
+            space: Space::Grid(GridScenario { raw_grid: grid.clone(), grid, movement, queries }),
+            params: BTreeMap::new(),
+            spec: ScenarioFile::default(),
+        })
+    }
+
     /// Parses scenario text; relative map paths are resolved against `path`'s folder.
     ///
     /// # Errors
@@ -291,7 +322,7 @@ fn load_grid(
         )?
     } else {
         let f = map.ros.as_ref().map_or_else(PathBuf::new, |f| dir.join(f));
-        return Err(scenario_error(0, format!("TEMP ros {}", f.display())));
+        pp_grid::ros::read_ros_map(&f)?.0
     };
     let movement = match map.movement.as_deref().unwrap_or("eight") {
         "four" => Movement2::FOUR,
