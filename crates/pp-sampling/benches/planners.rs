@@ -6,6 +6,11 @@
 //! The optimising planners run a fixed iteration budget; RRT and RRT-Connect stop at the first
 //! solution. `cargo test --benches` runs every bench once as a smoke test.
 
+#[path = "../tests/common/mod.rs"]
+mod common;
+
+use common::BoxWorld;
+use common::arm::{ArmOracle, GOAL, RESOLUTION, START, STEP, TestArm, seed_scene};
 use pp_geometry::World2;
 use pp_sampling::*;
 use rand::{RngExt, SeedableRng};
@@ -76,11 +81,15 @@ fn fixture2(name: &str) -> &'static Fixture2 {
 const STAR_ITERATIONS: u64 = 3000;
 const BIT_BATCHES: u64 = 20;
 
-/// Runs `planner` (a name from `PLANNERS`, optionally with a `+` suffix) on `f`; with a time
+/// Runs `planner` (a name from `PLANNERS`, optionally with a `+` suffix) on `space`; with a time
 /// budget the optimising planners run until it is spent instead of a fixed iteration count.
-fn run2(planner: &str, f: &Fixture2, seed: u64, budget: Option<std::time::Duration>) -> SamplingResult<2> {
-    let space = DiscSpace::new(&f.world, f.radius).unwrap();
-    let (s, g, step) = (f.start, f.goal, f.step);
+fn run_nd<const D: usize, S: StateSpace<D>>(
+    planner: &str,
+    space: &S,
+    (s, g, step): ([f64; D], [f64; D], f64),
+    seed: u64,
+    budget: Option<std::time::Duration>,
+) -> SamplingResult<D> {
     let (iterations, batches) = if budget.is_some() { (u64::MAX, u64::MAX) } else { (STAR_ITERATIONS, BIT_BATCHES) };
     let star = RrtStarConfig {
         step,
@@ -91,14 +100,47 @@ fn run2(planner: &str, f: &Fixture2, seed: u64, budget: Option<std::time::Durati
     };
     let bit = BitStarConfig { max_batches: batches, max_time: budget, ..Default::default() };
     match planner.trim_end_matches('+') {
-        "rrt" => rrt(&space, s, g, &RrtConfig { step, goal_tolerance: step, ..Default::default() }, seed),
-        "rrt_connect" => rrt_connect(&space, s, g, &RrtConnectConfig { step, ..Default::default() }, seed),
-        "rrt_star" => rrt_star(&space, s, g, &star, seed),
-        "informed_rrt_star" => informed_rrt_star(&space, s, g, &star, seed),
-        "bit_star" => bit_star(&space, s, g, &bit, seed),
+        "rrt" => rrt(space, s, g, &RrtConfig { step, goal_tolerance: step, ..Default::default() }, seed),
+        "rrt_connect" => rrt_connect(space, s, g, &RrtConnectConfig { step, ..Default::default() }, seed),
+        "rrt_star" => rrt_star(space, s, g, &star, seed),
+        "informed_rrt_star" => informed_rrt_star(space, s, g, &star, seed),
+        "bit_star" => bit_star(space, s, g, &bit, seed),
         _ => unreachable!("unknown planner {planner}"),
     }
     .unwrap()
+}
+
+fn run2(planner: &str, f: &Fixture2, seed: u64, budget: Option<std::time::Duration>) -> SamplingResult<2> {
+    let space = DiscSpace::new(&f.world, f.radius).unwrap();
+    run_nd(planner, &space, (f.start, f.goal, f.step), seed, budget)
+}
+
+/// 3D wall with a hole: the wall x in [45, 55] fills [0, 100]² but for a 10 x 10 hole around
+/// (50, 70, 70); start and goal lie on the line y = z = 30, far from the hole. Point robot.
+fn wall_hole_3d() -> BoxWorld<3> {
+    let x = (45.0, 55.0);
+    BoxWorld {
+        lo: [0.0; 3],
+        hi: [100.0; 3],
+        boxes: vec![
+            ([x.0, -1.0, -1.0], [x.1, 65.0, 101.0]),
+            ([x.0, 75.0, -1.0], [x.1, 101.0, 101.0]),
+            ([x.0, 65.0, -1.0], [x.1, 75.0, 65.0]),
+            ([x.0, 65.0, 75.0], [x.1, 75.0, 101.0]),
+        ],
+    }
+}
+const WALL_HOLE_QUERY: ([f64; 3], [f64; 3], f64) = ([10.0, 30.0, 30.0], [90.0, 30.0, 30.0], 5.0);
+static WALL_HOLE: LazyLock<BoxWorld<3>> = LazyLock::new(wall_hole_3d);
+static ARM: LazyLock<ArmOracle> = LazyLock::new(seed_scene);
+
+fn run_wall_hole(planner: &str, seed: u64, budget: Option<std::time::Duration>) -> SamplingResult<3> {
+    run_nd(planner, &*WALL_HOLE, WALL_HOLE_QUERY, seed, budget)
+}
+
+fn run_arm(planner: &str, seed: u64, budget: Option<std::time::Duration>) -> SamplingResult<5> {
+    let space = TestArm { arm: &ARM, resolution: RESOLUTION };
+    run_nd(planner, &space, (START, GOAL, STEP), seed, budget)
 }
 
 const PLANNERS: [&str; 5] = ["rrt", "rrt_connect", "rrt_star", "informed_rrt_star", "bit_star"];
@@ -111,23 +153,32 @@ fn median(mut v: Vec<f64>) -> f64 {
     v[v.len() / 2]
 }
 
+fn print_row<const D: usize>(fixture: &str, planner: &str, seeds: u64, run: impl Fn(u64) -> SamplingResult<D>) {
+    let runs: Vec<SamplingResult<D>> = (0..seeds).map(run).collect();
+    let solved = runs.iter().filter(|r| r.path.is_some()).count();
+    let first = median(runs.iter().filter_map(|r| r.stats.first_solution_us.map(|t| t as f64)).collect());
+    let cost = median(runs.iter().filter_map(|r| r.stats.final_cost).collect());
+    let time = median(runs.iter().map(|r| r.stats.time_us as f64).collect());
+    println!("{fixture:<12} {planner:<18} {solved:>3}/{seeds:<3} {first:>24.0} {cost:>18.3} {time:>15.0}");
+}
+
 fn summary() {
     let seeds: u64 = std::env::var("PP_BENCH_SEEDS").ok().and_then(|s| s.parse().ok()).unwrap_or(21);
     let budget_ms: u64 = std::env::var("PP_BENCH_BUDGET_MS").ok().and_then(|s| s.parse().ok()).unwrap_or(50);
     println!(
-        "optimising planners: {STAR_ITERATIONS} iterations (BIT*: {BIT_BATCHES} batches of 100), or `+{budget_ms}ms`: a wall-clock budget"
+        "optimising planners: {STAR_ITERATIONS} iterations (BIT*: {BIT_BATCHES} batches of 100), or `+`: {budget_ms} ms wall clock"
     );
     println!("fixture      planner            solved  median_first_solution_us  median_final_cost  median_time_us");
     let timed = ["rrt_star+", "informed_rrt_star+", "bit_star+"];
-    for f in FIXTURES2.iter() {
-        for planner in PLANNERS.iter().chain(timed.iter()) {
-            let budget = planner.strip_suffix('+').map(|_| std::time::Duration::from_millis(budget_ms));
-            let runs: Vec<SamplingResult<2>> = (0..seeds).map(|seed| run2(planner, f, seed, budget)).collect();
-            let solved = runs.iter().filter(|r| r.path.is_some()).count();
-            let first = median(runs.iter().filter_map(|r| r.stats.first_solution_us.map(|t| t as f64)).collect());
-            let cost = median(runs.iter().filter_map(|r| r.stats.final_cost).collect());
-            let time = median(runs.iter().map(|r| r.stats.time_us as f64).collect());
-            println!("{:<12} {:<18} {solved:>3}/{seeds:<3} {first:>24.0} {cost:>18.3} {time:>15.0}", f.name, planner);
+    for planner in PLANNERS.iter().chain(timed.iter()) {
+        let budget = planner.strip_suffix('+').map(|_| std::time::Duration::from_millis(budget_ms));
+        for f in FIXTURES2.iter() {
+            print_row(f.name, planner, seeds, |seed| run2(planner, f, seed, budget));
+        }
+        print_row("wall_hole_3d", planner, seeds, |seed| run_wall_hole(planner, seed, budget));
+        // Single-tree RRT and the RGG of BIT* need seconds per run in the 5-D joint space.
+        if *planner == "rrt_connect" || budget.is_some() {
+            print_row("arm5", planner, seeds, |seed| run_arm(planner, seed, budget));
         }
     }
 }
@@ -194,4 +245,15 @@ fn informed_rrt_star_2d(name: &str) -> Option<f64> {
 #[divan::bench(args = NAMES2, sample_count = 20)]
 fn bit_star_2d(name: &str) -> Option<f64> {
     bench2("bit_star", name)
+}
+
+#[divan::bench(args = PLANNERS, sample_count = 20)]
+fn wall_hole_3d_bench(planner: &str) -> Option<f64> {
+    run_wall_hole(divan::black_box(planner), SEED.fetch_add(1, Ordering::Relaxed), None).stats.final_cost
+}
+
+/// The seed arm case: RRT-Connect, step π/25, motions checked every π/100.
+#[divan::bench(sample_count = 20)]
+fn arm5_rrt_connect() -> Option<f64> {
+    run_arm("rrt_connect", SEED.fetch_add(1, Ordering::Relaxed), None).stats.final_cost
 }

@@ -2,6 +2,8 @@
 //! an independent path checker.
 #![allow(dead_code)]
 
+pub mod arm;
+
 use pp_sampling::{Path, StateSpace};
 
 /// A point robot among closed axis-aligned boxes in `[lo, hi]`. Motions are checked exactly with
