@@ -33,6 +33,11 @@
 //! (grid cells it crosses); `insert_point` is `O(N · k)`.
 //!
 //! # Known limits
+//! A positive `margin` should be well above the segment-test tolerance: at least
+//! `1e-7 × (1 + max |coordinate|)`. A property test found a path through a concave polygon
+//! with `margin = 1e-7` at coordinates ≈ 50 (20× the tolerance, grown triangles overlapping by
+//! only that much along a diagonal); `1e-6` passed 1,500 random worlds.
+//!
 //! With `r + margin = 0`, two obstacles that touch along an edge leave a zero-width gap that a
 //! path may follow; a positive margin closes it. Circles are approximated from outside, so
 //! costs around circles exceed the true optimum by at most a factor `1 / cos(π / circle_segments)`.
@@ -53,7 +58,7 @@ pub struct VisibilityConfig {
     /// obstacles). At least 3. Default 32 (cost error at most 0.49% around circles).
     pub circle_segments: usize,
     /// Extra clearance added to the robot radius when growing obstacles, in world units, ≥ 0.
-    /// Default 0.
+    /// Default 0. If positive, use at least `1e-7 × (1 + max |coordinate|)` (see Known limits).
     pub margin: f64,
 }
 

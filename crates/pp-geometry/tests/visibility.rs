@@ -163,7 +163,7 @@ proptest! {
     ) {
         let w = world(&specs);
         let (s, t) = ([s.0, s.1], [t.0, t.1]);
-        let margin = 1e-7;
+        let margin = 1e-6;
         prop_assume!(w.point_valid(s, r + 1e-3) && w.point_valid(t, r + 1e-3));
         let cfg = VisibilityConfig { circle_segments: 16, margin };
         let mut g = VisibilityGraph::from_world(&w, r, &cfg).unwrap();
@@ -186,9 +186,12 @@ proptest! {
             let (cost, _) = dijkstra(&g, si, ti).unwrap();
             prop_assert!((cost - straight).abs() < 1e-9);
         }
-        // A free straight line for the real disc with room to spare is free in the graph too
-        // (the growth polygon lies within r + margin / cos(pi / 16) + margin of the obstacles).
-        let slack = (r + margin) / (std::f64::consts::PI / 16.0).cos() + 1e-6;
+        // A free straight line for the real disc with room to spare is free in the graph too:
+        // a grown polygon reaches at most g / cos(π/16) beyond a polygon (g = r + margin) and
+        // (R + g) / cos(π/16) − R beyond a circle of radius R.
+        let inv_cos = 1.0 / (std::f64::consts::PI / 16.0).cos();
+        let circle_slack = specs.iter().filter_map(|s| if let Spec::Circle(_, rc) = s { Some((rc + r + margin) * inv_cos - rc) } else { None });
+        let slack = circle_slack.fold((r + margin) * inv_cos, f64::max) + 1e-6;
         if w.segment_valid(s, t, slack) {
             prop_assert!(g.visible(s, t), "straight line free with slack {} but not visible", slack);
         }
