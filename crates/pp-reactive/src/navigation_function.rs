@@ -19,8 +19,9 @@
 //! * On a [`World2`]: a rasterisation at [`NavigationConfig::resolution`]: cell `(i, j)` is the
 //!   point `(xmin + (i + ½) res, ymin + (j + ½) res)`, usable when the robot fits there
 //!   ([`World2::point_valid`]); two 8-neighbours are joined when the straight move between them
-//!   is valid ([`World2::segment_valid`], exact: diagonals may pass a blocked corner when the
-//!   swept disc clears it). The goal connects to the usable points within two cells whose
+//!   is valid ([`World2::segment_valid`], exact), a diagonal also needing one of its two
+//!   orthogonal lattice points usable (it may pass the other, blocked one when the swept disc
+//!   clears it). The goal connects to the usable points within two cells whose
 //!   straight move to it is valid; so does the start. Every move of the trajectory is thus
 //!   collision-free, and it reaches the goal whenever such a path exists on the lattice.
 //!

@@ -280,3 +280,125 @@ proptest! {
         }
     }
 }
+
+/// Exact distance from `p` to the segment `a`–`b`.
+fn point_segment(p: [f64; 2], a: [f64; 2], b: [f64; 2]) -> f64 {
+    let (ab, ap) = ([b[0] - a[0], b[1] - a[1]], [p[0] - a[0], p[1] - a[1]]);
+    let len2 = ab[0] * ab[0] + ab[1] * ab[1];
+    let t = if 0.0 < len2 { ((ap[0] * ab[0] + ap[1] * ab[1]) / len2).clamp(0.0, 1.0) } else { 0.0 };
+    dist(p, [a[0] + t * ab[0], a[1] + t * ab[1]])
+}
+
+fn cross(o: [f64; 2], a: [f64; 2], b: [f64; 2]) -> f64 {
+    (a[0] - o[0]) * (b[1] - o[1]) - (a[1] - o[1]) * (b[0] - o[0])
+}
+
+/// Exact distance between two segments (0 when they cross).
+fn segment_segment(a: [f64; 2], b: [f64; 2], c: [f64; 2], d: [f64; 2]) -> f64 {
+    let (d1, d2, d3, d4) = (cross(c, d, a), cross(c, d, b), cross(a, b, c), cross(a, b, d));
+    if ((d1 < 0.0 && 0.0 < d2) || (d2 < 0.0 && 0.0 < d1)) && ((d3 < 0.0 && 0.0 < d4) || (d4 < 0.0 && 0.0 < d3)) {
+        return 0.0;
+    }
+    point_segment(a, c, d).min(point_segment(b, c, d)).min(point_segment(c, a, b)).min(point_segment(d, a, b))
+}
+
+/// The tests' own exact check of a straight move for a disc robot.
+fn move_ok(scene: &Scene, a: [f64; 2], b: [f64; 2], radius: f64) -> bool {
+    scene.in_bounds(a)
+        && scene.in_bounds(b)
+        && scene.shapes.iter().all(|s| {
+            let d = match *s {
+                Shape::Circle(c, r) => (point_segment(c, a, b) - r).max(0.0),
+                Shape::Rect(lo, hi) => {
+                    let corners = [lo, [hi[0], lo[1]], hi, [lo[0], hi[1]]];
+                    let inside = |p: [f64; 2]| lo[0] <= p[0] && p[0] <= hi[0] && lo[1] <= p[1] && p[1] <= hi[1];
+                    if inside(a) || inside(b) {
+                        0.0
+                    } else {
+                        (0..4)
+                            .map(|k| segment_segment(a, b, corners[k], corners[(k + 1) % 4]))
+                            .fold(f64::INFINITY, f64::min)
+                    }
+                }
+            };
+            radius < d
+        })
+}
+
+/// Independent reachability on the documented lattice: points `(xmin + (i + ½) res, …)` where the
+/// robot fits, 8-neighbours joined by a valid straight move (a diagonal also needs one of its two
+/// orthogonal points usable), start and goal joined to the usable points within two cells.
+fn lattice_reachable(scene: &Scene, start: [f64; 2], goal: [f64; 2], radius: f64, res: f64) -> bool {
+    let b = scene.bounds;
+    let (nx, ny) = (((b[2] - b[0]) / res).ceil() as i64, ((b[3] - b[1]) / res).ceil() as i64);
+    let center = |x: i64, y: i64| [b[0] + (x as f64 + 0.5) * res, b[1] + (y as f64 + 0.5) * res];
+    let usable = |x: i64, y: i64| {
+        0 <= x && x < nx && 0 <= y && y < ny && scene.in_bounds(center(x, y)) && scene.distance(center(x, y)) > radius
+    };
+    let near = |p: [f64; 2]| {
+        let (cx, cy) = (((p[0] - b[0]) / res).floor() as i64, ((p[1] - b[1]) / res).floor() as i64);
+        let mut out = Vec::new();
+        for y in cy - 2..=cy + 2 {
+            for x in cx - 2..=cx + 2 {
+                if usable(x, y) && move_ok(scene, center(x, y), p, radius) {
+                    out.push((x, y));
+                }
+            }
+        }
+        out
+    };
+    if dist(start, goal) <= 2.0 * 2f64.sqrt() * res && move_ok(scene, start, goal, radius) {
+        return true;
+    }
+    let targets: std::collections::HashSet<(i64, i64)> = near(goal).into_iter().collect();
+    let mut seen: std::collections::HashSet<(i64, i64)> = near(start).into_iter().collect();
+    let mut queue: Vec<(i64, i64)> = seen.iter().copied().collect();
+    while let Some((x, y)) = queue.pop() {
+        if targets.contains(&(x, y)) {
+            return true;
+        }
+        for (dx, dy) in [(1, 0), (-1, 0), (0, 1), (0, -1), (1, 1), (1, -1), (-1, 1), (-1, -1)] {
+            let (nx_, ny_) = (x + dx, y + dy);
+            let corner_ok = dx == 0 || dy == 0 || usable(x + dx, y) || usable(x, y + dy);
+            if usable(nx_, ny_)
+                && corner_ok
+                && !seen.contains(&(nx_, ny_))
+                && move_ok(scene, center(x, y), center(nx_, ny_), radius)
+            {
+                seen.insert((nx_, ny_));
+                queue.push((nx_, ny_));
+            }
+        }
+    }
+    false
+}
+
+/// Walls and discs dense enough that the lattice is often cut.
+fn cluttered_problem() -> impl Strategy<Value = (Scene, f64, [f64; 2], [f64; 2])> {
+    (
+        prop::collection::vec(shape(), 8..24),
+        0.3..1.5f64,
+        (0.5..SIZE - 0.5, 0.5..SIZE - 0.5),
+        (0.5..SIZE - 0.5, 0.5..SIZE - 0.5),
+    )
+        .prop_map(|(shapes, radius, s, g)| (Scene::new([0.0, 0.0, SIZE, SIZE], shapes), radius, [s.0, s.1], [g.0, g.1]))
+        .prop_filter("start and goal must be free", |(scene, radius, s, g)| {
+            scene.distance(*s) > radius + 1e-6 && scene.distance(*g) > radius + 1e-6
+        })
+}
+
+proptest! {
+    #![proptest_config(ProptestConfig::with_cases(cases(48)))]
+
+    #[test]
+    fn navigation_function_reaches_exactly_when_the_lattice_connects(
+        (scene, radius, start, goal) in cluttered_problem(),
+        resolution in 0.4..1.2f64,
+    ) {
+        let config = NavigationConfig { resolution, ..NavigationConfig::default() };
+        let run = navigation_function(&scene.world(), start, goal, radius, &config).unwrap();
+        let reachable = lattice_reachable(&scene, start, goal, radius, resolution);
+        prop_assert_eq!(run.outcome.is_reached(), reachable, "outcome {:?}", run.outcome);
+        check_world_run(&scene, &run, start, radius);
+    }
+}
