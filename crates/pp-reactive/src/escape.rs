@@ -162,8 +162,8 @@ pub fn potential_field_escape_grid(
 ) -> Result<ReactiveRun, ReactiveError> {
     config.validate()?;
     let field = GridField::new(grid, goal, radius, &config.field)?;
-    let mut at = field.endpoint("start", start)?;
-    let mut trace = Trace::new(field.center(at), field.clearance(at));
+    let mut at = field.robot.endpoint("start", start)?;
+    let mut trace = Trace::new(field.robot.center(at), field.robot.clearance(at));
     let mut rng = ChaCha8Rng::seed_from_u64(seed);
     let mut escapes = 0;
     let mut neighbours = Vec::with_capacity(8);
@@ -178,12 +178,12 @@ pub fn potential_field_escape_grid(
                 return Ok(trace.finish(Outcome::StepLimit));
             }
             neighbours.clear();
-            field.free.for_each_neighbor(at, Movement2::EIGHT, |n, _| neighbours.push(n));
+            field.robot.free.for_each_neighbor(at, Movement2::EIGHT, |n, _| neighbours.push(n));
             if neighbours.is_empty() {
                 break;
             }
             at = neighbours[rng.random_range(0..neighbours.len())];
-            trace.push(field.center(at), field.clearance(at), 0.0);
+            trace.push(field.robot.center(at), field.robot.clearance(at), 0.0);
         }
     }
 }

@@ -107,9 +107,9 @@ pub fn force_field_grid(
     let field = GridField::new(grid, goal, radius, config)?;
     let samples = (0..grid.n_cells())
         .map(|i| {
-            let free = !field.free.is_blocked_index(i);
+            let free = !field.robot.free.is_blocked_index(i);
             let force = if free { field.force(i) } else { DVec2::ZERO };
-            ForceSample { position: field.center(i).to_array(), force: force.to_array(), free }
+            ForceSample { position: field.robot.center(i).to_array(), force: force.to_array(), free }
         })
         .collect();
     Ok(ForceField { columns: grid.width() as usize, rows: grid.height() as usize, samples })

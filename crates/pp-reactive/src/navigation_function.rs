@@ -38,11 +38,10 @@ use std::collections::BinaryHeap;
 
 use glam::DVec2;
 use pp_geometry::World2;
-use pp_grid::inflate::{distance_transform, inflate};
 use pp_grid::{Cell2, Grid2, GridLimits, Movement2};
 
-use crate::potential_field::{Scene, grid_endpoint};
-use crate::{Outcome, ReactiveError, ReactiveRun, Trace, non_negative, positive};
+use crate::potential_field::{GridRobot, Scene};
+use crate::{Outcome, ReactiveError, ReactiveRun, Trace, positive};
 
 /// Parameters of [`navigation_function()`] and [`navigation_function_grid()`].
 ///
@@ -171,11 +170,10 @@ pub fn navigation_function_grid(
     radius: f64,
     config: &NavigationConfig,
 ) -> Result<ReactiveRun, ReactiveError> {
-    non_negative("radius", radius)?;
-    let free = inflate(grid, radius)?;
-    let distance = distance_transform(grid);
-    let g = grid_endpoint(&free, &distance, radius, "goal", goal)?;
-    let s = grid_endpoint(&free, &distance, radius, "start", start)?;
+    let robot = GridRobot::new(grid, radius)?;
+    let g = robot.endpoint("goal", goal)?;
+    let s = robot.endpoint("start", start)?;
+    let free = &robot.free;
     let field = wavefront(free.n_cells(), &[(g, 0.0)], |i, out| {
         let (ci, cost) = (free.cell(i), f64::from(free.cost_index(i)));
         free.for_each_neighbor(i, config.movement, |j, _| {
@@ -185,18 +183,14 @@ pub fn navigation_function_grid(
             out.push((j, if diagonal { std::f64::consts::SQRT_2 } else { 1.0 } * cost));
         });
     });
-    let center = |i: usize| {
-        let c = free.cell(i);
-        DVec2::new(f64::from(c.x), f64::from(c.y))
-    };
-    let mut trace = Trace::new(center(s), distance[s] - radius);
+    let mut trace = Trace::new(robot.center(s), robot.clearance(s));
     if field.distance[s] == f64::INFINITY {
-        return Ok(trace.finish(Outcome::Stuck { at: center(s).to_array(), step: 0 }));
+        return Ok(trace.finish(Outcome::Stuck { at: robot.center(s).to_array(), step: 0 }));
     }
     let mut at = s;
     while at != g {
         at = field.parent[at];
-        trace.push(center(at), distance[at] - radius, 0.0);
+        trace.push(robot.center(at), robot.clearance(at), 0.0);
     }
     Ok(trace.finish(Outcome::Reached))
 }

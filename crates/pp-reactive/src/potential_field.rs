@@ -191,8 +191,8 @@ pub fn potential_field_grid(
 ) -> Result<ReactiveRun, ReactiveError> {
     config.validate()?;
     let field = GridField::new(grid, goal, radius, config)?;
-    let mut at = field.endpoint("start", start)?;
-    let mut trace = Trace::new(field.center(at), field.clearance(at));
+    let mut at = field.robot.endpoint("start", start)?;
+    let mut trace = Trace::new(field.robot.center(at), field.robot.clearance(at));
     let outcome = field.descend(&mut trace, &mut at);
     Ok(trace.finish(outcome))
 }
@@ -317,36 +317,35 @@ pub(crate) fn descend(
     }
 }
 
-/// The potential of a [`Grid2`] for one goal: the grid inflated by the radius, the distance
-/// transform and the config.
-pub(crate) struct GridField<'a> {
+/// A grid prepared for a robot of some radius: the grid inflated by the radius (the cells the
+/// robot may occupy) and the exact distance transform.
+pub(crate) struct GridRobot {
     /// The grid with every cell within the radius of a blocked cell blocked.
     pub(crate) free: Grid2,
     distance: Vec<f64>,
-    goal: DVec2,
     radius: f64,
-    config: &'a PotentialFieldConfig,
 }
 
-impl<'a> GridField<'a> {
-    /// Builds the field and validates `radius` and `goal`.
-    pub(crate) fn new(
-        grid: &Grid2,
-        goal: Cell2,
-        radius: f64,
-        config: &'a PotentialFieldConfig,
-    ) -> Result<Self, ReactiveError> {
+impl GridRobot {
+    /// Validates `radius` (cells, `≥ 0`) and prepares the grid.
+    pub(crate) fn new(grid: &Grid2, radius: f64) -> Result<Self, ReactiveError> {
         non_negative("radius", radius)?;
-        let free = inflate(grid, radius)?;
-        let distance = distance_transform(grid);
-        let field = GridField { free, distance, goal: DVec2::ZERO, radius, config };
-        let g = field.endpoint("goal", goal)?;
-        Ok(GridField { goal: field.center(g), ..field })
+        Ok(GridRobot { free: inflate(grid, radius)?, distance: distance_transform(grid), radius })
     }
 
-    /// The index of a cell that must be inside the grid and free for the robot.
+    /// The index of a cell that must be inside the grid and free for the robot; a blocked cell
+    /// is [`ReactiveError::InCollision`] with its clearance.
     pub(crate) fn endpoint(&self, what: &'static str, cell: Cell2) -> Result<usize, ReactiveError> {
-        grid_endpoint(&self.free, &self.distance, self.radius, what, cell)
+        match self.free.check_free(what, i64::from(cell.x), i64::from(cell.y)) {
+            Ok(c) => Ok(self.free.index(c)),
+            Err(GridError::Blocked { .. }) => Err(ReactiveError::InCollision {
+                what,
+                point: [f64::from(cell.x), f64::from(cell.y)],
+                radius: self.radius,
+                clearance: self.clearance(self.free.index(cell)),
+            }),
+            Err(e) => Err(e.into()),
+        }
     }
 
     /// Cell coordinates of a cell index.
@@ -359,26 +358,48 @@ impl<'a> GridField<'a> {
     pub(crate) fn clearance(&self, index: usize) -> f64 {
         self.distance[index] - self.radius
     }
+}
+
+/// The potential of a [`Grid2`] for one goal and config.
+pub(crate) struct GridField<'a> {
+    pub(crate) robot: GridRobot,
+    goal: DVec2,
+    config: &'a PotentialFieldConfig,
+}
+
+impl<'a> GridField<'a> {
+    /// Builds the field and validates `radius` and `goal`.
+    pub(crate) fn new(
+        grid: &Grid2,
+        goal: Cell2,
+        radius: f64,
+        config: &'a PotentialFieldConfig,
+    ) -> Result<Self, ReactiveError> {
+        let robot = GridRobot::new(grid, radius)?;
+        let goal = robot.center(robot.endpoint("goal", goal)?);
+        Ok(GridField { robot, goal, config })
+    }
 
     /// `U_att + U_rep` of a cell (infinite in collision).
     pub(crate) fn potential(&self, index: usize) -> f64 {
         let c = self.config;
-        let rho = self.center(index).distance(self.goal);
+        let rho = self.robot.center(index).distance(self.goal);
         attraction_potential(rho, c.attraction_gain, c.conic_distance)
-            + repulsion_potential(self.clearance(index), c.repulsion_gain, c.repulsion_radius)
+            + repulsion_potential(self.robot.clearance(index), c.repulsion_gain, c.repulsion_radius)
     }
 
     /// The force `−∇U` at a free cell: the attraction exactly, the repulsion along the
     /// distance transform's gradient (central differences; one-sided at the grid's border).
     pub(crate) fn force(&self, index: usize) -> DVec2 {
         let c = self.config;
-        let mut f = attraction(self.center(index), self.goal, c.attraction_gain, c.conic_distance);
-        let magnitude = repulsion(self.clearance(index), c.repulsion_gain, c.repulsion_radius);
+        let mut f = attraction(self.robot.center(index), self.goal, c.attraction_gain, c.conic_distance);
+        let magnitude = repulsion(self.robot.clearance(index), c.repulsion_gain, c.repulsion_radius);
         if 0.0 < magnitude {
-            let cell = self.free.cell(index);
+            let cell = self.robot.free.cell(index);
             let (x, y) = (i64::from(cell.x), i64::from(cell.y));
-            let at = |x: i64, y: i64| self.free.cell_at(x, y).map(|c| self.distance[self.free.index(c)]);
-            let here = self.distance[index];
+            let at =
+                |x: i64, y: i64| self.robot.free.cell_at(x, y).map(|c| self.robot.distance[self.robot.free.index(c)]);
+            let here = self.robot.distance[index];
             let slope = |minus: Option<f64>, plus: Option<f64>| match (minus, plus) {
                 (Some(a), Some(b)) => 0.5 * (b - a),
                 (Some(a), None) => here - a,
@@ -395,7 +416,7 @@ impl<'a> GridField<'a> {
     /// limit (counted over the whole trace).
     pub(crate) fn descend(&self, trace: &mut Trace, at: &mut usize) -> Outcome {
         loop {
-            let here = self.center(*at);
+            let here = self.robot.center(*at);
             if here.distance(self.goal) <= self.config.goal_tolerance {
                 return Outcome::Reached;
             }
@@ -403,7 +424,7 @@ impl<'a> GridField<'a> {
                 return Outcome::StepLimit;
             }
             let mut best = (self.potential(*at), *at);
-            self.free.for_each_neighbor(*at, Movement2::EIGHT, |n, _| {
+            self.robot.free.for_each_neighbor(*at, Movement2::EIGHT, |n, _| {
                 let u = self.potential(n);
                 if u < best.0 {
                     best = (u, n);
@@ -413,28 +434,7 @@ impl<'a> GridField<'a> {
                 return Outcome::Stuck { at: here.to_array(), step: trace.steps };
             }
             *at = best.1;
-            trace.push(self.center(*at), self.clearance(*at), 0.0);
+            trace.push(self.robot.center(*at), self.robot.clearance(*at), 0.0);
         }
-    }
-}
-
-/// Checks that `cell` is inside `free` and free there, returning its index; a blocked cell is
-/// [`ReactiveError::InCollision`] with its clearance `distance[i] − radius`.
-pub(crate) fn grid_endpoint(
-    free: &Grid2,
-    distance: &[f64],
-    radius: f64,
-    what: &'static str,
-    cell: Cell2,
-) -> Result<usize, ReactiveError> {
-    match free.check_free(what, i64::from(cell.x), i64::from(cell.y)) {
-        Ok(c) => Ok(free.index(c)),
-        Err(GridError::Blocked { .. }) => Err(ReactiveError::InCollision {
-            what,
-            point: [f64::from(cell.x), f64::from(cell.y)],
-            radius,
-            clearance: distance[free.index(cell)] - radius,
-        }),
-        Err(e) => Err(e.into()),
     }
 }
