@@ -122,6 +122,12 @@ pub(crate) fn segment_box_distance<const D: usize>(a: [f64; D], b: [f64; D], lo:
     best
 }
 
+/// Cheap prefilter: whether the bounding box of segment `a`–`b` grown by `r` overlaps `[lo, hi]`.
+#[inline]
+pub(crate) fn boxes_overlap<const D: usize>(a: [f64; D], b: [f64; D], lo: [f64; D], hi: [f64; D], r: f64) -> bool {
+    (0..D).all(|i| a[i].min(b[i]) - r <= hi[i] && a[i].max(b[i]) + r >= lo[i])
+}
+
 /// Twice the signed area of the triangle `a, b, c` (positive when counter-clockwise).
 #[inline]
 pub(crate) fn orient(a: DVec2, b: DVec2, c: DVec2) -> f64 {

@@ -30,7 +30,7 @@ use parry2d_f64::shape::SharedShape;
 
 use crate::error::{GeometryError, finite};
 use crate::polygon::Polygon;
-use crate::primitives::{point_box_distance, point_segment_distance, segment_box_distance};
+use crate::primitives::{boxes_overlap, point_box_distance, point_segment_distance, segment_box_distance};
 
 /// One obstacle of a [`World2`]. Interiors are solid.
 #[derive(Debug, Clone, PartialEq)]
@@ -432,7 +432,10 @@ impl World2 {
         if !valid_radius(r) || !self.in_bounds(a) || !self.in_bounds(b) {
             return false;
         }
-        !self.any_obstacle(|lo, hi| segment_box_distance(a, b, lo, hi) <= r, |o| o.segment_within(a, b, r))
+        !self.any_obstacle(
+            |lo, hi| boxes_overlap(a, b, lo, hi, r) && segment_box_distance(a, b, lo, hi) <= r,
+            |o| o.segment_within(a, b, r),
+        )
     }
 
     /// Like [`World2::segment_valid`] but ignoring the bounds: whether the capsule of radius `r`
@@ -451,7 +454,10 @@ impl World2 {
         if !valid_radius(r) || !a.iter().chain(&b).all(|v| v.is_finite()) {
             return false;
         }
-        !self.any_obstacle(|lo, hi| segment_box_distance(a, b, lo, hi) <= r, |o| o.segment_within(a, b, r))
+        !self.any_obstacle(
+            |lo, hi| boxes_overlap(a, b, lo, hi, r) && segment_box_distance(a, b, lo, hi) <= r,
+            |o| o.segment_within(a, b, r),
+        )
     }
 
     /// Distance from the segment `a`–`b` to the nearest obstacle (0 if it touches one,

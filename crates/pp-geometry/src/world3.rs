@@ -13,7 +13,7 @@ use parry3d_f64::bounding_volume::Aabb;
 use parry3d_f64::partitioning::{Bvh, BvhBuildStrategy, BvhNode, TraversalAction};
 
 use crate::error::{GeometryError, finite};
-use crate::primitives::{point_box_distance, point_segment_distance, segment_box_distance};
+use crate::primitives::{boxes_overlap, point_box_distance, point_segment_distance, segment_box_distance};
 use crate::world2::valid_radius;
 
 /// One obstacle of a [`World3`]. Interiors are solid.
@@ -294,7 +294,10 @@ impl World3 {
         if !valid_radius(r) || !self.in_bounds(a) || !self.in_bounds(b) {
             return false;
         }
-        !self.any_obstacle(|lo, hi| segment_box_distance(a, b, lo, hi) <= r, |o| o.segment_within(a, b, r))
+        !self.any_obstacle(
+            |lo, hi| boxes_overlap(a, b, lo, hi, r) && segment_box_distance(a, b, lo, hi) <= r,
+            |o| o.segment_within(a, b, r),
+        )
     }
 
     /// Distance to the nearest obstacle, its nearest point and the outward normal there.
