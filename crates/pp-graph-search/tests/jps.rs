@@ -53,7 +53,15 @@ fn cases() -> u32 {
 
 /// A random grid (1..=40 × 1..=40, obstacle density up to 45 %) and two free cells.
 fn grid_and_query() -> impl Strategy<Value = (Grid2, Cell2, Cell2)> {
-    (1u32..=40, 1u32..=40, 0.0f64..0.45)
+    sized_grid_and_query(1..=40, 1..=40)
+}
+
+/// A random grid with sides in the given ranges and two free cells.
+fn sized_grid_and_query(
+    widths: std::ops::RangeInclusive<u32>,
+    heights: std::ops::RangeInclusive<u32>,
+) -> impl Strategy<Value = (Grid2, Cell2, Cell2)> {
+    (widths, heights, 0.0f64..0.45)
         .prop_flat_map(|(w, h, d)| {
             (Just(w), Just(h), prop::collection::vec(prop::bool::weighted(d), (w * h) as usize), 0..w, 0..h, 0..w, 0..h)
         })
@@ -88,6 +96,20 @@ proptest! {
                     prop_assert_eq!(stats.path_nodes, p.nodes.len());
                 }
                 _ => prop_assert!(false, "{}: found {:?}, Dijkstra {:?}\n{}", name, path.map(|p| p.cost), oracle, grid.to_ascii()),
+            }
+        }
+    }
+
+    /// Long rows and columns (past one and two 64-bit words) exercise the word-crossing
+    /// windows of block JPS and long JPS+ distances.
+    #[test]
+    fn long_lines_match_dijkstra((grid, s, t) in prop_oneof![sized_grid_and_query(60..=200, 1..=6), sized_grid_and_query(1..=6, 60..=200)]) {
+        let oracle = dijkstra_cost(&grid, s, t);
+        for (name, outcome) in all_variants(&grid, s, t, &mut SearchState::new()) {
+            let cost = outcome.unwrap().0.map(|p| p.cost);
+            prop_assert_eq!(cost.is_some(), oracle.is_some(), "{}", name);
+            if let (Some(c), Some(o)) = (cost, oracle) {
+                prop_assert!((c - o).abs() <= 1e-9 * o.max(1.0), "{}: {} vs {}\n{}", name, c, o, grid.to_ascii());
             }
         }
     }
