@@ -9,9 +9,8 @@
 #[path = "../tests/common/mod.rs"]
 mod common;
 
-use common::BoxWorld;
-use common::arm::{ArmOracle, GOAL, RESOLUTION, START, STEP, TestArm, seed_scene};
-use pp_geometry::World2;
+use common::arm::{GOAL, RESOLUTION, START, STEP, seed_scene};
+use pp_geometry::{JointLimits, PlanarArm, World2, World3};
 use pp_sampling::*;
 use rand::{RngExt, SeedableRng};
 use rand_chacha::ChaCha8Rng;
@@ -116,30 +115,36 @@ fn run2(planner: &str, f: &Fixture2, seed: u64, budget: Option<std::time::Durati
 }
 
 /// 3D wall with a hole: the wall x in [45, 55] fills [0, 100]² but for a 10 x 10 hole around
-/// (50, 70, 70); start and goal lie on the line y = z = 30, far from the hole. Point robot.
-fn wall_hole_3d() -> BoxWorld<3> {
+/// (50, 70, 70); start and goal lie on the line y = z = 30, far from the hole. Sphere radius 0.5.
+fn wall_hole_3d() -> World3 {
     let x = (45.0, 55.0);
-    BoxWorld {
-        lo: [0.0; 3],
-        hi: [100.0; 3],
-        boxes: vec![
-            ([x.0, -1.0, -1.0], [x.1, 65.0, 101.0]),
-            ([x.0, 75.0, -1.0], [x.1, 101.0, 101.0]),
-            ([x.0, 65.0, -1.0], [x.1, 75.0, 65.0]),
-            ([x.0, 65.0, 75.0], [x.1, 75.0, 101.0]),
-        ],
-    }
+    World3::builder([0.0, 0.0, 0.0, 100.0, 100.0, 100.0])
+        .cuboid([x.0, -1.0, -1.0], [x.1, 65.0, 101.0])
+        .cuboid([x.0, 75.0, -1.0], [x.1, 101.0, 101.0])
+        .cuboid([x.0, 65.0, -1.0], [x.1, 75.0, 65.0])
+        .cuboid([x.0, 65.0, 75.0], [x.1, 75.0, 101.0])
+        .build()
+        .unwrap()
 }
 const WALL_HOLE_QUERY: ([f64; 3], [f64; 3], f64) = ([10.0, 30.0, 30.0], [90.0, 30.0, 30.0], 5.0);
-static WALL_HOLE: LazyLock<BoxWorld<3>> = LazyLock::new(wall_hole_3d);
-static ARM: LazyLock<ArmOracle> = LazyLock::new(seed_scene);
+static WALL_HOLE: LazyLock<World3> = LazyLock::new(wall_hole_3d);
+/// The seed arm scene (tests/common/arm.rs) as pp-geometry's PlanarArm and World2.
+static ARM: LazyLock<(PlanarArm, World2)> = LazyLock::new(|| {
+    let a = seed_scene();
+    let arm =
+        PlanarArm::new(a.base, &a.links, JointLimits::All([a.limits.0, a.limits.1]), a.link_radius, false).unwrap();
+    let world =
+        a.rects.iter().fold(World2::builder([-6.0, -6.0, 6.0, 6.0]), |b, (lo, hi)| b.rect(*lo, *hi)).build().unwrap();
+    (arm, world)
+});
 
 fn run_wall_hole(planner: &str, seed: u64, budget: Option<std::time::Duration>) -> SamplingResult<3> {
-    run_nd(planner, &*WALL_HOLE, WALL_HOLE_QUERY, seed, budget)
+    let space = SphereSpace::new(&WALL_HOLE, 0.5).unwrap();
+    run_nd(planner, &space, WALL_HOLE_QUERY, seed, budget)
 }
 
 fn run_arm(planner: &str, seed: u64, budget: Option<std::time::Duration>) -> SamplingResult<5> {
-    let space = TestArm { arm: &ARM, resolution: RESOLUTION };
+    let space = ArmSpace::<5>::new(&ARM.0, &ARM.1, RESOLUTION).unwrap();
     run_nd(planner, &space, (START, GOAL, STEP), seed, budget)
 }
 

@@ -7,6 +7,10 @@
 //! `ChaCha8Rng` seeded from `seed` inside the call, so the same inputs give the same path on
 //! every machine. Nearest and radius queries use kiddo k-d trees.
 //!
+//! State spaces on pp-geometry: [`DiscSpace`] (disc robot in a `World2`, D = 2),
+//! [`SphereSpace`] (sphere robot in a `World3`, D = 3) and [`ArmSpace`] (joint space of a
+//! planar N-link arm, D = N); [`shortcut`] shortens a path re-checking every new edge.
+//!
 //! Every edge of a returned path passed [`StateSpace::motion_valid`]; paths start exactly at
 //! `start` and end exactly at `goal` (the goal tolerance only says from how far away a vertex may
 //! try the final straight connection).
@@ -31,6 +35,7 @@
 //! assert!(path.cost >= 2.0 * (3.0f64.hypot(7.0))); // cannot be shorter than going over the wall top
 //! ```
 
+mod arm;
 mod bit_star;
 mod disc2;
 mod error;
@@ -40,9 +45,12 @@ mod nn;
 mod rrt;
 mod rrt_connect;
 mod rrt_star;
+mod shortcut;
 mod space;
+mod sphere3;
 mod tree;
 
+pub use arm::ArmSpace;
 pub use bit_star::{BitStarConfig, bit_star};
 pub use disc2::DiscSpace;
 pub use error::SamplingError;
@@ -51,7 +59,9 @@ pub use informed_rrt_star::{InformedRrtStarConfig, informed_rrt_star};
 pub use rrt::{RrtConfig, rrt};
 pub use rrt_connect::{RrtConnectConfig, rrt_connect};
 pub use rrt_star::{RrtStarConfig, rrt_star, rrt_star_radius};
+pub use shortcut::shortcut;
 pub use space::{StateSpace, euclidean};
+pub use sphere3::SphereSpace;
 
 use rand::RngExt;
 use rand_chacha::ChaCha8Rng;

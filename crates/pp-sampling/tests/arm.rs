@@ -4,7 +4,8 @@
 
 mod common;
 
-use common::arm::{GOAL, RESOLUTION, START, STEP, TestArm, seed_scene};
+use common::arm::{GOAL, RESOLUTION, START, STEP, seed_scene};
+use pp_geometry::{JointLimits, PlanarArm, World2};
 use pp_sampling::*;
 
 #[test]
@@ -12,7 +13,13 @@ fn seed_arm_case_rrt_connect_succeeds_over_100_seeds() {
     let arm = seed_scene();
     assert!(arm.pose_free(&START) && arm.pose_free(&GOAL));
     assert!(!arm.motion_free(&START, &GOAL, RESOLUTION), "the straight joint motion must collide");
-    let space = TestArm { arm: &arm, resolution: RESOLUTION };
+    // The product under test: pp-geometry's PlanarArm and World2 behind ArmSpace.
+    let planar =
+        PlanarArm::new(arm.base, &arm.links, JointLimits::All([arm.limits.0, arm.limits.1]), arm.link_radius, false)
+            .unwrap();
+    let world =
+        arm.rects.iter().fold(World2::builder([-6.0, -6.0, 6.0, 6.0]), |b, (lo, hi)| b.rect(*lo, *hi)).build().unwrap();
+    let space = ArmSpace::<5>::new(&planar, &world, RESOLUTION).unwrap();
     let config = RrtConnectConfig { step: STEP, ..Default::default() };
     for seed in 0..100 {
         let r = rrt_connect(&space, START, GOAL, &config, seed).unwrap();
@@ -22,6 +29,15 @@ fn seed_arm_case_rrt_connect_succeeds_over_100_seeds() {
             // every edge is at most one step in joint space and free at the stated resolution
             assert!(euclidean(&w[0], &w[1]) <= STEP + 1e-12, "seed {seed}");
             assert!(arm.motion_free(&w[0], &w[1], RESOLUTION), "seed {seed}: edge {:?}-{:?} collides", w[0], w[1]);
+        }
+        if seed % 10 == 0 {
+            // shortcut paths are re-checked edge by edge too
+            let (short, _) = shortcut(&space, &path, &pp_geometry::ShortcutConfig::default(), seed);
+            assert!(short.cost <= path.cost + 1e-9);
+            assert_eq!((short.states[0], *short.states.last().unwrap()), (START, GOAL));
+            for w in short.states.windows(2) {
+                assert!(arm.motion_free(&w[0], &w[1], RESOLUTION), "seed {seed}: shortcut edge collides");
+            }
         }
     }
 }

@@ -60,6 +60,8 @@ proptest! {
             if let Some(p) = &r.path {
                 prop_assert!(check_path(&world, p, start, goal, 1e-3).is_ok(), "{name}: {:?}", check_path(&world, p, start, goal, 1e-3));
                 prop_assert_eq!(r.stats.final_cost, Some(p.cost), "{}", name);
+                let (short, _) = shortcut(&world, p, &pp_geometry::ShortcutConfig::default(), seed);
+                prop_assert!(check_path(&world, &short, start, goal, 1e-3).is_ok(), "{name} shortcut: {:?}", check_path(&world, &short, start, goal, 1e-3));
             } else {
                 prop_assert_eq!(r.stats.final_cost, None, "{}", name);
             }

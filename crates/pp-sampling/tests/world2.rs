@@ -92,6 +92,10 @@ proptest! {
             if let Some(p) = &r.path {
                 let verdict = shapes.check(p, s, g, radius);
                 prop_assert!(verdict.is_ok(), "{}: {:?}", name, verdict);
+                let (short, _) = shortcut(&space, p, &pp_geometry::ShortcutConfig::default(), seed);
+                let verdict = shapes.check(&short, s, g, radius);
+                prop_assert!(verdict.is_ok(), "{} shortcut: {:?}", name, verdict);
+                prop_assert!(short.cost <= p.cost + 1e-9, "{}: shortcut made the path longer", name);
             }
         }
     }

@@ -1,7 +1,6 @@
 //! Test-only planar N-link arm: an independent oracle (own forward kinematics, own
 //! capsule-vs-rectangle distance) and a `StateSpace` written on it.
 
-use pp_sampling::StateSpace;
 use std::f64::consts::PI;
 
 /// Independent oracle for a planar arm: base, link lengths, link radius, rectangles.
@@ -112,25 +111,6 @@ pub fn seed_scene() -> ArmOracle {
             ([-3.0, -1.5], [-2.0, -0.5]),
             ([3.0, 3.5], [4.0, 4.5]),
         ],
-    }
-}
-
-/// A state space written on the oracle for the test: the planner under test only sees
-/// `StateSpace`, so this checks the planner, not the geometry.
-pub struct TestArm<'a> {
-    pub arm: &'a ArmOracle,
-    pub resolution: f64,
-}
-
-impl<const N: usize> StateSpace<N> for TestArm<'_> {
-    fn bounds(&self) -> ([f64; N], [f64; N]) {
-        ([self.arm.limits.0; N], [self.arm.limits.1; N])
-    }
-    fn is_valid(&self, s: &[f64; N]) -> bool {
-        self.arm.pose_free(s)
-    }
-    fn motion_valid(&self, a: &[f64; N], b: &[f64; N]) -> bool {
-        self.arm.motion_free(a, b, self.resolution)
     }
 }
 
