@@ -31,6 +31,7 @@
 //! | [`ros`] | ROS `map_server` YAML + PGM maps, world ↔ cell conversion |
 //! | [`inflate`] | exact linear-time Euclidean distance transform, inflation, Nav2-style cost gradient |
 //! | [`los`] | exact supercover line of sight between cell centres (Theta*, smoothing) |
+//! | [`blocked_rects`] (crate root) | blocked cells as disjoint rectangles (continuous planners on grid maps) |
 //!
 //! Every reader takes a `&Path` (`read_*`) or text plus a file name for messages
 //! (`parse_*`); every malformed input is a [`GridError`] naming file, line and what was
@@ -47,6 +48,7 @@ mod limits;
 pub mod los;
 mod movement;
 pub mod movingai;
+mod rects;
 pub mod ros;
 pub mod voxel;
 
@@ -58,5 +60,6 @@ pub use limits::GridLimits;
 pub use los::{Supercover, line_of_sight, line_of_sight_with, supercover};
 pub use movement::{Connectivity2, Connectivity3, Movement2, Movement3, SQRT_3};
 pub use movingai::{ScenRow, Terrain, TerrainMap};
+pub use rects::blocked_rects;
 pub use ros::{Pgm, RosMapInfo, RosMapMode, RosMapYaml, RosReadOptions};
 pub use voxel::{Scen3Row, VoxelScen};
