@@ -26,8 +26,8 @@ fn main() {
         args.iter().map(PathBuf::from).collect()
     };
     println!(
-        "{:<22} {:>7} {:>11} {:>11} {:>10} {:>10} {:>9} {:>7}",
-        "map", "queries", "pp us/q", "peer us/q", "pp exp/q", "peer exp/q", "ns/exp", "ratio"
+        "{:<22} {:>7} {:>11} {:>11} {:>10} {:>10} {:>10} {:>9} {:>7}",
+        "map", "queries", "pp us/q", "peer us/q", "pp exp/q", "pp gen/q", "peer exp/q", "ns/exp", "ratio"
     );
     for map in maps {
         let scen = PathBuf::from(format!("{}.scen", map.display()));
@@ -44,36 +44,41 @@ fn bench_map(map: &Path, scen: &Path) {
     let rows = read_scen(scen).unwrap();
     let graph = GridGraph2::new(&grid, Movement2::EIGHT);
     let mut state = SearchState::new();
-    let mut pp_expanded = 0usize;
-    let t0 = Instant::now();
+    let peer = PeerGrid::new(&grid);
+    // Queries alternate between the two planners so machine load hits both alike.
+    let (mut pp_time, mut peer_time) = (0.0, 0.0);
+    let (mut pp_expanded, mut peer_expanded, mut pp_generated) = (0usize, 0usize, 0usize);
     for row in &rows {
+        let t0 = Instant::now();
         let goal = grid.index(row.goal);
         let h = GridHeuristic::new(&graph, Octile, std::slice::from_ref(&row.goal));
         let (path, stats) = astar(&graph, grid.index(row.start), &goal, &h, &mut state, &mut NoTrace);
+        pp_time += t0.elapsed().as_secs_f64();
         let cost = path.map_or(f64::NAN, |p| p.cost);
         assert!(row.matches_optimal(cost), "{}: line {}: {cost} vs {}", map.display(), row.line, row.optimal);
         pp_expanded += stats.expanded;
-    }
-    let pp_time = t0.elapsed().as_secs_f64();
+        pp_generated += stats.generated;
 
-    let peer = PeerGrid::new(&grid);
-    let mut peer_expanded = 0usize;
-    let t1 = Instant::now();
-    for row in &rows {
+        let t1 = Instant::now();
         let (cost, expanded) = peer.astar(row.start, row.goal);
-        assert!((cost as f64 / 1000.0 - row.optimal).abs() < 0.01 * row.optimal.max(1.0), "peer: line {}", row.line);
+        peer_time += t1.elapsed().as_secs_f64();
+        assert!(
+            (f64::from(cost) / 1000.0 - row.optimal).abs() < 0.01 * row.optimal.max(1.0),
+            "peer: line {}",
+            row.line
+        );
         peer_expanded += expanded;
     }
-    let peer_time = t1.elapsed().as_secs_f64();
 
     let q = rows.len() as f64;
     println!(
-        "{:<22} {:>7} {:>11.1} {:>11.1} {:>10.0} {:>10.0} {:>9.1} {:>7.2}",
+        "{:<22} {:>7} {:>11.1} {:>11.1} {:>10.0} {:>10.0} {:>10.0} {:>9.1} {:>7.2}",
         map.file_name().unwrap().to_string_lossy(),
         rows.len(),
         pp_time / q * 1e6,
         peer_time / q * 1e6,
         pp_expanded as f64 / q,
+        pp_generated as f64 / q,
         peer_expanded as f64 / q,
         pp_time / pp_expanded as f64 * 1e9,
         peer_time / pp_time,
