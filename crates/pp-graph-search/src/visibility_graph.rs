@@ -142,3 +142,55 @@ pub fn visibility_graph_path(
     let stats = VisibilityStats { graph_nodes: graph.n_nodes(), graph_edges: graph.n_edges(), search };
     Ok((path, stats))
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn world() -> World2 {
+        // A closed box of four walls around (15, 15), a circle near the start.
+        World2::builder([0.0, 0.0, 20.0, 20.0])
+            .rect([12.0, 12.0], [18.0, 13.0])
+            .rect([12.0, 17.0], [18.0, 18.0])
+            .rect([12.0, 12.0], [13.0, 18.0])
+            .rect([17.0, 12.0], [18.0, 18.0])
+            .circle([3.0, 3.0], 1.0)
+            .build()
+            .unwrap()
+    }
+
+    #[test]
+    fn bad_endpoints_are_typed_errors() {
+        let w = world();
+        let cfg = VisibilityConfig { margin: 1e-6, ..VisibilityConfig::default() };
+        let e = visibility_graph_path(&w, 0.5, [3.0, 3.5], [8.0, 8.0], &cfg).unwrap_err();
+        assert!(matches!(e, GeometryError::InvalidEndpoint { what: "start", .. }), "{e}");
+        let e = visibility_graph_path(&w, 0.5, [8.0, 8.0], [25.0, 8.0], &cfg).unwrap_err();
+        assert!(
+            matches!(e, GeometryError::InvalidEndpoint { what: "goal", ref reason, .. } if reason == "outside the bounds")
+        );
+        let e = visibility_graph_path(&w, 0.5, [f64::NAN, 8.0], [9.0, 8.0], &cfg).unwrap_err();
+        assert!(matches!(e, GeometryError::InvalidEndpoint { ref reason, .. } if reason == "not finite"));
+        assert!(matches!(
+            visibility_graph_path(&w, -1.0, [8.0, 8.0], [9.0, 8.0], &cfg),
+            Err(GeometryError::NegativeRadius { .. })
+        ));
+    }
+
+    #[test]
+    fn enclosed_goal_has_no_path_and_free_line_is_straight() {
+        let w = world();
+        let cfg = VisibilityConfig { margin: 1e-6, ..VisibilityConfig::default() };
+        let (none, _) = visibility_graph_path(&w, 0.3, [8.0, 8.0], [15.0, 15.0], &cfg).unwrap();
+        assert_eq!(none, None);
+        let (p, _) = visibility_graph_path(&w, 0.3, [1.0, 10.0], [10.0, 10.0], &cfg).unwrap();
+        let p = p.unwrap();
+        assert_eq!(p.points, vec![[1.0, 10.0], [10.0, 10.0]]);
+        assert!((p.cost - 9.0).abs() < 1e-12);
+        // Around the box: longer than the straight line, every segment valid for the robot.
+        let (p, _) = visibility_graph_path(&w, 0.3, [10.0, 15.0], [19.5, 15.0], &cfg).unwrap();
+        let p = p.unwrap();
+        assert!(p.cost > 9.5);
+        assert!(p.points.windows(2).all(|e| w.segment_valid(e[0], e[1], 0.3)));
+    }
+}
