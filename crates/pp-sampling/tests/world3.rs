@@ -96,3 +96,34 @@ proptest! {
         }
     }
 }
+
+#[test]
+fn sphere_goes_through_the_hole_in_a_wall() {
+    // Wall x in [4, 6] with a 2 x 2 hole around (5, 7, 7); start and goal far from the hole.
+    let shapes = Shapes3 {
+        boxes: vec![
+            ([4.0, -1.0, -1.0], [6.0, 6.0, 11.0]),
+            ([4.0, 8.0, -1.0], [6.0, 11.0, 11.0]),
+            ([4.0, 6.0, -1.0], [6.0, 8.0, 6.0]),
+            ([4.0, 6.0, 8.0], [6.0, 8.0, 11.0]),
+        ],
+        spheres: vec![([2.0, 3.0, 3.0], 0.8)],
+    };
+    let world = shapes.world();
+    let space = SphereSpace::new(&world, 0.4).unwrap();
+    let (s, g) = ([1.0, 2.0, 2.0], [9.0, 2.0, 2.0]);
+    for seed in 0..5 {
+        let runs = [
+            rrt(&space, s, g, &RrtConfig { step: 0.5, ..Default::default() }, seed).unwrap(),
+            rrt_connect(&space, s, g, &RrtConnectConfig { step: 0.5, ..Default::default() }, seed).unwrap(),
+            rrt_star(&space, s, g, &RrtStarConfig { max_iterations: 4000, ..Default::default() }, seed).unwrap(),
+            informed_rrt_star(&space, s, g, &RrtStarConfig { max_iterations: 4000, ..Default::default() }, seed)
+                .unwrap(),
+            bit_star(&space, s, g, &BitStarConfig { max_batches: 10, ..Default::default() }, seed).unwrap(),
+        ];
+        for (k, r) in runs.iter().enumerate() {
+            let p = r.path.as_ref().unwrap_or_else(|| panic!("planner {k} seed {seed}: no path"));
+            shapes.check(p, s, g, 0.4).unwrap_or_else(|e| panic!("planner {k} seed {seed}: {e}"));
+        }
+    }
+}
