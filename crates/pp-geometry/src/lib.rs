@@ -1,6 +1,17 @@
 //! Continuous worlds for path planning: planar and spatial obstacles, disc and sphere robots,
 //! a planar N-link arm, path shortcutting and visibility graphs, with exact collision queries.
 //!
+//! # Contents
+//! - [`World2`] (rects, circles, convex and concave [`Polygon`]s; disc robot: `point_valid`,
+//!   `segment_valid`, `clearance`) and [`World3`] (boxes, spheres; sphere robot), each with a
+//!   parry BVH broad phase and a collision-check counter.
+//! - [`PlanarArm`]: forward kinematics, capsule links, self-collision, joint-space motion at a
+//!   stated resolution ([`DEFAULT_RESOLUTION`] = π/100).
+//! - [`shortcut`]: [`shortcut_random`], [`shortcut_greedy`], [`smooth_corners`] over any
+//!   `D`-dimensional state with a caller-supplied validity closure.
+//! - [`visibility`]: [`VisibilityGraph`] of grown obstacles or of a [`NavMesh`] ([`mesh`]:
+//!   the Iron Harvest `.mesh` / `.scen` reader). pp-graph-search implements its `Graph` trait.
+//!
 //! # Precision: f64 throughout
 //! Planner states are `f64`, and the collision geometry is built on `parry2d-f64` /
 //! `parry3d-f64` (glam `DVec2` / `DVec3`). The f32 build of parry is not good enough here: its
