@@ -91,28 +91,48 @@ pub fn potential_field_escape(
 ) -> Result<ReactiveRun, ReactiveError> {
     config.validate()?;
     let scene = Scene { world, moving: &[], radius };
-    let (start, goal) = scene.check_endpoints(start, goal)?;
-    let mut trace = Trace::new(start, scene.clearance_at(start, 0.0));
+    let (mut trace, goal) = scene.begin(start, goal)?;
     let mut rng = ChaCha8Rng::seed_from_u64(seed);
+    let outcome = with_escapes(
+        config,
+        &mut trace,
+        &mut rng,
+        |trace, _| descend(&scene, &config.field, trace, 0.0, goal_aim(goal, config.field.goal_tolerance)),
+        |trace, rng| walk_move(&scene, trace, config.walk_step_size, rng),
+    );
+    Ok(trace.finish(outcome))
+}
+
+/// Descends; when stuck, takes a random walk of `walk_steps` moves (stopping early when
+/// `walk` cannot move) and descends again, at most `max_escapes` times, within the step limit.
+fn with_escapes<S>(
+    config: &EscapeConfig,
+    trace: &mut Trace,
+    state: &mut S,
+    mut descend: impl FnMut(&mut Trace, &mut S) -> Outcome,
+    mut walk: impl FnMut(&mut Trace, &mut S) -> bool,
+) -> Outcome {
     let mut escapes = 0;
     loop {
-        let outcome = descend(&scene, &config.field, &mut trace, 0.0, goal_aim(goal, config.field.goal_tolerance));
+        let outcome = descend(trace, state);
         if !matches!(outcome, Outcome::Stuck { .. }) || config.max_escapes <= escapes {
-            return Ok(trace.finish(outcome));
+            return outcome;
         }
         escapes += 1;
         for _ in 0..config.walk_steps {
             if config.field.max_steps <= trace.steps {
-                return Ok(trace.finish(Outcome::StepLimit));
+                return Outcome::StepLimit;
             }
-            walk_move(&scene, &mut trace, config.walk_step_size, &mut rng);
+            if !walk(trace, state) {
+                break;
+            }
         }
     }
 }
 
-/// One random collision-free move of length `length` (clamped into the bounds), or none when
+/// One random collision-free move of length `length` (clamped into the bounds); `false` when
 /// [`WALK_TRIES`] directions all collide.
-fn walk_move(scene: &Scene, trace: &mut Trace, length: f64, rng: &mut ChaCha8Rng) {
+fn walk_move(scene: &Scene, trace: &mut Trace, length: f64, rng: &mut ChaCha8Rng) -> bool {
     let b = scene.world.bounds();
     let (lo, hi) = (DVec2::new(b[0], b[1]), DVec2::new(b[2], b[3]));
     let p = trace.position();
@@ -122,9 +142,10 @@ fn walk_move(scene: &Scene, trace: &mut Trace, length: f64, rng: &mut ChaCha8Rng
         if scene.world.segment_valid(p.to_array(), next.to_array(), scene.radius) {
             let clearance = scene.move_clearance(p, next, 0.0, 0.0);
             trace.push(next, clearance, 0.0);
-            return;
+            return true;
         }
     }
+    false
 }
 
 /// The grid potential field ([`potential_field_grid()`](crate::potential_field_grid())) with
@@ -162,28 +183,24 @@ pub fn potential_field_escape_grid(
 ) -> Result<ReactiveRun, ReactiveError> {
     config.validate()?;
     let field = GridField::new(grid, goal, radius, &config.field)?;
-    let mut at = field.robot.endpoint("start", start)?;
-    let mut trace = Trace::new(field.robot.center(at), field.robot.clearance(at));
-    let mut rng = ChaCha8Rng::seed_from_u64(seed);
-    let mut escapes = 0;
+    let (mut trace, at) = field.robot.begin(start)?;
+    let mut state = (at, ChaCha8Rng::seed_from_u64(seed));
     let mut neighbours = Vec::with_capacity(8);
-    loop {
-        let outcome = field.descend(&mut trace, &mut at);
-        if !matches!(outcome, Outcome::Stuck { .. }) || config.max_escapes <= escapes {
-            return Ok(trace.finish(outcome));
-        }
-        escapes += 1;
-        for _ in 0..config.walk_steps {
-            if config.field.max_steps <= trace.steps {
-                return Ok(trace.finish(Outcome::StepLimit));
-            }
+    let outcome = with_escapes(
+        config,
+        &mut trace,
+        &mut state,
+        |trace, (at, _)| field.descend(trace, at),
+        |trace, (at, rng)| {
             neighbours.clear();
-            field.robot.free.for_each_neighbor(at, Movement2::EIGHT, |n, _| neighbours.push(n));
+            field.robot.free.for_each_neighbor(*at, Movement2::EIGHT, |n, _| neighbours.push(n));
             if neighbours.is_empty() {
-                break;
+                return false;
             }
-            at = neighbours[rng.random_range(0..neighbours.len())];
-            trace.push(field.robot.center(at), field.robot.clearance(at), 0.0);
-        }
-    }
+            *at = neighbours[rng.random_range(0..neighbours.len())];
+            trace.push(field.robot.center(*at), field.robot.clearance(*at), 0.0);
+            true
+        },
+    );
+    Ok(trace.finish(outcome))
 }

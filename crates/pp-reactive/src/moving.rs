@@ -175,8 +175,7 @@ pub fn potential_field_moving(
     config.validate()?;
     moving.iter().try_for_each(MovingCircle::validate)?;
     let scene = Scene { world, moving, radius };
-    let (start, goal) = scene.check_endpoints(start, goal)?;
-    let mut trace = Trace::new(start, scene.clearance_at(start, 0.0));
+    let (mut trace, goal) = scene.begin(start, goal)?;
     let outcome =
         descend(&scene, &config.field, &mut trace, config.time_step, goal_aim(goal, config.field.goal_tolerance));
     Ok(trace.finish(outcome))
@@ -220,9 +219,8 @@ pub fn follow_path(
     };
     validate_follow(config, moving)?;
     let scene = Scene { world, moving, radius };
-    let (start, _) = scene.check_endpoints(first, last)?;
+    let (mut trace, _) = scene.begin(first, last)?;
     let path = path_points(path)?;
-    let mut trace = Trace::new(start, scene.clearance_at(start, 0.0));
     let outcome = follow(&scene, &mut trace, &path, config);
     Ok(trace.finish(outcome))
 }
@@ -265,8 +263,7 @@ pub fn follow_with_replanning(
 ) -> Result<ReplanRun, ReactiveError> {
     validate_follow(config, moving)?;
     let scene = Scene { world, moving, radius };
-    let (start, goal) = scene.check_endpoints(start, goal)?;
-    let mut trace = Trace::new(start, scene.clearance_at(start, 0.0));
+    let (mut trace, goal) = scene.begin(start, goal)?;
     let mut plans = 0;
     loop {
         let here = trace.position();

@@ -41,7 +41,7 @@ use pp_geometry::World2;
 use pp_grid::{Cell2, Grid2, GridLimits, Movement2};
 
 use crate::potential_field::{GridRobot, Scene};
-use crate::{Outcome, ReactiveError, ReactiveRun, Trace, positive};
+use crate::{Outcome, ReactiveError, ReactiveRun, positive};
 
 /// Parameters of [`navigation_function()`] and [`navigation_function_grid()`].
 ///
@@ -100,7 +100,8 @@ pub fn navigation_function(
 ) -> Result<ReactiveRun, ReactiveError> {
     positive("resolution", config.resolution)?;
     let scene = Scene { world, moving: &[], radius };
-    let (start, goal) = scene.check_endpoints(start, goal)?;
+    let (mut trace, goal) = scene.begin(start, goal)?;
+    let start = trace.position();
     let lattice = Lattice::new(world, radius, config.resolution)?;
     let seeds = lattice.connections(goal);
     let field = wavefront(lattice.raster.n_cells(), &seeds, |i, out| lattice.neighbours(i, out));
@@ -118,7 +119,6 @@ pub fn navigation_function(
             entry = Some((cost, i));
         }
     }
-    let mut trace = Trace::new(start, scene.clearance_at(start, 0.0));
     let Some((_, mut next)) = entry.filter(|_| start != goal) else {
         let outcome = if start == goal { Outcome::Reached } else { Outcome::Stuck { at: start.to_array(), step: 0 } };
         return Ok(trace.finish(outcome));
@@ -172,7 +172,7 @@ pub fn navigation_function_grid(
 ) -> Result<ReactiveRun, ReactiveError> {
     let robot = GridRobot::new(grid, radius)?;
     let g = robot.endpoint("goal", goal)?;
-    let s = robot.endpoint("start", start)?;
+    let (mut trace, s) = robot.begin(start)?;
     let free = &robot.free;
     let field = wavefront(free.n_cells(), &[(g, 0.0)], |i, out| {
         let (ci, cost) = (free.cell(i), f64::from(free.cost_index(i)));
@@ -183,7 +183,6 @@ pub fn navigation_function_grid(
             out.push((j, if diagonal { std::f64::consts::SQRT_2 } else { 1.0 } * cost));
         });
     });
-    let mut trace = Trace::new(robot.center(s), robot.clearance(s));
     if field.distance[s] == f64::INFINITY {
         return Ok(trace.finish(Outcome::Stuck { at: robot.center(s).to_array(), step: 0 }));
     }

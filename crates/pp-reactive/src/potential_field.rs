@@ -149,8 +149,7 @@ pub fn potential_field(
 ) -> Result<ReactiveRun, ReactiveError> {
     config.validate()?;
     let scene = Scene { world, moving: &[], radius };
-    let (start, goal) = scene.check_endpoints(start, goal)?;
-    let mut trace = Trace::new(start, scene.clearance_at(start, 0.0));
+    let (mut trace, goal) = scene.begin(start, goal)?;
     let outcome = descend(&scene, config, &mut trace, 0.0, goal_aim(goal, config.goal_tolerance));
     Ok(trace.finish(outcome))
 }
@@ -191,8 +190,7 @@ pub fn potential_field_grid(
 ) -> Result<ReactiveRun, ReactiveError> {
     config.validate()?;
     let field = GridField::new(grid, goal, radius, config)?;
-    let mut at = field.robot.endpoint("start", start)?;
-    let mut trace = Trace::new(field.robot.center(at), field.robot.clearance(at));
+    let (mut trace, mut at) = field.robot.begin(start)?;
     let outcome = field.descend(&mut trace, &mut at);
     Ok(trace.finish(outcome))
 }
@@ -227,14 +225,15 @@ pub(crate) fn goal_aim(goal: DVec2, tolerance: f64) -> impl FnMut(DVec2) -> Aim 
 
 impl Scene<'_> {
     /// Validates the radius, the start (free of static and moving obstacles at time 0) and the
-    /// goal (free of static obstacles).
-    pub(crate) fn check_endpoints(&self, start: [f64; 2], goal: [f64; 2]) -> Result<(DVec2, DVec2), ReactiveError> {
+    /// goal (free of static obstacles); returns a trace standing at the start, and the goal.
+    pub(crate) fn begin(&self, start: [f64; 2], goal: [f64; 2]) -> Result<(Trace, DVec2), ReactiveError> {
         non_negative("radius", self.radius)?;
         let s = finite_point("start", start)?;
         let g = finite_point("goal", goal)?;
-        self.check_free("start", s, self.clearance_at(s, 0.0))?;
+        let clearance = self.clearance_at(s, 0.0);
+        self.check_free("start", s, clearance)?;
         self.check_free("goal", g, self.static_clearance(g).0)?;
-        Ok((s, g))
+        Ok((Trace::new(s, clearance), g))
     }
 
     fn check_free(&self, what: &'static str, p: DVec2, clearance: f64) -> Result<(), ReactiveError> {
@@ -346,6 +345,12 @@ impl GridRobot {
             }),
             Err(e) => Err(e.into()),
         }
+    }
+
+    /// Checks the start cell; returns a trace standing there and the cell's index.
+    pub(crate) fn begin(&self, start: Cell2) -> Result<(Trace, usize), ReactiveError> {
+        let at = self.endpoint("start", start)?;
+        Ok((Trace::new(self.center(at), self.clearance(at)), at))
     }
 
     /// Cell coordinates of a cell index.

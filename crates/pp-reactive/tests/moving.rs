@@ -4,7 +4,7 @@
 mod common;
 
 use common::{
-    SAMPLES, Scene, Shape, check_trajectory, check_world_run, dist, sampled_clearance, sampled_moving_clearance,
+    SAMPLES, Scene, Shape, check_trajectory, check_world_run, dist, sampled_clearance, sampled_moving_clearance, u_trap,
 };
 use pp_reactive::{
     FollowConfig, MovingCircle, MovingConfig, NavigationConfig, Outcome, ReactiveRun, follow_path,
@@ -94,18 +94,6 @@ fn the_local_planner_follows_a_global_path_past_moving_discs() {
     check_moving_clearance(&scene, &moving, &run, config.moving.time_step);
     // It really went through the gap.
     assert!(run.trajectory.iter().any(|p| 14.0 <= p[0] && p[0] <= 16.0 && 22.0 < p[1]));
-}
-
-/// A U whose closed side faces the goal; a straight global path leads into it.
-fn u_trap() -> Scene {
-    Scene::new(
-        BOUNDS,
-        vec![
-            Shape::Rect([14.0, 10.0], [15.0, 20.0]),
-            Shape::Rect([6.0, 19.0], [15.0, 20.0]),
-            Shape::Rect([6.0, 10.0], [15.0, 11.0]),
-        ],
-    )
 }
 
 #[test]

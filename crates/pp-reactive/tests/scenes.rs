@@ -4,7 +4,7 @@
 
 mod common;
 
-use common::{Scene, Shape, check_world_run, dist};
+use common::{Scene, Shape, check_world_run, dist, u_trap};
 use pp_grid::{Cell2, Grid2};
 use pp_reactive::{
     EscapeConfig, NavigationConfig, Outcome, PotentialFieldConfig, ReactiveRun, navigation_function,
@@ -22,17 +22,6 @@ fn open_field() -> Scene {
     )
 }
 
-/// A U whose closed side faces the goal; the robot starts inside.
-fn u_trap() -> Scene {
-    Scene::new(
-        BOUNDS,
-        vec![
-            Shape::Rect([14.0, 10.0], [15.0, 20.0]),
-            Shape::Rect([6.0, 19.0], [15.0, 20.0]),
-            Shape::Rect([6.0, 10.0], [15.0, 11.0]),
-        ],
-    )
-}
 const U_START: [f64; 2] = [10.0, 15.0];
 const U_GOAL: [f64; 2] = [25.0, 15.0];
 

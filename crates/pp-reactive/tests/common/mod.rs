@@ -62,6 +62,19 @@ impl Scene {
     }
 }
 
+/// A U in `[0, 30]²` whose closed side faces the goal `(25, 15)`; a robot starting inside it at
+/// `(10, 15)` is trapped by a potential field.
+pub fn u_trap() -> Scene {
+    Scene::new(
+        [0.0, 0.0, 30.0, 30.0],
+        vec![
+            Shape::Rect([14.0, 10.0], [15.0, 20.0]),
+            Shape::Rect([6.0, 19.0], [15.0, 20.0]),
+            Shape::Rect([6.0, 10.0], [15.0, 11.0]),
+        ],
+    )
+}
+
 /// Sub-samples per move in [`sampled_clearance`].
 pub const SAMPLES: usize = 64;
 
