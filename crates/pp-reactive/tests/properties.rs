@@ -27,19 +27,24 @@ fn shape() -> impl Strategy<Value = Shape> {
     ]
 }
 
-/// A random world, a robot radius and free start and goal points (by the independent check).
-fn problem() -> impl Strategy<Value = (Scene, f64, [f64; 2], [f64; 2])> {
-    (
-        prop::collection::vec(shape(), 0..8),
-        0.0..0.8f64,
-        (0.5..SIZE - 0.5, 0.5..SIZE - 0.5),
-        (0.5..SIZE - 0.5, 0.5..SIZE - 0.5),
-    )
-        .prop_map(|(shapes, radius, s, g)| (Scene::new([0.0, 0.0, SIZE, SIZE], shapes), radius, [s.0, s.1], [g.0, g.1]))
+/// A random world with `shapes` obstacles, a robot radius in `radius` and free start and goal
+/// points (by the independent check).
+fn world_problem(
+    shapes: std::ops::Range<usize>,
+    radius: std::ops::Range<f64>,
+) -> impl Strategy<Value = (Scene, f64, [f64; 2], [f64; 2])> {
+    let point = || (0.5..SIZE - 0.5, 0.5..SIZE - 0.5).prop_map(|(x, y)| [x, y]);
+    (prop::collection::vec(shape(), shapes), radius, point(), point())
+        .prop_map(|(shapes, radius, s, g)| (Scene::new([0.0, 0.0, SIZE, SIZE], shapes), radius, s, g))
         .prop_filter("start and goal must be free", |(scene, radius, s, g)| {
             // A margin above rounding so World2 agrees.
             scene.distance(*s) > radius + 1e-6 && scene.distance(*g) > radius + 1e-6
         })
+}
+
+/// Sparse worlds: most runs of a potential field reach the goal.
+fn problem() -> impl Strategy<Value = (Scene, f64, [f64; 2], [f64; 2])> {
+    world_problem(0..8, 0.0..0.8)
 }
 
 /// What every run must satisfy whatever its outcome.
@@ -373,18 +378,9 @@ fn lattice_reachable(scene: &Scene, start: [f64; 2], goal: [f64; 2], radius: f64
     false
 }
 
-/// Walls and discs dense enough that the lattice is often cut.
+/// Walls and discs dense enough that the lattice is often cut (about one case in nine).
 fn cluttered_problem() -> impl Strategy<Value = (Scene, f64, [f64; 2], [f64; 2])> {
-    (
-        prop::collection::vec(shape(), 8..24),
-        0.3..1.5f64,
-        (0.5..SIZE - 0.5, 0.5..SIZE - 0.5),
-        (0.5..SIZE - 0.5, 0.5..SIZE - 0.5),
-    )
-        .prop_map(|(shapes, radius, s, g)| (Scene::new([0.0, 0.0, SIZE, SIZE], shapes), radius, [s.0, s.1], [g.0, g.1]))
-        .prop_filter("start and goal must be free", |(scene, radius, s, g)| {
-            scene.distance(*s) > radius + 1e-6 && scene.distance(*g) > radius + 1e-6
-        })
+    world_problem(8..24, 0.3..1.5)
 }
 
 proptest! {
