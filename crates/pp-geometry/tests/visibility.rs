@@ -238,3 +238,22 @@ fn bad_parameters_are_errors() {
     let bad = VisibilityConfig { circle_segments: 2, ..VisibilityConfig::default() };
     assert!(VisibilityGraph::from_world(&w, 0.0, &bad).is_err());
 }
+
+/// Regression (found by the Iron Harvest run): two traversable triangles that share only a
+/// vertex are not connected; a path must not squeeze through the shared point. Before faces
+/// were grouped per vertex, the straight line through (1, 1) was accepted and the mesh run
+/// returned costs 1% below the reference.
+#[test]
+fn mesh_faces_touching_at_a_vertex_are_not_connected() {
+    let text = "mesh\n3\n5 4\n0 0\n2 0\n2 2\n0 2\n1 1\n\
+        1 3 1 2 5 -4 0 -2\n0 3 2 3 5 -1 0 -3\n1 3 3 4 5 -2 0 -4\n0 3 4 1 5 -3 0 -1\n";
+    let mesh = pp_geometry::NavMesh::parse(text, "pinch.mesh").unwrap();
+    let mut g = VisibilityGraph::from_navmesh(&mesh);
+    let (s, t) = ([1.0, 0.3], [1.0, 1.7]);
+    assert!(g.is_free(s) && g.is_free(t));
+    assert!(!g.visible(s, t));
+    assert!(g.visible(s, [1.0, 1.0])); // reaching the shared vertex from one side is fine
+    let si = g.insert_point(s);
+    let ti = g.insert_point(t);
+    assert_eq!(dijkstra(&g, si, ti), None);
+}
