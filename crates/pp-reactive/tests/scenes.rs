@@ -200,3 +200,21 @@ fn grid_escape_is_seeded_and_bounded() {
         assert_eq!(*a.trajectory.last().unwrap(), [15.0, 5.0]);
     }
 }
+
+#[test]
+fn a_short_wall_across_the_way_is_escaped_by_the_random_walk() {
+    // A flat wall facing the goal: the plain field stops in front of its middle (the repulsion
+    // balances the attraction); a few random walks get it past an end.
+    let scene = Scene::new(BOUNDS, vec![Shape::Rect([14.0, 13.0], [15.0, 17.0])]);
+    let world = scene.world();
+    let (start, goal) = ([5.0, 15.0], [25.0, 15.0]);
+    let plain = potential_field(&world, start, goal, RADIUS, &PotentialFieldConfig::default()).unwrap();
+    let at = plain.outcome.stuck_at().unwrap_or_else(|| panic!("expected stuck, got {:?}", plain.outcome));
+    assert!(at[0] < 14.0, "stuck at {at:?}");
+    let config = EscapeConfig::default();
+    for seed in 0..8 {
+        let run = potential_field_escape(&world, start, goal, RADIUS, &config, seed).unwrap();
+        check_world_run(&scene, &run, start, RADIUS);
+        assert_reached(&run, goal, config.field.goal_tolerance);
+    }
+}
