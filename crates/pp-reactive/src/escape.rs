@@ -4,11 +4,12 @@
 //!
 //! The robot descends the field as [`potential_field()`](crate::potential_field()) does. When
 //! it is stuck, it takes a random walk of [`EscapeConfig::walk_steps`] collision-free moves
-//! (random directions from a `ChaCha8Rng` seeded by the call's `seed`; on a grid, random legal
-//! neighbours) and descends again, at most [`EscapeConfig::max_escapes`] times. Walk moves count
-//! towards `max_steps`. The same inputs and seed give the same run on every machine.
+//! (random directions from a `ChaCha8Rng` seeded by the call's `seed`, the walk cut short when
+//! 16 directions in a row collide; on a grid, random legal neighbours) and descends again, at
+//! most [`EscapeConfig::max_escapes`] times. Walk moves count towards `max_steps`. The same
+//! inputs and seed give the same run on every machine.
 //!
-//! Random walks help against shallow minima; in a deep trap (a U whose mouth faces away from the
+//! Random walks help against shallow minima (a short wall across the way); in a deep trap (a U whose mouth faces away from the
 //! goal) the descent usually falls back in: the navigation function
 //! ([`navigation_function()`](crate::navigation_function())) is the reliable fallback.
 //!
