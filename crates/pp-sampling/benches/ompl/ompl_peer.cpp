@@ -2,6 +2,7 @@
 // Rust bench writes with PP_BENCH_FIXTURES_OUT), the same disc robot, the same range (step).
 // OMPL checks motions by sampling (DiscreteMotionValidator, default resolution 1% of the
 // space extent); pp-sampling checks them exactly. Prints the same columns as the Rust summary.
+#include <ompl/config.h>
 #include <ompl/base/spaces/RealVectorStateSpace.h>
 #include <ompl/base/objectives/PathLengthOptimizationObjective.h>
 #include <ompl/geometric/SimpleSetup.h>
@@ -70,7 +71,8 @@ int main(int argc, char **argv) {
     else if (k == "circle") { std::array<double, 3> c; s >> c[0] >> c[1] >> c[2]; cur.circles.push_back(c); }
     else if (k == "end") fixtures.push_back(cur);
   }
-  std::printf("OMPL %s, budget %.0f ms for the optimising planners\n", OMPL_VERSION, budget * 1000);
+  std::printf("OMPL %d.%d.%d, budget %.0f ms for the optimising planners\n", OMPL_MAJOR_VERSION, OMPL_MINOR_VERSION,
+              OMPL_PATCH_VERSION, budget * 1000);
   std::printf("fixture      planner            solved  median_first_solution_us  median_final_cost  median_time_us\n");
   const char *names[] = {"RRT", "RRTConnect", "RRTstar+", "InformedRRTstar+", "BITstar+"};
   for (auto &f : fixtures) {
