@@ -139,21 +139,25 @@ pub(crate) struct Budget {
     started: Instant,
     max_time: Option<Duration>,
     max_iterations: u64,
+    calls: std::cell::Cell<u32>,
 }
 
 impl Budget {
     pub(crate) fn new(max_iterations: u64, max_time: Option<Duration>) -> Self {
-        Self { started: Instant::now(), max_time, max_iterations }
+        Self { started: Instant::now(), max_time, max_iterations, calls: std::cell::Cell::new(0) }
     }
 
-    /// Whether iteration `it` (0-based) may run. The clock is read every 32 iterations.
+    /// Whether iteration `it` (0-based) may run. The clock is read on every 32nd call (not
+    /// every 32nd iteration: BIT* may loop over batches without counting an iteration).
     #[inline]
     pub(crate) fn allows(&self, it: u64) -> bool {
         if it >= self.max_iterations {
             return false;
         }
+        let calls = self.calls.get();
+        self.calls.set(calls.wrapping_add(1));
         match self.max_time {
-            Some(t) if it.is_multiple_of(32) => self.started.elapsed() < t,
+            Some(t) if calls.is_multiple_of(32) => self.started.elapsed() < t,
             _ => true,
         }
     }

@@ -247,3 +247,28 @@ fn start_equal_to_goal_is_a_one_state_path() {
     let r = rrt_star(&world, start, start, &RrtStarConfig { max_iterations: 10, ..Default::default() }, 0).unwrap();
     assert_eq!(r.path.unwrap().cost, 0.0);
 }
+
+#[test]
+fn time_budget_ends_an_unsolvable_bit_star_run() {
+    // The start is boxed in: no batch ever yields an edge and batches are unlimited, so only
+    // the clock can end the run (the clock is read per loop step, not per counted edge).
+    let world = BoxWorld {
+        lo: [0.0, 0.0],
+        hi: [10.0, 10.0],
+        boxes: vec![
+            ([0.5, 0.5], [1.5, 0.9]),
+            ([0.5, 1.1], [1.5, 1.5]),
+            ([0.5, 0.5], [0.9, 1.5]),
+            ([1.1, 0.5], [1.5, 1.5]),
+        ],
+    };
+    let config = BitStarConfig {
+        max_batches: u64::MAX,
+        max_iterations: u64::MAX,
+        max_time: Some(std::time::Duration::from_millis(50)),
+        batch_size: 10,
+        ..Default::default()
+    };
+    let r = bit_star(&world, [1.0, 1.0], [9.0, 9.0], &config, 0).unwrap();
+    assert!(r.path.is_none());
+}
