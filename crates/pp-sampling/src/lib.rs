@@ -15,6 +15,13 @@
 //! `start` and end exactly at `goal` (the goal tolerance only says from how far away a vertex may
 //! try the final straight connection).
 //!
+//! # Nearest neighbours
+//! Nearest and radius queries use a kiddo 6 `MutableKdTree` (Euclidean metric). kiddo's `add`
+//! fails for good (`UnsplittableBucket`) when a full bucket holds points that all share the
+//! split coordinate (repeated or clamped states); such a point goes to a small overflow list
+//! that every query also scans linearly, so no vertex is lost and answers stay exact (a unit
+//! test adds a lattice column by column, the worst case, and compares with brute force).
+//!
 //! # Examples
 //! ```
 //! use pp_sampling::{rrt_connect, RrtConnectConfig, StateSpace};
