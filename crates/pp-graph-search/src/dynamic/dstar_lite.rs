@@ -2,7 +2,7 @@
 
 use super::{
     CellChange, DynamicError, DynamicGraph, IncrementalTotals, Key, KeyQueue, apply_changes, follow, free_node,
-    key_before, key_less,
+    key_less, key_not_past,
 };
 use crate::{Path, SearchStats};
 
@@ -183,7 +183,7 @@ impl<G: DynamicGraph> DStarLite<G> {
             // LPA* does with its goal: with floating-point keys a node whose k1 ties with
             // the start's in exact arithmetic can sort an ulp behind it, and expanding the
             // start lets the tolerant comparison reach that node.
-            if !(key_before(k_old, k_start) || self.g[self.start] != self.rhs[self.start]) {
+            if !(key_not_past(k_old, k_start) || self.g[self.start] != self.rhs[self.start]) {
                 break;
             }
             let k_new = self.key(u);

@@ -2,7 +2,7 @@
 
 use super::{
     CellChange, DynamicError, DynamicGraph, IncrementalTotals, Key, KeyQueue, apply_changes, follow, free_node,
-    key_before,
+    key_less, key_not_past,
 };
 use crate::{Path, SearchStats};
 
@@ -60,6 +60,8 @@ pub struct LpaStar<G: DynamicGraph> {
     graph: G,
     start: usize,
     goal: usize,
+    /// Key modifier for a moving goal (0 for plain LPA*; see `moving_target`).
+    km: f64,
     g: Vec<f64>,
     rhs: Vec<f64>,
     queue: KeyQueue,
@@ -83,6 +85,7 @@ impl<G: DynamicGraph> LpaStar<G> {
             graph,
             start,
             goal,
+            km: 0.0,
             g: Vec::new(),
             rhs: Vec::new(),
             queue: KeyQueue::new(0),
@@ -94,12 +97,44 @@ impl<G: DynamicGraph> LpaStar<G> {
         Ok(p)
     }
 
+    /// Moves the root of the search to `new` and keeps the search (Basic Moving Target D*
+    /// Lite): the old root loses its 0 lookahead, the new one gets it, and
+    /// `compute_path` repairs the values as after an edge change (a virtual source joined to
+    /// the root by a 0-cost edge moved from one node to another).
+    pub(crate) fn move_root(&mut self, new: usize) {
+        if new == self.start {
+            return;
+        }
+        let old = self.start;
+        self.start = new;
+        self.rhs[new] = 0.0;
+        self.update_vertex(new);
+        self.rhs[old] = self.best_predecessor(old);
+        self.update_vertex(old);
+    }
+
+    /// Moves the goal and keeps the search: `km += h(old goal, new goal)` keeps every queued
+    /// key a lower bound of its key under the new heuristic (triangle inequality of the
+    /// consistent, symmetric estimate), as D* Lite does for its moving start.
+    pub(crate) fn move_goal(&mut self, new: usize) {
+        if new != self.goal {
+            self.km += self.graph.estimate(self.goal, new);
+            self.goal = new;
+        }
+    }
+
+    /// The node of a cell, checked in bounds and free.
+    pub(crate) fn free_node_of(&self, what: &'static str, cell: G::Cell) -> Result<usize, DynamicError> {
+        free_node(&self.graph, what, cell)
+    }
+
     fn reset(&mut self, n: usize) {
         self.g.clear();
         self.g.resize(n, f64::INFINITY);
         self.rhs.clear();
         self.rhs.resize(n, f64::INFINITY);
         self.queue = KeyQueue::new(n);
+        self.km = 0.0;
         self.rhs[self.start] = 0.0;
         let k = self.key(self.start);
         self.queue.upsert(self.start, k);
@@ -174,8 +209,14 @@ impl<G: DynamicGraph> LpaStar<G> {
         self.generated = 0;
         while let Some((u, k_top)) = self.queue.top() {
             let k_goal = self.key(self.goal);
-            if !(key_before(k_top, k_goal) || self.rhs[self.goal] != self.g[self.goal]) {
+            if !(key_not_past(k_top, k_goal) || self.rhs[self.goal] != self.g[self.goal]) {
                 break;
+            }
+            // Keys go stale only when the goal moved (km > 0): re-key lazily, as D* Lite.
+            let k_new = self.key(u);
+            if key_less(k_top, k_new) {
+                self.queue.upsert(u, k_new);
+                continue;
             }
             self.queue.remove(u);
             stats.expanded += 1;
@@ -232,7 +273,7 @@ impl<G: DynamicGraph> LpaStar<G> {
     #[inline]
     fn key(&self, s: usize) -> Key {
         let m = self.g[s].min(self.rhs[s]);
-        [m + self.graph.estimate(s, self.goal), m]
+        [m + self.graph.estimate(s, self.goal) + self.km, m]
     }
 
     #[inline]

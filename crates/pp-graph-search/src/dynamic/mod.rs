@@ -38,14 +38,18 @@
 pub mod dstar;
 pub mod dstar_lite;
 pub mod lpa_star;
-// pub mod moving_target;
+pub mod moving_target;
 pub mod simulate;
 
 pub use dstar::DStar;
 pub use dstar_lite::DStarLite;
 pub use lpa_star::LpaStar;
-// pub use moving_target::{ChaseConfig, ChaseOutcome, ChasePlanner, MovingTargetDStarLite, chase, validate_trajectory};
-pub use simulate::{Replanner, SimulationConfig, SimulationOutcome, WalkRecord, WalkStep, hide_obstacles, simulate};
+pub use moving_target::{
+    ChaseConfig, ChaseOutcome, ChasePlanner, MovingTargetDStarLite, chase, random_trajectory, validate_trajectory,
+};
+pub use simulate::{
+    ReplanPolicy, Replanner, SimulationConfig, SimulationOutcome, WalkRecord, WalkStep, hide_obstacles, simulate,
+};
 
 use crate::{Graph, Heuristic, ReverseGraph, SearchError};
 use pp_grid::{Cell2, Cell3, Grid2, Grid3, GridError, Movement2, Movement3};
@@ -633,29 +637,29 @@ pub(crate) fn key_less(a: Key, b: Key) -> bool {
     a[0] < b[0] || (a[0] == b[0] && a[1] < b[1])
 }
 
-/// Relative tolerance of [`key_before`]: sums of the same costs in another order differ by
+/// Relative tolerance of [`key_not_past`]: sums of the same costs in another order differ by
 /// a few ulps.
 pub(crate) const KEY_TOLERANCE: f64 = 1e-10;
 
-/// The termination test of LPA* / D* Lite, `top < target` lexicographically, with first
-/// components within [`KEY_TOLERANCE`] (relative) treated as equal.
+/// The termination test of LPA* / D* Lite: whether the least queued key `top` is not
+/// past `target` (the goal's, or D* Lite's start's key) in its first component, with
+/// [`KEY_TOLERANCE`] (relative).
 ///
 /// ```text
-/// k1(s) of a node on the optimal path equals k1(start) in exact arithmetic, and the second
-/// component then decides; with floating point sums the first components may differ in the
-/// last bit, which must not end the search early (it once returned a path through a node whose
-/// cost was stale)
+/// the papers stop at top ≥ target lexicographically; we expand the k1 ties too:
+///   a tied node s ≠ target would need k2(s) ≥ k2(target) and so h(s, target) = 0, i.e. none,
+///   so this costs nothing, but it makes every inconsistent node's k1 exceed target's,
+///   which rules out ties between a true optimal predecessor and a stale one (or a node
+///   whose value derives from a stale one) when the path is read off the g-values;
+///   with floating-point sums a k1 that ties in exact arithmetic may differ in the last bit,
+///   hence the tolerance (both once returned wrong paths, see the regression tests)
 /// ```
 #[inline]
-pub(crate) fn key_before(top: Key, target: Key) -> bool {
-    let tol = |v: f64| if v.is_finite() { KEY_TOLERANCE * v.abs().max(1.0) } else { 0.0 };
-    let t0 = tol(target[0]);
-    if top[0] < target[0] - t0 {
-        true
-    } else if target[0] + t0 < top[0] {
-        false
+pub(crate) fn key_not_past(top: Key, target: Key) -> bool {
+    if target[0].is_finite() {
+        top[0] <= target[0] + KEY_TOLERANCE * target[0].abs().max(1.0)
     } else {
-        top[1] < target[1] - tol(target[1])
+        top[0].is_finite()
     }
 }
 

@@ -56,6 +56,24 @@ impl Replanner {
     }
 }
 
+/// When the simulated robot replans after its sensor corrected its map.
+///
+/// ```
+/// use pp_graph_search::dynamic::ReplanPolicy;
+/// assert_eq!(ReplanPolicy::default(), ReplanPolicy::PathChanged);
+/// ```
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, Default)]
+pub enum ReplanPolicy {
+    /// Only when the corrections can change the plan: a freed cell or a new cost anywhere
+    /// (a cheaper way may open), or the rest of the plan got dearer or impassable. Otherwise
+    /// the plan is provably still optimal. The default.
+    #[default]
+    PathChanged,
+    /// After every step whose sensing corrected any cell (the protocol of Koenig and
+    /// Likhachev's experiments, where repeated A* replans whenever the map changed).
+    AnyChange,
+}
+
 /// Settings of [`simulate`].
 ///
 /// ```
@@ -76,11 +94,19 @@ pub struct SimulationConfig {
     /// Whether to record every step for animation ([`SimulationOutcome::record`]).
     /// Default `false`.
     pub record: bool,
+    /// When to replan. Default [`ReplanPolicy::PathChanged`].
+    pub policy: ReplanPolicy,
 }
 
 impl Default for SimulationConfig {
     fn default() -> Self {
-        SimulationConfig { sensor_radius: 5.0, movement: Movement2::EIGHT, max_steps: 0, record: false }
+        SimulationConfig {
+            sensor_radius: 5.0,
+            movement: Movement2::EIGHT,
+            max_steps: 0,
+            record: false,
+            policy: ReplanPolicy::PathChanged,
+        }
     }
 }
 
@@ -290,13 +316,14 @@ fn sense(truth: &Grid2, belief: &Grid2, at: Cell2, radius: f64, out: &mut Vec<(C
 /// ```text
 /// sense (true cells within the radius); plan
 /// repeat until at the goal, no plan, or max_steps:
-///     step to the next cell of the plan (if the sensor could not see it and it is blocked,
-///         the robot stays and learns that cell instead)
+///     step to the next cell of the plan (if the true map forbids the move, a blocked cell
+///         or a cut corner the sensor could not see, the robot stays and learns those cells)
 ///     sense; report corrected cells to the planner (they always are: the incremental
 ///         planners must stay in sync)
-///     replan iff a correction freed a cell or changed a cost (either may open a cheaper way) or the
-///         rest of the plan got dearer or impassable under the new belief; otherwise the
-///         plan is still optimal (costs only rose, and not on it)
+///     replan (ReplanPolicy::PathChanged) iff a correction freed a cell or changed a cost
+///         (either may open a cheaper way) or the rest of the plan got dearer or impassable
+///         under the new belief; otherwise the plan is still optimal (costs only rose, and
+///         not on it); with ReplanPolicy::AnyChange after every correcting step
 /// ```
 ///
 /// Each planner walks its own walk: planners with different tie-breaking may follow
@@ -387,11 +414,17 @@ pub fn simulate(
         let Some(path) = &plan else { break };
         let next = truth.cell(path.nodes[index + 1]);
         let mut discovered;
-        if truth.is_blocked(next) {
-            // Bumped into an obstacle the sensor could not see: learn it, stay.
-            discovered = vec![(next, CellChange::Block)];
+        let (dx, dy) = (i64::from(next.x) - i64::from(at.x), i64::from(next.y) - i64::from(at.y));
+        if !truth.can_step(at, dx as i32, dy as i32, config.movement) {
+            // Bumped into obstacles the sensor could not see (the cell, or a corner the
+            // diagonal would cut): learn the cells of the move, stay.
+            discovered = Vec::new();
+            for c in [next, Cell2::new(next.x, at.y), Cell2::new(at.x, next.y)] {
+                if truth.is_blocked(c) && !belief.is_blocked(c) && !discovered.contains(&(c, CellChange::Block)) {
+                    discovered.push((c, CellChange::Block));
+                }
+            }
         } else {
-            let (dx, dy) = (i64::from(next.x) - i64::from(at.x), i64::from(next.y) - i64::from(at.y));
             let len = if dx == 0 || dy == 0 { 1.0 } else { std::f64::consts::SQRT_2 };
             cost_walked += len * f64::from(truth.cost(next));
             at = next;
@@ -410,7 +443,8 @@ pub fn simulate(
             // Conservative: any freed cell or new cost may open a cheaper way.
             let cheaper = discovered.iter().any(|&(_, ch)| ch != CellChange::Block);
             let new_rest = rest_cost(live.graph(), path, index);
-            if cheaper || !new_rest.is_finite() || old_rest + 1e-9 * old_rest.max(1.0) < new_rest {
+            let dearer = !new_rest.is_finite() || old_rest + 1e-9 * old_rest.max(1.0) < new_rest;
+            if config.policy == ReplanPolicy::AnyChange || cheaper || dearer {
                 let (p, e) = live.plan(at)?;
                 expanded_total += e;
                 replans += 1;
