@@ -75,3 +75,7 @@ pub use lazy_theta_star::lazy_theta_star;
 pub use smoothing::smooth_path;
 pub use theta_star::theta_star;
 pub mod visibility_graph;
+
+// Incremental replanning, moving targets and many goals (issue 5).
+pub mod dynamic;
+pub mod multi_goal;
