@@ -116,8 +116,16 @@ pub fn theta_star<T: Trace>(
                 return;
             }
             let (g, parent) = match pu {
-                Some(p) if sight(grid, p, v) => (state.g(p) + centre_distance(w, p, v), p),
-                _ => (gu + step, u),
+                Some(p) => {
+                    // Path 2 is never longer than path 1, so when it cannot improve `v`
+                    // neither can path 1: skip the line-of-sight test (same decisions).
+                    let via_parent = state.g(p) + centre_distance(w, p, v);
+                    if state.g(v) <= via_parent {
+                        return;
+                    }
+                    if sight(grid, p, v) { (via_parent, p) } else { (gu + step, u) }
+                }
+                None => (gu + step, u),
             };
             if g < state.g(v) {
                 state.set(v, g, Some(parent));
