@@ -10,7 +10,7 @@ use std::path::{Path, PathBuf};
 use std::time::Instant;
 
 use anyhow::Context as _;
-use pp_facade::{Report, RunOptions, Scenario, Space};
+use pp_facade::{Report, RunOptions, Scenario};
 
 /// Options of `compare`.
 #[derive(Debug, Clone, clap::Args)]
@@ -104,10 +104,7 @@ pub fn parse_params(items: &[String]) -> anyhow::Result<std::collections::BTreeM
 }
 
 fn n_queries(s: &Scenario) -> usize {
-    match &s.space {
-        Space::Grid(g) => g.queries.len(),
-        Space::Continuous(_) => s.spec.queries.len(),
-    }
+    s.space.n_queries()
 }
 
 /// Runs the comparison; `progress` is told after each run.
@@ -233,15 +230,9 @@ pub fn table_strings(c: &Comparison) -> (Vec<(String, Vec<Vec<String>>)>, Vec<Ve
     let avg = averages(c)
         .into_iter()
         .map(|(name, t, e, p, l, r, s, n)| {
-            vec![
-                name,
-                format!("{t:.3}"),
-                format!("{e:.1}"),
-                format!("{p:.1}"),
-                format!("{l:.3}"),
-                fmt_ratio(r),
-                format!("{s}/{n}"),
-            ]
+            // Path columns average the solved runs only.
+            let (p, l) = if s == 0 { ("-".to_owned(), "-".to_owned()) } else { (format!("{p:.1}"), format!("{l:.3}")) };
+            vec![name, format!("{t:.3}"), format!("{e:.1}"), p, l, fmt_ratio(r), format!("{s}/{n}")]
         })
         .collect();
     (per_pair, avg)
@@ -426,10 +417,14 @@ mod tests {
     fn default_comparison_is_stable() {
         let scenario = Scenario::load(&default_scenario()).unwrap();
         let c = compare(&scenario, &[], &RunOptions::default(), 1, |_, _| {}).unwrap();
-        // Every planner solves every pair of the city map, and the optimal ones agree.
-        assert!(c.rows.iter().all(|r| r.report.solved), "{}", deterministic_columns(&c));
+        // Every graph search (all complete) and the navigation function solve every pair of
+        // the city map, and the optimal ones agree with the reference.
         for r in &c.rows {
-            if pp_facade::planner(&r.report.algorithm).unwrap().optimal {
+            let info = pp_facade::planner(&r.report.algorithm).unwrap();
+            if info.family == "graph-search" || info.name == "navigation-function" {
+                assert!(r.report.solved, "{} pair {}", r.report.algorithm, r.report.query);
+            }
+            if info.optimal {
                 let ratio = r.ratio_to_optimal.unwrap();
                 assert!((ratio - 1.0).abs() < 1e-9, "{} on pair {}: ratio {ratio}", r.report.algorithm, r.report.query);
             }

@@ -5,8 +5,12 @@ use std::sync::Mutex;
 use std::sync::atomic::{AtomicUsize, Ordering};
 
 use anyhow::Context as _;
-use pp_facade::{Report, Scenario, Space};
-use pp_viz::{GifOptions, GridScene, Image, Overlay, Page, Section, SvgOptions, Table};
+use pp_facade::geometry::Obstacle2;
+use pp_facade::{PathFrame, Report, Scenario, Space};
+use pp_viz::{
+    Arrow, ContinuousScene, GifOptions, GridScene, Image, Obstacle, Overlay, Page, Scene, Section, SvgOptions, Table,
+    TrajectoryStep,
+};
 
 use crate::compare::Comparison;
 
@@ -18,47 +22,103 @@ pub fn stem(query: usize, algorithm: &str) -> String {
     format!("pair{query}_{algorithm}")
 }
 
-fn grid_scene(scenario: &Scenario) -> Option<GridScene> {
-    let Space::Grid(g) = &scenario.space else { return None };
-    let grid = &g.raw_grid;
-    let blocked = (0..grid.n_cells()).map(|i| grid.is_blocked_index(i)).collect();
-    GridScene::new(grid.width(), grid.height(), blocked).ok()
+/// The scene of a scenario: the raw grid, or the continuous world's obstacles.
+fn scene(scenario: &Scenario) -> anyhow::Result<Scene> {
+    Ok(match &scenario.space {
+        Space::Grid(g) => {
+            let grid = &g.raw_grid;
+            let blocked = (0..grid.n_cells()).map(|i| grid.is_blocked_index(i)).collect();
+            GridScene::new(grid.width(), grid.height(), blocked)?.into()
+        }
+        Space::Continuous(c) => {
+            let [x0, y0, x1, y1] = c.world.bounds();
+            let mut obstacles: Vec<Obstacle> = c
+                .world
+                .obstacles()
+                .iter()
+                .map(|o| match o {
+                    Obstacle2::Rect { min, max } => Obstacle::Rect { min: (min[0], min[1]), max: (max[0], max[1]) },
+                    Obstacle2::Circle { center, radius } => {
+                        Obstacle::Circle { centre: (center[0], center[1]), radius: *radius }
+                    }
+                    Obstacle2::Polygon(p) => Obstacle::Polygon(p.vertices().iter().map(|v| (v[0], v[1])).collect()),
+                })
+                .collect();
+            for m in &c.moving {
+                obstacles.push(Obstacle::Circle { centre: (m.center[0], m.center[1]), radius: m.radius });
+            }
+            ContinuousScene { min: (x0, y0), max: (x1, y1), obstacles, y_up: true }.into()
+        }
+    })
 }
 
-fn overlay(report: &Report, scenario: &Scenario) -> Overlay {
-    let centre = |p: &[f64]| (p[0] + 0.5, p[1] + 0.5);
-    let (start, goal) = match &scenario.space {
+fn endpoints(scenario: &Scenario, query: usize) -> (Option<(f64, f64)>, Option<(f64, f64)>) {
+    match &scenario.space {
         Space::Grid(g) => {
-            let (s, t) = g.queries[report.query];
+            let (s, t) = g.queries[query];
             (Some((f64::from(s.x) + 0.5, f64::from(s.y) + 0.5)), Some((f64::from(t.x) + 0.5, f64::from(t.y) + 0.5)))
         }
-        Space::Continuous(_) => (None, None),
-    };
-    Overlay {
-        title: format!("{} — pair {} — {}", scenario.name, report.query, report.algorithm),
-        explored: report.exploration.expanded.clone(),
-        path: report.path.iter().map(|p| centre(p)).collect(),
-        start,
-        goal,
-        ..Overlay::default()
+        Space::Continuous(c) => {
+            let q = &c.queries[query];
+            (Some((q.start[0], q.start[1])), Some((q.goal[0], q.goal[1])))
+        }
     }
 }
 
-/// Writes an SVG and a GIF per pair and planner, a side-by-side GIF per pair, and
-/// `index.html` with the tables. Rendering runs on all cores.
+fn overlay(report: &Report, scenario: &Scenario) -> Overlay {
+    // Grid planners report cells; the picture wants cell centres.
+    let shift = if report.frame == PathFrame::Cells { 0.5 } else { 0.0 };
+    let points: Vec<(f64, f64)> = report.path.iter().map(|p| (p[0] + shift, p[1] + shift)).collect();
+    let reactive = pp_facade::planner(&report.algorithm).is_ok_and(|p| p.family == "reactive");
+    let (start, goal) = endpoints(scenario, report.query);
+    let e = &report.exploration;
+    Overlay {
+        title: format!("{} — pair {} — {}", scenario.name, report.query, report.algorithm),
+        explored: e.expanded.clone(),
+        path: if reactive { Vec::new() } else { points.clone() },
+        trajectory: if reactive { points } else { Vec::new() },
+        tree_edges: e.tree.iter().map(|(a, b)| ((a[0], a[1]), (b[0], b[1]))).collect(),
+        arrows: e.arrows.iter().map(|(p, f)| Arrow { at: (p[0], p[1]), vector: (f[0], f[1]) }).collect(),
+        start,
+        goal,
+    }
+}
+
+/// The animation of one run: expansions for graph search, the tree for sampling planners,
+/// the robot moving for reactive ones.
+fn animation(scene: &Scene, o: &Overlay, opts: &GifOptions) -> pp_viz::Result<Vec<u8>> {
+    match scene {
+        Scene::Grid(g) if !o.explored.is_empty() => pp_viz::exploration_gif(g, o, opts),
+        _ if !o.trajectory.is_empty() => {
+            let steps: Vec<TrajectoryStep> = o
+                .trajectory
+                .iter()
+                .map(|&robot| TrajectoryStep {
+                    robot,
+                    known_cells: Vec::new(),
+                    known_obstacles: Vec::new(),
+                    plan: Vec::new(),
+                })
+                .collect();
+            let frames = pp_viz::trajectory_frames(scene, &steps, o.goal, opts)?;
+            pp_viz::encode_gif(scene, &frames, opts)
+        }
+        _ => pp_viz::tree_gif(scene, o, opts),
+    }
+}
+
+/// Writes an SVG and a GIF per pair and planner, a side-by-side GIF per pair of a grid
+/// scenario, and `index.html` with the tables. Rendering runs on all cores.
 ///
 /// # Errors
 /// When a file cannot be written or a renderer rejects its input.
 pub fn write_images(scenario: &Scenario, c: &Comparison, out: &Path) -> anyhow::Result<()> {
-    let Some(scene) = grid_scene(scenario) else {
-        return Ok(());
-    };
+    let scene = scene(scenario)?;
     let svg_opts = SvgOptions::default();
     let gif_opts = GifOptions { max_side_px: 500, frames: 40, ..GifOptions::default() };
     let next = AtomicUsize::new(0);
     let errors: Mutex<Vec<anyhow::Error>> = Mutex::new(Vec::new());
     let threads = std::thread::available_parallelism().map_or(1, |n| n.get());
-    let scene_any: pp_viz::Scene = scene.clone().into();
     std::thread::scope(|s| {
         for _ in 0..threads {
             s.spawn(|| {
@@ -68,8 +128,8 @@ pub fn write_images(scenario: &Scenario, c: &Comparison, out: &Path) -> anyhow::
                     let r = &row.report;
                     let o = overlay(r, scenario);
                     let base = out.join(stem(r.query, &r.algorithm));
-                    let result = pp_viz::write_svg(&base.with_extension("svg"), &scene_any, &o, &svg_opts)
-                        .and_then(|()| pp_viz::exploration_gif(&scene, &o, &gif_opts))
+                    let result = pp_viz::write_svg(&base.with_extension("svg"), &scene, &o, &svg_opts)
+                        .and_then(|()| animation(&scene, &o, &gif_opts))
                         .and_then(|gif| pp_viz::save_bytes(&base.with_extension("gif"), &gif));
                     if let Err(e) = result {
                         errors.lock().unwrap_or_else(std::sync::PoisonError::into_inner).push(e.into());
@@ -92,18 +152,20 @@ pub fn write_images(scenario: &Scenario, c: &Comparison, out: &Path) -> anyhow::
     let side_opts = GifOptions { max_side_px: 320, frames: 40, ..GifOptions::default() };
     for (q, (title, rows)) in per_pair.into_iter().enumerate() {
         let mut images = Vec::new();
-        let chosen: Vec<&Report> = SIDE_BY_SIDE
-            .iter()
-            .filter_map(|name| c.rows.iter().map(|r| &r.report).find(|r| r.query == q && r.algorithm == *name))
-            .collect();
-        if 2 <= chosen.len() {
-            let overlays: Vec<Overlay> = chosen.iter().map(|r| overlay(r, scenario)).collect();
-            let runs: Vec<(&GridScene, &Overlay)> = overlays.iter().map(|o| (&scene, o)).collect();
-            let gif = pp_viz::exploration_gif_side_by_side(&runs, &side_opts)?;
-            let file = format!("pair{q}_side_by_side.gif");
-            pp_viz::save_bytes(&out.join(&file), &gif)?;
-            let names: Vec<&str> = chosen.iter().map(|r| r.algorithm.as_str()).collect();
-            images.push(Image { file, caption: format!("{} side by side", names.join(", ")) });
+        if let Scene::Grid(grid_scene) = &scene {
+            let chosen: Vec<&Report> = SIDE_BY_SIDE
+                .iter()
+                .filter_map(|name| c.rows.iter().map(|r| &r.report).find(|r| r.query == q && r.algorithm == *name))
+                .collect();
+            if 2 <= chosen.len() {
+                let overlays: Vec<Overlay> = chosen.iter().map(|r| overlay(r, scenario)).collect();
+                let runs: Vec<(&GridScene, &Overlay)> = overlays.iter().map(|o| (grid_scene, o)).collect();
+                let gif = pp_viz::exploration_gif_side_by_side(&runs, &side_opts)?;
+                let file = format!("pair{q}_side_by_side.gif");
+                pp_viz::save_bytes(&out.join(&file), &gif)?;
+                let names: Vec<&str> = chosen.iter().map(|r| r.algorithm.as_str()).collect();
+                images.push(Image { file, caption: format!("{} side by side", names.join(", ")) });
+            }
         }
         for row in c.rows.iter().filter(|r| r.report.query == q) {
             let st = stem(q, &row.report.algorithm);
@@ -163,9 +225,15 @@ mod tests {
             while decoder.read_next_frame().unwrap().is_some() {
                 frames += 1;
             }
-            // One frame per chunk of expansions plus the final frame with the path.
-            let chunk = pp_viz::chunk_size(r.report.exploration.expanded.len(), 40);
-            assert_eq!(frames, r.report.exploration.expanded.len().div_ceil(chunk).max(1) + 1);
+            let expanded = &r.report.exploration.expanded;
+            if expanded.is_empty() {
+                // Trees and trajectories: at least one frame of growth and the final frame.
+                assert!(2 <= frames, "{}: {frames} frames", r.report.algorithm);
+            } else {
+                // One frame per chunk of expansions plus the final frame with the path.
+                let chunk = pp_viz::chunk_size(expanded.len(), 40);
+                assert_eq!(frames, expanded.len().div_ceil(chunk) + 1, "{}", r.report.algorithm);
+            }
         }
         std::fs::remove_dir_all(&out).unwrap();
     }

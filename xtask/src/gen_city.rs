@@ -273,6 +273,8 @@ pub fn scenario_text(blocked: &[bool], seed: u64) -> String {
     let _ = writeln!(s, "name = \"city250\"\n");
     let _ = writeln!(s, "[map]\nmovingai = \"city250.map\"\n");
     let _ = writeln!(s, "[robot]\nradius = 0.0\n");
+    let _ = writeln!(s, "# BIT* budget for the default comparison (the planner's own default is 100 batches).");
+    let _ = writeln!(s, "[params.bit-star]\nmax_batches = 30\n");
     for ((sx, sy), (gx, gy)) in SEED_PAIRS {
         let (a, b) = (nearest_free(blocked, sx, sy), nearest_free(blocked, gx, gy));
         let _ = writeln!(s, "[[query]]");

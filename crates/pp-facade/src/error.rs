@@ -21,6 +21,15 @@ pub enum FacadeError {
     /// A planner rejected its input.
     #[error(transparent)]
     Search(#[from] pp_graph_search::SearchError),
+    /// A world or query is geometrically invalid.
+    #[error(transparent)]
+    Geometry(#[from] pp_geometry::GeometryError),
+    /// A sampling planner rejected its input.
+    #[error(transparent)]
+    Sampling(#[from] pp_sampling::SamplingError),
+    /// A reactive planner rejected its input.
+    #[error(transparent)]
+    Reactive(#[from] pp_reactive::ReactiveError),
     /// No planner has this name.
     #[error("unknown algorithm `{name}`; known: {known}")]
     UnknownAlgorithm {

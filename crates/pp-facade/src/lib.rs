@@ -26,5 +26,8 @@ mod scenario;
 
 pub use error::FacadeError;
 pub use registry::{ParamDoc, PlannerInfo, RunOptions, SpaceKind, planner, planners, run};
-pub use report::{Exploration, Report};
-pub use scenario::{GridScenario, MapSpec, MovingSpec, QuerySpec, RobotSpec, Scenario, ScenarioFile, Space, WorldSpec};
+pub use report::{Exploration, PathFrame, Report};
+pub use scenario::{
+    ContinuousQuery, ContinuousScenario, GridScenario, MapSpec, MovingSpec, QuerySpec, RobotSpec, Scenario,
+    ScenarioFile, Space, WorldSpec,
+};

@@ -17,9 +17,12 @@ pub struct Report {
     pub query: usize,
     /// Whether a path was found (for reactive planners: whether the goal was reached).
     pub solved: bool,
-    /// The path: cells `[x, y]` on grids (each consecutive pair one move, or a straight
-    /// line-of-sight segment for any-angle planners), points or configurations otherwise.
+    /// The path, in the frame [`Report::frame`] says: cells `[x, y]` for grid planners
+    /// (each consecutive pair one move, or a straight line-of-sight segment for any-angle
+    /// planners), points otherwise.
     pub path: Vec<Vec<f64>>,
+    /// What the coordinates of `path` and of the exploration are.
+    pub frame: PathFrame,
     /// Cost of the path: its length in cells times cell costs on grids, its Euclidean
     /// length in continuous spaces. 0 when unsolved.
     pub path_length: f64,
@@ -50,4 +53,19 @@ pub struct Exploration {
     pub trajectory: Vec<[f64; 2]>,
     /// Force vectors `(position, force)` sampled over the world (potential fields).
     pub arrows: Vec<([f64; 2], [f64; 2])>,
+}
+
+/// The coordinates of a [`Report`]'s path.
+///
+/// ```
+/// assert_eq!(pp_facade::PathFrame::default(), pp_facade::PathFrame::Cells);
+/// ```
+#[derive(Debug, Clone, Copy, Default, PartialEq, Eq, serde::Serialize)]
+#[serde(rename_all = "kebab-case")]
+pub enum PathFrame {
+    /// Integer grid cells `[x, y]`; the centre of a cell is `(x + 0.5, y + 0.5)`.
+    #[default]
+    Cells,
+    /// Points of the plane. On a grid scenario, cell `(x, y)` covers `[x, x+1] × [y, y+1]`.
+    Points,
 }

@@ -37,7 +37,9 @@
 use std::collections::BTreeMap;
 use std::path::{Path, PathBuf};
 
+use pp_geometry::World2;
 use pp_grid::{Cell2, Grid2, Movement2};
+use pp_reactive::MovingCircle;
 use serde::Deserialize;
 
 use crate::FacadeError;
@@ -174,13 +176,53 @@ pub struct Scenario {
     pub spec: ScenarioFile,
 }
 
+/// One query of a continuous scenario.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct ContinuousQuery {
+    /// Start point.
+    pub start: [f64; 2],
+    /// Goal point.
+    pub goal: [f64; 2],
+    /// Distance within which the goal counts as reached (`None`: the planner's default).
+    pub goal_tolerance: Option<f64>,
+}
+
+/// A continuous 2D scenario ready to plan on: a disc robot in a [`World2`].
+#[derive(Debug, Clone)]
+pub struct ContinuousScenario {
+    /// The world.
+    pub world: World2,
+    /// The robot's radius.
+    pub radius: f64,
+    /// Circles moving at constant velocity (used by the reactive planners).
+    pub moving: Vec<MovingCircle>,
+    /// The queries, validated against the world.
+    pub queries: Vec<ContinuousQuery>,
+}
+
 /// What a scenario plans in.
 #[derive(Debug, Clone)]
 pub enum Space {
     /// A 2D grid.
     Grid(GridScenario),
-    /// A continuous world, kept as written until the continuous planners consume it.
-    Continuous(WorldSpec),
+    /// A continuous 2D world with a disc robot.
+    Continuous(ContinuousScenario),
+}
+
+impl Space {
+    /// Number of queries.
+    ///
+    /// ```
+    /// let s = pp_facade::Scenario::parse("[map]\nascii_inline = \"..\"\n[[query]]\nstart = [0, 0]\ngoal = [1, 0]\n", std::path::Path::new("a.toml")).unwrap();
+    /// assert_eq!(s.space.n_queries(), 1);
+    /// ```
+    #[must_use]
+    pub fn n_queries(&self) -> usize {
+        match self {
+            Space::Grid(g) => g.queries.len(),
+            Space::Continuous(c) => c.queries.len(),
+        }
+    }
 }
 
 impl Space {
@@ -286,7 +328,7 @@ impl Scenario {
                 return Err(scenario_error(0, "expected a [map] (grid) or [world] (continuous) table".into()));
             }
             (Some(map), None) => Space::Grid(load_grid(map, &spec, dir, text, path)?),
-            (None, Some(world)) => Space::Continuous(world.clone()),
+            (None, Some(world)) => Space::Continuous(load_world(world, &spec, text, path)?),
         };
         Ok(Scenario { name, file: path.to_owned(), space, params: spec.params.clone(), spec })
     }
@@ -365,4 +407,91 @@ fn load_grid(
         return Err(scenario_error(0, "expected at least one [[query]] with start and goal".into()));
     }
     Ok(GridScenario { grid, raw_grid, movement, queries })
+}
+
+fn load_world(
+    world: &WorldSpec,
+    spec: &ScenarioFile,
+    text: &str,
+    path: &Path,
+) -> Result<ContinuousScenario, FacadeError> {
+    let scenario_error = |line: usize, message: String| FacadeError::Scenario { file: path.to_owned(), line, message };
+    let line_of_key = |key: &str| text.lines().position(|l| l.trim_start().starts_with(key)).map_or(0, |i| i + 1);
+    if spec.robot.links.is_some() {
+        return Err(scenario_error(
+            line_of_key("links"),
+            "planar arms are planned with the pp-sampling API (ArmSpace); the comparison harness runs disc robots"
+                .into(),
+        ));
+    }
+    if world.bounds.len() == 6 || !world.boxes.is_empty() || !world.spheres.is_empty() {
+        return Err(scenario_error(
+            line_of_key("bounds"),
+            "3D worlds are planned with the pp-sampling API (SphereSpace); the comparison harness runs 2D worlds"
+                .into(),
+        ));
+    }
+    let [x0, y0, x1, y1] = world.bounds[..] else {
+        return Err(scenario_error(
+            line_of_key("bounds"),
+            format!("bounds {:?}: expected [xmin, ymin, xmax, ymax]", world.bounds),
+        ));
+    };
+    let mut b = World2::builder([x0, y0, x1, y1]);
+    for r in &world.rects {
+        b = b.rect([r[0], r[1]], [r[2], r[3]]);
+    }
+    for c in &world.circles {
+        b = b.circle([c[0], c[1]], c[2]);
+    }
+    for p in &world.polygons {
+        b = b.polygon(p);
+    }
+    let built = b.build().map_err(|e| scenario_error(line_of_key("[world]"), format!("world: {e}")))?;
+    let radius = spec.robot.radius;
+    if !(radius.is_finite() && 0.0 <= radius) {
+        return Err(scenario_error(line_of_key("radius"), format!("robot radius {radius} must be finite and >= 0")));
+    }
+    let moving = world
+        .moving
+        .iter()
+        .map(|m| MovingCircle { center: [m.circle[0], m.circle[1]], radius: m.circle[2], velocity: m.velocity })
+        .collect();
+    let query_lines: Vec<usize> =
+        text.lines().enumerate().filter(|(_, l)| l.trim_start().starts_with("[[query]]")).map(|(i, _)| i + 1).collect();
+    let mut queries = Vec::with_capacity(spec.queries.len());
+    for (qi, q) in spec.queries.iter().enumerate() {
+        let line = query_lines.get(qi).copied().unwrap_or(0);
+        let point = |what: &str, v: &[f64]| -> Result<[f64; 2], FacadeError> {
+            let [x, y] = v[..] else {
+                return Err(scenario_error(line, format!("query {qi}: {what} {v:?} must be a point [x, y]")));
+            };
+            if !(x.is_finite() && y.is_finite()) {
+                return Err(scenario_error(line, format!("query {qi}: {what} {v:?} is not finite")));
+            }
+            if !built.point_valid([x, y], radius) {
+                return Err(scenario_error(
+                    line,
+                    format!(
+                        "query {qi}: {what} {v:?} is outside the bounds or within the robot radius {radius} of an obstacle"
+                    ),
+                ));
+            }
+            Ok([x, y])
+        };
+        if let Some(t) = q.goal_tolerance
+            && !(t.is_finite() && 0.0 <= t)
+        {
+            return Err(scenario_error(line, format!("query {qi}: goal_tolerance {t} must be finite and >= 0")));
+        }
+        queries.push(ContinuousQuery {
+            start: point("start", &q.start)?,
+            goal: point("goal", &q.goal)?,
+            goal_tolerance: q.goal_tolerance,
+        });
+    }
+    if queries.is_empty() {
+        return Err(scenario_error(0, "expected at least one [[query]] with start and goal".into()));
+    }
+    Ok(ContinuousScenario { world: built, radius, moving, queries })
 }

@@ -20,8 +20,12 @@ fn check_grid(file: &str) -> Scenario {
             let r = pp_facade::run(&s, q, p.name, &RunOptions::default()).unwrap();
             if p.optimal {
                 assert!((r.path_length - reference.path_length).abs() < 1e-9, "{file} {} query {q}", p.name);
-            } else if r.solved {
-                assert!(reference.path_length <= r.path_length + 1e-9, "{file} {} query {q}", p.name);
+            } else if p.name.contains("theta-star") {
+                // Any-angle: never longer than the grid-optimal path.
+                assert!(r.solved && r.path_length <= reference.path_length + 1e-9, "{file} {} query {q}", p.name);
+            } else if p.family == "graph-search" {
+                // Complete on a finite grid, at least the optimal cost.
+                assert!(r.solved && reference.path_length <= r.path_length + 1e-9, "{file} {} query {q}", p.name);
             }
         }
     }
@@ -94,12 +98,21 @@ fn malformed_scenarios_name_file_and_line() {
         "bad.toml:3: query 0: goal [7, 1] is outside the grid of size [3, 3]"
     );
     assert!(parse_err(&format!("{map}[[query]]\nstart = [0.5, 0]\ngoal = [2, 2]\n")).contains("two integers"));
-    assert!(parse_err(&format!("{map}movement = \"six\"\n[[query]]\nstart = [0, 0]\ngoal = [2, 2]\n")).starts_with("bad.toml:3:"));
-    assert!(parse_err(&format!("{map}[robot]\nradius = -1.0\n[[query]]\nstart = [0, 0]\ngoal = [2, 2]\n")).contains("radius"));
+    assert!(
+        parse_err(&format!("{map}movement = \"six\"\n[[query]]\nstart = [0, 0]\ngoal = [2, 2]\n"))
+            .starts_with("bad.toml:3:")
+    );
+    assert!(
+        parse_err(&format!("{map}[robot]\nradius = -1.0\n[[query]]\nstart = [0, 0]\ngoal = [2, 2]\n"))
+            .contains("radius")
+    );
     assert!(parse_err(map).contains("at least one [[query]]"));
     assert!(parse_err("[map]\n[[query]]\nstart = [0, 0]\ngoal = [2, 2]\n").contains("exactly one of"));
     assert!(parse_err("name = 3\n").starts_with("bad.toml:1:"));
-    assert!(parse_err("[map]\nmovingai = \"missing.map\"\n[[query]]\nstart = [0, 0]\ngoal = [2, 2]\n").contains("missing.map"));
+    assert!(
+        parse_err("[map]\nmovingai = \"missing.map\"\n[[query]]\nstart = [0, 0]\ngoal = [2, 2]\n")
+            .contains("missing.map")
+    );
     assert!(parse_err("[[query]]\nstart = [0, 0]\ngoal = [2, 2]\n").contains("[map]"));
 }
 
