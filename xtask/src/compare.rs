@@ -168,9 +168,21 @@ pub fn compare(
     Ok(Comparison { scenario: scenario.name.clone(), planners: names, optimal, rows })
 }
 
-/// Averages per planner over the pairs: (planner, time ms, explored, in path, length,
-/// ratio, solved count, pairs).
-fn averages(c: &Comparison) -> Vec<(String, f64, f64, f64, f64, Option<f64>, usize, usize)> {
+/// Averages of one planner over the pairs.
+struct Average {
+    name: String,
+    time_ms: f64,
+    explored: f64,
+    /// Over solved pairs only.
+    in_path: f64,
+    /// Over solved pairs only.
+    length: f64,
+    ratio: Option<f64>,
+    solved: usize,
+    pairs: usize,
+}
+
+fn averages(c: &Comparison) -> Vec<Average> {
     c.planners
         .iter()
         .map(|name| {
@@ -179,16 +191,16 @@ fn averages(c: &Comparison) -> Vec<(String, f64, f64, f64, f64, Option<f64>, usi
             let solved: Vec<&&Row> = rows.iter().filter(|r| r.report.solved).collect();
             let ns = solved.len().max(1) as f64;
             let ratios: Vec<f64> = rows.iter().filter_map(|r| r.ratio_to_optimal).collect();
-            (
-                name.clone(),
-                rows.iter().map(|r| r.report.time_us).sum::<f64>() / n / 1e3,
-                rows.iter().map(|r| r.report.nodes_explored as f64).sum::<f64>() / n,
-                solved.iter().map(|r| r.report.nodes_in_path as f64).sum::<f64>() / ns,
-                solved.iter().map(|r| r.report.path_length).sum::<f64>() / ns,
-                (!ratios.is_empty()).then(|| ratios.iter().sum::<f64>() / ratios.len() as f64),
-                solved.len(),
-                rows.len(),
-            )
+            Average {
+                name: name.clone(),
+                time_ms: rows.iter().map(|r| r.report.time_us).sum::<f64>() / n / 1e3,
+                explored: rows.iter().map(|r| r.report.nodes_explored as f64).sum::<f64>() / n,
+                in_path: solved.iter().map(|r| r.report.nodes_in_path as f64).sum::<f64>() / ns,
+                length: solved.iter().map(|r| r.report.path_length).sum::<f64>() / ns,
+                ratio: (!ratios.is_empty()).then(|| ratios.iter().sum::<f64>() / ratios.len() as f64),
+                solved: solved.len(),
+                pairs: rows.len(),
+            }
         })
         .collect()
 }
@@ -201,8 +213,11 @@ fn fmt_ratio(r: Option<f64>) -> String {
     r.map_or_else(|| "-".to_owned(), |r| format!("{r:.4}"))
 }
 
-/// Table rows (as strings) per pair, then the average table.
-pub fn table_strings(c: &Comparison) -> (Vec<(String, Vec<Vec<String>>)>, Vec<Vec<String>>) {
+/// Rows of a table, as strings.
+pub type Rows = Vec<Vec<String>>;
+
+/// Table rows (as strings) per pair with the pair's title, then the average table.
+pub fn table_strings(c: &Comparison) -> (Vec<(String, Rows)>, Rows) {
     let mut per_pair = Vec::new();
     for (q, opt) in c.optimal.iter().enumerate() {
         let rows: Vec<Vec<String>> = c
@@ -229,10 +244,22 @@ pub fn table_strings(c: &Comparison) -> (Vec<(String, Vec<Vec<String>>)>, Vec<Ve
     }
     let avg = averages(c)
         .into_iter()
-        .map(|(name, t, e, p, l, r, s, n)| {
+        .map(|a| {
             // Path columns average the solved runs only.
-            let (p, l) = if s == 0 { ("-".to_owned(), "-".to_owned()) } else { (format!("{p:.1}"), format!("{l:.3}")) };
-            vec![name, format!("{t:.3}"), format!("{e:.1}"), p, l, fmt_ratio(r), format!("{s}/{n}")]
+            let (p, l) = if a.solved == 0 {
+                ("-".to_owned(), "-".to_owned())
+            } else {
+                (format!("{:.1}", a.in_path), format!("{:.3}", a.length))
+            };
+            vec![
+                a.name,
+                format!("{:.3}", a.time_ms),
+                format!("{:.1}", a.explored),
+                p,
+                l,
+                fmt_ratio(a.ratio),
+                format!("{}/{}", a.solved, a.pairs),
+            ]
         })
         .collect();
     (per_pair, avg)

@@ -52,7 +52,10 @@ fn scene(scenario: &Scenario) -> anyhow::Result<Scene> {
     })
 }
 
-fn endpoints(scenario: &Scenario, query: usize) -> (Option<(f64, f64)>, Option<(f64, f64)>) {
+/// Start and goal markers of a query.
+type Endpoints = (Option<pp_viz::Point>, Option<pp_viz::Point>);
+
+fn endpoints(scenario: &Scenario, query: usize) -> Endpoints {
     match &scenario.space {
         Space::Grid(g) => {
             let (s, t) = g.queries[query];

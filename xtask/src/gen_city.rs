@@ -237,8 +237,8 @@ pub fn nearest_free(blocked: &[bool], x: u32, y: u32) -> (u32, u32) {
     let main = sizes.iter().enumerate().max_by_key(|&(_, n)| *n).map_or(0, |(i, _)| i) as u32;
     let (x, y) = ((x as usize).min(SIZE - 1), (y as usize).min(SIZE - 1));
     let mut best = (u64::MAX, 0usize);
-    for c in 0..blocked.len() {
-        if label[c] != main {
+    for (c, &l) in label.iter().enumerate() {
+        if l != main {
             continue;
         }
         let (cx, cy) = (c % SIZE, c / SIZE);

@@ -5,7 +5,7 @@ use std::collections::BTreeMap;
 use std::time::Instant;
 
 use pp_reactive::{
-    EscapeConfig, MovingConfig, NavigationConfig, PotentialFieldConfig, ReactiveRun, force_field, navigation_function,
+    EscapeConfig, MovingConfig, NavigationConfig, PotentialFieldConfig, force_field, navigation_function,
     navigation_function_grid, potential_field, potential_field_escape, potential_field_escape_grid,
     potential_field_grid, potential_field_moving,
 };
@@ -76,7 +76,7 @@ pub(super) fn run(
     options: &crate::RunOptions,
 ) -> Result<Report, FacadeError> {
     let t = Instant::now();
-    let (run, frame, arrows): (ReactiveRun, PathFrame, Vec<([f64; 2], [f64; 2])>) = match &scenario.space {
+    let (run, frame, arrows) = match &scenario.space {
         Space::Grid(_) => {
             let (g, s, goal) = grid_query(scenario, query)?;
             let run = match info.name {
@@ -92,7 +92,7 @@ pub(super) fn run(
                 }
                 _ => navigation_function_grid(&g.grid, s, goal, 0.0, &NavigationConfig::default())?,
             };
-            (run, PathFrame::Cells, Vec::new())
+            (run, PathFrame::Cells, Vec::<([f64; 2], [f64; 2])>::new())
         }
         Space::Continuous(c) => {
             let p = plane_problem(scenario, query)?;
