@@ -1,6 +1,7 @@
 //! The pp command line. `cargo xtask <command>`; see `cargo xtask --help`.
 
 mod bench;
+mod chase;
 mod compare;
 mod compare_images;
 mod gen_city;
@@ -36,6 +37,8 @@ enum Command {
     Proptest(proptest::Args),
     /// Replanning on a map whose obstacles are partly unknown: D*, D* Lite, LPA*, repeated A*.
     Replan(replan::Args),
+    /// Catch a target moving along a given or random trajectory: Moving Target D* Lite vs repeated A*.
+    Chase(chase::Args),
     /// Benchmark grid planners on Moving AI maps against the `pathfinding` crate.
     Bench(bench::Args),
 }
@@ -50,6 +53,7 @@ fn main() -> std::process::ExitCode {
         Command::Proptest(args) => proptest::run(args),
         Command::Sweep(args) => sweep::run(args),
         Command::Replan(args) => replan::run(args),
+        Command::Chase(args) => chase::run(args),
         Command::Bench(args) => bench::run(args),
     };
     match result {

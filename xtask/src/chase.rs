@@ -1,0 +1,511 @@
+//! `cargo xtask chase MAP --from X,Y --target X,Y`: a hunter catches a target that moves along
+//! a given trajectory (a text file) or a random walk, replanning every step with Basic Moving
+//! Target D* Lite or with A* from scratch; prints the effort per planner and draws an animated
+//! GIF of each chase under `--out`.
+//!
+//! The chase itself is `pp_graph_search::dynamic::chase`; this module parses flags and the
+//! trajectory file, prints and draws.
+
+use std::io::Write as _;
+use std::path::{Path, PathBuf};
+
+use anyhow::Context as _;
+use pp_facade::grid::{Cell2, Grid2, movingai};
+use pp_facade::search::dynamic::{
+    ChaseConfig, ChaseOutcome, ChasePlanner, DynamicError, chase, random_trajectory, validate_trajectory,
+};
+use pp_viz::{DrawOp, GifOptions, Ink, Scene, TrajectoryStep};
+use rand::{Rng as _, SeedableRng as _};
+use rand_chacha::ChaCha8Rng;
+
+use crate::replan::{centre, frame_picks, grid_scene, parse_cell, with_suffix};
+
+/// Options of `chase`.
+#[derive(Debug, clap::Args)]
+pub struct Args {
+    /// The map (Moving AI `.map`), known to the hunter.
+    pub map: PathBuf,
+    /// The hunter's start cell `X,Y` (column, row).
+    #[arg(long, value_parser = parse_cell)]
+    pub from: Cell2,
+    /// The target's start cell `X,Y`.
+    #[arg(long, value_parser = parse_cell)]
+    pub target: Cell2,
+    /// The target's moves: a text file of `x y` lines, one cell per target step, each one
+    /// legal move (or a wait) from the previous; the first line may repeat `--target`. Blank
+    /// lines and lines starting with `#` are skipped.
+    #[arg(long, value_name = "FILE", conflicts_with = "random_steps")]
+    pub trajectory: Option<PathBuf>,
+    /// Without `--trajectory`: the target walks this many random steps (seeded by `--seed`).
+    #[arg(long, value_name = "N", default_value_t = 200)]
+    pub random_steps: usize,
+    /// The target advances one cell every K hunter steps (1: as fast as the hunter).
+    #[arg(long, value_name = "K", default_value_t = 2)]
+    pub target_period: usize,
+    /// Seed of the ChaCha8 stream of the random trajectory.
+    #[arg(long, default_value_t = 1)]
+    pub seed: u64,
+    /// Planners (repeatable): mt-dstar-lite, astar-replan. Default: both.
+    #[arg(long = "algorithm", value_name = "NAME")]
+    pub algorithms: Vec<String>,
+    /// Output format.
+    #[arg(long, value_enum, default_value_t = crate::replan::Format::Table)]
+    pub format: crate::replan::Format,
+    /// Folder for the animations, `<map>_chase_<planner>.gif`.
+    #[arg(long, value_name = "DIR", default_value = "target/chase")]
+    pub out: PathBuf,
+    /// Write no pictures.
+    #[arg(long)]
+    pub no_images: bool,
+}
+
+/// What is wrong with a trajectory file.
+#[derive(Debug, Clone, PartialEq)]
+pub enum TrajectoryFileError {
+    /// The file could not be read.
+    Read {
+        /// The file.
+        file: PathBuf,
+        /// The reason.
+        reason: String,
+    },
+    /// A line is not two integers `x y`.
+    Syntax {
+        /// The file.
+        file: PathBuf,
+        /// 1-based line number.
+        line: usize,
+        /// The line's text.
+        text: String,
+    },
+    /// The file lists no cell.
+    Empty {
+        /// The file.
+        file: PathBuf,
+    },
+    /// A listed cell leaves the map, is blocked, or is not one legal move from the one before.
+    Invalid {
+        /// The file.
+        file: PathBuf,
+        /// 1-based line number of the offending cell.
+        line: usize,
+        /// What is wrong (a trajectory error of the chase).
+        source: DynamicError,
+    },
+}
+
+impl std::fmt::Display for TrajectoryFileError {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        match self {
+            TrajectoryFileError::Read { file, reason } => write!(f, "{}: {reason}", file.display()),
+            TrajectoryFileError::Syntax { file, line, text } => {
+                write!(f, "{}:{line}: expected `x y` (two integers), found `{text}`", file.display())
+            }
+            TrajectoryFileError::Empty { file } => write!(f, "{}: no cells", file.display()),
+            TrajectoryFileError::Invalid { file, line, source } => write!(f, "{}:{line}: {source}", file.display()),
+        }
+    }
+}
+
+impl std::error::Error for TrajectoryFileError {
+    fn source(&self) -> Option<&(dyn std::error::Error + 'static)> {
+        match self {
+            TrajectoryFileError::Invalid { source, .. } => Some(source),
+            _ => None,
+        }
+    }
+}
+
+/// Reads a trajectory file and checks it on `grid` from the target's start `target`: the
+/// cells as signed `[x, y]`, starting with `target` (prepended unless the first line is it).
+///
+/// # Errors
+/// [`TrajectoryFileError`] naming the file and, for a bad cell, its line.
+pub fn read_trajectory(
+    file: &Path,
+    grid: &Grid2,
+    config: &ChaseConfig,
+    target: Cell2,
+) -> Result<Vec<[i64; 2]>, TrajectoryFileError> {
+    let text = std::fs::read_to_string(file)
+        .map_err(|e| TrajectoryFileError::Read { file: file.to_path_buf(), reason: e.to_string() })?;
+    parse_trajectory(&text, file, grid, config, target)
+}
+
+/// [`read_trajectory`] on the text of `file`.
+fn parse_trajectory(
+    text: &str,
+    file: &Path,
+    grid: &Grid2,
+    config: &ChaseConfig,
+    target: Cell2,
+) -> Result<Vec<[i64; 2]>, TrajectoryFileError> {
+    // Line numbers of the entries; 0 stands for `--target`.
+    let mut lines = vec![0usize];
+    let mut cells = vec![[i64::from(target.x), i64::from(target.y)]];
+    for (k, raw) in text.lines().enumerate() {
+        let t = raw.trim();
+        if t.is_empty() || t.starts_with('#') {
+            continue;
+        }
+        let syntax = || TrajectoryFileError::Syntax { file: file.to_path_buf(), line: k + 1, text: t.to_string() };
+        let mut words = t.split_whitespace();
+        let (Some(x), Some(y), None) = (words.next(), words.next(), words.next()) else { return Err(syntax()) };
+        let (Ok(x), Ok(y)) = (x.parse::<i64>(), y.parse::<i64>()) else { return Err(syntax()) };
+        if lines.len() == 1 && cells[0] == [x, y] {
+            lines[0] = k + 1;
+            continue;
+        }
+        lines.push(k + 1);
+        cells.push([x, y]);
+    }
+    if cells.len() == 1 && lines[0] == 0 {
+        return Err(TrajectoryFileError::Empty { file: file.to_path_buf() });
+    }
+    validate_trajectory(grid, config.movement, &cells).map_err(|e| {
+        let step = match &e {
+            DynamicError::TrajectoryOutOfBounds { step, .. }
+            | DynamicError::TrajectoryBlocked { step, .. }
+            | DynamicError::TrajectoryJump { step, .. } => *step,
+            _ => 0,
+        };
+        TrajectoryFileError::Invalid { file: file.to_path_buf(), line: lines[step], source: e }
+    })?;
+    Ok(cells)
+}
+
+/// The target's cell after every hunter step of a chase (index 0: before the first step),
+/// following the rule of `chase`: the target advances one entry every `target_period` steps
+/// unless just caught, and stays at its last entry.
+fn target_cells(outcome: &ChaseOutcome, trajectory: &[[i64; 2]], period: usize) -> Vec<Cell2> {
+    let cell = |k: usize| Cell2::new(trajectory[k][0] as u32, trajectory[k][1] as u32);
+    let mut k = 0;
+    let mut out = vec![cell(0)];
+    for (s, &at) in outcome.hunter_path.iter().enumerate().skip(1) {
+        if at != cell(k) && s.is_multiple_of(period) && k + 1 < trajectory.len() {
+            k += 1;
+        }
+        out.push(cell(k));
+    }
+    out
+}
+
+/// The GIF of a chase: per frame the hunter's path so far (brown), the target's path so far
+/// (orange), the target (red) and the hunter (magenta); long chases subsampled to
+/// `opts.frames` frames.
+fn chase_gif(grid: &Grid2, outcome: &ChaseOutcome, targets: &[Cell2], opts: &GifOptions) -> anyhow::Result<Vec<u8>> {
+    let scene = Scene::Grid(grid_scene(grid)?);
+    let steps: Vec<TrajectoryStep> = outcome
+        .hunter_path
+        .iter()
+        .enumerate()
+        .map(|(i, &h)| TrajectoryStep {
+            robot: centre(h),
+            plan: targets[..=i].iter().map(|&c| centre(c)).collect(),
+            ..TrajectoryStep::default()
+        })
+        .collect();
+    let mut frames = pp_viz::trajectory_frames(&scene, &steps, None, opts)?;
+    let picks = frame_picks(steps.len(), opts.frames as usize);
+    anyhow::ensure!(picks.len() == frames.len(), "pp-viz drew {} frames, expected {}", frames.len(), picks.len());
+    for (frame, &i) in frames.iter_mut().zip(&picks) {
+        // The target marker goes under the hunter's, with the same size.
+        let radius_px = frame
+            .ops
+            .iter()
+            .find_map(|op| match op {
+                DrawOp::Disc { radius_px, ink: Ink::Robot, .. } => Some(*radius_px),
+                _ => None,
+            })
+            .unwrap_or(1);
+        let at = frame.ops.len().saturating_sub(1);
+        frame.ops.insert(at, DrawOp::Disc { centre: centre(targets[i]), radius_px, ink: Ink::Goal });
+    }
+    Ok(pp_viz::encode_gif(&scene, &frames, opts)?)
+}
+
+#[derive(serde::Serialize)]
+struct JsonRow<'a> {
+    map: &'a str,
+    from: [u32; 2],
+    target: [u32; 2],
+    target_period: usize,
+    trajectory_len: usize,
+    algorithm: &'static str,
+    caught: bool,
+    steps: usize,
+    searches: usize,
+    expanded_total: usize,
+    planning_us: u64,
+}
+
+/// Runs `chase`.
+///
+/// # Errors
+/// Bad input: unreadable or malformed map or trajectory files (naming file and line), cells
+/// outside the map or blocked, a period of 0, unknown planner names; unwritable pictures.
+pub fn run(args: &Args) -> anyhow::Result<std::process::ExitCode> {
+    let planners = if args.algorithms.is_empty() {
+        ChasePlanner::ALL.to_vec()
+    } else {
+        args.algorithms.iter().map(|n| ChasePlanner::from_name(n)).collect::<Result<Vec<_>, _>>()?
+    };
+    let grid = movingai::read_map(&args.map)?;
+    let config = ChaseConfig { target_period: args.target_period, ..ChaseConfig::default() };
+    grid.check_free("target", i64::from(args.target.x), i64::from(args.target.y))?;
+    let trajectory = match &args.trajectory {
+        Some(file) => read_trajectory(file, &grid, &config, args.target)?,
+        None => {
+            let mut rng = ChaCha8Rng::seed_from_u64(args.seed);
+            random_trajectory(&grid, config.movement, args.target, args.random_steps.max(1), &mut || rng.next_u64())
+        }
+    };
+    let map_name = args.map.file_name().map(|n| n.to_string_lossy().into_owned()).unwrap_or_default();
+    let stem = args.map.file_stem().map(|n| n.to_string_lossy().into_owned()).unwrap_or_default();
+    if !args.no_images {
+        std::fs::create_dir_all(&args.out).with_context(|| format!("creating {}", args.out.display()))?;
+    }
+    let mut out = std::io::stdout().lock();
+    if args.format == crate::replan::Format::Table {
+        let source = match &args.trajectory {
+            Some(file) => format!("trajectory {}", file.display()),
+            None => format!("random walk (seed {})", args.seed),
+        };
+        writeln!(
+            out,
+            "map {map_name}: hunter {} chases target {} along a {source} of {} cells, target period {}",
+            args.from,
+            args.target,
+            trajectory.len(),
+            args.target_period
+        )?;
+        writeln!(
+            out,
+            "{:<14} {:>6} {:>6} {:>8} {:>14} {:>12}",
+            "algorithm", "caught", "steps", "searches", "expanded_total", "planning_us"
+        )?;
+    }
+    let mut outcomes = Vec::with_capacity(planners.len());
+    let mut written = 0usize;
+    for &planner in &planners {
+        let o = chase(&grid, args.from, &trajectory, planner, &config)?;
+        match args.format {
+            crate::replan::Format::Table => writeln!(
+                out,
+                "{:<14} {:>6} {:>6} {:>8} {:>14} {:>12}",
+                planner.name(),
+                o.caught,
+                o.steps,
+                o.searches,
+                o.expanded_total,
+                o.planning_us
+            )?,
+            crate::replan::Format::Jsonl => {
+                let row = JsonRow {
+                    map: &map_name,
+                    from: [args.from.x, args.from.y],
+                    target: [args.target.x, args.target.y],
+                    target_period: args.target_period,
+                    trajectory_len: trajectory.len(),
+                    algorithm: planner.name(),
+                    caught: o.caught,
+                    steps: o.steps,
+                    searches: o.searches,
+                    expanded_total: o.expanded_total,
+                    planning_us: o.planning_us,
+                };
+                writeln!(out, "{}", serde_json::to_string(&row)?)?;
+            }
+        }
+        if !args.no_images {
+            let targets = target_cells(&o, &trajectory, args.target_period);
+            let title = format!("{map_name} chase {}", planner.name());
+            let opts = GifOptions { titles: vec![title], ..GifOptions::default() };
+            let bytes = chase_gif(&grid, &o, &targets, &opts)?;
+            pp_viz::save_bytes(
+                &with_suffix(&args.out.join(format!("{stem}_chase_{}", planner.name())), "gif"),
+                &bytes,
+            )?;
+            written += 1;
+        }
+        outcomes.push(o);
+    }
+    if args.format == crate::replan::Format::Table {
+        let find = |p: ChasePlanner| outcomes.iter().find(|o| o.planner == p);
+        if let (Some(a), Some(mt)) = (find(ChasePlanner::AstarReplan), find(ChasePlanner::MtDStarLite)) {
+            writeln!(
+                out,
+                "expanded_total astar-replan / mt-dstar-lite = {:.2}",
+                a.expanded_total as f64 / mt.expanded_total.max(1) as f64
+            )?;
+        }
+    }
+    if 0 < written {
+        eprintln!("wrote {written} animation(s) under {}", args.out.display());
+    }
+    Ok(std::process::ExitCode::SUCCESS)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use pp_facade::grid::Movement2;
+
+    /// A 12x6 room with a pillar the target walks around.
+    const ROOM: &str = "\
+............
+............
+.....##.....
+.....##.....
+............
+............
+";
+
+    fn temp_dir(name: &str) -> PathBuf {
+        let dir = std::env::temp_dir().join(format!("pp-chase-test-{name}-{}", std::process::id()));
+        let _ = std::fs::remove_dir_all(&dir);
+        std::fs::create_dir_all(&dir).unwrap();
+        dir
+    }
+
+    fn args(dir: &Path) -> Args {
+        movingai::write_map_file(&Grid2::from_ascii(ROOM).unwrap(), &dir.join("room.map")).unwrap();
+        Args {
+            map: dir.join("room.map"),
+            from: Cell2::new(0, 0),
+            target: Cell2::new(11, 5),
+            trajectory: None,
+            random_steps: 200,
+            target_period: 2,
+            seed: 1,
+            algorithms: Vec::new(),
+            format: crate::replan::Format::Jsonl,
+            out: dir.join("out"),
+            no_images: false,
+        }
+    }
+
+    #[test]
+    fn chase_along_a_file_is_caught_and_its_gif_decodes() {
+        let dir = temp_dir("caught");
+        let mut a = args(&dir);
+        // The target runs west along the bottom row, then north up the left side.
+        let mut text = String::from("# x y\n11 5\n");
+        for x in (0..11).rev() {
+            text.push_str(&format!("{x} 5\n"));
+        }
+        for y in (0..5).rev() {
+            text.push_str(&format!("0 {y}\n"));
+        }
+        std::fs::write(dir.join("run.txt"), &text).unwrap();
+        a.trajectory = Some(dir.join("run.txt"));
+        assert_eq!(run(&a).unwrap(), std::process::ExitCode::SUCCESS);
+
+        let grid = Grid2::from_ascii(ROOM).unwrap();
+        let config = ChaseConfig::default();
+        let trajectory = read_trajectory(&dir.join("run.txt"), &grid, &config, a.target).unwrap();
+        assert_eq!(trajectory.len(), 17);
+        for planner in ChasePlanner::ALL {
+            let o = chase(&grid, a.from, &trajectory, planner, &config).unwrap();
+            assert!(o.caught, "{planner:?}");
+            // The reconstructed target ends where the hunter caught it, moving at most one
+            // cell per step and never before a hunter step it should not.
+            let targets = target_cells(&o, &trajectory, config.target_period);
+            assert_eq!(targets.len(), o.hunter_path.len());
+            assert_eq!(targets.last(), o.hunter_path.last());
+            for (i, w) in targets.windows(2).enumerate() {
+                let d = w[0].x.abs_diff(w[1].x).max(w[0].y.abs_diff(w[1].y));
+                assert!(d <= 1 && (d == 0 || (i + 1) % config.target_period == 0), "step {i}: {w:?}");
+            }
+            // Before capture the two never share a cell.
+            assert!(targets.iter().zip(&o.hunter_path).rev().skip(1).all(|(t, h)| t != h));
+
+            let file = dir.join(format!("out/room_chase_{}.gif", planner.name()));
+            let bytes = std::fs::read(&file).unwrap();
+            let mut decoder = gif::DecodeOptions::new().read_info(&bytes[..]).unwrap();
+            let (w, h) = (usize::from(decoder.width()), usize::from(decoder.height()));
+            let cell_px = w / 12;
+            let title_px = GifOptions::default().title_px as usize;
+            assert!(1 <= cell_px && w == 12 * cell_px && h == title_px + 6 * cell_px, "{w}x{h}");
+            let mut n = 0;
+            while decoder.read_next_frame().unwrap().is_some() {
+                n += 1;
+            }
+            assert_eq!(n, o.hunter_path.len().min(GifOptions::default().frames as usize));
+        }
+    }
+
+    #[test]
+    fn random_chase_is_caught_by_both_planners() {
+        let dir = temp_dir("random");
+        let mut a = args(&dir);
+        a.no_images = true;
+        assert_eq!(run(&a).unwrap(), std::process::ExitCode::SUCCESS);
+        let grid = Grid2::from_ascii(ROOM).unwrap();
+        let mut rng = ChaCha8Rng::seed_from_u64(1);
+        let t = random_trajectory(&grid, Movement2::EIGHT, a.target, 200, &mut || rng.next_u64());
+        let outs: Vec<ChaseOutcome> =
+            ChasePlanner::ALL.iter().map(|&p| chase(&grid, a.from, &t, p, &ChaseConfig::default()).unwrap()).collect();
+        for o in &outs {
+            assert!(o.caught, "{:?}", o.planner);
+            assert_eq!(o.hunter_path.len(), o.steps + 1);
+            for w in o.hunter_path.windows(2) {
+                let (dx, dy) = (i64::from(w[1].x) - i64::from(w[0].x), i64::from(w[1].y) - i64::from(w[0].y));
+                assert!(grid.can_step(w[0], dx as i32, dy as i32, Movement2::EIGHT), "{w:?}");
+            }
+        }
+        assert!(!dir.join("out").exists());
+    }
+
+    fn file_error(text: &str, name: &str) -> TrajectoryFileError {
+        let dir = temp_dir(name);
+        let mut a = args(&dir);
+        a.no_images = true;
+        std::fs::write(dir.join("bad.txt"), text).unwrap();
+        a.trajectory = Some(dir.join("bad.txt"));
+        let err = run(&a).unwrap_err();
+        let typed = err.downcast_ref::<TrajectoryFileError>().expect("a TrajectoryFileError").clone();
+        assert!(err.to_string().contains("bad.txt"), "{err}");
+        typed
+    }
+
+    #[test]
+    fn trajectory_with_a_jump_names_the_line() {
+        let e = file_error("11 5\n10 5\n\n# skip\n8 5\n", "jump");
+        assert!(
+            matches!(&e, TrajectoryFileError::Invalid { line: 5, source: DynamicError::TrajectoryJump { .. }, .. }),
+            "{e:?}"
+        );
+        assert!(e.to_string().contains("bad.txt:5"), "{e}");
+        // Without the first line the target starts at --target (11, 5): still a jump.
+        let e = file_error("9 5\n", "jump0");
+        assert!(matches!(&e, TrajectoryFileError::Invalid { line: 1, .. }), "{e:?}");
+    }
+
+    #[test]
+    fn trajectory_through_a_blocked_cell_names_the_line() {
+        let e = file_error("11 5\n10 4\n9 3\n8 3\n7 3\n6 3\n", "blocked");
+        assert!(
+            matches!(&e, TrajectoryFileError::Invalid { line: 6, source: DynamicError::TrajectoryBlocked { .. }, .. }),
+            "{e:?}"
+        );
+    }
+
+    #[test]
+    fn malformed_and_empty_trajectory_files_are_typed_errors() {
+        let e = file_error("11 5\n10 five\n", "syntax");
+        assert!(matches!(&e, TrajectoryFileError::Syntax { line: 2, text, .. } if text == "10 five"), "{e:?}");
+        let e = file_error("11 5 0\n", "three");
+        assert!(matches!(&e, TrajectoryFileError::Syntax { line: 1, .. }), "{e:?}");
+        let e = file_error("# nothing\n", "empty");
+        assert!(matches!(&e, TrajectoryFileError::Empty { .. }), "{e:?}");
+        let e = file_error("11 5\n12 5\n", "outside");
+        assert!(
+            matches!(
+                &e,
+                TrajectoryFileError::Invalid { line: 2, source: DynamicError::TrajectoryOutOfBounds { .. }, .. }
+            ),
+            "{e:?}"
+        );
+    }
+}
