@@ -35,7 +35,8 @@ pub struct Args {
     /// Largest obstacle side, cells.
     #[arg(long, default_value_t = 8)]
     pub obstacle_max: u32,
-    /// Planners (repeatable). Default: every registered grid planner.
+    /// Planners (repeatable). Default: every registered graph-search planner that runs on
+    /// the sweep's maps (sampling and reactive planners can be named explicitly).
     #[arg(long = "algorithm", value_name = "NAME")]
     pub algorithms: Vec<String>,
     /// Seed of the map generator.
@@ -126,7 +127,7 @@ pub fn run(args: &Args) -> anyhow::Result<std::process::ExitCode> {
     let names: Vec<String> = if args.algorithms.is_empty() {
         pp_facade::planners()
             .iter()
-            .filter(|p| p.applies_to.contains(&pp_facade::SpaceKind::Grid))
+            .filter(|p| p.family == "graph-search" && p.applies_to.contains(&pp_facade::SpaceKind::Grid))
             .map(|p| p.name.to_owned())
             .collect()
     } else {

@@ -127,7 +127,9 @@ impl Default for PlotOptions {
 }
 
 /// Line colours, cycled (Tableau 10).
-const COLOURS: [RGBColor; 10] = [
+/// Line colours: the ten of matplotlib's tab10, then ten darker ones, so the twenty planners
+/// of a full comparison stay distinguishable.
+const COLOURS: [RGBColor; 20] = [
     RGBColor(31, 119, 180),
     RGBColor(255, 127, 14),
     RGBColor(44, 160, 44),
@@ -138,6 +140,16 @@ const COLOURS: [RGBColor; 10] = [
     RGBColor(127, 127, 127),
     RGBColor(188, 189, 34),
     RGBColor(23, 190, 207),
+    RGBColor(0, 0, 0),
+    RGBColor(140, 60, 0),
+    RGBColor(0, 90, 50),
+    RGBColor(120, 0, 60),
+    RGBColor(40, 40, 140),
+    RGBColor(90, 90, 0),
+    RGBColor(0, 100, 120),
+    RGBColor(170, 0, 170),
+    RGBColor(100, 50, 150),
+    RGBColor(200, 160, 0),
 ];
 
 fn register_fonts() -> Result<()> {
