@@ -72,14 +72,20 @@ fn overlay(report: &Report, scenario: &Scenario) -> Overlay {
     // Grid planners report cells; the picture wants cell centres.
     let shift = if report.frame == PathFrame::Cells { 0.5 } else { 0.0 };
     let points: Vec<(f64, f64)> = report.path.iter().map(|p| (p[0] + shift, p[1] + shift)).collect();
-    let reactive = pp_facade::planner(&report.algorithm).is_ok_and(|p| p.family == "reactive");
+    let family = pp_facade::planner(&report.algorithm).map_or("", |p| p.family);
     let (start, goal) = endpoints(scenario, report.query);
     let e = &report.exploration;
+    // Reactive runs are trajectories; a chase draws the robot's path and the target's.
+    let trajectory = match family {
+        "reactive" => points.clone(),
+        "chase" => e.trajectory.iter().map(|p| (p[0], p[1])).collect(),
+        _ => Vec::new(),
+    };
     Overlay {
         title: format!("{} — pair {} — {}", scenario.name, report.query, report.algorithm),
         explored: e.expanded.clone(),
-        path: if reactive { Vec::new() } else { points.clone() },
-        trajectory: if reactive { points } else { Vec::new() },
+        path: if family == "reactive" { Vec::new() } else { points },
+        trajectory,
         tree_edges: e.tree.iter().map(|(a, b)| ((a[0], a[1]), (b[0], b[1]))).collect(),
         arrows: e.arrows.iter().map(|(p, f)| Arrow { at: (p[0], p[1]), vector: (f[0], f[1]) }).collect(),
         start,
@@ -93,14 +99,16 @@ fn animation(scene: &Scene, o: &Overlay, opts: &GifOptions) -> pp_viz::Result<Ve
     match scene {
         Scene::Grid(g) if !o.explored.is_empty() => pp_viz::exploration_gif(g, o, opts),
         _ if !o.trajectory.is_empty() => {
-            let steps: Vec<TrajectoryStep> = o
-                .trajectory
+            // A reactive robot walks its trajectory; a chasing robot walks its path with the
+            // target's trajectory shown as the plan it hunts.
+            let (walk, plan) = if o.path.is_empty() { (&o.trajectory, &[][..]) } else { (&o.path, &o.trajectory[..]) };
+            let steps: Vec<TrajectoryStep> = walk
                 .iter()
                 .map(|&robot| TrajectoryStep {
                     robot,
                     known_cells: Vec::new(),
                     known_obstacles: Vec::new(),
-                    plan: Vec::new(),
+                    plan: plan.to_vec(),
                 })
                 .collect();
             let frames = pp_viz::trajectory_frames(scene, &steps, o.goal, opts)?;

@@ -27,6 +27,9 @@ pub enum FacadeError {
     /// A sampling planner rejected its input.
     #[error(transparent)]
     Sampling(#[from] pp_sampling::SamplingError),
+    /// A replanning or chase planner rejected its input.
+    #[error(transparent)]
+    Dynamic(#[from] pp_graph_search::dynamic::DynamicError),
     /// A reactive planner rejected its input.
     #[error(transparent)]
     Reactive(#[from] pp_reactive::ReactiveError),

@@ -63,6 +63,22 @@ pub struct ScenarioFile {
     /// Planner parameters, one table per planner name (`[params.astar]`).
     #[serde(default)]
     pub params: BTreeMap<String, toml::Table>,
+    /// A moving target to catch (makes a grid scenario a chase).
+    pub target: Option<TargetSpec>,
+}
+
+/// A target that moves one cell per move along a trajectory, for chase scenarios: each
+/// query's start is the robot, its goal the target's first cell.
+#[derive(Debug, Clone, Deserialize, PartialEq, Eq)]
+#[serde(deny_unknown_fields)]
+pub struct TargetSpec {
+    /// The target's cells, one move apart, starting at the query's goal.
+    pub trajectory: Option<Vec<[i64; 2]>>,
+    /// Instead of a trajectory: a random walk of this many moves from the query's goal
+    /// (seeded by the run's seed and the query index).
+    pub random_steps: Option<usize>,
+    /// The target moves once every `period` robot steps (default 2: half the robot's speed).
+    pub period: Option<usize>,
 }
 
 /// Where a grid map comes from and how the robot moves on it.
@@ -159,6 +175,8 @@ pub struct GridScenario {
     pub movement: Movement2,
     /// The queries, validated against the inflated map.
     pub queries: Vec<(Cell2, Cell2)>,
+    /// The moving target of a chase scenario.
+    pub target: Option<TargetSpec>,
 }
 
 /// A loaded scenario.
@@ -226,10 +244,11 @@ impl Space {
 }
 
 impl Space {
-    /// `"grid"` or `"continuous"`, for messages.
+    /// `"grid"`, `"chase"` (a grid with a moving target) or `"continuous"`, for messages.
     #[must_use]
     pub fn kind(&self) -> &'static str {
         match self {
+            Space::Grid(g) if g.target.is_some() => "chase",
             Space::Grid(_) => "grid",
             Space::Continuous(_) => "continuous",
         }
@@ -289,7 +308,7 @@ impl Scenario {
         Ok(Scenario {
             name: name.to_owned(),
             file: PathBuf::from(format!("<{name}>")),
-            space: Space::Grid(GridScenario { raw_grid: grid.clone(), grid, movement, queries }),
+            space: Space::Grid(GridScenario { raw_grid: grid.clone(), grid, movement, queries, target: None }),
             params: BTreeMap::new(),
             spec: ScenarioFile::default(),
         })
@@ -406,7 +425,26 @@ fn load_grid(
     if queries.is_empty() {
         return Err(scenario_error(0, "expected at least one [[query]] with start and goal".into()));
     }
-    Ok(GridScenario { grid, raw_grid, movement, queries })
+    if let Some(t) = &spec.target {
+        let line = line_of_key("[target]");
+        if t.trajectory.is_some() == t.random_steps.is_some() {
+            return Err(scenario_error(line, "[target] needs exactly one of `trajectory` and `random_steps`".into()));
+        }
+        if t.period == Some(0) {
+            return Err(scenario_error(line, "[target] period must be at least 1".into()));
+        }
+        if let Some(traj) = &t.trajectory {
+            for (qi, &(_, goal)) in queries.iter().enumerate() {
+                if traj.first() != Some(&[i64::from(goal.x), i64::from(goal.y)]) {
+                    return Err(scenario_error(
+                        line,
+                        format!("query {qi}: the target trajectory must start at the query's goal {goal}"),
+                    ));
+                }
+            }
+        }
+    }
+    Ok(GridScenario { grid, raw_grid, movement, queries, target: spec.target.clone() })
 }
 
 fn load_world(

@@ -128,3 +128,29 @@ fn unknown_planner_and_parameters_are_refused() {
     let e = pp_facade::run(&s, 0, "astar", &RunOptions { params, ..RunOptions::default() }).unwrap_err().to_string();
     assert!(e.contains("manhatan"), "{e}");
 }
+
+#[test]
+fn chase_scenarios_run_the_moving_target_planners() {
+    let s = Scenario::load(&fixture("scenarios/chase.toml")).unwrap();
+    assert_eq!(s.space.kind(), "chase");
+    let names: Vec<_> = pp_facade::planners().into_iter().filter(|p| p.applies(&s.space)).map(|p| p.name).collect();
+    assert_eq!(names, ["mt-dstar-lite", "astar-replan"]);
+    for q in 0..2 {
+        let a = pp_facade::run(&s, q, "mt-dstar-lite", &RunOptions::default()).unwrap();
+        let b = pp_facade::run(&s, q, "astar-replan", &RunOptions::default()).unwrap();
+        // Both catch the slower target, and the robot's path is a walk of legal moves.
+        assert!(a.solved && b.solved, "query {q}");
+        for r in [&a, &b] {
+            for w in r.path.windows(2) {
+                assert!((w[1][0] - w[0][0]).abs() <= 1.0 && (w[1][1] - w[0][1]).abs() <= 1.0);
+            }
+            let Space::Grid(g) = &s.space else { unreachable!() };
+            let start = g.queries[q].0;
+            assert_eq!(r.path[0], vec![f64::from(start.x), f64::from(start.y)]);
+        }
+    }
+    // A trajectory must start at the query's goal.
+    let bad = "[map]\nascii_inline = \"....\\n....\\n\"\n[target]\ntrajectory = [[1, 1], [2, 1]]\n[[query]]\nstart = [0, 0]\ngoal = [3, 1]\n";
+    let e = Scenario::parse(bad, Path::new("chase.toml")).unwrap_err().to_string();
+    assert!(e.starts_with("chase.toml:3:") && e.contains("must start at the query's goal"), "{e}");
+}

@@ -81,8 +81,8 @@ mod tests {
             w in 1u32..20, h in 1u32..20, bits in proptest::collection::vec(proptest::bool::weighted(0.4), 400)
         ) {
             let mut g = Grid2::new(w, h).unwrap();
-            for i in 0..g.n_cells() {
-                g.set_blocked_index(i, bits[i]);
+            for (i, &b) in bits.iter().take(g.n_cells()).enumerate() {
+                g.set_blocked_index(i, b);
             }
             let mut covered = vec![0u8; g.n_cells()];
             for [x0, y0, x1, y1] in blocked_rects(&g) {
@@ -93,8 +93,8 @@ mod tests {
                     }
                 }
             }
-            for i in 0..g.n_cells() {
-                prop_assert_eq!(covered[i], u8::from(g.is_blocked_index(i)), "cell {}", i);
+            for (i, &n) in covered.iter().enumerate() {
+                prop_assert_eq!(n, u8::from(g.is_blocked_index(i)), "cell {}", i);
             }
         }
     }

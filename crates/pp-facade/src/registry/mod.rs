@@ -6,6 +6,7 @@
 //! harness. One file per planner family glues the family's crate to the uniform
 //! [`Report`]; none holds an algorithm.
 
+mod chase;
 mod graph_search;
 mod reactive;
 mod sampling;
@@ -25,6 +26,8 @@ pub enum SpaceKind {
     Grid,
     /// Continuous 2D worlds.
     Continuous,
+    /// Grid maps with a moving target to catch (a `[target]` table).
+    Chase,
 }
 
 /// A parameter a planner accepts in `[params.NAME]` or on the command line.
@@ -43,7 +46,7 @@ pub struct ParamDoc {
 pub struct PlannerInfo {
     /// Command-line name (kebab-case).
     pub name: &'static str,
-    /// The crate family: `graph-search`, `sampling`, `reactive`, `visibility`.
+    /// The crate family: `graph-search`, `sampling`, `reactive`, `visibility`, `chase`.
     pub family: &'static str,
     /// Whether it always returns a cheapest path (on its own model: grid moves, or the
     /// plane for the visibility graph).
@@ -76,6 +79,7 @@ impl PlannerInfo {
 
 fn space_kind(space: &Space) -> SpaceKind {
     match space {
+        Space::Grid(g) if g.target.is_some() => SpaceKind::Chase,
         Space::Grid(_) => SpaceKind::Grid,
         Space::Continuous(_) => SpaceKind::Continuous,
     }
@@ -95,6 +99,7 @@ pub fn planners() -> Vec<PlannerInfo> {
     all.extend(sampling::planners());
     all.extend(reactive::planners());
     all.extend(visibility::planners());
+    all.extend(chase::planners());
     all
 }
 
@@ -304,6 +309,7 @@ pub fn run(scenario: &Scenario, query: usize, name: &str, options: &RunOptions) 
         "graph-search" => graph_search::run(&info, scenario, query, &params, options)?,
         "sampling" => sampling::run(&info, scenario, query, &params, options)?,
         "reactive" => reactive::run(&info, scenario, query, &params, options)?,
+        "chase" => chase::run(&info, scenario, query, &params, options)?,
         _ => visibility::run(&info, scenario, query, &params, options)?,
     };
     report.algorithm = name.to_owned();
