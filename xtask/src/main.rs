@@ -6,6 +6,7 @@ mod compare;
 mod compare_images;
 mod gen_city;
 mod movingai;
+mod plan;
 mod problems;
 mod proptest;
 mod replan;
@@ -31,6 +32,8 @@ enum Command {
     Scen(scen::Args),
     /// Check every Moving AI scenario file under a folder against its optimal lengths.
     Movingai(movingai::Args),
+    /// Run sampling, reactive or visibility-graph planners on a continuous scenario (2D, 3D, planar arm).
+    Plan(plan::Args),
     /// Random maps of growing size: time and nodes explored per planner, CSV and plots.
     Sweep(sweep::Args),
     /// Run the property tests with PROPTEST_CASES >= 2000.
@@ -50,6 +53,7 @@ fn main() -> std::process::ExitCode {
         Command::GenCity(args) => gen_city::run(args).map(|()| std::process::ExitCode::SUCCESS),
         Command::Scen(args) => scen::run(args),
         Command::Movingai(args) => movingai::run(args),
+        Command::Plan(args) => plan::run(args),
         Command::Proptest(args) => proptest::run(args),
         Command::Sweep(args) => sweep::run(args),
         Command::Replan(args) => replan::run(args),
