@@ -531,7 +531,7 @@ fn load_arm(world: &WorldSpec, spec: &ScenarioFile, text: &str, path: &Path) -> 
         } else {
             "links"
         };
-        err(rkey(key), format!("arm: {e}"))
+        err(rkey(key), format!("robot: {e}"))
     })?;
     let mut b = World2::builder(bounds);
     for x in &world.rects {
@@ -1537,6 +1537,14 @@ mod tests {
                 "rrt-connect",
                 9,
                 "no planner is called",
+            ),
+            (
+                "param_2d.toml",
+                "[world]\nbounds = [0, 0, 10, 10]\n[[query]]\nstart = [1, 1]\ngoal = [9, 9]\n[params.rrt]\nstep = 0.5\nfoo = 1\n"
+                    .into(),
+                "rrt",
+                8,
+                "unknown parameter",
             ),
             (
                 "goal_in_wall.toml",
