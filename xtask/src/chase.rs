@@ -49,14 +49,23 @@ pub struct Args {
     #[arg(long = "algorithm", value_name = "NAME")]
     pub algorithms: Vec<String>,
     /// Output format.
-    #[arg(long, value_enum, default_value_t = crate::replan::Format::Table)]
-    pub format: crate::replan::Format,
+    #[arg(long, value_enum, default_value_t = Format::Table)]
+    pub format: Format,
     /// Folder for the animations, `<map>_chase_<planner>.gif`.
     #[arg(long, value_name = "DIR", default_value = "target/chase")]
     pub out: PathBuf,
     /// Write no pictures.
     #[arg(long)]
     pub no_images: bool,
+}
+
+/// Output formats of `chase`.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, clap::ValueEnum)]
+pub enum Format {
+    /// A human table, one line per planner, then the expansion ratio.
+    Table,
+    /// One JSON object per planner.
+    Jsonl,
 }
 
 /// What is wrong with a trajectory file.
@@ -107,14 +116,9 @@ impl std::fmt::Display for TrajectoryFileError {
     }
 }
 
-impl std::error::Error for TrajectoryFileError {
-    fn source(&self) -> Option<&(dyn std::error::Error + 'static)> {
-        match self {
-            TrajectoryFileError::Invalid { source, .. } => Some(source),
-            _ => None,
-        }
-    }
-}
+/// The `Invalid` message already includes the trajectory error, so no separate source (an
+/// error chain would print it twice).
+impl std::error::Error for TrajectoryFileError {}
 
 /// Reads a trajectory file and checks it on `grid` from the target's start `target`: the
 /// cells as signed `[x, y]`, starting with `target` (prepended unless the first line is it).
@@ -266,7 +270,7 @@ pub fn run(args: &Args) -> anyhow::Result<std::process::ExitCode> {
         std::fs::create_dir_all(&args.out).with_context(|| format!("creating {}", args.out.display()))?;
     }
     let mut out = std::io::stdout().lock();
-    if args.format == crate::replan::Format::Table {
+    if args.format == Format::Table {
         let source = match &args.trajectory {
             Some(file) => format!("trajectory {}", file.display()),
             None => format!("random walk (seed {})", args.seed),
@@ -290,7 +294,7 @@ pub fn run(args: &Args) -> anyhow::Result<std::process::ExitCode> {
     for &planner in &planners {
         let o = chase(&grid, args.from, &trajectory, planner, &config)?;
         match args.format {
-            crate::replan::Format::Table => writeln!(
+            Format::Table => writeln!(
                 out,
                 "{:<14} {:>6} {:>6} {:>8} {:>14} {:>12}",
                 planner.name(),
@@ -300,7 +304,7 @@ pub fn run(args: &Args) -> anyhow::Result<std::process::ExitCode> {
                 o.expanded_total,
                 o.planning_us
             )?,
-            crate::replan::Format::Jsonl => {
+            Format::Jsonl => {
                 let row = JsonRow {
                     map: &map_name,
                     from: [args.from.x, args.from.y],
@@ -330,7 +334,7 @@ pub fn run(args: &Args) -> anyhow::Result<std::process::ExitCode> {
         }
         outcomes.push(o);
     }
-    if args.format == crate::replan::Format::Table {
+    if args.format == Format::Table {
         let find = |p: ChasePlanner| outcomes.iter().find(|o| o.planner == p);
         if let (Some(a), Some(mt)) = (find(ChasePlanner::AstarReplan), find(ChasePlanner::MtDStarLite)) {
             writeln!(
@@ -379,7 +383,7 @@ mod tests {
             target_period: 2,
             seed: 1,
             algorithms: Vec::new(),
-            format: crate::replan::Format::Jsonl,
+            format: Format::Jsonl,
             out: dir.join("out"),
             no_images: false,
         }
