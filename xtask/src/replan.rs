@@ -62,7 +62,8 @@ pub struct Args {
     #[arg(long, value_enum, default_value_t = Format::Table)]
     pub format: Format,
     /// Folder for the pictures: per problem and planner `<map>_<id>_<planner>.gif` (the walk,
-    /// animated) and `.svg` (the final walk).
+    /// animated) and `.svg` (the final walk). With `--scen` that is two files per row run and
+    /// planner: use `--every` or `--no-images` for big runs.
     #[arg(long, value_name = "DIR", default_value = "target/replan")]
     pub out: PathBuf,
     /// Write no pictures.
