@@ -131,8 +131,10 @@ pub enum PlanError {
         file: PathBuf,
         /// The algorithm.
         algorithm: String,
-        /// The kind of scenario (`3D`, `arm`, `grid`, ...).
+        /// The kind of scenario (`3D`, `planar-arm`, `grid`, `continuous`).
         kind: String,
+        /// The planners of [`ALGORITHMS`] that do run on it.
+        applicable: Vec<String>,
     },
     /// A command-line value is out of range.
     Argument {
@@ -157,11 +159,11 @@ impl std::fmt::Display for PlanError {
             PlanError::UnknownAlgorithm { name } => {
                 write!(f, "unknown algorithm `{name}`; `plan` runs: {}", ALGORITHMS.join(", "))
             }
-            PlanError::NotApplicable { file, algorithm, kind } => write!(
+            PlanError::NotApplicable { file, algorithm, kind, applicable } => write!(
                 f,
                 "{}:0: algorithm `{algorithm}` does not run on {kind} scenarios (these run: {})",
                 file.display(),
-                SAMPLING.join(", ")
+                applicable.join(", ")
             ),
             PlanError::Argument { message } => write!(f, "{message}"),
         }
@@ -241,6 +243,18 @@ enum Problem {
 }
 
 impl Problem {
+    /// The planners of [`ALGORITHMS`] that run on this problem.
+    fn applicable(&self) -> Vec<String> {
+        ALGORITHMS
+            .iter()
+            .filter(|a| match self {
+                Problem::Facade(s) => pp_facade::planner(a).is_ok_and(|p| p.applies(&s.space)),
+                _ => SAMPLING.contains(a),
+            })
+            .map(|a| (*a).to_owned())
+            .collect()
+    }
+
     fn kind(&self) -> String {
         match self {
             Problem::Facade(s) => s.space.kind().to_owned(),
@@ -892,9 +906,12 @@ fn facade_error(e: FacadeError, params: &Params<'_>) -> PlanError {
         FacadeError::Scenario { file, line, message } => PlanError::Scenario { file, line, message },
         FacadeError::Parameter { key, message, .. } => params.error(&key, message),
         FacadeError::UnknownAlgorithm { name, .. } => PlanError::UnknownAlgorithm { name },
-        FacadeError::NotApplicable { algorithm, kind } => {
-            PlanError::NotApplicable { file: params.loaded.file.clone(), algorithm, kind: kind.to_owned() }
-        }
+        FacadeError::NotApplicable { algorithm, kind } => PlanError::NotApplicable {
+            file: params.loaded.file.clone(),
+            algorithm,
+            kind: kind.to_owned(),
+            applicable: params.loaded.problem.applicable(),
+        },
         other => params.planner_error(other),
     }
 }
@@ -938,6 +955,7 @@ pub fn plan(
                         file: loaded.file.clone(),
                         algorithm: a.clone(),
                         kind: loaded.problem.kind(),
+                        applicable: loaded.problem.applicable(),
                     });
                 }
                 // The facade turns max_time_ms into a Duration without checking it is finite.
@@ -949,6 +967,7 @@ pub fn plan(
                         file: loaded.file.clone(),
                         algorithm: a.clone(),
                         kind: loaded.problem.kind(),
+                        applicable: loaded.problem.applicable(),
                     });
                 }
                 params.check_keys(&sampling_keys(a, matches!(loaded.problem, Problem::Arm { .. })))?;
@@ -1245,6 +1264,60 @@ mod tests {
         // The optimum (visibility graph) is no longer than any sampled path.
         let best = records.iter().find(|r| r.algorithm == "visibility-graph").and_then(|r| r.cost).unwrap();
         assert!(records.iter().filter_map(|r| r.cost).all(|c| c >= best - 1e-6));
+    }
+
+    #[test]
+    fn random_worlds_paths_pass_the_independent_checker() {
+        use rand::{RngExt as _, SeedableRng as _};
+        let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(2026);
+        let dir = std::env::temp_dir().join(format!("pp-plan-random-{}", std::process::id()));
+        std::fs::create_dir_all(&dir).unwrap();
+        let mut checked = 0;
+        for world in 0..40 {
+            let mut u = |lo: f64, hi: f64| lo + (hi - lo) * rng.random::<f64>();
+            let mut text = String::from("[world]\nbounds = [0.0, 0.0, 10.0, 10.0]\nrects = [");
+            for _ in 0..4 {
+                let (x, y) = (u(0.0, 9.0), u(0.0, 9.0));
+                let _ = write!(text, "[{x}, {y}, {}, {}], ", x + u(0.2, 2.5), y + u(0.2, 2.5));
+            }
+            text.push_str("]\ncircles = [");
+            for _ in 0..4 {
+                let _ = write!(text, "[{}, {}, {}], ", u(0.0, 10.0), u(0.0, 10.0), u(0.2, 1.2));
+            }
+            let (px, py) = (u(1.0, 8.0), u(1.0, 8.0));
+            let _ = write!(
+                text,
+                "]\npolygons = [[[{px}, {py}], [{}, {py}], [{}, {}]]]\n[robot]\nradius = {}\n",
+                px + 1.5,
+                px + 0.5,
+                py + 1.2,
+                u(0.05, 0.3)
+            );
+            let _ = write!(
+                text,
+                "[[query]]\nstart = [{}, {}]\ngoal = [{}, {}]\n",
+                u(0.2, 2.0),
+                u(0.2, 9.8),
+                u(8.0, 9.8),
+                u(0.2, 9.8)
+            );
+            let path = dir.join(format!("world{world}.toml"));
+            std::fs::write(&path, &text).unwrap();
+            let Ok(loaded) = load(&path) else {
+                continue; // start or goal in collision: rejected, as it must be
+            };
+            let oracle = Oracle2::read(&path);
+            let mut overrides = BTreeMap::new();
+            overrides.insert("rrt-star".to_owned(), toml::toml! { max_iterations = 1500 });
+            let algorithms = names(&["rrt", "rrt-connect", "rrt-star", "visibility-graph"]);
+            for r in plan(&loaded, &algorithms, world, 2, &overrides).unwrap() {
+                if r.solved {
+                    checked += 1;
+                    assert_eq!(oracle.first_collision(&r.path), None, "{} on {text}", r.algorithm);
+                }
+            }
+        }
+        assert!(checked >= 60, "only {checked} solved paths were checked");
     }
 
     #[test]
