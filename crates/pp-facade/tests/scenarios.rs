@@ -127,6 +127,13 @@ fn unknown_planner_and_parameters_are_refused() {
     params.insert("astar".to_owned(), toml::from_str::<toml::Table>("heuristic = \"manhatan\"").unwrap());
     let e = pp_facade::run(&s, 0, "astar", &RunOptions { params, ..RunOptions::default() }).unwrap_err().to_string();
     assert!(e.contains("manhatan"), "{e}");
+    // A budget that is not a finite duration is refused, not a panic.
+    for bad in ["nan", "inf", "-1.0"] {
+        let mut params = std::collections::BTreeMap::new();
+        params.insert("rrt".to_owned(), toml::from_str::<toml::Table>(&format!("max_time_ms = {bad}")).unwrap());
+        let e = pp_facade::run(&s, 0, "rrt", &RunOptions { params, ..RunOptions::default() }).unwrap_err().to_string();
+        assert!(e.contains("max_time_ms"), "{e}");
+    }
 }
 
 #[test]

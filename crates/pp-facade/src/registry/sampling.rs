@@ -80,10 +80,12 @@ pub(super) fn planners() -> Vec<PlannerInfo> {
 }
 
 fn max_time(params: &Params<'_>) -> Result<Option<Duration>, FacadeError> {
-    Ok(match params.float("max_time_ms", -1.0)? {
-        t if t < 0.0 => None,
-        t => Some(Duration::from_secs_f64(t / 1e3)),
-    })
+    let Some(v) = params.table.get("max_time_ms") else { return Ok(None) };
+    let t = params.float("max_time_ms", 0.0)?;
+    if !(t.is_finite() && 0.0 <= t) {
+        return Err(params.error("max_time_ms", format!("expected a finite number of milliseconds >= 0, found {v}")));
+    }
+    Ok(Some(Duration::from_secs_f64(t / 1e3)))
 }
 
 pub(super) fn run(
