@@ -51,12 +51,8 @@ where
         let mut generated = 0;
         graph.for_each_successor(u, |v, c| {
             debug_assert!(c >= 0.0, "edge cost {c} from {u} to {v} is negative");
-            if state.is_closed(v) {
-                return;
-            }
             let gv = gu + c;
-            if gv < state.g(v) {
-                state.set(v, gv, Some(u));
+            if state.relax(v, gv, u) {
                 state.push(v, priority.priority(v, gv), gv);
                 generated += 1;
                 trace.generated(v);

@@ -60,13 +60,27 @@ pub struct GridGraph2<'a> {
     grid: &'a Grid2,
     movement: Movement2,
     min_cost: f64,
+    /// `⌈2⁶⁴ / width⌉` for width ≥ 2 (0 for width 1): row of a node by a multiply, not a division.
+    row_magic: u64,
 }
 
 impl<'a> GridGraph2<'a> {
     /// The graph of `grid` under `movement`.
     #[must_use]
     pub fn new(grid: &'a Grid2, movement: Movement2) -> Self {
-        GridGraph2 { grid, movement, min_cost: f64::from(grid.min_cost()) }
+        let w = u64::from(grid.width());
+        let row_magic = if w < 2 { 0 } else { u64::MAX / w + 1 };
+        GridGraph2 { grid, movement, min_cost: f64::from(grid.min_cost()), row_magic }
+    }
+
+    /// `(x, y)` of a node: `y = ⌊n·⌈2⁶⁴/w⌉ / 2⁶⁴⌋` is exact for every `n, w < 2³²` (Lemire,
+    /// Kaser and Kurz 2019, "Faster remainder by direct computation"), a multiply instead of a
+    /// division in the successor and heuristic loops.
+    #[inline(always)]
+    fn xy(&self, node: usize) -> (u32, u32) {
+        let n = node as u32;
+        let y = if self.row_magic == 0 { n } else { ((u128::from(self.row_magic) * u128::from(n)) >> 64) as u32 };
+        (n - y * self.grid.width(), y)
     }
 
     /// The grid.
@@ -120,12 +134,12 @@ impl<'a> GridGraph2<'a> {
 impl GridGraph2<'_> {
     /// The legal moves out of `node` as a bit mask over [`STEPS2`] (same rule and order as
     /// `Grid2::for_each_neighbor`: orthogonal moves first, then diagonals).
-    #[inline]
+    #[inline(always)]
     fn move_mask(&self, node: usize) -> u32 {
         let grid = self.grid;
         let w = grid.width() as usize;
-        let n = node as u32;
-        let (x, y) = ((n % grid.width()) as usize, (n / grid.width()) as usize);
+        let (x, y) = self.xy(node);
+        let (x, y) = (x as usize, y as usize);
         let free = |i: usize| !grid.is_blocked_index(i);
         let has_right = x + 1 < w;
         let has_left = 0 < x;
@@ -149,7 +163,7 @@ impl GridGraph2<'_> {
 
     /// Calls `f(neighbour, length)` for every legal move out of `node` (one call site, so
     /// the search's closure is inlined into this loop).
-    #[inline]
+    #[inline(always)]
     fn for_each_move(&self, node: usize, mut f: impl FnMut(usize, f64)) {
         let w = self.grid.width() as isize;
         let mut mask = self.move_mask(node);
@@ -183,12 +197,10 @@ impl Graph for GridGraph2<'_> {
     /// Same moves, order and costs as `Grid2::for_each_neighbor` (checked by the tests).
     #[inline]
     fn for_each_successor(&self, node: usize, mut f: impl FnMut(usize, f64)) {
-        if self.grid.has_costs() {
-            let grid = self.grid;
-            self.for_each_move(node, |v, len| f(v, len * f64::from(grid.cost_index(v))));
-        } else {
-            self.for_each_move(node, f);
-        }
+        // One call of `f` (a predictable branch inside), so the search's closure is inlined.
+        let grid = self.grid;
+        let costs = grid.has_costs();
+        self.for_each_move(node, |v, len| f(v, if costs { len * f64::from(grid.cost_index(v)) } else { len }));
     }
 }
 
@@ -221,10 +233,8 @@ impl GridCoords for GridGraph2<'_> {
 
     #[inline]
     fn distance<H: Heuristic>(&self, metric: &H, node: usize, target: Cell2) -> f64 {
-        // Cell counts are below 2³² (GridLimits), so u32 division is exact and cheaper.
-        let w = self.grid.width();
-        let n = node as u32;
-        let (x, y) = (n % w, n / w);
+        // Cell counts are below 2³² (GridLimits), so node indices fit a u32.
+        let (x, y) = self.xy(node);
         metric.distance2(f64::from(x.abs_diff(target.x)), f64::from(y.abs_diff(target.y)))
     }
 
@@ -368,5 +378,36 @@ impl GridCoords for GridGraph3<'_> {
     #[inline]
     fn min_cost_multiplier(&self) -> f64 {
         self.min_cost
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// The multiply-shift row/column equals division and remainder, for widths 1 and up
+    /// (powers of two, their neighbours, large odd ones) and indices up to 2³² − 1.
+    #[test]
+    fn xy_matches_division() {
+        let widths = [1u32, 2, 3, 5, 7, 63, 64, 65, 255, 256, 257, 481, 512, 1000, 4095, 4096, 65_535, 65_537];
+        for &w in &widths {
+            let grid = Grid2::new(w, 1).unwrap();
+            let g = GridGraph2::new(&grid, Movement2::EIGHT);
+            // Large node indices need no real grid: xy only reads the width.
+            let mut n: u64 = 0;
+            let check = |n: u32| {
+                assert_eq!(g.xy(n as usize), (n % w, n / w), "width {w}, node {n}");
+            };
+            while n < u64::from(u32::MAX) {
+                check(n as u32);
+                check((n as u32).wrapping_sub(1));
+                n = n * 3 + 1;
+            }
+            check(u32::MAX);
+            check(u32::MAX - 1);
+            for i in 0..10_000u32 {
+                check(i.wrapping_mul(2_654_435_761));
+            }
+        }
     }
 }

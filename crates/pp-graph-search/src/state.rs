@@ -19,6 +19,11 @@
 //! already closed) keeps the per-node state at 16 bytes; an indexed heap would need 4 more
 //! bytes per node for heap positions and does more work per decrease-key on grids, where
 //! few nodes are improved after their first insertion.
+//!
+//! Beside the heap, a stack of keys sorted with the least on top takes a key whose `f` ties
+//! with the last popped one when it is below the stack top (on grids, a successor that keeps
+//! its parent's `f` at larger `g`): pushed and popped in O(1). A pop takes the lesser of the
+//! stack top and the heap top, so keys come out in exactly the heap's order.
 
 use crate::SearchError;
 
@@ -56,8 +61,8 @@ const F_DROP: u32 = 20;
 /// Low bits of `g` dropped from the key.
 const G_DROP: u32 = 12;
 
-/// The heap key of a node: orders by `f` (to 2⁻³² relative), then larger `g`, then node
-/// index.
+/// The heap key of a node from its priority bits ([`f_bits`]): orders by `f` (to 2⁻³²
+/// relative), then larger `g`, then node index.
 ///
 /// ```text
 /// bits 127..84  f.to_bits() >> 20          (non-negative f orders like its bit pattern)
@@ -65,15 +70,20 @@ const G_DROP: u32 = 12;
 /// bits  31..0   node
 /// ```
 #[inline]
-fn key(f: f64, g: f64, node: usize) -> u128 {
-    debug_assert!(f >= 0.0 && !f.is_nan(), "priority {f} must be a non-negative number");
-    let f_bits = u128::from((f + 0.0).to_bits() >> F_DROP);
+fn key_of_bits(f_bits: u64, g: f64, node: usize) -> u128 {
+    let f_bits = u128::from(f_bits);
     let g_bits = u128::from(!((g + 0.0).to_bits() >> G_DROP) & ((1u64 << (64 - G_DROP)) - 1));
     (f_bits << (128 - (64 - F_DROP))) | (g_bits << 32) | node as u128
 }
 
-/// No key: above every real key (node indices stop below `u32::MAX`).
-const EMPTY: u128 = u128::MAX;
+/// `cur_f` at the start of a query.
+const NO_F: u64 = 0;
+
+/// The priority bits of `f` as kept in a key.
+#[inline]
+fn f_bits(f: f64) -> u64 {
+    (f + 0.0).to_bits() >> F_DROP
+}
 
 /// The priority stored in a key, rounded down to the kept bits (so still a lower bound).
 #[inline]
@@ -110,10 +120,15 @@ pub struct SearchState {
     nodes: Vec<NodeRecord>,
     open_stamp: u32,
     heap: Vec<u128>,
-    /// The least key of the open list when it is below every heap key (`EMPTY` otherwise):
-    /// a node generated with the best priority (the usual case when A* walks straight at
-    /// its goal) is expanded next without a heap push and pop.
-    next: u128,
+    /// A second source of open-list keys, sorted so the last is the least: a key whose
+    /// priority ties with the last popped one (`cur_f`) and that is below the stack's last
+    /// goes here instead of the heap, an O(1) push and pop. Pops take the lesser of its last
+    /// and the heap top, so keys still come out in exact key order. With a consistent
+    /// heuristic many grid successors tie with their parent's `f` (at larger `g`, so below
+    /// it) and skip the heap.
+    ties: Vec<u128>,
+    /// Priority bits ([`f_bits`]) of the last popped key (0 at the start of a query).
+    cur_f: u64,
     open_count: usize,
     max_open: usize,
     pub(crate) fifo: Vec<u32>,
@@ -128,7 +143,8 @@ impl Default for SearchState {
             nodes: Vec::new(),
             open_stamp: 0,
             heap: Vec::new(),
-            next: EMPTY,
+            ties: Vec::new(),
+            cur_f: NO_F,
             open_count: 0,
             max_open: 0,
             fifo: Vec::new(),
@@ -177,7 +193,8 @@ impl SearchState {
         }
         self.open_stamp += 2;
         self.heap.clear();
-        self.next = EMPTY;
+        self.ties.clear();
+        self.cur_f = NO_F;
         self.fifo.clear();
         self.stack.clear();
         self.open_count = 0;
@@ -227,6 +244,35 @@ impl SearchState {
         *r = NodeRecord { g, parent: parent.map_or(NONE, |p| p as u32), stamp: open_stamp };
     }
 
+    /// Records `g` and `parent` for `node` (as [`SearchState::set`]) when `node` is not closed
+    /// and `g` is below its current cost; returns whether it did. One read of the node's
+    /// record instead of `is_closed`, `g` and `set`.
+    ///
+    /// ```
+    /// use pp_graph_search::SearchState;
+    /// let mut s = SearchState::new();
+    /// s.begin(2);
+    /// assert!(s.relax(1, 3.0, 0));
+    /// assert!(!s.relax(1, 3.0, 0));
+    /// assert!(s.relax(1, 2.0, 0));
+    /// s.close(1);
+    /// assert!(!s.relax(1, 1.0, 0));
+    /// assert_eq!((s.g(1), s.parent(1)), (2.0, Some(0)));
+    /// ```
+    #[inline(always)]
+    pub fn relax(&mut self, node: usize, g: f64, parent: usize) -> bool {
+        let open_stamp = self.open_stamp;
+        let r = &mut self.nodes[node];
+        if r.stamp < open_stamp {
+            self.open_count += 1;
+            self.max_open = self.max_open.max(self.open_count);
+        } else if r.stamp != open_stamp || r.g <= g {
+            return false;
+        }
+        *r = NodeRecord { g, parent: parent as u32, stamp: open_stamp };
+        true
+    }
+
     /// Marks `node` closed (expanded).
     #[inline]
     pub fn close(&mut self, node: usize) {
@@ -240,19 +286,13 @@ impl SearchState {
 
     /// Inserts `node` into the open list with priority `f` (finite, ≥ 0); among equal `f`
     /// larger `g` comes out first.
-    #[inline]
+    #[inline(always)]
     pub fn push(&mut self, node: usize, f: f64, g: f64) {
-        let k = key(f, g, node);
-        if self.next == EMPTY {
-            if self.heap.first().is_none_or(|&top| k < top) {
-                self.next = k;
-            } else {
-                self.heap_push(k);
-            }
-        } else if k < self.next {
-            // k becomes the open list's least key; the old one goes to the heap.
-            let old = std::mem::replace(&mut self.next, k);
-            self.heap_push(old);
+        debug_assert!(f >= 0.0 && !f.is_nan(), "priority {f} must be a non-negative number");
+        let fb = f_bits(f);
+        let k = key_of_bits(fb, g, node);
+        if fb == self.cur_f && self.ties.last().is_none_or(|&t| k < t) {
+            self.ties.push(k);
         } else {
             self.heap_push(k);
         }
@@ -292,7 +332,12 @@ impl SearchState {
     #[inline]
     pub fn min_open_priority(&mut self) -> Option<f64> {
         loop {
-            let k = if self.next != EMPTY { self.next } else { *self.heap.first()? };
+            let k = match (self.ties.last(), self.heap.first()) {
+                (Some(&t), Some(&h)) => t.min(h),
+                (Some(&t), None) => t,
+                (None, Some(&h)) => h,
+                (None, None) => return None,
+            };
             let node = (k & 0xffff_ffff) as usize;
             if self.is_closed(node) {
                 self.pop_key();
@@ -304,8 +349,18 @@ impl SearchState {
 
     #[inline]
     fn pop_key(&mut self) -> Option<u128> {
-        if self.next != EMPTY {
-            return Some(std::mem::replace(&mut self.next, EMPTY));
+        let k = self.pop_heap_key()?;
+        self.cur_f = (k >> (128 - (64 - F_DROP))) as u64;
+        Some(k)
+    }
+
+    #[inline]
+    fn pop_heap_key(&mut self) -> Option<u128> {
+        if let Some(&t) = self.ties.last()
+            && self.heap.first().is_none_or(|&h| t < h)
+        {
+            self.ties.pop();
+            return Some(t);
         }
         let heap = &mut self.heap;
         let last = heap.pop()?;
@@ -353,7 +408,7 @@ impl SearchState {
     /// Number of entries in the open list, stale ones included.
     #[must_use]
     pub fn heap_len(&self) -> usize {
-        self.heap.len() + usize::from(self.next != EMPTY)
+        self.heap.len() + self.ties.len()
     }
 
     /// Number of distinct open nodes now.
@@ -396,6 +451,7 @@ impl SearchState {
     pub fn heap_bytes(&self) -> usize {
         self.nodes.capacity() * Self::BYTES_PER_NODE
             + self.heap.capacity() * 16
+            + self.ties.capacity() * 16
             + self.fifo.capacity() * 4
             + self.stack.capacity() * 16
             + self.backward.as_ref().map_or(0, |b| b.heap_bytes())
