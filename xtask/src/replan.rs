@@ -147,6 +147,8 @@ struct JsonRow<'a> {
     replans: usize,
     expanded_total: usize,
     planning_us: u64,
+    /// What a fresh A* expands at the same plan and replan points of this same walk.
+    astar_same_walk_expanded: Option<usize>,
 }
 
 #[derive(Default, Clone, Copy)]
@@ -157,6 +159,7 @@ struct Totals {
     replans: usize,
     expanded: usize,
     planning_us: u64,
+    baseline: usize,
 }
 
 /// Runs `replan`. Exit status 1 when a planner fails to reach a goal that the true map
@@ -198,6 +201,7 @@ pub fn run(args: &Args) -> anyhow::Result<std::process::ExitCode> {
         sensor_radius: args.sensor_radius,
         policy,
         record: !args.no_images,
+        same_walk_baseline: true,
         ..SimulationConfig::default()
     };
     let scene = if args.no_images {
@@ -284,6 +288,7 @@ pub fn run(args: &Args) -> anyhow::Result<std::process::ExitCode> {
                         replans: o.replans,
                         expanded_total: o.expanded_total,
                         planning_us: o.planning_us,
+                        astar_same_walk_expanded: o.baseline_expanded,
                     };
                     writeln!(out, "{}", serde_json::to_string(&row)?)?;
                 }
@@ -314,6 +319,17 @@ pub fn run(args: &Args) -> anyhow::Result<std::process::ExitCode> {
                 a.expanded as f64 / base.expanded.max(1) as f64
             )?;
         }
+        for p in [Replanner::DStarLite, Replanner::DStar, Replanner::LpaStar] {
+            if let Some(t) = find(p) {
+                writeln!(
+                    out,
+                    "same walks: A* from scratch at {}'s replan points / {} = {:.2}",
+                    p.name(),
+                    p.name(),
+                    t.baseline as f64 / t.expanded.max(1) as f64
+                )?;
+            }
+        }
         if let (Some(a), Some(base)) = (find(Replanner::AstarReplan), find(Replanner::DStar)) {
             writeln!(
                 out,
@@ -339,6 +355,7 @@ fn add(t: &mut Totals, o: &SimulationOutcome) {
     t.replans += o.replans;
     t.expanded += o.expanded_total;
     t.planning_us += o.planning_us;
+    t.baseline += o.baseline_expanded.unwrap_or(0);
 }
 
 /// Whether the true map connects `from` to `to` (so a planner that gives up is wrong).

@@ -121,6 +121,19 @@ fn dstar_lite_expands_far_fewer_nodes_than_repeated_astar() {
         astar.expanded_total as f64 / lite.expanded_total as f64
     );
     assert!(5 * lite.expanded_total <= astar.expanded_total);
+
+    // Over the very same walk: A* from scratch at D* Lite's replan points, with the default
+    // replanning rule. The baseline replays a repeated-A* walk exactly.
+    let config = SimulationConfig { same_walk_baseline: true, ..SimulationConfig::default() };
+    let lite = simulate(&truth, &believed, start, goal, Replanner::DStarLite, &config).unwrap();
+    let astar = simulate(&truth, &believed, start, goal, Replanner::AstarReplan, &config).unwrap();
+    assert_eq!(astar.baseline_expanded, Some(astar.expanded_total));
+    let same_walk = lite.baseline_expanded.unwrap();
+    eprintln!(
+        "same walk: dstar-lite {} expansions, A* from scratch at the same points {same_walk}",
+        lite.expanded_total
+    );
+    assert!(lite.expanded_total < same_walk);
 }
 
 #[test]

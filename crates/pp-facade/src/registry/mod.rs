@@ -292,7 +292,7 @@ pub(crate) fn grid_query(scenario: &Scenario, query: usize) -> Result<(&GridScen
 /// let s = pp_facade::Scenario::parse(text, Path::new("tiny.toml")).unwrap();
 /// let r = pp_facade::run(&s, 0, "astar", &Default::default()).unwrap();
 /// assert!(r.solved);
-/// assert!((r.path_length - (3.0 + 2f64.sqrt())).abs() < 1e-9);
+/// assert_eq!(r.path_length, 5.0); // around the wall: no diagonal may cut its corners
 /// assert_eq!(r.path.first(), Some(&vec![0.0, 0.0]));
 /// assert_eq!(r.nodes_in_path, r.path.len());
 /// ```

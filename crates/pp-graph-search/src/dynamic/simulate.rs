@@ -96,6 +96,10 @@ pub struct SimulationConfig {
     pub record: bool,
     /// When to replan. Default [`ReplanPolicy::PathChanged`].
     pub policy: ReplanPolicy,
+    /// Also count what a fresh A* would expand at every plan and replan point of this same
+    /// walk ([`SimulationOutcome::baseline_expanded`]): the baseline over identical walks,
+    /// not timed. Default `false`.
+    pub same_walk_baseline: bool,
 }
 
 impl Default for SimulationConfig {
@@ -106,6 +110,7 @@ impl Default for SimulationConfig {
             max_steps: 0,
             record: false,
             policy: ReplanPolicy::PathChanged,
+            same_walk_baseline: false,
         }
     }
 }
@@ -185,6 +190,9 @@ pub struct SimulationOutcome {
     pub planning_us: u64,
     /// The walk, when [`SimulationConfig::record`] was set.
     pub record: Option<WalkRecord>,
+    /// Nodes a fresh A* on the robot's belief expands at the same plan and replan points
+    /// of this walk, when [`SimulationConfig::same_walk_baseline`] was set.
+    pub baseline_expanded: Option<usize>,
 }
 
 /// A believed map: `truth` with the given obstacle cells removed (made free).
@@ -394,8 +402,17 @@ pub fn simulate(
         Replanner::LpaStar => Live::Lpa(Box::new(LpaStar::new(graph, start, goal)?)),
         Replanner::AstarReplan => Live::Astar { graph: Box::new(graph), state: SearchState::new(), goal },
     };
+    let mut shadow = config.same_walk_baseline.then(|| Live::Astar {
+        graph: Box::new(live.graph().clone()),
+        state: SearchState::new(),
+        goal,
+    });
     let (mut plan, mut expanded_total) = live.plan(start)?;
     let mut planning = clock.elapsed();
+    let mut baseline = 0;
+    if let Some(sh) = &mut shadow {
+        baseline += sh.plan(start)?.1;
+    }
 
     let cells = |p: &Option<Path>| -> Vec<Cell2> {
         p.as_ref().map_or_else(Vec::new, |p| p.nodes.iter().map(|&n| truth.cell(n)).collect())
@@ -454,6 +471,17 @@ pub fn simulate(
             }
         }
         planning += t.elapsed();
+        if let Some(sh) = &mut shadow {
+            // The same walk: the baseline sees the same corrections and replans at the
+            // same points, from scratch.
+            sh.set_start(at)?;
+            if !discovered.is_empty() {
+                sh.update(&discovered)?;
+            }
+            if new_plan.is_some() {
+                baseline += sh.plan(at)?.1;
+            }
+        }
         if let Some(r) = &mut record {
             r.steps.push(WalkStep { position: at, discovered: discovered.clone(), plan: new_plan });
         }
@@ -467,6 +495,7 @@ pub fn simulate(
         expanded_total,
         planning_us: planning.as_micros() as u64,
         record,
+        baseline_expanded: shadow.is_some().then_some(baseline),
     })
 }
 
