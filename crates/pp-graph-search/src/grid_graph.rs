@@ -332,23 +332,8 @@ impl Graph for GridGraph3<'_> {
 impl ReverseGraph for GridGraph3<'_> {
     /// Step legality is symmetric (bounding-box rule); the cost charges `node`'s multiplier.
     #[inline]
-    fn for_each_predecessor(&self, node: usize, mut f: impl FnMut(usize, f64)) {
-        if !self.grid.has_costs() {
-            self.grid.for_each_neighbor(node, self.movement, f);
-            return;
-        }
-        let own = f64::from(self.grid.cost_index(node));
-        let c = self.grid.cell(node);
-        self.grid.for_each_neighbor(node, self.movement, |u, _| {
-            let d = self.grid.cell(u);
-            let order = u8::from(d.x != c.x) + u8::from(d.y != c.y) + u8::from(d.z != c.z);
-            let len = match order {
-                1 => 1.0,
-                2 => std::f64::consts::SQRT_2,
-                _ => pp_grid::SQRT_3,
-            };
-            f(u, len * own);
-        });
+    fn for_each_predecessor(&self, node: usize, f: impl FnMut(usize, f64)) {
+        self.grid.for_each_predecessor(node, self.movement, f);
     }
 }
 

@@ -364,6 +364,34 @@ impl Grid2 {
         if movement.corner_cutting { a || b } else { a && b }
     }
 
+    /// Calls `f(predecessor_index, step_cost)` for every legal step *into* the cell with
+    /// index `index`: the reverse of [`Grid2::for_each_neighbor`]. Step legality is
+    /// symmetric, and the cost charges this cell's multiplier, since a step costs its length
+    /// times the cost of the cell it enters.
+    ///
+    /// ```
+    /// use pp_grid::{Cell2, Grid2, Movement2};
+    /// let mut g = Grid2::from_ascii("...\n").unwrap();
+    /// g.set_cost(Cell2::new(1, 0), 3).unwrap();
+    /// let mut into = Vec::new();
+    /// g.for_each_predecessor(1, Movement2::EIGHT, |u, c| into.push((u, c)));
+    /// assert_eq!(into, vec![(2, 3.0), (0, 3.0)]);
+    /// ```
+    #[inline]
+    pub fn for_each_predecessor(&self, index: usize, movement: Movement2, mut f: impl FnMut(usize, f64)) {
+        if self.costs.is_none() {
+            self.for_each_neighbor(index, movement, f);
+            return;
+        }
+        let own = f64::from(self.cost_index(index));
+        let c = self.cell(index);
+        self.for_each_neighbor(index, movement, |u, _| {
+            let d = self.cell(u);
+            let len = if d.x == c.x || d.y == c.y { 1.0 } else { std::f64::consts::SQRT_2 };
+            f(u, len * own);
+        });
+    }
+
     /// Calls `f(neighbour_index, step_cost)` for every legal step out of the cell with
     /// index `index` under `movement`. The cost is the step's length (1 or √2) times the
     /// cost multiplier of the neighbour. Orthogonal neighbours come first.

@@ -281,6 +281,40 @@ impl Grid3 {
         true
     }
 
+    /// Calls `f(predecessor_index, step_cost)` for every legal step *into* the voxel with
+    /// this index: the reverse of [`Grid3::for_each_neighbor`]. Step legality is symmetric
+    /// (bounding-box rule), and the cost charges this voxel's multiplier, since a step costs
+    /// its length times the cost of the voxel it enters.
+    ///
+    /// ```
+    /// use pp_grid::{Cell3, Grid3, Movement3};
+    /// let mut g = Grid3::new(3, 1, 1).unwrap();
+    /// g.set_cost(Cell3::new(1, 0, 0), 4).unwrap();
+    /// let mut into = Vec::new();
+    /// g.for_each_predecessor(1, Movement3::SIX, |u, c| into.push((u, c)));
+    /// into.sort_by_key(|&(u, _)| u);
+    /// assert_eq!(into, vec![(0, 4.0), (2, 4.0)]);
+    /// ```
+    #[inline]
+    pub fn for_each_predecessor(&self, index: usize, movement: Movement3, mut f: impl FnMut(usize, f64)) {
+        if !self.has_costs() {
+            self.for_each_neighbor(index, movement, f);
+            return;
+        }
+        let own = f64::from(self.cost_index(index));
+        let c = self.cell(index);
+        self.for_each_neighbor(index, movement, |u, _| {
+            let d = self.cell(u);
+            let order = u8::from(d.x != c.x) + u8::from(d.y != c.y) + u8::from(d.z != c.z);
+            let len = match order {
+                1 => 1.0,
+                2 => std::f64::consts::SQRT_2,
+                _ => crate::SQRT_3,
+            };
+            f(u, len * own);
+        });
+    }
+
     /// Calls `f(neighbour_index, step_cost)` for every legal step out of the voxel with
     /// this index; the cost is the step length (1, √2, √3) times the neighbour's cost.
     ///

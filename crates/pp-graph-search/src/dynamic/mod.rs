@@ -261,21 +261,11 @@ impl<H: Heuristic> Graph for DynamicGrid2<H> {
 
 impl<H: Heuristic> ReverseGraph for DynamicGrid2<H> {
     #[inline]
-    fn for_each_predecessor(&self, node: usize, mut f: impl FnMut(usize, f64)) {
+    fn for_each_predecessor(&self, node: usize, f: impl FnMut(usize, f64)) {
         if self.grid.is_blocked_index(node) {
             return;
         }
-        if !self.grid.has_costs() {
-            self.grid.for_each_neighbor(node, self.movement, f);
-            return;
-        }
-        let w = self.grid.width() as usize;
-        let own = f64::from(self.grid.cost_index(node));
-        self.grid.for_each_neighbor(node, self.movement, |u, _| {
-            let d = u.abs_diff(node);
-            let len = if d == 1 || d == w { 1.0 } else { std::f64::consts::SQRT_2 };
-            f(u, len * own);
-        });
+        self.grid.for_each_predecessor(node, self.movement, f);
     }
 }
 
@@ -429,26 +419,11 @@ impl<H: Heuristic> Graph for DynamicGrid3<H> {
 
 impl<H: Heuristic> ReverseGraph for DynamicGrid3<H> {
     #[inline]
-    fn for_each_predecessor(&self, node: usize, mut f: impl FnMut(usize, f64)) {
+    fn for_each_predecessor(&self, node: usize, f: impl FnMut(usize, f64)) {
         if self.grid.is_blocked_index(node) {
             return;
         }
-        if !self.grid.has_costs() {
-            self.grid.for_each_neighbor(node, self.movement, f);
-            return;
-        }
-        let own = f64::from(self.grid.cost_index(node));
-        let c = self.grid.cell(node);
-        self.grid.for_each_neighbor(node, self.movement, |u, _| {
-            let d = self.grid.cell(u);
-            let order = u8::from(d.x != c.x) + u8::from(d.y != c.y) + u8::from(d.z != c.z);
-            let len = match order {
-                1 => 1.0,
-                2 => std::f64::consts::SQRT_2,
-                _ => pp_grid::SQRT_3,
-            };
-            f(u, len * own);
-        });
+        self.grid.for_each_predecessor(node, self.movement, f);
     }
 }
 
