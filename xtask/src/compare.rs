@@ -451,9 +451,23 @@ mod tests {
             if info.family == "graph-search" || info.name == "navigation-function" {
                 assert!(r.report.solved, "{} pair {}", r.report.algorithm, r.report.query);
             }
-            if info.optimal {
+            if info.optimal && info.family == "graph-search" {
                 let ratio = r.ratio_to_optimal.unwrap();
                 assert!((ratio - 1.0).abs() < 1e-9, "{} on pair {}: ratio {ratio}", r.report.algorithm, r.report.query);
+            }
+        }
+        // The visibility graph is the any-angle optimum among the blocked cells as boxes: no
+        // planner's path (grid moves, any-angle, sampled, reactive) is shorter.
+        for q in 0..c.optimal.len() {
+            let rows: Vec<&Row> = c.rows.iter().filter(|r| r.report.query == q && r.report.solved).collect();
+            let vg = rows.iter().find(|r| r.report.algorithm == "visibility-graph").unwrap().report.path_length;
+            for r in &rows {
+                assert!(
+                    vg <= r.report.path_length + 1e-6,
+                    "pair {q}: {} {} < visibility graph {vg}",
+                    r.report.algorithm,
+                    r.report.path_length
+                );
             }
         }
         insta::assert_snapshot!(deterministic_columns(&c));

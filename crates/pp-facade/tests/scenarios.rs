@@ -18,7 +18,7 @@ fn check_grid(file: &str) -> Scenario {
         assert!(reference.solved, "{file} query {q}");
         for p in pp_facade::planners().iter().filter(|p| p.applies(&s.space)) {
             let r = pp_facade::run(&s, q, p.name, &RunOptions::default()).unwrap();
-            if p.optimal {
+            if p.optimal && p.family == "graph-search" {
                 assert!((r.path_length - reference.path_length).abs() < 1e-9, "{file} {} query {q}", p.name);
             } else if p.name.contains("theta-star") {
                 // Any-angle: never longer than the grid-optimal path.

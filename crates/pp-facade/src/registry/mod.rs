@@ -65,7 +65,7 @@ impl PlannerInfo {
     /// ```
     /// let s = pp_facade::Scenario::parse("[map]\nascii_inline = \"..\"\n[[query]]\nstart = [0, 0]\ngoal = [1, 0]\n", std::path::Path::new("a.toml")).unwrap();
     /// assert!(pp_facade::planner("astar").unwrap().applies(&s.space));
-    /// assert!(!pp_facade::planner("visibility-graph").unwrap().applies(&s.space));
+    /// assert!(!pp_facade::planner("mt-dstar-lite").unwrap().applies(&s.space)); // chase scenarios only
     /// ```
     #[must_use]
     pub fn applies(&self, space: &Space) -> bool {
