@@ -8,8 +8,8 @@ use anyhow::Context as _;
 use pp_facade::geometry::Obstacle2;
 use pp_facade::{PathFrame, Report, Scenario, Space};
 use pp_viz::{
-    Arrow, ContinuousScene, GifOptions, GridScene, Image, Obstacle, Overlay, Page, Scene, Section, SvgOptions, Table,
-    TrajectoryStep,
+    Arrow, ContinuousScene, GifOptions, GridScene, Image, Obstacle, Overlay, Page, PlotOptions, Scene, Section, Series,
+    Spread, SvgOptions, Table, TrajectoryStep,
 };
 
 use crate::compare::Comparison;
@@ -178,6 +178,30 @@ pub fn write_images(scenario: &Scenario, c: &Comparison, out: &Path) -> anyhow::
                 images.push(Image { file, caption: format!("{} side by side", names.join(", ")) });
             }
         }
+        // Convergence of the optimising sampling planners: best cost against iterations.
+        let series: Vec<Series> = c
+            .rows
+            .iter()
+            .filter(|r| r.report.query == q && 2 <= r.report.exploration.cost_history.len())
+            .map(|r| {
+                let points: Vec<(f64, f64)> =
+                    r.report.exploration.cost_history.iter().map(|&(i, cost)| ((i.max(1)) as f64, cost)).collect();
+                Series::from_xy(&r.report.algorithm, &points)
+            })
+            .collect();
+        if !series.is_empty() {
+            let opts = PlotOptions {
+                title: format!("{} — pair {q}: best cost against iterations", c.scenario),
+                x_label: "iteration".into(),
+                y_label: "best path cost".into(),
+                x_log: true,
+                spread: Spread::Hidden,
+                ..PlotOptions::default()
+            };
+            let file = format!("pair{q}_convergence.svg");
+            pp_viz::write_line_chart_svg(&out.join(&file), &series, &opts)?;
+            images.push(Image { file, caption: "convergence of the optimising sampling planners".into() });
+        }
         for row in c.rows.iter().filter(|r| r.report.query == q) {
             let st = stem(q, &row.report.algorithm);
             images.push(Image { file: format!("{st}.svg"), caption: row.report.algorithm.clone() });
@@ -223,7 +247,13 @@ mod tests {
             linked += 1;
         }
         // Per pair: a side-by-side animation, then an SVG and a GIF per planner.
-        assert_eq!(linked, 2 * (1 + 2 * c.planners.len()));
+        // Plus a convergence plot for each pair where an optimising planner improved.
+        let plots: Vec<_> =
+            (0..2).map(|q| out.join(format!("pair{q}_convergence.svg"))).filter(|p| p.exists()).collect();
+        for p in &plots {
+            roxmltree::Document::parse(&std::fs::read_to_string(p).unwrap()).unwrap();
+        }
+        assert_eq!(linked, 2 * (1 + 2 * c.planners.len()) + plots.len());
         for r in &c.rows {
             let base = out.join(stem(r.report.query, &r.report.algorithm));
             let svg = std::fs::read_to_string(base.with_extension("svg")).unwrap();

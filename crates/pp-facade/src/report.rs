@@ -53,6 +53,9 @@ pub struct Exploration {
     pub trajectory: Vec<[f64; 2]>,
     /// Force vectors `(position, force)` sampled over the world (potential fields).
     pub arrows: Vec<([f64; 2], [f64; 2])>,
+    /// Best solution cost after each improvement, as `(iteration, cost)`, for the
+    /// convergence plots of the optimising sampling planners.
+    pub cost_history: Vec<(u64, f64)>,
 }
 
 /// The coordinates of a [`Report`]'s path.

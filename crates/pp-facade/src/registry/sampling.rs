@@ -185,7 +185,11 @@ pub(super) fn run(
         nodes_explored: st.tree_size,
         time_us,
         stats,
-        exploration: Exploration { tree: result.tree_edges, ..Exploration::default() },
+        exploration: Exploration {
+            tree: result.tree_edges,
+            cost_history: result.stats.cost_history.clone(),
+            ..Exploration::default()
+        },
         ..Report::default()
     })
 }
