@@ -121,6 +121,36 @@ pub(crate) trait Jumper {
     fn jump(&self, x: i32, y: i32, dx: i32, dy: i32, goal: (i32, i32)) -> Option<(i32, i32)>;
 }
 
+/// A jump in direction `(dx, dy)` from `(x, y)` given the straight scan `straight(x, y, dx, dy)`
+/// (first jump point or the goal along an axis, `None` at an obstacle): straight directions
+/// scan once; a diagonal steps one cell at a time under the no-corner-cutting rule and stops
+/// where the goal is reached or either of its two axis scans finds a jump point. Shared by
+/// the cell-by-cell and the bit-parallel jumpers, which differ only in `straight`.
+#[inline(always)]
+pub(crate) fn jump_with(
+    occ: &Occupancy<'_>,
+    mut x: i32,
+    mut y: i32,
+    dx: i32,
+    dy: i32,
+    goal: (i32, i32),
+    straight: impl Fn(i32, i32, i32, i32) -> Option<(i32, i32)>,
+) -> Option<(i32, i32)> {
+    if dx == 0 || dy == 0 {
+        return straight(x, y, dx, dy);
+    }
+    loop {
+        if !occ.diagonal_ok(x, y, dx, dy) {
+            return None;
+        }
+        x += dx;
+        y += dy;
+        if (x, y) == goal || straight(x, y, dx, 0).is_some() || straight(x, y, 0, dy).is_some() {
+            return Some((x, y));
+        }
+    }
+}
+
 /// The textbook jumps: one cell at a time.
 struct CellJumper<'a> {
     grid: &'a Grid2,
@@ -149,23 +179,8 @@ impl Jumper for CellJumper<'_> {
     }
 
     #[inline]
-    fn jump(&self, mut x: i32, mut y: i32, dx: i32, dy: i32, goal: (i32, i32)) -> Option<(i32, i32)> {
-        if dx == 0 || dy == 0 {
-            return self.straight(x, y, dx, dy, goal);
-        }
-        loop {
-            if !self.occ.diagonal_ok(x, y, dx, dy) {
-                return None;
-            }
-            x += dx;
-            y += dy;
-            if (x, y) == goal
-                || self.straight(x, y, dx, 0, goal).is_some()
-                || self.straight(x, y, 0, dy, goal).is_some()
-            {
-                return Some((x, y));
-            }
-        }
+    fn jump(&self, x: i32, y: i32, dx: i32, dy: i32, goal: (i32, i32)) -> Option<(i32, i32)> {
+        jump_with(&self.occ, x, y, dx, dy, goal, |x, y, dx, dy| self.straight(x, y, dx, dy, goal))
     }
 }
 

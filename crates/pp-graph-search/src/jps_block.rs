@@ -16,7 +16,7 @@
 //! line before the first stop. Diagonal jumps step one cell at a time and run the two
 //! straight scans at every cell, as in the paper.
 
-use crate::jps::{Jumper, Occupancy, check_grid, search};
+use crate::jps::{Jumper, Occupancy, check_grid, jump_with, search};
 use crate::{Path, SearchError, SearchState, SearchStats, Trace};
 use pp_grid::{Cell2, Grid2};
 
@@ -191,23 +191,8 @@ impl Jumper for BlockJumper<'_> {
     }
 
     #[inline]
-    fn jump(&self, mut x: i32, mut y: i32, dx: i32, dy: i32, goal: (i32, i32)) -> Option<(i32, i32)> {
-        if dx == 0 || dy == 0 {
-            return self.straight(x, y, dx, dy, goal);
-        }
-        loop {
-            if !self.occ.diagonal_ok(x, y, dx, dy) {
-                return None;
-            }
-            x += dx;
-            y += dy;
-            if (x, y) == goal
-                || self.straight(x, y, dx, 0, goal).is_some()
-                || self.straight(x, y, 0, dy, goal).is_some()
-            {
-                return Some((x, y));
-            }
-        }
+    fn jump(&self, x: i32, y: i32, dx: i32, dy: i32, goal: (i32, i32)) -> Option<(i32, i32)> {
+        jump_with(&self.occ, x, y, dx, dy, goal, |x, y, dx, dy| self.straight(x, y, dx, dy, goal))
     }
 }
 
