@@ -138,14 +138,7 @@ pub fn compare(
     let mut optimal = Vec::with_capacity(nq);
     let quiet = RunOptions { record: false, ..options.clone() };
     for q in 0..nq {
-        let opt = match reference {
-            Some(r) => {
-                let rep = pp_facade::run(scenario, q, r, &quiet)?;
-                rep.solved.then_some(rep.path_length)
-            }
-            None => None,
-        };
-        optimal.push(opt);
+        let first = rows.len();
         for name in &names {
             let mut report = pp_facade::run(scenario, q, name, options)?;
             if 1 < repeat {
@@ -156,13 +149,28 @@ pub fn compare(
                 times.sort_by(f64::total_cmp);
                 report.time_us = times[times.len() / 2];
             }
-            let ratio = match (report.solved, opt) {
-                (true, Some(o)) if 0.0 < o => Some(report.path_length / o),
+            rows.push(Row { report, ratio_to_optimal: None });
+            progress(rows.len(), total);
+        }
+        // The reference optimum: from its own row when the reference planner ran, else a
+        // separate run.
+        let opt = match reference {
+            Some(r) => match rows[first..].iter().find(|row| row.report.algorithm == r) {
+                Some(row) => row.report.solved.then_some(row.report.path_length),
+                None => {
+                    let rep = pp_facade::run(scenario, q, r, &quiet)?;
+                    rep.solved.then_some(rep.path_length)
+                }
+            },
+            None => None,
+        };
+        optimal.push(opt);
+        for row in &mut rows[first..] {
+            row.ratio_to_optimal = match (row.report.solved, opt) {
+                (true, Some(o)) if 0.0 < o => Some(row.report.path_length / o),
                 (true, Some(_)) => Some(1.0),
                 _ => None,
             };
-            rows.push(Row { report, ratio_to_optimal: ratio });
-            progress(rows.len(), total);
         }
     }
     Ok(Comparison { scenario: scenario.name.clone(), planners: names, optimal, rows })
