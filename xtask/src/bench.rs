@@ -14,8 +14,8 @@ use anyhow::{Context, Result, bail};
 use pp_facade::grid::movingai::{ScenRow, read_map, read_scen};
 use pp_facade::grid::{Grid2, Movement2};
 use pp_facade::search::{
-    GridGraph2, GridHeuristic, JpsBlockMap, JpsPlusMap, NoTrace, Octile, SearchState, astar, dijkstra, jps, jps_block,
-    jps_plus, lazy_theta_star, theta_star,
+    GridAstarMap, GridGraph2, GridHeuristic, GridSearchState, JpsBlockMap, JpsPlusMap, NoTrace, Octile, SearchState,
+    astar, dijkstra, grid_astar, grid_dijkstra, jps, jps_block, jps_plus, lazy_theta_star, theta_star,
 };
 use std::collections::BTreeMap;
 use std::path::{Path, PathBuf};
@@ -31,9 +31,10 @@ pub struct Args {
     /// Folder searched recursively for Moving AI `NAME.map` + `NAME.map.scen` pairs.
     #[arg(long, value_name = "DIR", default_value = "../shared/movingai")]
     pub maps: PathBuf,
-    /// Planner to time (repeatable): astar, dijkstra, jps, jps-block, jps-plus, theta-star,
-    /// lazy-theta-star. Default: astar jps jps-block jps-plus. The peer
-    /// (pathfinding-astar) and pp astar always run, as the ratios refer to them.
+    /// Planner to time (repeatable): astar, grid-astar, dijkstra, grid-dijkstra, jps,
+    /// jps-block, jps-plus, theta-star, lazy-theta-star. Default: jps jps-block jps-plus. The
+    /// peer (pathfinding-astar), pp astar (generic, on a `GridGraph2`) and pp grid-astar (on a
+    /// prepared `GridAstarMap`) always run, as the ratios refer to them.
     #[arg(long = "algorithm", value_name = "NAME")]
     pub algorithms: Vec<String>,
     /// Use rows 0, K, 2K, ... of each scenario file.
@@ -48,7 +49,9 @@ pub struct Args {
 enum Planner {
     Peer,
     Astar,
+    GridAstar,
     Dijkstra,
+    GridDijkstra,
     Jps,
     JpsBlock,
     JpsPlus,
@@ -57,9 +60,11 @@ enum Planner {
 }
 
 impl Planner {
-    const NAMED: [Planner; 7] = [
+    const NAMED: [Planner; 9] = [
         Planner::Astar,
+        Planner::GridAstar,
         Planner::Dijkstra,
+        Planner::GridDijkstra,
         Planner::Jps,
         Planner::JpsBlock,
         Planner::JpsPlus,
@@ -71,7 +76,9 @@ impl Planner {
         match self {
             Planner::Peer => "pathfinding-astar",
             Planner::Astar => "astar",
+            Planner::GridAstar => "grid-astar",
             Planner::Dijkstra => "dijkstra",
+            Planner::GridDijkstra => "grid-dijkstra",
             Planner::Jps => "jps",
             Planner::JpsBlock => "jps-block",
             Planner::JpsPlus => "jps-plus",
@@ -96,6 +103,7 @@ impl Planner {
 /// Everything prepared once per map.
 struct MapContext {
     grid: Grid2,
+    fast: GridAstarMap,
     block: Option<JpsBlockMap>,
     plus: Option<JpsPlusMap>,
     peer: peer::PeerGrid,
@@ -103,7 +111,8 @@ struct MapContext {
 
 impl MapContext {
     /// One query: the cost found (if any) and the nodes expanded.
-    fn run(&self, planner: Planner, row: &ScenRow, state: &mut SearchState) -> Result<(Option<f64>, usize)> {
+    fn run(&self, planner: Planner, row: &ScenRow, states: &mut States) -> Result<(Option<f64>, usize)> {
+        let state = &mut states.generic;
         let grid = &self.grid;
         let (s, t) = (row.start, row.goal);
         let graph = GridGraph2::new(grid, Movement2::EIGHT);
@@ -116,7 +125,9 @@ impl MapContext {
                 let h = GridHeuristic::new(&graph, Octile, std::slice::from_ref(&t));
                 astar(&graph, grid.index(s), &grid.index(t), &h, state, &mut NoTrace)
             }
+            Planner::GridAstar => grid_astar(&self.fast, s, t, &mut states.grid, &mut NoTrace)?,
             Planner::Dijkstra => dijkstra(&graph, grid.index(s), &grid.index(t), state, &mut NoTrace),
+            Planner::GridDijkstra => grid_dijkstra(&self.fast, s, t, &mut states.grid, &mut NoTrace)?,
             Planner::Jps => jps(grid, s, t, state, &mut NoTrace)?,
             Planner::JpsBlock => jps_block(self.block.as_ref().context("block map")?, s, t, state, &mut NoTrace)?,
             Planner::JpsPlus => jps_plus(self.plus.as_ref().context("JPS+ map")?, s, t, state, &mut NoTrace)?,
@@ -125,6 +136,13 @@ impl MapContext {
         };
         Ok((result.0.map(|p| p.cost), result.1.expanded))
     }
+}
+
+/// The search states reused across queries: the generic one and the grid fast path's.
+#[derive(Default)]
+struct States {
+    generic: SearchState,
+    grid: GridSearchState,
 }
 
 /// Measurements of one planner on one map.
@@ -160,7 +178,7 @@ pub fn run(args: &Args) -> Result<ExitCode> {
     if args.every == 0 || args.rounds == 0 {
         bail!("--every and --rounds must be at least 1");
     }
-    let mut planners = vec![Planner::Peer, Planner::Astar];
+    let mut planners = vec![Planner::Peer, Planner::Astar, Planner::GridAstar];
     let requested: Vec<Planner> = if args.algorithms.is_empty() {
         vec![Planner::Jps, Planner::JpsBlock, Planner::JpsPlus]
     } else {
@@ -177,16 +195,17 @@ pub fn run(args: &Args) -> Result<ExitCode> {
     }
     let maps = find_maps(&args.maps)?;
     println!(
-        "pp bench: {} maps under {}, every {} row(s), best of {} round(s); search state {} bytes/cell",
+        "pp bench: {} maps under {}, every {} row(s), best of {} round(s); search state {} bytes/cell ({} for grid-astar)",
         maps.len(),
         args.maps.display(),
         args.every,
         args.rounds,
-        SearchState::BYTES_PER_NODE
+        SearchState::BYTES_PER_NODE,
+        GridSearchState::BYTES_PER_NODE
     );
     let mut families: BTreeMap<String, BTreeMap<Planner, Measured>> = BTreeMap::new();
     let mut any_mismatch = false;
-    let mut state = SearchState::new();
+    let mut state = States::default();
     for map_file in &maps {
         let results = bench_map(&args.maps, map_file, &planners, args, &mut state)?;
         let family = map_file
@@ -230,7 +249,7 @@ fn bench_map(
     map_file: &Path,
     planners: &[Planner],
     args: &Args,
-    state: &mut SearchState,
+    state: &mut States,
 ) -> Result<BTreeMap<Planner, Measured>> {
     let grid = read_map(map_file)?;
     let scen = read_scen(&map_file.with_extension("map.scen"))?;
@@ -246,7 +265,10 @@ fn bench_map(
     let peer = peer::PeerGrid::new(grid.width(), grid.height(), |x, y| {
         grid.is_blocked_index(y as usize * grid.width() as usize + x as usize)
     });
-    let ctx = MapContext { grid, block, plus, peer };
+    let t0 = Instant::now();
+    let fast = GridAstarMap::new(&grid, Movement2::EIGHT)?;
+    let fast_ms = t0.elapsed().as_secs_f64() * 1e3;
+    let ctx = MapContext { grid, fast, block, plus, peer };
     let name = map_file.strip_prefix(root).unwrap_or(map_file).display().to_string();
     let mut results = BTreeMap::new();
     for &p in planners {
@@ -275,7 +297,7 @@ fn bench_map(
         results.insert(p, m);
     }
     println!(
-        "\n{name} ({}x{}, {} queries; prep: block {block_ms:.2} ms, jps+ {plus_ms:.2} ms)",
+        "\n{name} ({}x{}, {} queries; prep: grid-astar {fast_ms:.2} ms, block {block_ms:.2} ms, jps+ {plus_ms:.2} ms)",
         ctx.grid.width(),
         ctx.grid.height(),
         rows.len()
@@ -331,21 +353,36 @@ fn print_summary(families: &BTreeMap<String, BTreeMap<Planner, Measured>>, plann
     };
     let speedup = |a: &Measured, b: &Measured| a.total().as_secs_f64() / b.total().as_secs_f64().max(1e-12);
     let games = ["dao", "da2", "bg512", "sc1", "wc3maps512", "street"];
-    let (peer, astar) = (pooled(&games, Planner::Peer), pooled(&games, Planner::Astar));
-    println!("\n== targets");
+    let peer = pooled(&games, Planner::Peer);
+    println!("\n== targets (pp's grid A* is grid-astar: what search_grid2 runs for astar and dijkstra)");
     if !peer.times.is_empty() {
-        println!(
-            "pp astar vs pathfinding astar, game + city maps: {:.2}x faster (target >= 5x), expansions {:.3} of the peer's",
-            speedup(&peer, &astar),
-            astar.expanded as f64 / peer.expanded.max(1) as f64
-        );
-    }
-    let dao_astar = pooled(&["dao"], Planner::Astar);
-    for p in planners.iter().filter(|p| matches!(p, Planner::Jps | Planner::JpsBlock | Planner::JpsPlus)) {
-        let m = pooled(&["dao"], *p);
-        if !m.times.is_empty() {
-            println!("{} vs pp astar, dao maps: {:.2}x faster (target >= 8x)", p.name(), speedup(&dao_astar, &m));
+        for p in [Planner::GridAstar, Planner::Astar] {
+            let m = pooled(&games, p);
+            println!(
+                "{} vs pathfinding astar, game + city maps: {:.2}x faster (target >= 5x), expansions {:.4} of the peer's",
+                p.name(),
+                speedup(&peer, &m),
+                m.expanded as f64 / peer.expanded.max(1) as f64
+            );
         }
     }
-    println!("search state: {} bytes per cell (target <= 16)", SearchState::BYTES_PER_NODE);
+    for base in [Planner::GridAstar, Planner::Astar] {
+        let dao_base = pooled(&["dao"], base);
+        for p in planners.iter().filter(|p| matches!(p, Planner::Jps | Planner::JpsBlock | Planner::JpsPlus)) {
+            let m = pooled(&["dao"], *p);
+            if !m.times.is_empty() {
+                println!(
+                    "{} vs pp {}, dao maps: {:.2}x faster (target >= 8x)",
+                    p.name(),
+                    base.name(),
+                    speedup(&dao_base, &m)
+                );
+            }
+        }
+    }
+    println!(
+        "search state: {} bytes per cell for grid-astar, {} for the generic searches and JPS (target <= 16)",
+        GridSearchState::BYTES_PER_NODE,
+        SearchState::BYTES_PER_NODE
+    );
 }

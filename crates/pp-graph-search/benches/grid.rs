@@ -10,7 +10,8 @@
 
 use divan::{Bencher, black_box};
 use pp_graph_search::{
-    GridGraph2, GridHeuristic, JpsBlockMap, JpsPlusMap, NoTrace, Octile, SearchState, astar, jps, jps_block, jps_plus,
+    GridAstarMap, GridGraph2, GridHeuristic, GridSearchState, JpsBlockMap, JpsPlusMap, NoTrace, Octile, SearchState,
+    astar, grid_astar, jps, jps_block, jps_plus,
 };
 use pp_grid::{Cell2, Grid2, Movement2};
 use std::collections::HashMap;
@@ -31,6 +32,7 @@ fn maps_dir() -> PathBuf {
 struct Loaded {
     grid: Grid2,
     queries: Vec<(Cell2, Cell2)>,
+    fast: GridAstarMap,
     block: JpsBlockMap,
     plus: JpsPlusMap,
     peer: peer::PeerGrid,
@@ -46,12 +48,13 @@ fn load(name: &'static str) -> &'static Loaded {
         let free = |c: Cell2| !grid.is_blocked(c);
         let queries =
             scen.iter().step_by(25).filter(|r| free(r.start) && free(r.goal)).map(|r| (r.start, r.goal)).collect();
+        let fast = GridAstarMap::new(&grid, Movement2::EIGHT).expect("map fits");
         let block = JpsBlockMap::new(&grid).expect("unit-cost map");
         let plus = JpsPlusMap::new(&grid).expect("unit-cost map");
         let w = grid.width() as usize;
         let peer =
             peer::PeerGrid::new(grid.width(), grid.height(), |x, y| grid.is_blocked_index(y as usize * w + x as usize));
-        Box::leak(Box::new(Loaded { grid, queries, block, plus, peer }))
+        Box::leak(Box::new(Loaded { grid, queries, fast, block, plus, peer }))
     })
 }
 
@@ -82,6 +85,18 @@ fn pp_astar(bencher: Bencher, map: &'static str) {
         for &(s, t) in &m.queries {
             let h = GridHeuristic::new(&graph, Octile, std::slice::from_ref(&t));
             black_box(astar(&graph, m.grid.index(s), &m.grid.index(t), &h, &mut state, &mut NoTrace).0.map(|p| p.cost));
+        }
+    });
+}
+
+/// pp's grid fast path: what `search_grid2` runs for `astar`.
+#[divan::bench(args = MAPS)]
+fn pp_grid_astar(bencher: Bencher, map: &'static str) {
+    let m = load(map);
+    let mut state = GridSearchState::new();
+    bencher.bench_local(|| {
+        for &(s, t) in &m.queries {
+            black_box(grid_astar(&m.fast, s, t, &mut state, &mut NoTrace).expect("valid query").0.map(|p| p.cost));
         }
     });
 }

@@ -40,6 +40,12 @@ impl Default for GridSearchParams {
 /// Builds a [`GridGraph2`] per call, which scans the cost layer once when the grid has costs;
 /// call the algorithm functions on a reused `GridGraph2` to avoid that.
 ///
+/// `dijkstra`, and `astar` with the movement model's default heuristic
+/// ([`HeuristicKind::Auto`]), to one goal run on the grid fast path ([`crate::grid_astar`],
+/// [`crate::grid_dijkstra`]: exact fixed-point costs, a bucket queue, a padded byte map cached
+/// per thread for the last grid and movement seen); the others, and those with several goals
+/// or another heuristic, on the generic searches over a [`GridGraph2`].
+///
 /// # Errors
 /// [`SearchError::Grid`] (start or goal out of bounds or blocked), [`SearchError::NoGoal`],
 /// [`SearchError::BadParameter`] (weight). For the [`Algorithm::UNIT_GRID2`] planners also
@@ -95,6 +101,24 @@ pub fn search_grid2<T: Trace>(
         return crate::jps::search_unit_grid2(grid, movement, start, goals, algorithm, state, trace);
     }
     let kind = params.heuristic.resolve2(movement);
+    // The grid fast path (exact fixed-point costs, a bucket queue, a padded byte map cached per
+    // thread): A* with the default heuristic of the movement model, and Dijkstra, to one goal.
+    let default_kind = HeuristicKind::Auto.resolve2(movement);
+    if let [goal] = goals
+        && (algorithm == Algorithm::Dijkstra || (algorithm == Algorithm::Astar && kind == default_kind))
+    {
+        state.goal_scratch = goal_nodes;
+        let fast = state.grid.get_or_insert_with(Box::default);
+        return crate::grid_astar::search_cached(
+            grid,
+            movement,
+            start,
+            *goal,
+            algorithm == Algorithm::Astar,
+            fast,
+            trace,
+        );
+    }
     let result = run(&graph, start, start_node, goals, &goal_nodes, algorithm, kind, params.weight, state, trace);
     state.goal_scratch = goal_nodes;
     result

@@ -62,7 +62,10 @@ pub use trace::{NoTrace, RecordTrace, Trace};
 pub use weighted_astar::{Weight, weighted_astar};
 
 // Fast grid planners (JPS family, any-angle).
+mod bucket_queue;
+pub mod grid_astar;
 pub mod jps;
+pub use grid_astar::{GridAstarMap, GridSearchState, grid_astar, grid_dijkstra};
 pub mod jps_block;
 pub mod jps_plus;
 pub use jps::jps;

@@ -134,6 +134,8 @@ pub struct SearchState {
     pub(crate) fifo: Vec<u32>,
     pub(crate) stack: Vec<(u32, u32, f64)>,
     pub(crate) backward: Option<Box<SearchState>>,
+    /// The state of the grid fast path ([`crate::grid_astar`]), allocated on first use.
+    pub(crate) grid: Option<Box<crate::GridSearchState>>,
     pub(crate) goal_scratch: Vec<usize>,
 }
 
@@ -150,6 +152,7 @@ impl Default for SearchState {
             fifo: Vec::new(),
             stack: Vec::new(),
             backward: None,
+            grid: None,
             goal_scratch: Vec::new(),
         }
     }
@@ -455,6 +458,7 @@ impl SearchState {
             + self.fifo.capacity() * 4
             + self.stack.capacity() * 16
             + self.backward.as_ref().map_or(0, |b| b.heap_bytes())
+            + self.grid.as_ref().map_or(0, |g| g.heap_bytes())
     }
 
     /// The state of the backward direction (allocated on first use).

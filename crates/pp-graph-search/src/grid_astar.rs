@@ -1,0 +1,533 @@
+//! A* and Dijkstra specialised to 2D grids: the fast path for grid queries.
+//!
+//! ```text
+//! map    GridAstarMap: one byte per cell of a copy with a blocked border, 0 = blocked,
+//!        else the cost multiplier; successors need no bounds checks (built once per grid)
+//! costs  exact integers in fixed point: orthogonal S = 2^k, diagonal D = round(√2 · 2^k),
+//!        times the entered cell's multiplier (k = 32 unless the map is huge, see below)
+//! h      octile (or Manhattan for 4-connected) in the same fixed point, times the least
+//!        multiplier: consistent, so f never decreases along pops and ties are exact
+//! open   Dial's bucket queue on a ring over f in quanta of 1/64 step, with a sorted stack
+//!        for the current quantum (ties toward larger g exactly), see `bucket_queue`
+//! state  GridSearchState: 16 bytes per cell (g, parent, generation stamp), O(1) reset
+//! ```
+//! Costs are the same as [`crate::GridGraph2`]'s (`|step| · multiplier`), and the returned
+//! [`Path::cost`] is summed in `f64` along the path exactly as the generic searches sum it, so
+//! results agree with [`crate::astar`] on a [`crate::GridGraph2`] (the proptests check it).
+//! Fixed point orders two path costs correctly unless they differ by less than about
+//! `steps · 2^-k`; `k = 32` for grids whose `cells · max multiplier` is below 2^29, lower for
+//! bigger ones so no sum can overflow 64 bits.
+
+use crate::bucket_queue::BucketQueue;
+use crate::{Path, SearchError, SearchStats, Trace};
+use pp_grid::{Cell2, Connectivity2, Grid2, GridError, Movement2};
+use std::cell::RefCell;
+use std::rc::Rc;
+
+/// A [`Grid2`] prepared for [`grid_astar`] and [`grid_dijkstra`]: its cells with a blocked
+/// border, one byte each (0 = blocked, else the cost multiplier), and the fixed-point step
+/// costs. Built in O(cells); rebuild it after the grid changes.
+///
+/// ```
+/// use pp_graph_search::GridAstarMap;
+/// use pp_grid::{Grid2, Movement2};
+/// let grid = Grid2::from_ascii("..#\n...\n").unwrap();
+/// let map = GridAstarMap::new(&grid, Movement2::EIGHT).unwrap();
+/// assert_eq!((map.width(), map.height()), (3, 2));
+/// assert_eq!(map.movement(), Movement2::EIGHT);
+/// assert!(map.heap_bytes() >= 5 * 4);
+/// assert_eq!(map.grid(), &grid);
+/// ```
+#[derive(Debug, Clone)]
+pub struct GridAstarMap {
+    /// The grid it was built from (to recognise it again, see `search_cached`).
+    grid: Grid2,
+    width: u32,
+    height: u32,
+    /// Padded row length: `width + 2`.
+    stride: usize,
+    cells: Vec<u8>,
+    movement: Movement2,
+    has_costs: bool,
+    /// The largest cost multiplier.
+    max_cost: u64,
+    /// Fixed-point orthogonal and diagonal step lengths.
+    orth: u64,
+    diag: u64,
+    /// Heuristic step lengths: the above times the least multiplier.
+    h_orth: u64,
+    h_diag: u64,
+    /// `⌈2⁶⁴ / stride⌉`: row of a padded index by a multiply.
+    row_magic: u64,
+}
+
+impl GridAstarMap {
+    /// Prepares `grid` for searches under `movement`.
+    ///
+    /// # Errors
+    /// [`SearchError::TooManyNodes`] when the padded grid has more cells than a `u32` index
+    /// can address.
+    ///
+    /// ```
+    /// use pp_graph_search::GridAstarMap;
+    /// use pp_grid::{Grid2, Movement2};
+    /// assert!(GridAstarMap::new(&Grid2::new(10, 10).unwrap(), Movement2::FOUR).is_ok());
+    /// ```
+    pub fn new(grid: &Grid2, movement: Movement2) -> Result<Self, SearchError> {
+        let (width, height) = (grid.width(), grid.height());
+        let stride = width as usize + 2;
+        let n = stride * (height as usize + 2);
+        if crate::state::MAX_NODES < n {
+            return Err(SearchError::TooManyNodes { n_nodes: n, limit: crate::state::MAX_NODES });
+        }
+        let mut cells = vec![0u8; n];
+        for y in 0..height as usize {
+            let row = &mut cells[(y + 1) * stride + 1..(y + 1) * stride + 1 + width as usize];
+            for (x, c) in row.iter_mut().enumerate() {
+                let i = y * width as usize + x;
+                if !grid.is_blocked_index(i) {
+                    *c = grid.cost_index(i);
+                }
+            }
+        }
+        let max_cost = u64::from(cells.iter().copied().max().unwrap_or(1).max(1));
+        // Largest possible g or h: every cell entered diagonally at the largest multiplier
+        // (< 2 · cells · max_cost in units of S); keep it below 2⁶² so g + h fits 64 bits.
+        let bound = 2 * n as u128 * u128::from(max_cost);
+        let bits = 128 - bound.leading_zeros();
+        let k = 32.min(62u32.saturating_sub(bits));
+        let orth = 1u64 << k;
+        let diag = (std::f64::consts::SQRT_2 * orth as f64).round() as u64;
+        let min_cost = u64::from(grid.min_cost().max(1));
+        Ok(GridAstarMap {
+            grid: grid.clone(),
+            width,
+            height,
+            stride,
+            cells,
+            movement,
+            has_costs: grid.has_costs(),
+            max_cost,
+            orth,
+            diag,
+            h_orth: orth * min_cost,
+            h_diag: diag * min_cost,
+            row_magic: u64::MAX / stride as u64 + 1,
+        })
+    }
+
+    /// Columns of the grid.
+    #[must_use]
+    pub fn width(&self) -> u32 {
+        self.width
+    }
+
+    /// Rows of the grid.
+    #[must_use]
+    pub fn height(&self) -> u32 {
+        self.height
+    }
+
+    /// The movement model.
+    #[must_use]
+    pub fn movement(&self) -> Movement2 {
+        self.movement
+    }
+
+    /// The grid the map was built from.
+    #[must_use]
+    pub fn grid(&self) -> &Grid2 {
+        &self.grid
+    }
+
+    /// Bytes of heap memory held (one per padded cell, and the grid's copy).
+    #[must_use]
+    pub fn heap_bytes(&self) -> usize {
+        self.cells.capacity() + self.grid.heap_bytes()
+    }
+
+    /// Number of padded cells: the node count a [`GridSearchState`] is sized to.
+    fn n_padded(&self) -> usize {
+        self.cells.len()
+    }
+
+    /// Padded index of an in-bounds free cell, or the error naming it.
+    fn node(&self, what: &'static str, c: Cell2) -> Result<usize, SearchError> {
+        if self.width <= c.x || self.height <= c.y {
+            return Err(GridError::OutOfBounds {
+                what,
+                cell: vec![i64::from(c.x), i64::from(c.y)],
+                dims: vec![u64::from(self.width), u64::from(self.height)],
+            }
+            .into());
+        }
+        let i = (c.y as usize + 1) * self.stride + c.x as usize + 1;
+        if self.cells[i] == 0 {
+            return Err(GridError::Blocked { what, cell: vec![i64::from(c.x), i64::from(c.y)] }.into());
+        }
+        Ok(i)
+    }
+
+    /// `(x, y)` in padded coordinates.
+    #[inline(always)]
+    fn xy(&self, p: usize) -> (usize, usize) {
+        let y = ((u128::from(self.row_magic) * p as u128) >> 64) as usize;
+        (p - y * self.stride, y)
+    }
+
+    /// The grid's row-major cell index of a padded index.
+    #[inline(always)]
+    fn grid_index(&self, p: usize) -> usize {
+        let (x, y) = self.xy(p);
+        (y - 1) * self.width as usize + (x - 1)
+    }
+
+    /// Step cost in `f64`, as [`crate::GridGraph2`] charges it.
+    fn step_cost(&self, from: usize, to: usize) -> f64 {
+        let m = f64::from(self.cells[to]);
+        let d = from.abs_diff(to);
+        if d == 1 || d == self.stride { m } else { std::f64::consts::SQRT_2 * m }
+    }
+}
+
+/// Moves by bit: right, left, down, up, down-right, down-left, up-right, up-left, as
+/// `(dx + 1, dy + 1)`; `dirs` holds the index of the move that reached a cell.
+const MOVE_DX: [usize; 8] = [2, 0, 1, 1, 2, 0, 2, 0];
+const MOVE_DY: [usize; 8] = [1, 1, 2, 0, 2, 2, 0, 0];
+/// `dirs` entry of the start: no move.
+const NO_MOVE: u8 = 8;
+const R: u32 = 1;
+const L: u32 = 2;
+const D: u32 = 4;
+const U: u32 = 8;
+const DR: u32 = 16;
+const DL: u32 = 32;
+const UR: u32 = 64;
+const UL: u32 = 128;
+/// Per arrival move: the parent and the successors the parent reached by an orthogonal step.
+/// Relaxing them again through this cell cannot lower their cost (a step into `v` costs
+/// `len · m(v)`, and `m(u) + … ≥ 0`), so they are skipped: the expansions, costs and parents
+/// are exactly those of plain A*, with about three fewer successor tests per expansion.
+const SKIP_ORTH_FROM_PARENT: [u32; 9] = [
+    L | DL | UL, // arrived moving right: parent on the left
+    R | DR | UR, // moving left
+    U | UR | UL, // moving down
+    D | DR | DL, // moving up
+    UL | L | U,  // moving down-right: parent up-left
+    UR | R | U,  // moving down-left
+    DL | L | D,  // moving up-right
+    DR | R | D,  // moving up-left
+    0,           // the start
+];
+
+/// Reusable state of [`grid_astar`] and [`grid_dijkstra`]: 13 bytes per padded cell, reset in
+/// O(1) per query (a generation stamp), and the open list. Keep one per thread and map.
+///
+/// ```text
+/// stamps   u32 per cell: < open → unseen this query, open → open, open + 1 → closed
+/// g        u64 per cell (fixed point), valid when the stamp is open or closed
+/// dirs     u8 per cell: the move that reached it (the parent is one step back)
+/// ```
+/// The stamps are a separate dense array (4 bytes per cell) because every successor's is
+/// read while `g` is read only for open ones: four times fewer cache lines on the hot test.
+///
+/// ```
+/// use pp_graph_search::GridSearchState;
+/// assert_eq!(GridSearchState::BYTES_PER_NODE, 13);
+/// assert_eq!(GridSearchState::new().heap_bytes(), 0);
+/// ```
+#[derive(Debug, Clone, Default)]
+pub struct GridSearchState {
+    stamps: Vec<u32>,
+    g: Vec<u64>,
+    dirs: Vec<u8>,
+    /// Open mark of this query; closed is `open + 1`.
+    open: u32,
+    queue: BucketQueue,
+}
+
+impl GridSearchState {
+    /// Bytes of per-cell state.
+    pub const BYTES_PER_NODE: usize = size_of::<u32>() + size_of::<u64>() + size_of::<u8>();
+
+    /// An empty state; arrays grow on the first query.
+    #[must_use]
+    pub fn new() -> Self {
+        Self::default()
+    }
+
+    /// Bytes of heap memory held.
+    #[must_use]
+    pub fn heap_bytes(&self) -> usize {
+        self.stamps.capacity() * 4 + self.g.capacity() * 8 + self.dirs.capacity() + self.queue.heap_bytes()
+    }
+
+    fn begin(&mut self, n: usize, shift: u32, span: u64, start: u64) {
+        if self.stamps.len() < n {
+            self.stamps.resize(n, 0);
+            self.g.resize(n, 0);
+            self.dirs.resize(n, NO_MOVE);
+        }
+        if u32::MAX - 3 <= self.open {
+            self.stamps.fill(0);
+            self.open = 0;
+        }
+        self.open += 2;
+        self.queue.clear(shift, span, start);
+    }
+}
+
+/// A* on a prepared grid: a cheapest path from `start` to `goal` under the map's movement
+/// (octile heuristic for 8-connected moves, Manhattan for 4-connected, scaled by the least
+/// cost multiplier), ties broken toward larger `g`. The same costs and result as
+/// [`crate::astar`] on a [`crate::GridGraph2`] with [`crate::Octile`], several times faster
+/// (see `cargo xtask bench`). Path nodes are the grid's row-major cell indices.
+///
+/// # Complexity
+/// O(cells · log C) worst case for a radix heap over C = the largest cost; with the
+/// heuristic far fewer cells are expanded.
+///
+/// # Errors
+/// [`SearchError::Grid`] when `start` or `goal` is out of bounds or blocked.
+///
+/// # Examples
+/// ```
+/// use pp_graph_search::{GridAstarMap, GridSearchState, NoTrace, grid_astar};
+/// use pp_grid::{Cell2, Grid2, Movement2};
+/// let grid = Grid2::from_ascii("....\n.##.\n....\n").unwrap();
+/// let map = GridAstarMap::new(&grid, Movement2::EIGHT).unwrap();
+/// let mut state = GridSearchState::new();
+/// let (path, stats) = grid_astar(&map, Cell2::new(0, 0), Cell2::new(3, 2), &mut state, &mut NoTrace).unwrap();
+/// let path = path.unwrap();
+/// assert_eq!(path.cost, 5.0); // no corner cutting past the wall
+/// assert_eq!(path.nodes.first(), Some(&grid.index(Cell2::new(0, 0))));
+/// assert_eq!(stats.path_nodes, 6);
+/// ```
+pub fn grid_astar<T: Trace>(
+    map: &GridAstarMap,
+    start: Cell2,
+    goal: Cell2,
+    state: &mut GridSearchState,
+    trace: &mut T,
+) -> Result<(Option<Path>, SearchStats), SearchError> {
+    search::<true, T>(map, start, goal, state, trace)
+}
+
+/// Dijkstra on a prepared grid: [`grid_astar`] without a heuristic (ties toward larger `g`),
+/// the same costs as [`crate::dijkstra`] on a [`crate::GridGraph2`].
+///
+/// # Errors
+/// [`SearchError::Grid`] when `start` or `goal` is out of bounds or blocked.
+///
+/// # Examples
+/// ```
+/// use pp_graph_search::{GridAstarMap, GridSearchState, NoTrace, grid_dijkstra};
+/// use pp_grid::{Cell2, Grid2, Movement2};
+/// let mut grid = Grid2::from_ascii("...\n...\n").unwrap();
+/// grid.set_cost(Cell2::new(1, 0), 5).unwrap();
+/// let map = GridAstarMap::new(&grid, Movement2::FOUR).unwrap();
+/// let (path, _) = grid_dijkstra(&map, Cell2::new(0, 0), Cell2::new(2, 0), &mut GridSearchState::new(), &mut NoTrace).unwrap();
+/// assert_eq!(path.unwrap().cost, 4.0); // down, right, right, up: around the cost-5 cell
+/// ```
+pub fn grid_dijkstra<T: Trace>(
+    map: &GridAstarMap,
+    start: Cell2,
+    goal: Cell2,
+    state: &mut GridSearchState,
+    trace: &mut T,
+) -> Result<(Option<Path>, SearchStats), SearchError> {
+    search::<false, T>(map, start, goal, state, trace)
+}
+
+thread_local! {
+    /// The map of the last grid and movement seen by [`search_cached`] on this thread.
+    static MAP: RefCell<Option<Rc<GridAstarMap>>> = const { RefCell::new(None) };
+}
+
+/// [`grid_astar`] (`heuristic`) or [`grid_dijkstra`] behind [`crate::search_grid2`]: on the map
+/// cached for this thread when it was built from a grid equal to `grid` under `movement` (an
+/// O(cells / 64) comparison without costs), otherwise on a new one, which replaces it.
+pub(crate) fn search_cached<T: Trace>(
+    grid: &Grid2,
+    movement: Movement2,
+    start: Cell2,
+    goal: Cell2,
+    heuristic: bool,
+    state: &mut GridSearchState,
+    trace: &mut T,
+) -> Result<(Option<Path>, SearchStats), SearchError> {
+    let map = MAP.with(|cell| -> Result<Rc<GridAstarMap>, SearchError> {
+        if let Some(m) = cell.borrow().as_ref().filter(|m| m.movement == movement && &m.grid == grid) {
+            return Ok(Rc::clone(m));
+        }
+        let m = Rc::new(GridAstarMap::new(grid, movement)?);
+        *cell.borrow_mut() = Some(Rc::clone(&m));
+        Ok(m)
+    })?;
+    if heuristic { grid_astar(&map, start, goal, state, trace) } else { grid_dijkstra(&map, start, goal, state, trace) }
+}
+
+fn search<const HEURISTIC: bool, T: Trace>(
+    map: &GridAstarMap,
+    start: Cell2,
+    goal: Cell2,
+    state: &mut GridSearchState,
+    trace: &mut T,
+) -> Result<(Option<Path>, SearchStats), SearchError> {
+    let s = map.node("start", start)?;
+    let t = map.node("goal", goal)?;
+    let eight = map.movement.connectivity == Connectivity2::Eight;
+    Ok(match (eight, map.movement.corner_cutting, map.has_costs) {
+        (false, _, false) => run::<HEURISTIC, FOUR, false, T>(map, s, t, state, trace),
+        (false, _, true) => run::<HEURISTIC, FOUR, true, T>(map, s, t, state, trace),
+        (true, false, false) => run::<HEURISTIC, EIGHT, false, T>(map, s, t, state, trace),
+        (true, false, true) => run::<HEURISTIC, EIGHT, true, T>(map, s, t, state, trace),
+        (true, true, false) => run::<HEURISTIC, EIGHT_CUTTING, false, T>(map, s, t, state, trace),
+        (true, true, true) => run::<HEURISTIC, EIGHT_CUTTING, true, T>(map, s, t, state, trace),
+    })
+}
+
+/// Movement kinds as const parameters.
+const FOUR: u8 = 0;
+const EIGHT: u8 = 1;
+const EIGHT_CUTTING: u8 = 2;
+
+#[inline(always)]
+fn run<const HEURISTIC: bool, const MOVES: u8, const COSTS: bool, T: Trace>(
+    map: &GridAstarMap,
+    s: usize,
+    t: usize,
+    state: &mut GridSearchState,
+    trace: &mut T,
+) -> (Option<Path>, SearchStats) {
+    let cells = map.cells.as_slice();
+    let stride = map.stride;
+    let (tx, ty) = map.xy(t);
+    let (orth, diag, h_orth, h_diag) = (map.orth, map.diag, map.h_orth, map.h_diag);
+    let h_at = |x: usize, y: usize| -> u64 {
+        if !HEURISTIC {
+            return 0;
+        }
+        let (dx, dy) = (x.abs_diff(tx) as u64, y.abs_diff(ty) as u64);
+        if MOVES == FOUR { (dx + dy) * h_orth } else { dx.abs_diff(dy) * h_orth + dx.min(dy) * h_diag }
+    };
+    let h = |p: usize| -> u64 {
+        let (x, y) = map.xy(p);
+        h_at(x, y)
+    };
+    // Quanta of 1/64 of an orthogonal step; open priorities lie within two of the longest
+    // steps above the least (f_v = g_u + c + h_v ≤ f_u + 2c, as h changes by at most c).
+    state.begin(map.n_padded(), map.orth.trailing_zeros().saturating_sub(6), 2 * map.diag * map.max_cost, h(s));
+    let open = state.open;
+    let GridSearchState { stamps, g, dirs, queue, .. } = state;
+    let (stamps, g, dirs) = (stamps.as_mut_slice(), g.as_mut_slice(), dirs.as_mut_slice());
+    let mut stats = SearchStats::default();
+    (stamps[s], g[s], dirs[s]) = (open, 0, NO_MOVE);
+    queue.push(h(s), 0, s as u32);
+    stats.generated = 1;
+    trace.generated(map.grid_index(s));
+    let mut open_count = 1usize;
+    let mut max_open = 1usize;
+    loop {
+        let Some((u, gu)) = queue.pop() else {
+            stats.max_open = max_open;
+            return (None, stats);
+        };
+        let u = u as usize;
+        if stamps[u] != open {
+            continue; // stale: already closed
+        }
+        stamps[u] = open + 1;
+        open_count -= 1;
+        stats.expanded += 1;
+        trace.expanded(map.grid_index(u));
+        if u == t {
+            break;
+        }
+        let (xu, yu) = map.xy(u);
+        let mut generated = 0;
+        // A macro, not a closure: the closure was not inlined into the loop.
+        macro_rules! relax {
+            ($dir:expr, $step:expr) => {{
+                let (dx, dy) = (MOVE_DX[$dir], MOVE_DY[$dir]);
+                let v = (u + dx + dy * stride).wrapping_sub(1 + stride);
+                let m = if COSTS { u64::from(cells[v]) } else { 1 };
+                let gv = gu + $step * m;
+                let stamp = stamps[v];
+                let fresh = stamp < open;
+                if fresh || (stamp == open && gv < g[v]) {
+                    open_count += usize::from(fresh);
+                    (stamps[v], g[v], dirs[v]) = (open, gv, $dir as u8);
+                    queue.push(gv + h_at(xu + dx - 1, yu + dy - 1), gv, v as u32);
+                    generated += 1;
+                    trace.generated(map.grid_index(v));
+                }
+            }};
+        }
+        let free = |i: usize| cells[i] != 0;
+        let (r, l, d, up) = (free(u + 1), free(u - 1), free(u + stride), free(u - stride));
+        let arrived = usize::from(dirs[u]);
+        let mut skip = SKIP_ORTH_FROM_PARENT[arrived];
+        if MOVES != FOUR && !COSTS && arrived < 4 {
+            // Arrived orthogonally: the parent also reached, by a diagonal step, the two cells
+            // beside this one when that diagonal was legal (the cell beside the parent free,
+            // or always with corner cutting). With costs a diagonal into v may cost more than
+            // the two orthogonal steps through this cell, so they are not skipped.
+            let (a, b, beside_a, beside_b) = match arrived {
+                0 => (D, U, u + stride - 1, u - stride - 1),
+                1 => (D, U, u + stride + 1, u - stride + 1),
+                2 => (R, L, u - stride + 1, u - stride - 1),
+                _ => (R, L, u + stride + 1, u + stride - 1),
+            };
+            let cut = MOVES == EIGHT_CUTTING;
+            skip |= if cut || free(beside_a) { a } else { 0 } | if cut || free(beside_b) { b } else { 0 };
+        } else if MOVES == FOUR {
+            skip &= R | L | D | U;
+        }
+        // A move is tried when its cell is free (and, for a diagonal, the corner rule holds)
+        // and the parent did not already reach it as cheaply.
+        let try_ = |bit: u32| skip & bit == 0;
+        if r && try_(R) {
+            relax!(0, orth);
+        }
+        if l && try_(L) {
+            relax!(1, orth);
+        }
+        if d && try_(D) {
+            relax!(2, orth);
+        }
+        if up && try_(U) {
+            relax!(3, orth);
+        }
+        if MOVES != FOUR {
+            let ok = |a: bool, b: bool| if MOVES == EIGHT_CUTTING { a || b } else { a && b };
+            if ok(r, d) && try_(DR) && free(u + stride + 1) {
+                relax!(4, diag);
+            }
+            if ok(l, d) && try_(DL) && free(u + stride - 1) {
+                relax!(5, diag);
+            }
+            if ok(r, up) && try_(UR) && free(u - stride + 1) {
+                relax!(6, diag);
+            }
+            if ok(l, up) && try_(UL) && free(u - stride - 1) {
+                relax!(7, diag);
+            }
+        }
+        stats.generated += generated;
+        max_open = max_open.max(open_count);
+    }
+    let mut padded = vec![t];
+    let mut at = t;
+    while dirs[at] != NO_MOVE {
+        let m = usize::from(dirs[at]);
+        at = (at + stride + 1).wrapping_sub(MOVE_DX[m] + MOVE_DY[m] * stride);
+        padded.push(at);
+    }
+    padded.reverse();
+    let cost = padded.windows(2).fold(0.0, |c, w| c + map.step_cost(w[0], w[1]));
+    let nodes: Vec<usize> = padded.iter().map(|&p| map.grid_index(p)).collect();
+    stats.path_nodes = nodes.len();
+    stats.max_open = max_open;
+    (Some(Path { nodes, cost }), stats)
+}
