@@ -191,10 +191,10 @@ impl GridAstarMap {
 }
 
 /// Moves by bit: right, left, down, up, down-right, down-left, up-right, up-left, as
-/// `(dx + 1, dy + 1)`; `dirs` holds the index of the move that reached a cell.
+/// `(dx + 1, dy + 1)`; a cell's mark holds the index of the move that reached it.
 const MOVE_DX: [usize; 8] = [2, 0, 1, 1, 2, 0, 2, 0];
 const MOVE_DY: [usize; 8] = [1, 1, 2, 0, 2, 2, 0, 0];
-/// `dirs` entry of the start: no move.
+/// The move of the start's mark: none.
 const NO_MOVE: u8 = 8;
 const R: u32 = 1;
 const L: u32 = 2;
@@ -220,27 +220,28 @@ const SKIP_ORTH_FROM_PARENT: [u32; 9] = [
     0,           // the start
 ];
 
-/// Reusable state of [`grid_astar`] and [`grid_dijkstra`]: 13 bytes per padded cell, reset in
+/// Reusable state of [`grid_astar`] and [`grid_dijkstra`]: 12 bytes per padded cell, reset in
 /// O(1) per query (a generation stamp), and the open list. Keep one per thread and map.
 ///
 /// ```text
-/// stamps   u32 per cell: < open → unseen this query, open → open, open + 1 → closed
-/// g        u64 per cell (fixed point), valid when the stamp is open or closed
-/// dirs     u8 per cell: the move that reached it (the parent is one step back)
+/// marks   u32 per cell: generation << 4 | move. generation < open → unseen this query,
+///         open → open, open + 1 → closed; move = the step that reached the cell (its
+///         parent is one step back), 8 for the start
+/// g       u64 per cell (fixed point), valid when the generation is open or closed
 /// ```
-/// The stamps are a separate dense array (4 bytes per cell) because every successor's is
-/// read while `g` is read only for open ones: four times fewer cache lines on the hot test.
+/// The marks are a separate dense array (4 bytes per cell) because every successor's is read
+/// while `g` is read only for open ones: fewer cache lines on the hot test. The generation
+/// has 28 bits: every 2²⁷ queries the marks are zeroed once.
 ///
 /// ```
 /// use pp_graph_search::GridSearchState;
-/// assert_eq!(GridSearchState::BYTES_PER_NODE, 13);
+/// assert_eq!(GridSearchState::BYTES_PER_NODE, 12);
 /// assert_eq!(GridSearchState::new().heap_bytes(), 0);
 /// ```
 #[derive(Debug, Clone, Default)]
 pub struct GridSearchState {
-    stamps: Vec<u32>,
+    marks: Vec<u32>,
     g: Vec<u64>,
-    dirs: Vec<u8>,
     /// Open mark of this query; closed is `open + 1`.
     open: u32,
     queue: BucketQueue,
@@ -248,7 +249,7 @@ pub struct GridSearchState {
 
 impl GridSearchState {
     /// Bytes of per-cell state.
-    pub const BYTES_PER_NODE: usize = size_of::<u32>() + size_of::<u64>() + size_of::<u8>();
+    pub const BYTES_PER_NODE: usize = size_of::<u32>() + size_of::<u64>();
 
     /// An empty state; arrays grow on the first query.
     #[must_use]
@@ -259,17 +260,16 @@ impl GridSearchState {
     /// Bytes of heap memory held.
     #[must_use]
     pub fn heap_bytes(&self) -> usize {
-        self.stamps.capacity() * 4 + self.g.capacity() * 8 + self.dirs.capacity() + self.queue.heap_bytes()
+        self.marks.capacity() * 4 + self.g.capacity() * 8 + self.queue.heap_bytes()
     }
 
     fn begin(&mut self, n: usize, shift: u32, span: u64, start: u64) {
-        if self.stamps.len() < n {
-            self.stamps.resize(n, 0);
+        if self.marks.len() < n {
+            self.marks.resize(n, 0);
             self.g.resize(n, 0);
-            self.dirs.resize(n, NO_MOVE);
         }
-        if u32::MAX - 3 <= self.open {
-            self.stamps.fill(0);
+        if (u32::MAX >> 4) - 3 <= self.open {
+            self.marks.fill(0);
             self.open = 0;
         }
         self.open += 2;
@@ -419,10 +419,10 @@ fn run<const HEURISTIC: bool, const MOVES: u8, const COSTS: bool, T: Trace>(
     // steps above the least (f_v = g_u + c + h_v ≤ f_u + 2c, as h changes by at most c).
     state.begin(map.n_padded(), map.orth.trailing_zeros().saturating_sub(6), 2 * map.diag * map.max_cost, h(s));
     let open = state.open;
-    let GridSearchState { stamps, g, dirs, queue, .. } = state;
-    let (stamps, g, dirs) = (stamps.as_mut_slice(), g.as_mut_slice(), dirs.as_mut_slice());
+    let GridSearchState { marks, g, queue, .. } = state;
+    let (marks, g) = (marks.as_mut_slice(), g.as_mut_slice());
     let mut stats = SearchStats::default();
-    (stamps[s], g[s], dirs[s]) = (open, 0, NO_MOVE);
+    (marks[s], g[s]) = (open << 4 | u32::from(NO_MOVE), 0);
     queue.push(h(s), 0, s as u32);
     stats.generated = 1;
     trace.generated(map.grid_index(s));
@@ -434,10 +434,11 @@ fn run<const HEURISTIC: bool, const MOVES: u8, const COSTS: bool, T: Trace>(
             return (None, stats);
         };
         let u = u as usize;
-        if stamps[u] != open {
+        let mark = marks[u];
+        if mark >> 4 != open {
             continue; // stale: already closed
         }
-        stamps[u] = open + 1;
+        marks[u] = mark + (1 << 4);
         open_count -= 1;
         stats.expanded += 1;
         trace.expanded(map.grid_index(u));
@@ -453,11 +454,11 @@ fn run<const HEURISTIC: bool, const MOVES: u8, const COSTS: bool, T: Trace>(
                 let v = (u + dx + dy * stride).wrapping_sub(1 + stride);
                 let m = if COSTS { u64::from(cells[v]) } else { 1 };
                 let gv = gu + $step * m;
-                let stamp = stamps[v];
-                let fresh = stamp < open;
-                if fresh || (stamp == open && gv < g[v]) {
+                let generation = marks[v] >> 4;
+                let fresh = generation < open;
+                if fresh || (generation == open && gv < g[v]) {
                     open_count += usize::from(fresh);
-                    (stamps[v], g[v], dirs[v]) = (open, gv, $dir as u8);
+                    (marks[v], g[v]) = (open << 4 | $dir, gv);
                     queue.push(gv + h_at(xu + dx - 1, yu + dy - 1), gv, v as u32);
                     generated += 1;
                     trace.generated(map.grid_index(v));
@@ -466,7 +467,7 @@ fn run<const HEURISTIC: bool, const MOVES: u8, const COSTS: bool, T: Trace>(
         }
         let free = |i: usize| cells[i] != 0;
         let (r, l, d, up) = (free(u + 1), free(u - 1), free(u + stride), free(u - stride));
-        let arrived = usize::from(dirs[u]);
+        let arrived = (mark & 15) as usize;
         let mut skip = SKIP_ORTH_FROM_PARENT[arrived];
         if MOVES != FOUR && !COSTS && arrived < 4 {
             // Arrived orthogonally: the parent also reached, by a diagonal step, the two cells
@@ -519,8 +520,8 @@ fn run<const HEURISTIC: bool, const MOVES: u8, const COSTS: bool, T: Trace>(
     }
     let mut padded = vec![t];
     let mut at = t;
-    while dirs[at] != NO_MOVE {
-        let m = usize::from(dirs[at]);
+    while marks[at] & 15 != u32::from(NO_MOVE) {
+        let m = (marks[at] & 15) as usize;
         at = (at + stride + 1).wrapping_sub(MOVE_DX[m] + MOVE_DY[m] * stride);
         padded.push(at);
     }
@@ -530,4 +531,27 @@ fn run<const HEURISTIC: bool, const MOVES: u8, const COSTS: bool, T: Trace>(
     stats.path_nodes = nodes.len();
     stats.max_open = max_open;
     (Some(Path { nodes, cost }), stats)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::NoTrace;
+
+    /// When the 28-bit generation wraps, the marks are zeroed: cells closed in the query
+    /// before the wrap do not look closed after it, and answers stay right across it.
+    #[test]
+    fn generation_wrap_keeps_answers() {
+        let grid = Grid2::from_ascii("....\n.##.\n....\n").unwrap();
+        let map = GridAstarMap::new(&grid, Movement2::EIGHT).unwrap();
+        let mut state = GridSearchState::new();
+        let (s, t) = (Cell2::new(0, 0), Cell2::new(3, 2));
+        let want = grid_astar(&map, s, t, &mut state, &mut NoTrace).unwrap().0.unwrap();
+        state.open = (u32::MAX >> 4) - 5;
+        for _ in 0..4 {
+            let got = grid_astar(&map, s, t, &mut state, &mut NoTrace).unwrap().0.unwrap();
+            assert_eq!(got, want);
+        }
+        assert!(state.open < 10, "the generation did not wrap: {}", state.open);
+    }
 }
