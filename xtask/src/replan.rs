@@ -2,6 +2,12 @@
 //! its goal, senses the true cells around it and replans; D*, D* Lite, LPA* (restarted at
 //! the robot) and repeated A* compared on the same map and start/goal.
 //!
+//! `cargo xtask replan --maps DIR [--maps DIR]... --every K`: the same over every Moving AI
+//! `NAME.map` + `NAME.map.scen` pair under the folders (recursive), rows 0, K, 2K, ... of each
+//! scenario file, with per-map lines, a subtotal per folder and the grand total that issue 5's
+//! "D* Lite expands at least 5 times fewer nodes than repeated A* over the same walks" is
+//! judged on.
+//!
 //! The simulation itself lives in `pp_graph_search::dynamic::simulate`; this module parses
 //! flags, builds the believed map (a seeded ChaCha8 stream hides obstacles, or `--believed`
 //! reads a second map), prints, and draws per planner an animated GIF of the walk and an SVG
@@ -23,8 +29,15 @@ use rand_chacha::ChaCha8Rng;
 /// Options of `replan`.
 #[derive(Debug, clap::Args)]
 pub struct Args {
-    /// The true map (Moving AI `.map`).
-    pub map: PathBuf,
+    /// The true map (Moving AI `.map`). Required unless `--maps` is given.
+    #[arg(required_unless_present = "maps")]
+    pub map: Option<PathBuf>,
+    /// Multi-map mode (repeatable): run every `NAME.map` that has a `NAME.map.scen` next to it
+    /// under this folder (recursive), rows 0, K, 2K, ... (`--every K`) of each scenario file;
+    /// prints per map, per folder and the grand total. Excludes MAP, `--from`, `--to`, `--scen`,
+    /// `--believed` and pictures.
+    #[arg(long, value_name = "DIR", conflicts_with_all = ["map", "from", "to", "scen", "believed"])]
+    pub maps: Vec<PathBuf>,
     /// Start cell `X,Y` (column, row). Required unless `--scen` is given.
     #[arg(long, value_parser = parse_cell)]
     pub from: Option<Cell2>,
@@ -34,7 +47,7 @@ pub struct Args {
     /// Run the start/goal pairs of this Moving AI scenario file instead of `--from/--to`.
     #[arg(long)]
     pub scen: Option<PathBuf>,
-    /// With `--scen`: run rows 0, K, 2K, ...
+    /// With `--scen` or `--maps`: run rows 0, K, 2K, ...
     #[arg(long, default_value_t = 1)]
     pub every: usize,
     /// Fraction of the true obstacles missing from the robot's map, 0..=1 (ignored with
@@ -151,15 +164,56 @@ struct JsonRow<'a> {
     astar_same_walk_expanded: Option<usize>,
 }
 
-#[derive(Default, Clone, Copy)]
-struct Totals {
-    runs: usize,
-    reached: usize,
-    steps: usize,
-    replans: usize,
-    expanded: usize,
-    planning_us: u64,
-    baseline: usize,
+/// Per-planner sums over a set of problems.
+#[derive(Debug, Default, Clone, Copy, PartialEq, Eq)]
+pub(crate) struct Totals {
+    /// Simulated walks.
+    pub(crate) runs: usize,
+    /// Walks that reached the goal.
+    pub(crate) reached: usize,
+    /// Steps walked.
+    pub(crate) steps: usize,
+    /// Searches after the first plan.
+    pub(crate) replans: usize,
+    /// Nodes expanded over every plan and replan.
+    pub(crate) expanded: usize,
+    /// Planning time, microseconds.
+    pub(crate) planning_us: u64,
+    /// What a fresh A* expands at the same plan and replan points of the same walks.
+    pub(crate) baseline: usize,
+}
+
+impl Totals {
+    fn merge(&mut self, o: &Totals) {
+        self.runs += o.runs;
+        self.reached += o.reached;
+        self.steps += o.steps;
+        self.replans += o.replans;
+        self.expanded += o.expanded;
+        self.planning_us += o.planning_us;
+        self.baseline += o.baseline;
+    }
+
+    /// Same walks: A* from scratch at this planner's plan points / this planner.
+    fn same_walk_ratio(&self) -> f64 {
+        self.baseline as f64 / self.expanded.max(1) as f64
+    }
+}
+
+/// The planners named on the command line (all when none is).
+fn planners_of(names: &[String]) -> anyhow::Result<Vec<Replanner>> {
+    if names.is_empty() {
+        Ok(Replanner::ALL.to_vec())
+    } else {
+        Ok(names.iter().map(|n| Replanner::from_name(n)).collect::<Result<Vec<_>, _>>()?)
+    }
+}
+
+fn policy_of(p: Policy) -> ReplanPolicy {
+    match p {
+        Policy::Path => ReplanPolicy::PathChanged,
+        Policy::Any => ReplanPolicy::AnyChange,
+    }
 }
 
 /// Runs `replan`. Exit status 1 when a planner fails to reach a goal that the true map
@@ -167,14 +221,14 @@ struct Totals {
 ///
 /// # Errors
 /// Bad input: unreadable or malformed files, cells outside the map or blocked, unknown
-/// planner names, a fraction outside 0..=1.
+/// planner names, a fraction outside 0..=1, a `--maps` folder without any map/scenario pair.
 pub fn run(args: &Args) -> anyhow::Result<std::process::ExitCode> {
-    let planners = if args.algorithms.is_empty() {
-        Replanner::ALL.to_vec()
-    } else {
-        args.algorithms.iter().map(|n| Replanner::from_name(n)).collect::<Result<Vec<_>, _>>()?
-    };
-    let truth = movingai::read_map(&args.map)?;
+    let planners = planners_of(&args.algorithms)?;
+    if !args.maps.is_empty() {
+        return run_many(args, &planners);
+    }
+    let Some(map) = &args.map else { bail!("give MAP, or --maps DIR") };
+    let truth = movingai::read_map(map)?;
     let problems: Vec<(usize, Cell2, Cell2)> = match (&args.scen, args.from, args.to) {
         (Some(scen), _, _) => movingai::read_scen(scen)?
             .iter()
@@ -186,20 +240,16 @@ pub fn run(args: &Args) -> anyhow::Result<std::process::ExitCode> {
         _ => bail!("give --from X,Y and --to X,Y, or --scen FILE"),
     };
     let believed = match &args.believed {
-        Some(file) => read_believed(file, &args.map, &truth)?,
+        Some(file) => read_believed(file, map, &truth)?,
         None => {
             let mut rng = ChaCha8Rng::seed_from_u64(args.seed);
             hide_obstacles(&truth, args.unknown, &mut || rng.next_u64())?
         }
     };
-    let map_name = args.map.file_name().map(|n| n.to_string_lossy().into_owned()).unwrap_or_default();
-    let policy = match args.replan_on {
-        Policy::Path => ReplanPolicy::PathChanged,
-        Policy::Any => ReplanPolicy::AnyChange,
-    };
+    let map_name = map.file_name().map(|n| n.to_string_lossy().into_owned()).unwrap_or_default();
     let config = SimulationConfig {
         sensor_radius: args.sensor_radius,
-        policy,
+        policy: policy_of(args.replan_on),
         record: !args.no_images,
         same_walk_baseline: true,
         ..SimulationConfig::default()
@@ -210,7 +260,7 @@ pub fn run(args: &Args) -> anyhow::Result<std::process::ExitCode> {
         std::fs::create_dir_all(&args.out).with_context(|| format!("creating {}", args.out.display()))?;
         Some(grid_scene(&truth)?)
     };
-    let stem = args.map.file_stem().map(|n| n.to_string_lossy().into_owned()).unwrap_or_default();
+    let stem = map.file_stem().map(|n| n.to_string_lossy().into_owned()).unwrap_or_default();
     let mut written = 0usize;
 
     let mut out = std::io::stdout().lock();
@@ -234,67 +284,34 @@ pub fn run(args: &Args) -> anyhow::Result<std::process::ExitCode> {
             "id", "algorithm", "reached", "steps", "cost_walked", "replans", "expanded_total", "planning_us"
         )?;
     }
-    let mut totals = vec![Totals::default(); planners.len()];
-    let mut failures = 0usize;
     let mut state = SearchState::new();
-    for &(id, from, to) in &problems {
-        let reachable =
-            connected(&truth, from, to, &mut state).with_context(|| format!("problem {id}: {from} -> {to}"))?;
-        for (k, &planner) in planners.iter().enumerate() {
-            let o = simulate(&truth, &believed, from, to, planner, &config)
-                .with_context(|| format!("problem {id}: {from} -> {to}"))?;
-            if reachable && !o.reached {
-                failures += 1;
-            }
-            add(&mut totals[k], &o);
-            if let (Some(scene), Some(record)) = (&scene, &o.record) {
-                let base = args.out.join(format!("{stem}_{id}_{}", planner.name()));
-                write_walk_images(
-                    &base,
-                    scene,
-                    &believed,
-                    record,
-                    to,
-                    &format!("{map_name} #{id} {}", planner.name()),
-                )?;
-                written += 2;
-            }
-            match args.format {
-                Format::Table => writeln!(
-                    out,
-                    "{:>5} {:<13} {:>7} {:>6} {:>11.3} {:>7} {:>14} {:>12}",
-                    id,
-                    planner.name(),
-                    o.reached,
-                    o.steps,
-                    o.cost_walked,
-                    o.replans,
-                    o.expanded_total,
-                    o.planning_us
-                )?,
-                Format::Jsonl => {
-                    let row = JsonRow {
-                        map: &map_name,
-                        id,
-                        from: [from.x, from.y],
-                        to: [to.x, to.y],
-                        unknown: args.unknown,
-                        sensor_radius: args.sensor_radius,
-                        seed: args.seed,
-                        algorithm: planner.name(),
-                        reached: o.reached,
-                        steps: o.steps,
-                        cost_walked: o.cost_walked,
-                        replans: o.replans,
-                        expanded_total: o.expanded_total,
-                        planning_us: o.planning_us,
-                        astar_same_walk_expanded: o.baseline_expanded,
-                    };
-                    writeln!(out, "{}", serde_json::to_string(&row)?)?;
-                }
+    let (totals, failures) = run_problems(&truth, &believed, &problems, &planners, &config, &mut state, |row| {
+        let (id, from, to, planner, o) = row;
+        if let (Some(scene), Some(record)) = (&scene, &o.record) {
+            let base = args.out.join(format!("{stem}_{id}_{}", planner.name()));
+            write_walk_images(&base, scene, &believed, record, to, &format!("{map_name} #{id} {}", planner.name()))?;
+            written += 2;
+        }
+        match args.format {
+            Format::Table => writeln!(
+                out,
+                "{:>5} {:<13} {:>7} {:>6} {:>11.3} {:>7} {:>14} {:>12}",
+                id,
+                planner.name(),
+                o.reached,
+                o.steps,
+                o.cost_walked,
+                o.replans,
+                o.expanded_total,
+                o.planning_us
+            )?,
+            Format::Jsonl => {
+                let row = json_row(&map_name, id, from, to, args, planner, o);
+                writeln!(out, "{}", serde_json::to_string(&row)?)?;
             }
         }
-    }
+        Ok(())
+    })?;
     if args.format == Format::Table {
         writeln!(out, "totals over {} problem(s):", problems.len())?;
         for (k, &planner) in planners.iter().enumerate() {
@@ -315,18 +332,19 @@ pub fn run(args: &Args) -> anyhow::Result<std::process::ExitCode> {
         if let (Some(a), Some(base)) = (find(Replanner::AstarReplan), find(Replanner::DStarLite)) {
             writeln!(
                 out,
-                "expanded_total astar-replan / dstar-lite = {:.2} (issue target: >= 5)",
+                "expanded_total astar-replan / dstar-lite = {:.2} (independent walks)",
                 a.expanded as f64 / base.expanded.max(1) as f64
             )?;
         }
         for p in [Replanner::DStarLite, Replanner::DStar, Replanner::LpaStar] {
             if let Some(t) = find(p) {
+                let target = if p == Replanner::DStarLite { " (issue 5 target: >= 5)" } else { "" };
                 writeln!(
                     out,
-                    "same walks: A* from scratch at {}'s replan points / {} = {:.2}",
+                    "same walks: A* from scratch at {}'s replan points / {} = {:.2}{target}",
                     p.name(),
                     p.name(),
-                    t.baseline as f64 / t.expanded.max(1) as f64
+                    t.same_walk_ratio()
                 )?;
             }
         }
@@ -341,6 +359,329 @@ pub fn run(args: &Args) -> anyhow::Result<std::process::ExitCode> {
     if 0 < written {
         eprintln!("wrote {written} picture(s) under {}", args.out.display());
     }
+    if 0 < failures {
+        eprintln!("{failures} run(s) did not reach a goal that the true map connects to the start");
+        return Ok(std::process::ExitCode::from(1));
+    }
+    Ok(std::process::ExitCode::SUCCESS)
+}
+
+/// One problem's outcome for one planner: `(id, from, to, planner, outcome)`.
+type Row<'a> = (usize, Cell2, Cell2, Replanner, &'a SimulationOutcome);
+
+/// Simulates every problem with every planner; calls `on_row` after each walk. Returns the
+/// per-planner totals (in `planners` order) and the number of walks that did not reach a
+/// goal the true map connects to the start.
+fn run_problems(
+    truth: &Grid2,
+    believed: &Grid2,
+    problems: &[(usize, Cell2, Cell2)],
+    planners: &[Replanner],
+    config: &SimulationConfig,
+    state: &mut SearchState,
+    mut on_row: impl FnMut(Row<'_>) -> anyhow::Result<()>,
+) -> anyhow::Result<(Vec<Totals>, usize)> {
+    let mut totals = vec![Totals::default(); planners.len()];
+    let mut failures = 0usize;
+    for &(id, from, to) in problems {
+        let reachable = connected(truth, from, to, state).with_context(|| format!("problem {id}: {from} -> {to}"))?;
+        for (k, &planner) in planners.iter().enumerate() {
+            let o = simulate(truth, believed, from, to, planner, config)
+                .with_context(|| format!("problem {id}: {from} -> {to}"))?;
+            if reachable && !o.reached {
+                failures += 1;
+            }
+            add(&mut totals[k], &o);
+            on_row((id, from, to, planner, &o))?;
+        }
+    }
+    Ok((totals, failures))
+}
+
+fn json_row<'a>(
+    map: &'a str,
+    id: usize,
+    from: Cell2,
+    to: Cell2,
+    args: &Args,
+    planner: Replanner,
+    o: &SimulationOutcome,
+) -> JsonRow<'a> {
+    JsonRow {
+        map,
+        id,
+        from: [from.x, from.y],
+        to: [to.x, to.y],
+        unknown: args.unknown,
+        sensor_radius: args.sensor_radius,
+        seed: args.seed,
+        algorithm: planner.name(),
+        reached: o.reached,
+        steps: o.steps,
+        cost_walked: o.cost_walked,
+        replans: o.replans,
+        expanded_total: o.expanded_total,
+        planning_us: o.planning_us,
+        astar_same_walk_expanded: o.baseline_expanded,
+    }
+}
+
+/// The Moving AI `NAME.map` files under `dir` (recursive) that have a `NAME.map.scen` next to
+/// them, sorted by path.
+pub(crate) fn map_scen_pairs(dir: &Path) -> anyhow::Result<Vec<(PathBuf, PathBuf)>> {
+    let mut pairs = Vec::new();
+    let mut stack = vec![dir.to_path_buf()];
+    while let Some(d) = stack.pop() {
+        for entry in std::fs::read_dir(&d).with_context(|| format!("reading {}", d.display()))? {
+            let path = entry.with_context(|| format!("reading {}", d.display()))?.path();
+            if path.is_dir() {
+                stack.push(path);
+            } else if path.extension().is_some_and(|e| e == "map") {
+                let scen = with_suffix(&path, "scen");
+                if scen.is_file() {
+                    pairs.push((path, scen));
+                }
+            }
+        }
+    }
+    pairs.sort();
+    Ok(pairs)
+}
+
+/// One map's sums in multi-map mode.
+#[derive(Debug, Clone, PartialEq)]
+pub(crate) struct MapSummary {
+    /// The map's path relative to its `--maps` folder.
+    pub(crate) name: String,
+    /// Index of the `--maps` folder it was found under.
+    pub(crate) group: usize,
+    /// Scenario rows run.
+    pub(crate) problems: usize,
+    /// Per planner, in command-line order.
+    pub(crate) totals: Vec<Totals>,
+    /// Walks that did not reach a reachable goal.
+    pub(crate) failures: usize,
+}
+
+/// Runs every map/scenario pair under `dirs` and returns one summary per map; `progress` is
+/// called after each map with its index, the number of maps and the summary.
+pub(crate) fn survey(
+    dirs: &[PathBuf],
+    args: &Args,
+    planners: &[Replanner],
+    mut progress: impl FnMut(usize, usize, &MapSummary, std::time::Duration) -> anyhow::Result<()>,
+) -> anyhow::Result<Vec<MapSummary>> {
+    let mut jobs = Vec::new();
+    for (group, dir) in dirs.iter().enumerate() {
+        let pairs = map_scen_pairs(dir)?;
+        if pairs.is_empty() {
+            bail!("--maps {}: no NAME.map with a NAME.map.scen under it", dir.display());
+        }
+        jobs.extend(pairs.into_iter().map(|(m, s)| (group, dir, m, s)));
+    }
+    let config = SimulationConfig {
+        sensor_radius: args.sensor_radius,
+        policy: policy_of(args.replan_on),
+        same_walk_baseline: true,
+        ..SimulationConfig::default()
+    };
+    let mut state = SearchState::new();
+    let mut out = Vec::with_capacity(jobs.len());
+    for (i, (group, dir, map, scen)) in jobs.iter().enumerate() {
+        let clock = std::time::Instant::now();
+        let truth = movingai::read_map(map)?;
+        let problems: Vec<(usize, Cell2, Cell2)> = movingai::read_scen(scen)?
+            .iter()
+            .enumerate()
+            .step_by(args.every.max(1))
+            .map(|(k, r)| (k, r.start, r.goal))
+            .collect();
+        let mut rng = ChaCha8Rng::seed_from_u64(args.seed);
+        let believed = hide_obstacles(&truth, args.unknown, &mut || rng.next_u64())?;
+        let name = map.strip_prefix(dir).unwrap_or(map).to_string_lossy().into_owned();
+        let (totals, failures) = run_problems(&truth, &believed, &problems, planners, &config, &mut state, |_| Ok(()))
+            .with_context(|| format!("map {}", map.display()))?;
+        let summary = MapSummary { name, group: *group, problems: problems.len(), totals, failures };
+        progress(i, jobs.len(), &summary, clock.elapsed())?;
+        out.push(summary);
+    }
+    Ok(out)
+}
+
+#[derive(serde::Serialize)]
+struct JsonSummary<'a> {
+    /// `map`, `folder` or `grand_total`.
+    summary: &'static str,
+    name: &'a str,
+    maps: usize,
+    problems: usize,
+    unknown: f64,
+    sensor_radius: f64,
+    seed: u64,
+    every: usize,
+    algorithm: &'static str,
+    reached: usize,
+    runs: usize,
+    steps: usize,
+    replans: usize,
+    expanded_total: usize,
+    planning_us: u64,
+    astar_same_walk_expanded: usize,
+    same_walk_ratio: f64,
+    /// astar-replan's own walks' expansions / this planner's (when astar-replan ran).
+    independent_ratio: Option<f64>,
+}
+
+/// Sums of several maps: per planner, and the number of problems.
+fn sum_maps<'a>(maps: impl Iterator<Item = &'a MapSummary>, n_planners: usize) -> (usize, usize, Vec<Totals>) {
+    let mut totals = vec![Totals::default(); n_planners];
+    let (mut n, mut problems) = (0, 0);
+    for m in maps {
+        n += 1;
+        problems += m.problems;
+        for (t, mt) in totals.iter_mut().zip(&m.totals) {
+            t.merge(mt);
+        }
+    }
+    (n, problems, totals)
+}
+
+/// Multi-map mode (`--maps`).
+fn run_many(args: &Args, planners: &[Replanner]) -> anyhow::Result<std::process::ExitCode> {
+    let mut out = std::io::stdout().lock();
+    let astar = planners.iter().position(|&p| p == Replanner::AstarReplan);
+    let lite = planners.iter().position(|&p| p == Replanner::DStarLite);
+    let independent =
+        |totals: &[Totals], k: usize| astar.map(|a| totals[a].expanded as f64 / totals[k].expanded.max(1) as f64);
+    let print = |out: &mut std::io::StdoutLock<'_>,
+                 kind: &'static str,
+                 name: &str,
+                 maps: usize,
+                 problems: usize,
+                 totals: &[Totals]|
+     -> anyhow::Result<()> {
+        for (k, &p) in planners.iter().enumerate() {
+            let t = &totals[k];
+            match args.format {
+                Format::Table => {
+                    let same = if p == Replanner::AstarReplan {
+                        "-".to_string()
+                    } else {
+                        format!("{:.2}", t.same_walk_ratio())
+                    };
+                    let ind = match independent(totals, k) {
+                        Some(r) if p != Replanner::AstarReplan => format!("{r:.2}"),
+                        _ => "-".to_string(),
+                    };
+                    writeln!(
+                        out,
+                        "{:<28} {:>5} {:<13} {:>5}/{:<5} {:>7} {:>13} {:>13} {:>9} {:>9} {:>11}",
+                        name,
+                        problems,
+                        p.name(),
+                        t.reached,
+                        t.runs,
+                        t.replans,
+                        t.expanded,
+                        t.baseline,
+                        same,
+                        ind,
+                        t.planning_us / 1000
+                    )?;
+                }
+                Format::Jsonl => {
+                    let row = JsonSummary {
+                        summary: kind,
+                        name,
+                        maps,
+                        problems,
+                        unknown: args.unknown,
+                        sensor_radius: args.sensor_radius,
+                        seed: args.seed,
+                        every: args.every.max(1),
+                        algorithm: p.name(),
+                        reached: t.reached,
+                        runs: t.runs,
+                        steps: t.steps,
+                        replans: t.replans,
+                        expanded_total: t.expanded,
+                        planning_us: t.planning_us,
+                        astar_same_walk_expanded: t.baseline,
+                        same_walk_ratio: t.same_walk_ratio(),
+                        independent_ratio: if p == Replanner::AstarReplan { None } else { independent(totals, k) },
+                    };
+                    writeln!(out, "{}", serde_json::to_string(&row)?)?;
+                }
+            }
+        }
+        Ok(())
+    };
+    if args.format == Format::Table {
+        writeln!(
+            out,
+            "replan over Moving AI maps: {}% of obstacles unknown (seed {}), sensor radius {}, replan on {:?}, \
+             scenario rows 0, {k}, {}, ...",
+            args.unknown * 100.0,
+            args.seed,
+            args.sensor_radius,
+            args.replan_on,
+            2 * args.every.max(1),
+            k = args.every.max(1)
+        )?;
+        writeln!(
+            out,
+            "same_walk = expanded by A* from scratch at this planner's plan points of the same walks / this planner; \
+             independent = astar-replan's own walks / this planner"
+        )?;
+        writeln!(
+            out,
+            "{:<28} {:>5} {:<13} {:>11} {:>7} {:>13} {:>13} {:>9} {:>9} {:>11}",
+            "map",
+            "probs",
+            "algorithm",
+            "reached",
+            "replans",
+            "expanded",
+            "astar_same",
+            "same_walk",
+            "indep",
+            "planning_ms"
+        )?;
+    }
+    let summaries = survey(&args.maps, args, planners, |i, n, m, time| {
+        eprintln!("[{}/{n}] {}: {} problem(s) in {:.1} s", i + 1, m.name, m.problems, time.as_secs_f64());
+        print(&mut std::io::stdout().lock(), "map", &m.name, 1, m.problems, &m.totals)
+    })?;
+    if 1 < args.maps.len() {
+        for (g, dir) in args.maps.iter().enumerate() {
+            let (n, problems, totals) = sum_maps(summaries.iter().filter(|m| m.group == g), planners.len());
+            let name = dir.display().to_string();
+            if args.format == Format::Table {
+                writeln!(out, "-- {name}: {n} map(s)")?;
+            }
+            print(&mut out, "folder", &name, n, problems, &totals)?;
+        }
+    }
+    let (n, problems, totals) = sum_maps(summaries.iter(), planners.len());
+    if args.format == Format::Table {
+        writeln!(out, "== GRAND TOTAL over {n} map(s), {problems} problem(s)")?;
+    }
+    print(&mut out, "grand_total", "GRAND TOTAL", n, problems, &totals)?;
+    if args.format == Format::Table
+        && let Some(k) = lite
+    {
+        let t = &totals[k];
+        writeln!(
+            out,
+            "GRAND TOTAL same walks: A* from scratch / dstar-lite = {} / {} = {:.2} (issue 5 target: >= 5){}",
+            t.baseline,
+            t.expanded,
+            t.same_walk_ratio(),
+            independent(&totals, k)
+                .map_or_else(String::new, |r| format!("; independent walks astar-replan / dstar-lite = {r:.2}"))
+        )?;
+    }
+    let failures: usize = summaries.iter().map(|m| m.failures).sum();
     if 0 < failures {
         eprintln!("{failures} run(s) did not reach a goal that the true map connects to the start");
         return Ok(std::process::ExitCode::from(1));
@@ -524,7 +865,8 @@ mod tests {
 
     fn args(map: PathBuf, out: PathBuf) -> Args {
         Args {
-            map,
+            map: Some(map),
+            maps: vec![],
             from: Some(Cell2::new(2, 5)),
             to: Some(Cell2::new(17, 5)),
             scen: None,
@@ -661,6 +1003,94 @@ mod tests {
         );
         assert!(err.to_string().contains("tall.map"));
         assert!(!dir.join("out").exists());
+    }
+
+    #[test]
+    fn multi_map_mode_sums_the_walks_of_every_map_scenario_pair_under_the_folders() {
+        let dir = temp_dir("many");
+        std::fs::create_dir_all(dir.join("a/deeper")).unwrap();
+        std::fs::create_dir_all(dir.join("b")).unwrap();
+        let room = Grid2::from_ascii(ROOM).unwrap();
+        let open = Grid2::new(12, 8).unwrap();
+        movingai::write_map_file(&room, &dir.join("a/deeper/room.map")).unwrap();
+        movingai::write_map_file(&open, &dir.join("b/open.map")).unwrap();
+        // A map without a scenario is not a pair.
+        movingai::write_map_file(&open, &dir.join("b/lonely.map")).unwrap();
+        let scen = |name: &str, w: u32, h: u32, rows: &[(u32, u32, u32, u32)]| {
+            let mut text = String::from("version 1\n");
+            for &(sx, sy, gx, gy) in rows {
+                text.push_str(&format!("0\t{name}\t{w}\t{h}\t{sx}\t{sy}\t{gx}\t{gy}\t1\n"));
+            }
+            text
+        };
+        let room_rows = [(2, 5, 17, 5), (0, 0, 19, 0), (1, 8, 18, 1)];
+        let open_rows = [(0, 0, 11, 7), (3, 3, 4, 4)];
+        std::fs::write(dir.join("a/deeper/room.map.scen"), scen("room.map", 20, 10, &room_rows)).unwrap();
+        std::fs::write(dir.join("b/open.map.scen"), scen("open.map", 12, 8, &open_rows)).unwrap();
+        let pairs = map_scen_pairs(&dir).unwrap();
+        assert_eq!(
+            pairs.iter().map(|p| p.0.clone()).collect::<Vec<_>>(),
+            [dir.join("a/deeper/room.map"), dir.join("b/open.map")]
+        );
+
+        let mut a = args(dir.join("unused.map"), dir.join("out"));
+        a.map = None;
+        a.maps = vec![dir.join("a"), dir.join("b")];
+        a.every = 2;
+        a.unknown = 0.5;
+        a.algorithms = vec!["dstar-lite".into(), "astar-replan".into()];
+        let planners = planners_of(&a.algorithms).unwrap();
+        let mut seen = Vec::new();
+        let summaries = survey(&a.maps, &a, &planners, |i, n, m, _| {
+            seen.push((i, n, m.name.clone()));
+            Ok(())
+        })
+        .unwrap();
+        assert_eq!(seen, [(0, 2, "deeper/room.map".to_string()), (1, 2, "open.map".to_string())]);
+
+        // Oracle: the walks run one by one, rows 0, 2, ... of each file, the believed map built
+        // from the same seed.
+        let config =
+            SimulationConfig { sensor_radius: a.sensor_radius, same_walk_baseline: true, ..Default::default() };
+        for (summary, (grid, rows)) in summaries.iter().zip([(&room, &room_rows[..]), (&open, &open_rows[..])]) {
+            let mut rng = ChaCha8Rng::seed_from_u64(a.seed);
+            let believed = hide_obstacles(grid, a.unknown, &mut || rng.next_u64()).unwrap();
+            let picked: Vec<_> = rows.iter().step_by(2).collect();
+            assert_eq!(summary.problems, picked.len());
+            assert_eq!(summary.failures, 0);
+            for (k, &planner) in planners.iter().enumerate() {
+                let mut want = Totals::default();
+                for &&(sx, sy, gx, gy) in &picked {
+                    let o =
+                        simulate(grid, &believed, Cell2::new(sx, sy), Cell2::new(gx, gy), planner, &config).unwrap();
+                    add(&mut want, &o);
+                }
+                let got = summary.totals[k];
+                assert_eq!(
+                    (got.runs, got.reached, got.steps, got.replans),
+                    (want.runs, want.reached, want.steps, want.replans)
+                );
+                assert_eq!(
+                    (got.expanded, got.baseline),
+                    (want.expanded, want.baseline),
+                    "{} {}",
+                    summary.name,
+                    planner.name()
+                );
+            }
+        }
+        let (n, problems, total) = sum_maps(summaries.iter(), planners.len());
+        assert_eq!((n, problems), (2, 3));
+        assert_eq!(total[0].expanded, summaries[0].totals[0].expanded + summaries[1].totals[0].expanded);
+        assert_eq!(total[1].baseline, summaries[0].totals[1].baseline + summaries[1].totals[1].baseline);
+
+        // The command runs and a folder without pairs is a typed error naming it.
+        a.format = Format::Table;
+        assert_eq!(run(&a).unwrap(), std::process::ExitCode::SUCCESS);
+        a.maps = vec![dir.join("out-of-pairs")];
+        std::fs::create_dir_all(&a.maps[0]).unwrap();
+        let err = run(&a).unwrap_err();
+        assert!(err.to_string().contains("out-of-pairs"), "{err}");
     }
 
     #[test]
