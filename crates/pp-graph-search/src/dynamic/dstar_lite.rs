@@ -67,6 +67,8 @@ pub struct DStarLite<G: DynamicGraph> {
     totals: IncrementalTotals,
     scratch: Vec<(usize, f64)>,
     generated: usize,
+    /// Whether the first search (the backward A*, see [`DStarLite::compute_path`]) has run.
+    searched: bool,
 }
 
 impl<G: DynamicGraph> DStarLite<G> {
@@ -92,6 +94,7 @@ impl<G: DynamicGraph> DStarLite<G> {
             totals: IncrementalTotals::default(),
             scratch: Vec::new(),
             generated: 0,
+            searched: false,
         };
         p.rhs[goal] = 0.0;
         let k = p.key(goal);
@@ -172,12 +175,22 @@ impl<G: DynamicGraph> DStarLite<G> {
 
     /// Repairs the search and returns a cheapest path from the start to the goal (`None`
     /// when there is none), with the stats of this call.
+    ///
+    /// The first call runs a backward A* from the goal instead of D* Lite's loop (see
+    /// [`DStarLite::first_search`]); later calls repair with the paper's loop.
     pub fn compute_path(&mut self) -> (Option<Path>, SearchStats) {
         self.sync_start();
         self.queue.reset_max();
         let mut stats = SearchStats::default();
         self.generated = 0;
-        while let Some((u, k_old)) = self.queue.top() {
+        // The first search ends with the start expanded and nothing underconsistent: the
+        // path can be read off at once (the loop below would expand the k1 ties).
+        let first = !self.searched;
+        if first {
+            self.searched = true;
+            self.first_search(&mut stats);
+        }
+        while let Some((u, k_old)) = self.queue.top().filter(|_| !first) {
             let k_start = self.key(self.start);
             // The paper stops at an overconsistent start (rhs < g); we also expand it, as
             // LPA* does with its goal: with floating-point keys a node whose k1 ties with
@@ -241,6 +254,80 @@ impl<G: DynamicGraph> DStarLite<G> {
         (path, stats)
     }
 
+    /// The first search: a backward A* from the goal to the start on D* Lite's own `g` and
+    /// `rhs`, leaving a state from which D* Lite's loop repairs as usual.
+    ///
+    /// ```text
+    /// before: g = ∞ everywhere, rhs(goal) = 0 (nothing else can have changed: with every
+    ///   g infinite, update_cells leaves every rhs as it was)
+    /// A*: open = nodes with rhs < g, ordered by f = rhs + h(start, ·) rounded down to
+    ///   2⁻⁴⁰ relative, then LARGER rhs first (toward the start), then node index;
+    ///   pop u: g(u) = rhs(u); for every predecessor s ≠ goal: rhs(s) = min(rhs(s), c(s, u) + g(u))
+    ///   and push s when it got lower; stop after the start is expanded (or open is empty)
+    /// invariants kept at every step, so D* Lite's loop may take over (its correctness
+    ///   needs nothing else of the g-values, as after any edge change):
+    ///   rhs(s) = min over successors s' of c(s, s') + g(s')   (g only decreases, and every
+    ///     decrease of g(u) is pushed to all of u's predecessors)
+    ///   the inconsistent nodes (rhs < g) are exactly the live entries of open
+    /// hand-over: every live open node goes into D* Lite's queue with its standard key
+    /// ```
+    ///
+    /// The paper's loop breaks `k1` ties toward smaller `g` (away from the start) and, as we
+    /// run it, expands every node whose `k1` ties with the start's: in open octile areas the
+    /// whole parallelogram between start and goal. A* with ties toward larger `g` expands
+    /// about one optimal path's band. The start is popped with its optimal cost (consistent
+    /// heuristic; the rounding of `f` can only make a tie of values within 2⁻⁴⁰ relative),
+    /// and the path read off `g` along successors is a cheapest one.
+    fn first_search(&mut self, stats: &mut SearchStats) {
+        use std::cmp::Reverse;
+        use std::collections::BinaryHeap;
+        let pack = |f: f64, g: f64, node: usize| -> u128 {
+            let fb = u128::from((f + 0.0).to_bits() >> 12);
+            let gb = u128::from(!((g + 0.0).to_bits() >> 20) & ((1u64 << 44) - 1));
+            fb << 76 | gb << 32 | node as u128
+        };
+        let mut open: BinaryHeap<Reverse<u128>> = BinaryHeap::new();
+        self.queue.remove(self.goal);
+        open.push(Reverse(pack(self.graph.estimate(self.start, self.goal), 0.0, self.goal)));
+        let mut preds = std::mem::take(&mut self.scratch);
+        let mut max_open = 1;
+        while let Some(Reverse(k)) = open.pop() {
+            let u = (k & u128::from(u32::MAX)) as usize;
+            // Stale: the node was expanded since (with its current, least value).
+            if self.rhs[u] == self.g[u] {
+                continue;
+            }
+            stats.expanded += 1;
+            self.g[u] = self.rhs[u];
+            let gu = self.g[u];
+            preds.clear();
+            self.graph.for_each_predecessor(u, |s, c| preds.push((s, c)));
+            for &(s, c) in &preds {
+                let v = c + gu;
+                if v < self.rhs[s] && s != self.goal {
+                    if !self.rhs[s].is_finite() {
+                        self.generated += 1;
+                    }
+                    self.rhs[s] = v;
+                    open.push(Reverse(pack(v + self.graph.estimate(self.start, s), v, s)));
+                }
+            }
+            max_open = max_open.max(open.len());
+            if u == self.start {
+                break;
+            }
+        }
+        self.scratch = preds;
+        for Reverse(k) in open.into_vec() {
+            let s = (k & u128::from(u32::MAX)) as usize;
+            if self.g[s] != self.rhs[s] {
+                let key = self.key(s);
+                self.queue.upsert(s, key);
+            }
+        }
+        stats.max_open = max_open;
+    }
+
     /// Applies the km correction once the robot has moved since the last key computation.
     fn sync_start(&mut self) {
         if self.start != self.last {
@@ -284,9 +371,104 @@ impl<G: DynamicGraph> DStarLite<G> {
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::Octile;
     use crate::dynamic::DynamicGrid2;
+    use crate::{GridGraph2, NoTrace, Octile, SearchState, dijkstra};
     use pp_grid::{Cell2, Grid2, Movement2};
+    use proptest::prelude::*;
+
+    impl<G: DynamicGraph> DStarLite<G> {
+        /// Panics unless the state is one D* Lite's loop may start from: `rhs` is the
+        /// one-step lookahead of `g`, the queue holds exactly the inconsistent nodes, and every
+        /// queued key's first component is a lower bound of the node's current one.
+        fn check_invariants(&self) {
+            for s in 0..self.graph.n_nodes() {
+                let want = if s == self.goal { 0.0 } else { self.best_successor(s).1 };
+                assert_eq!(self.rhs[s], want, "rhs of node {s}");
+                let inconsistent = self.g[s] != self.rhs[s];
+                assert_eq!(self.queue.contains(s), inconsistent, "queue membership of node {s}");
+                if inconsistent {
+                    let (queued, now) = (self.queue.key_of(s), self.key(s));
+                    // A lower bound up to rounding (km and h summed in another order).
+                    let slack = super::super::KEY_TOLERANCE * now[0].abs().max(1.0);
+                    assert!(queued[0] <= now[0] + slack, "node {s}: queued key {queued:?} above its key {now:?}");
+                }
+            }
+        }
+    }
+
+    fn cases() -> u32 {
+        std::env::var("PROPTEST_CASES").ok().and_then(|v| v.parse().ok()).unwrap_or(64)
+    }
+
+    fn oracle(grid: &Grid2, movement: Movement2, start: Cell2, goal: Cell2) -> Option<f64> {
+        let g = GridGraph2::new(grid, movement);
+        dijkstra(&g, grid.index(start), &grid.index(goal), &mut SearchState::new(), &mut NoTrace).0.map(|p| p.cost)
+    }
+
+    proptest! {
+        #![proptest_config(ProptestConfig::with_cases(cases()))]
+
+        /// The first search (a backward A*) leaves a state D* Lite's loop can repair from:
+        /// checked right after it and after every later batch of changes and robot moves,
+        /// with the path cost against Dijkstra each time. Open maps with few obstacles give
+        /// many k1 ties, the case the first search treats differently from the loop.
+        #[test]
+        fn first_search_hands_over_a_repairable_state(
+            w in 2u32..12,
+            h in 2u32..12,
+            m in 0usize..3,
+            cells in proptest::collection::vec(0u8..20, 144),
+            ends in (0usize..144, 0usize..144),
+            batches in proptest::collection::vec(
+                (proptest::collection::vec((0usize..144, 0u8..4), 1..5), any::<bool>()), 0..6),
+        ) {
+            let movement = [Movement2::FOUR, Movement2::EIGHT, Movement2::EIGHT_CUTTING][m];
+            let n = (w * h) as usize;
+            let mut grid = Grid2::new(w, h).unwrap();
+            for (i, &v) in cells.iter().enumerate().take(n) {
+                match v {
+                    0..=2 => grid.set_blocked(grid.cell(i), true),
+                    3 => grid.set_cost(grid.cell(i), 3).unwrap(),
+                    _ => {}
+                }
+            }
+            let (mut start, goal) = (grid.cell(ends.0 % n), grid.cell(ends.1 % n));
+            grid.set_blocked(start, false);
+            grid.set_blocked(goal, false);
+            let graph = DynamicGrid2::new(grid, movement, Octile).unwrap();
+            let mut p = DStarLite::new(graph, start, goal).unwrap();
+            let (path, _) = p.compute_path();
+            p.check_invariants();
+            prop_assert_eq!(p.g[p.start], p.rhs[p.start]);
+            let want = oracle(p.graph().grid(), movement, start, goal);
+            prop_assert_eq!(path.is_some(), want.is_some());
+            if let (Some(a), Some(b)) = (&path, want) {
+                prop_assert!((a.cost - b).abs() < 1e-9, "first search: {} vs {}", a.cost, b);
+            }
+            for (round, (batch, step)) in batches.iter().enumerate() {
+                if *step && let Some(path) = p.compute_path().0 && 1 < path.nodes.len() {
+                    start = p.graph().cell(path.nodes[1]);
+                    p.set_start(start).unwrap();
+                }
+                let changes: Vec<_> = batch
+                    .iter()
+                    .map(|&(i, k)| {
+                        let ch = [CellChange::Block, CellChange::Free, CellChange::Cost(1), CellChange::Cost(4)][usize::from(k)];
+                        (p.graph().grid().cell(i % n), ch)
+                    })
+                    .filter(|&(c, _)| c != start && c != goal)
+                    .collect();
+                p.update_cells(&changes).unwrap();
+                let (path, _) = p.compute_path();
+                p.check_invariants();
+                let want = oracle(p.graph().grid(), movement, start, goal);
+                prop_assert_eq!(path.is_some(), want.is_some(), "round {}", round);
+                if let (Some(a), Some(b)) = (&path, want) {
+                    prop_assert!((a.cost - b).abs() < 1e-9, "round {}: {} vs {}", round, a.cost, b);
+                }
+            }
+        }
+    }
 
     #[test]
     fn blocked_start_is_an_error() {
