@@ -63,7 +63,10 @@ pub struct DStarLite<G: DynamicGraph> {
     km: f64,
     g: Vec<f64>,
     rhs: Vec<f64>,
-    queue: KeyQueue,
+    /// The overconsistent nodes (rhs < g), keyed by [`DStarLite::over_key`].
+    over: KeyQueue,
+    /// The underconsistent nodes (g < rhs), keyed by [`DStarLite::key`].
+    under: KeyQueue,
     totals: IncrementalTotals,
     scratch: Vec<(usize, f64)>,
     generated: usize,
@@ -90,15 +93,15 @@ impl<G: DynamicGraph> DStarLite<G> {
             km: 0.0,
             g: vec![f64::INFINITY; n],
             rhs: vec![f64::INFINITY; n],
-            queue: KeyQueue::new(n),
+            over: KeyQueue::new(n),
+            under: KeyQueue::new(n),
             totals: IncrementalTotals::default(),
             scratch: Vec::new(),
             generated: 0,
             searched: false,
         };
         p.rhs[goal] = 0.0;
-        let k = p.key(goal);
-        p.queue.upsert(goal, k);
+        p.update_vertex(goal);
         Ok(p)
     }
 
@@ -176,36 +179,95 @@ impl<G: DynamicGraph> DStarLite<G> {
     /// Repairs the search and returns a cheapest path from the start to the goal (`None`
     /// when there is none), with the stats of this call.
     ///
-    /// The first call runs a backward A* from the goal instead of D* Lite's loop (see
-    /// [`DStarLite::first_search`]); later calls repair with the paper's loop.
+    /// The first call runs a backward A* from the goal (see [`DStarLite::first_search`]);
+    /// later calls repair with the paper's loop, the inconsistent nodes split into two
+    /// queues so that the loop can stop at `k1` ties with the start:
+    ///
+    /// ```text
+    /// under = nodes with g < rhs, by [k1, k2] (the paper's key)
+    /// over  = nodes with rhs < g, by [k1 rounded down to 2⁻⁴⁰ relative, −k2] (ties toward
+    ///         the start, as A*)
+    /// expand the least of the two tops (on equal rounded k1 the underconsistent one)
+    /// while  g(start) ≠ rhs(start)
+    ///    or  the least underconsistent k1 ≤ k1(start)            (with KEY_TOLERANCE)
+    ///    or  the least overconsistent rounded k1 < k1(start) rounded
+    /// ```
+    ///
+    /// Why the path read off `g` is then a cheapest one (all costs > 0, h consistent):
+    /// ```text
+    /// call s stale when g(s) < g*(s). A stale s of least g is underconsistent: were it
+    ///   consistent or overconsistent, its best successor t would satisfy
+    ///   g(t) = rhs(s) − c(s, t) < g*(s) − c(s, t) ≤ g*(t), stale with a smaller g.
+    ///   Following best successors from any stale s reaches an underconsistent w with
+    ///   k1(w) ≤ g(s) + h(start, s) + km (consistency of h along the way).
+    /// the start and each node y of the read-off path have g(y) ≤ g*(y) (by induction) and
+    ///   k1 ≤ k1(start), so were any stale, some underconsistent w would have
+    ///   k1(w) ≤ k1(start): excluded by the second test. So g = g* along the path.
+    /// g(start) > g*(start) would leave, on a cheapest path, the node p nearest the goal
+    ///   with a wrong g inconsistent (or stale) with k1(p) ≤ g*(start) + km < k1(start):
+    ///   excluded by the second and third tests (up to the 2⁻⁴⁰ rounding of the third).
+    /// ```
+    /// The paper's single queue instead stops only past the start's key, so it expands every
+    /// node whose `k1` ties with the start's and whose `g` is smaller: in open octile areas
+    /// the whole parallelogram between start and goal, at every repair that moved the start.
     pub fn compute_path(&mut self) -> (Option<Path>, SearchStats) {
         self.sync_start();
-        self.queue.reset_max();
+        self.over.reset_max();
+        self.under.reset_max();
         let mut stats = SearchStats::default();
         self.generated = 0;
         // The first search ends with the start expanded and nothing underconsistent: the
-        // path can be read off at once (the loop below would expand the k1 ties).
-        let first = !self.searched;
-        if first {
+        // path can be read off at once.
+        if self.searched {
+            self.repair(&mut stats);
+        } else {
             self.searched = true;
             self.first_search(&mut stats);
         }
-        while let Some((u, k_old)) = self.queue.top().filter(|_| !first) {
+        stats.generated = self.generated;
+        stats.max_open = stats.max_open.max(self.over.max_len() + self.under.max_len());
+        let path = if self.rhs[self.start].is_finite() || self.start == self.goal {
+            follow(&self.graph, self.start, self.goal, |s| {
+                let (best, cost) = self.best_successor(s);
+                cost.is_finite().then_some(best)
+            })
+        } else {
+            None
+        };
+        stats.path_nodes = path.as_ref().map_or(0, Path::len);
+        self.totals.computes += 1;
+        self.totals.expanded += stats.expanded;
+        self.totals.generated += stats.generated;
+        (path, stats)
+    }
+
+    /// D* Lite's loop with the two queues (see [`DStarLite::compute_path`]).
+    fn repair(&mut self, stats: &mut SearchStats) {
+        loop {
             let k_start = self.key(self.start);
-            // The paper stops at an overconsistent start (rhs < g); we also expand it, as
-            // LPA* does with its goal: with floating-point keys a node whose k1 ties with
-            // the start's in exact arithmetic can sort an ulp behind it, and expanding the
-            // start lets the tolerant comparison reach that node.
-            if !(key_not_past(k_old, k_start) || self.g[self.start] != self.rhs[self.start]) {
+            let (top_u, top_o) = (self.under.top(), self.over.top());
+            let need_u = top_u.is_some_and(|(_, k)| key_not_past(k, k_start));
+            let need_o = top_o.is_some_and(|(_, k)| k[0] < round_key(k_start[0]));
+            if !(need_u || need_o || self.g[self.start] != self.rhs[self.start]) {
                 break;
             }
-            let k_new = self.key(u);
+            let (u, k_old, from_under) = match (top_u, top_o) {
+                (Some((u, ku)), Some((_, ko))) if round_key(ku[0]) <= ko[0] => (u, ku, true),
+                (_, Some((o, ko))) => (o, ko, false),
+                (Some((u, ku)), None) => (u, ku, true),
+                (None, None) => break,
+            };
+            let k_new = if from_under { self.key(u) } else { self.over_key(u) };
             if key_less(k_old, k_new) {
-                self.queue.upsert(u, k_new);
+                if from_under {
+                    self.under.upsert(u, k_new);
+                } else {
+                    self.over.upsert(u, k_new);
+                }
             } else if self.rhs[u] < self.g[u] {
                 stats.expanded += 1;
                 self.g[u] = self.rhs[u];
-                self.queue.remove(u);
+                self.over.remove(u);
                 let gu = self.g[u];
                 let mut preds = std::mem::take(&mut self.scratch);
                 preds.clear();
@@ -237,21 +299,6 @@ impl<G: DynamicGraph> DStarLite<G> {
                 self.update_vertex(u);
             }
         }
-        stats.generated = self.generated;
-        stats.max_open = self.queue.max_len();
-        let path = if self.rhs[self.start].is_finite() || self.start == self.goal {
-            follow(&self.graph, self.start, self.goal, |s| {
-                let (best, cost) = self.best_successor(s);
-                cost.is_finite().then_some(best)
-            })
-        } else {
-            None
-        };
-        stats.path_nodes = path.as_ref().map_or(0, Path::len);
-        self.totals.computes += 1;
-        self.totals.expanded += stats.expanded;
-        self.totals.generated += stats.generated;
-        (path, stats)
     }
 
     /// The first search: a backward A* from the goal to the start on D* Lite's own `g` and
@@ -269,7 +316,7 @@ impl<G: DynamicGraph> DStarLite<G> {
     ///   rhs(s) = min over successors s' of c(s, s') + g(s')   (g only decreases, and every
     ///     decrease of g(u) is pushed to all of u's predecessors)
     ///   the inconsistent nodes (rhs < g) are exactly the live entries of open
-    /// hand-over: every live open node goes into D* Lite's queue with its standard key
+    /// hand-over: every live open node goes into D* Lite's overconsistent queue
     /// ```
     ///
     /// The paper's loop breaks `k1` ties toward smaller `g` (away from the start) and, as we
@@ -287,7 +334,7 @@ impl<G: DynamicGraph> DStarLite<G> {
             fb << 76 | gb << 32 | node as u128
         };
         let mut open: BinaryHeap<Reverse<u128>> = BinaryHeap::new();
-        self.queue.remove(self.goal);
+        self.over.remove(self.goal);
         open.push(Reverse(pack(self.graph.estimate(self.start, self.goal), 0.0, self.goal)));
         let mut preds = std::mem::take(&mut self.scratch);
         let mut max_open = 1;
@@ -321,8 +368,8 @@ impl<G: DynamicGraph> DStarLite<G> {
         for Reverse(k) in open.into_vec() {
             let s = (k & u128::from(u32::MAX)) as usize;
             if self.g[s] != self.rhs[s] {
-                let key = self.key(s);
-                self.queue.upsert(s, key);
+                let key = self.over_key(s);
+                self.over.upsert(s, key);
             }
         }
         stats.max_open = max_open;
@@ -342,15 +389,31 @@ impl<G: DynamicGraph> DStarLite<G> {
         [m + self.graph.estimate(self.start, s) + self.km, m]
     }
 
+    /// The key of an overconsistent node: `k1` rounded down (so ties of equal sums added in
+    /// another order are exact), then larger `g` first.
+    #[inline]
+    fn over_key(&self, s: usize) -> Key {
+        let k = self.key(s);
+        [round_key(k[0]), -k[1]]
+    }
+
     #[inline]
     fn update_vertex(&mut self, u: usize) {
         if self.g[u] != self.rhs[u] {
-            let k = self.key(u);
-            if self.queue.upsert(u, k) {
-                self.generated += 1;
+            let fresh = !self.over.contains(u) && !self.under.contains(u);
+            if self.rhs[u] < self.g[u] {
+                self.under.remove(u);
+                let k = self.over_key(u);
+                self.over.upsert(u, k);
+            } else {
+                self.over.remove(u);
+                let k = self.key(u);
+                self.under.upsert(u, k);
             }
-        } else if self.queue.contains(u) {
-            self.queue.remove(u);
+            self.generated += usize::from(fresh);
+        } else {
+            self.over.remove(u);
+            self.under.remove(u);
         }
     }
 
@@ -368,6 +431,13 @@ impl<G: DynamicGraph> DStarLite<G> {
     }
 }
 
+/// A key's first component rounded down to 40 significant bits (2⁻⁴⁰ relative): a lower
+/// bound, and sums of the same costs in another order (a few ulps apart) round alike.
+#[inline]
+fn round_key(k1: f64) -> f64 {
+    f64::from_bits(((k1 + 0.0).to_bits() >> 12) << 12)
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -378,16 +448,18 @@ mod tests {
 
     impl<G: DynamicGraph> DStarLite<G> {
         /// Panics unless the state is one D* Lite's loop may start from: `rhs` is the
-        /// one-step lookahead of `g`, the queue holds exactly the inconsistent nodes, and every
+        /// one-step lookahead of `g`, the queues hold exactly the over- and underconsistent nodes, and every
         /// queued key's first component is a lower bound of the node's current one.
         fn check_invariants(&self) {
             for s in 0..self.graph.n_nodes() {
                 let want = if s == self.goal { 0.0 } else { self.best_successor(s).1 };
                 assert_eq!(self.rhs[s], want, "rhs of node {s}");
                 let inconsistent = self.g[s] != self.rhs[s];
-                assert_eq!(self.queue.contains(s), inconsistent, "queue membership of node {s}");
+                assert_eq!(self.over.contains(s), self.rhs[s] < self.g[s], "over queue membership of node {s}");
+                assert_eq!(self.under.contains(s), self.g[s] < self.rhs[s], "under queue membership of node {s}");
                 if inconsistent {
-                    let (queued, now) = (self.queue.key_of(s), self.key(s));
+                    let queued = if self.over.contains(s) { self.over.key_of(s) } else { self.under.key_of(s) };
+                    let now = if self.over.contains(s) { self.over_key(s) } else { self.key(s) };
                     // A lower bound up to rounding (km and h summed in another order).
                     let slack = super::super::KEY_TOLERANCE * now[0].abs().max(1.0);
                     assert!(queued[0] <= now[0] + slack, "node {s}: queued key {queued:?} above its key {now:?}");
