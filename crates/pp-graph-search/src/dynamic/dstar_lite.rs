@@ -22,6 +22,12 @@ use crate::{Path, SearchStats};
 /// compute_path expands while top key < key(s_start) or rhs(s_start) ≠ g(s_start)
 /// ```
 ///
+/// Two departures from the paper, both to expand fewer nodes on k1 ties (on octile grids
+/// every cell of the parallelogram between start and goal ties), both keeping its
+/// invariants and proven in [`DStarLite::compute_path`]: the first search is a backward A*
+/// with ties toward the start, and later searches keep under- and overconsistent nodes in
+/// two queues and stop at an overconsistent k1 tie with the start.
+///
 /// Source: S. Koenig and M. Likhachev, "D* Lite", AAAI 2002 (Figure 4, optimised version).
 ///
 /// Input contract: edge costs ≥ 0; the graph's [`DynamicGraph::estimate`] consistent and
@@ -29,8 +35,8 @@ use crate::{Path, SearchStats};
 ///
 /// # Complexity
 /// The first `compute_path` is an A*-like search, O((V + E) log V); later calls expand only
-/// nodes whose cost-to-goal changed (and were relevant to the start). Memory: about 40
-/// bytes per node plus the queue.
+/// nodes whose cost-to-goal changed (and were relevant to the start). Memory: about 50
+/// bytes per node plus the queues.
 ///
 /// # Errors
 /// Construction and `set_start` refuse cells outside the map or blocked; `update_cells`
@@ -309,15 +315,24 @@ impl<G: DynamicGraph> DStarLite<G> {
     ///   g infinite, update_cells leaves every rhs as it was)
     /// A*: open = nodes with rhs < g, ordered by f = rhs + h(start, ·) rounded down to
     ///   2⁻⁴⁰ relative, then LARGER rhs first (toward the start), then node index;
-    ///   pop u: g(u) = rhs(u); for every predecessor s ≠ goal: rhs(s) = min(rhs(s), c(s, u) + g(u))
-    ///   and push s when it got lower; stop after the start is expanded (or open is empty)
+    ///   pop u: g(u) = rhs(u); for every predecessor s ≠ goal not yet expanded:
+    ///   rhs(s) = min(rhs(s), c(s, u) + g(u)), pushed when it got lower;
+    ///   stop after the start is expanded (or open is empty)
     /// invariants kept at every step, so D* Lite's loop may take over (its correctness
     ///   needs nothing else of the g-values, as after any edge change):
-    ///   rhs(s) = min over successors s' of c(s, s') + g(s')   (g only decreases, and every
-    ///     decrease of g(u) is pushed to all of u's predecessors)
+    ///   rhs(s) = c(s, p) + g(p) exactly for the expanded successor p that set it, and
+    ///     = min over successors s' of c(s, s') + g(s')   (every expansion is pushed to all
+    ///     its predecessors; an expanded g never changes again)
     ///   the inconsistent nodes (rhs < g) are exactly the live entries of open
     /// hand-over: every live open node goes into D* Lite's overconsistent queue
     /// ```
+    ///
+    /// Expanded nodes are not reopened, as in A*: with a consistent heuristic their `g` is
+    /// already optimal, and a later, lower offer can only come from rounding (sums of the
+    /// same steps in another order, or the 2⁻⁴⁰ rounding of `f`). Reopening on such offers
+    /// cascades (about 15% more expansions on `sc1/AcrosstheCape`); skipping them leaves the
+    /// min in the second invariant exact up to that rounding, while the first, which the
+    /// optimised update rules test with `==`, stays exact.
     ///
     /// The paper's loop breaks `k1` ties toward smaller `g` (away from the start) and, as we
     /// run it, expands every node whose `k1` ties with the start's: in open octile areas the
@@ -351,7 +366,7 @@ impl<G: DynamicGraph> DStarLite<G> {
             self.graph.for_each_predecessor(u, |s, c| preds.push((s, c)));
             for &(s, c) in &preds {
                 let v = c + gu;
-                if v < self.rhs[s] && s != self.goal {
+                if v < self.rhs[s] && s != self.goal && self.g[s] == f64::INFINITY {
                     if !self.rhs[s].is_finite() {
                         self.generated += 1;
                     }
@@ -448,12 +463,22 @@ mod tests {
 
     impl<G: DynamicGraph> DStarLite<G> {
         /// Panics unless the state is one D* Lite's loop may start from: `rhs` is the
-        /// one-step lookahead of `g`, the queues hold exactly the over- and underconsistent nodes, and every
+        /// cost through one successor exactly and the one-step lookahead of `g` up to
+        /// rounding, the queues hold exactly the over- and underconsistent nodes, and every
         /// queued key's first component is a lower bound of the node's current one.
         fn check_invariants(&self) {
             for s in 0..self.graph.n_nodes() {
-                let want = if s == self.goal { 0.0 } else { self.best_successor(s).1 };
-                assert_eq!(self.rhs[s], want, "rhs of node {s}");
+                if s == self.goal {
+                    assert_eq!(self.rhs[s], 0.0, "rhs of the goal");
+                } else {
+                    let min = self.best_successor(s).1;
+                    let mut supported = !self.rhs[s].is_finite();
+                    self.graph.for_each_successor(s, |t, c| supported |= c + self.g[t] == self.rhs[s]);
+                    assert!(supported, "rhs of node {s} is no successor's cost");
+                    assert!(min <= self.rhs[s], "rhs of node {s} below its lookahead");
+                    let slack = super::super::KEY_TOLERANCE * min.abs().max(1.0);
+                    assert!(self.rhs[s] <= min + slack, "rhs of node {s}: {} but lookahead {min}", self.rhs[s]);
+                }
                 let inconsistent = self.g[s] != self.rhs[s];
                 assert_eq!(self.over.contains(s), self.rhs[s] < self.g[s], "over queue membership of node {s}");
                 assert_eq!(self.under.contains(s), self.g[s] < self.rhs[s], "under queue membership of node {s}");
