@@ -351,35 +351,33 @@ impl<G: DynamicGraph> DStarLite<G> {
         let mut open: BinaryHeap<Reverse<u128>> = BinaryHeap::new();
         self.over.remove(self.goal);
         open.push(Reverse(pack(self.graph.estimate(self.start, self.goal), 0.0, self.goal)));
-        let mut preds = std::mem::take(&mut self.scratch);
-        let mut max_open = 1;
+        let (graph, g, rhs) = (&self.graph, &mut self.g, &mut self.rhs);
+        let start = self.start;
+        let (mut max_open, mut generated) = (1, 0);
         while let Some(Reverse(k)) = open.pop() {
             let u = (k & u128::from(u32::MAX)) as usize;
             // Stale: the node was expanded since (with its current, least value).
-            if self.rhs[u] == self.g[u] {
+            if rhs[u] == g[u] {
                 continue;
             }
             stats.expanded += 1;
-            self.g[u] = self.rhs[u];
-            let gu = self.g[u];
-            preds.clear();
-            self.graph.for_each_predecessor(u, |s, c| preds.push((s, c)));
-            for &(s, c) in &preds {
+            let gu = rhs[u];
+            g[u] = gu;
+            graph.for_each_predecessor(u, |s, c| {
                 let v = c + gu;
-                if v < self.rhs[s] && s != self.goal && self.g[s] == f64::INFINITY {
-                    if !self.rhs[s].is_finite() {
-                        self.generated += 1;
-                    }
-                    self.rhs[s] = v;
-                    open.push(Reverse(pack(v + self.graph.estimate(self.start, s), v, s)));
+                // Not yet expanded (the goal is expanded first) and improved.
+                if g[s] == f64::INFINITY && v < rhs[s] {
+                    generated += usize::from(rhs[s] == f64::INFINITY);
+                    rhs[s] = v;
+                    open.push(Reverse(pack(v + graph.estimate(start, s), v, s)));
                 }
-            }
+            });
             max_open = max_open.max(open.len());
-            if u == self.start {
+            if u == start {
                 break;
             }
         }
-        self.scratch = preds;
+        self.generated += generated;
         for Reverse(k) in open.into_vec() {
             let s = (k & u128::from(u32::MAX)) as usize;
             if self.g[s] != self.rhs[s] {

@@ -680,7 +680,8 @@ impl KeyQueue {
     pub(crate) fn new(n_nodes: usize) -> Self {
         KeyQueue {
             heap: BinaryHeap::new(),
-            key: vec![[f64::INFINITY; 2]; n_nodes],
+            // Meaningful only while queued; zeros let the allocator hand out untouched pages.
+            key: vec![[0.0; 2]; n_nodes],
             queued: vec![false; n_nodes],
             len: 0,
             max_len: 0,
