@@ -548,6 +548,12 @@ fn sum_maps<'a>(maps: impl Iterator<Item = &'a MapSummary>, n_planners: usize) -
 
 /// Multi-map mode (`--maps`).
 fn run_many(args: &Args, planners: &[Replanner]) -> anyhow::Result<std::process::ExitCode> {
+    // Bad folders fail before anything is printed (survey checks again as it runs).
+    for dir in &args.maps {
+        if map_scen_pairs(dir)?.is_empty() {
+            bail!("--maps {}: no NAME.map with a NAME.map.scen under it", dir.display());
+        }
+    }
     let mut out = std::io::stdout().lock();
     let astar = planners.iter().position(|&p| p == Replanner::AstarReplan);
     let lite = planners.iter().position(|&p| p == Replanner::DStarLite);
