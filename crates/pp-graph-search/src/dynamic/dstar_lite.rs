@@ -19,7 +19,7 @@ use crate::{Path, SearchStats};
 /// ```text
 /// key(s) = [min(g, rhs)(s) + h(s_start, s) + km,  min(g, rhs)(s)]
 /// after the robot moved from s_last to s_start and costs changed: km += h(s_last, s_start)
-/// compute_path expands while top key < key(s_start) or rhs(s_start) ≠ g(s_start)
+/// the paper's compute_path expands while top key < key(s_start) or rhs(s_start) ≠ g(s_start)
 /// ```
 ///
 /// Two departures from the paper, both to expand fewer nodes on k1 ties (on octile grids
@@ -30,7 +30,8 @@ use crate::{Path, SearchStats};
 ///
 /// Source: S. Koenig and M. Likhachev, "D* Lite", AAAI 2002 (Figure 4, optimised version).
 ///
-/// Input contract: edge costs ≥ 0; the graph's [`DynamicGraph::estimate`] consistent and
+/// Input contract: edge costs > 0 (the stopping rule's proof needs g to fall strictly along
+/// a path; grid costs are ≥ 1); the graph's [`DynamicGraph::estimate`] consistent and
 /// symmetric ([`super::DynamicGrid2`] / [`super::DynamicGrid3`] ensure it).
 ///
 /// # Complexity
