@@ -202,6 +202,28 @@ mod tests {
         }
     }
 
+    /// Big levels (sorted by `sort_unstable`, not by insertion), in random and in nearly
+    /// sorted order, come out by larger g first.
+    #[test]
+    fn big_levels_pop_by_larger_g() {
+        let mut q = BucketQueue::default();
+        for nearly_sorted in [false, true] {
+            q.clear(4, 1 << 10, 0);
+            let gs: Vec<u64> = (0..2000u64)
+                .map(|i| if nearly_sorted { i * 10 + (i % 3) * 17 } else { (i * 7919) % 2003 })
+                .collect();
+            for (node, &g) in gs.iter().enumerate() {
+                q.push(100, g, node as u32);
+            }
+            let mut want: Vec<(u64, u32)> = gs.iter().enumerate().map(|(n, &g)| (g, n as u32)).collect();
+            want.sort_unstable_by(|a, b| b.cmp(a));
+            for (g, node) in want {
+                assert_eq!(q.pop(), Some((node, g)));
+            }
+            assert_eq!(q.pop(), None);
+        }
+    }
+
     #[test]
     fn empty_and_clear() {
         let mut q = BucketQueue::default();
