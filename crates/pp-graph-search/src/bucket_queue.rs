@@ -209,9 +209,8 @@ mod tests {
         let mut q = BucketQueue::default();
         for nearly_sorted in [false, true] {
             q.clear(4, 1 << 10, 0);
-            let gs: Vec<u64> = (0..2000u64)
-                .map(|i| if nearly_sorted { i * 10 + (i % 3) * 17 } else { (i * 7919) % 2003 })
-                .collect();
+            let gs: Vec<u64> =
+                (0..2000u64).map(|i| if nearly_sorted { i * 10 + (i % 3) * 17 } else { (i * 7919) % 2003 }).collect();
             for (node, &g) in gs.iter().enumerate() {
                 q.push(100, g, node as u32);
             }

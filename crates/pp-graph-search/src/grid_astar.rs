@@ -13,7 +13,7 @@
 //! ```
 //! Costs are the same as [`crate::GridGraph2`]'s (`|step| · multiplier`), and the returned
 //! [`Path::cost`] is summed in `f64` along the path exactly as the generic searches sum it, so
-//! results agree with [`crate::astar`] on a [`crate::GridGraph2`] (the proptests check it).
+//! results agree with [`crate::astar()`] on a [`crate::GridGraph2`] (the proptests check it).
 //! Fixed point orders two path costs correctly unless they differ by less than about
 //! `steps · 2^-k`; `k = 32` for grids whose `cells · max multiplier` is below 2^29, lower for
 //! bigger ones so no sum can overflow 64 bits.
@@ -280,7 +280,7 @@ impl GridSearchState {
 /// A* on a prepared grid: a cheapest path from `start` to `goal` under the map's movement
 /// (octile heuristic for 8-connected moves, Manhattan for 4-connected, scaled by the least
 /// cost multiplier), ties broken toward larger `g`. The same costs and result as
-/// [`crate::astar`] on a [`crate::GridGraph2`] with [`crate::Octile`], several times faster
+/// [`crate::astar()`] on a [`crate::GridGraph2`] with [`crate::Octile`], about twice as fast
 /// (see `cargo xtask bench`). Path nodes are the grid's row-major cell indices.
 ///
 /// # Complexity
@@ -314,7 +314,7 @@ pub fn grid_astar<T: Trace>(
 }
 
 /// Dijkstra on a prepared grid: [`grid_astar`] without a heuristic (ties toward larger `g`),
-/// the same costs as [`crate::dijkstra`] on a [`crate::GridGraph2`].
+/// the same costs as [`crate::dijkstra()`] on a [`crate::GridGraph2`].
 ///
 /// # Errors
 /// [`SearchError::Grid`] when `start` or `goal` is out of bounds or blocked.

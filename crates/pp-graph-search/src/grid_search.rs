@@ -41,8 +41,8 @@ impl Default for GridSearchParams {
 /// call the algorithm functions on a reused `GridGraph2` to avoid that.
 ///
 /// `dijkstra`, and `astar` with the movement model's default heuristic
-/// ([`HeuristicKind::Auto`]), to one goal run on the grid fast path ([`crate::grid_astar`],
-/// [`crate::grid_dijkstra`]: exact fixed-point costs, a bucket queue, a padded byte map cached
+/// ([`HeuristicKind::Auto`]), to one goal run on the grid fast path ([`crate::grid_astar()`],
+/// [`crate::grid_dijkstra()`]: exact fixed-point costs, a bucket queue, a padded byte map cached
 /// per thread for the last grid and movement seen); the others, and those with several goals
 /// or another heuristic, on the generic searches over a [`GridGraph2`].
 ///

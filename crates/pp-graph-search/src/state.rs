@@ -134,7 +134,7 @@ pub struct SearchState {
     pub(crate) fifo: Vec<u32>,
     pub(crate) stack: Vec<(u32, u32, f64)>,
     pub(crate) backward: Option<Box<SearchState>>,
-    /// The state of the grid fast path ([`crate::grid_astar`]), allocated on first use.
+    /// The state of the grid fast path ([`crate::grid_astar()`]), allocated on first use.
     pub(crate) grid: Option<Box<crate::GridSearchState>>,
     pub(crate) goal_scratch: Vec<usize>,
 }

@@ -186,7 +186,7 @@ impl<G: DynamicGraph> DStarLite<G> {
     /// Repairs the search and returns a cheapest path from the start to the goal (`None`
     /// when there is none), with the stats of this call.
     ///
-    /// The first call runs a backward A* from the goal (see [`DStarLite::first_search`]);
+    /// The first call runs a backward A* from the goal (`first_search`);
     /// later calls repair with the paper's loop, the inconsistent nodes split into two
     /// queues so that the loop can stop at `k1` ties with the start:
     ///
