@@ -638,6 +638,13 @@ pub(crate) fn key_not_past(top: Key, target: Key) -> bool {
     }
 }
 
+/// A key's first component rounded down to 40 significant bits (2⁻⁴⁰ relative): a lower
+/// bound, and sums of the same costs in another order (a few ulps apart) round alike.
+#[inline]
+pub(crate) fn round_key(k1: f64) -> f64 {
+    f64::from_bits(((k1 + 0.0).to_bits() >> 12) << 12)
+}
+
 #[derive(Debug, Clone, Copy)]
 struct Entry {
     key: Key,
