@@ -2,7 +2,8 @@
 //! batch of cell changes; the chase; trajectory errors.
 
 use pp_graph_search::dynamic::{
-    CellChange, ChaseConfig, ChasePlanner, DynamicError, DynamicGrid2, MovingTargetDStarLite, chase, random_trajectory,
+    CellChange, ChaseConfig, ChasePlanner, DynamicError, DynamicGrid2, LpaStar, MovingTargetDStarLite, chase,
+    random_trajectory,
 };
 use pp_graph_search::{GridGraph2, NoTrace, Octile, SearchState, dijkstra};
 use pp_grid::{Cell2, Grid2, GridError, Movement2};
@@ -148,4 +149,42 @@ fn bad_trajectories_are_typed_errors() {
     assert!(matches!(hunter_blocked, Err(DynamicError::Grid(GridError::Blocked { what: "hunter", .. }))));
     let still = ChaseConfig { target_period: 0, ..cfg };
     assert!(chase(&grid, h, &[[0, 0]], ChasePlanner::MtDStarLite, &still).is_err());
+}
+
+/// LPA*'s first search is an A* with ties toward the goal: on an open octile map it expands
+/// about one band along the path, not the whole parallelogram of cells whose `k1` ties with
+/// the goal's (the paper's loop, ties toward smaller g, expanded 435 cells here).
+#[test]
+fn first_search_expands_a_band_not_the_tie_parallelogram() {
+    let g = DynamicGrid2::new(Grid2::new(40, 40).unwrap(), Movement2::EIGHT, Octile).unwrap();
+    let mut p = LpaStar::new(g, Cell2::new(0, 0), Cell2::new(39, 20)).unwrap();
+    let (path, stats) = p.compute_path();
+    let path = path.unwrap();
+    assert!((path.cost - (19.0 + 20.0 * std::f64::consts::SQRT_2)).abs() < 1e-9);
+    assert!(
+        stats.expanded <= 2 * path.nodes.len(),
+        "expanded {} for a path of {} nodes",
+        stats.expanded,
+        path.nodes.len()
+    );
+}
+
+/// A chase on an open map, the target walking away along a row: MT-D* Lite keeps its search
+/// across moves and expands in total no more than A* from scratch at every step (the
+/// repairs stop at overconsistent k1 ties with the target instead of expanding them).
+#[test]
+fn open_map_chase_expands_no_more_than_repeated_astar() {
+    let grid = Grid2::new(60, 30).unwrap();
+    let run_away: Vec<[i64; 2]> = (20..60).map(|x| [x, 12]).collect();
+    let cfg = ChaseConfig::default();
+    let mt = chase(&grid, Cell2::new(0, 25), &run_away, ChasePlanner::MtDStarLite, &cfg).unwrap();
+    let astar = chase(&grid, Cell2::new(0, 25), &run_away, ChasePlanner::AstarReplan, &cfg).unwrap();
+    assert!(mt.caught && astar.caught);
+    assert_eq!(mt.steps, astar.steps);
+    assert!(
+        mt.expanded_total <= astar.expanded_total,
+        "MT-D* Lite {} vs A* {}",
+        mt.expanded_total,
+        astar.expanded_total
+    );
 }
