@@ -465,6 +465,9 @@ fn run<const HEURISTIC: bool, const MOVES: u8, const COSTS: bool, T: Trace>(
                 }
             }};
         }
+        // Interior cell of the padded map: these two bounds let the compiler drop the checks of
+        // the neighbour accesses below.
+        assert!(stride < u && u + stride + 1 < cells.len() && cells.len() == marks.len() && marks.len() <= g.len());
         let free = |i: usize| cells[i] != 0;
         let (r, l, d, up) = (free(u + 1), free(u - 1), free(u + stride), free(u - stride));
         let arrived = (mark & 15) as usize;
