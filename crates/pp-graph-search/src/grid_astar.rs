@@ -467,7 +467,7 @@ fn run<const HEURISTIC: bool, const MOVES: u8, const COSTS: bool, T: Trace>(
         }
         // Interior cell of the padded map: these two bounds let the compiler drop the checks of
         // the neighbour accesses below.
-        assert!(stride < u && u + stride + 1 < cells.len() && cells.len() == marks.len() && marks.len() <= g.len());
+        assert!(stride < u && u + stride + 1 < cells.len() && cells.len() <= marks.len() && cells.len() <= g.len());
         let free = |i: usize| cells[i] != 0;
         let (r, l, d, up) = (free(u + 1), free(u - 1), free(u + stride), free(u - stride));
         let arrived = (mark & 15) as usize;
@@ -540,6 +540,21 @@ fn run<const HEURISTIC: bool, const MOVES: u8, const COSTS: bool, T: Trace>(
 mod tests {
     use super::*;
     use crate::NoTrace;
+
+    /// One state serves maps of different sizes: after a big map, a small one (its arrays are
+    /// then longer than the map) and back.
+    #[test]
+    fn state_is_shared_across_map_sizes() {
+        let big = GridAstarMap::new(&Grid2::new(40, 30).unwrap(), Movement2::EIGHT).unwrap();
+        let small = GridAstarMap::new(&Grid2::new(3, 2).unwrap(), Movement2::FOUR).unwrap();
+        let mut state = GridSearchState::new();
+        for _ in 0..2 {
+            let (p, _) = grid_astar(&big, Cell2::new(0, 0), Cell2::new(39, 29), &mut state, &mut NoTrace).unwrap();
+            assert!((p.unwrap().cost - (10.0 + 29.0 * std::f64::consts::SQRT_2)).abs() < 1e-9);
+            let (p, _) = grid_dijkstra(&small, Cell2::new(0, 0), Cell2::new(2, 1), &mut state, &mut NoTrace).unwrap();
+            assert_eq!(p.unwrap().cost, 3.0);
+        }
+    }
 
     /// When the 28-bit generation wraps, the marks are zeroed: cells closed in the query
     /// before the wrap do not look closed after it, and answers stay right across it.
