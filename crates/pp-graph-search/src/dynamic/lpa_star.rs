@@ -82,6 +82,11 @@ pub struct LpaStar<G: DynamicGraph> {
     /// Whether the first search (the forward A*, see [`LpaStar::compute_path`]) has run
     /// since the last reset.
     searched: bool,
+    /// Every node whose `g` or `rhs` may be finite, once each (flagged in `marked`): what
+    /// [`LpaStar::set_start`] has to clear, so a restart costs what the last search touched,
+    /// not the map's size.
+    touched: Vec<usize>,
+    marked: Vec<bool>,
 }
 
 impl<G: DynamicGraph> LpaStar<G> {
@@ -108,6 +113,8 @@ impl<G: DynamicGraph> LpaStar<G> {
             scratch: Vec::new(),
             generated: 0,
             searched: false,
+            touched: Vec::new(),
+            marked: Vec::new(),
         };
         p.reset(n);
         Ok(p)
@@ -145,12 +152,22 @@ impl<G: DynamicGraph> LpaStar<G> {
     }
 
     fn reset(&mut self, n: usize) {
-        self.g.clear();
-        self.g.resize(n, f64::INFINITY);
-        self.rhs.clear();
-        self.rhs.resize(n, f64::INFINITY);
-        self.over = KeyQueue::new(n);
-        self.under = KeyQueue::new(n);
+        if self.g.len() == n {
+            for &s in &self.touched {
+                self.g[s] = f64::INFINITY;
+                self.rhs[s] = f64::INFINITY;
+                self.marked[s] = false;
+            }
+            self.over.clear();
+            self.under.clear();
+        } else {
+            self.g = vec![f64::INFINITY; n];
+            self.rhs = vec![f64::INFINITY; n];
+            self.marked = vec![false; n];
+            self.over = KeyQueue::new(n);
+            self.under = KeyQueue::new(n);
+        }
+        self.touched.clear();
         self.km = 0.0;
         self.searched = false;
         self.rhs[self.start] = 0.0;
@@ -387,6 +404,7 @@ impl<G: DynamicGraph> LpaStar<G> {
         self.under.remove(self.start);
         open.push(Reverse(pack(self.graph.estimate(self.start, self.goal), 0.0, self.start)));
         let (graph, g, rhs) = (&self.graph, &mut self.g, &mut self.rhs);
+        let (touched, marked) = (&mut self.touched, &mut self.marked);
         let goal = self.goal;
         let (mut max_open, mut generated) = (1, 0);
         while let Some(Reverse(k)) = open.pop() {
@@ -403,6 +421,10 @@ impl<G: DynamicGraph> LpaStar<G> {
                 // Not yet expanded (the start is expanded first) and improved.
                 if g[s] == f64::INFINITY && v < rhs[s] {
                     generated += usize::from(rhs[s] == f64::INFINITY);
+                    if !marked[s] {
+                        marked[s] = true;
+                        touched.push(s);
+                    }
                     rhs[s] = v;
                     open.push(Reverse(pack(v + graph.estimate(s, goal), v, s)));
                 }
@@ -439,6 +461,11 @@ impl<G: DynamicGraph> LpaStar<G> {
 
     #[inline]
     fn update_vertex(&mut self, u: usize) {
+        // Every write of g or rhs is followed by this call (or is in the first search).
+        if !self.marked[u] {
+            self.marked[u] = true;
+            self.touched.push(u);
+        }
         if self.g[u] != self.rhs[u] {
             let fresh = !self.over.contains(u) && !self.under.contains(u);
             if self.rhs[u] < self.g[u] {
@@ -517,6 +544,9 @@ mod tests {
                     let slack = KEY_TOLERANCE * min.abs().max(1.0);
                     assert!(self.rhs[s] <= min + slack, "rhs of node {s}: {} but lookahead {min}", self.rhs[s]);
                 }
+                if self.g[s].is_finite() || self.rhs[s].is_finite() {
+                    assert!(self.marked[s], "node {s} has a finite g or rhs but is not marked for the reset");
+                }
                 assert_eq!(self.over.contains(s), self.rhs[s] < self.g[s], "over queue membership of node {s}");
                 assert_eq!(self.under.contains(s), self.g[s] < self.rhs[s], "under queue membership of node {s}");
                 if self.g[s] != self.rhs[s] {
@@ -546,7 +576,9 @@ mod tests {
         /// checked right after it and after every later batch of changes, with the path cost
         /// against Dijkstra each time. With `moving`, every round also moves the root one
         /// step along the path and the goal to a neighbour, as Moving Target D* Lite does
-        /// (the rhs = 0 root change and km). Open maps with few obstacles give many k1 ties,
+        /// (the rhs = 0 root change and km); without it, some rounds restart LPA* from the
+        /// path's next cell ([`LpaStar::set_start`], which clears only what was touched).
+        /// Open maps with few obstacles give many k1 ties,
         /// the case the first search and the two queues treat differently from the paper.
         #[test]
         fn first_search_hands_over_a_repairable_state(
@@ -583,6 +615,12 @@ mod tests {
                 prop_assert!((a.cost - b).abs() < 1e-9, "first search: {} vs {}", a.cost, b);
             }
             for (round, (batch, step, dir)) in batches.iter().enumerate() {
+                if !moving && *step && let Some(path) = p.compute_path().0 && 1 < path.nodes.len() {
+                    // LPA*'s own restart: the search is discarded and searched afresh.
+                    start = p.graph().cell(path.nodes[1]);
+                    p.set_start(start).unwrap();
+                    p.check_invariants();
+                }
                 if moving {
                     if *step && let Some(path) = p.compute_path().0 && 1 < path.nodes.len() {
                         start = p.graph().cell(path.nodes[1]);

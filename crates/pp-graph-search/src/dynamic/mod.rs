@@ -719,6 +719,15 @@ impl KeyQueue {
         }
     }
 
+    /// Empties the queue in O(heap entries), keeping its allocations.
+    pub(crate) fn clear(&mut self) {
+        for e in self.heap.drain() {
+            self.queued[e.node as usize] = false;
+        }
+        self.len = 0;
+        self.max_len = 0;
+    }
+
     /// The node's current key (meaningful while it is queued).
     #[inline]
     pub(crate) fn key_of(&self, node: usize) -> Key {
