@@ -1,8 +1,8 @@
 //! Lifelong Planning A* (Koenig, Likhachev and Furcy 2004).
 
 use super::{
-    CellChange, DynamicError, DynamicGraph, IncrementalTotals, Key, KeyQueue, apply_changes, follow, free_node,
-    key_less, key_not_past, round_key,
+    CellChange, DynamicError, DynamicGraph, IncrementalTotals, KEY_TOLERANCE, Key, KeyQueue, apply_changes, follow,
+    free_node, key_less, key_not_past, round_key,
 };
 use crate::{Path, SearchStats};
 
@@ -333,6 +333,7 @@ impl<G: DynamicGraph> LpaStar<G> {
                 }
             } else if self.rhs[u] < self.g[u] {
                 stats.expanded += 1;
+                let g_old = self.g[u];
                 self.g[u] = self.rhs[u];
                 self.over.remove(u);
                 let gu = self.g[u];
@@ -340,10 +341,16 @@ impl<G: DynamicGraph> LpaStar<G> {
                 succs.clear();
                 self.graph.for_each_successor(u, |s, c| succs.push((s, c)));
                 for &(s, c) in &succs {
-                    if s != self.start {
-                        self.rhs[s] = self.rhs[s].min(gu + c);
+                    // An offer lower only by rounding (the same steps summed in another
+                    // order) is skipped, as the first search skips it: taking it would
+                    // re-expand s and then its whole subtree for a few ulps. Unless u
+                    // supported rhs(s): rhs must stay one predecessor's exact cost.
+                    let v = gu + c;
+                    let lower = KEY_TOLERANCE * v.max(1.0) < self.rhs[s] - v || self.rhs[s] == g_old + c;
+                    if s != self.start && v < self.rhs[s] && lower {
+                        self.rhs[s] = v;
+                        self.update_vertex(s);
                     }
-                    self.update_vertex(s);
                 }
                 self.scratch = succs;
             } else {
