@@ -272,6 +272,14 @@ impl<G: DynamicGraph> LpaStar<G> {
     /// The paper's single queue instead stops only past the goal's key, so it expands every
     /// node whose `k1` ties with the goal's and whose `g` is smaller: in open octile areas
     /// the whole parallelogram between start and goal, at every repair.
+    ///
+    /// Overconsistent expansions skip a successor's offer that is lower than its `rhs` only
+    /// by rounding (`KEY_TOLERANCE`, 1e-10 relative: the same steps summed in another order), as
+    /// the first search does, unless the expanded node was the one supporting that `rhs`.
+    /// Taking such offers re-expanded whole subtrees for a few ulps (on a 238-step city250
+    /// chase, about 1,800 nodes twice at every hunter step). `rhs` stays one predecessor's
+    /// exact cost and the lookahead minimum up to that tolerance, so the argument above
+    /// holds up to rounding.
     pub fn compute_path(&mut self) -> (Option<Path>, SearchStats) {
         self.over.reset_max();
         self.under.reset_max();
@@ -576,6 +584,87 @@ mod tests {
         dijkstra(&g, grid.index(start), &grid.index(goal), &mut SearchState::new(), &mut NoTrace).0.map(|p| p.cost)
     }
 
+    type Batch = (Vec<(usize, u8)>, bool, usize);
+
+    /// The body of [`first_search_hands_over_a_repairable_state`], shared with its
+    /// regression cases.
+    fn check_case(
+        (w, h, m, moving): (u32, u32, usize, bool),
+        cells: &[u8],
+        ends: (usize, usize),
+        batches: &[Batch],
+    ) -> Result<(), TestCaseError> {
+        let movement = [Movement2::FOUR, Movement2::EIGHT, Movement2::EIGHT_CUTTING][m];
+        let n = (w * h) as usize;
+        let mut grid = Grid2::new(w, h).unwrap();
+        for (i, &v) in cells.iter().enumerate().take(n) {
+            match v {
+                0..=2 => grid.set_blocked(grid.cell(i), true),
+                3 => grid.set_cost(grid.cell(i), 3).unwrap(),
+                _ => {}
+            }
+        }
+        let (mut start, mut goal) = (grid.cell(ends.0 % n), grid.cell(ends.1 % n));
+        grid.set_blocked(start, false);
+        grid.set_blocked(goal, false);
+        let graph = DynamicGrid2::new(grid, movement, Octile).unwrap();
+        let mut p = LpaStar::new(graph, start, goal).unwrap();
+        let (path, _) = p.compute_path();
+        p.check_invariants();
+        prop_assert_eq!(p.g[p.goal], p.rhs[p.goal]);
+        let want = oracle(p.graph().grid(), movement, start, goal);
+        prop_assert_eq!(path.is_some(), want.is_some());
+        if let (Some(a), Some(b)) = (&path, want) {
+            prop_assert!((a.cost - b).abs() < 1e-9, "first search: {} vs {}", a.cost, b);
+        }
+        for (round, (batch, step, dir)) in batches.iter().enumerate() {
+            if !moving
+                && *step
+                && let Some(path) = p.compute_path().0
+                && 1 < path.nodes.len()
+            {
+                // LPA*'s own restart: the search is discarded and searched afresh.
+                start = p.graph().cell(path.nodes[1]);
+                p.set_start(start).unwrap();
+                p.check_invariants();
+            }
+            if moving {
+                if *step
+                    && let Some(path) = p.compute_path().0
+                    && 1 < path.nodes.len()
+                {
+                    start = p.graph().cell(path.nodes[1]);
+                    p.move_root(path.nodes[1]);
+                }
+                let mut next = Vec::new();
+                crate::Graph::for_each_successor(p.graph(), p.goal, |s, _| next.push(s));
+                if let Some(&t) = next.get(*dir % next.len().max(1)) {
+                    goal = p.graph().cell(t);
+                    p.move_goal(t);
+                }
+            }
+            let changes: Vec<_> = batch
+                .iter()
+                .map(|&(i, k)| {
+                    let ch =
+                        [CellChange::Block, CellChange::Free, CellChange::Cost(1), CellChange::Cost(4)][usize::from(k)];
+                    (p.graph().grid().cell(i % n), ch)
+                })
+                .filter(|&(c, _)| c != start && c != goal)
+                .collect();
+            p.update_cells(&changes).unwrap();
+            let (path, _) = p.compute_path();
+            p.check_invariants();
+            prop_assert_eq!(p.g[p.goal], p.rhs[p.goal], "round {}", round);
+            let want = oracle(p.graph().grid(), movement, start, goal);
+            prop_assert_eq!(path.is_some(), want.is_some(), "round {}", round);
+            if let (Some(a), Some(b)) = (&path, want) {
+                prop_assert!((a.cost - b).abs() < 1e-9, "round {}: {} vs {}", round, a.cost, b);
+            }
+        }
+        Ok(())
+    }
+
     proptest! {
         #![proptest_config(ProptestConfig::with_cases(cases()))]
 
@@ -598,67 +687,19 @@ mod tests {
             batches in proptest::collection::vec(
                 (proptest::collection::vec((0usize..144, 0u8..4), 0..5), any::<bool>(), 0usize..8), 0..8),
         ) {
-            let movement = [Movement2::FOUR, Movement2::EIGHT, Movement2::EIGHT_CUTTING][m];
-            let n = (w * h) as usize;
-            let mut grid = Grid2::new(w, h).unwrap();
-            for (i, &v) in cells.iter().enumerate().take(n) {
-                match v {
-                    0..=2 => grid.set_blocked(grid.cell(i), true),
-                    3 => grid.set_cost(grid.cell(i), 3).unwrap(),
-                    _ => {}
-                }
-            }
-            let (mut start, mut goal) = (grid.cell(ends.0 % n), grid.cell(ends.1 % n));
-            grid.set_blocked(start, false);
-            grid.set_blocked(goal, false);
-            let graph = DynamicGrid2::new(grid, movement, Octile).unwrap();
-            let mut p = LpaStar::new(graph, start, goal).unwrap();
-            let (path, _) = p.compute_path();
-            p.check_invariants();
-            prop_assert_eq!(p.g[p.goal], p.rhs[p.goal]);
-            let want = oracle(p.graph().grid(), movement, start, goal);
-            prop_assert_eq!(path.is_some(), want.is_some());
-            if let (Some(a), Some(b)) = (&path, want) {
-                prop_assert!((a.cost - b).abs() < 1e-9, "first search: {} vs {}", a.cost, b);
-            }
-            for (round, (batch, step, dir)) in batches.iter().enumerate() {
-                if !moving && *step && let Some(path) = p.compute_path().0 && 1 < path.nodes.len() {
-                    // LPA*'s own restart: the search is discarded and searched afresh.
-                    start = p.graph().cell(path.nodes[1]);
-                    p.set_start(start).unwrap();
-                    p.check_invariants();
-                }
-                if moving {
-                    if *step && let Some(path) = p.compute_path().0 && 1 < path.nodes.len() {
-                        start = p.graph().cell(path.nodes[1]);
-                        p.move_root(path.nodes[1]);
-                    }
-                    let mut next = Vec::new();
-                    crate::Graph::for_each_successor(p.graph(), p.goal, |s, _| next.push(s));
-                    if let Some(&t) = next.get(*dir % next.len().max(1)) {
-                        goal = p.graph().cell(t);
-                        p.move_goal(t);
-                    }
-                }
-                let changes: Vec<_> = batch
-                    .iter()
-                    .map(|&(i, k)| {
-                        let ch = [CellChange::Block, CellChange::Free, CellChange::Cost(1), CellChange::Cost(4)][usize::from(k)];
-                        (p.graph().grid().cell(i % n), ch)
-                    })
-                    .filter(|&(c, _)| c != start && c != goal)
-                    .collect();
-                p.update_cells(&changes).unwrap();
-                let (path, _) = p.compute_path();
-                p.check_invariants();
-                prop_assert_eq!(p.g[p.goal], p.rhs[p.goal], "round {}", round);
-                let want = oracle(p.graph().grid(), movement, start, goal);
-                prop_assert_eq!(path.is_some(), want.is_some(), "round {}", round);
-                if let (Some(a), Some(b)) = (&path, want) {
-                    prop_assert!((a.cost - b).abs() < 1e-9, "round {}: {} vs {}", round, a.cost, b);
-                }
-            }
+            check_case((w, h, m, moving), &cells, ends, &batches)?;
         }
+    }
+
+    /// Regression (found by the proptest): a repair that lowered a node's g by a few ulps
+    /// must still move the rhs it supported, or that rhs is no predecessor's cost.
+    #[test]
+    fn rounding_skip_keeps_rhs_supported() {
+        let mut cells = vec![0u8; 144];
+        for (i, v) in [(9, 3), (19, 3), (20, 4), (21, 4), (28, 4), (30, 4), (31, 4), (40, 4)] {
+            cells[i] = v;
+        }
+        check_case((9, 6, 2, false), &cells, (95, 9), &[(vec![(31, 3)], false, 0)]).unwrap();
     }
 
     #[test]
