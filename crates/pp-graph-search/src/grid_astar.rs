@@ -42,13 +42,10 @@ use std::rc::Rc;
 pub struct GridAstarMap {
     /// The grid it was built from (to recognise it again, see `search_cached`).
     grid: Grid2,
-    width: u32,
-    height: u32,
     /// Padded row length: `width + 2`.
     stride: usize,
     cells: Vec<u8>,
     movement: Movement2,
-    has_costs: bool,
     /// The largest cost multiplier.
     max_cost: u64,
     /// Fixed-point orthogonal and diagonal step lengths.
@@ -101,12 +98,9 @@ impl GridAstarMap {
         let min_cost = u64::from(grid.min_cost().max(1));
         Ok(GridAstarMap {
             grid: grid.clone(),
-            width,
-            height,
             stride,
             cells,
             movement,
-            has_costs: grid.has_costs(),
             max_cost,
             orth,
             diag,
@@ -119,13 +113,13 @@ impl GridAstarMap {
     /// Columns of the grid.
     #[must_use]
     pub fn width(&self) -> u32 {
-        self.width
+        self.grid.width()
     }
 
     /// Rows of the grid.
     #[must_use]
     pub fn height(&self) -> u32 {
-        self.height
+        self.grid.height()
     }
 
     /// The movement model.
@@ -153,11 +147,11 @@ impl GridAstarMap {
 
     /// Padded index of an in-bounds free cell, or the error naming it.
     fn node(&self, what: &'static str, c: Cell2) -> Result<usize, SearchError> {
-        if self.width <= c.x || self.height <= c.y {
+        if self.width() <= c.x || self.height() <= c.y {
             return Err(GridError::OutOfBounds {
                 what,
                 cell: vec![i64::from(c.x), i64::from(c.y)],
-                dims: vec![u64::from(self.width), u64::from(self.height)],
+                dims: vec![u64::from(self.width()), u64::from(self.height())],
             }
             .into());
         }
@@ -179,7 +173,7 @@ impl GridAstarMap {
     #[inline(always)]
     fn grid_index(&self, p: usize) -> usize {
         let (x, y) = self.xy(p);
-        (y - 1) * self.width as usize + (x - 1)
+        (y - 1) * (self.stride - 2) + (x - 1)
     }
 
     /// Step cost in `f64`, as [`crate::GridGraph2`] charges it.
@@ -356,14 +350,8 @@ pub(crate) fn search_cached<T: Trace>(
     state: &mut GridSearchState,
     trace: &mut T,
 ) -> Result<(Option<Path>, SearchStats), SearchError> {
-    let map = MAP.with(|cell| -> Result<Rc<GridAstarMap>, SearchError> {
-        if let Some(m) = cell.borrow().as_ref().filter(|m| m.movement == movement && &m.grid == grid) {
-            return Ok(Rc::clone(m));
-        }
-        let m = Rc::new(GridAstarMap::new(grid, movement)?);
-        *cell.borrow_mut() = Some(Rc::clone(&m));
-        Ok(m)
-    })?;
+    let map =
+        crate::jps::cached(&MAP, |m| m.movement == movement && &m.grid == grid, || GridAstarMap::new(grid, movement))?;
     if heuristic { grid_astar(&map, start, goal, state, trace) } else { grid_dijkstra(&map, start, goal, state, trace) }
 }
 
@@ -377,7 +365,7 @@ fn search<const HEURISTIC: bool, T: Trace>(
     let s = map.node("start", start)?;
     let t = map.node("goal", goal)?;
     let eight = map.movement.connectivity == Connectivity2::Eight;
-    Ok(match (eight, map.movement.corner_cutting, map.has_costs) {
+    Ok(match (eight, map.movement.corner_cutting, map.grid.has_costs()) {
         (false, _, false) => run::<HEURISTIC, FOUR, false, T>(map, s, t, state, trace),
         (false, _, true) => run::<HEURISTIC, FOUR, true, T>(map, s, t, state, trace),
         (true, false, false) => run::<HEURISTIC, EIGHT, false, T>(map, s, t, state, trace),

@@ -354,19 +354,19 @@ thread_local! {
     static PLUS_MAP: RefCell<Option<Rc<JpsPlusMap>>> = const { RefCell::new(None) };
 }
 
-/// The map cached in `slot` when it was built from a grid equal to `grid` (an O(cells / 64)
-/// comparison), otherwise a new one, which replaces it.
-fn cached<M>(
+/// The map cached in `slot` when `fits` accepts it (for a grid map: built from a grid equal
+/// to the query's, an O(cells / 64) comparison), otherwise a new one from `build`, which
+/// replaces it. Shared by the per-thread map caches behind [`crate::search_grid2`].
+pub(crate) fn cached<M>(
     slot: &'static std::thread::LocalKey<RefCell<Option<Rc<M>>>>,
-    grid: &Grid2,
-    grid_of: fn(&M) -> &Grid2,
-    build: fn(&Grid2) -> Result<M, SearchError>,
+    fits: impl Fn(&M) -> bool,
+    build: impl FnOnce() -> Result<M, SearchError>,
 ) -> Result<Rc<M>, SearchError> {
     slot.with(|cell| {
-        if let Some(m) = cell.borrow().as_ref().filter(|m| grid_of(m) == grid) {
+        if let Some(m) = cell.borrow().as_ref().filter(|m| fits(m)) {
             return Ok(Rc::clone(m));
         }
-        let m = Rc::new(build(grid)?);
+        let m = Rc::new(build()?);
         *cell.borrow_mut() = Some(Rc::clone(&m));
         Ok(m)
     })
@@ -404,11 +404,11 @@ pub(crate) fn search_unit_grid2<T: Trace>(
     };
     match algorithm {
         Algorithm::JpsBlock => {
-            let map = cached(&BLOCK_MAP, grid, JpsBlockMap::grid, JpsBlockMap::new)?;
+            let map = cached(&BLOCK_MAP, |m| m.grid() == grid, || JpsBlockMap::new(grid))?;
             crate::jps_block(&map, start, goal, state, trace)
         }
         Algorithm::JpsPlus => {
-            let map = cached(&PLUS_MAP, grid, JpsPlusMap::grid, JpsPlusMap::new)?;
+            let map = cached(&PLUS_MAP, |m| m.grid() == grid, || JpsPlusMap::new(grid))?;
             crate::jps_plus(&map, start, goal, state, trace)
         }
         Algorithm::ThetaStar => crate::theta_star(grid, start, goal, state, trace),
