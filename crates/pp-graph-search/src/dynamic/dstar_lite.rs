@@ -1,8 +1,8 @@
 //! D* Lite (Koenig and Likhachev 2002), the optimised version with the key modifier `km`.
 
 use super::{
-    CellChange, DynamicError, DynamicGraph, IncrementalTotals, Key, KeyQueue, apply_changes, follow, free_node,
-    key_less, key_not_past,
+    CellChange, DynamicError, DynamicGraph, IncrementalTotals, Key, KeyQueue, apply_changes, first_search_key,
+    first_search_node, follow, free_node, key_less, key_not_past, over_key_of, requeue, round_key,
 };
 use crate::{Path, SearchStats};
 
@@ -344,19 +344,14 @@ impl<G: DynamicGraph> DStarLite<G> {
     fn first_search(&mut self, stats: &mut SearchStats) {
         use std::cmp::Reverse;
         use std::collections::BinaryHeap;
-        let pack = |f: f64, g: f64, node: usize| -> u128 {
-            let fb = u128::from((f + 0.0).to_bits() >> 12);
-            let gb = u128::from(!((g + 0.0).to_bits() >> 20) & ((1u64 << 44) - 1));
-            fb << 76 | gb << 32 | node as u128
-        };
         let mut open: BinaryHeap<Reverse<u128>> = BinaryHeap::new();
         self.over.remove(self.goal);
-        open.push(Reverse(pack(self.graph.estimate(self.start, self.goal), 0.0, self.goal)));
+        open.push(Reverse(first_search_key(self.graph.estimate(self.start, self.goal), 0.0, self.goal)));
         let (graph, g, rhs) = (&self.graph, &mut self.g, &mut self.rhs);
         let start = self.start;
         let (mut max_open, mut generated) = (1, 0);
         while let Some(Reverse(k)) = open.pop() {
-            let u = (k & u128::from(u32::MAX)) as usize;
+            let u = first_search_node(k);
             // Stale: the node was expanded since (with its current, least value).
             if rhs[u] == g[u] {
                 continue;
@@ -370,7 +365,7 @@ impl<G: DynamicGraph> DStarLite<G> {
                 if g[s] == f64::INFINITY && v < rhs[s] {
                     generated += usize::from(rhs[s] == f64::INFINITY);
                     rhs[s] = v;
-                    open.push(Reverse(pack(v + graph.estimate(start, s), v, s)));
+                    open.push(Reverse(first_search_key(v + graph.estimate(start, s), v, s)));
                 }
             });
             max_open = max_open.max(open.len());
@@ -380,7 +375,7 @@ impl<G: DynamicGraph> DStarLite<G> {
         }
         self.generated += generated;
         for Reverse(k) in open.into_vec() {
-            let s = (k & u128::from(u32::MAX)) as usize;
+            let s = first_search_node(k);
             if self.g[s] != self.rhs[s] {
                 let key = self.over_key(s);
                 self.over.upsert(s, key);
@@ -407,24 +402,14 @@ impl<G: DynamicGraph> DStarLite<G> {
     /// another order are exact), then larger `g` first.
     #[inline]
     fn over_key(&self, s: usize) -> Key {
-        let k = self.key(s);
-        [round_key(k[0]), -k[1]]
+        over_key_of(self.key(s))
     }
 
     #[inline]
     fn update_vertex(&mut self, u: usize) {
         if self.g[u] != self.rhs[u] {
-            let fresh = !self.over.contains(u) && !self.under.contains(u);
-            if self.rhs[u] < self.g[u] {
-                self.under.remove(u);
-                let k = self.over_key(u);
-                self.over.upsert(u, k);
-            } else {
-                self.over.remove(u);
-                let k = self.key(u);
-                self.under.upsert(u, k);
-            }
-            self.generated += usize::from(fresh);
+            let k = self.key(u);
+            self.generated += requeue(&mut self.over, &mut self.under, u, self.g[u], self.rhs[u], k);
         } else {
             self.over.remove(u);
             self.under.remove(u);
@@ -443,13 +428,6 @@ impl<G: DynamicGraph> DStarLite<G> {
         });
         best
     }
-}
-
-/// A key's first component rounded down to 40 significant bits (2⁻⁴⁰ relative): a lower
-/// bound, and sums of the same costs in another order (a few ulps apart) round alike.
-#[inline]
-fn round_key(k1: f64) -> f64 {
-    f64::from_bits(((k1 + 0.0).to_bits() >> 12) << 12)
 }
 
 #[cfg(test)]

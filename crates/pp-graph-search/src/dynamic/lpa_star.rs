@@ -1,8 +1,8 @@
 //! Lifelong Planning A* (Koenig, Likhachev and Furcy 2004).
 
 use super::{
-    CellChange, DynamicError, DynamicGraph, IncrementalTotals, KEY_TOLERANCE, Key, KeyQueue, apply_changes, follow,
-    free_node, key_less, key_not_past, round_key,
+    CellChange, DynamicError, DynamicGraph, IncrementalTotals, KEY_TOLERANCE, Key, KeyQueue, apply_changes,
+    first_search_key, first_search_node, follow, free_node, key_less, key_not_past, over_key_of, requeue, round_key,
 };
 use crate::{Path, SearchStats};
 
@@ -409,21 +409,16 @@ impl<G: DynamicGraph> LpaStar<G> {
     fn first_search(&mut self, stats: &mut SearchStats) {
         use std::cmp::Reverse;
         use std::collections::BinaryHeap;
-        let pack = |f: f64, g: f64, node: usize| -> u128 {
-            let fb = u128::from((f + 0.0).to_bits() >> 12);
-            let gb = u128::from(!((g + 0.0).to_bits() >> 20) & ((1u64 << 44) - 1));
-            fb << 76 | gb << 32 | node as u128
-        };
         let mut open: BinaryHeap<Reverse<u128>> = BinaryHeap::new();
         self.over.remove(self.start);
         self.under.remove(self.start);
-        open.push(Reverse(pack(self.graph.estimate(self.start, self.goal), 0.0, self.start)));
+        open.push(Reverse(first_search_key(self.graph.estimate(self.start, self.goal), 0.0, self.start)));
         let (graph, g, rhs) = (&self.graph, &mut self.g, &mut self.rhs);
         let (touched, marked) = (&mut self.touched, &mut self.marked);
         let goal = self.goal;
         let (mut max_open, mut generated) = (1, 0);
         while let Some(Reverse(k)) = open.pop() {
-            let u = (k & u128::from(u32::MAX)) as usize;
+            let u = first_search_node(k);
             // Stale: the node was expanded since (with its current, least value).
             if rhs[u] == g[u] {
                 continue;
@@ -441,7 +436,7 @@ impl<G: DynamicGraph> LpaStar<G> {
                         touched.push(s);
                     }
                     rhs[s] = v;
-                    open.push(Reverse(pack(v + graph.estimate(s, goal), v, s)));
+                    open.push(Reverse(first_search_key(v + graph.estimate(s, goal), v, s)));
                 }
             });
             max_open = max_open.max(open.len());
@@ -451,7 +446,7 @@ impl<G: DynamicGraph> LpaStar<G> {
         }
         self.generated += generated;
         for Reverse(k) in open.into_vec() {
-            let s = (k & u128::from(u32::MAX)) as usize;
+            let s = first_search_node(k);
             if self.g[s] != self.rhs[s] {
                 let key = self.over_key(s);
                 self.over.upsert(s, key);
@@ -470,8 +465,7 @@ impl<G: DynamicGraph> LpaStar<G> {
     /// another order are exact), then larger `g` first (toward the goal).
     #[inline]
     fn over_key(&self, s: usize) -> Key {
-        let k = self.key(s);
-        [round_key(k[0]), -k[1]]
+        over_key_of(self.key(s))
     }
 
     #[inline]
@@ -482,17 +476,8 @@ impl<G: DynamicGraph> LpaStar<G> {
             self.touched.push(u);
         }
         if self.g[u] != self.rhs[u] {
-            let fresh = !self.over.contains(u) && !self.under.contains(u);
-            if self.rhs[u] < self.g[u] {
-                self.under.remove(u);
-                let k = self.over_key(u);
-                self.over.upsert(u, k);
-            } else {
-                self.over.remove(u);
-                let k = self.key(u);
-                self.under.upsert(u, k);
-            }
-            self.generated += usize::from(fresh);
+            let k = self.key(u);
+            self.generated += requeue(&mut self.over, &mut self.under, u, self.g[u], self.rhs[u], k);
         } else {
             self.over.remove(u);
             self.under.remove(u);

@@ -645,6 +645,45 @@ pub(crate) fn round_key(k1: f64) -> f64 {
     f64::from_bits(((k1 + 0.0).to_bits() >> 12) << 12)
 }
 
+/// The key of an overconsistent node from its key `k`: `k1` rounded down ([`round_key`], so
+/// ties of equal sums added in another order are exact), then larger `g` first.
+#[inline]
+pub(crate) fn over_key_of(k: Key) -> Key {
+    [round_key(k[0]), -k[1]]
+}
+
+/// Puts the inconsistent node `u` (`g ≠ rhs`) in the queue of its kind with its key `k`:
+/// overconsistent (`rhs < g`) into `over` with [`over_key_of`], underconsistent into `under`,
+/// and out of the other. Returns 1 when `u` was in neither queue (newly generated), else 0.
+#[inline]
+pub(crate) fn requeue(over: &mut KeyQueue, under: &mut KeyQueue, u: usize, g: f64, rhs: f64, k: Key) -> usize {
+    let fresh = !over.contains(u) && !under.contains(u);
+    if rhs < g {
+        under.remove(u);
+        over.upsert(u, over_key_of(k));
+    } else {
+        over.remove(u);
+        under.upsert(u, k);
+    }
+    usize::from(fresh)
+}
+
+/// The heap key of the A* first searches of LPA* and D* Lite (popped least first, through
+/// `Reverse`): `f` rounded down as [`round_key`], then larger `g`, then the node index in the
+/// low 32 bits ([`first_search_node`]).
+#[inline]
+pub(crate) fn first_search_key(f: f64, g: f64, node: usize) -> u128 {
+    let fb = u128::from((f + 0.0).to_bits() >> 12);
+    let gb = u128::from(!((g + 0.0).to_bits() >> 20) & ((1u64 << 44) - 1));
+    fb << 76 | gb << 32 | node as u128
+}
+
+/// The node of a [`first_search_key`].
+#[inline]
+pub(crate) fn first_search_node(k: u128) -> usize {
+    (k & u128::from(u32::MAX)) as usize
+}
+
 #[derive(Debug, Clone, Copy)]
 struct Entry {
     key: Key,
