@@ -83,6 +83,18 @@ pub fn search_grid2<T: Trace>(
     state: &mut SearchState,
     trace: &mut T,
 ) -> Result<(Option<Path>, SearchStats), SearchError> {
+    let kind = params.heuristic.resolve2(movement);
+    // The grid fast path (exact fixed-point costs, a bucket queue, a padded byte map cached per
+    // thread): A* with the default heuristic of the movement model, and Dijkstra, to one goal.
+    // It checks start and goal itself (same errors, same order), so no `GridGraph2` is built.
+    let default_kind = HeuristicKind::Auto.resolve2(movement);
+    if let [goal] = goals
+        && (algorithm == Algorithm::Dijkstra || (algorithm == Algorithm::Astar && kind == default_kind))
+    {
+        let fast = state.grid.get_or_insert_with(Box::default);
+        let heuristic = algorithm == Algorithm::Astar;
+        return crate::grid_astar::search_cached(grid, movement, start, *goal, heuristic, fast, trace);
+    }
     let graph = GridGraph2::new(grid, movement);
     let start_node = graph.free_node("start", start)?;
     let mut goal_nodes = std::mem::take(&mut state.goal_scratch);
@@ -99,25 +111,6 @@ pub fn search_grid2<T: Trace>(
     if algorithm.needs_unit_grid2() {
         state.goal_scratch = goal_nodes;
         return crate::jps::search_unit_grid2(grid, movement, start, goals, algorithm, state, trace);
-    }
-    let kind = params.heuristic.resolve2(movement);
-    // The grid fast path (exact fixed-point costs, a bucket queue, a padded byte map cached per
-    // thread): A* with the default heuristic of the movement model, and Dijkstra, to one goal.
-    let default_kind = HeuristicKind::Auto.resolve2(movement);
-    if let [goal] = goals
-        && (algorithm == Algorithm::Dijkstra || (algorithm == Algorithm::Astar && kind == default_kind))
-    {
-        state.goal_scratch = goal_nodes;
-        let fast = state.grid.get_or_insert_with(Box::default);
-        return crate::grid_astar::search_cached(
-            grid,
-            movement,
-            start,
-            *goal,
-            algorithm == Algorithm::Astar,
-            fast,
-            trace,
-        );
     }
     let result = run(&graph, start, start_node, goals, &goal_nodes, algorithm, kind, params.weight, state, trace);
     state.goal_scratch = goal_nodes;
