@@ -137,8 +137,9 @@ impl BucketQueue {
         // The level is empty: swap the bucket's vector in, no copy.
         std::mem::swap(&mut self.level, &mut self.buckets[b]);
         let level = self.level.as_mut_slice();
-        if level.len() <= 32 {
-            // Levels hold about four entries on game maps: insertion sort beats a call.
+        if level.len() <= 8 {
+            // Most levels hold a few entries: insertion sort beats a call up to about 8 (measured
+            // against 4, 6, 16 and 32 by instruction counts on the Dragon Age maps).
             for i in 1..level.len() {
                 let e = level[i];
                 let mut j = i;

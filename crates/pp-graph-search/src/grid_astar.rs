@@ -9,7 +9,9 @@
 //!        multiplier: consistent, so f never decreases along pops and ties are exact
 //! open   Dial's bucket queue on a ring over f in quanta of 1/64 step, with a sorted stack
 //!        for the current quantum (ties toward larger g exactly), see `bucket_queue`
-//! state  GridSearchState: 16 bytes per cell (g, parent, generation stamp), O(1) reset
+//! skip   successors the parent or its neighbours provably reach more cheaply (see
+//!        `SKIP_ORTH_FROM_PARENT` and `DOMINATED`): exactly plain A*'s expansions and parents
+//! state  GridSearchState: 12 bytes per cell (generation stamp + arrival move, g), O(1) reset
 //! ```
 //! Costs are the same as [`crate::GridGraph2`]'s (`|step| · multiplier`), and the returned
 //! [`Path::cost`] is summed in `f64` along the path exactly as the generic searches sum it, so
@@ -201,7 +203,7 @@ const UL: u32 = 128;
 /// Per arrival move: the parent and the successors the parent reached by an orthogonal step.
 /// Relaxing them again through this cell cannot lower their cost (a step into `v` costs
 /// `len · m(v)`, and `m(u) + … ≥ 0`), so they are skipped: the expansions, costs and parents
-/// are exactly those of plain A*, with about three fewer successor tests per expansion.
+/// are exactly those of plain A*, with three fewer successor tests per expansion.
 const SKIP_ORTH_FROM_PARENT: [u32; 9] = [
     L | DL | UL, // arrived moving right: parent on the left
     R | DR | UR, // moving left
@@ -212,6 +214,32 @@ const SKIP_ORTH_FROM_PARENT: [u32; 9] = [
     DL | L | D,  // moving up-right
     DR | R | D,  // moving up-left
     0,           // the start
+];
+
+/// Per arrival move, for 8-connected moves without costs: two more moves that cannot improve
+/// their cell, each with the cell (as `(dx + 1, dy + 1)` from this one) whose freeness makes
+/// that so. A step into `v` then costs only `|step|`, so strict triangle inequalities decide:
+/// - arrived orthogonally (moving right, say): the parent reached the cells beside this one
+///   (down, up) by a diagonal, cost √2 < 1 + 1, when that diagonal was legal: always with
+///   corner cutting, else when the cell beside the parent (down-left, up-left) is free;
+/// - arrived diagonally (moving down-right, say): the parent reached left and up of this cell
+///   by an orthogonal step, and from each the cell one further (down-left, up-right) costs
+///   2 < √2 + 1 through here. Without corner cutting that diagonal is legal only when that
+///   orthogonal cell is free, so it is always skipped; with it, only when that cell is free.
+///
+/// Their cost through this cell is strictly above what the parent's side gives, so skipping
+/// them changes no expansion, cost or parent of plain A*: it only drops entries that would
+/// have gone stale.
+const DOMINATED: [[(usize, usize, u32); 2]; 9] = [
+    [(0, 2, D), (0, 0, U)],   // moving right
+    [(2, 2, D), (2, 0, U)],   // moving left
+    [(2, 0, R), (0, 0, L)],   // moving down
+    [(2, 2, R), (0, 2, L)],   // moving up
+    [(0, 1, DL), (1, 0, UR)], // moving down-right: via left, via up
+    [(2, 1, DR), (1, 0, UL)], // moving down-left: via right, via up
+    [(0, 1, UL), (1, 2, DR)], // moving up-right: via left, via down
+    [(2, 1, UR), (1, 2, DL)], // moving up-left: via right, via down
+    [(1, 1, 0), (1, 1, 0)],   // the start
 ];
 
 /// Reusable state of [`grid_astar`] and [`grid_dijkstra`]: 12 bytes per padded cell, reset in
@@ -380,7 +408,8 @@ const FOUR: u8 = 0;
 const EIGHT: u8 = 1;
 const EIGHT_CUTTING: u8 = 2;
 
-#[inline(always)]
+// Not inlined: one call per query, and each of the six variants shows by itself in profiles.
+#[inline(never)]
 fn run<const HEURISTIC: bool, const MOVES: u8, const COSTS: bool, T: Trace>(
     map: &GridAstarMap,
     s: usize,
@@ -460,19 +489,13 @@ fn run<const HEURISTIC: bool, const MOVES: u8, const COSTS: bool, T: Trace>(
         let (r, l, d, up) = (free(u + 1), free(u - 1), free(u + stride), free(u - stride));
         let arrived = (mark & 15) as usize;
         let mut skip = SKIP_ORTH_FROM_PARENT[arrived];
-        if MOVES != FOUR && !COSTS && arrived < 4 {
-            // Arrived orthogonally: the parent also reached, by a diagonal step, the two cells
-            // beside this one when that diagonal was legal (the cell beside the parent free,
-            // or always with corner cutting). With costs a diagonal into v may cost more than
-            // the two orthogonal steps through this cell, so they are not skipped.
-            let (a, b, beside_a, beside_b) = match arrived {
-                0 => (D, U, u + stride - 1, u - stride - 1),
-                1 => (D, U, u + stride + 1, u - stride + 1),
-                2 => (R, L, u - stride + 1, u - stride - 1),
-                _ => (R, L, u + stride + 1, u + stride - 1),
-            };
-            let cut = MOVES == EIGHT_CUTTING;
-            skip |= if cut || free(beside_a) { a } else { 0 } | if cut || free(beside_b) { b } else { 0 };
+        if MOVES != FOUR && !COSTS {
+            // The two further moves the parent's other neighbours dominate (see `DOMINATED`),
+            // looked up rather than matched on: the arrival move is unpredictable.
+            let [(ax, ay, a), (bx, by, b)] = DOMINATED[arrived];
+            let always = u32::from(if arrived < 4 { MOVES == EIGHT_CUTTING } else { MOVES == EIGHT });
+            let at = |dx: usize, dy: usize| u32::from(free((u + dx + dy * stride).wrapping_sub(1 + stride)));
+            skip |= (a * (at(ax, ay) | always)) | (b * (at(bx, by) | always));
         } else if MOVES == FOUR {
             skip &= R | L | D | U;
         }

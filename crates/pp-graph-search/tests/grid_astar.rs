@@ -1,6 +1,8 @@
 //! The grid fast path (`grid_astar`, `grid_dijkstra`) against the generic searches on a
 //! `GridGraph2`: same costs, same reachability, valid paths, every movement model, with and
-//! without cost layers; and its typed errors.
+//! without cost layers; against a plain A* written here with the same fixed-point costs and
+//! tie order, which relaxes every move: the same expansions in the same order and the same
+//! path (so the successors the fast path skips never mattered); and its typed errors.
 //!
 //! Case count: `PROPTEST_CASES` when set, else 64.
 
@@ -10,6 +12,8 @@ use pp_graph_search::{
 };
 use pp_grid::{Cell2, Connectivity2, Grid2, GridError, Movement2};
 use proptest::prelude::*;
+use std::cmp::Reverse;
+use std::collections::BinaryHeap;
 
 fn cases() -> u32 {
     std::env::var("PROPTEST_CASES").ok().and_then(|s| s.parse().ok()).unwrap_or(64)
@@ -64,6 +68,82 @@ fn check_path(grid: &Grid2, movement: Movement2, cells: &[Cell2], cost: f64) -> 
     Ok(())
 }
 
+/// Plain A* (Dijkstra when `heuristic` is false) in the fast path's fixed point, written from
+/// its documented rules and nothing else: orthogonal step `2^k`, diagonal `round(√2 · 2^k)`,
+/// times the entered cell's multiplier, with `k = min(32, 62 − bits(2 · padded cells · max
+/// multiplier))`; octile (Manhattan when 4-connected) heuristic times the least multiplier;
+/// pops by smaller f, then larger g, then larger cell index; every legal move is relaxed on
+/// every expansion, only strict improvements count, and duplicates go stale.
+/// Returns the expansion order and the path (cell indices).
+fn plain_astar(
+    grid: &Grid2,
+    movement: Movement2,
+    s: Cell2,
+    t: Cell2,
+    heuristic: bool,
+) -> (Vec<usize>, Option<Vec<usize>>) {
+    let (w, h) = (grid.width() as usize, grid.height() as usize);
+    let n = w * h;
+    let max_cost =
+        (0..n).filter(|&i| !grid.is_blocked_index(i)).map(|i| u64::from(grid.cost_index(i))).max().unwrap_or(1);
+    let bound = 2 * ((w + 2) * (h + 2)) as u128 * u128::from(max_cost.max(1));
+    let k = 32.min(62u32.saturating_sub(128 - bound.leading_zeros()));
+    let orth = 1u64 << k;
+    let diag = (std::f64::consts::SQRT_2 * orth as f64).round() as u64;
+    let min_cost = u64::from(grid.min_cost().max(1));
+    let four = movement.connectivity == Connectivity2::Four;
+    let h_of = |c: Cell2| -> u64 {
+        if !heuristic {
+            return 0;
+        }
+        let (dx, dy) = (u64::from(c.x.abs_diff(t.x)), u64::from(c.y.abs_diff(t.y)));
+        min_cost * if four { (dx + dy) * orth } else { dx.abs_diff(dy) * orth + dx.min(dy) * diag }
+    };
+    let moves: &[(i32, i32)] = if four {
+        &[(1, 0), (-1, 0), (0, 1), (0, -1)]
+    } else {
+        &[(1, 0), (-1, 0), (0, 1), (0, -1), (1, 1), (-1, 1), (1, -1), (-1, -1)]
+    };
+    let mut g = vec![u64::MAX; n];
+    let mut parent = vec![usize::MAX; n];
+    let mut closed = vec![false; n];
+    let mut open = BinaryHeap::new();
+    let (si, ti) = (grid.index(s), grid.index(t));
+    g[si] = 0;
+    open.push((Reverse(h_of(s)), 0u64, si));
+    let mut expanded = Vec::new();
+    while let Some((_, gu, u)) = open.pop() {
+        if closed[u] {
+            continue;
+        }
+        closed[u] = true;
+        expanded.push(u);
+        if u == ti {
+            let mut path = vec![u];
+            while *path.last().unwrap() != si {
+                path.push(parent[*path.last().unwrap()]);
+            }
+            path.reverse();
+            return (expanded, Some(path));
+        }
+        let c = grid.cell(u);
+        for &(dx, dy) in moves {
+            if !grid.can_step(c, dx, dy, movement) {
+                continue;
+            }
+            let vc = Cell2::new((c.x as i32 + dx) as u32, (c.y as i32 + dy) as u32);
+            let v = grid.index(vc);
+            let step = if dx != 0 && dy != 0 { diag } else { orth };
+            let gv = gu + step * u64::from(grid.cost_index(v));
+            if !closed[v] && gv < g[v] {
+                (g[v], parent[v]) = (gv, u);
+                open.push((Reverse(gv + h_of(vc)), gv, v));
+            }
+        }
+    }
+    (expanded, None)
+}
+
 proptest! {
     #![proptest_config(ProptestConfig::with_cases(cases()))]
 
@@ -86,7 +166,14 @@ proptest! {
             let (dijkstra_want, _) = dijkstra(&graph, c.grid.index(s), &goal, &mut generic, &mut NoTrace);
             let mut trace = RecordTrace::default();
             let (got, stats) = grid_astar(&map, s, t, &mut fast, &mut trace).unwrap();
-            let (got_d, stats_d) = grid_dijkstra(&map, s, t, &mut fast, &mut NoTrace).unwrap();
+            let mut trace_d = RecordTrace::default();
+            let (got_d, stats_d) = grid_dijkstra(&map, s, t, &mut fast, &mut trace_d).unwrap();
+            // Exactly plain A* and Dijkstra: the expansion order and the path.
+            for (heuristic, trace, got) in [(true, &trace, &got), (false, &trace_d, &got_d)] {
+                let (order, path) = plain_astar(&c.grid, c.movement, s, t, heuristic);
+                prop_assert_eq!(&trace.expanded, &order, "heuristic {}: expansion order", heuristic);
+                prop_assert_eq!(got.as_ref().map(|p| p.nodes.clone()), path, "heuristic {}: path", heuristic);
+            }
             prop_assert_eq!(got.is_some(), want.is_some());
             prop_assert_eq!(got_d.is_some(), dijkstra_want.is_some());
             prop_assert_eq!(trace.expanded.len(), stats.expanded);
