@@ -305,6 +305,11 @@ impl GridSearchState {
 /// [`crate::astar()`] on a [`crate::GridGraph2`] with [`crate::Octile`], about twice as fast
 /// (see `cargo xtask bench`). Path nodes are the grid's row-major cell indices.
 ///
+/// Expansions (their order too) and the path are exactly those of plain A* in the same fixed
+/// point and tie order; [`SearchStats::generated`] and [`SearchStats::max_open`] count this
+/// search's own insertions, fewer than plain A*'s, as successors that cannot improve are
+/// never inserted.
+///
 /// # Complexity
 /// O(cells · log C) worst case for a radix heap over C = the largest cost; with the
 /// heuristic far fewer cells are expanded.
