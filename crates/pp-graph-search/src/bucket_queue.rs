@@ -16,7 +16,8 @@
 //!            g, or a larger f), else by insertion
 //! push       q == current → into the level; else → its bucket, O(1)
 //! pop        the level's top; when the level is empty, the next non-empty bucket (found
-//!            through the bit map) is swapped in as the level and sorted once
+//!            through the bit map) is swapped in as the level, entries the caller reports
+//!            dead (stale duplicates, see `pop_live`) are dropped, and it is sorted once
 //! ```
 //! Ties on `f` are so broken toward larger `g` exactly (then larger node index), as a binary
 //! heap on `(f, −g)` would, and each entry is moved once. With quanta of 1/64 of a step,
@@ -104,17 +105,29 @@ impl BucketQueue {
 
     /// Removes the entry of least priority (largest `g` among equal priorities) and returns
     /// its node and `g`. `None` when empty.
+    #[cfg(test)]
     #[inline(always)]
     pub(crate) fn pop(&mut self) -> Option<(u32, u64)> {
-        if self.level.is_empty() {
-            self.next_level()?;
+        self.pop_live(|_, _| true)
+    }
+
+    /// [`BucketQueue::pop`], where entries for which `live(node, g)` is false when their
+    /// quantum becomes current are dropped before it is sorted (stale duplicates: fewer to
+    /// sort and pop). Entries that go stale later, and entries pushed into the current
+    /// quantum, are still returned: the caller checks what it pops as before.
+    #[inline(always)]
+    pub(crate) fn pop_live(&mut self, live: impl Fn(u32, u64) -> bool) -> Option<(u32, u64)> {
+        while self.level.is_empty() {
+            self.next_level(&live)?;
         }
         self.level.pop().map(|e| (e as u32, (e >> 32) as u64))
     }
 
     /// Swaps the next non-empty bucket (cyclically after the current quantum) in as the level.
-    #[inline(never)]
-    fn next_level(&mut self) -> Option<()> {
+    /// Inlined: the `live` test is then inlined too (measured: with `inline(never)` it was
+    /// a call per entry).
+    #[inline(always)]
+    fn next_level(&mut self, live: &impl Fn(u32, u64) -> bool) -> Option<()> {
         let words = self.nonempty.len();
         let from = ((self.current + 1) & self.mask) as usize;
         // Scan the bit map from `from`, wrapping once.
@@ -136,6 +149,14 @@ impl BucketQueue {
         self.current += (b as u64).wrapping_sub(self.current) & self.mask;
         // The level is empty: swap the bucket's vector in, no copy.
         std::mem::swap(&mut self.level, &mut self.buckets[b]);
+        // Compact the live entries to the front without a branch on each.
+        let mut kept = 0;
+        for i in 0..self.level.len() {
+            let e = self.level[i];
+            self.level[kept] = e;
+            kept += usize::from(live(e as u32, (e >> 32) as u64));
+        }
+        self.level.truncate(kept);
         let level = self.level.as_mut_slice();
         if level.len() <= 8 {
             // Most levels hold a few entries: insertion sort beats a call up to about 8 (measured
@@ -222,6 +243,28 @@ mod tests {
             }
             assert_eq!(q.pop(), None);
         }
+    }
+
+    /// `pop_live` drops the entries reported dead when their quantum becomes current, keeps
+    /// the order of the rest, and skips quanta left empty by the filter.
+    #[test]
+    fn pop_live_drops_dead_entries_in_order() {
+        let mut q = BucketQueue::default();
+        q.clear(4, 1 << 12, 0);
+        let mut want = Vec::new();
+        for node in 0..600u32 {
+            // Nothing in the current quantum 0 (f < 16), whose entries go straight to the level.
+            let (f, g) = (16 + u64::from(node % 37) * 40, u64::from(node % 11));
+            q.push(f, g, node);
+            // Quantum 1 holds nodes with node % 37 == 0: all of them dead.
+            if !node.is_multiple_of(3) && !node.is_multiple_of(37) {
+                want.push((f, g, node));
+            }
+        }
+        want.sort_by_key(|&(f, g, n)| (f, std::cmp::Reverse(g), std::cmp::Reverse(n)));
+        let live = |n: u32, _| !n.is_multiple_of(3) && !n.is_multiple_of(37);
+        let got: Vec<u32> = std::iter::from_fn(|| q.pop_live(live).map(|(n, _)| n)).collect();
+        assert_eq!(got, want.iter().map(|w| w.2).collect::<Vec<_>>());
     }
 
     #[test]

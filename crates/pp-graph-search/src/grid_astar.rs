@@ -451,7 +451,10 @@ fn run<const HEURISTIC: bool, const MOVES: u8, const COSTS: bool, T: Trace>(
     let mut open_count = 1usize;
     let mut max_open = 1usize;
     loop {
-        let Some((u, gu)) = queue.pop() else {
+        // Duplicates already stale when their quantum comes up (the cell closed, or a cheaper
+        // entry pushed since) are dropped before the quantum is sorted: about a third of
+        // all entries, as a cell reached first by a dearer path is improved later.
+        let Some((u, gu)) = queue.pop_live(|v, gv| marks[v as usize] >> 4 == open && g[v as usize] == gv) else {
             stats.max_open = max_open;
             return (None, stats);
         };
