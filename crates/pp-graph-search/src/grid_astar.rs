@@ -451,10 +451,11 @@ fn run<const HEURISTIC: bool, const MOVES: u8, const COSTS: bool, T: Trace>(
     let mut open_count = 1usize;
     let mut max_open = 1usize;
     loop {
-        // Duplicates already stale when their quantum comes up (the cell closed, or a cheaper
-        // entry pushed since) are dropped before the quantum is sorted: about a third of
-        // all entries, as a cell reached first by a dearer path is improved later.
-        let Some((u, gu)) = queue.pop_live(|v, gv| marks[v as usize] >> 4 == open && g[v as usize] == gv) else {
+        // Duplicates of cells already closed when their quantum comes up are dropped before
+        // the quantum is sorted (a third of all entries are stale: a cell reached first by a
+        // dearer path is improved later). Checking g as well catches a few more but loads g
+        // for every entry, and was slower on the Dragon Age maps.
+        let Some((u, gu)) = queue.pop_live(|v, _| marks[v as usize] >> 4 == open) else {
             stats.max_open = max_open;
             return (None, stats);
         };
