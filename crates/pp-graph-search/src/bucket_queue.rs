@@ -103,17 +103,16 @@ impl BucketQueue {
         }
     }
 
-    /// Removes the entry of least priority (largest `g` among equal priorities) and returns
-    /// its node and `g`. `None` when empty.
+    /// [`BucketQueue::pop_live`] keeping every entry (the tests' plain queue).
     #[cfg(test)]
-    #[inline(always)]
     pub(crate) fn pop(&mut self) -> Option<(u32, u64)> {
         self.pop_live(|_, _| true)
     }
 
-    /// [`BucketQueue::pop`], where entries for which `live(node, g)` is false when their
-    /// quantum becomes current are dropped before it is sorted (stale duplicates: fewer to
-    /// sort and pop). Entries that go stale later, and entries pushed into the current
+    /// Removes the entry of least priority (largest `g` among equal priorities) and returns
+    /// its node and `g`; `None` when empty. Entries for which `live(node, g)` is false when
+    /// their quantum becomes current are dropped before it is sorted (stale duplicates: fewer
+    /// to sort and pop). Entries that go stale later, and entries pushed into the current
     /// quantum, are still returned: the caller checks what it pops as before.
     #[inline(always)]
     pub(crate) fn pop_live(&mut self, live: impl Fn(u32, u64) -> bool) -> Option<(u32, u64)> {
@@ -123,9 +122,9 @@ impl BucketQueue {
         self.level.pop().map(|e| (e as u32, (e >> 32) as u64))
     }
 
-    /// Swaps the next non-empty bucket (cyclically after the current quantum) in as the level.
-    /// Inlined: the `live` test is then inlined too (measured: with `inline(never)` it was
-    /// a call per entry).
+    /// Swaps the next non-empty bucket (cyclically after the current quantum) in as the level,
+    /// keeping its `live` entries. Inlined into the search loop: with `inline(never)` the
+    /// search ran 6% more instructions (cachegrind, dao every 200th row).
     #[inline(always)]
     fn next_level(&mut self, live: &impl Fn(u32, u64) -> bool) -> Option<()> {
         let words = self.nonempty.len();

@@ -86,7 +86,7 @@ fn plain_astar(
     let n = w * h;
     let max_cost =
         (0..n).filter(|&i| !grid.is_blocked_index(i)).map(|i| u64::from(grid.cost_index(i))).max().unwrap_or(1);
-    let bound = 2 * ((w + 2) * (h + 2)) as u128 * u128::from(max_cost.max(1));
+    let bound = 2 * ((w + 2) * (h + 2)) as u128 * u128::from(max_cost);
     let k = 32.min(62u32.saturating_sub(128 - bound.leading_zeros()));
     let orth = 1u64 << k;
     let diag = (std::f64::consts::SQRT_2 * orth as f64).round() as u64;
