@@ -2,7 +2,10 @@
 //!
 //! ```text
 //! map    GridAstarMap: one byte per cell of a copy with a blocked border, 0 = blocked,
-//!        else the cost multiplier; successors need no bounds checks (built once per grid)
+//!        else the cost multiplier; successors need no bounds checks (built once per grid);
+//!        and one byte per cell naming its free neighbours
+//! moves  one table lookup per expansion, by arrival move and free neighbours, gives the
+//!        moves to relax (legal, and not skipped, see below): no branch per neighbour test
 //! costs  exact integers in fixed point: orthogonal S = 2^k, diagonal D = round(√2 · 2^k),
 //!        times the entered cell's multiplier (k = 32 unless the map is huge, see below)
 //! h      octile (or Manhattan for 4-connected) in the same fixed point, times the least
@@ -27,8 +30,8 @@ use std::cell::RefCell;
 use std::rc::Rc;
 
 /// A [`Grid2`] prepared for [`grid_astar`] and [`grid_dijkstra`]: its cells with a blocked
-/// border, one byte each (0 = blocked, else the cost multiplier), and the fixed-point step
-/// costs. Built in O(cells); rebuild it after the grid changes.
+/// border, one byte each (0 = blocked, else the cost multiplier), a byte per cell of which
+/// neighbours are free, and the fixed-point step costs. Built in O(cells); rebuild it after the grid changes.
 ///
 /// ```
 /// use pp_graph_search::GridAstarMap;
@@ -47,6 +50,8 @@ pub struct GridAstarMap {
     /// Padded row length: `width + 2`.
     stride: usize,
     cells: Vec<u8>,
+    /// Per padded cell, which of its eight neighbours are free, as move bits (`R` … `UL`).
+    neighbours: Vec<u8>,
     movement: Movement2,
     /// The largest cost multiplier.
     max_cost: u64,
@@ -89,6 +94,16 @@ impl GridAstarMap {
                 }
             }
         }
+        let mut neighbours = vec![0u8; n];
+        for y in 1..=height as usize {
+            for x in 1..=width as usize {
+                let i = y * stride + x;
+                for bit in 0..8 {
+                    let j = (i + MOVE_DX[bit] + MOVE_DY[bit] * stride).wrapping_sub(1 + stride);
+                    neighbours[i] |= u8::from(cells[j] != 0) << bit;
+                }
+            }
+        }
         let max_cost = u64::from(cells.iter().copied().max().unwrap_or(1).max(1));
         // Largest possible g or h: every cell entered diagonally at the largest multiplier
         // (< 2 · cells · max_cost in units of S); keep it below 2⁶² so g + h fits 64 bits.
@@ -102,6 +117,7 @@ impl GridAstarMap {
             grid: grid.clone(),
             stride,
             cells,
+            neighbours,
             movement,
             max_cost,
             orth,
@@ -136,15 +152,10 @@ impl GridAstarMap {
         &self.grid
     }
 
-    /// Bytes of heap memory held (one per padded cell, and the grid's copy).
+    /// Bytes of heap memory held (two per padded cell, and the grid's copy).
     #[must_use]
     pub fn heap_bytes(&self) -> usize {
-        self.cells.capacity() + self.grid.heap_bytes()
-    }
-
-    /// Number of padded cells: the node count a [`GridSearchState`] is sized to.
-    fn n_padded(&self) -> usize {
-        self.cells.len()
+        self.cells.capacity() + self.neighbours.capacity() + self.grid.heap_bytes()
     }
 
     /// Padded index of an in-bounds free cell, or the error naming it.
@@ -217,8 +228,9 @@ const SKIP_ORTH_FROM_PARENT: [u32; 9] = [
 ];
 
 /// Per arrival move, for 8-connected moves without costs: two more moves that cannot improve
-/// their cell, each with the cell (as `(dx + 1, dy + 1)` from this one) whose freeness makes
-/// that so. A step into `v` then costs only `|step|`, so strict triangle inequalities decide:
+/// their cell, each as `(neighbour, move)`: the move is dominated when that neighbour of this
+/// cell is free. A step into `v` then costs only `|step|`, so strict triangle inequalities
+/// decide:
 /// - arrived orthogonally (moving right, say): the parent reached the cells beside this one
 ///   (down, up) by a diagonal, cost √2 < 1 + 1, when that diagonal was legal: always with
 ///   corner cutting, else when the cell beside the parent (down-left, up-left) is free;
@@ -230,17 +242,79 @@ const SKIP_ORTH_FROM_PARENT: [u32; 9] = [
 /// Their cost through this cell is strictly above what the parent's side gives, so skipping
 /// them changes no expansion, cost or parent of plain A*: it only drops entries that would
 /// have gone stale.
-const DOMINATED: [[(usize, usize, u32); 2]; 9] = [
-    [(0, 2, D), (0, 0, U)],   // moving right
-    [(2, 2, D), (2, 0, U)],   // moving left
-    [(2, 0, R), (0, 0, L)],   // moving down
-    [(2, 2, R), (0, 2, L)],   // moving up
-    [(0, 1, DL), (1, 0, UR)], // moving down-right: via left, via up
-    [(2, 1, DR), (1, 0, UL)], // moving down-left: via right, via up
-    [(0, 1, UL), (1, 2, DR)], // moving up-right: via left, via down
-    [(2, 1, UR), (1, 2, DL)], // moving up-left: via right, via down
-    [(1, 1, 0), (1, 1, 0)],   // the start
+const DOMINATED: [[(u32, u32); 2]; 9] = [
+    [(DL, D), (UL, U)], // moving right
+    [(DR, D), (UR, U)], // moving left
+    [(UR, R), (UL, L)], // moving down
+    [(DR, R), (DL, L)], // moving up
+    [(L, DL), (U, UR)], // moving down-right: via left, via up
+    [(R, DR), (U, UL)], // moving down-left: via right, via up
+    [(L, UL), (D, DR)], // moving up-right: via left, via down
+    [(R, UR), (D, DL)], // moving up-left: via right, via down
+    [(0, 0), (0, 0)],   // the start
 ];
+
+/// The moves to relax from a cell reached by move `arrived` whose free neighbours are `free`
+/// (move bits): a move is tried when its cell is free, a diagonal also needs its orthogonal
+/// cells (both, or with corner cutting either), and it is not one the parent or its
+/// neighbours already reach as cheaply (`SKIP_ORTH_FROM_PARENT`, and `DOMINATED` for
+/// 8-connected moves without costs).
+const fn moves_to_relax(moves: u8, costs: bool, arrived: usize, free: u32) -> u8 {
+    let mut skip = SKIP_ORTH_FROM_PARENT[arrived];
+    if moves != FOUR && !costs {
+        let always = if arrived < 4 { moves == EIGHT_CUTTING } else { moves == EIGHT };
+        let [(ca, a), (cb, b)] = DOMINATED[arrived];
+        if always || free & ca != 0 {
+            skip |= a;
+        }
+        if always || free & cb != 0 {
+            skip |= b;
+        }
+    }
+    let mut try_ = free & (R | L | D | U);
+    if moves != FOUR {
+        let diagonals = [(DR, R, D), (DL, L, D), (UR, R, U), (UL, L, U)];
+        let mut k = 0;
+        while k < 4 {
+            let (m, a, b) = diagonals[k];
+            let (a, b) = (free & a != 0, free & b != 0);
+            if free & m != 0 && (if moves == EIGHT_CUTTING { a || b } else { a && b }) {
+                try_ |= m;
+            }
+            k += 1;
+        }
+    }
+    (try_ & !skip) as u8
+}
+
+/// [`moves_to_relax`] for every arrival (rows past the start's are unused) and neighbour set.
+const fn relax_table(moves: u8, costs: bool) -> [[u8; 256]; 16] {
+    let mut table = [[0u8; 256]; 16];
+    let mut arrived = 0;
+    while arrived <= NO_MOVE as usize {
+        let mut free = 0;
+        while free < 256 {
+            table[arrived][free] = moves_to_relax(moves, costs, arrived, free as u32);
+            free += 1;
+        }
+        arrived += 1;
+    }
+    table
+}
+
+/// The tables of the six variants of `run`, indexed by `variant(MOVES, COSTS)`.
+static RELAX: [[[u8; 256]; 16]; 6] = [
+    relax_table(FOUR, false),
+    relax_table(FOUR, true),
+    relax_table(EIGHT, false),
+    relax_table(EIGHT, true),
+    relax_table(EIGHT_CUTTING, false),
+    relax_table(EIGHT_CUTTING, true),
+];
+
+const fn variant(moves: u8, costs: bool) -> usize {
+    moves as usize * 2 + costs as usize
+}
 
 /// Reusable state of [`grid_astar`] and [`grid_dijkstra`]: 12 bytes per padded cell, reset in
 /// O(1) per query (a generation stamp), and the open list. Keep one per thread and map.
@@ -422,7 +496,10 @@ fn run<const HEURISTIC: bool, const MOVES: u8, const COSTS: bool, T: Trace>(
     state: &mut GridSearchState,
     trace: &mut T,
 ) -> (Option<Path>, SearchStats) {
-    let cells = map.cells.as_slice();
+    let n = map.cells.len();
+    let cells = &map.cells[..n];
+    let neighbours = &map.neighbours[..n];
+    let table = &RELAX[variant(MOVES, COSTS)];
     let stride = map.stride;
     let (tx, ty) = map.xy(t);
     let (orth, diag, h_orth, h_diag) = (map.orth, map.diag, map.h_orth, map.h_diag);
@@ -439,10 +516,11 @@ fn run<const HEURISTIC: bool, const MOVES: u8, const COSTS: bool, T: Trace>(
     };
     // Quanta of 1/64 of an orthogonal step; open priorities lie within two of the longest
     // steps above the least (f_v = g_u + c + h_v ≤ f_u + 2c, as h changes by at most c).
-    state.begin(map.n_padded(), map.orth.trailing_zeros().saturating_sub(6), 2 * map.diag * map.max_cost, h(s));
+    state.begin(n, map.orth.trailing_zeros().saturating_sub(6), 2 * map.diag * map.max_cost, h(s));
     let open = state.open;
     let GridSearchState { marks, g, queue, .. } = state;
-    let (marks, g) = (marks.as_mut_slice(), g.as_mut_slice());
+    // Slices of one length: with the interior bound below, no neighbour access is checked.
+    let (marks, g) = (&mut marks[..n], &mut g[..n]);
     let mut stats = SearchStats::default();
     (marks[s], g[s]) = (open << 4 | u32::from(NO_MOVE), 0);
     queue.push(h(s), 0, s as u32);
@@ -471,72 +549,41 @@ fn run<const HEURISTIC: bool, const MOVES: u8, const COSTS: bool, T: Trace>(
         if u == t {
             break;
         }
+        // Interior cell of the padded map: the compiler drops the checks of the neighbour
+        // accesses below.
+        assert!(stride < u && u + stride + 1 < n);
+        // One lookup gives the moves to relax: free, legal and not dominated (see `RELAX`).
+        let moves = u32::from(table[(mark & 15) as usize][usize::from(neighbours[u])]);
         let (xu, yu) = map.xy(u);
         let mut generated = 0;
         // A macro, not a closure: the closure was not inlined into the loop.
         macro_rules! relax {
-            ($dir:expr, $step:expr) => {{
-                let (dx, dy) = (MOVE_DX[$dir], MOVE_DY[$dir]);
-                let v = (u + dx + dy * stride).wrapping_sub(1 + stride);
-                let m = if COSTS { u64::from(cells[v]) } else { 1 };
-                let gv = gu + $step * m;
-                let generation = marks[v] >> 4;
-                let fresh = generation < open;
-                if fresh || (generation == open && gv < g[v]) {
-                    open_count += usize::from(fresh);
-                    (marks[v], g[v]) = (open << 4 | $dir, gv);
-                    queue.push(gv + h_at(xu + dx - 1, yu + dy - 1), gv, v as u32);
-                    generated += 1;
-                    trace.generated(map.grid_index(v));
+            ($bit:expr, $dir:expr, $v:expr, $step:expr, $x:expr, $y:expr) => {
+                if moves & $bit != 0 {
+                    let v = $v;
+                    let m = if COSTS { u64::from(cells[v]) } else { 1 };
+                    let gv = gu + $step * m;
+                    let generation = marks[v] >> 4;
+                    let fresh = generation < open;
+                    if fresh || (generation == open && gv < g[v]) {
+                        open_count += usize::from(fresh);
+                        (marks[v], g[v]) = (open << 4 | $dir, gv);
+                        queue.push(gv + h_at($x, $y), gv, v as u32);
+                        generated += 1;
+                        trace.generated(map.grid_index(v));
+                    }
                 }
-            }};
+            };
         }
-        // Interior cell of the padded map: these two bounds let the compiler drop the checks of
-        // the neighbour accesses below.
-        assert!(stride < u && u + stride + 1 < cells.len() && cells.len() <= marks.len() && cells.len() <= g.len());
-        let free = |i: usize| cells[i] != 0;
-        let (r, l, d, up) = (free(u + 1), free(u - 1), free(u + stride), free(u - stride));
-        let arrived = (mark & 15) as usize;
-        let mut skip = SKIP_ORTH_FROM_PARENT[arrived];
-        if MOVES != FOUR && !COSTS {
-            // The two further moves the parent's other neighbours dominate (see `DOMINATED`),
-            // looked up rather than matched on: the arrival move is unpredictable.
-            let [(ax, ay, a), (bx, by, b)] = DOMINATED[arrived];
-            let always = u32::from(if arrived < 4 { MOVES == EIGHT_CUTTING } else { MOVES == EIGHT });
-            let at = |dx: usize, dy: usize| u32::from(free((u + dx + dy * stride).wrapping_sub(1 + stride)));
-            skip |= (a * (at(ax, ay) | always)) | (b * (at(bx, by) | always));
-        } else if MOVES == FOUR {
-            skip &= R | L | D | U;
-        }
-        // A move is tried when its cell is free (and, for a diagonal, the corner rule holds)
-        // and the parent did not already reach it as cheaply.
-        let try_ = |bit: u32| skip & bit == 0;
-        if r && try_(R) {
-            relax!(0, orth);
-        }
-        if l && try_(L) {
-            relax!(1, orth);
-        }
-        if d && try_(D) {
-            relax!(2, orth);
-        }
-        if up && try_(U) {
-            relax!(3, orth);
-        }
+        relax!(R, 0, u + 1, orth, xu + 1, yu);
+        relax!(L, 1, u - 1, orth, xu - 1, yu);
+        relax!(D, 2, u + stride, orth, xu, yu + 1);
+        relax!(U, 3, u - stride, orth, xu, yu - 1);
         if MOVES != FOUR {
-            let ok = |a: bool, b: bool| if MOVES == EIGHT_CUTTING { a || b } else { a && b };
-            if ok(r, d) && try_(DR) && free(u + stride + 1) {
-                relax!(4, diag);
-            }
-            if ok(l, d) && try_(DL) && free(u + stride - 1) {
-                relax!(5, diag);
-            }
-            if ok(r, up) && try_(UR) && free(u - stride + 1) {
-                relax!(6, diag);
-            }
-            if ok(l, up) && try_(UL) && free(u - stride - 1) {
-                relax!(7, diag);
-            }
+            relax!(DR, 4, u + stride + 1, diag, xu + 1, yu + 1);
+            relax!(DL, 5, u + stride - 1, diag, xu - 1, yu + 1);
+            relax!(UR, 6, u - stride + 1, diag, xu + 1, yu - 1);
+            relax!(UL, 7, u - stride - 1, diag, xu - 1, yu - 1);
         }
         stats.generated += generated;
         max_open = max_open.max(open_count);
