@@ -1,5 +1,5 @@
 //! Block-based Jump Point Search (Harabor and Grastien 2014, "Improving Jump Point
-//! Search"): the jumps of [`crate::jps`] with straight runs scanned 64 cells at a time.
+//! Search"): the jumps of [`crate::jps()`] with straight runs scanned 64 cells at a time.
 //!
 //! ```text
 //! layout (rows, and a transposed copy for columns), 1 bit per cell, 1 = blocked:
@@ -196,17 +196,17 @@ impl Jumper for BlockJumper<'_> {
     }
 }
 
-/// Block-based Jump Point Search (Harabor and Grastien 2014): [`crate::jps`] with every
+/// Block-based Jump Point Search (Harabor and Grastien 2014): [`crate::jps()`] with every
 /// straight jump done by bit-parallel scans of 64 cells per step (over the rows and a
 /// transposed copy of the grid, prepared in a [`JpsBlockMap`]).
 ///
-/// Same contract and results as [`crate::jps`]: an optimal 8-connected path without corner
+/// Same contract and results as [`crate::jps()`]: an optimal 8-connected path without corner
 /// cutting, [`Path::nodes`] every cell of it (row-major indices), [`Path::cost`] its exact
 /// length, [`SearchStats::expanded`] the jump points expanded. Expands the same jump points
-/// as [`crate::jps`]; only the scanning is faster.
+/// as [`crate::jps()`]; only the scanning is faster.
 ///
 /// # Complexity
-/// As [`crate::jps`], with straight scans costing O(length / 63) word operations.
+/// As [`crate::jps()`], with straight scans costing O(length / 63) word operations.
 ///
 /// # Errors
 /// [`SearchError::Grid`] when `start` or `goal` is outside the grid or blocked. No path is

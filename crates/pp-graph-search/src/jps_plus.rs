@@ -16,7 +16,7 @@
 //!             jump point; it reaches the goal, or resumes the diagonal, when expanded
 //! ```
 //! The diagonal target jump point adds at most one node per diagonal that passes the goal's
-//! row or column, so JPS+ can expand a few more nodes than [`crate::jps`]; it remains optimal
+//! row or column, so JPS+ can expand a few more nodes than [`crate::jps()`]; it remains optimal
 //! because every added node is a point of a legal straight/diagonal segment whose successors
 //! include the rest of that segment.
 
@@ -149,7 +149,7 @@ impl Jumper for PlusJumper<'_> {
 /// JPS+ : Jump Point Search over a [`JpsPlusMap`] of precomputed jump distances, so every
 /// jump costs O(1) instead of a scan.
 ///
-/// Same contract and results as [`crate::jps`]: an optimal 8-connected path without corner
+/// Same contract and results as [`crate::jps()`]: an optimal 8-connected path without corner
 /// cutting, [`Path::nodes`] every cell of it (row-major indices), [`Path::cost`] its exact
 /// length, [`SearchStats::expanded`] the jump points expanded (which may include the
 /// goal-aligned points of the module docs, so it can exceed plain JPS's count by a few).

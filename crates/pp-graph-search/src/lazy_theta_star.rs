@@ -25,7 +25,7 @@ use pp_grid::{Cell2, Grid2, Movement2};
 /// Computes: [`Path::nodes`] = the corner cells (row-major indices), start first and goal
 /// last, every consecutive pair in line of sight ([`pp_grid::los::line_of_sight`], checked
 /// before a node is expanded); [`Path::cost`] = the Euclidean length of that polyline in
-/// cell widths. Usually as short as [`crate::theta_star`]'s path; neither is guaranteed
+/// cell widths. Usually as short as [`crate::theta_star()`]'s path; neither is guaranteed
 /// shortest among any-angle paths.
 ///
 /// Input contract: a grid without per-cell costs (refused rather than ignored). The state

@@ -11,7 +11,7 @@ use pp_grid::{Cell2, Grid2, Movement2};
 /// every goal (the minimum over the goals, as [`GridHeuristic`] with several targets, or
 /// `|_| 0.0` for Dijkstra). Returns the index in `goals` of the goal reached.
 ///
-/// Input contract: as [`astar`].
+/// Input contract: as [`astar()`].
 ///
 /// # Complexity
 /// One search, O((V + E) log V), whatever the number of goals.
