@@ -148,29 +148,35 @@ impl BucketQueue {
         self.current += (b as u64).wrapping_sub(self.current) & self.mask;
         // The level is empty: swap the bucket's vector in, no copy.
         std::mem::swap(&mut self.level, &mut self.buckets[b]);
-        // Compact the live entries to the front without a branch on each.
-        let mut kept = 0;
-        for i in 0..self.level.len() {
-            let e = self.level[i];
-            self.level[kept] = e;
-            kept += usize::from(live(e as u32, (e >> 32) as u64));
-        }
-        self.level.truncate(kept);
         let level = self.level.as_mut_slice();
         if level.len() <= 8 {
-            // Most levels hold a few entries: insertion sort beats a call up to about 8 (measured
-            // against 4, 6, 16 and 32 by instruction counts on the Dragon Age maps).
-            for i in 1..level.len() {
+            // Most levels hold a few entries: one pass keeps the live ones and insertion-sorts
+            // them (a dead entry is written past the kept ones and not moved), which beats a
+            // call up to about 8 (measured against 4, 6, 16 and 32 by instruction counts on
+            // the Dragon Age maps).
+            let mut kept = 0;
+            for i in 0..level.len() {
                 let e = level[i];
-                let mut j = i;
-                while 0 < j && e < level[j - 1] {
+                let alive = live(e as u32, (e >> 32) as u64);
+                let mut j = kept;
+                while alive && 0 < j && e < level[j - 1] {
                     level[j] = level[j - 1];
                     j -= 1;
                 }
                 level[j] = e;
+                kept += usize::from(alive);
             }
+            self.level.truncate(kept);
         } else {
-            level.sort_unstable();
+            // Compact the live entries to the front without a branch on each, then sort.
+            let mut kept = 0;
+            for i in 0..level.len() {
+                let e = level[i];
+                level[kept] = e;
+                kept += usize::from(live(e as u32, (e >> 32) as u64));
+            }
+            self.level.truncate(kept);
+            self.level.sort_unstable();
         }
         Some(())
     }
@@ -245,25 +251,29 @@ mod tests {
     }
 
     /// `pop_live` drops the entries reported dead when their quantum becomes current, keeps
-    /// the order of the rest, and skips quanta left empty by the filter.
+    /// the order of the rest, and skips quanta left empty by the filter: for small levels
+    /// (filtered while insertion-sorted) and big ones (compacted, then sorted).
     #[test]
     fn pop_live_drops_dead_entries_in_order() {
-        let mut q = BucketQueue::default();
-        q.clear(4, 1 << 12, 0);
-        let mut want = Vec::new();
-        for node in 0..600u32 {
-            // Nothing in the current quantum 0 (f < 16), whose entries go straight to the level.
-            let (f, g) = (16 + u64::from(node % 37) * 40, u64::from(node % 11));
-            q.push(f, g, node);
-            // Quantum 1 holds nodes with node % 37 == 0: all of them dead.
-            if !node.is_multiple_of(3) && !node.is_multiple_of(37) {
-                want.push((f, g, node));
+        for per_quantum in [2u32, 5, 8, 9, 16] {
+            let mut q = BucketQueue::default();
+            q.clear(4, 1 << 12, 0);
+            let mut want = Vec::new();
+            for node in 0..37 * per_quantum {
+                // Nothing in the current quantum 0 (f < 16), whose entries go straight to the
+                // level. Each quantum gets `per_quantum` entries, in no order of g.
+                let (f, g) = (16 + u64::from(node % 37) * 40, u64::from((node * 7) % 11));
+                q.push(f, g, node);
+                // Quantum 1 holds nodes with node % 37 == 0: all of them dead.
+                if !node.is_multiple_of(3) && !node.is_multiple_of(37) {
+                    want.push((f, g, node));
+                }
             }
+            want.sort_by_key(|&(f, g, n)| (f, std::cmp::Reverse(g), std::cmp::Reverse(n)));
+            let live = |n: u32, _| !n.is_multiple_of(3) && !n.is_multiple_of(37);
+            let got: Vec<u32> = std::iter::from_fn(|| q.pop_live(live).map(|(n, _)| n)).collect();
+            assert_eq!(got, want.iter().map(|w| w.2).collect::<Vec<_>>(), "{per_quantum} per quantum");
         }
-        want.sort_by_key(|&(f, g, n)| (f, std::cmp::Reverse(g), std::cmp::Reverse(n)));
-        let live = |n: u32, _| !n.is_multiple_of(3) && !n.is_multiple_of(37);
-        let got: Vec<u32> = std::iter::from_fn(|| q.pop_live(live).map(|(n, _)| n)).collect();
-        assert_eq!(got, want.iter().map(|w| w.2).collect::<Vec<_>>());
     }
 
     #[test]
