@@ -96,12 +96,20 @@ impl GridAstarMap {
         }
         let mut neighbours = vec![0u8; n];
         for y in 1..=height as usize {
+            let row = |dy: usize| &cells[(y + dy - 1) * stride..(y + dy) * stride];
+            let (up, mid, down) = (row(0), row(1), row(2));
+            let out = &mut neighbours[y * stride..(y + 1) * stride];
             for x in 1..=width as usize {
-                let i = y * stride + x;
-                for bit in 0..8 {
-                    let j = (i + MOVE_DX[bit] + MOVE_DY[bit] * stride).wrapping_sub(1 + stride);
-                    neighbours[i] |= u8::from(cells[j] != 0) << bit;
-                }
+                // Bits in move order: R, L, D, U, DR, DL, UR, UL (`MOVE_DX`, `MOVE_DY`).
+                let free = |row: &[u8], dx: usize| u8::from(row[x + dx - 1] != 0);
+                out[x] = free(mid, 2)
+                    | free(mid, 0) << 1
+                    | free(down, 1) << 2
+                    | free(up, 1) << 3
+                    | free(down, 2) << 4
+                    | free(down, 0) << 5
+                    | free(up, 2) << 6
+                    | free(up, 0) << 7;
             }
         }
         let max_cost = u64::from(cells.iter().copied().max().unwrap_or(1).max(1));
@@ -621,6 +629,30 @@ mod tests {
             let (p, _) = grid_dijkstra(&small, Cell2::new(0, 0), Cell2::new(2, 1), &mut state, &mut NoTrace).unwrap();
             assert_eq!(p.unwrap().cost, 3.0);
         }
+    }
+
+    /// Each cell's neighbour byte has bit `k` set exactly when the cell one move `k` away
+    /// is free (blocked cells, the border and the padding are not).
+    #[test]
+    fn neighbour_bytes_name_the_free_neighbours() {
+        let grid = Grid2::from_ascii("..#..\n#...#\n..#.#\n.....\n").unwrap();
+        let map = GridAstarMap::new(&grid, Movement2::EIGHT).unwrap();
+        let stride = map.stride;
+        let mut seen = [0usize; 2];
+        for y in 1..=grid.height() as usize {
+            for x in 1..=grid.width() as usize {
+                let i = y * stride + x;
+                for k in 0..8 {
+                    let (vx, vy) = (x + MOVE_DX[k] - 1, y + MOVE_DY[k] - 1);
+                    let inside =
+                        (1..=grid.width() as usize).contains(&vx) && (1..=grid.height() as usize).contains(&vy);
+                    let free = inside && !grid.is_blocked(Cell2::new(vx as u32 - 1, vy as u32 - 1));
+                    assert_eq!(map.neighbours[i] >> k & 1 == 1, free, "cell ({x}, {y}), move {k}");
+                    seen[usize::from(free)] += 1;
+                }
+            }
+        }
+        assert!(seen[0] > 0 && seen[1] > 0);
     }
 
     /// When the 28-bit generation wraps, the marks are zeroed: cells closed in the query
