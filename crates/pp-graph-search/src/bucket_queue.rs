@@ -106,16 +106,16 @@ impl BucketQueue {
     /// [`BucketQueue::pop_live`] keeping every entry (the tests' plain queue).
     #[cfg(test)]
     pub(crate) fn pop(&mut self) -> Option<(u32, u64)> {
-        self.pop_live(|_, _| true)
+        self.pop_live(|_| true)
     }
 
     /// Removes the entry of least priority (largest `g` among equal priorities) and returns
-    /// its node and `g`; `None` when empty. Entries for which `live(node, g)` is false when
+    /// its node and `g`; `None` when empty. Entries for which `live(node)` is false when
     /// their quantum becomes current are dropped before it is sorted (stale duplicates: fewer
     /// to sort and pop). Entries that go stale later, and entries pushed into the current
     /// quantum, are still returned: the caller checks what it pops as before.
     #[inline(always)]
-    pub(crate) fn pop_live(&mut self, live: impl Fn(u32, u64) -> bool) -> Option<(u32, u64)> {
+    pub(crate) fn pop_live(&mut self, live: impl Fn(u32) -> bool) -> Option<(u32, u64)> {
         while self.level.is_empty() {
             self.next_level(&live)?;
         }
@@ -126,7 +126,7 @@ impl BucketQueue {
     /// keeping its `live` entries. Inlined into the search loop: with `inline(never)` the
     /// search ran 6% more instructions (cachegrind, dao every 200th row).
     #[inline(always)]
-    fn next_level(&mut self, live: &impl Fn(u32, u64) -> bool) -> Option<()> {
+    fn next_level(&mut self, live: &impl Fn(u32) -> bool) -> Option<()> {
         let words = self.nonempty.len();
         let from = ((self.current + 1) & self.mask) as usize;
         // Scan the bit map from `from`, wrapping once.
@@ -157,7 +157,7 @@ impl BucketQueue {
             let mut kept = 0;
             for i in 0..level.len() {
                 let e = level[i];
-                let alive = live(e as u32, (e >> 32) as u64);
+                let alive = live(e as u32);
                 let mut j = kept;
                 while alive && 0 < j && e < level[j - 1] {
                     level[j] = level[j - 1];
@@ -173,7 +173,7 @@ impl BucketQueue {
             for i in 0..level.len() {
                 let e = level[i];
                 level[kept] = e;
-                kept += usize::from(live(e as u32, (e >> 32) as u64));
+                kept += usize::from(live(e as u32));
             }
             self.level.truncate(kept);
             self.level.sort_unstable();
@@ -270,7 +270,7 @@ mod tests {
                 }
             }
             want.sort_by_key(|&(f, g, n)| (f, std::cmp::Reverse(g), std::cmp::Reverse(n)));
-            let live = |n: u32, _| !n.is_multiple_of(3) && !n.is_multiple_of(37);
+            let live = |n: u32| !n.is_multiple_of(3) && !n.is_multiple_of(37);
             let got: Vec<u32> = std::iter::from_fn(|| q.pop_live(live).map(|(n, _)| n)).collect();
             assert_eq!(got, want.iter().map(|w| w.2).collect::<Vec<_>>(), "{per_quantum} per quantum");
         }

@@ -31,7 +31,8 @@ use std::rc::Rc;
 
 /// A [`Grid2`] prepared for [`grid_astar`] and [`grid_dijkstra`]: its cells with a blocked
 /// border, one byte each (0 = blocked, else the cost multiplier), a byte per cell of which
-/// neighbours are free, and the fixed-point step costs. Built in O(cells); rebuild it after the grid changes.
+/// neighbours are free, and the fixed-point step costs. Built in O(cells); rebuild it after
+/// the grid changes.
 ///
 /// ```
 /// use pp_graph_search::GridAstarMap;
@@ -222,7 +223,8 @@ const UL: u32 = 128;
 /// Per arrival move: the parent and the successors the parent reached by an orthogonal step.
 /// Relaxing them again through this cell cannot lower their cost (a step into `v` costs
 /// `len · m(v)`, and `m(u) + … ≥ 0`), so they are skipped: the expansions, costs and parents
-/// are exactly those of plain A*, with three fewer successor tests per expansion.
+/// are exactly those of plain A*, with three fewer moves relaxed per expansion (folded into
+/// `RELAX`).
 const SKIP_ORTH_FROM_PARENT: [u32; 9] = [
     L | DL | UL, // arrived moving right: parent on the left
     R | DR | UR, // moving left
@@ -541,7 +543,7 @@ fn run<const HEURISTIC: bool, const MOVES: u8, const COSTS: bool, T: Trace>(
         // the quantum is sorted (a third of all entries are stale: a cell reached first by a
         // dearer path is improved later). Checking g as well catches a few more but loads g
         // for every entry, and was slower on the Dragon Age maps.
-        let Some((u, gu)) = queue.pop_live(|v, _| marks[v as usize] >> 4 == open) else {
+        let Some((u, gu)) = queue.pop_live(|v| marks[v as usize] >> 4 == open) else {
             stats.max_open = max_open;
             return (None, stats);
         };
