@@ -7,21 +7,24 @@
 //! moves  one table lookup per expansion, by arrival move and free neighbours, gives the
 //!        moves to relax (legal, and not skipped, see below): no branch per neighbour test
 //! costs  exact integers in fixed point: orthogonal S = 2^k, diagonal D = round(√2 · 2^k),
-//!        times the entered cell's multiplier (k = 32 unless the map is huge, see below)
+//!        times the entered cell's multiplier (k ≤ 32, see below)
 //! h      octile (or Manhattan for 4-connected) in the same fixed point, times the least
 //!        multiplier: consistent, so f never decreases along pops and ties are exact
 //! open   Dial's bucket queue on a ring over f in quanta of 1/64 step, with a sorted stack
 //!        for the current quantum (ties toward larger g exactly), see `bucket_queue`
 //! skip   successors the parent or its neighbours provably reach more cheaply (see
 //!        `SKIP_ORTH_FROM_PARENT` and `DOMINATED`): exactly plain A*'s expansions and parents
-//! state  GridSearchState: 12 bytes per cell (generation stamp + arrival move, g), O(1) reset
+//! state  GridSearchState: 8 bytes per cell (generation stamp, g, arrival move in one word),
+//!        O(1) reset
 //! ```
 //! Costs are the same as [`crate::GridGraph2`]'s (`|step| · multiplier`), and the returned
 //! [`Path::cost`] is summed in `f64` along the path exactly as the generic searches sum it, so
 //! results agree with [`crate::astar()`] on a [`crate::GridGraph2`] (the proptests check it).
 //! Fixed point orders two path costs correctly unless they differ by less than about
-//! `steps · 2^-k`; `k = 32` for grids whose `cells · max multiplier` is below 2^29, lower for
-//! bigger ones so no sum can overflow 64 bits.
+//! `steps · 2^-k`. `k` is the largest (up to 32) for which no g can reach 2⁵⁰, the room a
+//! cell's word has for it: `k = min(32, 50 − bits(2 · cells · max multiplier))`, so 32 up to
+//! 2¹⁷ cells without costs, 31 on a 512 × 512 map, 28 on a 1024 × 1024 one (there two costs
+//! are ordered right unless they differ by less than steps / 2²⁸ of a step).
 
 use crate::bucket_queue::BucketQueue;
 use crate::{Path, SearchError, SearchStats, Trace};
@@ -115,10 +118,11 @@ impl GridAstarMap {
         }
         let max_cost = u64::from(cells.iter().copied().max().unwrap_or(1).max(1));
         // Largest possible g or h: every cell entered diagonally at the largest multiplier
-        // (< 2 · cells · max_cost in units of S); keep it below 2⁶² so g + h fits 64 bits.
+        // (< 2 · cells · max_cost in units of S); keep it below 2^G_BITS so g fits a cell's
+        // word in `GridSearchState` (and g + h fits 64 bits).
         let bound = 2 * n as u128 * u128::from(max_cost);
         let bits = 128 - bound.leading_zeros();
-        let k = 32.min(62u32.saturating_sub(bits));
+        let k = 32.min(G_BITS.saturating_sub(bits));
         let orth = 1u64 << k;
         let diag = (std::f64::consts::SQRT_2 * orth as f64).round() as u64;
         let min_cost = u64::from(grid.min_cost().max(1));
@@ -326,36 +330,44 @@ const fn variant(moves: u8, costs: bool) -> usize {
     moves as usize * 2 + costs as usize
 }
 
-/// Reusable state of [`grid_astar`] and [`grid_dijkstra`]: 12 bytes per padded cell, reset in
+/// Reusable state of [`grid_astar`] and [`grid_dijkstra`]: 8 bytes per padded cell, reset in
 /// O(1) per query (a generation stamp), and the open list. Keep one per thread and map.
 ///
 /// ```text
-/// marks   u32 per cell: generation << 4 | move. generation < open → unseen this query,
-///         open → open, open + 1 → closed; move = the step that reached the cell (its
-///         parent is one step back), 8 for the start
-/// g       u64 per cell (fixed point), valid when the generation is open or closed
+/// word    u64 per cell: generation << 54 | (G_MAX − g) << 4 | move
+///         generation < open → unseen this query, open → open, open + 1 → closed
+///         g      fixed point, < 2⁵⁰ (the map's step length is chosen so), G_MAX = 2⁵⁰ − 1
+///         move   the step that reached the cell (its parent is one step back), 8 for the start
 /// ```
-/// The marks are a separate dense array (4 bytes per cell) because every successor's is read
-/// while `g` is read only for open ones: fewer cache lines on the hot test. The generation
-/// has 28 bits: every 2²⁷ queries the marks are zeroed once.
+/// One word answers the successor test with one load and one comparison: the word a
+/// successor would get at cost `g` is `open << 54 | (G_MAX − g) << 4`, and it is an
+/// improvement exactly when the stored word is below it (an older generation, or open with a
+/// larger g; a closed cell's generation is higher). The generation has 10 bits: every 511
+/// queries the words are zeroed once.
 ///
 /// ```
 /// use pp_graph_search::GridSearchState;
-/// assert_eq!(GridSearchState::BYTES_PER_NODE, 12);
+/// assert_eq!(GridSearchState::BYTES_PER_NODE, 8);
 /// assert_eq!(GridSearchState::new().heap_bytes(), 0);
 /// ```
 #[derive(Debug, Clone, Default)]
 pub struct GridSearchState {
-    marks: Vec<u32>,
-    g: Vec<u64>,
-    /// Open mark of this query; closed is `open + 1`.
-    open: u32,
+    words: Vec<u64>,
+    /// Open generation of this query; closed is `open + 1`.
+    open: u64,
     queue: BucketQueue,
 }
 
+/// Bits of the generation, at the top of a cell's word.
+const GEN_BITS: u32 = 10;
+const GEN_SHIFT: u32 = 64 - GEN_BITS;
+/// Bits of g in a cell's word (below the generation, above the move).
+pub(crate) const G_BITS: u32 = GEN_SHIFT - 4;
+const G_MAX: u64 = (1 << G_BITS) - 1;
+
 impl GridSearchState {
     /// Bytes of per-cell state.
-    pub const BYTES_PER_NODE: usize = size_of::<u32>() + size_of::<u64>();
+    pub const BYTES_PER_NODE: usize = size_of::<u64>();
 
     /// An empty state; arrays grow on the first query.
     #[must_use]
@@ -366,16 +378,15 @@ impl GridSearchState {
     /// Bytes of heap memory held.
     #[must_use]
     pub fn heap_bytes(&self) -> usize {
-        self.marks.capacity() * 4 + self.g.capacity() * 8 + self.queue.heap_bytes()
+        self.words.capacity() * Self::BYTES_PER_NODE + self.queue.heap_bytes()
     }
 
     fn begin(&mut self, n: usize, shift: u32, span: u64, start: u64) {
-        if self.marks.len() < n {
-            self.marks.resize(n, 0);
-            self.g.resize(n, 0);
+        if self.words.len() < n {
+            self.words.resize(n, 0);
         }
-        if (u32::MAX >> 4) - 3 <= self.open {
-            self.marks.fill(0);
+        if (1 << GEN_BITS) - 4 <= self.open {
+            self.words.fill(0);
             self.open = 0;
         }
         self.open += 2;
@@ -528,11 +539,14 @@ fn run<const HEURISTIC: bool, const MOVES: u8, const COSTS: bool, T: Trace>(
     // steps above the least (f_v = g_u + c + h_v ≤ f_u + 2c, as h changes by at most c).
     state.begin(n, map.orth.trailing_zeros().saturating_sub(6), 2 * map.diag * map.max_cost, h(s));
     let open = state.open;
-    let GridSearchState { marks, g, queue, .. } = state;
-    // Slices of one length: with the interior bound below, no neighbour access is checked.
-    let (marks, g) = (&mut marks[..n], &mut g[..n]);
+    // The word of an open cell at g is `base - (g << 4)` plus its move (see `GridSearchState`).
+    let base = open << GEN_SHIFT | G_MAX << 4;
+    let unseen = open << GEN_SHIFT;
+    let GridSearchState { words, queue, .. } = state;
+    // Cut to the map's length: with the interior bound below, no neighbour access is checked.
+    let words = &mut words[..n];
     let mut stats = SearchStats::default();
-    (marks[s], g[s]) = (open << 4 | u32::from(NO_MOVE), 0);
+    words[s] = base | u64::from(NO_MOVE);
     queue.push(h(s), 0, s as u32);
     stats.generated = 1;
     trace.generated(map.grid_index(s));
@@ -543,16 +557,16 @@ fn run<const HEURISTIC: bool, const MOVES: u8, const COSTS: bool, T: Trace>(
         // the quantum is sorted (a third of all entries are stale: a cell reached first by a
         // dearer path is improved later). Checking g as well catches a few more but loads g
         // for every entry, and was slower on the Dragon Age maps.
-        let Some((u, gu)) = queue.pop_live(|v| marks[v as usize] >> 4 == open) else {
+        let Some((u, gu)) = queue.pop_live(|v| words[v as usize] >> GEN_SHIFT == open) else {
             stats.max_open = max_open;
             return (None, stats);
         };
         let u = u as usize;
-        let mark = marks[u];
-        if mark >> 4 != open {
+        let word = words[u];
+        if word >> GEN_SHIFT != open {
             continue; // stale: already closed
         }
-        marks[u] = mark + (1 << 4);
+        words[u] = word + (1 << GEN_SHIFT);
         open_count -= 1;
         stats.expanded += 1;
         trace.expanded(map.grid_index(u));
@@ -563,7 +577,7 @@ fn run<const HEURISTIC: bool, const MOVES: u8, const COSTS: bool, T: Trace>(
         // accesses below.
         assert!(stride < u && u + stride + 1 < n);
         // One lookup gives the moves to relax: free, legal and not dominated (see `RELAX`).
-        let moves = u32::from(table[(mark & 15) as usize][usize::from(neighbours[u])]);
+        let moves = u32::from(table[(word & 15) as usize][usize::from(neighbours[u])]);
         let (xu, yu) = map.xy(u);
         let mut generated = 0;
         // A macro, not a closure: the closure was not inlined into the loop.
@@ -573,11 +587,11 @@ fn run<const HEURISTIC: bool, const MOVES: u8, const COSTS: bool, T: Trace>(
                     let v = $v;
                     let m = if COSTS { u64::from(cells[v]) } else { 1 };
                     let gv = gu + $step * m;
-                    let generation = marks[v] >> 4;
-                    let fresh = generation < open;
-                    if fresh || (generation == open && gv < g[v]) {
-                        open_count += usize::from(fresh);
-                        (marks[v], g[v]) = (open << 4 | $dir, gv);
+                    let new = base - (gv << 4);
+                    let old = words[v];
+                    if old < new {
+                        open_count += usize::from(old < unseen);
+                        words[v] = new | $dir;
                         queue.push(gv + h_at($x, $y), gv, v as u32);
                         generated += 1;
                         trace.generated(map.grid_index(v));
@@ -600,8 +614,8 @@ fn run<const HEURISTIC: bool, const MOVES: u8, const COSTS: bool, T: Trace>(
     }
     let mut padded = vec![t];
     let mut at = t;
-    while marks[at] & 15 != u32::from(NO_MOVE) {
-        let m = (marks[at] & 15) as usize;
+    while words[at] & 15 != u64::from(NO_MOVE) {
+        let m = (words[at] & 15) as usize;
         at = (at + stride + 1).wrapping_sub(MOVE_DX[m] + MOVE_DY[m] * stride);
         padded.push(at);
     }
@@ -657,7 +671,7 @@ mod tests {
         assert!(seen[0] > 0 && seen[1] > 0);
     }
 
-    /// When the 28-bit generation wraps, the marks are zeroed: cells closed in the query
+    /// When the 10-bit generation wraps, the words are zeroed: cells closed in the query
     /// before the wrap do not look closed after it, and answers stay right across it.
     #[test]
     fn generation_wrap_keeps_answers() {
@@ -666,7 +680,7 @@ mod tests {
         let mut state = GridSearchState::new();
         let (s, t) = (Cell2::new(0, 0), Cell2::new(3, 2));
         let want = grid_astar(&map, s, t, &mut state, &mut NoTrace).unwrap().0.unwrap();
-        state.open = (u32::MAX >> 4) - 5;
+        state.open = (1 << GEN_BITS) - 5;
         for _ in 0..4 {
             let got = grid_astar(&map, s, t, &mut state, &mut NoTrace).unwrap().0.unwrap();
             assert_eq!(got, want);
