@@ -40,7 +40,9 @@ pub struct Args {
     /// Use rows 0, K, 2K, ... of each scenario file.
     #[arg(long, value_name = "K", default_value_t = 1)]
     pub every: usize,
-    /// Runs of every query; the fastest run counts (the machine is shared).
+    /// Rounds per map; the fastest run of every query counts (the machine is shared). Each
+    /// round runs every planner's batch of queries in turn, so all planners see the same
+    /// stretches of machine speed.
     #[arg(long, value_name = "R", default_value_t = 1)]
     pub rounds: usize,
 }
@@ -270,10 +272,16 @@ fn bench_map(
     let fast_ms = t0.elapsed().as_secs_f64() * 1e3;
     let ctx = MapContext { grid, fast, block, plus, peer };
     let name = map_file.strip_prefix(root).unwrap_or(map_file).display().to_string();
-    let mut results = BTreeMap::new();
-    for &p in planners {
-        let mut m = Measured { times: vec![Duration::MAX; rows.len()], ..Measured::default() };
-        for round in 0..args.rounds {
+    let mut results: BTreeMap<Planner, Measured> = planners
+        .iter()
+        .map(|&p| (p, Measured { times: vec![Duration::MAX; rows.len()], ..Measured::default() }))
+        .collect();
+    // Rounds outside planners: every round runs each planner's whole batch in turn, so a
+    // drift of the machine's speed during the map falls on all planners alike (with planners
+    // outside, one planner's rounds could all land in a slow stretch). Within a batch the
+    // queries run back to back, as a user runs them, so each planner keeps its caches warm.
+    for round in 0..args.rounds {
+        for (&p, m) in &mut results {
             for (i, row) in rows.iter().enumerate() {
                 let t0 = Instant::now();
                 let (cost, expanded) = ctx.run(p, row, state)?;
@@ -294,7 +302,6 @@ fn bench_map(
                 }
             }
         }
-        results.insert(p, m);
     }
     println!(
         "\n{name} ({}x{}, {} queries; prep: grid-astar {fast_ms:.2} ms, block {block_ms:.2} ms, jps+ {plus_ms:.2} ms)",
