@@ -152,6 +152,8 @@ struct States {
 struct Measured {
     times: Vec<Duration>,
     expanded: usize,
+    /// Nodes expanded by each query, in the order of `times`.
+    per_query: Vec<usize>,
     mismatches: usize,
 }
 
@@ -221,6 +223,7 @@ pub fn run(args: &Args) -> Result<ExitCode> {
             let t = totals.entry(p).or_default();
             t.times.extend(m.times);
             t.expanded += m.expanded;
+            t.per_query.extend(m.per_query);
             t.mismatches += m.mismatches;
         }
     }
@@ -288,6 +291,7 @@ fn bench_map(
                 m.times[i] = m.times[i].min(t0.elapsed());
                 if round == 0 {
                     m.expanded += expanded;
+                    m.per_query.push(expanded);
                     let ok = match cost {
                         Some(c) if p.any_angle() => c <= row.optimal + row.tolerance,
                         Some(c) => row.matches_optimal(c),
@@ -354,6 +358,7 @@ fn print_summary(families: &BTreeMap<String, BTreeMap<Planner, Measured>>, plann
             if let Some(m) = r.get(&p) {
                 out.times.extend(&m.times);
                 out.expanded += m.expanded;
+                out.per_query.extend(&m.per_query);
             }
         }
         out
@@ -371,6 +376,16 @@ fn print_summary(families: &BTreeMap<String, BTreeMap<Planner, Measured>>, plann
                 speedup(&peer, &m),
                 m.expanded as f64 / peer.expanded.max(1) as f64
             );
+            // "No more nodes expanded" per query: the peer's costs round √2 to 1.4142, so
+            // a few of its f ties are not ties in pp's finer fixed point and the other way.
+            let over: Vec<usize> =
+                m.per_query.iter().zip(&peer.per_query).filter(|(a, b)| a > b).map(|(a, b)| a - b).collect();
+            println!(
+                "  queries expanding more nodes than the peer: {} of {} (at most {} more)",
+                over.len(),
+                m.per_query.len(),
+                over.iter().max().unwrap_or(&0)
+            );
         }
     }
     for base in [Planner::GridAstar, Planner::Astar] {
@@ -379,10 +394,11 @@ fn print_summary(families: &BTreeMap<String, BTreeMap<Planner, Measured>>, plann
             let m = pooled(&["dao"], *p);
             if !m.times.is_empty() {
                 println!(
-                    "{} vs pp {}, dao maps: {:.2}x faster (target >= 8x)",
+                    "{} vs pp {}, dao maps: {:.2}x faster (target >= 8x), {:.1} expansions per query",
                     p.name(),
                     base.name(),
-                    speedup(&dao_base, &m)
+                    speedup(&dao_base, &m),
+                    m.expanded as f64 / m.per_query.len().max(1) as f64
                 );
             }
         }
