@@ -342,7 +342,7 @@ const fn variant(moves: u8, costs: bool) -> usize {
 /// One word answers the successor test with one load and one comparison: the word a
 /// successor would get at cost `g` is `open << 54 | (G_MAX − g) << 4`, and it is an
 /// improvement exactly when the stored word is below it (an older generation, or open with a
-/// larger g; a closed cell's generation is higher). The generation has 10 bits: every 511
+/// larger g; a closed cell's generation is higher). The generation has 10 bits: every 510
 /// queries the words are zeroed once.
 ///
 /// ```
