@@ -158,17 +158,39 @@ struct CellJumper<'a> {
 }
 
 impl CellJumper<'_> {
+    /// The straight scan of [`Occupancy::has_forced`] cell by cell, with the bounds and
+    /// side tests hoisted out of the loop: the cell index moves by one step per cell, the
+    /// two side lines' presence is fixed for the whole run, and the side cells "behind"
+    /// (those of the previous cell) are carried over, so each cell reads three bits.
     #[inline]
-    fn straight(&self, mut x: i32, mut y: i32, dx: i32, dy: i32, goal: (i32, i32)) -> Option<(i32, i32)> {
+    fn straight(&self, x: i32, y: i32, dx: i32, dy: i32, goal: (i32, i32)) -> Option<(i32, i32)> {
+        let occ = &self.occ;
+        let (w, h) = (i64::from(occ.width), i64::from(occ.height));
+        let blocked = |i: i64| (occ.words[(i >> 6) as usize] >> (i & 63)) & 1 == 1;
+        // Along the run: position t (x or y) below `limit`, index i moving by `step`; the side
+        // cells sit at i + side.0 and i + side.1 when that side line exists.
+        let (mut t, limit, step, d, side, present) = if dy == 0 {
+            (i64::from(x), w, i64::from(dx), i64::from(dx), (-w, w), (y > 0, i64::from(y) + 1 < h))
+        } else {
+            (i64::from(y), h, i64::from(dy) * w, i64::from(dy), (-1, 1), (x > 0, i64::from(x) + 1 < w))
+        };
+        let mut i = i64::from(y) * w + i64::from(x);
+        let goal_i = i64::from(goal.1) * w + i64::from(goal.0);
+        let side_blocked = |i: i64| (!present.0 || blocked(i + side.0), !present.1 || blocked(i + side.1));
+        let mut behind = side_blocked(i);
         loop {
-            x += dx;
-            y += dy;
-            if !self.occ.free(x, y) {
+            t += d;
+            i += step;
+            if t < 0 || limit <= t || blocked(i) {
                 return None;
             }
-            if (x, y) == goal || self.occ.has_forced(x, y, dx, dy) {
-                return Some((x, y));
+            let beside = side_blocked(i);
+            // Forced: a side cell free whose neighbour behind it is blocked.
+            if i == goal_i || (behind.0 && !beside.0) || (behind.1 && !beside.1) {
+                let t = t as i32;
+                return Some(if dy == 0 { (t, y) } else { (x, t) });
             }
+            behind = beside;
         }
     }
 }

@@ -114,6 +114,20 @@ proptest! {
         }
     }
 
+    /// Plain and block JPS are one search with two ways of scanning a straight run (cell
+    /// by cell, 64 cells per word): the same jump points in the same order, so the same
+    /// expansions and the same path. Short and long lines both.
+    #[test]
+    fn plain_and_block_jps_expand_the_same_jump_points((grid, s, t) in prop_oneof![grid_and_query(), sized_grid_and_query(60..=150, 1..=8), sized_grid_and_query(1..=8, 60..=150)]) {
+        let mut state = SearchState::new();
+        let mut plain_trace = RecordTrace::default();
+        let plain = jps(&grid, s, t, &mut state, &mut plain_trace).unwrap();
+        let mut block_trace = RecordTrace::default();
+        let block = jps_block(&JpsBlockMap::new(&grid).unwrap(), s, t, &mut state, &mut block_trace).unwrap();
+        prop_assert_eq!(&plain, &block, "\n{}", grid.to_ascii());
+        prop_assert_eq!(plain_trace.expanded, block_trace.expanded);
+    }
+
     #[test]
     fn state_reuse_does_not_change_results((grid, s, t) in grid_and_query(), (grid2, s2, t2) in grid_and_query()) {
         // A query on one grid must not leak into the next query on another grid.
