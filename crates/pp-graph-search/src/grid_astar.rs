@@ -362,7 +362,7 @@ pub struct GridSearchState {
 const GEN_BITS: u32 = 10;
 const GEN_SHIFT: u32 = 64 - GEN_BITS;
 /// Bits of g in a cell's word (below the generation, above the move).
-pub(crate) const G_BITS: u32 = GEN_SHIFT - 4;
+const G_BITS: u32 = GEN_SHIFT - 4;
 const G_MAX: u64 = (1 << G_BITS) - 1;
 
 impl GridSearchState {
@@ -555,8 +555,9 @@ fn run<const HEURISTIC: bool, const MOVES: u8, const COSTS: bool, T: Trace>(
     loop {
         // Duplicates of cells already closed when their quantum comes up are dropped before
         // the quantum is sorted (a third of all entries are stale: a cell reached first by a
-        // dearer path is improved later). Checking g as well catches a few more but loads g
-        // for every entry, and was slower on the Dragon Age maps.
+        // dearer path is improved later). Checking g as well would also drop duplicates whose
+        // better twin is still open; with g in its own array that cost a second load per entry
+        // and was slower on the Dragon Age maps (not measured again since g shares the word).
         let Some((u, gu)) = queue.pop_live(|v| words[v as usize] >> GEN_SHIFT == open) else {
             stats.max_open = max_open;
             return (None, stats);
