@@ -151,13 +151,17 @@ struct States {
 #[derive(Debug, Clone, Default)]
 struct Measured {
     times: Vec<Duration>,
-    expanded: usize,
     /// Nodes expanded by each query, in the order of `times`.
     per_query: Vec<usize>,
     mismatches: usize,
 }
 
 impl Measured {
+    /// Nodes expanded over all queries.
+    fn expanded(&self) -> usize {
+        self.per_query.iter().sum()
+    }
+
     fn total(&self) -> Duration {
         self.times.iter().sum()
     }
@@ -222,7 +226,6 @@ pub fn run(args: &Args) -> Result<ExitCode> {
             any_mismatch |= 0 < m.mismatches;
             let t = totals.entry(p).or_default();
             t.times.extend(m.times);
-            t.expanded += m.expanded;
             t.per_query.extend(m.per_query);
             t.mismatches += m.mismatches;
         }
@@ -290,7 +293,6 @@ fn bench_map(
                 let (cost, expanded) = ctx.run(p, row, state)?;
                 m.times[i] = m.times[i].min(t0.elapsed());
                 if round == 0 {
-                    m.expanded += expanded;
                     m.per_query.push(expanded);
                     let ok = match cost {
                         Some(c) if p.any_angle() => c <= row.optimal + row.tolerance,
@@ -336,8 +338,8 @@ fn print_table(results: &BTreeMap<Planner, Measured>, planners: &[Planner]) {
             m.times.len(),
             m.mean_us(),
             m.median_us(),
-            m.expanded as f64 / n,
-            m.total().as_secs_f64() * 1e9 / m.expanded.max(1) as f64,
+            m.expanded() as f64 / n,
+            m.total().as_secs_f64() * 1e9 / m.expanded().max(1) as f64,
             ratio(peer, m),
             ratio(astar, m),
             m.mismatches
@@ -357,7 +359,6 @@ fn print_summary(families: &BTreeMap<String, BTreeMap<Planner, Measured>>, plann
         for r in families.iter().filter(|(f, _)| names.contains(&f.as_str())).map(|(_, r)| r) {
             if let Some(m) = r.get(&p) {
                 out.times.extend(&m.times);
-                out.expanded += m.expanded;
                 out.per_query.extend(&m.per_query);
             }
         }
@@ -374,7 +375,7 @@ fn print_summary(families: &BTreeMap<String, BTreeMap<Planner, Measured>>, plann
                 "{} vs pathfinding astar, game + city maps: {:.2}x faster (target >= 5x), expansions {:.4} of the peer's",
                 p.name(),
                 speedup(&peer, &m),
-                m.expanded as f64 / peer.expanded.max(1) as f64
+                m.expanded() as f64 / peer.expanded().max(1) as f64
             );
             // "No more nodes expanded" per query: the peer's costs round √2 to 1.4142, so
             // a few of its f ties are not ties in pp's finer fixed point and the other way.
@@ -398,7 +399,7 @@ fn print_summary(families: &BTreeMap<String, BTreeMap<Planner, Measured>>, plann
                     p.name(),
                     base.name(),
                     speedup(&dao_base, &m),
-                    m.expanded as f64 / m.per_query.len().max(1) as f64
+                    m.expanded() as f64 / m.per_query.len().max(1) as f64
                 );
             }
         }
