@@ -98,8 +98,14 @@ impl BucketQueue {
             self.level[i] = e;
         } else {
             let b = (q & self.mask) as usize;
-            self.buckets[b].push(e);
-            self.nonempty[b / 64] |= 1 << (b % 64);
+            let bucket = &mut self.buckets[b];
+            // A bucket's bit is set exactly while it holds entries: only its first entry sets
+            // it (a predicted branch and a length already loaded for the push, against a
+            // read-modify-write of the bit map on every push: 1.05x in one run, all families).
+            if bucket.is_empty() {
+                self.nonempty[b / 64] |= 1 << (b % 64);
+            }
+            bucket.push(e);
         }
     }
 
