@@ -23,8 +23,9 @@ impl<H: NodeHeuristic + ?Sized> Priority for GPlusH<'_, H> {
 /// # Complexity
 /// O((V + E) log V) worst case; with a good heuristic far fewer nodes are expanded.
 ///
-/// On 2D grids [`crate::grid_astar()`] computes the same costs about twice as fast (exact
-/// fixed-point costs and a bucket queue); [`crate::search_grid2`] uses it.
+/// On 2D grids [`crate::grid_astar()`] computes the same costs two to four times as fast
+/// (exact fixed-point costs and a bucket queue; see `cargo xtask bench`);
+/// [`crate::search_grid2`] uses it.
 ///
 /// # Panics
 /// If `start >= graph.n_nodes()` or the graph yields an index out of range.

@@ -9,9 +9,9 @@
 //!   [`Zero`]) turned into per-node estimates by [`GridHeuristic`] (min over goals).
 //! - Observers: [`NoTrace`] (free) or [`RecordTrace`] (expansion order, for animation).
 //! - The 2D grid fast path: [`grid_astar()`] / [`grid_dijkstra()`] on a prepared [`GridAstarMap`]
-//!   (exact fixed-point costs, a bucket queue, 8 bytes of [`GridSearchState`] per cell); about
-//!   twice as fast as [`astar()`] on a [`GridGraph2`], and what [`search_grid2`] runs for A* and
-//!   Dijkstra to one goal.
+//!   (exact fixed-point costs, a bucket queue, 8 bytes of [`GridSearchState`] per cell); two
+//!   to four times as fast as [`astar()`] on a [`GridGraph2`], and what [`search_grid2`] runs
+//!   for A* and Dijkstra to one goal.
 //! - One call for the command line: [`search_grid2`] / [`search_grid3`] with an [`Algorithm`].
 //!
 //! ```
