@@ -162,6 +162,11 @@ impl Measured {
         self.per_query.iter().sum()
     }
 
+    /// Mean nodes expanded per query.
+    fn expanded_per_query(&self) -> f64 {
+        self.expanded() as f64 / self.per_query.len().max(1) as f64
+    }
+
     fn total(&self) -> Duration {
         self.times.iter().sum()
     }
@@ -331,14 +336,13 @@ fn print_table(results: &BTreeMap<Planner, Measured>, planners: &[Planner]) {
     };
     for p in planners {
         let Some(m) = results.get(p) else { continue };
-        let n = m.times.len().max(1) as f64;
         println!(
             "{:<18} {:>7} {:>10.2} {:>10.2} {:>11.1} {:>8.1} {:>7.2}x {:>7.2}x {:>10}",
             p.name(),
             m.times.len(),
             m.mean_us(),
             m.median_us(),
-            m.expanded() as f64 / n,
+            m.expanded_per_query(),
             m.total().as_secs_f64() * 1e9 / m.expanded().max(1) as f64,
             ratio(peer, m),
             ratio(astar, m),
@@ -379,6 +383,8 @@ fn print_summary(families: &BTreeMap<String, BTreeMap<Planner, Measured>>, plann
             );
             // "No more nodes expanded" per query: the peer's costs round √2 to 1.4142, so
             // a few of its f ties are not ties in pp's finer fixed point and the other way.
+            // Both lists hold round 0's counts of the same rows in the same order (a failed
+            // query ends the bench), so they pair up by position.
             let over: Vec<usize> =
                 m.per_query.iter().zip(&peer.per_query).filter(|(a, b)| a > b).map(|(a, b)| a - b).collect();
             println!(
@@ -399,7 +405,7 @@ fn print_summary(families: &BTreeMap<String, BTreeMap<Planner, Measured>>, plann
                     p.name(),
                     base.name(),
                     speedup(&dao_base, &m),
-                    m.expanded() as f64 / m.per_query.len().max(1) as f64
+                    m.expanded_per_query()
                 );
             }
         }

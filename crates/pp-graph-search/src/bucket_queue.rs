@@ -101,7 +101,7 @@ impl BucketQueue {
             let bucket = &mut self.buckets[b];
             // A bucket's bit is set exactly while it holds entries: only its first entry sets
             // it (a predicted branch and a length already loaded for the push, against a
-            // read-modify-write of the bit map on every push: 1.05x in one run, all families).
+            // read-modify-write of the bit map on every push: about 1.04x on every family).
             if bucket.is_empty() {
                 self.nonempty[b / 64] |= 1 << (b % 64);
             }

@@ -398,7 +398,8 @@ impl GridSearchState {
 /// (octile heuristic for 8-connected moves, Manhattan for 4-connected, scaled by the least
 /// cost multiplier), ties broken toward larger `g`. The same costs and result as
 /// [`crate::astar()`] on a [`crate::GridGraph2`] with [`crate::Octile`], two to four times as
-/// fast on the Moving AI maps (see `cargo xtask bench`). Path nodes are the grid's row-major cell indices.
+/// fast on the Moving AI maps (see `cargo xtask bench`). Path nodes are the grid's row-major
+/// cell indices.
 ///
 /// Expansions (their order too) and the path are exactly those of plain A* in the same fixed
 /// point and tie order; [`SearchStats::generated`] and [`SearchStats::max_open`] count this

@@ -161,7 +161,9 @@ impl CellJumper<'_> {
     /// The straight scan of [`Occupancy::has_forced`] cell by cell, with the bounds and
     /// side tests hoisted out of the loop: the cell index moves by one step per cell, the
     /// two side lines' presence is fixed for the whole run, and the side cells "behind"
-    /// (those of the previous cell) are carried over, so each cell reads three bits.
+    /// (those of the previous cell) are carried over, so each cell reads three bits. The bit
+    /// read is written out here rather than shared with [`Occupancy::free`]: routed through
+    /// a shared helper the scan measured 0.80–0.90× on the Dragon Age maps.
     #[inline]
     fn straight(&self, x: i32, y: i32, dx: i32, dy: i32, goal: (i32, i32)) -> Option<(i32, i32)> {
         let occ = &self.occ;
