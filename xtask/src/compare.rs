@@ -1,9 +1,10 @@
 //! `cargo xtask compare`: every registered planner on the same scenario, side by side.
 //!
-//! Prints a table per start/goal pair and an average table (time, nodes explored, nodes in
-//! path, path length, ratio to the optimal length, solved) and writes `report.md`,
-//! `report.csv`, `report.json`, an SVG and an animated GIF per pair and planner, a
-//! side-by-side animation per pair, and an `index.html` showing them all.
+//! Works on a scenario of any space (`pp_facade::Space`). Prints a table per start/goal pair
+//! and an average table (time, nodes explored, nodes in path, path length, ratio to the
+//! optimal length, solved) and writes `report.md`, `report.csv`, `report.json`, an SVG per
+//! pair, planner and view (3D spaces: a top and a side projection), an animated GIF per pair
+//! and planner and a side-by-side animation per pair in 2D, and an `index.html` showing them.
 
 use std::fmt::Write as _;
 use std::path::{Path, PathBuf};
@@ -414,7 +415,12 @@ pub fn run(args: &Args) -> anyhow::Result<std::process::ExitCode> {
         "{} runs in {:.1} s; reports{} in {}",
         comparison.rows.len(),
         started.elapsed().as_secs_f64(),
-        if args.no_images { "" } else { ", pictures, animations and index.html" },
+        match (args.no_images, &scenario.space) {
+            (true, _) => "",
+            (false, pp_facade::Space::Grid(_) | pp_facade::Space::Continuous(_)) =>
+                ", pictures, animations and index.html",
+            (false, _) => ", pictures and index.html",
+        },
         args.out.display()
     );
     let unsolved_optimal = comparison.rows.iter().any(|r| {
@@ -515,6 +521,58 @@ mod tests {
         let err = compare(&scenario, &names, &bad, 1, |_, _| {}).unwrap_err().to_string();
         assert!(err.contains("wieght") && err.contains("weight"), "{err}");
         assert!(parse_params(&["nodot=3".to_owned()]).is_err());
+    }
+
+    /// The comparison table with every time set to zero (times are not deterministic).
+    fn table_without_times(mut c: Comparison) -> String {
+        for r in &mut c.rows {
+            r.report.time_us = 0.0;
+        }
+        render_table(&c)
+    }
+
+    fn fixture(name: &str) -> PathBuf {
+        Path::new(env!("CARGO_MANIFEST_DIR")).join("../fixtures/scenarios").join(name)
+    }
+
+    /// Compares the named planners on a fixture with pinned parameters; the optimal ones
+    /// must agree with the reference optimum.
+    fn compare_fixture(file: &str, names: &[&str], params: &[&str]) -> Comparison {
+        let scenario = Scenario::load(&fixture(file)).unwrap();
+        let params: Vec<String> = params.iter().map(|p| (*p).to_owned()).collect();
+        let options = RunOptions { params: parse_params(&params).unwrap(), ..RunOptions::default() };
+        let names: Vec<String> = names.iter().map(|n| (*n).to_owned()).collect();
+        let c = compare(&scenario, &names, &options, 1, |_, _| {}).unwrap();
+        for r in &c.rows {
+            if pp_facade::planner(&r.report.algorithm).unwrap().optimal {
+                assert!((r.ratio_to_optimal.unwrap() - 1.0).abs() < 1e-9, "{}", r.report.algorithm);
+            }
+        }
+        c
+    }
+
+    #[test]
+    fn voxel_comparison_table() {
+        let names = ["bfs", "dijkstra", "astar", "weighted-astar", "bidirectional-astar", "greedy"];
+        let c = compare_fixture("voxel.toml", &names, &[]);
+        assert!(c.optimal.iter().all(Option::is_some), "dijkstra gives the reference");
+        insta::assert_snapshot!(table_without_times(c));
+    }
+
+    #[test]
+    fn continuous_3d_comparison_table() {
+        let params = ["rrt.max_iterations=20000", "bit-star.max_batches=3", "bit-star.batch_size=100"];
+        let c = compare_fixture("wall3d.toml", &["rrt-connect", "rrt", "bit-star"], &params);
+        assert!(c.rows.iter().all(|r| r.report.solved && r.report.path[0].len() == 3));
+        insta::assert_snapshot!(table_without_times(c));
+    }
+
+    #[test]
+    fn arm_comparison_table() {
+        let params = ["rrt-connect.max_iterations=20000", "bit-star.max_batches=3", "bit-star.batch_size=100"];
+        let c = compare_fixture("arm5.toml", &["rrt-connect", "bit-star"], &params);
+        assert!(c.rows.iter().all(|r| r.report.solved && r.report.path[0].len() == 5));
+        insta::assert_snapshot!(table_without_times(c));
     }
 
     #[test]

@@ -5,7 +5,8 @@ use std::sync::Mutex;
 use std::sync::atomic::{AtomicUsize, Ordering};
 
 use anyhow::Context as _;
-use pp_facade::geometry::Obstacle2;
+use pp_facade::geometry::{Obstacle2, Obstacle3};
+use pp_facade::grid::Cell3;
 use pp_facade::{PathFrame, Report, Scenario, Space};
 use pp_viz::{
     Arrow, ContinuousScene, GifOptions, GridScene, Image, Obstacle, Overlay, Page, PlotOptions, Scene, Section, Series,
@@ -22,58 +23,200 @@ pub fn stem(query: usize, algorithm: &str) -> String {
     format!("pair{query}_{algorithm}")
 }
 
-/// The scene of a scenario: the raw grid, or the continuous world's obstacles.
-fn scene(scenario: &Scenario) -> anyhow::Result<Scene> {
+/// Maps a path point (cells or world coordinates, of the scenario's dimension) into a view.
+type Project = Box<dyn Fn(&[f64]) -> pp_viz::Point + Sync>;
+
+/// One picture of a scenario: a scene, the file-name suffix, and how points map into it.
+/// 2D spaces have one view; 3D ones a top (x, y) and a side (x, z) projection.
+struct View {
+    suffix: &'static str,
+    scene: Scene,
+    project: Project,
+}
+
+fn continuous_scene(min: (f64, f64), max: (f64, f64), obstacles: Vec<Obstacle>) -> Scene {
+    ContinuousScene { min, max, obstacles, y_up: true }.into()
+}
+
+fn world2_obstacles(world: &pp_facade::geometry::World2) -> Vec<Obstacle> {
+    world
+        .obstacles()
+        .iter()
+        .map(|o| match o {
+            Obstacle2::Rect { min, max } => Obstacle::Rect { min: (min[0], min[1]), max: (max[0], max[1]) },
+            Obstacle2::Circle { center, radius } => {
+                Obstacle::Circle { centre: (center[0], center[1]), radius: *radius }
+            }
+            Obstacle2::Polygon(p) => Obstacle::Polygon(p.vertices().iter().map(|v| (v[0], v[1])).collect()),
+        })
+        .collect()
+}
+
+/// The views of a scenario: the raw grid, the continuous world's obstacles, projections of
+/// a 3D world or voxel map, the arm's workspace.
+fn views(scenario: &Scenario) -> anyhow::Result<Vec<View>> {
+    let identity: fn() -> Project = || Box::new(|p: &[f64]| (p[0], p[1]));
     Ok(match &scenario.space {
         Space::Grid(g) => {
             let grid = &g.raw_grid;
             let blocked = (0..grid.n_cells()).map(|i| grid.is_blocked_index(i)).collect();
-            GridScene::new(grid.width(), grid.height(), blocked)?.into()
+            vec![View {
+                suffix: "",
+                scene: GridScene::new(grid.width(), grid.height(), blocked)?.into(),
+                project: identity(),
+            }]
         }
         Space::Continuous(c) => {
             let [x0, y0, x1, y1] = c.world.bounds();
-            let mut obstacles: Vec<Obstacle> = c
-                .world
-                .obstacles()
-                .iter()
-                .map(|o| match o {
-                    Obstacle2::Rect { min, max } => Obstacle::Rect { min: (min[0], min[1]), max: (max[0], max[1]) },
-                    Obstacle2::Circle { center, radius } => {
-                        Obstacle::Circle { centre: (center[0], center[1]), radius: *radius }
-                    }
-                    Obstacle2::Polygon(p) => Obstacle::Polygon(p.vertices().iter().map(|v| (v[0], v[1])).collect()),
-                })
-                .collect();
+            let mut obstacles = world2_obstacles(&c.world);
             for m in &c.moving {
                 obstacles.push(Obstacle::Circle { centre: (m.center[0], m.center[1]), radius: m.radius });
             }
-            ContinuousScene { min: (x0, y0), max: (x1, y1), obstacles, y_up: true }.into()
+            vec![View { suffix: "", scene: continuous_scene((x0, y0), (x1, y1), obstacles), project: identity() }]
         }
+        Space::Arm(a) => {
+            let [x0, y0, x1, y1] = a.world.bounds();
+            vec![View {
+                suffix: "",
+                scene: continuous_scene((x0, y0), (x1, y1), world2_obstacles(&a.world)),
+                project: identity(),
+            }]
+        }
+        Space::Sphere(s) => {
+            let [x0, y0, z0, x1, y1, z1] = s.world.bounds();
+            // Top: drop z; side: drop y. Boxes become rectangles, spheres discs.
+            let project = |axis: usize| -> Vec<Obstacle> {
+                s.world
+                    .obstacles()
+                    .iter()
+                    .map(|o| match o {
+                        Obstacle3::Box { min, max } => {
+                            Obstacle::Rect { min: (min[0], min[axis]), max: (max[0], max[axis]) }
+                        }
+                        Obstacle3::Sphere { center, radius } => {
+                            Obstacle::Circle { centre: (center[0], center[axis]), radius: *radius }
+                        }
+                    })
+                    .collect()
+            };
+            vec![
+                View { suffix: "_top", scene: continuous_scene((x0, y0), (x1, y1), project(1)), project: identity() },
+                View {
+                    suffix: "_side",
+                    scene: continuous_scene((x0, z0), (x1, z1), project(2)),
+                    project: Box::new(|p: &[f64]| (p[0], p[2])),
+                },
+            ]
+        }
+        Space::Voxel(v) => {
+            let [w, h, d] = v.grid.dims();
+            // A projection cell is blocked when its whole column is; the others are shaded by
+            // how many blocked voxels the column holds.
+            let column = |a: u32, b: u32, side: bool| -> (bool, f32) {
+                let n = if side { h } else { d };
+                let blocked = (0..n)
+                    .filter(|&k| {
+                        let c = if side { Cell3::new(a, k, d - 1 - b) } else { Cell3::new(a, b, k) };
+                        v.grid.is_blocked(c)
+                    })
+                    .count() as u32;
+                (blocked == n, 1.0 + blocked as f32)
+            };
+            let mut out = Vec::new();
+            for (suffix, side, rows) in [("_top", false, h), ("_side", true, d)] {
+                let (blocked, cost): (Vec<bool>, Vec<f32>) =
+                    (0..rows).flat_map(|b| (0..w).map(move |a| (a, b))).map(|(a, b)| column(a, b, side)).unzip();
+                let scene = GridScene::new(w, rows, blocked)?.with_cost(cost)?;
+                let project: Project = if side {
+                    let depth = f64::from(d);
+                    Box::new(move |p: &[f64]| (p[0], depth - 1.0 - p[2]))
+                } else {
+                    identity()
+                };
+                out.push(View { suffix, scene: scene.into(), project });
+            }
+            out
+        }
+        _ => Vec::new(),
     })
 }
 
-/// Start and goal markers of a query.
-type Endpoints = (Option<pp_viz::Point>, Option<pp_viz::Point>);
-
-fn endpoints(scenario: &Scenario, query: usize) -> Endpoints {
+/// Start and goal of a query as points of the scenario's own coordinates (cells for grids,
+/// tip positions for arms).
+fn endpoints(scenario: &Scenario, query: usize) -> (Option<Vec<f64>>, Option<Vec<f64>>) {
+    let cell2 = |c: pp_facade::grid::Cell2| vec![f64::from(c.x), f64::from(c.y)];
+    let cell3 = |c: pp_facade::grid::Cell3| vec![f64::from(c.x), f64::from(c.y), f64::from(c.z)];
     match &scenario.space {
-        Space::Grid(g) => {
-            let (s, t) = g.queries[query];
-            (Some((f64::from(s.x) + 0.5, f64::from(s.y) + 0.5)), Some((f64::from(t.x) + 0.5, f64::from(t.y) + 0.5)))
+        Space::Grid(g) => (Some(cell2(g.queries[query].0)), Some(cell2(g.queries[query].1))),
+        Space::Voxel(v) => (Some(cell3(v.queries[query].0)), Some(cell3(v.queries[query].1))),
+        Space::Continuous(c) => (Some(c.queries[query].start.to_vec()), Some(c.queries[query].goal.to_vec())),
+        Space::Sphere(s) => (Some(s.queries[query].start.to_vec()), Some(s.queries[query].goal.to_vec())),
+        Space::Arm(a) => {
+            let tip = |q: &[f64]| a.arm.forward_kinematics(q).last().map(|p| p.to_vec());
+            (tip(&a.queries[query].start), tip(&a.queries[query].goal))
         }
-        Space::Continuous(c) => {
-            let q = &c.queries[query];
-            (Some((q.start[0], q.start[1])), Some((q.goal[0], q.goal[1])))
-        }
+        _ => (None, None),
     }
 }
 
-fn overlay(report: &Report, scenario: &Scenario) -> Overlay {
+/// Poses drawn along an arm's path: at least `MIN_POSES` (interpolated in joint space), at
+/// most `MAX_POSES` (evenly chosen).
+const MIN_POSES: usize = 8;
+const MAX_POSES: usize = 16;
+
+/// Joint configurations along a joint-space path, `n` of them evenly spaced by arc length.
+fn along(path: &[Vec<f64>], n: usize) -> Vec<Vec<f64>> {
+    let length = |a: &[f64], b: &[f64]| a.iter().zip(b).map(|(x, y)| (y - x).powi(2)).sum::<f64>().sqrt();
+    let total: f64 = path.windows(2).map(|w| length(&w[0], &w[1])).sum();
+    if path.len() < 2 || total == 0.0 {
+        return path.iter().take(1).cloned().collect();
+    }
+    let mut out = Vec::with_capacity(n);
+    let (mut edge, mut before) = (0, 0.0);
+    for k in 0..n {
+        let at = total * k as f64 / (n - 1).max(1) as f64;
+        while edge + 2 < path.len() && before + length(&path[edge], &path[edge + 1]) < at {
+            before += length(&path[edge], &path[edge + 1]);
+            edge += 1;
+        }
+        let (a, b) = (&path[edge], &path[edge + 1]);
+        let l = length(a, b);
+        let t = if l == 0.0 { 0.0 } else { ((at - before) / l).clamp(0.0, 1.0) };
+        out.push(a.iter().zip(b).map(|(x, y)| x + (y - x) * t).collect());
+    }
+    out
+}
+
+fn overlay(report: &Report, scenario: &Scenario, view: &View) -> Overlay {
     // Grid planners report cells; the picture wants cell centres.
     let shift = if report.frame == PathFrame::Cells { 0.5 } else { 0.0 };
-    let points: Vec<(f64, f64)> = report.path.iter().map(|p| (p[0] + shift, p[1] + shift)).collect();
+    let point = |p: &[f64]| {
+        let q: Vec<f64> = p.iter().map(|c| c + shift).collect();
+        (view.project)(&q)
+    };
     let family = pp_facade::planner(&report.algorithm).map_or("", |p| p.family);
     let (start, goal) = endpoints(scenario, report.query);
+    let (start, goal) = (start.map(|p| point(&p)), goal.map(|p| point(&p)));
+    let title = format!("{} — pair {} — {}", scenario.name, report.query, report.algorithm);
+    if let Space::Arm(a) = &scenario.space {
+        // The arm's tip traces the path; its body is drawn at poses along it.
+        let tip = |q: &[f64]| a.arm.forward_kinematics(q).last().map_or((0.0, 0.0), |p| (p[0], p[1]));
+        let n = report.path.len().clamp(MIN_POSES, MAX_POSES);
+        let body = |q: &Vec<f64>| a.arm.forward_kinematics(q).iter().map(|p| (p[0], p[1])).collect::<Vec<_>>();
+        let mut poses: Vec<Vec<pp_viz::Point>> = vec![body(&a.queries[report.query].start)];
+        if report.solved {
+            poses = along(&report.path, n).iter().map(body).collect();
+        }
+        return Overlay {
+            title,
+            path: along(&report.path, 20 * report.path.len()).iter().map(|q| tip(q)).collect(),
+            poses,
+            start,
+            goal,
+            ..Overlay::default()
+        };
+    }
+    let points: Vec<(f64, f64)> = report.path.iter().map(|p| point(p)).collect();
     let e = &report.exploration;
     // Reactive runs are trajectories; a chase draws the robot's path and the target's.
     let trajectory = match family {
@@ -81,15 +224,17 @@ fn overlay(report: &Report, scenario: &Scenario) -> Overlay {
         "chase" => e.trajectory.iter().map(|p| (p[0], p[1])).collect(),
         _ => Vec::new(),
     };
+    let planar = matches!(scenario.space, Space::Grid(_) | Space::Continuous(_));
     Overlay {
-        title: format!("{} — pair {} — {}", scenario.name, report.query, report.algorithm),
-        explored: e.expanded.clone(),
+        title: format!("{title}{}", view.suffix.replace('_', " — ")),
+        explored: if planar { e.expanded.clone() } else { Vec::new() },
         path: if family == "reactive" { Vec::new() } else { points },
         trajectory,
         tree_edges: e.tree.iter().map(|(a, b)| ((a[0], a[1]), (b[0], b[1]))).collect(),
         arrows: e.arrows.iter().map(|(p, f)| Arrow { at: (p[0], p[1]), vector: (f[0], f[1]) }).collect(),
         start,
         goal,
+        ..Overlay::default()
     }
 }
 
@@ -124,7 +269,10 @@ fn animation(scene: &Scene, o: &Overlay, opts: &GifOptions) -> pp_viz::Result<Ve
 /// # Errors
 /// When a file cannot be written or a renderer rejects its input.
 pub fn write_images(scenario: &Scenario, c: &Comparison, out: &Path) -> anyhow::Result<()> {
-    let scene = scene(scenario)?;
+    let views = views(scenario)?;
+    // Animations where they mean something: expansions on 2D grids, trees and robots in the
+    // plane. 3D spaces and arms get their pictures only.
+    let animate = matches!(scenario.space, Space::Grid(_) | Space::Continuous(_));
     let svg_opts = SvgOptions::default();
     let gif_opts = GifOptions { max_side_px: 500, frames: 40, ..GifOptions::default() };
     let next = AtomicUsize::new(0);
@@ -137,13 +285,18 @@ pub fn write_images(scenario: &Scenario, c: &Comparison, out: &Path) -> anyhow::
                     let i = next.fetch_add(1, Ordering::Relaxed);
                     let Some(row) = c.rows.get(i) else { break };
                     let r = &row.report;
-                    let o = overlay(r, scenario);
-                    let base = out.join(stem(r.query, &r.algorithm));
-                    let result = pp_viz::write_svg(&base.with_extension("svg"), &scene, &o, &svg_opts)
-                        .and_then(|()| animation(&scene, &o, &gif_opts))
-                        .and_then(|gif| pp_viz::save_bytes(&base.with_extension("gif"), &gif));
-                    if let Err(e) = result {
-                        errors.lock().unwrap_or_else(std::sync::PoisonError::into_inner).push(e.into());
+                    for view in &views {
+                        let o = overlay(r, scenario, view);
+                        let base = out.join(format!("{}{}", stem(r.query, &r.algorithm), view.suffix));
+                        let mut result = pp_viz::write_svg(&base.with_extension("svg"), &view.scene, &o, &svg_opts);
+                        if animate {
+                            result = result
+                                .and_then(|()| animation(&view.scene, &o, &gif_opts))
+                                .and_then(|gif| pp_viz::save_bytes(&base.with_extension("gif"), &gif));
+                        }
+                        if let Err(e) = result {
+                            errors.lock().unwrap_or_else(std::sync::PoisonError::into_inner).push(e.into());
+                        }
                     }
                 }
             });
@@ -163,13 +316,13 @@ pub fn write_images(scenario: &Scenario, c: &Comparison, out: &Path) -> anyhow::
     let side_opts = GifOptions { max_side_px: 320, frames: 40, ..GifOptions::default() };
     for (q, (title, rows)) in per_pair.into_iter().enumerate() {
         let mut images = Vec::new();
-        if let Scene::Grid(grid_scene) = &scene {
+        if let (true, Some(View { scene: Scene::Grid(grid_scene), .. })) = (animate, views.first()) {
             let chosen: Vec<&Report> = SIDE_BY_SIDE
                 .iter()
                 .filter_map(|name| c.rows.iter().map(|r| &r.report).find(|r| r.query == q && r.algorithm == *name))
                 .collect();
             if 2 <= chosen.len() {
-                let overlays: Vec<Overlay> = chosen.iter().map(|r| overlay(r, scenario)).collect();
+                let overlays: Vec<Overlay> = chosen.iter().map(|r| overlay(r, scenario, &views[0])).collect();
                 let runs: Vec<(&GridScene, &Overlay)> = overlays.iter().map(|o| (grid_scene, o)).collect();
                 let gif = pp_viz::exploration_gif_side_by_side(&runs, &side_opts)?;
                 let file = format!("pair{q}_side_by_side.gif");
@@ -204,8 +357,14 @@ pub fn write_images(scenario: &Scenario, c: &Comparison, out: &Path) -> anyhow::
         }
         for row in c.rows.iter().filter(|r| r.report.query == q) {
             let st = stem(q, &row.report.algorithm);
-            images.push(Image { file: format!("{st}.svg"), caption: row.report.algorithm.clone() });
-            images.push(Image { file: format!("{st}.gif"), caption: format!("{} exploring", row.report.algorithm) });
+            for view in &views {
+                let caption = format!("{}{}", row.report.algorithm, view.suffix.replace('_', " — "));
+                images.push(Image { file: format!("{st}{}.svg", view.suffix), caption });
+            }
+            if animate {
+                images
+                    .push(Image { file: format!("{st}.gif"), caption: format!("{} exploring", row.report.algorithm) });
+            }
         }
         sections.push(Section {
             title,
@@ -277,5 +436,50 @@ mod tests {
             }
         }
         std::fs::remove_dir_all(&out).unwrap();
+    }
+
+    /// `compare` with pictures on a 3D world, a voxel map and an arm: top and side SVGs for
+    /// the 3D spaces, the arm drawn at poses, no animations, every linked file written.
+    #[test]
+    fn pictures_of_3d_worlds_voxel_maps_and_arms() {
+        let root = Path::new(env!("CARGO_MANIFEST_DIR")).join("../fixtures/scenarios");
+        let cases: [(&str, &[&str], &[&str]); 3] = [
+            ("wall3d.toml", &["rrt-connect"], &["_top", "_side"]),
+            ("voxel.toml", &["astar", "bfs"], &["_top", "_side"]),
+            ("arm5.toml", &["rrt-connect"], &[""]),
+        ];
+        for (file, names, suffixes) in cases {
+            let scenario = Scenario::load(&root.join(file)).unwrap();
+            let names: Vec<String> = names.iter().map(|n| (*n).to_owned()).collect();
+            let options = RunOptions { record: true, ..RunOptions::default() };
+            let c = crate::compare::compare(&scenario, &names, &options, 1, |_, _| {}).unwrap();
+            let out = std::env::temp_dir().join(format!("pp-compare-3d-{}-{file}", std::process::id()));
+            std::fs::create_dir_all(&out).unwrap();
+            write_images(&scenario, &c, &out).unwrap();
+            let html = std::fs::read_to_string(out.join("index.html")).unwrap();
+            let linked: Vec<&str> = html.split("src=\"").skip(1).map(|p| &p[..p.find('"').unwrap()]).collect();
+            assert!(linked.iter().all(|f| out.join(f).exists()), "{file}: {linked:?}");
+            assert!(linked.iter().all(|f| !f.ends_with(".gif")), "{file}: no animations");
+            for r in &c.rows {
+                for suffix in suffixes {
+                    let name = format!("{}{suffix}.svg", stem(r.report.query, &r.report.algorithm));
+                    assert!(linked.contains(&name.as_str()), "{file}: {name} not linked");
+                    let svg = std::fs::read_to_string(out.join(&name)).unwrap();
+                    let doc = roxmltree::Document::parse(&svg).unwrap();
+                    let path =
+                        doc.descendants().find(|n| n.attribute("id") == Some("path")).expect("the path is drawn");
+                    assert!(path.attribute("points").is_some_and(|p| p.split(' ').count() >= 2));
+                    let poses = doc.descendants().find(|n| n.attribute("id") == Some("poses"));
+                    if file == "arm5.toml" {
+                        let n =
+                            poses.expect("the arm is drawn").children().filter(|c| c.has_tag_name("polyline")).count();
+                        assert!((MIN_POSES..=MAX_POSES).contains(&n), "{n} poses");
+                    } else {
+                        assert!(poses.is_none());
+                    }
+                }
+            }
+            std::fs::remove_dir_all(&out).unwrap();
+        }
     }
 }

@@ -68,7 +68,14 @@ const CASES: &[Case] = &[
         queries: 1,
         params: SAMPLING_PINNED,
     },
-    Case { name: "wall3d", scenario: "wall3d.toml", algorithms: SAMPLING, runs: 2, queries: 1, params: SAMPLING_PINNED },
+    Case {
+        name: "wall3d",
+        scenario: "wall3d.toml",
+        algorithms: SAMPLING,
+        runs: 2,
+        queries: 1,
+        params: SAMPLING_PINNED,
+    },
     Case {
         name: "arm5",
         scenario: "arm5.toml",

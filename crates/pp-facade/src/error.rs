@@ -42,8 +42,13 @@ pub enum FacadeError {
         known: String,
     },
     /// A planner parameter has the wrong name, type or value.
-    #[error("parameter `{planner}.{key}`: {message}")]
+    #[error("{}{}parameter `{planner}.{key}`: {message}", file.display(), if *line == 0 { " (run options): ".to_owned() } else { format!(":{line}: ") })]
     Parameter {
+        /// The scenario file.
+        file: PathBuf,
+        /// 1-based line of the key in the file; 0 when it came from [`crate::RunOptions`]
+        /// (the command line).
+        line: usize,
         /// The planner the parameter was given for.
         planner: String,
         /// The parameter.
@@ -51,12 +56,26 @@ pub enum FacadeError {
         /// What was wrong.
         message: String,
     },
+    /// A planner rejected its input or parameters (for example a step of zero).
+    #[error("{}:{line}: {algorithm}: {message}", file.display())]
+    Planner {
+        /// The scenario file.
+        file: PathBuf,
+        /// 1-based line of the planner's `[params.NAME]` table (0 when there is none).
+        line: usize,
+        /// The planner.
+        algorithm: String,
+        /// The planner crate's error, with the parameters set in the run options if any.
+        message: String,
+    },
     /// A planner does not apply to this kind of scenario.
-    #[error("algorithm `{algorithm}` does not apply to {kind} scenarios")]
+    #[error("algorithm `{algorithm}` does not apply to {kind} scenarios (these do: {applicable})")]
     NotApplicable {
         /// The planner.
         algorithm: String,
-        /// The scenario kind.
+        /// The scenario kind ([`crate::Space::kind`]).
         kind: &'static str,
+        /// The planners that apply, comma separated.
+        applicable: String,
     },
 }

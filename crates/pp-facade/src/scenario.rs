@@ -1,14 +1,23 @@
-//! Scenario files: a map or world, a robot, start/goal queries and planner parameters.
+//! Scenario files: a map or world, a robot, start/goal queries and planner parameters, for
+//! every space pp plans in. The full format is in `docs/scenarios.md`.
 //!
-//! Scenarios are TOML. A grid scenario names a map file (relative to the scenario file):
+//! What the file describes decides the space:
+//!
+//! | file | space | queries |
+//! |---|---|---|
+//! | `[map]` with `movingai`, `ascii`, `ascii_inline` or `ros` | [`Space::Grid`] | cells `[x, y]` |
+//! | `[map]` with `voxel = "FILE.3dmap"` | [`Space::Voxel`] | cells `[x, y, z]` |
+//! | `[world]` with four bounds, `[robot] radius` | [`Space::Continuous`] (a disc) | points `[x, y]` |
+//! | `[world]` with six bounds, `boxes`, `spheres` | [`Space::Sphere`] (a sphere) | points `[x, y, z]` |
+//! | `[world]` with four bounds, `[robot] links` | [`Space::Arm`] (a planar arm) | joint angles, radians |
 //!
 //! ```toml
 //! name = "city250"
 //! [map]
-//! movingai = "city250.map"     # or: ascii = "map.txt", ascii_inline = "...", ros = "map.yaml"
-//! movement = "eight"           # "four", "eight" (default, no corner cutting), "eight-cutting"
+//! movingai = "city250.map"     # or: ascii = "map.txt", ascii_inline = "...", ros = "map.yaml", voxel = "x.3dmap"
+//! movement = "eight"           # "four", "eight" (default), "eight-cutting"; voxels: "six", "eighteen", "twenty-six" (default)
 //! [robot]
-//! radius = 0.0                 # cells; > 0 inflates the map by an exact distance transform
+//! radius = 0.0                 # cells; > 0 inflates a 2D map by an exact distance transform
 //! [[query]]
 //! start = [5, 5]
 //! goal = [249, 246]
@@ -16,33 +25,28 @@
 //! weight = 2.0
 //! ```
 //!
-//! A continuous scenario describes a world instead of a map:
+//! Unknown keys are errors, so a typo never silently falls back to a default, and every
+//! error names the file, the line of the value that is wrong (from the TOML parser's spans)
+//! and the value.
 //!
-//! ```toml
-//! [world]
-//! bounds = [0.0, 0.0, 10.0, 10.0]
-//! rects = [[4.0, 0.0, 5.0, 8.0]]
-//! circles = [[7.0, 7.0, 1.0]]
-//! polygons = [[[1.0, 1.0], [2.0, 1.0], [1.5, 2.0]]]
-//! [robot]
-//! radius = 0.2
-//! [[query]]
-//! start = [1.0, 5.0]
-//! goal = [9.0, 5.0]
-//! goal_tolerance = 0.1
-//! ```
-//!
-//! Unknown keys are errors, so a typo never silently falls back to a default.
+//! A new space (a car in SE(2), say) is a new [`Space`] variant with its loader in a file of
+//! `scenario/`, a [`crate::SpaceKind`], and the planners of the registry that take it.
+
+mod arm;
+mod grid;
+mod world;
 
 use std::collections::BTreeMap;
 use std::path::{Path, PathBuf};
 
-use pp_geometry::World2;
-use pp_grid::{Cell2, Grid2, Movement2};
+use pp_geometry::{PlanarArm, World2, World3};
+use pp_grid::ros::RosMapInfo;
+use pp_grid::{Cell2, Cell3, Grid2, Grid3, Movement2, Movement3};
 use pp_reactive::MovingCircle;
 use serde::Deserialize;
 
 use crate::FacadeError;
+use crate::locate::{Locator, line_of};
 
 /// The scenario file as written (before maps are read).
 #[derive(Debug, Clone, Deserialize, Default)]
@@ -50,9 +54,9 @@ use crate::FacadeError;
 pub struct ScenarioFile {
     /// A short name, used in report titles. Default: the file stem.
     pub name: Option<String>,
-    /// A grid map (grid scenarios).
+    /// A grid map (2D or voxel scenarios).
     pub map: Option<MapSpec>,
-    /// A continuous world (continuous scenarios).
+    /// A continuous world (disc, sphere and arm scenarios).
     pub world: Option<WorldSpec>,
     /// The robot.
     #[serde(default)]
@@ -93,15 +97,43 @@ pub struct MapSpec {
     pub ascii_inline: Option<String>,
     /// A ROS map_server YAML file (with its PGM image beside it).
     pub ros: Option<PathBuf>,
-    /// `"four"`, `"eight"` (default) or `"eight-cutting"`.
+    /// A Moving AI voxel map (`.3dmap`): a 3D grid scenario.
+    pub voxel: Option<PathBuf>,
+    /// 2D: `"four"`, `"eight"` (default) or `"eight-cutting"`; voxels: `"six"`,
+    /// `"eighteen"` or `"twenty-six"` (default).
     pub movement: Option<String>,
+}
+
+impl MapSpec {
+    /// The map spec of a bare map file, chosen by its extension: `.map` Moving AI, `.3dmap`
+    /// voxels, `.yaml`/`.yml` ROS, anything else pp's ASCII format. For a command line that
+    /// takes a map without a scenario file.
+    ///
+    /// ```
+    /// use pp_facade::MapSpec;
+    /// let m = MapSpec::from_map_file("maps/arena.map".as_ref());
+    /// assert_eq!(m.movingai.as_deref(), Some(std::path::Path::new("maps/arena.map")));
+    /// assert!(MapSpec::from_map_file("a.3dmap".as_ref()).voxel.is_some());
+    /// assert!(MapSpec::from_map_file("room.yaml".as_ref()).ros.is_some());
+    /// assert!(MapSpec::from_map_file("maze.txt".as_ref()).ascii.is_some());
+    /// ```
+    #[must_use]
+    pub fn from_map_file(path: &Path) -> MapSpec {
+        let file = Some(path.to_owned());
+        match path.extension().and_then(|e| e.to_str()) {
+            Some("map") => MapSpec { movingai: file, ..MapSpec::default() },
+            Some("3dmap") => MapSpec { voxel: file, ..MapSpec::default() },
+            Some("yaml" | "yml") => MapSpec { ros: file, ..MapSpec::default() },
+            _ => MapSpec { ascii: file, ..MapSpec::default() },
+        }
+    }
 }
 
 /// A continuous world: bounds and obstacles.
 #[derive(Debug, Clone, Deserialize, Default)]
 #[serde(deny_unknown_fields)]
 pub struct WorldSpec {
-    /// `[xmin, ymin, xmax, ymax]`, or six numbers in 3D.
+    /// `[xmin, ymin, xmax, ymax]`, or `[xmin, ymin, zmin, xmax, ymax, zmax]` in 3D.
     pub bounds: Vec<f64>,
     /// Axis-aligned rectangles `[x0, y0, x1, y1]`.
     #[serde(default)]
@@ -118,7 +150,7 @@ pub struct WorldSpec {
     /// Spheres `[cx, cy, cz, r]`.
     #[serde(default)]
     pub spheres: Vec<[f64; 4]>,
-    /// Circles moving at constant velocity.
+    /// Circles moving at constant velocity (2D disc scenarios, for the reactive planners).
     #[serde(default)]
     pub moving: Vec<MovingSpec>,
 }
@@ -140,15 +172,15 @@ pub struct RobotSpec {
     /// Radius: cells on grids, world units in continuous worlds. Default 0.
     #[serde(default)]
     pub radius: f64,
-    /// Link lengths of a planar arm.
+    /// Link lengths of a planar arm (2 to 7 links); makes the scenario an arm scenario.
     pub links: Option<Vec<f64>>,
-    /// The arm's fixed base.
+    /// The arm's fixed base. Default `[0, 0]`.
     pub base: Option<[f64; 2]>,
-    /// Joint limits `[lo, hi]` in radians, for every joint.
+    /// Joint limits `[lo, hi]` in radians, for every joint. Default `[-π, π]`.
     pub joint_limits: Option<[f64; 2]>,
-    /// Radius of the arm's link capsules.
+    /// Radius of the arm's link capsules. Default 0.
     pub link_radius: Option<f64>,
-    /// Whether non-adjacent links must stay apart.
+    /// Whether non-adjacent links must stay apart. Default false.
     pub self_collision: Option<bool>,
 }
 
@@ -156,7 +188,7 @@ pub struct RobotSpec {
 #[derive(Debug, Clone, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct QuerySpec {
-    /// Start: a cell `[x, y]` on grids, a point or configuration otherwise.
+    /// Start: a cell on grids, a point or a configuration otherwise.
     pub start: Vec<f64>,
     /// Goal, as the start.
     pub goal: Vec<f64>,
@@ -164,7 +196,7 @@ pub struct QuerySpec {
     pub goal_tolerance: Option<f64>,
 }
 
-/// A grid scenario ready to plan on.
+/// A 2D grid scenario ready to plan on.
 #[derive(Debug, Clone)]
 pub struct GridScenario {
     /// The map, inflated for the robot's radius.
@@ -177,30 +209,41 @@ pub struct GridScenario {
     pub queries: Vec<(Cell2, Cell2)>,
     /// The moving target of a chase scenario.
     pub target: Option<TargetSpec>,
+    /// The map's world frame when it has one (ROS maps: resolution and origin), for
+    /// converting metres to cells and back ([`RosMapInfo::cell_to_world`],
+    /// [`RosMapInfo::world_to_cell`]).
+    pub frame: Option<RosMapInfo>,
 }
 
-/// A loaded scenario.
+/// A 3D voxel-grid scenario ready to plan on.
+///
+/// ```
+/// let s = pp_facade::Scenario::load(std::path::Path::new(concat!(env!("CARGO_MANIFEST_DIR"), "/../../fixtures/scenarios/voxel.toml"))).unwrap();
+/// let pp_facade::Space::Voxel(v) = &s.space else { panic!("a voxel scenario") };
+/// assert_eq!((v.grid.dims(), v.queries.len()), ([12, 8, 6], 2));
+/// ```
 #[derive(Debug, Clone)]
-pub struct Scenario {
-    /// Its name.
-    pub name: String,
-    /// The file it came from (or `<inline>`).
-    pub file: PathBuf,
-    /// The space planned in.
-    pub space: Space,
-    /// Planner parameters from the file.
-    pub params: BTreeMap<String, toml::Table>,
-    /// The file as written.
-    pub spec: ScenarioFile,
+pub struct VoxelScenario {
+    /// The voxel map.
+    pub grid: Grid3,
+    /// How the robot moves.
+    pub movement: Movement3,
+    /// The queries, validated against the map.
+    pub queries: Vec<(Cell3, Cell3)>,
 }
 
-/// One query of a continuous scenario.
+/// One query of a continuous scenario of dimension `D` (points in the plane by default).
+///
+/// ```
+/// let q: pp_facade::ContinuousQuery<3> = pp_facade::ContinuousQuery { start: [0.0; 3], goal: [1.0; 3], goal_tolerance: Some(0.1) };
+/// assert_eq!(q.goal[2], 1.0);
+/// ```
 #[derive(Debug, Clone, Copy, PartialEq)]
-pub struct ContinuousQuery {
+pub struct ContinuousQuery<const D: usize = 2> {
     /// Start point.
-    pub start: [f64; 2],
+    pub start: [f64; D],
     /// Goal point.
-    pub goal: [f64; 2],
+    pub goal: [f64; D],
     /// Distance within which the goal counts as reached (`None`: the planner's default).
     pub goal_tolerance: Option<f64>,
 }
@@ -218,13 +261,71 @@ pub struct ContinuousScenario {
     pub queries: Vec<ContinuousQuery>,
 }
 
+/// A continuous 3D scenario ready to plan on: a sphere robot in a [`World3`].
+///
+/// ```
+/// let s = pp_facade::Scenario::load(std::path::Path::new(concat!(env!("CARGO_MANIFEST_DIR"), "/../../fixtures/scenarios/wall3d.toml"))).unwrap();
+/// let pp_facade::Space::Sphere(w) = &s.space else { panic!("a 3D world") };
+/// assert_eq!((w.radius, w.queries[0].start), (0.2, [1.0, 3.0, 3.0]));
+/// ```
+#[derive(Debug, Clone)]
+pub struct SphereScenario {
+    /// The world.
+    pub world: World3,
+    /// The robot's radius.
+    pub radius: f64,
+    /// The queries, validated against the world.
+    pub queries: Vec<ContinuousQuery<3>>,
+}
+
+/// One joint-space query of an arm: one angle per joint, radians.
+///
+/// ```
+/// let q = pp_facade::ArmQuery { start: vec![0.0, 0.5], goal: vec![1.0, -0.5], goal_tolerance: None };
+/// assert_eq!(q.start.len(), q.goal.len());
+/// ```
+#[derive(Debug, Clone, PartialEq)]
+pub struct ArmQuery {
+    /// Start configuration.
+    pub start: Vec<f64>,
+    /// Goal configuration.
+    pub goal: Vec<f64>,
+    /// Joint-space distance (radians) within which the goal counts as reached.
+    pub goal_tolerance: Option<f64>,
+}
+
+/// A planar-arm scenario ready to plan on: an arm among the obstacles of a [`World2`].
+///
+/// ```
+/// let s = pp_facade::Scenario::load(std::path::Path::new(concat!(env!("CARGO_MANIFEST_DIR"), "/../../fixtures/scenarios/arm5.toml"))).unwrap();
+/// let pp_facade::Space::Arm(a) = &s.space else { panic!("an arm") };
+/// assert_eq!((a.arm.n_joints(), a.queries[0].start.len()), (5, 5));
+/// assert!(a.arm.config_valid(&a.world, &a.queries[0].goal));
+/// ```
+#[derive(Debug, Clone)]
+pub struct ArmScenario {
+    /// The arm (2 to 7 joints).
+    pub arm: PlanarArm,
+    /// The obstacles.
+    pub world: World2,
+    /// The queries, validated (within the limits, collision-free).
+    pub queries: Vec<ArmQuery>,
+}
+
 /// What a scenario plans in.
 #[derive(Debug, Clone)]
+#[non_exhaustive]
 pub enum Space {
     /// A 2D grid.
     Grid(GridScenario),
+    /// A 3D voxel grid.
+    Voxel(VoxelScenario),
     /// A continuous 2D world with a disc robot.
     Continuous(ContinuousScenario),
+    /// A continuous 3D world with a sphere robot.
+    Sphere(SphereScenario),
+    /// A planar arm among 2D obstacles, planned in joint space.
+    Arm(ArmScenario),
 }
 
 impl Space {
@@ -238,26 +339,97 @@ impl Space {
     pub fn n_queries(&self) -> usize {
         match self {
             Space::Grid(g) => g.queries.len(),
+            Space::Voxel(v) => v.queries.len(),
             Space::Continuous(c) => c.queries.len(),
+            Space::Sphere(s) => s.queries.len(),
+            Space::Arm(a) => a.queries.len(),
         }
     }
-}
 
-impl Space {
-    /// `"grid"`, `"chase"` (a grid with a moving target) or `"continuous"`, for messages.
+    /// `"grid"`, `"chase"` (a grid with a moving target), `"voxel"`, `"continuous"`,
+    /// `"continuous-3d"` or `"planar-arm"`, for messages.
+    ///
+    /// ```
+    /// let s = pp_facade::Scenario::parse("[world]\nbounds = [0, 0, 0, 1, 1, 1]\n[[query]]\nstart = [0.1, 0.1, 0.1]\ngoal = [0.9, 0.9, 0.9]\n", std::path::Path::new("a.toml")).unwrap();
+    /// assert_eq!(s.space.kind(), "continuous-3d");
+    /// ```
     #[must_use]
     pub fn kind(&self) -> &'static str {
         match self {
             Space::Grid(g) if g.target.is_some() => "chase",
             Space::Grid(_) => "grid",
+            Space::Voxel(_) => "voxel",
             Space::Continuous(_) => "continuous",
+            Space::Sphere(_) => "continuous-3d",
+            Space::Arm(_) => "planar-arm",
         }
     }
 }
 
-/// Converts a byte offset of a text into a 1-based line number.
-fn line_of(text: &str, offset: usize) -> usize {
-    1 + text.as_bytes()[..offset.min(text.len())].iter().filter(|&&b| b == b'\n').count()
+/// A loaded scenario.
+#[derive(Debug, Clone)]
+pub struct Scenario {
+    /// Its name.
+    pub name: String,
+    /// The file it came from (or `<name>` for scenarios built in memory).
+    pub file: PathBuf,
+    /// The space planned in.
+    pub space: Space,
+    /// Planner parameters from the file.
+    pub params: BTreeMap<String, toml::Table>,
+    /// The file as written.
+    pub spec: ScenarioFile,
+    /// The file's text (empty for scenarios built in memory), so that errors found later,
+    /// such as a bad planner parameter, can name their line.
+    pub text: String,
+}
+
+/// What the loaders share: the file, its text located, the error constructor.
+pub(crate) struct Ctx<'a> {
+    pub(crate) path: &'a Path,
+    pub(crate) dir: &'a Path,
+    pub(crate) at: Locator<'a>,
+    pub(crate) spec: &'a ScenarioFile,
+}
+
+impl Ctx<'_> {
+    pub(crate) fn error(&self, line: usize, message: String) -> FacadeError {
+        FacadeError::Scenario { file: self.path.to_owned(), line, message }
+    }
+
+    /// The robot radius, checked finite and non-negative.
+    pub(crate) fn radius(&self) -> Result<f64, FacadeError> {
+        let radius = self.spec.robot.radius;
+        if !(radius.is_finite() && 0.0 <= radius) {
+            return Err(
+                self.error(self.at.key("robot", "radius"), format!("robot radius {radius} must be finite and >= 0"))
+            );
+        }
+        Ok(radius)
+    }
+
+    /// A query's goal tolerance, checked finite and non-negative.
+    pub(crate) fn tolerance(&self, qi: usize) -> Result<Option<f64>, FacadeError> {
+        match self.spec.queries[qi].goal_tolerance {
+            Some(t) if !(t.is_finite() && 0.0 <= t) => Err(self.error(
+                self.at.query(qi, "goal_tolerance"),
+                format!("query {qi}: goal_tolerance {t} must be finite and >= 0"),
+            )),
+            t => Ok(t),
+        }
+    }
+
+    pub(crate) fn no_queries(&self) -> FacadeError {
+        self.error(0, "expected at least one [[query]] with start and goal".into())
+    }
+
+    /// Refuses the keys of another kind of scenario that are present, naming the first.
+    pub(crate) fn refuse(&self, table: &str, keys: &[(&str, bool)], why: &str) -> Result<(), FacadeError> {
+        match keys.iter().find(|(_, present)| *present) {
+            Some((key, _)) => Err(self.error(self.at.key(table, key), format!("`{key}`: {why}"))),
+            None => Ok(()),
+        }
+    }
 }
 
 impl Scenario {
@@ -265,8 +437,9 @@ impl Scenario {
     ///
     /// # Errors
     /// [`FacadeError::Scenario`] naming the file and line for malformed TOML, unknown keys,
-    /// a missing or doubled map, a bad movement name, a query out of bounds or on a blocked
-    /// cell; [`FacadeError::Grid`] when the map file is malformed.
+    /// keys that do not fit the scenario's space, a missing or doubled map, a bad movement
+    /// name, a query out of bounds, of the wrong dimension or in collision;
+    /// [`FacadeError::Grid`] when the map file is malformed.
     ///
     /// ```
     /// let s = pp_facade::Scenario::load(std::path::Path::new(concat!(env!("CARGO_MANIFEST_DIR"), "/../../fixtures/city250.toml"))).unwrap();
@@ -278,7 +451,7 @@ impl Scenario {
         let text = std::fs::read_to_string(path).map_err(|e| FacadeError::Scenario {
             file: path.to_owned(),
             line: 0,
-            message: e.to_string(),
+            message: format!("cannot read the scenario: {e}"),
         })?;
         Self::parse(&text, path)
     }
@@ -308,10 +481,41 @@ impl Scenario {
         Ok(Scenario {
             name: name.to_owned(),
             file: PathBuf::from(format!("<{name}>")),
-            space: Space::Grid(GridScenario { raw_grid: grid.clone(), grid, movement, queries, target: None }),
+            space: Space::Grid(GridScenario {
+                raw_grid: grid.clone(),
+                grid,
+                movement,
+                queries,
+                target: None,
+                frame: None,
+            }),
             params: BTreeMap::new(),
             spec: ScenarioFile::default(),
+            text: String::new(),
         })
+    }
+
+    /// A scenario from a bare map file (kind chosen by [`MapSpec::from_map_file`]) and
+    /// queries, as a command line without a scenario file builds it: default movement, no
+    /// inflation, no parameters. Queries are cells.
+    ///
+    /// # Errors
+    /// As [`Scenario::load`]; errors name the map file.
+    ///
+    /// ```
+    /// use pp_facade::{QuerySpec, Scenario};
+    /// let map = std::path::Path::new(concat!(env!("CARGO_MANIFEST_DIR"), "/../../fixtures/scenarios/maze.txt"));
+    /// let q = QuerySpec { start: vec![0.0, 0.0], goal: vec![19.0, 10.0], goal_tolerance: None };
+    /// let s = Scenario::from_map_file(map, vec![q]).unwrap();
+    /// assert_eq!(s.space.kind(), "grid");
+    /// assert!(pp_facade::run(&s, 0, "astar", &Default::default()).unwrap().solved);
+    /// ```
+    pub fn from_map_file(map: &Path, queries: Vec<QuerySpec>) -> Result<Scenario, FacadeError> {
+        let spec = ScenarioFile { map: Some(MapSpec::from_map_file(map)), queries, ..ScenarioFile::default() };
+        let ctx = Ctx { path: map, dir: Path::new(""), at: Locator::new(""), spec: &spec };
+        let space = grid::load(spec.map.as_ref().unwrap_or(&MapSpec::default()), &ctx)?;
+        let name = map.file_stem().map_or_else(|| "map".to_owned(), |s| s.to_string_lossy().into_owned());
+        Ok(Scenario { name, file: map.to_owned(), space, params: BTreeMap::new(), spec, text: String::new() })
     }
 
     /// Parses scenario text; relative map paths are resolved against `path`'s folder.
@@ -332,204 +536,42 @@ impl Scenario {
             |line: usize, message: String| FacadeError::Scenario { file: path.to_owned(), line, message };
         let spec: ScenarioFile = toml::from_str(text).map_err(|e| {
             let line = e.span().map_or(0, |s| line_of(text, s.start));
-            scenario_error(line, e.message().to_owned())
+            scenario_error(line, e.message().trim_end().to_owned())
         })?;
-        let line_of_key = |key: &str| text.lines().position(|l| l.trim_start().starts_with(key)).map_or(0, |i| i + 1);
+        let at = Locator::new(text);
+        let known: Vec<&str> = crate::planners().iter().map(|p| p.name).collect();
+        if let Some(name) = spec.params.keys().find(|n| !known.contains(&n.as_str())) {
+            return Err(scenario_error(
+                at.key("params", name),
+                format!("[params.{name}]: no planner is called `{name}`; known: {}", known.join(", ")),
+            ));
+        }
         let name = spec.name.clone().unwrap_or_else(|| {
             path.file_stem().map_or_else(|| "scenario".to_owned(), |s| s.to_string_lossy().into_owned())
         });
         let dir = path.parent().unwrap_or(Path::new("."));
+        let ctx = Ctx { path, dir, at, spec: &spec };
         let space = match (&spec.map, &spec.world) {
             (Some(_), Some(_)) => {
-                return Err(scenario_error(line_of_key("[world]"), "give either [map] or [world], not both".into()));
-            }
-            (None, None) => {
-                return Err(scenario_error(0, "expected a [map] (grid) or [world] (continuous) table".into()));
-            }
-            (Some(map), None) => Space::Grid(load_grid(map, &spec, dir, text, path)?),
-            (None, Some(world)) => Space::Continuous(load_world(world, &spec, text, path)?),
-        };
-        Ok(Scenario { name, file: path.to_owned(), space, params: spec.params.clone(), spec })
-    }
-}
-
-fn load_grid(
-    map: &MapSpec,
-    spec: &ScenarioFile,
-    dir: &Path,
-    text: &str,
-    path: &Path,
-) -> Result<GridScenario, FacadeError> {
-    let scenario_error = |line: usize, message: String| FacadeError::Scenario { file: path.to_owned(), line, message };
-    let line_of_key = |key: &str| text.lines().position(|l| l.trim_start().starts_with(key)).map_or(0, |i| i + 1);
-    let sources = [map.movingai.is_some(), map.ascii.is_some(), map.ascii_inline.is_some(), map.ros.is_some()];
-    if sources.iter().filter(|&&s| s).count() != 1 {
-        return Err(scenario_error(
-            line_of_key("[map]"),
-            "expected exactly one of `movingai`, `ascii`, `ascii_inline`, `ros` in [map]".into(),
-        ));
-    }
-    let raw_grid = if let Some(f) = &map.movingai {
-        pp_grid::movingai::read_map(&dir.join(f))?
-    } else if let Some(f) = &map.ascii {
-        let file = dir.join(f);
-        let text = std::fs::read_to_string(&file).map_err(|e| pp_grid::GridError::io(&file, &e))?;
-        Grid2::from_ascii_named(&text, &file.to_string_lossy(), pp_grid::GridLimits::DEFAULT)?
-    } else if let Some(inline) = &map.ascii_inline {
-        Grid2::from_ascii_named(
-            inline,
-            &format!("{} [map] ascii_inline", path.display()),
-            pp_grid::GridLimits::DEFAULT,
-        )?
-    } else {
-        let f = map.ros.as_ref().map_or_else(PathBuf::new, |f| dir.join(f));
-        pp_grid::ros::read_ros_map(&f)?.0
-    };
-    let movement = match map.movement.as_deref().unwrap_or("eight") {
-        "four" => Movement2::FOUR,
-        "eight" => Movement2::EIGHT,
-        "eight-cutting" => Movement2::EIGHT_CUTTING,
-        other => {
-            return Err(scenario_error(
-                line_of_key("movement"),
-                format!("movement {other:?} is not one of \"four\", \"eight\", \"eight-cutting\""),
-            ));
-        }
-    };
-    let radius = spec.robot.radius;
-    if !(radius.is_finite() && 0.0 <= radius) {
-        return Err(scenario_error(line_of_key("radius"), format!("robot radius {radius} must be finite and >= 0")));
-    }
-    let grid = if 0.0 < radius { pp_grid::inflate::inflate(&raw_grid, radius)? } else { raw_grid.clone() };
-    let mut queries = Vec::with_capacity(spec.queries.len());
-    let query_lines: Vec<usize> =
-        text.lines().enumerate().filter(|(_, l)| l.trim_start().starts_with("[[query]]")).map(|(i, _)| i + 1).collect();
-    for (qi, q) in spec.queries.iter().enumerate() {
-        let line = query_lines.get(qi).copied().unwrap_or(0);
-        let cell = |what: &'static str, v: &[f64]| -> Result<Cell2, FacadeError> {
-            if v.len() != 2 || v.iter().any(|c| c.fract() != 0.0 || !c.is_finite()) {
-                return Err(scenario_error(line, format!("query {qi}: {what} {v:?} must be two integers [x, y]")));
-            }
-            grid.check_free(what, v[0] as i64, v[1] as i64).map_err(|e| {
-                scenario_error(
-                    line,
-                    format!(
-                        "query {qi}: {e}{}",
-                        if 0.0 < radius { " (after inflation for the robot radius)" } else { "" }
-                    ),
-                )
-            })
-        };
-        queries.push((cell("start", &q.start)?, cell("goal", &q.goal)?));
-    }
-    if queries.is_empty() {
-        return Err(scenario_error(0, "expected at least one [[query]] with start and goal".into()));
-    }
-    if let Some(t) = &spec.target {
-        let line = line_of_key("[target]");
-        if t.trajectory.is_some() == t.random_steps.is_some() {
-            return Err(scenario_error(line, "[target] needs exactly one of `trajectory` and `random_steps`".into()));
-        }
-        if t.period == Some(0) {
-            return Err(scenario_error(line, "[target] period must be at least 1".into()));
-        }
-        if let Some(traj) = &t.trajectory {
-            for (qi, &(_, goal)) in queries.iter().enumerate() {
-                if traj.first() != Some(&[i64::from(goal.x), i64::from(goal.y)]) {
-                    return Err(scenario_error(
-                        line,
-                        format!("query {qi}: the target trajectory must start at the query's goal {goal}"),
-                    ));
-                }
-            }
-        }
-    }
-    Ok(GridScenario { grid, raw_grid, movement, queries, target: spec.target.clone() })
-}
-
-fn load_world(
-    world: &WorldSpec,
-    spec: &ScenarioFile,
-    text: &str,
-    path: &Path,
-) -> Result<ContinuousScenario, FacadeError> {
-    let scenario_error = |line: usize, message: String| FacadeError::Scenario { file: path.to_owned(), line, message };
-    let line_of_key = |key: &str| text.lines().position(|l| l.trim_start().starts_with(key)).map_or(0, |i| i + 1);
-    if spec.robot.links.is_some() {
-        return Err(scenario_error(
-            line_of_key("links"),
-            "planar arms are planned with the pp-sampling API (ArmSpace); the comparison harness runs disc robots"
-                .into(),
-        ));
-    }
-    if world.bounds.len() == 6 || !world.boxes.is_empty() || !world.spheres.is_empty() {
-        return Err(scenario_error(
-            line_of_key("bounds"),
-            "3D worlds are planned with the pp-sampling API (SphereSpace); the comparison harness runs 2D worlds"
-                .into(),
-        ));
-    }
-    let [x0, y0, x1, y1] = world.bounds[..] else {
-        return Err(scenario_error(
-            line_of_key("bounds"),
-            format!("bounds {:?}: expected [xmin, ymin, xmax, ymax]", world.bounds),
-        ));
-    };
-    let mut b = World2::builder([x0, y0, x1, y1]);
-    for r in &world.rects {
-        b = b.rect([r[0], r[1]], [r[2], r[3]]);
-    }
-    for c in &world.circles {
-        b = b.circle([c[0], c[1]], c[2]);
-    }
-    for p in &world.polygons {
-        b = b.polygon(p);
-    }
-    let built = b.build().map_err(|e| scenario_error(line_of_key("[world]"), format!("world: {e}")))?;
-    let radius = spec.robot.radius;
-    if !(radius.is_finite() && 0.0 <= radius) {
-        return Err(scenario_error(line_of_key("radius"), format!("robot radius {radius} must be finite and >= 0")));
-    }
-    let moving = world
-        .moving
-        .iter()
-        .map(|m| MovingCircle { center: [m.circle[0], m.circle[1]], radius: m.circle[2], velocity: m.velocity })
-        .collect();
-    let query_lines: Vec<usize> =
-        text.lines().enumerate().filter(|(_, l)| l.trim_start().starts_with("[[query]]")).map(|(i, _)| i + 1).collect();
-    let mut queries = Vec::with_capacity(spec.queries.len());
-    for (qi, q) in spec.queries.iter().enumerate() {
-        let line = query_lines.get(qi).copied().unwrap_or(0);
-        let point = |what: &str, v: &[f64]| -> Result<[f64; 2], FacadeError> {
-            let [x, y] = v[..] else {
-                return Err(scenario_error(line, format!("query {qi}: {what} {v:?} must be a point [x, y]")));
-            };
-            if !(x.is_finite() && y.is_finite()) {
-                return Err(scenario_error(line, format!("query {qi}: {what} {v:?} is not finite")));
-            }
-            if !built.point_valid([x, y], radius) {
-                return Err(scenario_error(
-                    line,
-                    format!(
-                        "query {qi}: {what} {v:?} is outside the bounds or within the robot radius {radius} of an obstacle"
-                    ),
+                return Err(ctx.error(
+                    ctx.at.line(&[crate::locate::Step::Key("world")]),
+                    "give either [map] or [world], not both".into(),
                 ));
             }
-            Ok([x, y])
+            (None, None) => {
+                return Err(ctx.error(0, "expected a [map] (grid) or [world] (continuous) table".into()));
+            }
+            (Some(map), None) => grid::load(map, &ctx)?,
+            (None, Some(world)) => {
+                if spec.robot.links.is_some() {
+                    Space::Arm(arm::load(world, &ctx)?)
+                } else if world.bounds.len() == 6 || !world.boxes.is_empty() || !world.spheres.is_empty() {
+                    Space::Sphere(world::load_sphere(world, &ctx)?)
+                } else {
+                    Space::Continuous(world::load_disc(world, &ctx)?)
+                }
+            }
         };
-        if let Some(t) = q.goal_tolerance
-            && !(t.is_finite() && 0.0 <= t)
-        {
-            return Err(scenario_error(line, format!("query {qi}: goal_tolerance {t} must be finite and >= 0")));
-        }
-        queries.push(ContinuousQuery {
-            start: point("start", &q.start)?,
-            goal: point("goal", &q.goal)?,
-            goal_tolerance: q.goal_tolerance,
-        });
+        Ok(Scenario { name, file: path.to_owned(), space, params: spec.params.clone(), spec, text: text.to_owned() })
     }
-    if queries.is_empty() {
-        return Err(scenario_error(0, "expected at least one [[query]] with start and goal".into()));
-    }
-    Ok(ContinuousScenario { world: built, radius, moving, queries })
 }

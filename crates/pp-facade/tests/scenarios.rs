@@ -91,11 +91,11 @@ fn malformed_scenarios_name_file_and_line() {
     let map = "[map]\nascii_inline = \"...\\n.#.\\n...\\n\"\n";
     assert_eq!(
         parse_err(&format!("{map}[[query]]\nstart = [0, 0]\ngoal = [1, 1]\n")),
-        "bad.toml:3: query 0: goal [1, 1] is blocked"
+        "bad.toml:5: query 0: goal [1, 1] is blocked"
     );
     assert_eq!(
         parse_err(&format!("{map}[[query]]\nstart = [0, 0]\ngoal = [7, 1]\n")),
-        "bad.toml:3: query 0: goal [7, 1] is outside the grid of size [3, 3]"
+        "bad.toml:5: query 0: goal [7, 1] is outside the grid of size [3, 3]"
     );
     assert!(parse_err(&format!("{map}[[query]]\nstart = [0.5, 0]\ngoal = [2, 2]\n")).contains("two integers"));
     assert!(
@@ -159,5 +159,115 @@ fn chase_scenarios_run_the_moving_target_planners() {
     // A trajectory must start at the query's goal.
     let bad = "[map]\nascii_inline = \"....\\n....\\n\"\n[target]\ntrajectory = [[1, 1], [2, 1]]\n[[query]]\nstart = [0, 0]\ngoal = [3, 1]\n";
     let e = Scenario::parse(bad, Path::new("chase.toml")).unwrap_err().to_string();
-    assert!(e.starts_with("chase.toml:3:") && e.contains("must start at the query's goal"), "{e}");
+    assert!(e.starts_with("chase.toml:4:") && e.contains("must start at the query's goal"), "{e}");
+}
+
+/// Whether a 26-connected step between voxels is legal: one voxel apart on each axis and
+/// every voxel of the step's bounding box free (the Moving AI voxel rule), checked on the
+/// `.3dmap` text itself, not through pp-grid.
+fn voxel_step_ok(blocked: &std::collections::HashSet<[i64; 3]>, a: &[f64], b: &[f64]) -> bool {
+    let (a, b) = ([a[0] as i64, a[1] as i64, a[2] as i64], [b[0] as i64, b[1] as i64, b[2] as i64]);
+    if (0..3).any(|k| (a[k] - b[k]).abs() > 1) || a == b {
+        return false;
+    }
+    let range = |k: usize| a[k].min(b[k])..=a[k].max(b[k]);
+    range(0).all(|x| range(1).all(|y| range(2).all(|z| !blocked.contains(&[x, y, z]))))
+}
+
+#[test]
+fn voxel_scenario_plans_through_the_hole() {
+    let s = Scenario::load(&fixture("scenarios/voxel.toml")).unwrap();
+    assert_eq!(s.space.kind(), "voxel");
+    let text = std::fs::read_to_string(fixture("scenarios/wall_hole.3dmap")).unwrap();
+    let blocked: std::collections::HashSet<[i64; 3]> = text
+        .lines()
+        .skip(1)
+        .map(|l| {
+            let v: Vec<i64> = l.split_whitespace().map(|f| f.parse().unwrap()).collect();
+            [v[0], v[1], v[2]]
+        })
+        .collect();
+    let names: Vec<_> = pp_facade::planners().into_iter().filter(|p| p.applies(&s.space)).map(|p| p.name).collect();
+    assert!(names.contains(&"astar") && !names.contains(&"jps") && !names.contains(&"rrt"), "{names:?}");
+    for q in 0..2 {
+        let reference = pp_facade::run(&s, q, "dijkstra", &RunOptions::default()).unwrap();
+        for name in &names {
+            let r = pp_facade::run(&s, q, name, &RunOptions::default()).unwrap();
+            assert!(r.solved, "{name} query {q}");
+            let info = pp_facade::planner(name).unwrap();
+            if info.optimal {
+                assert!((r.path_length - reference.path_length).abs() < 1e-9, "{name} query {q}");
+            }
+            let mut length = 0.0;
+            for w in r.path.windows(2) {
+                assert!(voxel_step_ok(&blocked, &w[0], &w[1]), "{name}: step {:?} -> {:?}", w[0], w[1]);
+                length += w[0].iter().zip(&w[1]).map(|(a, b)| (b - a).powi(2)).sum::<f64>().sqrt();
+            }
+            assert!((length - r.path_length).abs() < 1e-9, "{name}: cost is the path's length");
+            // Every path crosses the wall at x = 6 through the hole (y 5..=6, z 3..=4).
+            let at_wall: Vec<&Vec<f64>> = r.path.iter().filter(|c| c[0] == 6.0).collect();
+            assert!(
+                !at_wall.is_empty()
+                    && at_wall.iter().all(|c| (5.0..=6.0).contains(&c[1]) && (3.0..=4.0).contains(&c[2]))
+            );
+        }
+    }
+    // Errors name the line of the value.
+    let bad = format!(
+        "[map]\nvoxel = \"{}\"\n[[query]]\nstart = [1, 1]\ngoal = [10, 1, 1]\n",
+        fixture("scenarios/wall_hole.3dmap").display()
+    );
+    assert!(
+        parse_err(&bad).starts_with("bad.toml:4: query 0: start [1.0, 1.0] must be three integers"),
+        "{}",
+        parse_err(&bad)
+    );
+    let bad = bad.replace("[1, 1]", "[6, 0, 0]");
+    assert!(parse_err(&bad).starts_with("bad.toml:4: query 0: start [6, 0, 0] is blocked"), "{}", parse_err(&bad));
+}
+
+#[test]
+fn continuous_3d_and_arm_scenarios_load_and_plan() {
+    let s = Scenario::load(&fixture("scenarios/wall3d.toml")).unwrap();
+    let Space::Sphere(w) = &s.space else { panic!("wall3d is a 3D world") };
+    assert_eq!((w.queries.len(), w.radius, w.world.obstacles().len()), (1, 0.2, 5));
+    let r = pp_facade::run(&s, 0, "rrt-connect", &RunOptions::default()).unwrap();
+    assert!(r.solved && r.path[0] == [1.0, 3.0, 3.0] && r.path.last().unwrap() == &[9.0, 3.0, 3.0]);
+    let e = pp_facade::run(&s, 0, "astar", &RunOptions::default()).unwrap_err();
+    assert!(matches!(e, FacadeError::NotApplicable { .. }), "{e}");
+    let a = Scenario::load(&fixture("scenarios/arm5.toml")).unwrap();
+    let Space::Arm(arm) = &a.space else { panic!("arm5 is an arm") };
+    assert_eq!(arm.arm.n_joints(), 5);
+    let r = pp_facade::run(&a, 0, "rrt-connect", &RunOptions::default()).unwrap();
+    assert!(r.solved && r.path.iter().all(|q| q.len() == 5 && arm.arm.config_valid(&arm.world, q)));
+    // `resolution` is an arm parameter: refused on other spaces, with the line it is on.
+    let text =
+        "[world]\nbounds = [0, 0, 10, 10]\n[[query]]\nstart = [1, 1]\ngoal = [9, 9]\n[params.rrt]\nresolution = 0.1\n";
+    let s = Scenario::parse(text, Path::new("disc.toml")).unwrap();
+    let e = pp_facade::run(&s, 0, "rrt", &RunOptions::default()).unwrap_err().to_string();
+    assert!(e.starts_with("disc.toml:7: parameter `rrt.resolution`"), "{e}");
+}
+
+/// The Moving AI voxel benchmark by path (not copied into the repository): the first rows
+/// of `Simple.3dmap.3dscen` through a scenario built from the bare map file.
+#[test]
+#[ignore = "reads /work/shared/movingai-voxel"]
+fn movingai_voxel_map_by_path() {
+    let dir = Path::new("/work/shared/movingai-voxel");
+    let scen = pp_facade::grid::voxel::read_3dscen(&dir.join("Simple.3dmap.3dscen")).unwrap();
+    let rows: Vec<_> = scen.rows.iter().step_by(50).take(10).collect();
+    let queries = rows
+        .iter()
+        .map(|r| pp_facade::QuerySpec {
+            start: vec![f64::from(r.start.x), f64::from(r.start.y), f64::from(r.start.z)],
+            goal: vec![f64::from(r.goal.x), f64::from(r.goal.y), f64::from(r.goal.z)],
+            goal_tolerance: None,
+        })
+        .collect();
+    let s = Scenario::from_map_file(&dir.join("Simple.3dmap"), queries).unwrap();
+    assert_eq!(s.space.kind(), "voxel");
+    for (q, row) in rows.iter().enumerate() {
+        let r = pp_facade::run(&s, q, "astar", &RunOptions::default()).unwrap();
+        assert!(row.matches_optimal(r.path_length), "row {q}: {} vs {}", r.path_length, row.optimal);
+    }
 }

@@ -362,6 +362,13 @@ pub struct Arrow {
 /// use pp_viz::Overlay;
 /// let overlay = Overlay { title: "A*".into(), explored: vec![0, 1], ..Overlay::default() };
 /// assert!(overlay.path.is_empty());
+///
+/// // An arm drawn at two poses: one polyline per pose in the SVG's `poses` group.
+/// use pp_viz::{ContinuousScene, SvgOptions};
+/// let scene = ContinuousScene { min: (-2.0, -2.0), max: (2.0, 2.0), obstacles: vec![], y_up: true }.into();
+/// let arm = Overlay { poses: vec![vec![(0.0, 0.0), (1.0, 0.0)], vec![(0.0, 0.0), (0.0, 1.0)]], ..Overlay::default() };
+/// let svg = pp_viz::render_svg(&scene, &arm, &SvgOptions::default()).unwrap();
+/// assert_eq!(svg.split("<g id=\"poses\">").nth(1).unwrap().split("</g>").next().unwrap().matches("<polyline").count(), 2);
 /// ```
 #[derive(Debug, Clone, PartialEq, Default)]
 pub struct Overlay {
@@ -382,6 +389,9 @@ pub struct Overlay {
     pub arrows: Vec<Arrow>,
     /// The trajectory a robot actually drove (reactive / replanning runs), drawn dashed.
     pub trajectory: Vec<Point>,
+    /// The robot's body at poses along its path, one polyline per pose (a planar arm's
+    /// joints from base to tip), drawn thin, light to dark from the first pose to the last.
+    pub poses: Vec<Vec<Point>>,
 }
 
 impl Overlay {
@@ -412,6 +422,9 @@ impl Overlay {
         }
         check_points("Overlay::path", &self.path)?;
         check_points("Overlay::trajectory", &self.trajectory)?;
+        for pose in &self.poses {
+            check_points("Overlay::poses", pose)?;
+        }
         if let Some(p) = self.start {
             check_point("Overlay::start", p)?;
         }

@@ -7,7 +7,8 @@
 //! Structure (ids are stable, tests and CSS can rely on them): `<rect id="background">`,
 //! `<g id="cost">` (grid cost shading, one `<path>` per bin), `<g id="explored">` (one `<path>`
 //! per order bin, light = early, dark = late), `<g id="walls">` (`<rect>`s or obstacle shapes),
-//! `<path id="tree">`, `<path id="arrows">`, `<polyline id="trajectory">`, `<polyline id="path">`,
+//! `<path id="tree">`, `<path id="arrows">`, `<g id="poses">` (one `<polyline>` per pose),
+//! `<polyline id="trajectory">`, `<polyline id="path">`,
 //! `<circle id="start">`, `<circle id="goal">`, `<text id="title">`. Absent parts are omitted.
 
 use std::fmt::Write as _;
@@ -325,6 +326,23 @@ fn overlay_layers(out: &mut String, overlay: &Overlay, marker_r: f64) {
             "<path id=\"arrows\" stroke=\"{}\" stroke-width=\"1\" {STROKE} d=\"{d}\"/>",
             hex(style::ARROW)
         );
+    }
+    if !overlay.poses.is_empty() {
+        out.push_str("<g id=\"poses\">\n");
+        let last = (overlay.poses.len() - 1).max(1) as f64;
+        for (i, pose) in overlay.poses.iter().enumerate() {
+            // Light (early) to full (late) robot colour.
+            let t = 0.25 + 0.75 * i as f64 / last;
+            let mix = |c: u8| (255.0 - (255.0 - f64::from(c)) * t).round() as u8;
+            let colour = (mix(style::ROBOT.0), mix(style::ROBOT.1), mix(style::ROBOT.2));
+            let _ = writeln!(
+                out,
+                "<polyline stroke=\"{}\" stroke-width=\"1.5\" {STROKE} points=\"{}\"/>",
+                hex(colour),
+                points_attr(pose)
+            );
+        }
+        out.push_str("</g>\n");
     }
     if !overlay.trajectory.is_empty() {
         let _ = writeln!(

@@ -49,7 +49,7 @@ pub(super) fn run(
 ) -> Result<Report, FacadeError> {
     let (g, hunter, target_start) = grid_query(scenario, query)?;
     let Some(target) = &g.target else {
-        return Err(FacadeError::NotApplicable { algorithm: info.name.to_owned(), kind: "grid" });
+        return Err(super::not_applicable(info.name, &scenario.space));
     };
     let trajectory = match (&target.trajectory, target.random_steps) {
         (Some(t), _) => t.clone(),

@@ -12,22 +12,83 @@ mod reactive;
 mod sampling;
 mod visibility;
 
-use std::collections::BTreeMap;
+pub use sampling::{ARM_RESOLUTION, ARM_STEP, SPHERE_STEP};
+
+use std::collections::{BTreeMap, BTreeSet};
 
 use pp_geometry::World2;
 use pp_grid::Cell2;
 
+use crate::locate::{Locator, Step};
 use crate::{FacadeError, GridScenario, Report, Scenario, Space};
 
-/// The kinds of scenario a planner applies to.
+/// The kinds of scenario a planner applies to, one per [`Space`] (a 2D grid with a
+/// `[target]` is a [`SpaceKind::Chase`]).
+///
+/// ```
+/// use pp_facade::SpaceKind;
+/// let rrt = pp_facade::planner("rrt-connect").unwrap();
+/// for kind in [SpaceKind::Grid, SpaceKind::Continuous, SpaceKind::Sphere, SpaceKind::Arm] {
+///     assert!(rrt.applies_to.contains(&kind), "{}", kind.name());
+/// }
+/// assert!(pp_facade::planner("astar").unwrap().applies_to.contains(&SpaceKind::Voxel));
+/// ```
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Hash)]
+#[non_exhaustive]
 pub enum SpaceKind {
     /// 2D grids.
     Grid,
-    /// Continuous 2D worlds.
+    /// 3D voxel grids.
+    Voxel,
+    /// Continuous 2D worlds (a disc robot).
     Continuous,
+    /// Continuous 3D worlds (a sphere robot).
+    Sphere,
+    /// Planar arms (joint space).
+    Arm,
     /// Grid maps with a moving target to catch (a `[target]` table).
     Chase,
+}
+
+impl SpaceKind {
+    /// Every kind, in the order of the docs.
+    pub const ALL: [SpaceKind; 6] =
+        [SpaceKind::Grid, SpaceKind::Voxel, SpaceKind::Continuous, SpaceKind::Sphere, SpaceKind::Arm, SpaceKind::Chase];
+
+    /// The name [`Space::kind`] gives a space of this kind.
+    ///
+    /// ```
+    /// assert_eq!(pp_facade::SpaceKind::Sphere.name(), "continuous-3d");
+    /// ```
+    #[must_use]
+    pub fn name(self) -> &'static str {
+        match self {
+            SpaceKind::Grid => "grid",
+            SpaceKind::Voxel => "voxel",
+            SpaceKind::Continuous => "continuous",
+            SpaceKind::Sphere => "continuous-3d",
+            SpaceKind::Arm => "planar-arm",
+            SpaceKind::Chase => "chase",
+        }
+    }
+
+    /// The kind of a space.
+    ///
+    /// ```
+    /// let s = pp_facade::Scenario::parse("[map]\nascii_inline = \"..\"\n[[query]]\nstart = [0, 0]\ngoal = [1, 0]\n", std::path::Path::new("a.toml")).unwrap();
+    /// assert_eq!(pp_facade::SpaceKind::of(&s.space), pp_facade::SpaceKind::Grid);
+    /// ```
+    #[must_use]
+    pub fn of(space: &Space) -> SpaceKind {
+        match space {
+            Space::Grid(g) if g.target.is_some() => SpaceKind::Chase,
+            Space::Grid(_) => SpaceKind::Grid,
+            Space::Voxel(_) => SpaceKind::Voxel,
+            Space::Continuous(_) => SpaceKind::Continuous,
+            Space::Sphere(_) => SpaceKind::Sphere,
+            Space::Arm(_) => SpaceKind::Arm,
+        }
+    }
 }
 
 /// A parameter a planner accepts in `[params.NAME]` or on the command line.
@@ -71,18 +132,16 @@ impl PlannerInfo {
     pub fn applies(&self, space: &Space) -> bool {
         let unit_grid = match space {
             Space::Grid(g) => g.movement == pp_grid::Movement2::EIGHT && !g.grid.has_costs(),
-            Space::Continuous(_) => false,
+            _ => false,
         };
-        self.applies_to.contains(&space_kind(space)) && (unit_grid || !self.unit_grid_only)
+        self.applies_to.contains(&SpaceKind::of(space)) && (unit_grid || !self.unit_grid_only)
     }
 }
 
-fn space_kind(space: &Space) -> SpaceKind {
-    match space {
-        Space::Grid(g) if g.target.is_some() => SpaceKind::Chase,
-        Space::Grid(_) => SpaceKind::Grid,
-        Space::Continuous(_) => SpaceKind::Continuous,
-    }
+/// The error for a planner that does not apply to a space, listing those that do.
+pub(crate) fn not_applicable(name: &str, space: &Space) -> FacadeError {
+    let applicable: Vec<&str> = planners().iter().filter(|p| p.applies(space)).map(|p| p.name).collect();
+    FacadeError::NotApplicable { algorithm: name.to_owned(), kind: space.kind(), applicable: applicable.join(", ") }
 }
 
 /// Every registered planner: graph search, then sampling, reactive and visibility graph.
@@ -133,23 +192,64 @@ pub struct RunOptions {
     pub params: BTreeMap<String, toml::Table>,
 }
 
-/// A planner's parameters after merging, with typed accessors that report bad values.
+/// A planner's parameters after merging, with typed accessors whose errors name the key's
+/// line in the scenario file (or the run options it came from).
 pub(crate) struct Params<'a> {
-    planner: &'a str,
-    table: toml::Table,
+    pub(crate) planner: &'a str,
+    pub(crate) table: toml::Table,
+    /// Keys set by [`RunOptions::params`] rather than the file.
+    from_options: BTreeSet<String>,
+    scenario: &'a Scenario,
 }
 
 impl Params<'_> {
-    fn error(&self, key: &str, message: String) -> FacadeError {
-        FacadeError::Parameter { planner: self.planner.to_owned(), key: key.to_owned(), message }
+    fn locator(&self) -> Locator<'_> {
+        Locator::new(&self.scenario.text)
     }
 
+    /// Line of the planner's `[params.NAME]` table, 0 when there is none.
+    fn table_line(&self) -> usize {
+        self.locator().line(&[Step::Key("params"), Step::Key(self.planner)])
+    }
+
+    pub(crate) fn error(&self, key: &str, message: String) -> FacadeError {
+        let line = if self.from_options.contains(key) {
+            0
+        } else {
+            self.locator().line(&[Step::Key("params"), Step::Key(self.planner), Step::Key(key)])
+        };
+        FacadeError::Parameter {
+            file: self.scenario.file.clone(),
+            line,
+            planner: self.planner.to_owned(),
+            key: key.to_owned(),
+            message,
+        }
+    }
+
+    /// A planner crate's error about this planner's input, naming its `[params.NAME]` line
+    /// and the keys the run options set.
+    fn planner_error(&self, e: &FacadeError) -> FacadeError {
+        let mut message = e.to_string();
+        if !self.from_options.is_empty() {
+            let keys: Vec<&str> = self.from_options.iter().map(String::as_str).collect();
+            message = format!("{message} (set in the run options: {})", keys.join(", "));
+        }
+        FacadeError::Planner {
+            file: self.scenario.file.clone(),
+            line: self.table_line(),
+            algorithm: self.planner.to_owned(),
+            message,
+        }
+    }
+
+    /// A finite number (integers are converted).
     pub(crate) fn float(&self, key: &str, default: f64) -> Result<f64, FacadeError> {
         match self.table.get(key) {
             None => Ok(default),
-            Some(toml::Value::Float(f)) => Ok(*f),
+            Some(toml::Value::Float(f)) if f.is_finite() => Ok(*f),
             Some(toml::Value::Integer(i)) => Ok(*i as f64),
-            Some(other) => Err(self.error(key, format!("expected a number, found {other}"))),
+            Some(other) => Err(self.error(key, format!("expected a finite number, found {other}"))),
         }
     }
 
@@ -176,36 +276,45 @@ impl Params<'_> {
             Some(other) => Err(self.error(key, format!("expected a string, found {other}"))),
         }
     }
+
+    /// Refuses `key` when it is set: it does not apply to this space.
+    pub(crate) fn refuse(&self, key: &str, why: &str) -> Result<(), FacadeError> {
+        if self.table.contains_key(key) {
+            Err(self.error(key, format!("unknown parameter here: {why}")))
+        } else {
+            Ok(())
+        }
+    }
 }
 
 /// The parameters for a planner: the scenario's table overridden by the options' table,
 /// refusing keys the planner does not know.
 fn merged_params<'a>(
     info: &'a PlannerInfo,
-    scenario: &Scenario,
+    scenario: &'a Scenario,
     options: &RunOptions,
 ) -> Result<Params<'a>, FacadeError> {
     let mut table = scenario.params.get(info.name).cloned().unwrap_or_default();
+    let mut from_options = BTreeSet::new();
     if let Some(over) = options.params.get(info.name) {
         for (k, v) in over {
             table.insert(k.clone(), v.clone());
+            from_options.insert(k.clone());
         }
     }
-    for key in table.keys() {
-        if !info.params.iter().any(|p| p.key == key) {
-            let known: Vec<_> = info.params.iter().map(|p| p.key).collect();
-            return Err(FacadeError::Parameter {
-                planner: info.name.to_owned(),
-                key: key.clone(),
-                message: format!(
-                    "unknown parameter; `{}` accepts: {}",
-                    info.name,
-                    if known.is_empty() { "none".to_owned() } else { known.join(", ") }
-                ),
-            });
-        }
+    let params = Params { planner: info.name, table, from_options, scenario };
+    if let Some(key) = params.table.keys().find(|k| !info.params.iter().any(|p| p.key == k.as_str())) {
+        let known: Vec<_> = info.params.iter().map(|p| p.key).collect();
+        return Err(params.error(
+            key,
+            format!(
+                "unknown parameter; `{}` accepts: {}",
+                info.name,
+                if known.is_empty() { "none".to_owned() } else { known.join(", ") }
+            ),
+        ));
     }
-    Ok(Params { planner: info.name, table })
+    Ok(params)
 }
 
 /// A 2D problem in continuous space: a world, a disc robot, one query. Grid scenarios
@@ -234,7 +343,7 @@ pub(crate) fn grid_world(g: &GridScenario) -> Result<World2, FacadeError> {
     b.build().map_err(FacadeError::from)
 }
 
-fn query_error(scenario: &Scenario, query: usize) -> FacadeError {
+pub(crate) fn query_error(scenario: &Scenario, query: usize) -> FacadeError {
     FacadeError::Scenario {
         file: scenario.file.clone(),
         line: 0,
@@ -266,6 +375,7 @@ pub(crate) fn plane_problem(scenario: &Scenario, query: usize) -> Result<PlanePr
                 from_grid: false,
             })
         }
+        other => Err(not_applicable("", other)),
     }
 }
 
@@ -275,7 +385,7 @@ pub(crate) fn grid_query(scenario: &Scenario, query: usize) -> Result<(&GridScen
             let &(s, t) = g.queries.get(query).ok_or_else(|| query_error(scenario, query))?;
             Ok((g, s, t))
         }
-        Space::Continuous(_) => Err(FacadeError::NotApplicable { algorithm: String::new(), kind: "continuous" }),
+        other => Err(not_applicable("", other)),
     }
 }
 
@@ -299,19 +409,28 @@ pub(crate) fn grid_query(scenario: &Scenario, query: usize) -> Result<(&GridScen
 pub fn run(scenario: &Scenario, query: usize, name: &str, options: &RunOptions) -> Result<Report, FacadeError> {
     let info = planner(name)?;
     if !info.applies(&scenario.space) {
-        return Err(FacadeError::NotApplicable { algorithm: name.to_owned(), kind: scenario.space.kind() });
+        return Err(not_applicable(name, &scenario.space));
     }
     if scenario.space.n_queries() <= query {
         return Err(query_error(scenario, query));
     }
     let params = merged_params(&info, scenario, options)?;
-    let mut report = match info.family {
-        "graph-search" => graph_search::run(&info, scenario, query, &params, options)?,
-        "sampling" => sampling::run(&info, scenario, query, &params, options)?,
-        "reactive" => reactive::run(&info, scenario, query, &params, options)?,
-        "chase" => chase::run(&info, scenario, query, &params, options)?,
-        _ => visibility::run(&info, scenario, query, &params, options)?,
+    let result = match info.family {
+        "graph-search" => graph_search::run(&info, scenario, query, &params, options),
+        "sampling" => sampling::run(&info, scenario, query, &params, options),
+        "reactive" => reactive::run(&info, scenario, query, &params, options),
+        "chase" => chase::run(&info, scenario, query, &params, options),
+        _ => visibility::run(&info, scenario, query, &params, options),
     };
+    // The planner crates' own errors are about this planner's input: name its table.
+    let mut report = result.map_err(|e| match e {
+        FacadeError::Search(_)
+        | FacadeError::Geometry(_)
+        | FacadeError::Sampling(_)
+        | FacadeError::Dynamic(_)
+        | FacadeError::Reactive(_) => params.planner_error(&e),
+        other => other,
+    })?;
     report.algorithm = name.to_owned();
     report.query = query;
     report.nodes_in_path = report.path.len();

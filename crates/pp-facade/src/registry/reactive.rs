@@ -125,6 +125,7 @@ pub(super) fn run(
             }
             (run, PathFrame::Points, arrows)
         }
+        other => return Err(super::not_applicable(info.name, other)),
     };
     let time_us = t.elapsed().as_secs_f64() * 1e6;
     let mut stats = BTreeMap::new();

@@ -1,30 +1,57 @@
-//! Sampling planners (pp-sampling) for a disc robot in the plane: on continuous worlds,
-//! and on grid maps through a world of boxes.
+//! Sampling planners (pp-sampling) on every continuous space: a disc robot in the plane
+//! (continuous worlds, and grid maps through a world of boxes), a sphere robot in 3D, and
+//! planar arms in joint space.
 
 use std::collections::BTreeMap;
 use std::time::{Duration, Instant};
 
 use pp_geometry::ShortcutConfig;
 use pp_sampling::{
-    BitStarConfig, DiscSpace, RrtConfig, RrtConnectConfig, RrtStarConfig, SamplingResult, bit_star, informed_rrt_star,
-    rrt, rrt_connect, rrt_star, shortcut,
+    ArmSpace, BitStarConfig, DiscSpace, RrtConfig, RrtConnectConfig, RrtStarConfig, SamplingResult, SphereSpace,
+    StateSpace, bit_star, informed_rrt_star, rrt, rrt_connect, rrt_star, shortcut,
 };
 
-use super::{ParamDoc, Params, PlannerInfo, SpaceKind, plane_problem};
-use crate::{Exploration, FacadeError, PathFrame, Report, Scenario};
+use super::{ParamDoc, Params, PlannerInfo, SpaceKind, plane_problem, query_error};
+use crate::{ArmScenario, Exploration, FacadeError, PathFrame, Report, Scenario, Space};
 
-const BOTH: &[SpaceKind] = &[SpaceKind::Continuous, SpaceKind::Grid];
+const SPACES: &[SpaceKind] = &[SpaceKind::Continuous, SpaceKind::Grid, SpaceKind::Sphere, SpaceKind::Arm];
+
+/// Default joint-space motion resolution of arm scenarios, radians (π/100): the largest
+/// joint motion between the poses an edge check tests (parameter `resolution`).
+///
+/// ```
+/// assert!((pp_facade::ARM_RESOLUTION * 100.0 - std::f64::consts::PI).abs() < 1e-12);
+/// assert!(pp_facade::ARM_RESOLUTION < pp_facade::ARM_STEP);
+/// ```
+pub const ARM_RESOLUTION: f64 = std::f64::consts::PI / 100.0;
+/// Default step of sampling planners on arm scenarios, radians (π/25).
+///
+/// ```
+/// assert!((pp_facade::ARM_STEP * 25.0 - std::f64::consts::PI).abs() < 1e-12);
+/// ```
+pub const ARM_STEP: f64 = std::f64::consts::PI / 25.0;
+/// Default step of sampling planners in 3D worlds, world units.
+///
+/// ```
+/// assert_eq!(pp_facade::SPHERE_STEP, 1.0);
+/// ```
+pub const SPHERE_STEP: f64 = 1.0;
 
 const STEP: ParamDoc = ParamDoc {
     key: "step",
-    default: "1.0 (4.0 cells on grids)",
-    doc: "largest extension of the tree per iteration, world units (cells on grids)",
+    default: "1.0 (4.0 cells on grids, π/25 rad on arms)",
+    doc: "largest extension of the tree per iteration, world units (cells on grids, radians on arms)",
+};
+const RESOLUTION: ParamDoc = ParamDoc {
+    key: "resolution",
+    default: "π/100",
+    doc: "arms only: largest joint motion between the poses an edge check tests, radians",
 };
 const GOAL_BIAS: ParamDoc =
     ParamDoc { key: "goal_bias", default: "0.1", doc: "probability of sampling the goal, in [0, 1]" };
 const GOAL_TOLERANCE: ParamDoc = ParamDoc {
     key: "goal_tolerance",
-    default: "the query's goal_tolerance, else 1.0 (0.5 cells on grids)",
+    default: "the query's goal_tolerance, else 1.0 (0.5 cells on grids, 1.0 rad on arms)",
     doc: "distance within which the goal is connected, world units",
 };
 const MAX_ITERATIONS: ParamDoc = ParamDoc {
@@ -55,18 +82,19 @@ const SHORTCUT: ParamDoc = ParamDoc {
     doc: "shortcut the returned path (every new edge re-validated with the same collision checker)",
 };
 
-const RRT_PARAMS: &[ParamDoc] = &[STEP, GOAL_BIAS, GOAL_TOLERANCE, MAX_ITERATIONS, MAX_TIME_MS, SHORTCUT];
-const CONNECT_PARAMS: &[ParamDoc] = &[STEP, MAX_ITERATIONS, MAX_TIME_MS, SHORTCUT];
+const RRT_PARAMS: &[ParamDoc] = &[STEP, GOAL_BIAS, GOAL_TOLERANCE, MAX_ITERATIONS, MAX_TIME_MS, SHORTCUT, RESOLUTION];
+const CONNECT_PARAMS: &[ParamDoc] = &[STEP, MAX_ITERATIONS, MAX_TIME_MS, SHORTCUT, RESOLUTION];
 const STAR_PARAMS: &[ParamDoc] =
-    &[STEP, GOAL_BIAS, GOAL_TOLERANCE, MAX_ITERATIONS, MAX_TIME_MS, STOP_AT_FIRST, REWIRE, SHORTCUT];
-const BIT_PARAMS: &[ParamDoc] = &[BATCH, BATCHES, MAX_ITERATIONS, MAX_TIME_MS, STOP_AT_FIRST, REWIRE, SHORTCUT];
+    &[STEP, GOAL_BIAS, GOAL_TOLERANCE, MAX_ITERATIONS, MAX_TIME_MS, STOP_AT_FIRST, REWIRE, SHORTCUT, RESOLUTION];
+const BIT_PARAMS: &[ParamDoc] =
+    &[BATCH, BATCHES, MAX_ITERATIONS, MAX_TIME_MS, STOP_AT_FIRST, REWIRE, SHORTCUT, RESOLUTION];
 
 pub(super) fn planners() -> Vec<PlannerInfo> {
     let p = |name, params| PlannerInfo {
         name,
         family: "sampling",
         optimal: false,
-        applies_to: BOTH,
+        applies_to: SPACES,
         params,
         unit_grid_only: false,
     };
@@ -82,10 +110,22 @@ pub(super) fn planners() -> Vec<PlannerInfo> {
 fn max_time(params: &Params<'_>) -> Result<Option<Duration>, FacadeError> {
     let Some(v) = params.table.get("max_time_ms") else { return Ok(None) };
     let t = params.float("max_time_ms", 0.0)?;
-    if !(t.is_finite() && 0.0 <= t) {
+    if t < 0.0 {
         return Err(params.error("max_time_ms", format!("expected a finite number of milliseconds >= 0, found {v}")));
     }
-    Ok(Some(Duration::from_secs_f64(t / 1e3)))
+    Duration::try_from_secs_f64(t / 1e3).map(Some).map_err(|e| params.error("max_time_ms", e.to_string()))
+}
+
+/// One query in a state space of dimension `D`, with the defaults of that space.
+struct Query<const D: usize> {
+    start: [f64; D],
+    goal: [f64; D],
+    /// The goal tolerance when neither the query nor the parameters give one.
+    goal_tolerance: f64,
+    /// The step when the parameters give none.
+    step: f64,
+    /// Whether the tree is drawn (planar states only).
+    record_tree: bool,
 }
 
 pub(super) fn run(
@@ -95,15 +135,101 @@ pub(super) fn run(
     params: &Params<'_>,
     options: &crate::RunOptions,
 ) -> Result<Report, FacadeError> {
-    let problem = plane_problem(scenario, query)?;
-    let space = DiscSpace::new(&problem.world, problem.radius)?;
-    let (default_step, default_tolerance) = if problem.from_grid { (4.0, 0.5) } else { (1.0, 1.0) };
-    let step = params.float("step", default_step)?;
-    let goal_tolerance = params.float("goal_tolerance", problem.goal_tolerance.unwrap_or(default_tolerance))?;
-    let record = options.record;
-    let (s, g, seed) = (problem.start, problem.goal, options.seed);
+    let seed = options.seed;
+    match &scenario.space {
+        Space::Sphere(s) => {
+            params.refuse("resolution", "it sets the joint-space resolution of arms")?;
+            let q = s.queries.get(query).ok_or_else(|| query_error(scenario, query))?;
+            let space = SphereSpace::new(&s.world, s.radius)?;
+            let tolerance = q.goal_tolerance.unwrap_or(RrtConfig::default().goal_tolerance);
+            let query = Query {
+                start: q.start,
+                goal: q.goal,
+                goal_tolerance: tolerance,
+                step: SPHERE_STEP,
+                record_tree: false,
+            };
+            run_in(info.name, &space, &query, params, seed)
+        }
+        Space::Arm(a) => {
+            let q = a.queries.get(query).ok_or_else(|| query_error(scenario, query))?;
+            arm_dispatch(info.name, a, q, params, seed)
+        }
+        _ => {
+            params.refuse("resolution", "it sets the joint-space resolution of arms")?;
+            let problem = plane_problem(scenario, query)?;
+            let space = DiscSpace::new(&problem.world, problem.radius)?;
+            let (step, tolerance) = if problem.from_grid { (4.0, 0.5) } else { (1.0, 1.0) };
+            let query = Query {
+                start: problem.start,
+                goal: problem.goal,
+                goal_tolerance: problem.goal_tolerance.unwrap_or(tolerance),
+                step,
+                record_tree: options.record,
+            };
+            run_in(info.name, &space, &query, params, seed)
+        }
+    }
+}
+
+/// Runs an arm scenario in the `ArmSpace` of its joint count.
+fn arm_dispatch(
+    name: &str,
+    a: &ArmScenario,
+    q: &crate::ArmQuery,
+    params: &Params<'_>,
+    seed: u64,
+) -> Result<Report, FacadeError> {
+    fn go<const N: usize>(
+        name: &str,
+        a: &ArmScenario,
+        q: &crate::ArmQuery,
+        params: &Params<'_>,
+        seed: u64,
+    ) -> Result<Report, FacadeError> {
+        let resolution = params.float("resolution", ARM_RESOLUTION)?;
+        let space =
+            ArmSpace::<N>::new(&a.arm, &a.world, resolution).map_err(|e| params.error("resolution", e.to_string()))?;
+        // The loader checked the joint count: a query has N angles.
+        let joints = |v: &[f64]| {
+            <[f64; N]>::try_from(v).map_err(|_| params.error("resolution", format!("{N} joint angles expected")))
+        };
+        let tolerance = q.goal_tolerance.unwrap_or(RrtConfig::default().goal_tolerance);
+        let query = Query {
+            start: joints(&q.start)?,
+            goal: joints(&q.goal)?,
+            goal_tolerance: tolerance,
+            step: ARM_STEP,
+            record_tree: false,
+        };
+        run_in(name, &space, &query, params, seed)
+    }
+    match a.arm.n_joints() {
+        2 => go::<2>(name, a, q, params, seed),
+        3 => go::<3>(name, a, q, params, seed),
+        4 => go::<4>(name, a, q, params, seed),
+        5 => go::<5>(name, a, q, params, seed),
+        6 => go::<6>(name, a, q, params, seed),
+        7 => go::<7>(name, a, q, params, seed),
+        n => Err(params.error("resolution", format!("{n} joints: arms of 2 to 7 links are planned"))),
+    }
+}
+
+/// Runs sampling planner `name` in `space` and turns the result into a report.
+fn run_in<const D: usize, S: StateSpace<D>>(
+    name: &str,
+    space: &S,
+    query: &Query<D>,
+    params: &Params<'_>,
+    seed: u64,
+) -> Result<Report, FacadeError> {
+    let step = params.float("step", query.step)?;
+    let goal_tolerance = params.float("goal_tolerance", query.goal_tolerance)?;
+    let record_tree = query.record_tree;
+    let max_time = max_time(params)?;
+    let (s, g) = (query.start, query.goal);
     let t = Instant::now();
-    let result: SamplingResult<2> = match info.name {
+    let result: SamplingResult<D> = match name {
         "rrt" => {
             let d = RrtConfig::default();
             let c = RrtConfig {
@@ -111,20 +237,22 @@ pub(super) fn run(
                 goal_bias: params.float("goal_bias", d.goal_bias)?,
                 goal_tolerance,
                 max_iterations: params.uint("max_iterations", d.max_iterations)?,
-                max_time: max_time(params)?,
-                record_tree: record,
+                max_time,
+                record_tree,
+                ..d
             };
-            rrt(&space, s, g, &c, seed)?
+            rrt(space, s, g, &c, seed)?
         }
         "rrt-connect" => {
             let d = RrtConnectConfig::default();
             let c = RrtConnectConfig {
                 step,
                 max_iterations: params.uint("max_iterations", d.max_iterations)?,
-                max_time: max_time(params)?,
-                record_tree: record,
+                max_time,
+                record_tree,
+                ..d
             };
-            rrt_connect(&space, s, g, &c, seed)?
+            rrt_connect(space, s, g, &c, seed)?
         }
         "rrt-star" | "informed-rrt-star" => {
             let d = RrtStarConfig::default();
@@ -133,30 +261,32 @@ pub(super) fn run(
                 goal_bias: params.float("goal_bias", d.goal_bias)?,
                 goal_tolerance,
                 max_iterations: params.uint("max_iterations", d.max_iterations)?,
-                max_time: max_time(params)?,
+                max_time,
                 rewire_factor: params.float("rewire_factor", d.rewire_factor)?,
                 stop_at_first_solution: params.boolean("stop_at_first_solution", d.stop_at_first_solution)?,
-                record_tree: record,
+                record_tree,
                 ..d
             };
-            if info.name == "rrt-star" {
-                rrt_star(&space, s, g, &c, seed)?
+            if name == "rrt-star" {
+                rrt_star(space, s, g, &c, seed)?
             } else {
-                informed_rrt_star(&space, s, g, &c, seed)?
+                informed_rrt_star(space, s, g, &c, seed)?
             }
         }
         _ => {
             let d = BitStarConfig::default();
+            let batch = params.uint("batch_size", d.batch_size as u64)?;
             let c = BitStarConfig {
-                batch_size: params.uint("batch_size", d.batch_size as u64)? as usize,
+                batch_size: usize::try_from(batch).map_err(|e| params.error("batch_size", e.to_string()))?,
                 max_batches: params.uint("max_batches", d.max_batches)?,
                 max_iterations: params.uint("max_iterations", d.max_iterations)?,
-                max_time: max_time(params)?,
+                max_time,
                 rewire_factor: params.float("rewire_factor", d.rewire_factor)?,
                 stop_at_first_solution: params.boolean("stop_at_first_solution", d.stop_at_first_solution)?,
-                record_tree: record,
+                record_tree,
+                ..d
             };
-            bit_star(&space, s, g, &c, seed)?
+            bit_star(space, s, g, &c, seed)?
         }
     };
     let mut path = result.path;
@@ -164,7 +294,7 @@ pub(super) fn run(
     if params.boolean("shortcut", false)?
         && let Some(p) = &path
     {
-        let (short, sc) = shortcut(&space, p, &ShortcutConfig::default(), seed);
+        let (short, sc) = shortcut(space, p, &ShortcutConfig::default(), seed);
         stats.insert("cost_before_shortcut".to_owned(), p.cost);
         stats.insert("shortcut_edges_checked".to_owned(), sc.validity_checks as f64);
         path = Some(short);
@@ -177,6 +307,9 @@ pub(super) fn run(
     if let Some(f) = st.first_solution_us {
         stats.insert("first_solution_us".to_owned(), f as f64);
     }
+    // Tree edges are drawn in the plane: only planar states are kept.
+    let tree =
+        if D == 2 { result.tree_edges.iter().map(|(a, b)| ([a[0], a[1]], [b[0], b[1]])).collect() } else { Vec::new() };
     Ok(Report {
         solved: path.is_some(),
         path: path.as_ref().map(|p| p.states.iter().map(|s| s.to_vec()).collect()).unwrap_or_default(),
@@ -185,11 +318,7 @@ pub(super) fn run(
         nodes_explored: st.tree_size,
         time_us,
         stats,
-        exploration: Exploration {
-            tree: result.tree_edges,
-            cost_history: result.stats.cost_history.clone(),
-            ..Exploration::default()
-        },
+        exploration: Exploration { tree, cost_history: result.stats.cost_history.clone(), ..Exploration::default() },
         ..Report::default()
     })
 }
