@@ -13,6 +13,11 @@
 //!   to four times as fast as [`astar()`] on a [`GridGraph2`], and what [`search_grid2`] runs
 //!   for A* and Dijkstra to one goal.
 //! - One call for the command line: [`search_grid2`] / [`search_grid3`] with an [`Algorithm`].
+//! - One shape for every grid planner: [`grid_plan`] (`grid_plan::astar(&grid, start, goal,
+//!   &options)` → `Result<Option<GridRoute>, SearchError>`, the path as cells), BFS to JPS+ and
+//!   Theta*. The pp-grid types the API names are re-exported ([`Grid2`], [`Cell2`], ...).
+//! - Features: `visibility` (default) adds [`visibility_graph`] over pp-geometry's obstacles;
+//!   without it the crate compiles neither parry crate nor kiddo.
 //!
 //! ```
 //! use pp_graph_search::{search_grid2, Algorithm, GridSearchParams, NoTrace, SearchState};
@@ -38,6 +43,7 @@ pub mod goal;
 pub mod graph;
 pub mod greedy;
 pub mod grid_graph;
+pub mod grid_plan;
 pub mod grid_search;
 pub mod heuristic;
 pub mod path;
@@ -57,9 +63,12 @@ pub use goal::{Goal, GoalFn};
 pub use graph::{AdjacencyGraph, AdjacencyGraphBuilder, Graph, ReverseGraph};
 pub use greedy::greedy;
 pub use grid_graph::{GridCoords, GridGraph2, GridGraph3};
+pub use grid_plan::{GridOptions, GridRoute, SearchGrid};
 pub use grid_search::{GridSearchParams, search_grid2, search_grid3};
+// The pp-grid types this crate's API takes and returns, so a user names them from here.
 pub use heuristic::{Chebyshev, Euclidean, GridHeuristic, Heuristic, Manhattan, NodeHeuristic, Octile, Zero};
 pub use path::Path;
+pub use pp_grid::{Cell2, Cell3, Grid2, Grid3, GridError, Movement2, Movement3};
 pub use state::SearchState;
 pub use stats::SearchStats;
 pub use trace::{NoTrace, RecordTrace, Trace};
@@ -81,6 +90,7 @@ pub mod theta_star;
 pub use lazy_theta_star::lazy_theta_star;
 pub use smoothing::smooth_path;
 pub use theta_star::theta_star;
+#[cfg(feature = "visibility")]
 pub mod visibility_graph;
 
 // Incremental replanning, moving targets and many goals (issue 5).

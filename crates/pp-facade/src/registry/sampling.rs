@@ -216,6 +216,8 @@ fn arm_dispatch(
 }
 
 /// Runs sampling planner `name` in `space` and turns the result into a report.
+// `..d` on configs whose every field is set today keeps the defaults of fields added later.
+#[allow(clippy::needless_update)]
 fn run_in<const D: usize, S: StateSpace<D>>(
     name: &str,
     space: &S,
