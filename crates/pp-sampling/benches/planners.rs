@@ -90,17 +90,13 @@ fn run_nd<const D: usize, S: StateSpace<D>>(
     budget: Option<std::time::Duration>,
 ) -> SamplingResult<D> {
     let (iterations, batches) = if budget.is_some() { (u64::MAX, u64::MAX) } else { (STAR_ITERATIONS, BIT_BATCHES) };
-    let star = RrtStarConfig {
-        step,
-        goal_tolerance: step,
-        max_iterations: iterations,
-        max_time: budget,
-        ..Default::default()
-    };
-    let bit = BitStarConfig { max_batches: batches, max_time: budget, ..Default::default() };
+    let mut termination = Termination::iterations(iterations);
+    termination.max_time = budget;
+    let star = RrtStarConfig { step: Some(step), termination: termination.clone(), ..Default::default() };
+    let bit = BitStarConfig { max_batches: batches, termination, ..Default::default() };
     match planner.trim_end_matches('+') {
-        "rrt" => rrt(space, s, g, &RrtConfig { step, goal_tolerance: step, ..Default::default() }, seed),
-        "rrt_connect" => rrt_connect(space, s, g, &RrtConnectConfig { step, ..Default::default() }, seed),
+        "rrt" => rrt(space, s, g, &RrtConfig { step: Some(step), ..Default::default() }, seed),
+        "rrt_connect" => rrt_connect(space, s, g, &RrtConnectConfig { step: Some(step), ..Default::default() }, seed),
         "rrt_star" => rrt_star(space, s, g, &star, seed),
         "informed_rrt_star" => informed_rrt_star(space, s, g, &star, seed),
         "bit_star" => bit_star(space, s, g, &bit, seed),

@@ -1,35 +1,38 @@
-//! BIT*: Batch Informed Trees (Gammell, Srinivasa & Barfoot 2015, "Batch Informed Trees (BIT*):
-//! Sampling-based optimal planning via the heuristically guided search of implicit random
-//! geometric graphs").
+//! BIT*: Batch Informed Trees (Gammell, Barfoot & Srinivasa 2020, "Batch Informed Trees (BIT*):
+//! Informed asymptotically optimal anytime search", IJRR 39(5); first in ICRA 2015), and the
+//! batch search that ABIT* ([`abit_star`](crate::abit_star())) runs with inflated keys.
 
 use crate::informed::InformedSampler;
 use crate::nn::NearIndex;
-use crate::rrt_star::rrt_star_radius;
+use crate::rrt_star::{Neighbourhood, rrt_star_radius};
 use crate::tree::{CostTree, NO_PARENT};
 use crate::{
-    Budget, Checker, Path, SamplingError, SamplingResult, SamplingStats, StateSpace, record_cost, validate_positive,
-    validate_problem,
+    Budget, Checker, Path, SamplingError, SamplingResult, SamplingStats, StateSpace, Termination, certify, record_cost,
+    validate_positive, validate_problem,
 };
 use rand::SeedableRng;
 use rand_chacha::ChaCha8Rng;
 use std::cmp::{Ordering, Reverse};
 use std::collections::BinaryHeap;
-use std::time::Duration;
 
 /// Parameters of [`bit_star()`].
 #[derive(Debug, Clone, PartialEq)]
 pub struct BitStarConfig {
-    /// Valid samples added per batch (m in the paper), ≥ 1. Default: 100.
+    /// Valid samples added per batch (m in the paper), ≥ 1. Default: 100 (OMPL's).
     pub batch_size: usize,
-    /// Most batches. Default: 100.
+    /// Most batches; also the memory cap of a run that finds nothing (at most
+    /// `batch_size × max_batches` samples are drawn). Default: 10 000.
     pub max_batches: u64,
-    /// Most edges taken from the edge queue (the iteration count). Default: 1 000 000.
-    pub max_iterations: u64,
-    /// Wall-clock budget (`None`: unlimited). Default: `None`.
-    pub max_time: Option<Duration>,
-    /// Factor (> 0) on the smallest γ of the radius formula (see
-    /// [`rrt_star_radius`](crate::rrt_star_radius)). Default: 1.1.
+    /// When to stop; an iteration is an edge taken from the edge queue. Default:
+    /// [`Termination::default_anytime`] (10⁶ edges or 1 s): BIT* is anytime.
+    pub termination: Termination,
+    /// Factor (> 0) on the smallest constants of the k-nearest (`k_RGG = e (1 + 1/d)`) and
+    /// radius (see [`rrt_star_radius`](crate::rrt_star_radius)) forms. Default: 1.1 (OMPL's).
     pub rewire_factor: f64,
+    /// k-nearest (`k = ⌈rewire_factor · e (1 + 1/d) · ln q⌉`) or radius neighbourhoods of the
+    /// random geometric graph over the q vertices and samples. Default:
+    /// [`Neighbourhood::KNearest`] (OMPL's).
+    pub neighbourhood: Neighbourhood,
     /// Return as soon as a first solution exists. Default: false.
     pub stop_at_first_solution: bool,
     /// Copy the tree's edges into [`SamplingResult::tree_edges`]. Default: false.
@@ -40,10 +43,10 @@ impl Default for BitStarConfig {
     fn default() -> Self {
         Self {
             batch_size: 100,
-            max_batches: 100,
-            max_iterations: 1_000_000,
-            max_time: None,
+            max_batches: 10_000,
+            termination: Termination::default_anytime(),
             rewire_factor: 1.1,
+            neighbourhood: Neighbourhood::KNearest,
             stop_at_first_solution: false,
             record_tree: false,
         }
@@ -51,7 +54,7 @@ impl Default for BitStarConfig {
 }
 
 /// A total order on f64 queue keys.
-#[derive(Clone, Copy, PartialEq)]
+#[derive(Clone, Copy, PartialEq, Debug)]
 struct Key(f64);
 impl Eq for Key {}
 impl PartialOrd for Key {
@@ -65,52 +68,110 @@ impl Ord for Key {
     }
 }
 
-const GOAL: u32 = 1;
+pub(crate) const GOAL: u32 = 1;
 
-/// Plans a path from `start` to `goal` with BIT* and keeps improving it until the budget is spent
-/// (or until the first solution with `stop_at_first_solution`, or until the solution costs
-/// `distance(start, goal)`, a lower bound on every path: the straight motion is tried first).
+/// How the batch search orders and truncates its edge queue (ABIT*'s ε; BIT* is ε = 1 always).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub(crate) struct Schedule {
+    /// ε_infl of the first search of each batch (∞ allowed: a greedy search).
+    pub(crate) initial_inflation: f64,
+    /// η_infl: the final search of a batch uses ε_infl = 1 + η_infl / q.
+    pub(crate) inflation_scaling: f64,
+    /// η_trunc: every search of a batch uses ε_trunc = 1 + η_trunc / q.
+    pub(crate) truncation_scaling: f64,
+    /// ABIT*: after a search with a solution, search the same batch again with the smaller
+    /// inflation before adding samples.
+    pub(crate) final_search: bool,
+}
+
+impl Schedule {
+    pub(crate) const BIT_STAR: Self =
+        Self { initial_inflation: 1.0, inflation_scaling: 0.0, truncation_scaling: 0.0, final_search: false };
+}
+
+/// Events of the batch search, for the tests' brute-force checks.
+#[derive(Debug, Clone, PartialEq)]
+#[cfg_attr(not(test), allow(dead_code))]
+pub(crate) enum Event {
+    /// A new search begins (after a new batch, or ABIT*'s final search on a batch).
+    SearchStart,
+    /// Vertex `v` was expanded.
+    Expand(u32),
+    /// Edge (v, x) was queued with key `k`.
+    Push(u32, u32),
+    /// Edge (v, x) was taken from the queue (not stale).
+    Pop(u32, u32),
+    /// The search ended: no queued edge can improve the solution.
+    SearchEnd,
+}
+
+/// What a hook sees besides the event: positions, costs-to-come (∞ for samples), and the
+/// current solution cost.
+#[cfg_attr(not(test), allow(dead_code))]
+pub(crate) struct View<'a, const D: usize> {
+    pub(crate) pos: &'a [[f64; D]],
+    pub(crate) cost: &'a [f64],
+    pub(crate) parent: &'a [u32],
+    pub(crate) h_hat: &'a [f64],
+    pub(crate) c_best: f64,
+}
+
+pub(crate) type Hook<'h, const D: usize> = &'h mut dyn FnMut(&Event, &View<'_, D>);
+
+/// Plans a path from `start` to `goal` with BIT* and keeps improving it until the termination
+/// condition holds (or until the first solution with `stop_at_first_solution`, or until the
+/// solution costs `distance(start, goal)`, a lower bound on every path: the straight motion is
+/// tried first).
 ///
 /// BIT* searches an implicit random geometric graph (RGG) built from batches of valid samples,
 /// in order of estimated solution cost, evaluating the expensive motion checks lazily:
 /// - a vertex queue ordered by `g_T(v) + ĥ(v)` and an edge queue ordered by
 ///   `g_T(v) + ĉ(v, x) + ĥ(x)`, where `g_T` is the cost-to-come in the tree, `ĉ` the straight
 ///   distance and `ĥ` the distance to the goal;
-/// - a vertex is expanded (its RGG edges within radius r queued) while its key is not worse
-///   than the best edge's; then the best edge is checked, and added if it can still improve the
-///   solution and the tree (a rewire when the target is already in the tree);
+/// - a vertex is expanded (its RGG edges queued) while its key is not worse than the best
+///   edge's. A vertex expanded in an earlier batch with the cost it has now queues edges to
+///   this batch's new samples only; a new vertex, or one whose cost has fallen, queues edges to
+///   every neighbouring sample and rewiring edges to its neighbouring vertices;
+/// - the best edge is checked, and added if it can still improve the solution and the tree (a
+///   rewire when the target is already in the tree). **Queue entries follow costs**: when a
+///   vertex's cost falls (a rewire passes the change to its descendants), every vertex of the
+///   subtree is queued again with its new key and re-expanded with new edge keys; entries with
+///   out-of-date keys are skipped when they come up. So the order is exact and no search ends
+///   while an edge that could improve the solution waits;
 /// - when no queued edge can improve the current solution the batch ends: samples and vertices
-///   that cannot lie on a better path (`‖x − start‖ + ‖goal − x‖` not below `c_best`) are pruned,
-///   `batch_size` new valid samples are drawn from the informed set (see
-///   [`informed_rrt_star`](crate::informed_rrt_star())), and r is recomputed as in RRT* with the
-///   informed-set measure and q = vertices + samples.
+///   whose `f̂(x) = ‖x − start‖ + ‖goal − x‖` is not below `c_best` are freed (their storage and
+///   k-d tree entries; the best path's vertices are kept), a vertex with `g_T(v) + ĥ(v) > c_best`
+///   is disconnected, and disconnected descendants that could still help are returned to the
+///   samples; then `batch_size` new valid samples are drawn from the informed set and the
+///   neighbourhood is recomputed for q = vertices + samples (k-nearest, OMPL's default, or
+///   the RRT* radius with the informed set's measure).
 ///
-/// Simplifications (documented differences from the paper): queue keys are not updated when a
-/// queued vertex's cost drops through a rewire (its edges are re-keyed only when popped, so the
-/// order is approximate); pruned vertices are dropped from the search but their descendants are
-/// not turned back into samples; the goal must be reached exactly (no goal region).
+/// Differences from the paper: the goal is a single state (reached exactly); the k nearest are
+/// taken over vertices and samples together (OMPL takes k of each); no edge blacklist (an edge
+/// found in collision can be checked again in a later batch if its vertex's cost falls).
 ///
 /// # Input contract
 /// `start` and `goal` must be finite, inside the bounds and valid states; costs are Euclidean.
 ///
 /// # Complexity
-/// Per batch O(q log q) for q vertices and samples (k-d tree rebuild and radius queries), O(q log q)
-/// queued edges; motion checks only for edges that can improve the solution.
+/// Per batch O(q log q) for q vertices and samples (k-d tree rebuild and neighbour queries),
+/// O(q log q) queued edges; motion checks only for edges that can improve the solution.
 ///
 /// # Errors
 /// [`SamplingError`] for non-finite, out-of-bounds or colliding start/goal, empty bounds, a zero
-/// batch size or a non-positive rewire factor.
+/// batch size or a non-positive rewire factor; [`SamplingError::UncertifiedPath`] if the path
+/// fails its final re-check (a bug).
 ///
 /// # Examples
 /// ```
-/// use pp_sampling::{bit_star, BitStarConfig, StateSpace};
+/// use pp_sampling::{bit_star, BitStarConfig, StateSpace, Termination};
 /// struct Open;
 /// impl StateSpace<2> for Open {
 ///     fn bounds(&self) -> ([f64; 2], [f64; 2]) { ([0.0, 0.0], [10.0, 10.0]) }
 ///     fn is_valid(&self, _s: &[f64; 2]) -> bool { true }
 ///     fn motion_valid(&self, _a: &[f64; 2], _b: &[f64; 2]) -> bool { true }
 /// }
-/// let config = BitStarConfig { max_batches: 5, ..Default::default() };
+/// let config = BitStarConfig { max_batches: 5, termination: Termination::iterations(10_000), ..Default::default() };
 /// let r = bit_star(&Open, [1.0, 1.0], [9.0, 9.0], &config, 3).unwrap();
 /// // the straight motion is valid and provably optimal, so BIT* returns it at once
 /// assert_eq!(r.path.unwrap().states, vec![[1.0, 1.0], [9.0, 9.0]]);
@@ -123,179 +184,538 @@ pub fn bit_star<const D: usize, S: StateSpace<D> + ?Sized>(
     config: &BitStarConfig,
     seed: u64,
 ) -> Result<SamplingResult<D>, SamplingError> {
+    batch_search("bit-star", space, start, goal, config, Schedule::BIT_STAR, seed, None)
+}
+
+/// The BIT* / ABIT* search; `schedule` sets the inflation and truncation.
+#[allow(clippy::too_many_arguments)]
+pub(crate) fn batch_search<const D: usize, S: StateSpace<D> + ?Sized>(
+    name: &'static str,
+    space: &S,
+    start: [f64; D],
+    goal: [f64; D],
+    config: &BitStarConfig,
+    schedule: Schedule,
+    seed: u64,
+    mut hook: Option<Hook<'_, D>>,
+) -> Result<SamplingResult<D>, SamplingError> {
     if config.batch_size == 0 {
         return Err(SamplingError::InvalidParameter { name: "batch_size", value: 0.0, expected: ">= 1" });
     }
     validate_positive("rewire_factor", config.rewire_factor)?;
+    config.termination.validate()?;
     let (lo, hi) = validate_problem(space, &start, &goal)?;
-    let budget = Budget::new(config.max_iterations, config.max_time);
+    let budget = Budget::new(&config.termination);
     let mut rng = ChaCha8Rng::seed_from_u64(seed);
     let mut check = Checker::new(space);
     let mut stats = SamplingStats::default();
     let sampler = InformedSampler::new(start, goal, lo, hi);
     let free_measure = space.free_measure();
+    let dim = D.max(1) as f64;
+    let k_rgg = config.rewire_factor * std::f64::consts::E * (1.0 + 1.0 / dim);
 
-    // One arena for vertices and samples: a sample is a point with no parent and infinite cost.
-    let mut tree = CostTree::new();
-    tree.push(start, NO_PARENT, 0.0);
-    tree.push(goal, NO_PARENT, f64::INFINITY);
-    let mut h_hat: Vec<f64> = vec![crate::euclidean(&start, &goal), 0.0];
-    let mut g_hat: Vec<f64> = vec![0.0, crate::euclidean(&start, &goal)];
-    let mut joined_batch: Vec<u64> = vec![0, u64::MAX];
-    let mut live: Vec<bool> = vec![true, true];
-    let in_tree = |tree: &CostTree<D>, v: u32| v == 0 || tree.parent[v as usize] != NO_PARENT;
-
+    // One arena for vertices and samples: a sample is a point with no parent and infinite cost
+    // (the start, id 0, is the root; the goal, id 1, is a sample until it is reached).
+    let mut g = Graph::new(start, goal);
     let mut vertex_queue: BinaryHeap<Reverse<(Key, u32)>> = BinaryHeap::new();
     let mut edge_queue: BinaryHeap<Reverse<(Key, u32, u32)>> = BinaryHeap::new();
     let mut index = NearIndex::new();
     let mut near: Vec<(u32, f64)> = Vec::new();
+    let mut subtree: Vec<u32> = Vec::new();
     let mut radius = f64::INFINITY;
+    let mut k_near = 1usize;
     let mut batch: u64 = 0;
+    let mut search_id: u64 = 0;
     let mut it: u64 = 0;
     let mut recorded_goal_cost = f64::INFINITY;
+    let mut inflation = schedule.initial_inflation;
+    let mut truncation = 1.0;
+    // No search has run yet: the first loop step draws the first batch.
+    let mut search_done = true;
+    let mut final_search_done = true;
 
     // Any path costs at least the straight distance; the straight motion is tried first and,
     // once the solution costs that lower bound, the search stops.
     let lower_bound = space.distance(&start, &goal);
     if start == goal {
-        tree.reparent(GOAL, 0, 0.0);
+        g.tree.reparent(GOAL, 0, 0.0);
     } else if check.motion(&start, &goal) {
-        tree.reparent(GOAL, 0, lower_bound);
+        g.tree.reparent(GOAL, 0, lower_bound);
+    }
+    macro_rules! emit {
+        ($e:expr) => {
+            if let Some(h) = hook.as_mut() {
+                let view = View {
+                    pos: &g.tree.pos,
+                    cost: &g.tree.cost,
+                    parent: &g.tree.parent,
+                    h_hat: &g.h_hat,
+                    c_best: g.tree.cost[GOAL as usize],
+                };
+                h(&$e, &view);
+            }
+        };
     }
     loop {
-        let g_goal = tree.cost[GOAL as usize];
-        if g_goal != recorded_goal_cost {
-            record_cost(&mut stats, &budget, it, g_goal);
-            recorded_goal_cost = g_goal;
+        let c_best = g.tree.cost[GOAL as usize];
+        if c_best != recorded_goal_cost {
+            record_cost(&mut stats, &budget, it, c_best);
+            recorded_goal_cost = c_best;
         }
-        let optimal = g_goal <= lower_bound;
-        if optimal || (config.stop_at_first_solution && g_goal.is_finite()) || !budget.allows(it) {
+        let optimal = c_best <= lower_bound;
+        if optimal
+            || budget.cost_reached(c_best)
+            || (config.stop_at_first_solution && c_best.is_finite())
+            || !budget.allows(it)
+        {
             break;
         }
-        let best_vertex_key = vertex_queue.peek().map_or(f64::INFINITY, |Reverse((k, _))| k.0);
-        let best_edge_key = edge_queue.peek().map_or(f64::INFINITY, |Reverse((k, ..))| k.0);
-        let batch_over =
-            (vertex_queue.is_empty() && edge_queue.is_empty()) || best_vertex_key.min(best_edge_key) >= g_goal;
-        if batch_over {
-            if batch >= config.max_batches {
-                break;
-            }
-            batch += 1;
+        if search_done {
             vertex_queue.clear();
             edge_queue.clear();
-            // Prune: samples and vertices that cannot be on a better path leave the search.
-            let c_best = g_goal;
-            for (alive, p) in live.iter_mut().zip(&tree.pos).skip(2) {
-                if *alive && sampler.f_hat(p) >= c_best {
-                    *alive = false;
+            let uninflated = inflation <= 1.0 && truncation <= 1.0;
+            if schedule.final_search && !final_search_done && c_best.is_finite() && !uninflated {
+                // ABIT*: exhaust this batch's graph with a less inflated, still truncated search.
+                final_search_done = true;
+                let q = index.len().max(1) as f64;
+                inflation = 1.0 + schedule.inflation_scaling / q;
+            } else {
+                if batch >= config.max_batches {
+                    break;
+                }
+                batch += 1;
+                if c_best.is_finite() {
+                    stats.pruned_vertices += g.prune(&sampler, c_best, batch) as u64;
+                }
+                g.add_samples(&sampler, &mut rng, &mut check, c_best, config.batch_size, batch);
+                index = NearIndex::new();
+                for (v, p) in g.tree.pos.iter().enumerate() {
+                    index.add(p, v as u32);
+                }
+                let q = index.len();
+                let measure = sampler.measure(c_best).min(free_measure);
+                radius = rrt_star_radius(q, D, measure, config.rewire_factor, f64::INFINITY);
+                k_near = ((k_rgg * (q as f64).ln()).ceil() as usize).max(1);
+                inflation = schedule.initial_inflation;
+                truncation = 1.0 + schedule.truncation_scaling / q.max(1) as f64;
+                final_search_done = false;
+            }
+            for v in 0..g.tree.len() as u32 {
+                if g.in_tree(v) {
+                    vertex_queue.push(Reverse((Key(g.tree.cost[v as usize] + g.h_hat[v as usize]), v)));
                 }
             }
-            // New batch of valid samples from the informed set.
-            let mut added = 0;
-            let mut attempts = 0;
-            while added < config.batch_size && attempts < 100 * config.batch_size {
-                attempts += 1;
-                let x = sampler.sample(&mut rng, c_best);
-                if !check.state(&x) {
-                    continue;
-                }
-                tree.push(x, NO_PARENT, f64::INFINITY);
-                h_hat.push(crate::euclidean(&x, &goal));
-                g_hat.push(crate::euclidean(&start, &x));
-                joined_batch.push(u64::MAX);
-                live.push(true);
-                added += 1;
-            }
-            index = NearIndex::new();
-            let mut q = 0;
-            for v in 0..tree.len() as u32 {
-                if live[v as usize] {
-                    index.add(&tree.pos[v as usize], v);
-                    q += 1;
-                    if in_tree(&tree, v) {
-                        let key = tree.cost[v as usize] + h_hat[v as usize];
-                        vertex_queue.push(Reverse((Key(key), v)));
-                    }
-                }
-            }
-            let measure = sampler.measure(c_best).min(free_measure);
-            radius = rrt_star_radius(q, D, measure, config.rewire_factor, f64::INFINITY);
+            search_done = false;
+            search_id += 1;
+            emit!(Event::SearchStart);
             continue;
         }
-        // Expand vertices while the best vertex is no worse than the best edge.
+        // Expand vertices while the best vertex could lead to an edge no worse than the best
+        // queued one (g + ĥ bounds the keys of all of a vertex's edges from below).
         while let Some(&Reverse((vk, v))) = vertex_queue.peek() {
             if edge_queue.peek().is_some_and(|Reverse((ek, ..))| ek.0 < vk.0) {
                 break;
             }
             vertex_queue.pop();
-            let gv = tree.cost[v as usize];
-            if gv + h_hat[v as usize] >= tree.cost[GOAL as usize] {
+            let vi = v as usize;
+            let gv = g.tree.cost[vi];
+            if gv + g.h_hat[vi] != vk.0 {
+                continue; // out of date: the vertex was queued again with its new cost
+            }
+            let g_goal = g.tree.cost[GOAL as usize];
+            if truncation * (gv + g.h_hat[vi]) >= g_goal {
                 continue;
             }
-            let pv = tree.pos[v as usize];
+            if g.expanded_search[vi] == search_id && g.expanded_cost[vi] == gv {
+                continue; // already expanded in this search with this cost
+            }
+            g.expanded_search[vi] = search_id;
+            let full = g.expanded_cost[vi] != gv || g.full_batch[vi] == batch;
+            if full {
+                g.full_batch[vi] = batch;
+            }
+            g.expanded_cost[vi] = gv;
+            emit!(Event::Expand(v));
+            let pv = g.tree.pos[vi];
             near.clear();
-            index.within(&pv, radius, |x, d2| {
-                if x != v {
-                    near.push((x, d2.sqrt()));
+            match config.neighbourhood {
+                Neighbourhood::KNearest => {
+                    index.nearest_k(&pv, k_near + 1, &mut near);
+                    near.retain(|n| n.0 != v);
+                    near.truncate(k_near);
                 }
-            });
-            let v_is_new = joined_batch[v as usize] == batch;
-            let g_goal = tree.cost[GOAL as usize];
-            for &(x, d) in &near {
+                Neighbourhood::Radius => index.within(&pv, radius, |x, d2| {
+                    if x != v {
+                        near.push((x, d2));
+                    }
+                }),
+            }
+            for &(x, _) in &near {
                 let xi = x as usize;
-                if !live[xi] || g_hat[v as usize] + d + h_hat[xi] >= g_goal {
+                if !full && g.arrived[xi] != batch {
+                    continue; // an old vertex queues edges to new samples only
+                }
+                // The same expression as when the edge is popped (stale-entry test).
+                let d = crate::euclidean(&pv, &g.tree.pos[xi]);
+                if gv + d + g.h_hat[xi] >= g_goal || gv + d >= g.tree.cost[xi] {
                     continue;
                 }
-                // A vertex-to-vertex edge is a rewiring candidate, only from a vertex new in this batch.
-                if in_tree(&tree, x)
-                    && (!v_is_new || tree.parent[xi] == v || tree.parent[v as usize] == x || gv + d >= tree.cost[xi])
-                {
+                if g.in_tree(x) && (g.tree.parent[xi] == v || g.tree.parent[vi] == x) {
                     continue;
                 }
-                edge_queue.push(Reverse((Key(gv + d + h_hat[xi]), v, x)));
+                edge_queue.push(Reverse((Key(gv + d + inflation * g.h_hat[xi]), v, x)));
+                emit!(Event::Push(v, x));
             }
         }
-        let Some(Reverse((_, v, x))) = edge_queue.pop() else { continue };
-        it += 1;
+        let Some(Reverse((ek, v, x))) = edge_queue.pop() else {
+            search_done = true;
+            emit!(Event::SearchEnd);
+            continue;
+        };
         let (vi, xi) = (v as usize, x as usize);
-        let d = crate::euclidean(&tree.pos[vi], &tree.pos[xi]);
-        let gv = tree.cost[vi];
-        let g_goal = tree.cost[GOAL as usize];
-        if gv + d + h_hat[xi] >= g_goal {
-            // Nothing left in this batch can improve the solution.
-            vertex_queue.clear();
-            edge_queue.clear();
+        let d = crate::euclidean(&g.tree.pos[vi], &g.tree.pos[xi]);
+        let gv = g.tree.cost[vi];
+        if gv + d + inflation * g.h_hat[xi] != ek.0 {
+            continue; // out of date: v was queued again with its new cost
+        }
+        it += 1;
+        emit!(Event::Pop(v, x));
+        let g_goal = g.tree.cost[GOAL as usize];
+        if truncation * (gv + d + g.h_hat[xi]) >= g_goal {
+            // Nothing left in this search can improve the solution (enough of it, for ε_trunc > 1).
+            search_done = true;
+            emit!(Event::SearchEnd);
             continue;
         }
-        if gv + d >= tree.cost[xi] {
+        if gv + d >= g.tree.cost[xi] {
             continue;
         }
-        if !check.motion(&tree.pos[vi], &tree.pos[xi]) {
+        let c = gv + space.distance(&g.tree.pos[vi], &g.tree.pos[xi]);
+        if c + g.h_hat[xi] >= g_goal || c >= g.tree.cost[xi] {
             continue;
         }
-        let c = gv + space.distance(&tree.pos[vi], &tree.pos[xi]);
-        if c + h_hat[xi] < g_goal && c < tree.cost[xi] {
-            let was_in_tree = in_tree(&tree, x);
-            tree.reparent(x, v, c);
-            if !was_in_tree {
-                joined_batch[xi] = batch;
-                vertex_queue.push(Reverse((Key(c + h_hat[xi]), x)));
-            }
+        if !check.motion(&g.tree.pos[vi], &g.tree.pos[xi]) {
+            continue;
+        }
+        g.tree.reparent(x, v, c);
+        // The new or cheaper subtree goes back to the vertex queue with its new keys.
+        g.tree.subtree(x, &mut subtree);
+        for &w in &subtree {
+            let wi = w as usize;
+            vertex_queue.push(Reverse((Key(g.tree.cost[wi] + g.h_hat[wi]), w)));
         }
     }
 
-    let path = tree.cost[GOAL as usize].is_finite().then(|| {
-        let mut states = tree.path_to(GOAL);
+    let path = g.tree.cost[GOAL as usize].is_finite().then(|| {
+        let mut states = g.tree.path_to(GOAL);
         if start == goal {
             states.truncate(1);
         }
         Path::from_states(space, states)
     });
+    if let Some(p) = &path {
+        certify(name, &mut check, p, &start, &goal)?;
+    }
     stats.final_cost = path.as_ref().map(|p| p.cost);
     stats.iterations = it;
-    stats.tree_size = (0..tree.len() as u32).filter(|&v| in_tree(&tree, v)).count();
+    stats.tree_size = (0..g.tree.len() as u32).filter(|&v| g.in_tree(v)).count();
     stats.collision_checks = check.checks;
     stats.time_us = budget.elapsed_us();
-    let tree_edges = if config.record_tree { tree.edges() } else { Vec::new() };
+    let tree_edges = if config.record_tree { g.tree.edges() } else { Vec::new() };
     Ok(SamplingResult { path, stats, tree_edges })
+}
+
+/// Vertices and samples of the batch search, with their per-point bookkeeping.
+struct Graph<const D: usize> {
+    tree: CostTree<D>,
+    /// ĥ(x) = ‖x − goal‖.
+    h_hat: Vec<f64>,
+    /// The batch in which the point became a sample (again).
+    arrived: Vec<u64>,
+    /// Cost-to-come at the vertex's last expansion (∞: never expanded).
+    expanded_cost: Vec<f64>,
+    /// The batch of the vertex's last full expansion (edges to every neighbour).
+    full_batch: Vec<u64>,
+    /// The search (counted over batches and ABIT*'s final searches) of the last expansion.
+    expanded_search: Vec<u64>,
+}
+
+impl<const D: usize> Graph<D> {
+    fn new(start: [f64; D], goal: [f64; D]) -> Self {
+        let mut tree = CostTree::new();
+        tree.push(start, NO_PARENT, 0.0);
+        tree.push(goal, NO_PARENT, f64::INFINITY);
+        let h = crate::euclidean(&start, &goal);
+        Self {
+            tree,
+            h_hat: vec![h, 0.0],
+            arrived: vec![1, 1],
+            expanded_cost: vec![f64::INFINITY; 2],
+            full_batch: vec![0; 2],
+            expanded_search: vec![0; 2],
+        }
+    }
+
+    fn in_tree(&self, v: u32) -> bool {
+        v == 0 || self.tree.parent[v as usize] != NO_PARENT
+    }
+
+    fn push_sample(&mut self, x: [f64; D], goal: &[f64; D], batch: u64) {
+        self.tree.push(x, NO_PARENT, f64::INFINITY);
+        self.h_hat.push(crate::euclidean(&x, goal));
+        self.arrived.push(batch);
+        self.expanded_cost.push(f64::INFINITY);
+        self.full_batch.push(0);
+        self.expanded_search.push(0);
+    }
+
+    fn add_samples<S: StateSpace<D> + ?Sized>(
+        &mut self,
+        sampler: &InformedSampler<D>,
+        rng: &mut ChaCha8Rng,
+        check: &mut Checker<'_, S>,
+        c_best: f64,
+        batch_size: usize,
+        batch: u64,
+    ) {
+        let goal = self.tree.pos[GOAL as usize];
+        let mut added = 0;
+        let mut attempts = 0;
+        while added < batch_size && attempts < 100 * batch_size {
+            attempts += 1;
+            let Some(x) = sampler.sample(rng, c_best) else { continue };
+            if !check.state(&x) {
+                continue;
+            }
+            self.push_sample(x, &goal, batch);
+            added += 1;
+        }
+    }
+
+    /// Frees samples and vertices that cannot lie on a better path than `c_best`, disconnects
+    /// vertices with `g + ĥ > c_best` and returns their descendants that could still help to
+    /// the samples (as arrivals of `batch`). Returns the number of points freed.
+    fn prune(&mut self, sampler: &InformedSampler<D>, c_best: f64, batch: u64) -> usize {
+        let n = self.tree.len();
+        let mut on_best = vec![false; n];
+        let mut v = GOAL;
+        while v != NO_PARENT {
+            on_best[v as usize] = true;
+            v = self.tree.parent[v as usize];
+        }
+        let useful: Vec<bool> =
+            (0..n).map(|i| i < 2 || on_best[i] || sampler.f_hat(&self.tree.pos[i]) < c_best).collect();
+        // Disconnect: vertices that cannot be useful, or whose branch is too costly.
+        let mut stack = vec![0u32];
+        let mut order = Vec::with_capacity(n);
+        while let Some(v) = stack.pop() {
+            order.push(v);
+            stack.extend_from_slice(&self.tree.children[v as usize]);
+        }
+        let mut sub = Vec::new();
+        for &v in &order {
+            let vi = v as usize;
+            if v == 0 || on_best[vi] || !self.in_tree(v) {
+                continue;
+            }
+            if !useful[vi] || self.tree.cost[vi] + self.h_hat[vi] > c_best {
+                self.tree.subtree(v, &mut sub);
+                self.tree.detach(v, f64::INFINITY);
+                // Every point of the subtree becomes a sample (arrived in this batch): drop its links.
+                for &w in &sub {
+                    let wi = w as usize;
+                    self.tree.children[wi].clear();
+                    self.tree.parent[wi] = NO_PARENT;
+                    self.tree.cost[wi] = f64::INFINITY;
+                    self.arrived[wi] = batch;
+                    self.expanded_cost[wi] = f64::INFINITY;
+                }
+            }
+        }
+        let map = self.tree.retain(&useful);
+        let mut w = 0;
+        for (i, &m) in map.iter().enumerate() {
+            if m != NO_PARENT {
+                self.h_hat[w] = self.h_hat[i];
+                self.arrived[w] = self.arrived[i];
+                self.expanded_cost[w] = self.expanded_cost[i];
+                self.full_batch[w] = self.full_batch[i];
+                self.expanded_search[w] = self.expanded_search[i];
+                w += 1;
+            }
+        }
+        for v in [&mut self.h_hat, &mut self.expanded_cost] {
+            v.truncate(w);
+            v.shrink_to_fit();
+        }
+        for v in [&mut self.arrived, &mut self.full_batch, &mut self.expanded_search] {
+            v.truncate(w);
+            v.shrink_to_fit();
+        }
+        n - w
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use std::collections::HashSet;
+
+    /// A point robot among boxes, exact segment checks (slab method).
+    struct Boxes(Vec<([f64; 2], [f64; 2])>);
+    impl StateSpace<2> for Boxes {
+        fn bounds(&self) -> ([f64; 2], [f64; 2]) {
+            ([0.0, 0.0], [10.0, 10.0])
+        }
+        fn is_valid(&self, s: &[f64; 2]) -> bool {
+            !self.0.iter().any(|(l, h)| (0..2).all(|i| s[i] >= l[i] && s[i] <= h[i]))
+        }
+        fn motion_valid(&self, a: &[f64; 2], b: &[f64; 2]) -> bool {
+            !self.0.iter().any(|(l, h)| {
+                let (mut t0, mut t1) = (0.0f64, 1.0f64);
+                for i in 0..2 {
+                    let d = b[i] - a[i];
+                    if d == 0.0 {
+                        if a[i] < l[i] || a[i] > h[i] {
+                            return false;
+                        }
+                    } else {
+                        let (mut ta, mut tb) = ((l[i] - a[i]) / d, (h[i] - a[i]) / d);
+                        if ta > tb {
+                            std::mem::swap(&mut ta, &mut tb);
+                        }
+                        t0 = t0.max(ta);
+                        t1 = t1.min(tb);
+                        if t0 > t1 {
+                            return false;
+                        }
+                    }
+                }
+                true
+            })
+        }
+    }
+
+    fn world() -> Boxes {
+        Boxes(vec![([4.0, 0.0], [5.0, 6.0]), ([6.5, 4.0], [7.5, 10.0]), ([1.5, 6.5], [3.0, 8.0])])
+    }
+
+    #[test]
+    fn no_search_ends_while_a_queued_edge_could_improve_the_solution() {
+        // The test keeps its own set of queued edges (brute force: every push adds, every pop
+        // removes) and, at each search end, recomputes every key from the current costs.
+        for neighbourhood in [Neighbourhood::KNearest, Neighbourhood::Radius] {
+            for seed in 0..4 {
+                let mut queued: HashSet<(u32, u32)> = HashSet::new();
+                // The cost each vertex had when it was last expanded in this search.
+                let mut expanded: std::collections::HashMap<u32, f64> = Default::default();
+                let mut ends = 0;
+                let mut ends_with_solution = 0;
+                let mut hook = |e: &Event, view: &View<'_, 2>| match e {
+                    Event::SearchStart => {
+                        queued.clear();
+                        expanded.clear();
+                    }
+                    Event::Expand(v) => {
+                        expanded.insert(*v, view.cost[*v as usize]);
+                    }
+                    Event::Push(v, x) => {
+                        queued.insert((*v, *x));
+                    }
+                    Event::Pop(v, x) => {
+                        queued.remove(&(*v, *x));
+                    }
+                    Event::SearchEnd => {
+                        ends += 1;
+                        if view.c_best.is_finite() {
+                            ends_with_solution += 1;
+                        }
+                        for &(v, x) in &queued {
+                            let (vi, xi) = (v as usize, x as usize);
+                            let g = view.cost[vi] + crate::euclidean(&view.pos[vi], &view.pos[xi]);
+                            let useful = g < view.cost[xi];
+                            assert!(
+                                !useful || g + view.h_hat[xi] >= view.c_best,
+                                "{neighbourhood:?} seed {seed}: the search ended with edge {v}->{x} of key {} < c_best {}",
+                                g + view.h_hat[xi],
+                                view.c_best
+                            );
+                        }
+                        // Every vertex whose edges could improve the solution was expanded with
+                        // the cost it has now (its edges are queued with up-to-date keys).
+                        for (v, &c) in view.cost.iter().enumerate() {
+                            if c + view.h_hat[v] < view.c_best {
+                                assert_eq!(
+                                    expanded.get(&(v as u32)),
+                                    Some(&c),
+                                    "{neighbourhood:?} seed {seed}: vertex {v} (g = {c}) not expanded with its cost"
+                                );
+                            }
+                        }
+                    }
+                };
+                let config = BitStarConfig {
+                    batch_size: 100,
+                    max_batches: 15,
+                    termination: Termination::iterations(100_000),
+                    neighbourhood,
+                    ..Default::default()
+                };
+                let r = batch_search(
+                    "bit-star",
+                    &world(),
+                    [1.0, 1.0],
+                    [9.0, 2.0],
+                    &config,
+                    Schedule::BIT_STAR,
+                    seed,
+                    Some(&mut hook),
+                )
+                .unwrap();
+                assert!(r.path.is_some(), "{neighbourhood:?} seed {seed}");
+                assert!(
+                    ends >= 15 && ends_with_solution >= 10,
+                    "{ends} searches, {ends_with_solution} with a solution"
+                );
+            }
+        }
+    }
+
+    #[test]
+    fn pruning_frees_points_and_keeps_the_solution() {
+        let config = BitStarConfig {
+            batch_size: 60,
+            max_batches: 12,
+            termination: Termination::iterations(100_000),
+            ..Default::default()
+        };
+        let mut after_prune: Vec<(usize, f64, bool)> = Vec::new();
+        let mut hook = |e: &Event, view: &View<'_, 2>| {
+            if *e == Event::SearchStart && view.c_best.is_finite() {
+                // Every point left could still help: f̂ < c_best, or on the best path.
+                let s = view.pos[0];
+                let gl = view.pos[GOAL as usize];
+                let mut on_best = vec![false; view.pos.len()];
+                let mut v = GOAL;
+                while v != NO_PARENT {
+                    on_best[v as usize] = true;
+                    v = view.parent[v as usize];
+                }
+                let ok = view.pos.iter().enumerate().all(|(i, p)| {
+                    let f = crate::euclidean(&s, p) + crate::euclidean(p, &gl);
+                    on_best[i] || f < view.c_best
+                });
+                after_prune.push((view.pos.len(), view.c_best, ok));
+            }
+        };
+        let r =
+            batch_search("bit-star", &world(), [1.0, 1.0], [9.0, 2.0], &config, Schedule::BIT_STAR, 4, Some(&mut hook))
+                .unwrap();
+        assert!(r.stats.pruned_vertices > 0, "nothing was pruned");
+        assert!(!after_prune.is_empty() && after_prune.iter().all(|a| a.2), "{after_prune:?}");
+        // Live storage stays below what was drawn.
+        let drawn = 60 * 12 + 2;
+        assert!(after_prune.last().unwrap().0 < drawn);
+        assert!(r.stats.tree_size <= after_prune.last().unwrap().0 + 60);
+    }
 }

@@ -45,8 +45,9 @@ pub enum SamplingError {
         /// The offending state.
         state: Vec<f64>,
     },
-    /// The steering step is zero, negative or not finite.
-    #[error("step must be positive and finite, got {0}")]
+    /// The steering step is zero, negative, not finite, or below 10⁻⁹ × the longest extent
+    /// of the bounds.
+    #[error("step must be positive, finite and at least 1e-9 x the longest extent of the bounds, got {0}")]
     InvalidStep(f64),
     /// The goal bias is outside [0, 1] or NaN.
     #[error("goal bias must lie in [0, 1], got {0}")]
@@ -63,5 +64,16 @@ pub enum SamplingError {
         value: f64,
         /// What the field must satisfy.
         expected: &'static str,
+    },
+    /// A path failed the re-check that every path gets before it is returned: a bug in the
+    /// planner (or a space whose `is_valid` and `motion_valid` disagree), never returned as a path.
+    #[error("{planner}: the path failed its final check at state or edge {index}: {reason}")]
+    UncertifiedPath {
+        /// The planner (or "shortcut").
+        planner: &'static str,
+        /// Index of the offending state, or of the edge's first state.
+        index: usize,
+        /// What was wrong.
+        reason: &'static str,
     },
 }

@@ -164,28 +164,29 @@ impl<const D: usize> InformedSampler<D> {
         (0..D).all(|i| x[i] >= self.lo[i] && x[i] <= self.hi[i])
     }
 
-    /// A uniform sample of the bounds intersected with the informed set of `c_best`.
-    pub(crate) fn sample(&self, rng: &mut ChaCha8Rng, c_best: f64) -> [f64; D] {
+    /// A uniform sample of the bounds intersected with the informed set of `c_best`, or `None`
+    /// when 1000 rejection attempts in a row failed (the informed set barely meets the bounds);
+    /// the caller skips the iteration then: no silent fall-back to the whole box.
+    pub(crate) fn sample(&self, rng: &mut ChaCha8Rng, c_best: f64) -> Option<[f64; D]> {
         if !c_best.is_finite() {
-            return crate::sample_box(rng, &self.lo, &self.hi);
+            return Some(crate::sample_box(rng, &self.lo, &self.hi));
         }
         let direct = self.measure(c_best) < self.box_measure;
-        // Both loops end with probability 1; the cap only guards degenerate inputs.
-        for _ in 0..10_000 {
+        let r1 = 0.5 * c_best;
+        let r2 = 0.5 * (c_best * c_best - self.c_min * self.c_min).max(0.0).sqrt();
+        for _ in 0..1000 {
             let x = if direct {
                 let u: [f64; D] = sample_unit_ball(rng);
-                let r1 = 0.5 * c_best;
-                let r2 = 0.5 * (c_best * c_best - self.c_min * self.c_min).max(0.0).sqrt();
                 let lu: [f64; D] = std::array::from_fn(|i| u[i] * if i == 0 { r1 } else { r2 });
                 std::array::from_fn(|i| self.centre[i] + (0..D).map(|j| self.frame[i][j] * lu[j]).sum::<f64>())
             } else {
                 crate::sample_box(rng, &self.lo, &self.hi)
             };
             if self.in_box(&x) && (direct || self.f_hat(&x) < c_best) {
-                return x;
+                return Some(x);
             }
         }
-        crate::sample_box(rng, &self.lo, &self.hi)
+        None
     }
 }
 
@@ -203,7 +204,7 @@ mod tests {
         let c_best = 6.0;
         let mut far = 0.0f64;
         for _ in 0..5000 {
-            let x = sampler.sample(&mut rng, c_best);
+            let x = sampler.sample(&mut rng, c_best).unwrap();
             let f = sampler.f_hat(&x);
             assert!(f <= c_best + 1e-9, "{x:?} has f = {f}");
             far = far.max(f);

@@ -1,5 +1,6 @@
 //! Sampling-based motion planners over a generic state space of const dimension `D`:
-//! [`rrt()`], [`rrt_star()`], [`rrt_connect()`], [`informed_rrt_star()`] and [`bit_star()`].
+//! [`rrt()`], [`rrt_star()`], [`rrt_connect()`], [`informed_rrt_star()`], [`bit_star()`] and
+//! [`abit_star()`].
 //!
 //! Every planner is a function `planner(space, start, goal, &config, seed)` that returns a
 //! [`SamplingResult`]: the path (or `None` when the budget ran out), a [`SamplingStats`] with public
@@ -11,9 +12,17 @@
 //! [`SphereSpace`] (sphere robot in a `World3`, D = 3) and [`ArmSpace`] (joint space of a
 //! planar N-link arm, D = N); [`shortcut`] shortens a path re-checking every new edge.
 //!
-//! Every edge of a returned path passed [`StateSpace::motion_valid`]; paths start exactly at
-//! `start` and end exactly at `goal` (the goal tolerance only says from how far away a vertex may
-//! try the final straight connection).
+//! Every planner takes a [`Termination`] (iteration cap, time budget, cost threshold, cancel
+//! flag, callback). The anytime planners (RRT*, Informed RRT*, BIT*, ABIT*) use all of it and
+//! return their best path; RRT and RRT-Connect stop at their first. Steps default to OMPL's
+//! range, 0.2 × the longest extent of the bounds ([`default_step`]), in every space.
+//!
+//! Every returned path is checked again before it is returned, in release builds too: every
+//! state inside the bounds and valid by [`StateSpace::is_valid`], every edge valid by
+//! [`StateSpace::motion_valid`] (counted in [`SamplingStats::collision_checks`]); a failure is
+//! a bug and comes back as [`SamplingError::UncertifiedPath`], never as a path. Paths start
+//! exactly at `start` and end exactly at `goal` (the goal tolerance only says from how far away
+//! a vertex may try the final straight connection).
 //!
 //! # Nearest neighbours
 //! Nearest and radius queries use a kiddo 6 `MutableKdTree` (Euclidean metric). kiddo's `add`
@@ -42,6 +51,7 @@
 //! assert!(path.cost >= 2.0 * (3.0f64.hypot(7.0))); // cannot be shorter than going over the wall top
 //! ```
 
+mod abit_star;
 mod arm;
 mod bit_star;
 mod disc2;
@@ -55,8 +65,10 @@ mod rrt_star;
 mod shortcut;
 mod space;
 mod sphere3;
+mod termination;
 mod tree;
 
+pub use abit_star::{AbitStarConfig, abit_star};
 pub use arm::ArmSpace;
 pub use bit_star::{BitStarConfig, bit_star};
 pub use disc2::DiscSpace;
@@ -65,14 +77,16 @@ pub use informed::{prolate_hyperspheroid_frame, sample_unit_ball};
 pub use informed_rrt_star::{InformedRrtStarConfig, informed_rrt_star};
 pub use rrt::{RrtConfig, rrt};
 pub use rrt_connect::{RrtConnectConfig, rrt_connect};
-pub use rrt_star::{RrtStarConfig, rrt_star, rrt_star_radius};
+pub use rrt_star::{Neighbourhood, RrtStarConfig, rrt_star, rrt_star_k, rrt_star_radius};
 pub use shortcut::shortcut;
 pub use space::{StateSpace, euclidean};
 pub use sphere3::SphereSpace;
+pub use termination::{StopCallback, Termination};
+
+pub(crate) use termination::Budget;
 
 use rand::RngExt;
 use rand_chacha::ChaCha8Rng;
-use std::time::{Duration, Instant};
 
 /// A path through a state space: the states in order and the summed edge cost.
 #[derive(Debug, Clone, PartialEq)]
@@ -122,11 +136,26 @@ pub struct SamplingStats {
     pub first_solution_us: Option<u64>,
     /// Iteration at which the first solution was found (`None`: never).
     pub first_solution_iteration: Option<u64>,
-    /// Every change of the best solution cost, as `(iteration, cost)`, in order. For the
-    /// optimising planners the costs never increase.
-    pub cost_history: Vec<(u64, f64)>,
+    /// Every change of the best solution cost, with the iteration and the time it happened,
+    /// in order. For the optimising planners the costs never increase, and neither the
+    /// iterations nor the times decrease.
+    pub cost_history: Vec<CostPoint>,
     /// Cost of the returned path (`None` when no path was found).
     pub final_cost: Option<f64>,
+    /// Vertices freed by pruning (Informed RRT*, BIT*, ABIT*; 0 for the others).
+    pub pruned_vertices: u64,
+}
+
+/// One change of the best solution cost during a run (an entry of
+/// [`SamplingStats::cost_history`]), for cost-against-time and cost-against-iteration plots.
+#[derive(Debug, Clone, Copy, PartialEq, Default)]
+pub struct CostPoint {
+    /// Iterations run when the cost changed.
+    pub iteration: u64,
+    /// Wall-clock time since the call started, in microseconds.
+    pub time_us: u64,
+    /// The new best cost.
+    pub cost: f64,
 }
 
 /// Result of one planner call.
@@ -139,39 +168,6 @@ pub struct SamplingResult<const D: usize> {
     /// Every (parent, child) edge of the final tree(s); empty unless the config's `record_tree`
     /// is set.
     pub tree_edges: Vec<([f64; D], [f64; D])>,
-}
-
-/// Iteration and time budget shared by the planners' loops.
-pub(crate) struct Budget {
-    started: Instant,
-    max_time: Option<Duration>,
-    max_iterations: u64,
-    calls: std::cell::Cell<u32>,
-}
-
-impl Budget {
-    pub(crate) fn new(max_iterations: u64, max_time: Option<Duration>) -> Self {
-        Self { started: Instant::now(), max_time, max_iterations, calls: std::cell::Cell::new(0) }
-    }
-
-    /// Whether iteration `it` (0-based) may run. The clock is read on every 32nd call (not
-    /// every 32nd iteration: BIT* may loop over batches without counting an iteration).
-    #[inline]
-    pub(crate) fn allows(&self, it: u64) -> bool {
-        if it >= self.max_iterations {
-            return false;
-        }
-        let calls = self.calls.get();
-        self.calls.set(calls.wrapping_add(1));
-        match self.max_time {
-            Some(t) if calls.is_multiple_of(32) => self.started.elapsed() < t,
-            _ => true,
-        }
-    }
-
-    pub(crate) fn elapsed_us(&self) -> u64 {
-        self.started.elapsed().as_micros() as u64
-    }
 }
 
 /// Checks the start, goal and bounds shared by all planners; returns the bounds.
@@ -200,8 +196,37 @@ pub(crate) fn validate_problem<const D: usize, S: StateSpace<D> + ?Sized>(
     Ok((lo, hi))
 }
 
-pub(crate) fn validate_step(step: f64) -> Result<(), SamplingError> {
-    if step.is_finite() && step > 0.0 { Ok(()) } else { Err(SamplingError::InvalidStep(step)) }
+/// The default steering step (OMPL's default range): 0.2 × the longest extent of the bounds.
+///
+/// # Examples
+/// ```
+/// assert_eq!(pp_sampling::default_step(&[0.0, 0.0], &[100.0, 40.0]), 20.0);
+/// ```
+pub fn default_step<const D: usize>(lo: &[f64; D], hi: &[f64; D]) -> f64 {
+    0.2 * longest_extent(lo, hi)
+}
+
+pub(crate) fn longest_extent<const D: usize>(lo: &[f64; D], hi: &[f64; D]) -> f64 {
+    (0..D).map(|i| hi[i] - lo[i]).fold(0.0, f64::max)
+}
+
+/// The smallest step accepted, as a fraction of the longest extent: a smaller one would make
+/// RRT-Connect's CONNECT add more than 10⁹ vertices to cross the space.
+pub(crate) const MIN_STEP_FRACTION: f64 = 1e-9;
+
+/// The step to use: the explicit one (validated: finite, > 0 and at least 10⁻⁹ × the longest
+/// extent) or the default [`default_step`].
+pub(crate) fn resolve_step<const D: usize>(
+    step: Option<f64>,
+    lo: &[f64; D],
+    hi: &[f64; D],
+) -> Result<f64, SamplingError> {
+    let extent = longest_extent(lo, hi);
+    match step {
+        None => Ok(default_step(lo, hi)),
+        Some(s) if s.is_finite() && s > 0.0 && s >= MIN_STEP_FRACTION * extent => Ok(s),
+        Some(s) => Err(SamplingError::InvalidStep(s)),
+    }
 }
 
 pub(crate) fn validate_goal_bias(bias: f64) -> Result<(), SamplingError> {
@@ -267,13 +292,48 @@ impl<'a, S: ?Sized> Checker<'a, S> {
     }
 }
 
+/// Re-checks a path before it is returned, in release builds too: every state inside the
+/// bounds and valid, every edge valid by [`StateSpace::motion_valid`], the ends at `start` and
+/// `goal`. A failure is a bug of the planner (or a space whose checks disagree with themselves),
+/// reported as [`SamplingError::UncertifiedPath`]. The checks are counted in `check`.
+pub(crate) fn certify<const D: usize, S: StateSpace<D> + ?Sized>(
+    planner: &'static str,
+    check: &mut Checker<'_, S>,
+    path: &Path<D>,
+    start: &[f64; D],
+    goal: &[f64; D],
+) -> Result<(), SamplingError> {
+    let (lo, hi) = check.space.bounds();
+    let fail = |index: usize, reason: &'static str| SamplingError::UncertifiedPath { planner, index, reason };
+    if path.states.first() != Some(start) {
+        return Err(fail(0, "the path does not start at the start"));
+    }
+    if path.states.last() != Some(goal) {
+        return Err(fail(path.states.len().saturating_sub(1), "the path does not end at the goal"));
+    }
+    for (k, s) in path.states.iter().enumerate() {
+        if (0..D).any(|i| !(s[i] >= lo[i] && s[i] <= hi[i])) {
+            return Err(fail(k, "a state is outside the bounds"));
+        }
+        if !check.state(s) {
+            return Err(fail(k, "a state is in collision"));
+        }
+    }
+    for (k, w) in path.states.windows(2).enumerate() {
+        if !check.motion(&w[0], &w[1]) {
+            return Err(fail(k, "an edge is in collision"));
+        }
+    }
+    Ok(())
+}
+
 /// Records the first solution and every change of the best cost.
 pub(crate) fn record_cost(stats: &mut SamplingStats, budget: &Budget, it: u64, cost: f64) {
     if stats.first_solution_us.is_none() {
         stats.first_solution_us = Some(budget.elapsed_us());
         stats.first_solution_iteration = Some(it);
     }
-    if stats.cost_history.last().is_none_or(|&(_, c)| c != cost) {
-        stats.cost_history.push((it, cost));
+    if stats.cost_history.last().is_none_or(|p| p.cost != cost) {
+        stats.cost_history.push(CostPoint { iteration: it, time_us: budget.elapsed_us(), cost });
     }
 }

@@ -44,6 +44,27 @@ impl<const D: usize> NearIndex<D> {
         best
     }
 
+    /// Number of points stored.
+    pub(crate) fn len(&self) -> usize {
+        self.len
+    }
+
+    /// Calls `f(id, squared distance)` for the `k` points nearest to `q` (fewer when the index
+    /// holds fewer), in no particular order.
+    pub(crate) fn nearest_k(&self, q: &[f64; D], k: usize, out: &mut Vec<(u32, f64)>) {
+        out.clear();
+        let Some(k_nz) = std::num::NonZero::new(k) else { return };
+        if self.len > self.overflow.len() {
+            let found = self.tree.query(q).nearest_n::<SquaredEuclidean<f64>>(k_nz).execute();
+            out.extend(found.iter().map(|r| (r.item, r.distance)));
+        }
+        if !self.overflow.is_empty() {
+            out.extend(self.overflow.iter().map(|(id, p)| (*id, crate::space::squared_euclidean(p, q))));
+            out.sort_unstable_by(|a, b| a.1.total_cmp(&b.1).then(a.0.cmp(&b.0)));
+            out.truncate(k);
+        }
+    }
+
     /// Calls `f(id, squared distance)` for every point within distance `radius` of `q`.
     pub(crate) fn within(&self, q: &[f64; D], radius: f64, mut f: impl FnMut(u32, f64)) {
         let r2 = radius * radius;
@@ -92,6 +113,35 @@ mod tests {
                 .collect();
             assert_eq!(got, want, "query {k}");
         }
+    }
+
+    #[test]
+    fn nearest_k_matches_brute_force_with_overflow() {
+        let mut idx = NearIndex::<2>::new();
+        let mut pts = Vec::new();
+        for x in 0..30 {
+            for y in 0..30 {
+                let p = [x as f64 * 0.5, y as f64 * 0.25 + 0.01 * x as f64];
+                idx.add(&p, pts.len() as u32);
+                pts.push(p);
+            }
+        }
+        let mut out = Vec::new();
+        for q in [[3.3, 2.9], [20.0, -1.0], [7.0, 4.0]] {
+            for k in [1, 7, 40] {
+                idx.nearest_k(&q, k, &mut out);
+                let mut got: Vec<f64> = out.iter().map(|r| r.1).collect();
+                got.sort_by(f64::total_cmp);
+                let mut want: Vec<f64> = pts.iter().map(|p| crate::space::squared_euclidean(p, &q)).collect();
+                want.sort_by(f64::total_cmp);
+                want.truncate(k);
+                assert_eq!(got.len(), k);
+                for (g, w) in got.iter().zip(&want) {
+                    assert!((g - w).abs() < 1e-12, "k {k} q {q:?}");
+                }
+            }
+        }
+        assert_eq!(idx.len(), 900);
     }
 
     #[test]

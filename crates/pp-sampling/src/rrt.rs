@@ -4,28 +4,29 @@
 use crate::nn::NearIndex;
 use crate::tree::{NO_PARENT, trace_to_root, tree_edges};
 use crate::{
-    Budget, Checker, Path, SamplingError, SamplingResult, SamplingStats, StateSpace, record_cost, sample_box, steer,
-    validate_goal_bias, validate_problem, validate_step, validate_tolerance,
+    Budget, Checker, Path, SamplingError, SamplingResult, SamplingStats, StateSpace, Termination, certify, record_cost,
+    resolve_step, sample_box, steer, validate_goal_bias, validate_problem, validate_tolerance,
 };
 use rand::{RngExt, SeedableRng};
 use rand_chacha::ChaCha8Rng;
-use std::time::Duration;
 
 /// Parameters of [`rrt()`].
 #[derive(Debug, Clone, PartialEq)]
 pub struct RrtConfig {
-    /// Longest edge added in one extension, in state units (metres, or radians for joint
-    /// space). Must be > 0. Default: 1.0.
-    pub step: f64,
-    /// Probability in [0, 1] that a sample is the goal itself. Default: 0.1.
+    /// Longest edge added in one extension (OMPL's range), in state units (metres, or radians
+    /// for joint space); > 0 and at least 10⁻⁹ × the longest extent of the bounds.
+    /// Default (`None`): 0.2 × the longest extent of the bounds, OMPL's default
+    /// ([`default_step`](crate::default_step)).
+    pub step: Option<f64>,
+    /// Probability in [0, 1] that a sample is the goal itself. Default: 0.05 (OMPL's).
     pub goal_bias: f64,
     /// A new vertex within this distance of the goal tries a straight connection to the goal,
-    /// in state units; ≥ 0. Default: 1.0.
-    pub goal_tolerance: f64,
-    /// Most samples drawn. Default: 100 000.
-    pub max_iterations: u64,
-    /// Wall-clock budget (`None`: unlimited). Default: `None`.
-    pub max_time: Option<Duration>,
+    /// in state units; ≥ 0, and never more than the step (goal edges obey the step).
+    /// Default (`None`): the step.
+    pub goal_tolerance: Option<f64>,
+    /// When to give up. Default: [`Termination::default_first_solution`] (10⁶ samples or
+    /// 10 s); the search also ends at the first solution.
+    pub termination: Termination,
     /// Copy the tree's edges into [`SamplingResult::tree_edges`]. Default: false.
     pub record_tree: bool,
 }
@@ -33,11 +34,10 @@ pub struct RrtConfig {
 impl Default for RrtConfig {
     fn default() -> Self {
         Self {
-            step: 1.0,
-            goal_bias: 0.1,
-            goal_tolerance: 1.0,
-            max_iterations: 100_000,
-            max_time: None,
+            step: None,
+            goal_bias: 0.05,
+            goal_tolerance: None,
+            termination: Termination::default_first_solution(),
             record_tree: false,
         }
     }
@@ -47,8 +47,10 @@ impl Default for RrtConfig {
 ///
 /// Each iteration samples the goal (probability `goal_bias`) or a uniform state in the bounds,
 /// finds the nearest vertex (k-d tree), steers at most `step` towards the sample and adds the
-/// new state if the motion is valid. The first vertex within `goal_tolerance` of the goal whose
-/// straight motion to the goal is valid ends the search. The path is not optimised.
+/// new state if the motion is valid. The first vertex within `goal_tolerance` (at most the step)
+/// of the goal whose straight motion to the goal is valid ends the search. The path is not
+/// optimised. Before it is returned, every state and edge of the path is checked again
+/// ([`SamplingError::UncertifiedPath`] if that fails, a bug).
 ///
 /// # Input contract
 /// `start` and `goal` must be finite, inside the bounds and valid states.
@@ -70,7 +72,8 @@ impl Default for RrtConfig {
 ///     fn is_valid(&self, _s: &[f64; 2]) -> bool { true }
 ///     fn motion_valid(&self, _a: &[f64; 2], _b: &[f64; 2]) -> bool { true }
 /// }
-/// let r = rrt(&Open, [1.0, 1.0], [9.0, 9.0], &RrtConfig::default(), 1).unwrap();
+/// let config = RrtConfig { termination: pp_sampling::Termination::iterations(10_000), ..Default::default() };
+/// let r = rrt(&Open, [1.0, 1.0], [9.0, 9.0], &config, 1).unwrap();
 /// let path = r.path.unwrap();
 /// assert_eq!(path.states.first(), Some(&[1.0, 1.0]));
 /// assert_eq!(path.states.last(), Some(&[9.0, 9.0]));
@@ -84,11 +87,14 @@ pub fn rrt<const D: usize, S: StateSpace<D> + ?Sized>(
     config: &RrtConfig,
     seed: u64,
 ) -> Result<SamplingResult<D>, SamplingError> {
-    validate_step(config.step)?;
     validate_goal_bias(config.goal_bias)?;
-    validate_tolerance(config.goal_tolerance)?;
+    config.termination.validate()?;
     let (lo, hi) = validate_problem(space, &start, &goal)?;
-    let budget = Budget::new(config.max_iterations, config.max_time);
+    let step = resolve_step(config.step, &lo, &hi)?;
+    let tolerance = config.goal_tolerance.unwrap_or(step);
+    validate_tolerance(tolerance)?;
+    let tolerance = tolerance.min(step);
+    let budget = Budget::new(&config.termination);
     let mut rng = ChaCha8Rng::seed_from_u64(seed);
     let mut check = Checker::new(space);
     let mut stats = SamplingStats::default();
@@ -101,7 +107,7 @@ pub fn rrt<const D: usize, S: StateSpace<D> + ?Sized>(
 
     if start == goal {
         goal_vertex = Some(0);
-    } else if space.distance(&start, &goal) <= config.goal_tolerance && check.motion(&start, &goal) {
+    } else if space.distance(&start, &goal) <= tolerance && check.motion(&start, &goal) {
         pos.push(goal);
         parent.push(0);
         goal_vertex = Some(1);
@@ -116,7 +122,7 @@ pub fn rrt<const D: usize, S: StateSpace<D> + ?Sized>(
             continue;
         }
         let from = pos[near as usize];
-        let new = steer(&from, &target, d2.sqrt(), config.step);
+        let new = steer(&from, &target, d2.sqrt(), step);
         if !check.motion(&from, &new) {
             continue;
         }
@@ -126,7 +132,7 @@ pub fn rrt<const D: usize, S: StateSpace<D> + ?Sized>(
         index.add(&new, id);
         if new == goal {
             goal_vertex = Some(id);
-        } else if space.distance(&new, &goal) <= config.goal_tolerance && check.motion(&new, &goal) {
+        } else if space.distance(&new, &goal) <= tolerance && check.motion(&new, &goal) {
             pos.push(goal);
             parent.push(id);
             goal_vertex = Some(id + 1);
@@ -135,6 +141,7 @@ pub fn rrt<const D: usize, S: StateSpace<D> + ?Sized>(
 
     let path = goal_vertex.map(|g| Path::from_states(space, trace_to_root(&pos, &parent, g)));
     if let Some(p) = &path {
+        certify("rrt", &mut check, p, &start, &goal)?;
         record_cost(&mut stats, &budget, it, p.cost);
         stats.final_cost = Some(p.cost);
     }

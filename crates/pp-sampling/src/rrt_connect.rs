@@ -4,30 +4,32 @@
 use crate::nn::NearIndex;
 use crate::tree::{NO_PARENT, trace_to_root, tree_edges};
 use crate::{
-    Budget, Checker, Path, SamplingError, SamplingResult, SamplingStats, StateSpace, record_cost, sample_box, steer,
-    validate_problem, validate_step,
+    Budget, Checker, Path, SamplingError, SamplingResult, SamplingStats, StateSpace, Termination, certify, record_cost,
+    resolve_step, sample_box, steer, validate_problem,
 };
 use rand::SeedableRng;
 use rand_chacha::ChaCha8Rng;
-use std::time::Duration;
 
 /// Parameters of [`rrt_connect()`].
 #[derive(Debug, Clone, PartialEq)]
 pub struct RrtConnectConfig {
-    /// Longest edge added in one extension, in state units (metres, or radians for joint
-    /// space; the seed arm case uses π/25). Must be > 0. Default: 1.0.
-    pub step: f64,
-    /// Most samples drawn (each one EXTENDs one tree and CONNECTs the other). Default: 100 000.
-    pub max_iterations: u64,
-    /// Wall-clock budget (`None`: unlimited). Default: `None`.
-    pub max_time: Option<Duration>,
+    /// Longest edge added in one extension (OMPL's range), in state units (metres, or radians
+    /// for joint space; the seed arm case uses π/25); > 0 and at least 10⁻⁹ × the longest
+    /// extent of the bounds. Default (`None`): 0.2 × the longest extent of the bounds, OMPL's
+    /// default ([`default_step`](crate::default_step)).
+    pub step: Option<f64>,
+    /// When to give up. An iteration is one sample (one EXTEND of one tree and one CONNECT of
+    /// the other); the trees together hold at most `2 × max_iterations + 2` vertices (CONNECT
+    /// stops there). Default: [`Termination::default_first_solution`] (10⁶ samples or 10 s);
+    /// the search also ends when the trees meet.
+    pub termination: Termination,
     /// Copy both trees' edges into [`SamplingResult::tree_edges`]. Default: false.
     pub record_tree: bool,
 }
 
 impl Default for RrtConnectConfig {
     fn default() -> Self {
-        Self { step: 1.0, max_iterations: 100_000, max_time: None, record_tree: false }
+        Self { step: None, termination: Termination::default_first_solution(), record_tree: false }
     }
 }
 
@@ -82,11 +84,15 @@ impl<const D: usize> Half<D> {
 ///     fn is_valid(&self, _s: &[f64; 3]) -> bool { true }
 ///     fn motion_valid(&self, _a: &[f64; 3], _b: &[f64; 3]) -> bool { true }
 /// }
-/// let r = rrt_connect(&Open, [1.0; 3], [9.0; 3], &RrtConnectConfig::default(), 5).unwrap();
+/// let config = RrtConnectConfig { step: Some(1.0), ..Default::default() };
+/// let r = rrt_connect(&Open, [1.0; 3], [9.0; 3], &config, 5).unwrap();
 /// let path = r.path.unwrap();
 /// assert_eq!((path.states[0], *path.states.last().unwrap()), ([1.0; 3], [9.0; 3]));
 /// // every edge is at most one step long
 /// assert!(path.states.windows(2).all(|w| pp_sampling::euclidean(&w[0], &w[1]) <= 1.0 + 1e-12));
+/// // the default step is 0.2 x the longest extent, 2.0 here
+/// let r = rrt_connect(&Open, [1.0; 3], [9.0; 3], &RrtConnectConfig::default(), 5).unwrap();
+/// assert!(r.path.unwrap().states.windows(2).all(|w| pp_sampling::euclidean(&w[0], &w[1]) <= 2.0 + 1e-12));
 /// ```
 pub fn rrt_connect<const D: usize, S: StateSpace<D> + ?Sized>(
     space: &S,
@@ -95,13 +101,14 @@ pub fn rrt_connect<const D: usize, S: StateSpace<D> + ?Sized>(
     config: &RrtConnectConfig,
     seed: u64,
 ) -> Result<SamplingResult<D>, SamplingError> {
-    validate_step(config.step)?;
+    config.termination.validate()?;
     let (lo, hi) = validate_problem(space, &start, &goal)?;
-    let budget = Budget::new(config.max_iterations, config.max_time);
+    let step = resolve_step(config.step, &lo, &hi)?;
+    let budget = Budget::new(&config.termination);
+    let max_vertices = config.termination.max_iterations.saturating_mul(2).saturating_add(2);
     let mut rng = ChaCha8Rng::seed_from_u64(seed);
     let mut check = Checker::new(space);
     let mut stats = SamplingStats::default();
-    let step = config.step;
 
     let mut trees = [Half::new(start), Half::new(goal)];
     // (vertex in tree 0, vertex in tree 1) where the trees meet.
@@ -135,7 +142,8 @@ pub fn rrt_connect<const D: usize, S: StateSpace<D> + ?Sized>(
                             break;
                         }
                         let next = steer(&from, &new, dist, step);
-                        if !check.motion(&from, &next) {
+                        let n_vertices = (ta.pos.len() + tb.pos.len()) as u64;
+                        if n_vertices >= max_vertices || !budget.allows(it - 1) || !check.motion(&from, &next) {
                             break;
                         }
                         cur = tb.push(next, cur);
@@ -156,6 +164,7 @@ pub fn rrt_connect<const D: usize, S: StateSpace<D> + ?Sized>(
         Path::from_states(space, states)
     });
     if let Some(p) = &path {
+        certify("rrt-connect", &mut check, p, &start, &goal)?;
         record_cost(&mut stats, &budget, it, p.cost);
         stats.final_cost = Some(p.cost);
     }

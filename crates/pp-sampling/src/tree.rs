@@ -74,6 +74,74 @@ impl<const D: usize> CostTree<D> {
         }
     }
 
+    /// Detaches `node` from its parent (it becomes a root with cost `cost`); its descendants
+    /// keep their links and costs.
+    pub(crate) fn detach(&mut self, node: u32, cost: f64) {
+        let old = self.parent[node as usize];
+        if old != NO_PARENT {
+            let siblings = &mut self.children[old as usize];
+            if let Some(k) = siblings.iter().position(|&c| c == node) {
+                siblings.swap_remove(k);
+            }
+        }
+        self.parent[node as usize] = NO_PARENT;
+        self.cost[node as usize] = cost;
+    }
+
+    /// The vertices of the subtree rooted at `node` (itself included), in depth-first order.
+    pub(crate) fn subtree(&self, node: u32, out: &mut Vec<u32>) {
+        out.clear();
+        out.push(node);
+        let mut k = 0;
+        while k < out.len() {
+            let v = out[k];
+            out.extend_from_slice(&self.children[v as usize]);
+            k += 1;
+        }
+    }
+
+    /// Frees every vertex `v` with `!keep[v]` and renumbers the others in order. A kept vertex
+    /// whose parent is freed becomes a root (its cost is left for the caller to set). Returns
+    /// the map from old ids to new ones (`NO_PARENT` for a freed vertex).
+    pub(crate) fn retain(&mut self, keep: &[bool]) -> Vec<u32> {
+        let mut map = vec![NO_PARENT; self.len()];
+        let mut n = 0u32;
+        for (v, m) in map.iter_mut().enumerate() {
+            if keep[v] {
+                *m = n;
+                n += 1;
+            }
+        }
+        let mut w = 0;
+        for (v, &kept) in keep.iter().enumerate().take(self.len()) {
+            if kept {
+                self.pos[w] = self.pos[v];
+                self.cost[w] = self.cost[v];
+                let p = self.parent[v];
+                self.parent[w] = if p == NO_PARENT { NO_PARENT } else { map[p as usize] };
+                w += 1;
+            }
+        }
+        self.pos.truncate(w);
+        self.cost.truncate(w);
+        self.parent.truncate(w);
+        self.children.truncate(w);
+        for c in &mut self.children {
+            c.clear();
+        }
+        for v in 0..w {
+            let p = self.parent[v];
+            if p != NO_PARENT {
+                self.children[p as usize].push(v as u32);
+            }
+        }
+        self.pos.shrink_to_fit();
+        self.cost.shrink_to_fit();
+        self.parent.shrink_to_fit();
+        self.children.shrink_to_fit();
+        map
+    }
+
     pub(crate) fn path_to(&self, node: u32) -> Vec<[f64; D]> {
         trace_to_root(&self.pos, &self.parent, node)
     }
@@ -100,5 +168,15 @@ mod tests {
         assert_eq!(t.path_to(c), vec![[0.0], [1.0], [5.0], [6.0], [7.0]]);
         assert!(t.children[r as usize] == vec![d]);
         assert_eq!(t.edges().len(), 4);
+        // Free `a` (1): `b` becomes a root, `c` stays its child; ids are renumbered.
+        let map = t.retain(&[true, false, true, true, true]);
+        assert_eq!(map, vec![0, NO_PARENT, 1, 2, 3]);
+        assert_eq!(t.parent, vec![NO_PARENT, NO_PARENT, 1, 0]);
+        assert_eq!(t.children, vec![vec![3], vec![2], vec![], vec![]]);
+        let mut sub = Vec::new();
+        t.subtree(1, &mut sub);
+        assert_eq!(sub, vec![1, 2]);
+        t.detach(3, 9.0);
+        assert_eq!((t.parent[3], t.cost[3], t.children[0].len()), (NO_PARENT, 9.0, 0));
     }
 }

@@ -56,7 +56,10 @@ fn worlds() -> Vec<(&'static str, World2, [f64; 2], [f64; 2])> {
 fn check_run(name: &str, r: &SamplingResult<2>, best: f64, within: f64) {
     let h = &r.stats.cost_history;
     assert!(!h.is_empty(), "{name}: no solution");
-    assert!(h.windows(2).all(|w| w[1].1 <= w[0].1), "{name}: cost went up: {h:?}");
+    assert!(
+        h.windows(2).all(|w| w[1].cost <= w[0].cost && w[1].time_us >= w[0].time_us),
+        "{name}: cost went up: {h:?}"
+    );
     let cost = r.stats.final_cost.unwrap();
     assert!(cost >= best - 1e-9, "{name}: {cost} is below the optimum {best}");
     assert!(cost <= best * (1.0 + within), "{name}: {cost} not within {:.0}% of {best}", within * 100.0);
@@ -69,7 +72,12 @@ fn optimising_planners_approach_the_visibility_graph_optimum() {
         assert!(best.is_finite() && best > 0.0);
         let space = DiscSpace::new(&world, 0.0).unwrap();
         for seed in 0..3 {
-            let star = RrtStarConfig { step: 2.0, goal_tolerance: 2.0, max_iterations: 6000, ..Default::default() };
+            let star = RrtStarConfig {
+                step: Some(2.0),
+                goal_tolerance: Some(2.0),
+                termination: Termination::iterations(6000),
+                ..Default::default()
+            };
             let r = rrt_star(&space, s, g, &star, seed).unwrap();
             check_run(&format!("{world_name} rrt_star seed {seed}"), &r, best, 0.05);
             let r = informed_rrt_star(&space, s, g, &star, seed).unwrap();

@@ -9,15 +9,30 @@ use proptest::prelude::*;
 /// Runs every planner with a moderate budget; (name, result).
 fn run_all(world: &BoxWorld<2>, start: [f64; 2], goal: [f64; 2], seed: u64) -> Vec<(&'static str, SamplingResult<2>)> {
     let step = 0.5;
-    let star = RrtStarConfig { step, max_iterations: 1500, record_tree: true, ..Default::default() };
+    let star = RrtStarConfig {
+        step: Some(step),
+        termination: Termination::iterations(1500),
+        record_tree: true,
+        ..Default::default()
+    };
     vec![
-        ("rrt", rrt(world, start, goal, &RrtConfig { step, record_tree: true, ..Default::default() }, seed).unwrap()),
+        (
+            "rrt",
+            rrt(world, start, goal, &RrtConfig { step: Some(step), record_tree: true, ..Default::default() }, seed)
+                .unwrap(),
+        ),
         ("rrt_star", rrt_star(world, start, goal, &star, seed).unwrap()),
         ("informed_rrt_star", informed_rrt_star(world, start, goal, &star, seed).unwrap()),
         (
             "rrt_connect",
-            rrt_connect(world, start, goal, &RrtConnectConfig { step, record_tree: true, ..Default::default() }, seed)
-                .unwrap(),
+            rrt_connect(
+                world,
+                start,
+                goal,
+                &RrtConnectConfig { step: Some(step), record_tree: true, ..Default::default() },
+                seed,
+            )
+            .unwrap(),
         ),
         (
             "bit_star",
@@ -60,7 +75,7 @@ proptest! {
             if let Some(p) = &r.path {
                 prop_assert!(check_path(&world, p, start, goal, 1e-3).is_ok(), "{name}: {:?}", check_path(&world, p, start, goal, 1e-3));
                 prop_assert_eq!(r.stats.final_cost, Some(p.cost), "{}", name);
-                let (short, _) = shortcut(&world, p, &pp_geometry::ShortcutConfig::default(), seed);
+                let (short, _) = shortcut(&world, p, &pp_geometry::ShortcutConfig::default(), seed).unwrap();
                 prop_assert!(check_path(&world, &short, start, goal, 1e-3).is_ok(), "{name} shortcut: {:?}", check_path(&world, &short, start, goal, 1e-3));
             } else {
                 prop_assert_eq!(r.stats.final_cost, None, "{}", name);
@@ -98,7 +113,7 @@ fn same_seed_same_result_different_seed_different_tree() {
         assert_eq!(ra.tree_edges, rb.tree_edges, "{name}");
         assert_eq!(ra.stats.iterations, rb.stats.iterations, "{name}");
         assert_eq!(ra.stats.collision_checks, rb.stats.collision_checks, "{name}");
-        let costs = |r: &SamplingResult<2>| r.stats.cost_history.iter().map(|c| c.1).collect::<Vec<_>>();
+        let costs = |r: &SamplingResult<2>| r.stats.cost_history.iter().map(|c| c.cost).collect::<Vec<_>>();
         assert_eq!(costs(ra), costs(rb), "{name}");
         assert_ne!(ra.tree_edges, rc.tree_edges, "{name}: seeds 11 and 12 grew the same tree");
     }
@@ -108,9 +123,12 @@ fn assert_converges(name: &str, r: &SamplingResult<2>, optimum: f64, within: f64
     let h = &r.stats.cost_history;
     assert!(!h.is_empty(), "{name}: no solution");
     for w in h.windows(2) {
-        assert!(w[1].0 >= w[0].0 && w[1].1 <= w[0].1, "{name}: cost went up: {w:?}");
+        assert!(
+            w[1].iteration >= w[0].iteration && w[1].time_us >= w[0].time_us && w[1].cost <= w[0].cost,
+            "{name}: cost went up: {w:?}"
+        );
     }
-    let last = h.last().unwrap().1;
+    let last = h.last().unwrap().cost;
     let final_cost = r.stats.final_cost.unwrap();
     assert!((final_cost - last).abs() <= 1e-9 * last, "{name}: final cost {final_cost} but history ends at {last}");
     assert!(last <= optimum * (1.0 + within), "{name}: final cost {last} not within {within} of {optimum}");
@@ -119,7 +137,7 @@ fn assert_converges(name: &str, r: &SamplingResult<2>, optimum: f64, within: f64
 #[test]
 fn optimising_planners_approach_the_known_optimum() {
     let (world, start, goal, optimum) = one_box();
-    let config = RrtStarConfig { step: 1.0, max_iterations: 6000, ..Default::default() };
+    let config = RrtStarConfig { step: Some(1.0), termination: Termination::iterations(6000), ..Default::default() };
     for seed in 0..3 {
         let r = rrt_star(&world, start, goal, &config, seed).unwrap();
         assert_converges("rrt_star", &r, optimum, 0.05);
@@ -137,7 +155,7 @@ fn more_iterations_never_cost_more() {
     for planner in [rrt_star::<2, BoxWorld<2>>, informed_rrt_star::<2, BoxWorld<2>>] {
         let mut last = f64::INFINITY;
         for n in [500, 1000, 2000, 4000] {
-            let config = RrtStarConfig { max_iterations: n, ..Default::default() };
+            let config = RrtStarConfig { termination: Termination::iterations(n), ..Default::default() };
             let cost = planner(&world, start, goal, &config, 5).unwrap().stats.final_cost.unwrap();
             assert!(cost <= last, "{n} iterations: {cost} > {last}");
             last = cost;
@@ -163,11 +181,21 @@ fn unreachable_goal_is_none_not_error() {
     // A wall across the whole square.
     let world = BoxWorld { lo: [0.0, 0.0], hi: [10.0, 10.0], boxes: vec![([4.0, -1.0], [6.0, 11.0])] };
     let (s, g) = ([1.0, 5.0], [9.0, 5.0]);
-    let r = rrt(&world, s, g, &RrtConfig { max_iterations: 2000, ..Default::default() }, 0).unwrap();
+    let r =
+        rrt(&world, s, g, &RrtConfig { termination: Termination::iterations(2000), ..Default::default() }, 0).unwrap();
     assert!(r.path.is_none() && r.stats.iterations == 2000 && r.stats.final_cost.is_none());
-    let r = rrt_connect(&world, s, g, &RrtConnectConfig { max_iterations: 2000, ..Default::default() }, 0).unwrap();
+    let r = rrt_connect(
+        &world,
+        s,
+        g,
+        &RrtConnectConfig { termination: Termination::iterations(2000), ..Default::default() },
+        0,
+    )
+    .unwrap();
     assert!(r.path.is_none());
-    let r = rrt_star(&world, s, g, &RrtStarConfig { max_iterations: 500, ..Default::default() }, 0).unwrap();
+    let r =
+        rrt_star(&world, s, g, &RrtStarConfig { termination: Termination::iterations(500), ..Default::default() }, 0)
+            .unwrap();
     assert!(r.path.is_none() && r.stats.first_solution_us.is_none());
     let r = bit_star(&world, s, g, &BitStarConfig { max_batches: 3, ..Default::default() }, 0).unwrap();
     assert!(r.path.is_none());
@@ -185,9 +213,9 @@ fn three_dimensional_wall_with_a_hole() {
     let world = BoxWorld { lo: [0.0; 3], hi: [10.0; 3], boxes };
     let (s, g) = ([1.0, 1.0, 1.0], [9.0, 9.0, 9.0]);
     for seed in 0..5 {
-        let r = rrt_connect(&world, s, g, &RrtConnectConfig { step: 0.5, ..Default::default() }, seed).unwrap();
+        let r = rrt_connect(&world, s, g, &RrtConnectConfig { step: Some(0.5), ..Default::default() }, seed).unwrap();
         check_path(&world, &r.path.unwrap(), s, g, 1e-3).unwrap();
-        let c = RrtStarConfig { max_iterations: 3000, ..Default::default() };
+        let c = RrtStarConfig { termination: Termination::iterations(3000), ..Default::default() };
         let r = informed_rrt_star(&world, s, g, &c, seed).unwrap();
         check_path(&world, &r.path.unwrap(), s, g, 1e-3).unwrap();
         let r = bit_star(&world, s, g, &BitStarConfig { max_batches: 10, ..Default::default() }, seed).unwrap();
@@ -210,11 +238,11 @@ fn bad_input_is_a_typed_error() {
         Err(SamplingError::NonFinite { what: "start", axis: 0, .. })
     ));
     assert_eq!(
-        rrt(&world, start, goal, &RrtConfig { step: 0.0, ..rc.clone() }, 0),
+        rrt(&world, start, goal, &RrtConfig { step: Some(0.0), ..rc.clone() }, 0),
         Err(SamplingError::InvalidStep(0.0))
     );
     assert_eq!(
-        rrt_connect(&world, start, goal, &RrtConnectConfig { step: -1.0, ..Default::default() }, 0),
+        rrt_connect(&world, start, goal, &RrtConnectConfig { step: Some(-1.0), ..Default::default() }, 0),
         Err(SamplingError::InvalidStep(-1.0))
     );
     assert_eq!(
@@ -222,7 +250,7 @@ fn bad_input_is_a_typed_error() {
         Err(SamplingError::InvalidGoalBias(1.5))
     );
     assert_eq!(
-        rrt_star(&world, start, goal, &RrtStarConfig { goal_tolerance: -0.1, ..Default::default() }, 0),
+        rrt_star(&world, start, goal, &RrtStarConfig { goal_tolerance: Some(-0.1), ..Default::default() }, 0),
         Err(SamplingError::InvalidGoalTolerance(-0.1))
     );
     assert!(matches!(
@@ -244,7 +272,14 @@ fn start_equal_to_goal_is_a_one_state_path() {
     assert_eq!(r.path.unwrap().states, vec![start]);
     let r = bit_star(&world, start, start, &BitStarConfig::default(), 0).unwrap();
     assert_eq!(r.path.unwrap().states, vec![start]);
-    let r = rrt_star(&world, start, start, &RrtStarConfig { max_iterations: 10, ..Default::default() }, 0).unwrap();
+    let r = rrt_star(
+        &world,
+        start,
+        start,
+        &RrtStarConfig { termination: Termination::iterations(10), ..Default::default() },
+        0,
+    )
+    .unwrap();
     assert_eq!(r.path.unwrap().cost, 0.0);
 }
 
@@ -264,8 +299,7 @@ fn time_budget_ends_an_unsolvable_bit_star_run() {
     };
     let config = BitStarConfig {
         max_batches: u64::MAX,
-        max_iterations: u64::MAX,
-        max_time: Some(std::time::Duration::from_millis(50)),
+        termination: Termination::time(std::time::Duration::from_millis(50)),
         batch_size: 10,
         ..Default::default()
     };

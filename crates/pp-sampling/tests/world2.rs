@@ -82,17 +82,17 @@ proptest! {
         prop_assume!(free.len() == 2);
         let (s, g) = (free[0], free[1]);
         let results = [
-            ("rrt", rrt(&space, s, g, &RrtConfig { step: 1.0, max_iterations: 3000, ..Default::default() }, seed).unwrap()),
-            ("rrt_connect", rrt_connect(&space, s, g, &RrtConnectConfig { step: 1.0, max_iterations: 3000, ..Default::default() }, seed).unwrap()),
-            ("rrt_star", rrt_star(&space, s, g, &RrtStarConfig { step: 1.0, max_iterations: 1500, ..Default::default() }, seed).unwrap()),
-            ("informed_rrt_star", informed_rrt_star(&space, s, g, &RrtStarConfig { step: 1.0, max_iterations: 1500, ..Default::default() }, seed).unwrap()),
+            ("rrt", rrt(&space, s, g, &RrtConfig { step: Some(1.0), termination: Termination::iterations(3000), ..Default::default() }, seed).unwrap()),
+            ("rrt_connect", rrt_connect(&space, s, g, &RrtConnectConfig { step: Some(1.0), termination: Termination::iterations(3000), ..Default::default() }, seed).unwrap()),
+            ("rrt_star", rrt_star(&space, s, g, &RrtStarConfig { step: Some(1.0), termination: Termination::iterations(1500), ..Default::default() }, seed).unwrap()),
+            ("informed_rrt_star", informed_rrt_star(&space, s, g, &RrtStarConfig { step: Some(1.0), termination: Termination::iterations(1500), ..Default::default() }, seed).unwrap()),
             ("bit_star", bit_star(&space, s, g, &BitStarConfig { max_batches: 8, ..Default::default() }, seed).unwrap()),
         ];
         for (name, r) in &results {
             if let Some(p) = &r.path {
                 let verdict = shapes.check(p, s, g, radius);
                 prop_assert!(verdict.is_ok(), "{}: {:?}", name, verdict);
-                let (short, _) = shortcut(&space, p, &pp_geometry::ShortcutConfig::default(), seed);
+                let (short, _) = shortcut(&space, p, &pp_geometry::ShortcutConfig::default(), seed).unwrap();
                 let verdict = shapes.check(&short, s, g, radius);
                 prop_assert!(verdict.is_ok(), "{} shortcut: {:?}", name, verdict);
                 prop_assert!(short.cost <= p.cost + 1e-9, "{}: shortcut made the path longer", name);
@@ -113,7 +113,14 @@ fn disc_robot_goes_through_the_gap_in_a_wall() {
         shapes.check(&r.path.unwrap(), s, g, 0.5).unwrap();
     }
     let fat = DiscSpace::new(&world, 1.0).unwrap();
-    let r = rrt_connect(&fat, s, g, &RrtConnectConfig { max_iterations: 3000, ..Default::default() }, 0).unwrap();
+    let r = rrt_connect(
+        &fat,
+        s,
+        g,
+        &RrtConnectConfig { termination: Termination::iterations(3000), ..Default::default() },
+        0,
+    )
+    .unwrap();
     assert!(r.path.is_none(), "a disc of radius 1 cannot pass a gap of width 2 (touching collides)");
     assert!(matches!(
         rrt(&space, [10.0, 10.0 - 0.6], g, &RrtConfig::default(), 0),

@@ -77,10 +77,10 @@ proptest! {
         let free: Vec<[f64; 3]> = pts.into_iter().filter(|p| shapes.free(*p, radius)).take(2).collect();
         prop_assume!(free.len() == 2);
         let (s, g) = (free[0], free[1]);
-        let star = RrtStarConfig { max_iterations: 1000, ..Default::default() };
+        let star = RrtStarConfig { termination: Termination::iterations(1000), ..Default::default() };
         let results = [
-            ("rrt", rrt(&space, s, g, &RrtConfig { max_iterations: 3000, ..Default::default() }, seed).unwrap()),
-            ("rrt_connect", rrt_connect(&space, s, g, &RrtConnectConfig { max_iterations: 3000, ..Default::default() }, seed).unwrap()),
+            ("rrt", rrt(&space, s, g, &RrtConfig { termination: Termination::iterations(3000), ..Default::default() }, seed).unwrap()),
+            ("rrt_connect", rrt_connect(&space, s, g, &RrtConnectConfig { termination: Termination::iterations(3000), ..Default::default() }, seed).unwrap()),
             ("rrt_star", rrt_star(&space, s, g, &star, seed).unwrap()),
             ("informed_rrt_star", informed_rrt_star(&space, s, g, &star, seed).unwrap()),
             ("bit_star", bit_star(&space, s, g, &BitStarConfig { max_batches: 5, ..Default::default() }, seed).unwrap()),
@@ -89,7 +89,7 @@ proptest! {
             if let Some(p) = &r.path {
                 let verdict = shapes.check(p, s, g, radius);
                 prop_assert!(verdict.is_ok(), "{}: {:?}", name, verdict);
-                let (short, _) = shortcut(&space, p, &pp_geometry::ShortcutConfig::default(), seed);
+                let (short, _) = shortcut(&space, p, &pp_geometry::ShortcutConfig::default(), seed).unwrap();
                 let verdict = shapes.check(&short, s, g, radius);
                 prop_assert!(verdict.is_ok(), "{} shortcut: {:?}", name, verdict);
             }
@@ -114,11 +114,24 @@ fn sphere_goes_through_the_hole_in_a_wall() {
     let (s, g) = ([1.0, 2.0, 2.0], [9.0, 2.0, 2.0]);
     for seed in 0..5 {
         let runs = [
-            rrt(&space, s, g, &RrtConfig { step: 0.5, ..Default::default() }, seed).unwrap(),
-            rrt_connect(&space, s, g, &RrtConnectConfig { step: 0.5, ..Default::default() }, seed).unwrap(),
-            rrt_star(&space, s, g, &RrtStarConfig { max_iterations: 4000, ..Default::default() }, seed).unwrap(),
-            informed_rrt_star(&space, s, g, &RrtStarConfig { max_iterations: 4000, ..Default::default() }, seed)
-                .unwrap(),
+            rrt(&space, s, g, &RrtConfig { step: Some(0.5), ..Default::default() }, seed).unwrap(),
+            rrt_connect(&space, s, g, &RrtConnectConfig { step: Some(0.5), ..Default::default() }, seed).unwrap(),
+            rrt_star(
+                &space,
+                s,
+                g,
+                &RrtStarConfig { termination: Termination::iterations(4000), ..Default::default() },
+                seed,
+            )
+            .unwrap(),
+            informed_rrt_star(
+                &space,
+                s,
+                g,
+                &RrtStarConfig { termination: Termination::iterations(4000), ..Default::default() },
+                seed,
+            )
+            .unwrap(),
             bit_star(&space, s, g, &BitStarConfig { max_batches: 10, ..Default::default() }, seed).unwrap(),
         ];
         for (k, r) in runs.iter().enumerate() {
