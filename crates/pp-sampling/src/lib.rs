@@ -15,7 +15,8 @@
 //! Every planner takes a [`Termination`] (iteration cap, time budget, cost threshold, cancel
 //! flag, callback). The anytime planners (RRT*, Informed RRT*, BIT*, ABIT*) use all of it and
 //! return their best path; RRT and RRT-Connect stop at their first. Steps default to OMPL's
-//! range, 0.2 × the longest extent of the bounds ([`default_step`]), in every space.
+//! range, 0.2 × the longest extent of the space (the diagonal of the bounds,
+//! [`default_step`]), in every space.
 //!
 //! Every returned path is checked again before it is returned, in release builds too: every
 //! state inside the bounds and valid by [`StateSpace::is_valid`], every edge valid by
@@ -196,18 +197,21 @@ pub(crate) fn validate_problem<const D: usize, S: StateSpace<D> + ?Sized>(
     Ok((lo, hi))
 }
 
-/// The default steering step (OMPL's default range): 0.2 × the longest extent of the bounds.
+/// The default steering step, OMPL's default range: 0.2 × the longest extent of the space,
+/// which for a box is its diagonal `‖hi − lo‖` (OMPL's `getMaximumExtent`, the longest
+/// distance between two states; `SelfConfig::configurePlannerRange` takes a fifth of it).
 ///
 /// # Examples
 /// ```
-/// assert_eq!(pp_sampling::default_step(&[0.0, 0.0], &[100.0, 40.0]), 20.0);
+/// assert_eq!(pp_sampling::default_step(&[0.0, 0.0], &[30.0, 40.0]), 10.0);
 /// ```
 pub fn default_step<const D: usize>(lo: &[f64; D], hi: &[f64; D]) -> f64 {
     0.2 * longest_extent(lo, hi)
 }
 
+/// The longest distance between two states of the box: its diagonal.
 pub(crate) fn longest_extent<const D: usize>(lo: &[f64; D], hi: &[f64; D]) -> f64 {
-    (0..D).map(|i| hi[i] - lo[i]).fold(0.0, f64::max)
+    euclidean(lo, hi)
 }
 
 /// The smallest step accepted, as a fraction of the longest extent: a smaller one would make

@@ -14,8 +14,8 @@ use rand_chacha::ChaCha8Rng;
 #[derive(Debug, Clone, PartialEq)]
 pub struct RrtConfig {
     /// Longest edge added in one extension (OMPL's range), in state units (metres, or radians
-    /// for joint space); > 0 and at least 10⁻⁹ × the longest extent of the bounds.
-    /// Default (`None`): 0.2 × the longest extent of the bounds, OMPL's default
+    /// for joint space); > 0 and at least 10⁻⁹ × the diagonal of the bounds.
+    /// Default (`None`): 0.2 × the diagonal of the bounds, OMPL's default
     /// ([`default_step`](crate::default_step)).
     pub step: Option<f64>,
     /// Probability in [0, 1] that a sample is the goal itself. Default: 0.05 (OMPL's).

@@ -14,8 +14,8 @@ use rand_chacha::ChaCha8Rng;
 #[derive(Debug, Clone, PartialEq)]
 pub struct RrtConnectConfig {
     /// Longest edge added in one extension (OMPL's range), in state units (metres, or radians
-    /// for joint space; the seed arm case uses π/25); > 0 and at least 10⁻⁹ × the longest
-    /// extent of the bounds. Default (`None`): 0.2 × the longest extent of the bounds, OMPL's
+    /// for joint space; the seed arm case uses π/25); > 0 and at least 10⁻⁹ × the diagonal
+    /// of the bounds. Default (`None`): 0.2 × the diagonal of the bounds, OMPL's
     /// default ([`default_step`](crate::default_step)).
     pub step: Option<f64>,
     /// When to give up. An iteration is one sample (one EXTEND of one tree and one CONNECT of
@@ -90,9 +90,9 @@ impl<const D: usize> Half<D> {
 /// assert_eq!((path.states[0], *path.states.last().unwrap()), ([1.0; 3], [9.0; 3]));
 /// // every edge is at most one step long
 /// assert!(path.states.windows(2).all(|w| pp_sampling::euclidean(&w[0], &w[1]) <= 1.0 + 1e-12));
-/// // the default step is 0.2 x the longest extent, 2.0 here
+/// // the default step is 0.2 x the diagonal of the bounds, 0.2 x 10√3 here
 /// let r = rrt_connect(&Open, [1.0; 3], [9.0; 3], &RrtConnectConfig::default(), 5).unwrap();
-/// assert!(r.path.unwrap().states.windows(2).all(|w| pp_sampling::euclidean(&w[0], &w[1]) <= 2.0 + 1e-12));
+/// assert!(r.path.unwrap().states.windows(2).all(|w| pp_sampling::euclidean(&w[0], &w[1]) <= 0.2 * 300f64.sqrt() + 1e-12));
 /// ```
 pub fn rrt_connect<const D: usize, S: StateSpace<D> + ?Sized>(
     space: &S,

@@ -25,9 +25,9 @@ pub enum Neighbourhood {
 #[derive(Debug, Clone, PartialEq)]
 pub struct RrtStarConfig {
     /// Longest edge added in one extension (η in Karaman & Frazzoli, OMPL's range), in state
-    /// units (metres, or radians for joint space); > 0 and at least 10⁻⁹ × the longest extent
+    /// units (metres, or radians for joint space); > 0 and at least 10⁻⁹ × the diagonal
     /// of the bounds. It also caps the rewiring radius and, in the k-nearest form, the length
-    /// of a rewiring edge (as OMPL). Default (`None`): 0.2 × the longest extent of the bounds
+    /// of a rewiring edge (as OMPL). Default (`None`): 0.2 × the diagonal of the bounds
     /// ([`default_step`](crate::default_step)).
     pub step: Option<f64>,
     /// Probability in [0, 1] that a sample is the goal itself, while no vertex lies in the goal
