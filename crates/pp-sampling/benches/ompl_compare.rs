@@ -70,7 +70,10 @@ fn forest() -> P2 {
 }
 
 /// 3D wall x in [45, 55] with a 10 × 10 hole around (50, 70, 70); sphere radius 0.5.
-fn wall_hole_3d() -> (World3, Vec<([f64; 3], [f64; 3])>) {
+/// Axis-aligned boxes as (min, max) corners.
+type Boxes3 = Vec<([f64; 3], [f64; 3])>;
+
+fn wall_hole_3d() -> (World3, Boxes3) {
     let x = (45.0, 55.0);
     let boxes = vec![
         ([x.0, -1.0, -1.0], [x.1, 65.0, 101.0]),

@@ -19,8 +19,8 @@ pub struct RrtConnectConfig {
     /// default ([`default_step`](crate::default_step)).
     pub step: Option<f64>,
     /// When to give up. An iteration is one sample (one EXTEND of one tree and one CONNECT of
-    /// the other); the trees together hold at most `2 × max_iterations + 2` vertices (CONNECT
-    /// stops there). Default: [`Termination::default_first_solution`] (10⁶ samples or 10 s);
+    /// the other); the trees together hold at most `3 × max_iterations + 2` vertices (CONNECT
+    /// stops at `2 × max_iterations + 2`, and each EXTEND adds one). Default: [`Termination::default_first_solution`] (10⁶ samples or 10 s);
     /// the search also ends when the trees meet.
     pub termination: Termination,
     /// Copy both trees' edges into [`SamplingResult::tree_edges`]. Default: false.

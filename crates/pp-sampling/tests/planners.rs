@@ -40,7 +40,28 @@ fn run_all(world: &BoxWorld<2>, start: [f64; 2], goal: [f64; 2], seed: u64) -> V
                 world,
                 start,
                 goal,
-                &BitStarConfig { max_batches: 10, record_tree: true, ..Default::default() },
+                &BitStarConfig {
+                    max_batches: 10,
+                    record_tree: true,
+                    termination: Termination::iterations(100_000),
+                    ..Default::default()
+                },
+                seed,
+            )
+            .unwrap(),
+        ),
+        (
+            "abit_star",
+            abit_star(
+                world,
+                start,
+                goal,
+                &AbitStarConfig {
+                    max_batches: 10,
+                    record_tree: true,
+                    termination: Termination::iterations(100_000),
+                    ..Default::default()
+                },
                 seed,
             )
             .unwrap(),
