@@ -6,6 +6,12 @@ use crate::rrt_star::Neighbourhood;
 use crate::{BitStarConfig, SamplingError, SamplingResult, StateSpace, Termination};
 
 /// Parameters of [`abit_star()`].
+///
+/// # Examples
+/// ```
+/// let c = pp_sampling::AbitStarConfig::default();
+/// assert_eq!((c.initial_inflation, c.inflation_scaling, c.truncation_scaling), (1e6, 10.0, 5.0));
+/// ```
 #[derive(Debug, Clone, PartialEq)]
 pub struct AbitStarConfig {
     /// Valid samples added per batch, ≥ 1. Default: 100 (OMPL's).

@@ -149,6 +149,23 @@ pub struct SamplingStats {
 
 /// One change of the best solution cost during a run (an entry of
 /// [`SamplingStats::cost_history`]), for cost-against-time and cost-against-iteration plots.
+///
+/// # Examples
+/// ```
+/// use pp_sampling::{rrt_star, RrtStarConfig, StateSpace, Termination};
+/// struct Open;
+/// impl StateSpace<2> for Open {
+///     fn bounds(&self) -> ([f64; 2], [f64; 2]) { ([0.0, 0.0], [10.0, 10.0]) }
+///     fn is_valid(&self, _s: &[f64; 2]) -> bool { true }
+///     fn motion_valid(&self, a: &[f64; 2], _b: &[f64; 2]) -> bool { a[1] > 6.0 || a[0] < 1.5 }
+/// }
+/// let config = RrtStarConfig { termination: Termination::iterations(500), ..Default::default() };
+/// let r = rrt_star(&Open, [1.0, 1.0], [9.0, 1.0], &config, 1).unwrap();
+/// let h = &r.stats.cost_history;
+/// assert!(!h.is_empty());
+/// assert!(h.windows(2).all(|w| w[1].cost < w[0].cost && w[1].time_us >= w[0].time_us && w[1].iteration >= w[0].iteration));
+/// assert_eq!(h.last().map(|p| p.cost), r.stats.final_cost);
+/// ```
 #[derive(Debug, Clone, Copy, PartialEq, Default)]
 pub struct CostPoint {
     /// Iterations run when the cost changed.

@@ -12,6 +12,14 @@ use rand::{RngExt, SeedableRng};
 use rand_chacha::ChaCha8Rng;
 
 /// Which vertices RRT* (and BIT*) consider as parents and rewiring candidates of a new state.
+///
+/// # Examples
+/// ```
+/// use pp_sampling::{Neighbourhood, RrtStarConfig};
+/// assert_eq!(RrtStarConfig::default().neighbourhood, Neighbourhood::KNearest);
+/// let radius_form = RrtStarConfig { neighbourhood: Neighbourhood::Radius, ..Default::default() };
+/// assert_ne!(radius_form, RrtStarConfig::default());
+/// ```
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
 pub enum Neighbourhood {
     /// The k nearest vertices, `k = ⌈k_RRT · ln(n + 1)⌉` ([`rrt_star_k`]): OMPL's default.
