@@ -331,21 +331,27 @@ pub fn write_images(scenario: &Scenario, c: &Comparison, out: &Path) -> anyhow::
                 images.push(Image { file, caption: format!("{} side by side", names.join(", ")) });
             }
         }
-        // Convergence of the optimising sampling planners: best cost against iterations.
+        // Convergence of the optimising sampling planners: best cost against time (as OMPL's
+        // Planner Arena plots it), one chart per pair.
         let series: Vec<Series> = c
             .rows
             .iter()
             .filter(|r| r.report.query == q && 2 <= r.report.exploration.cost_history.len())
             .map(|r| {
-                let points: Vec<(f64, f64)> =
-                    r.report.exploration.cost_history.iter().map(|&(i, cost)| ((i.max(1)) as f64, cost)).collect();
+                let points: Vec<(f64, f64)> = r
+                    .report
+                    .exploration
+                    .cost_history
+                    .iter()
+                    .map(|p| ((p.time_us.max(1)) as f64 / 1e3, p.cost))
+                    .collect();
                 Series::from_xy(&r.report.algorithm, &points)
             })
             .collect();
         if !series.is_empty() {
             let opts = PlotOptions {
-                title: format!("{} — pair {q}: best cost against iterations", c.scenario),
-                x_label: "iteration".into(),
+                title: format!("{} — pair {q}: best cost against time", c.scenario),
+                x_label: "time (ms)".into(),
                 y_label: "best path cost".into(),
                 x_log: true,
                 spread: Spread::Hidden,

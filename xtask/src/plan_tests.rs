@@ -4,7 +4,6 @@
 use std::path::Path;
 
 use super::*;
-use pp_facade::{ARM_RESOLUTION, ARM_STEP};
 
 /// The planners of the continuous 2D checks, in the order of the docs.
 const ALGORITHMS: [&str; 9] = [
@@ -414,9 +413,11 @@ fn arm5_is_solved_by_rrt_connect_and_poses_are_free() {
         for w in r.path.windows(2) {
             let delta = w[0].iter().zip(&w[1]).map(|(a, b)| (b - a).abs()).fold(0.0, f64::max);
             let len = w[0].iter().zip(&w[1]).map(|(a, b)| (b - a).powi(2)).sum::<f64>().sqrt();
-            assert!(len <= ARM_STEP + 1e-9, "seed {}: an edge longer than the step", r.seed);
-            // The poses the stated resolution checks: no joint moves more than π/100 between them.
-            let n = (delta / ARM_RESOLUTION).ceil().max(1.0) as usize;
+            // The default step: 0.2 × the diagonal of the joint bounds [-π, π]^5.
+            let step = 0.2 * 2.0 * std::f64::consts::PI * 5f64.sqrt();
+            assert!(len <= step + 1e-9, "seed {}: an edge longer than the step", r.seed);
+            // A dense independent check: no joint moves more than 1e-3 rad between checked poses.
+            let n = (delta / 1e-3).ceil().max(1.0) as usize;
             for k in 0..=n {
                 let s = k as f64 / n as f64;
                 let q: Vec<f64> = w[0].iter().zip(&w[1]).map(|(a, b)| a + (b - a) * s).collect();

@@ -40,7 +40,7 @@ mod report;
 mod scenario;
 
 pub use error::FacadeError;
-pub use registry::{ARM_RESOLUTION, ARM_STEP, SPHERE_STEP};
+pub use registry::ARM_RESOLUTION;
 pub use registry::{ParamDoc, PlannerInfo, RunOptions, SpaceKind, planner, planners, run};
 pub use report::{Exploration, PathFrame, Report};
 pub use scenario::{

@@ -53,9 +53,9 @@ pub struct Exploration {
     pub trajectory: Vec<[f64; 2]>,
     /// Force vectors `(position, force)` sampled over the world (potential fields).
     pub arrows: Vec<([f64; 2], [f64; 2])>,
-    /// Best solution cost after each improvement, as `(iteration, cost)`, for the
-    /// convergence plots of the optimising sampling planners.
-    pub cost_history: Vec<(u64, f64)>,
+    /// Best solution cost after each improvement (iteration, microseconds since the start,
+    /// cost), for the convergence plots of the optimising sampling planners.
+    pub cost_history: Vec<pp_sampling::CostPoint>,
 }
 
 /// The coordinates of a [`Report`]'s path.

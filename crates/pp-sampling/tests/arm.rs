@@ -20,7 +20,7 @@ fn seed_arm_case_rrt_connect_succeeds_over_100_seeds() {
     let world =
         arm.rects.iter().fold(World2::builder([-6.0, -6.0, 6.0, 6.0]), |b, (lo, hi)| b.rect(*lo, *hi)).build().unwrap();
     let space = ArmSpace::<5>::new(&planar, &world, RESOLUTION).unwrap();
-    let config = RrtConnectConfig { step: STEP, ..Default::default() };
+    let config = RrtConnectConfig { step: Some(STEP), ..Default::default() };
     for seed in 0..100 {
         let r = rrt_connect(&space, START, GOAL, &config, seed).unwrap();
         let path = r.path.unwrap_or_else(|| panic!("seed {seed}: no path"));
@@ -32,7 +32,7 @@ fn seed_arm_case_rrt_connect_succeeds_over_100_seeds() {
         }
         if seed % 10 == 0 {
             // shortcut paths are re-checked edge by edge too
-            let (short, _) = shortcut(&space, &path, &pp_geometry::ShortcutConfig::default(), seed);
+            let (short, _) = shortcut(&space, &path, &pp_geometry::ShortcutConfig::default(), seed).unwrap();
             assert!(short.cost <= path.cost + 1e-9);
             assert_eq!((short.states[0], *short.states.last().unwrap()), (START, GOAL));
             for w in short.states.windows(2) {

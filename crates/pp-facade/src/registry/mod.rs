@@ -12,7 +12,7 @@ mod reactive;
 mod sampling;
 mod visibility;
 
-pub use sampling::{ARM_RESOLUTION, ARM_STEP, SPHERE_STEP};
+pub use sampling::ARM_RESOLUTION;
 
 use std::collections::{BTreeMap, BTreeSet};
 

@@ -7,8 +7,8 @@ use std::time::{Duration, Instant};
 
 use pp_geometry::ShortcutConfig;
 use pp_sampling::{
-    ArmSpace, BitStarConfig, DiscSpace, RrtConfig, RrtConnectConfig, RrtStarConfig, SamplingResult, SphereSpace,
-    StateSpace, bit_star, informed_rrt_star, rrt, rrt_connect, rrt_star, shortcut,
+    AbitStarConfig, ArmSpace, BitStarConfig, DiscSpace, RrtConfig, RrtConnectConfig, RrtStarConfig, SamplingResult,
+    SphereSpace, StateSpace, Termination, abit_star, bit_star, informed_rrt_star, rrt, rrt_connect, rrt_star, shortcut,
 };
 
 use super::{ParamDoc, Params, PlannerInfo, SpaceKind, plane_problem, query_error};
@@ -21,25 +21,12 @@ const SPACES: &[SpaceKind] = &[SpaceKind::Continuous, SpaceKind::Grid, SpaceKind
 ///
 /// ```
 /// assert!((pp_facade::ARM_RESOLUTION * 100.0 - std::f64::consts::PI).abs() < 1e-12);
-/// assert!(pp_facade::ARM_RESOLUTION < pp_facade::ARM_STEP);
 /// ```
 pub const ARM_RESOLUTION: f64 = std::f64::consts::PI / 100.0;
-/// Default step of sampling planners on arm scenarios, radians (π/25).
-///
-/// ```
-/// assert!((pp_facade::ARM_STEP * 25.0 - std::f64::consts::PI).abs() < 1e-12);
-/// ```
-pub const ARM_STEP: f64 = std::f64::consts::PI / 25.0;
-/// Default step of sampling planners in 3D worlds, world units.
-///
-/// ```
-/// assert_eq!(pp_facade::SPHERE_STEP, 1.0);
-/// ```
-pub const SPHERE_STEP: f64 = 1.0;
 
 const STEP: ParamDoc = ParamDoc {
     key: "step",
-    default: "1.0 (4.0 cells on grids, π/25 rad on arms)",
+    default: "0.2 × the diagonal of the space's bounds (OMPL's range)",
     doc: "largest extension of the tree per iteration, world units (cells on grids, radians on arms)",
 };
 const RESOLUTION: ParamDoc = ParamDoc {
@@ -48,21 +35,26 @@ const RESOLUTION: ParamDoc = ParamDoc {
     doc: "arms only: largest joint motion between the poses an edge check tests, radians",
 };
 const GOAL_BIAS: ParamDoc =
-    ParamDoc { key: "goal_bias", default: "0.1", doc: "probability of sampling the goal, in [0, 1]" };
+    ParamDoc { key: "goal_bias", default: "0.05", doc: "probability of sampling the goal, in [0, 1]" };
 const GOAL_TOLERANCE: ParamDoc = ParamDoc {
     key: "goal_tolerance",
-    default: "the query's goal_tolerance, else 1.0 (0.5 cells on grids, 1.0 rad on arms)",
+    default: "the query's goal_tolerance, else the step",
     doc: "distance within which the goal is connected, world units",
 };
 const MAX_ITERATIONS: ParamDoc = ParamDoc {
     key: "max_iterations",
-    default: "100000 (rrt, rrt-connect), 10000 (rrt-star, informed-rrt-star), 1000000 (bit-star)",
+    default: "1000000, with the time budget; given alone, the run has no time budget (reproducible)",
     doc: "iteration budget",
 };
 const MAX_TIME_MS: ParamDoc = ParamDoc {
     key: "max_time_ms",
-    default: "none",
+    default: "1000 (rrt-star, informed-rrt-star, bit-star, abit-star), 10000 (rrt, rrt-connect); none when only max_iterations is given",
     doc: "wall-time budget, milliseconds (non-deterministic when it binds)",
+};
+const COST_THRESHOLD: ParamDoc = ParamDoc {
+    key: "cost_threshold",
+    default: "none",
+    doc: "stop once the best path costs at most this much (OMPL's cost threshold)",
 };
 const STOP_AT_FIRST: ParamDoc = ParamDoc {
     key: "stop_at_first_solution",
@@ -75,7 +67,7 @@ const REWIRE: ParamDoc = ParamDoc {
     doc: "multiplier of the asymptotically optimal connection radius",
 };
 const BATCH: ParamDoc = ParamDoc { key: "batch_size", default: "100", doc: "samples per BIT* batch" };
-const BATCHES: ParamDoc = ParamDoc { key: "max_batches", default: "100", doc: "BIT* batch budget" };
+const BATCHES: ParamDoc = ParamDoc { key: "max_batches", default: "10000", doc: "BIT* / ABIT* batch budget" };
 const SHORTCUT: ParamDoc = ParamDoc {
     key: "shortcut",
     default: "false",
@@ -84,10 +76,20 @@ const SHORTCUT: ParamDoc = ParamDoc {
 
 const RRT_PARAMS: &[ParamDoc] = &[STEP, GOAL_BIAS, GOAL_TOLERANCE, MAX_ITERATIONS, MAX_TIME_MS, SHORTCUT, RESOLUTION];
 const CONNECT_PARAMS: &[ParamDoc] = &[STEP, MAX_ITERATIONS, MAX_TIME_MS, SHORTCUT, RESOLUTION];
-const STAR_PARAMS: &[ParamDoc] =
-    &[STEP, GOAL_BIAS, GOAL_TOLERANCE, MAX_ITERATIONS, MAX_TIME_MS, STOP_AT_FIRST, REWIRE, SHORTCUT, RESOLUTION];
+const STAR_PARAMS: &[ParamDoc] = &[
+    STEP,
+    GOAL_BIAS,
+    GOAL_TOLERANCE,
+    MAX_ITERATIONS,
+    MAX_TIME_MS,
+    COST_THRESHOLD,
+    STOP_AT_FIRST,
+    REWIRE,
+    SHORTCUT,
+    RESOLUTION,
+];
 const BIT_PARAMS: &[ParamDoc] =
-    &[BATCH, BATCHES, MAX_ITERATIONS, MAX_TIME_MS, STOP_AT_FIRST, REWIRE, SHORTCUT, RESOLUTION];
+    &[BATCH, BATCHES, MAX_ITERATIONS, MAX_TIME_MS, COST_THRESHOLD, STOP_AT_FIRST, REWIRE, SHORTCUT, RESOLUTION];
 
 pub(super) fn planners() -> Vec<PlannerInfo> {
     let p = |name, params| PlannerInfo {
@@ -104,7 +106,35 @@ pub(super) fn planners() -> Vec<PlannerInfo> {
         p("rrt-connect", CONNECT_PARAMS),
         p("informed-rrt-star", STAR_PARAMS),
         p("bit-star", BIT_PARAMS),
+        p("abit-star", BIT_PARAMS),
     ]
+}
+
+/// The termination condition from `max_iterations`, `max_time_ms` and `cost_threshold` over the
+/// planner's default (`default`): an iteration cap given alone drops the default time budget,
+/// so that a run with `max_iterations` is reproducible.
+fn termination(params: &Params<'_>, default: Termination) -> Result<Termination, FacadeError> {
+    let time = max_time(params)?;
+    let mut t = if params.table.contains_key("max_iterations") {
+        let n = params.uint("max_iterations", default.max_iterations)?;
+        if n == 0 {
+            return Err(params.error("max_iterations", "expected at least 1 iteration, found 0".into()));
+        }
+        Termination::iterations(n)
+    } else {
+        default
+    };
+    if let Some(time) = time {
+        t = t.with_time(time);
+    }
+    if params.table.contains_key("cost_threshold") {
+        let c = params.float("cost_threshold", 0.0)?;
+        if !(c.is_finite() && c >= 0.0) {
+            return Err(params.error("cost_threshold", format!("expected a finite cost >= 0, found {c}")));
+        }
+        t = t.with_cost_threshold(c);
+    }
+    Ok(t)
 }
 
 fn max_time(params: &Params<'_>) -> Result<Option<Duration>, FacadeError> {
@@ -116,14 +146,33 @@ fn max_time(params: &Params<'_>) -> Result<Option<Duration>, FacadeError> {
     Duration::try_from_secs_f64(t / 1e3).map(Some).map_err(|e| params.error("max_time_ms", e.to_string()))
 }
 
+/// A parameter that must be a finite number > 0 when given; `None` when absent.
+fn optional_positive(params: &Params<'_>, key: &str) -> Result<Option<f64>, FacadeError> {
+    if !params.table.contains_key(key) {
+        return Ok(None);
+    }
+    let v = params.float(key, 0.0)?;
+    if !(v.is_finite() && v > 0.0) {
+        return Err(params.error(key, format!("expected a finite number > 0, found {v}")));
+    }
+    Ok(Some(v))
+}
+
+/// The BIT* / ABIT* batch size: at least one sample.
+fn batch_size(params: &Params<'_>, default: usize) -> Result<usize, FacadeError> {
+    let batch = params.uint("batch_size", default as u64)?;
+    if batch == 0 {
+        return Err(params.error("batch_size", "expected at least 1 sample per batch, found 0".into()));
+    }
+    usize::try_from(batch).map_err(|e| params.error("batch_size", e.to_string()))
+}
+
 /// One query in a state space of dimension `D`, with the defaults of that space.
 struct Query<const D: usize> {
     start: [f64; D],
     goal: [f64; D],
-    /// The goal tolerance when neither the query nor the parameters give one.
-    goal_tolerance: f64,
-    /// The step when the parameters give none.
-    step: f64,
+    /// The query's goal tolerance; `None` leaves the planner's default (the step).
+    goal_tolerance: Option<f64>,
     /// Whether the tree is drawn (planar states only).
     record_tree: bool,
 }
@@ -141,14 +190,7 @@ pub(super) fn run(
             params.refuse("resolution", "it sets the joint-space resolution of arms")?;
             let q = s.queries.get(query).ok_or_else(|| query_error(scenario, query))?;
             let space = SphereSpace::new(&s.world, s.radius)?;
-            let tolerance = q.goal_tolerance.unwrap_or(RrtConfig::default().goal_tolerance);
-            let query = Query {
-                start: q.start,
-                goal: q.goal,
-                goal_tolerance: tolerance,
-                step: SPHERE_STEP,
-                record_tree: false,
-            };
+            let query = Query { start: q.start, goal: q.goal, goal_tolerance: q.goal_tolerance, record_tree: false };
             run_in(info.name, &space, &query, params, seed)
         }
         Space::Arm(a) => {
@@ -159,12 +201,10 @@ pub(super) fn run(
             params.refuse("resolution", "it sets the joint-space resolution of arms")?;
             let problem = plane_problem(scenario, query)?;
             let space = DiscSpace::new(&problem.world, problem.radius)?;
-            let (step, tolerance) = if problem.from_grid { (4.0, 0.5) } else { (1.0, 1.0) };
             let query = Query {
                 start: problem.start,
                 goal: problem.goal,
-                goal_tolerance: problem.goal_tolerance.unwrap_or(tolerance),
-                step,
+                goal_tolerance: problem.goal_tolerance,
                 record_tree: options.record,
             };
             run_in(info.name, &space, &query, params, seed)
@@ -194,12 +234,10 @@ fn arm_dispatch(
         let joints = |v: &[f64]| {
             <[f64; N]>::try_from(v).map_err(|_| params.error("resolution", format!("{N} joint angles expected")))
         };
-        let tolerance = q.goal_tolerance.unwrap_or(RrtConfig::default().goal_tolerance);
         let query = Query {
             start: joints(&q.start)?,
             goal: joints(&q.goal)?,
-            goal_tolerance: tolerance,
-            step: ARM_STEP,
+            goal_tolerance: q.goal_tolerance,
             record_tree: false,
         };
         run_in(name, &space, &query, params, seed)
@@ -225,10 +263,12 @@ fn run_in<const D: usize, S: StateSpace<D>>(
     params: &Params<'_>,
     seed: u64,
 ) -> Result<Report, FacadeError> {
-    let step = params.float("step", query.step)?;
-    let goal_tolerance = params.float("goal_tolerance", query.goal_tolerance)?;
+    let step = optional_positive(params, "step")?;
+    let goal_tolerance = match optional_positive(params, "goal_tolerance")? {
+        Some(t) => Some(t),
+        None => query.goal_tolerance,
+    };
     let record_tree = query.record_tree;
-    let max_time = max_time(params)?;
     let (s, g) = (query.start, query.goal);
     let t = Instant::now();
     let result: SamplingResult<D> = match name {
@@ -238,8 +278,7 @@ fn run_in<const D: usize, S: StateSpace<D>>(
                 step,
                 goal_bias: params.float("goal_bias", d.goal_bias)?,
                 goal_tolerance,
-                max_iterations: params.uint("max_iterations", d.max_iterations)?,
-                max_time,
+                termination: termination(params, d.termination.clone())?,
                 record_tree,
                 ..d
             };
@@ -247,13 +286,8 @@ fn run_in<const D: usize, S: StateSpace<D>>(
         }
         "rrt-connect" => {
             let d = RrtConnectConfig::default();
-            let c = RrtConnectConfig {
-                step,
-                max_iterations: params.uint("max_iterations", d.max_iterations)?,
-                max_time,
-                record_tree,
-                ..d
-            };
+            let c =
+                RrtConnectConfig { step, termination: termination(params, d.termination.clone())?, record_tree, ..d };
             rrt_connect(space, s, g, &c, seed)?
         }
         "rrt-star" | "informed-rrt-star" => {
@@ -262,8 +296,7 @@ fn run_in<const D: usize, S: StateSpace<D>>(
                 step,
                 goal_bias: params.float("goal_bias", d.goal_bias)?,
                 goal_tolerance,
-                max_iterations: params.uint("max_iterations", d.max_iterations)?,
-                max_time,
+                termination: termination(params, d.termination.clone())?,
                 rewire_factor: params.float("rewire_factor", d.rewire_factor)?,
                 stop_at_first_solution: params.boolean("stop_at_first_solution", d.stop_at_first_solution)?,
                 record_tree,
@@ -275,14 +308,25 @@ fn run_in<const D: usize, S: StateSpace<D>>(
                 informed_rrt_star(space, s, g, &c, seed)?
             }
         }
+        "abit-star" => {
+            let d = AbitStarConfig::default();
+            let c = AbitStarConfig {
+                batch_size: batch_size(params, d.batch_size)?,
+                max_batches: params.uint("max_batches", d.max_batches)?,
+                termination: termination(params, d.termination.clone())?,
+                rewire_factor: params.float("rewire_factor", d.rewire_factor)?,
+                stop_at_first_solution: params.boolean("stop_at_first_solution", d.stop_at_first_solution)?,
+                record_tree,
+                ..d
+            };
+            abit_star(space, s, g, &c, seed)?
+        }
         _ => {
             let d = BitStarConfig::default();
-            let batch = params.uint("batch_size", d.batch_size as u64)?;
             let c = BitStarConfig {
-                batch_size: usize::try_from(batch).map_err(|e| params.error("batch_size", e.to_string()))?,
+                batch_size: batch_size(params, d.batch_size)?,
                 max_batches: params.uint("max_batches", d.max_batches)?,
-                max_iterations: params.uint("max_iterations", d.max_iterations)?,
-                max_time,
+                termination: termination(params, d.termination.clone())?,
                 rewire_factor: params.float("rewire_factor", d.rewire_factor)?,
                 stop_at_first_solution: params.boolean("stop_at_first_solution", d.stop_at_first_solution)?,
                 record_tree,
@@ -296,7 +340,7 @@ fn run_in<const D: usize, S: StateSpace<D>>(
     if params.boolean("shortcut", false)?
         && let Some(p) = &path
     {
-        let (short, sc) = shortcut(space, p, &ShortcutConfig::default(), seed);
+        let (short, sc) = shortcut(space, p, &ShortcutConfig::default(), seed)?;
         stats.insert("cost_before_shortcut".to_owned(), p.cost);
         stats.insert("shortcut_edges_checked".to_owned(), sc.validity_checks as f64);
         path = Some(short);
