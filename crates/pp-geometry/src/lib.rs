@@ -35,19 +35,25 @@
 //! ```
 
 pub mod arm;
+pub mod dubins;
 mod error;
 pub mod mesh;
 mod polygon;
 mod primitives;
+pub mod reeds_shepp;
+pub mod se2;
 pub mod shortcut;
 pub mod visibility;
 pub mod world2;
 pub mod world3;
 
 pub use arm::{DEFAULT_RESOLUTION, JointLimits, PlanarArm};
+pub use dubins::{DubinsWord, dubins_candidates, dubins_length, dubins_path};
 pub use error::GeometryError;
 pub use mesh::{MeshFace, MeshScenario, NavMesh, parse_mesh_scenarios, read_mesh_scenarios};
 pub use polygon::Polygon;
+pub use reeds_shepp::{reeds_shepp_candidates, reeds_shepp_length, reeds_shepp_path};
+pub use se2::{CurveError, CurvePath, CurveSegment, Gear, Pose2, Steer, wrap_angle};
 pub use shortcut::{
     ShortcutConfig, ShortcutStats, SmoothConfig, path_length, path_valid, shortcut_greedy, shortcut_random,
     smooth_corners,
