@@ -37,6 +37,7 @@
 pub mod arm;
 pub mod dubins;
 mod error;
+pub mod footprint;
 pub mod mesh;
 mod polygon;
 mod primitives;
@@ -50,6 +51,9 @@ pub mod world3;
 pub use arm::{DEFAULT_RESOLUTION, JointLimits, PlanarArm};
 pub use dubins::{DubinsWord, dubins_candidates, dubins_length, dubins_path};
 pub use error::GeometryError;
+pub use footprint::{
+    CellGrid, DEFAULT_SWEEP_MARGIN, Footprint, FootprintSpace, GridSpace, OccupancyGrid, SweptFootprint,
+};
 pub use mesh::{MeshFace, MeshScenario, NavMesh, parse_mesh_scenarios, read_mesh_scenarios};
 pub use polygon::Polygon;
 pub use reeds_shepp::{reeds_shepp_candidates, reeds_shepp_length, reeds_shepp_path};
