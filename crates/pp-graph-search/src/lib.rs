@@ -40,6 +40,7 @@ pub mod greedy;
 pub mod grid_graph;
 pub mod grid_search;
 pub mod heuristic;
+pub mod hybrid_astar;
 pub mod path;
 pub mod state;
 pub mod stats;
@@ -59,6 +60,9 @@ pub use greedy::greedy;
 pub use grid_graph::{GridCoords, GridGraph2, GridGraph3};
 pub use grid_search::{GridSearchParams, search_grid2, search_grid3};
 pub use heuristic::{Chebyshev, Euclidean, GridHeuristic, Heuristic, Manhattan, NodeHeuristic, Octile, Zero};
+pub use hybrid_astar::{
+    HybridAstar, HybridAstarConfig, HybridAstarError, HybridAstarPath, HybridAstarStats, hybrid_astar,
+};
 pub use path::Path;
 pub use state::SearchState;
 pub use stats::SearchStats;
