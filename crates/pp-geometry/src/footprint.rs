@@ -62,23 +62,29 @@ fn positive(what: &str, v: f64) -> Result<f64, CurveError> {
 
 impl Footprint {
     /// A footprint of `length` (along the heading) by `width`, with the reference point
-    /// `rear_offset` in front of the rear edge (any finite value; `0` puts it on the rear
-    /// edge, `length / 2` in the middle).
+    /// `rear_offset` in front of the rear edge (`0` puts it on the rear edge, `length / 2` in
+    /// the middle). The reference point must lie in the footprint: planners rely on a
+    /// reference point in a blocked cell meaning a collision.
     ///
     /// # Errors
-    /// [`CurveError::NonFinite`], [`CurveError::NonPositive`] for a length or width `≤ 0`.
+    /// [`CurveError::NonFinite`], [`CurveError::NonPositive`] for a length or width `≤ 0`,
+    /// [`CurveError::RearOffsetOutside`] for `rear_offset` outside `[0, length]`.
     ///
     /// ```
     /// use pp_geometry::footprint::Footprint;
     /// let car = Footprint::new(4.0, 2.0, 1.0).unwrap();
     /// assert!((car.reach() - 10.0f64.sqrt()).abs() < 1e-12); // the front corners, (3, ±1)
     /// assert!(Footprint::new(0.0, 2.0, 1.0).is_err());
+    /// assert!(Footprint::new(4.0, 2.0, 5.0).is_err()); // reference point in front of the car
     /// ```
     pub fn new(length: f64, width: f64, rear_offset: f64) -> Result<Footprint, CurveError> {
         let length = positive("footprint length", length)?;
         let width = positive("footprint width", width)?;
         if !rear_offset.is_finite() {
             return Err(CurveError::NonFinite { what: "footprint rear offset".into(), value: rear_offset });
+        }
+        if !(0.0..=length).contains(&rear_offset) {
+            return Err(CurveError::RearOffsetOutside { value: rear_offset, length });
         }
         Ok(Footprint { length, width, rear_offset })
     }

@@ -208,6 +208,14 @@ pub enum CurveError {
         /// The offending value.
         value: f64,
     },
+    /// A footprint's reference point would lie outside it (`rear_offset` not in `[0, length]`).
+    #[error("footprint rear offset {value} must lie in [0, {length}] (the reference point inside the car)")]
+    RearOffsetOutside {
+        /// The offending offset.
+        value: f64,
+        /// The footprint's length.
+        length: f64,
+    },
     /// A grid's cell list does not have `width · height` entries.
     #[error("the grid needs {expected} cells, got {got}")]
     GridSize {

@@ -252,6 +252,8 @@ fn bad_input_is_rejected() {
     assert!(Footprint::new(f64::NAN, 1.0, 0.0).is_err());
     assert!(Footprint::new(1.0, -1.0, 0.0).is_err());
     assert!(Footprint::new(1.0, 1.0, f64::INFINITY).is_err());
+    assert!(Footprint::new(1.0, 1.0, -0.1).is_err());
+    assert!(Footprint::new(1.0, 1.0, 1.0).is_ok());
     let car = Footprint::new(1.0, 1.0, 0.0).unwrap();
     assert!(SweptFootprint::new(car, f64::NAN).is_err());
     assert!(CellGrid::new(3, 3, 0.0, vec![false; 9]).is_err());
