@@ -80,8 +80,14 @@ fn grid_collides(fp: &Footprint, grid: &CellGrid, pose: Pose2) -> bool {
     if rect.iter().any(|p| p[0] <= 0.0 || p[1] <= 0.0 || p[0] >= w || p[1] >= h) {
         return true;
     }
-    (0..grid.height() as i64).any(|y| {
-        (0..grid.width() as i64).any(|x| {
+    // Only cells near the rectangle's bounding box can touch it.
+    let lo = rect.iter().fold([f64::MAX; 2], |m, p| [m[0].min(p[0]), m[1].min(p[1])]);
+    let hi = rect.iter().fold([f64::MIN; 2], |m, p| [m[0].max(p[0]), m[1].max(p[1])]);
+    let ys = ((lo[1] / cs).floor() as i64 - 1).max(0)..=((hi[1] / cs).floor() as i64 + 1).min(grid.height() as i64 - 1);
+    ys.into_iter().any(|y| {
+        let xs =
+            ((lo[0] / cs).floor() as i64 - 1).max(0)..=((hi[0] / cs).floor() as i64 + 1).min(grid.width() as i64 - 1);
+        xs.into_iter().any(|x| {
             grid.blocked(x, y) && {
                 let (x0, y0) = (x as f64 * cs, y as f64 * cs);
                 convex_touch(&rect, &[[x0, y0], [x0 + cs, y0], [x0 + cs, y0 + cs], [x0, y0 + cs]])
