@@ -396,6 +396,9 @@ fn published_and_known_values() {
     let o = Pose2::new(0.0, 0.0, 0.0);
     // Dubins.jl test suite (a port of Andrew Walker's C library): (0,0,0) to (5,0,3), R = 1.
     assert!((dubins_length(o, Pose2::new(5.0, 0.0, 3.0), 1.0) - 8.2725).abs() < 1e-3);
+    // qcraft's Reeds–Shepp unit test: (0,0,0) to (11.8, 7, -π/2) with curvature 0.17.
+    let l = reeds_shepp_length(o, Pose2::new(11.8, 7.0, -FRAC_PI_2), 1.0 / 0.17);
+    assert!((l - 20.00896).abs() < 1e-5, "{l}");
     // Heading change π needs arc length ≥ πR; the half circle achieves it.
     for r in [0.5, 1.0, 4.0] {
         let g = Pose2::new(0.0, 2.0 * r, PI);
