@@ -33,8 +33,12 @@
 //! `D` between cell centres over free cells, made conservative for a continuous path that may
 //! start and end anywhere in its cells and run at any angle: `max(0, D / 1.0824 − √2 · cell)`
 //! (1.0824 = √(4 − 2√2), the largest ratio of the octile to the Euclidean distance). A
-//! reference point in a blocked cell always collides (it lies inside the footprint), so the
-//! car's path stays in free cells.
+//! reference point in or touching a blocked cell always collides (it lies in the footprint),
+//! so the car's path stays in free cells and a goal cell the Dijkstra cannot reach is
+//! unreachable (the search returns `None` at once). That the scaled term never exceeds the
+//! remaining length is argued (an 8-connected path through the cells the curve crosses is at
+//! most 1.0824 times its length plus the offsets inside the end cells), not proven; the
+//! obstacle-free tests bound the effect, and `obstacle_heuristic = false` drops the term.
 //!
 //! Cells are [`Grid2`] cells of side `cell_size`: cell `(x, y)` covers `[x, x+1) · cell_size`
 //! by `[y, y+1) · cell_size`, with `y` growing downwards as in the grid's rows (headings are
