@@ -46,6 +46,7 @@ pub mod grid_graph;
 pub mod grid_plan;
 pub mod grid_search;
 pub mod heuristic;
+pub mod hybrid_astar;
 pub mod path;
 pub mod state;
 pub mod stats;
@@ -67,6 +68,9 @@ pub use grid_plan::{GridOptions, GridRoute, SearchGrid};
 pub use grid_search::{GridSearchParams, search_grid2, search_grid3};
 // The pp-grid types this crate's API takes and returns, so a user names them from here.
 pub use heuristic::{Chebyshev, Euclidean, GridHeuristic, Heuristic, Manhattan, NodeHeuristic, Octile, Zero};
+pub use hybrid_astar::{
+    HybridAstar, HybridAstarConfig, HybridAstarError, HybridAstarPath, HybridAstarStats, hybrid_astar,
+};
 pub use path::Path;
 pub use pp_grid::{Cell2, Cell3, Grid2, Grid3, GridError, Movement2, Movement3};
 pub use state::SearchState;
