@@ -48,6 +48,7 @@ pub mod visibility;
 pub mod world2;
 pub mod world3;
 
+pub use arm::{DEFAULT_RESOLUTION, JointLimits, PlanarArm};
 pub use dubins::{DubinsWord, dubins_candidates, dubins_length, dubins_path};
 pub use error::GeometryError;
 pub use footprint::{
