@@ -12,11 +12,19 @@
 //! on a disc robot's centre, do not apply to links), and, with self-collision on, no two
 //! non-adjacent links' capsules touch (segment distance ≤ 2 · `link_radius` collides).
 //!
-//! Motion along a joint-space segment is checked at a stated resolution: configurations at
-//! equal steps such that no joint moves more than `resolution` between checks (default
-//! [`DEFAULT_RESOLUTION`] = π/100), both ends included. This is discretised, not exact: a thin
-//! obstacle can slip between two checks when links sweep fast (a link of length L sweeps at
-//! most about N · L · resolution at its tip between checks).
+//! # Motion along a joint-space segment: two forms
+//! - **Certified** ([`PlanarArm::motion_certified`], in the `certified_motion` module; the
+//!   default of pp-sampling's `ArmSpace`): every pose along the segment is proven free by
+//!   clearance bounds and bisection (Schwarzer, Saha and Latombe 2005). No sampling gap.
+//! - **Resolution** ([`PlanarArm::motion_valid`], [`PlanarArm::motion_at_resolution`]):
+//!   configurations at equal steps such that no joint moves more than `resolution` between
+//!   checks (default [`DEFAULT_RESOLUTION`] = π/100), both ends included. This is
+//!   discretised, not exact: a thin obstacle can slip between two checks when links sweep fast
+//!   (with N links of length L, a base turn of `resolution` moves the tip by about
+//!   N · L · `resolution`). Kept as an explicit option for comparison.
+//!
+//! Both report what they did in an [`ArmCheckCounts`] (poses evaluated, link–obstacle and
+//! link–link queries), so their costs can be compared.
 
 use crate::error::{GeometryError, finite};
 use crate::primitives::segment_segment_distance;
@@ -24,6 +32,111 @@ use crate::world2::World2;
 
 /// Default joint-space check resolution: π/100 rad (the seeds check edges every π/100).
 pub const DEFAULT_RESOLUTION: f64 = std::f64::consts::PI / 100.0;
+
+/// What an arm validity check did: poses evaluated (forward kinematics) and the queries run
+/// on them. Plain counters that add up over many checks.
+///
+/// For the resolution form a link query is one boolean capsule-versus-obstacles test (it stops
+/// at the first collision); for the certified form it is one capsule clearance (distance)
+/// query. A pair query is one link-versus-link test or distance (self-collision only).
+///
+/// # Examples
+/// ```
+/// use pp_geometry::{ArmCheckCounts, JointLimits, PlanarArm, World2};
+/// let arm = PlanarArm::new([0.0, 0.0], &[1.0, 1.0], JointLimits::All([-3.0, 3.0]), 0.05, false).unwrap();
+/// let world = World2::builder([-3.0, -3.0, 3.0, 3.0]).build().unwrap();
+/// let check = arm.motion_at_resolution(&world, &[0.0, 0.0], &[0.1, 0.0], 0.05);
+/// assert!(check.is_valid());
+/// assert_eq!(check.counts, ArmCheckCounts { poses: 3, link_queries: 6, pair_queries: 0 });
+/// ```
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
+pub struct ArmCheckCounts {
+    /// Configurations whose forward kinematics were evaluated.
+    pub poses: u64,
+    /// Link-versus-obstacles queries (boolean tests or clearance queries, see above).
+    pub link_queries: u64,
+    /// Link-versus-link queries (self-collision).
+    pub pair_queries: u64,
+}
+
+impl ArmCheckCounts {
+    /// Adds `other` into `self`.
+    ///
+    /// # Examples
+    /// ```
+    /// use pp_geometry::ArmCheckCounts;
+    /// let mut a = ArmCheckCounts { poses: 1, link_queries: 2, pair_queries: 3 };
+    /// a.add(&a.clone());
+    /// assert_eq!(a, ArmCheckCounts { poses: 2, link_queries: 4, pair_queries: 6 });
+    /// ```
+    pub fn add(&mut self, other: &ArmCheckCounts) {
+        self.poses += other.poses;
+        self.link_queries += other.link_queries;
+        self.pair_queries += other.pair_queries;
+    }
+
+    /// Link plus pair queries: the number of elementary geometric queries.
+    ///
+    /// # Examples
+    /// ```
+    /// let c = pp_geometry::ArmCheckCounts { poses: 1, link_queries: 2, pair_queries: 3 };
+    /// assert_eq!(c.queries(), 5);
+    /// ```
+    pub fn queries(&self) -> u64 {
+        self.link_queries + self.pair_queries
+    }
+}
+
+/// The outcome of an arm motion check ([`PlanarArm::motion_certified`] or
+/// [`PlanarArm::motion_at_resolution`]).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub enum MotionVerdict {
+    /// Valid: certified free (certified form) or every checked pose free (resolution form).
+    Valid,
+    /// Wrong number of angles, a non-finite angle, or a bad resolution / config value.
+    BadInput,
+    /// An end of the segment is outside the joint limits. The limits are a box in joint space
+    /// and the segment is straight, so the ends within limits means every pose is.
+    OutOfLimits,
+    /// A pose at fraction `t` of the segment collides (an obstacle, or itself).
+    Collision {
+        /// Fraction of the segment, in `[0, 1]`.
+        t: f64,
+    },
+    /// Certified form only: a sub-segment around `t` could not be certified before reaching
+    /// the bisection floor (`CertifiedConfig::min_step`): the arm passes within the bound of
+    /// contact there. Declared invalid (conservative).
+    Unresolved {
+        /// Fraction of the segment at the middle of the unresolved sub-segment.
+        t: f64,
+    },
+    /// Certified form only: the query budget (`CertifiedConfig::max_queries`) ran out.
+    /// Declared invalid (conservative).
+    BudgetExhausted,
+}
+
+/// What an arm motion check returns: the verdict and what it cost.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct MotionCheck {
+    /// The outcome.
+    pub verdict: MotionVerdict,
+    /// Poses and queries the check ran.
+    pub counts: ArmCheckCounts,
+}
+
+impl MotionCheck {
+    /// Whether the verdict is [`MotionVerdict::Valid`].
+    ///
+    /// # Examples
+    /// ```
+    /// use pp_geometry::{ArmCheckCounts, MotionCheck, MotionVerdict};
+    /// let c = MotionCheck { verdict: MotionVerdict::Collision { t: 0.5 }, counts: ArmCheckCounts::default() };
+    /// assert!(!c.is_valid());
+    /// ```
+    pub fn is_valid(&self) -> bool {
+        self.verdict == MotionVerdict::Valid
+    }
+}
 
 /// Joint limits: one `[lo, hi]` pair for every joint, or one pair per joint.
 #[derive(Debug, Clone, PartialEq)]
@@ -165,23 +278,44 @@ impl PlanarArm {
 
     /// Whether configuration `q` is valid (limits, obstacles, optional self-collision).
     pub fn config_valid(&self, world: &World2, q: &[f64]) -> bool {
-        let mut buf = Vec::with_capacity(self.links.len() + 1);
-        self.config_valid_with(world, q, &mut buf)
+        self.config_valid_counted(world, q, &mut ArmCheckCounts::default())
     }
 
-    fn config_valid_with(&self, world: &World2, q: &[f64], p: &mut Vec<[f64; 2]>) -> bool {
+    /// [`PlanarArm::config_valid`] that adds what it ran to `counts` (one pose unless the
+    /// limits already fail; the link and pair tests up to the first collision).
+    ///
+    /// # Examples
+    /// ```
+    /// use pp_geometry::{ArmCheckCounts, JointLimits, PlanarArm, World2};
+    /// let arm = PlanarArm::new([0.0, 0.0], &[1.0, 1.0, 1.0], JointLimits::All([-3.0, 3.0]), 0.05, true).unwrap();
+    /// let world = World2::builder([-3.0, -3.0, 3.0, 3.0]).build().unwrap();
+    /// let mut counts = ArmCheckCounts::default();
+    /// assert!(arm.config_valid_counted(&world, &[0.0, 0.5, 0.5], &mut counts));
+    /// assert_eq!(counts, ArmCheckCounts { poses: 1, link_queries: 3, pair_queries: 1 });
+    /// ```
+    pub fn config_valid_counted(&self, world: &World2, q: &[f64], counts: &mut ArmCheckCounts) -> bool {
+        let mut buf = Vec::with_capacity(self.links.len() + 1);
+        self.config_valid_with(world, q, &mut buf, counts)
+    }
+
+    fn config_valid_with(&self, world: &World2, q: &[f64], p: &mut Vec<[f64; 2]>, counts: &mut ArmCheckCounts) -> bool {
         if !self.within_limits(q) {
             return false;
         }
+        counts.poses += 1;
         self.forward_kinematics_into(q, p);
         let r = self.link_radius;
-        if !(0..self.links.len()).all(|i| world.segment_obstacle_free(p[i], p[i + 1], r)) {
-            return false;
+        for i in 0..self.links.len() {
+            counts.link_queries += 1;
+            if !world.segment_obstacle_free(p[i], p[i + 1], r) {
+                return false;
+            }
         }
         if self.self_collision {
             let v = |k: usize| glam::DVec2::from_array(p[k]);
             for i in 0..self.links.len() {
                 for j in i + 2..self.links.len() {
+                    counts.pair_queries += 1;
                     if segment_segment_distance(v(i), v(i + 1), v(j), v(j + 1)) <= 2.0 * r {
                         return false;
                     }
@@ -194,25 +328,62 @@ impl PlanarArm {
     /// Whether the straight joint-space motion from `qa` to `qb` is valid at `resolution`
     /// (radians per joint between checks; `None` = [`DEFAULT_RESOLUTION`]; a non-positive or
     /// NaN resolution is invalid and returns false). Checks `n + 1` configurations with
-    /// `n = ceil(max_i |qb_i − qa_i| / resolution)`, both ends included.
+    /// `n = ceil(max_i |qb_i − qa_i| / resolution)`, both ends included. The discretised form:
+    /// prefer [`PlanarArm::motion_certified`], which has no sampling gap.
     pub fn motion_valid(&self, world: &World2, qa: &[f64], qb: &[f64], resolution: Option<f64>) -> bool {
-        let res = resolution.unwrap_or(DEFAULT_RESOLUTION);
+        self.motion_at_resolution(world, qa, qb, resolution.unwrap_or(DEFAULT_RESOLUTION)).is_valid()
+    }
+
+    /// The resolution form with its verdict and counts: as [`PlanarArm::motion_valid`] with an
+    /// explicit `resolution`. Poses are checked from `qa` to `qb` in order; the first colliding
+    /// one ends the check.
+    ///
+    /// # Examples
+    /// ```
+    /// use pp_geometry::{JointLimits, MotionVerdict, PlanarArm, World2};
+    /// let arm = PlanarArm::new([0.0, 0.0], &[1.0], JointLimits::All([-3.0, 3.0]), 0.0, false).unwrap();
+    /// let world = World2::builder([-3.0, -3.0, 3.0, 3.0]).circle([0.0, 0.5], 0.1).build().unwrap();
+    /// let check = arm.motion_at_resolution(&world, &[0.0], &[3.0], 0.5);
+    /// assert_eq!(check.verdict, MotionVerdict::Collision { t: 0.5 }); // the pose q = 1.5 of 0, 0.5, …, 3
+    /// assert_eq!(arm.motion_at_resolution(&world, &[0.0], &[4.0], 0.5).verdict, MotionVerdict::OutOfLimits);
+    /// ```
+    pub fn motion_at_resolution(&self, world: &World2, qa: &[f64], qb: &[f64], resolution: f64) -> MotionCheck {
+        let mut counts = ArmCheckCounts::default();
+        let verdict = self.resolution_verdict(world, qa, qb, resolution, &mut counts);
+        MotionCheck { verdict, counts }
+    }
+
+    fn resolution_verdict(
+        &self,
+        world: &World2,
+        qa: &[f64],
+        qb: &[f64],
+        res: f64,
+        counts: &mut ArmCheckCounts,
+    ) -> MotionVerdict {
         if res.is_nan() || res <= 0.0 || qa.len() != self.links.len() || qb.len() != self.links.len() {
-            return false;
+            return MotionVerdict::BadInput;
         }
         let max_step = qa.iter().zip(qb).map(|(a, b)| (b - a).abs()).fold(0.0, f64::max);
         if !max_step.is_finite() {
-            return false;
+            return MotionVerdict::BadInput;
+        }
+        if !self.within_limits(qa) || !self.within_limits(qb) {
+            return MotionVerdict::OutOfLimits;
         }
         let n = (max_step / res).ceil().max(1.0) as usize;
         let mut q = vec![0.0; qa.len()];
         let mut buf = Vec::with_capacity(self.links.len() + 1);
-        (0..=n).all(|k| {
+        for k in 0..=n {
             let t = k as f64 / n as f64;
             for ((qi, a), b) in q.iter_mut().zip(qa).zip(qb) {
-                *qi = a + t * (b - a);
+                // The last pose is `qb` itself: `a + 1 · (b − a)` can round past a limit.
+                *qi = if k == n { *b } else { a + t * (b - a) };
             }
-            self.config_valid_with(world, &q, &mut buf)
-        })
+            if !self.config_valid_with(world, &q, &mut buf, counts) {
+                return MotionVerdict::Collision { t };
+            }
+        }
+        MotionVerdict::Valid
     }
 }

@@ -5,8 +5,11 @@
 //! - [`World2`] (rects, circles, convex and concave [`Polygon`]s; disc robot: `point_valid`,
 //!   `segment_valid`, `clearance`) and [`World3`] (boxes, spheres; sphere robot), each with a
 //!   parry BVH broad phase and a collision-check counter.
-//! - [`PlanarArm`]: forward kinematics, capsule links, self-collision, joint-space motion at a
-//!   stated resolution ([`DEFAULT_RESOLUTION`] = π/100).
+//! - [`PlanarArm`]: forward kinematics, capsule links, self-collision; joint-space motion
+//!   certified free by clearance bounds and bisection ([`certified_motion`]:
+//!   [`PlanarArm::motion_certified`], Schwarzer, Saha and Latombe 2005) or, as an explicit
+//!   option, checked at a stated resolution ([`DEFAULT_RESOLUTION`] = π/100). Exact capsule
+//!   clearance to every obstacle kind: [`capsule_clearance`] ([`World2::segment_distance`]).
 //! - [`shortcut`]: [`shortcut_random`], [`shortcut_greedy`], [`smooth_corners`] over any
 //!   `D`-dimensional state with a caller-supplied validity closure.
 //! - [`visibility`]: [`VisibilityGraph`] of grown obstacles or of a [`NavMesh`] ([`mesh`]:
@@ -35,6 +38,8 @@
 //! ```
 
 pub mod arm;
+pub mod capsule_clearance;
+pub mod certified_motion;
 mod error;
 pub mod mesh;
 mod polygon;
@@ -44,7 +49,8 @@ pub mod visibility;
 pub mod world2;
 pub mod world3;
 
-pub use arm::{DEFAULT_RESOLUTION, JointLimits, PlanarArm};
+pub use arm::{ArmCheckCounts, DEFAULT_RESOLUTION, JointLimits, MotionCheck, MotionVerdict, PlanarArm};
+pub use certified_motion::CertifiedConfig;
 pub use error::GeometryError;
 pub use mesh::{MeshFace, MeshScenario, NavMesh, parse_mesh_scenarios, read_mesh_scenarios};
 pub use polygon::Polygon;

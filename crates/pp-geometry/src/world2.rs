@@ -329,7 +329,8 @@ impl World2Builder {
 pub struct World2 {
     bounds: [f64; 4],
     obstacles: Vec<Obstacle2>,
-    bvh: Bvh,
+    /// Read by the capsule clearance query (`capsule_clearance.rs`).
+    pub(crate) bvh: Bvh,
     checks: AtomicU64,
 }
 

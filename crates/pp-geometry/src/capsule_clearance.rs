@@ -1,0 +1,122 @@
+//! Exact clearance of a capsule (an arm link) to the obstacles of a [`World2`].
+//!
+//! ```text
+//! segment_distance(a, b) = min over obstacles O of  min { |x − y| : x ∈ [a, b], y ∈ O }
+//! capsule clearance      = segment_distance(a, b) − r      (≤ 0: the capsule touches O)
+//! ```
+//! Every obstacle kind is solid and measured in closed form (no GJK, no sampling):
+//! - rectangle: the piecewise-quadratic segment–box distance;
+//! - circle: point–segment distance from the centre, minus the radius;
+//! - polygon, convex or concave: 0 if an end of the segment lies inside or the segment crosses an
+//!   edge, otherwise the least segment–segment distance to an edge (outside a polygon the nearest
+//!   point of the solid lies on its boundary).
+//!
+//! The world's bounds are not obstacles for links (they limit a disc robot's centre; see the
+//! [`arm`](crate::arm) module docs), so they play no part here.
+//!
+//! # Broad phase
+//! A best-first descent of the world's parry [`Bvh`](parry2d_f64::partitioning::Bvh): a node is
+//! entered only when the exact distance from the segment to its box is below the best distance
+//! found so far, and below `max_distance`. Callers that only need to know whether the clearance
+//! exceeds some bound (the certified arm motion check) pass that bound as `max_distance`, so far
+//! obstacles are never visited.
+//!
+//! # Tolerance
+//! Exact up to f64 rounding: a few ulps of the coordinates (about 1e-13 at coordinates around 100).
+
+use glam::DVec2;
+use parry2d_f64::partitioning::BvhNode;
+
+use crate::primitives::{point_segment_distance, segment_box_distance, segment_segment_distance};
+use crate::world2::{Obstacle2, World2};
+
+impl Obstacle2 {
+    /// Exact distance from the closed segment `a`–`b` to the solid obstacle (0 when they meet).
+    ///
+    /// # Examples
+    /// ```
+    /// use pp_geometry::Obstacle2;
+    /// let rect = Obstacle2::Rect { min: [0.0, 0.0], max: [1.0, 1.0] };
+    /// assert_eq!(rect.segment_distance([-1.0, 3.0], [2.0, 3.0]), 2.0);
+    /// assert_eq!(rect.segment_distance([-1.0, 0.5], [2.0, 0.5]), 0.0); // crosses it
+    /// let disc = Obstacle2::Circle { center: [0.0, 0.0], radius: 1.0 };
+    /// assert_eq!(disc.segment_distance([-5.0, 3.0], [5.0, 3.0]), 2.0);
+    /// ```
+    pub fn segment_distance(&self, a: [f64; 2], b: [f64; 2]) -> f64 {
+        match self {
+            Obstacle2::Rect { min, max } => segment_box_distance(a, b, *min, *max),
+            Obstacle2::Circle { center, radius } => (point_segment_distance(*center, a, b) - radius).max(0.0),
+            Obstacle2::Polygon(poly) => {
+                if poly.contains(a) || poly.contains(b) {
+                    return 0.0;
+                }
+                let (pa, pb) = (DVec2::from_array(a), DVec2::from_array(b));
+                poly.edges().map(|(p, q)| segment_segment_distance(pa, pb, p, q)).fold(f64::INFINITY, f64::min)
+            }
+        }
+    }
+}
+
+impl World2 {
+    /// Exact distance from the closed segment `a`–`b` to the nearest obstacle, or `max_distance`
+    /// if no obstacle is nearer than that (`f64::INFINITY` as `max_distance` gives the plain
+    /// distance; a world without obstacles then returns infinity). The bounds are ignored (they
+    /// are not obstacles for arm links). A non-finite end returns 0 (treated as touching).
+    ///
+    /// The clearance of a capsule of radius `r` around the segment is this minus `r`. Does not
+    /// touch [`World2::collision_checks`]; callers count their own queries.
+    ///
+    /// # Examples
+    /// ```
+    /// use pp_geometry::World2;
+    /// let w = World2::builder([0.0, 0.0, 10.0, 10.0])
+    ///     .rect([4.0, 4.0], [6.0, 6.0])
+    ///     .circle([1.0, 9.0], 0.5)
+    ///     .polygon(&[[8.0, 0.0], [10.0, 0.0], [10.0, 3.0], [9.0, 1.0]]) // concave
+    ///     .build()
+    ///     .unwrap();
+    /// assert_eq!(w.segment_distance([0.0, 2.0], [5.0, 2.0], f64::INFINITY), 2.0);
+    /// assert_eq!(w.segment_distance([0.0, 2.0], [5.0, 2.0], 0.5), 0.5); // capped: nothing nearer
+    /// assert_eq!(w.segment_distance([5.0, 0.0], [5.0, 10.0], f64::INFINITY), 0.0); // through the box
+    /// assert!((w.segment_distance([1.0, 7.0], [1.0, 7.5], f64::INFINITY) - 1.0).abs() < 1e-12);
+    /// ```
+    pub fn segment_distance(&self, a: [f64; 2], b: [f64; 2], max_distance: f64) -> f64 {
+        if !a.iter().chain(&b).all(|v| v.is_finite()) {
+            return 0.0;
+        }
+        let max_distance = if max_distance.is_nan() { f64::INFINITY } else { max_distance.max(0.0) };
+        let obstacles = self.obstacles();
+        if obstacles.is_empty() || max_distance == 0.0 {
+            return max_distance;
+        }
+        // parry's find_best compares with `<` against the running best and skips nodes whose
+        // cost equals f64::MAX, so an infinite cap is passed as f64::MAX.
+        let cap = max_distance.min(f64::MAX);
+        let best = self.bvh.find_best(
+            cap,
+            |node: &BvhNode, _best: f64| segment_box_distance(a, b, node.mins().to_array(), node.maxs().to_array()),
+            |leaf: u32, _best: f64| Some(obstacles[leaf as usize].segment_distance(a, b)),
+        );
+        match best {
+            Some((_, d)) => d,
+            None => max_distance,
+        }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn single_obstacle_world_and_caps() {
+        let w = World2::builder([0.0, 0.0, 1.0, 1.0]).circle([5.0, 0.0], 1.0).build().unwrap();
+        assert_eq!(w.segment_distance([0.0, 3.0], [10.0, 3.0], f64::INFINITY), 2.0);
+        assert_eq!(w.segment_distance([0.0, 3.0], [10.0, 3.0], 1.5), 1.5);
+        assert_eq!(w.segment_distance([0.0, 3.0], [10.0, 3.0], 2.5), 2.0);
+        assert_eq!(w.segment_distance([f64::NAN, 3.0], [10.0, 3.0], 2.5), 0.0);
+        let empty = World2::builder([0.0, 0.0, 1.0, 1.0]).build().unwrap();
+        assert_eq!(empty.segment_distance([0.0, 0.0], [1.0, 1.0], f64::INFINITY), f64::INFINITY);
+        assert_eq!(empty.segment_distance([0.0, 0.0], [1.0, 1.0], 3.0), 3.0);
+    }
+}

@@ -1,0 +1,312 @@
+//! Certified motion of a [`PlanarArm`] along a straight joint-space segment: every pose of the
+//! segment is proven collision-free, none is sampled (Schwarzer, Saha and Latombe, "Adaptive
+//! dynamic collision checking for single and multiple articulated robots in complex
+//! environments", IEEE T-RO 21(3), 2005).
+//!
+//! # Bounds
+//! The segment is `q(t) = qa + t (qb − qa)`, `t ∈ [0, 1]`, with `Δ_j = |qb_j − qa_j|`. Write
+//! `S(j, i) = L_j + … + L_i` for the summed lengths of links `j..=i`.
+//! ```text
+//! link i versus obstacles:  Λ_i  = Σ_{j ≤ i}        Δ_j · S(j, i)
+//! links i < j (i + 2 ≤ j):  Λ_ij = Σ_{i < k ≤ j}    Δ_k · min(S(k, j), S(i, k − 1))
+//! ```
+//! Turning joint `j` alone by `dθ` moves every point of link `i ≥ j` by at most
+//! `|dθ| · S(j, i)` (that point is at most `S(j, i)` from joint `j`, whatever the pose), and the
+//! distance from the link to an obstacle is 1-Lipschitz in the link's points. Changing one
+//! joint at a time, the clearance `c_i(t)` (link distance to the nearest obstacle minus the link
+//! radius) therefore changes by at most `|t − t'| · Λ_i` between `t` and `t'`. For two links only
+//! the joints between them change their relative pose; joint `k` turns link `j` about it
+//! relative to link `i` (points of link `j` are within `S(k, j)` of joint `k`), or equally link `i`
+//! relative to link `j` (within `S(i, k − 1)`), so the smaller arm bounds the change of their
+//! distance, and `c_ij` (segment distance minus twice the radius) changes by at most
+//! `|t − t'| · Λ_ij`.
+//!
+//! # Test and bisection
+//! ```text
+//! a sub-segment [t0, t1] is certified for an item (link or link pair) when
+//!     c(t0) + c(t1) > (t1 − t0) · Λ
+//! because c(t) ≥ max(c(t0) − (t − t0) Λ, c(t1) − (t1 − t) Λ) ≥ (c(t0) + c(t1) − (t1 − t0) Λ) / 2 > 0.
+//! ```
+//! Both ends are evaluated first (a clearance ≤ 0 there is a collision). Sub-segments whose
+//! items are not all certified are split at their midpoint, breadth first, and only the
+//! uncertified items are evaluated at the midpoint (a clearance ≤ 0 there is a collision). A
+//! sub-segment is never split below [`CertifiedConfig::min_step`] (its largest joint change);
+//! one that is still uncertified there makes the motion invalid
+//! ([`MotionVerdict::Unresolved`]): the arm passes within that bound of contact. The total
+//! number of clearance queries is capped by [`CertifiedConfig::max_queries`]
+//! ([`MotionVerdict::BudgetExhausted`]). Both outcomes are conservative: a motion is declared
+//! valid only when every item is certified on every piece of the segment.
+//!
+//! Clearances are exact ([`World2::segment_distance`], closed-form segment–segment distance),
+//! each query capped at what the test on the pieces still to come can use (a far obstacle is
+//! never visited), and every clearance is reduced by [`CertifiedConfig::margin`], which covers
+//! floating-point rounding of the kinematics and distances.
+//!
+//! # Joint limits
+//! The limits are a box (one `[lo, hi]` interval per joint) and the segment is straight in
+//! joint space, so each joint moves monotonically between its two end values: the ends within
+//! limits means every pose is (an interval is convex). The ends are checked exactly; interior
+//! poses need no check. Limits that couple joints would need more; `PlanarArm` has none.
+//!
+//! # Complexity
+//! With `M` items (links, plus link pairs with self-collision), a segment certified at once
+//! costs `2 M` queries. Each bisection level adds at most one query per uncertified item per
+//! piece; the floor bounds the depth by `log2(max_j Δ_j / min_step)`.
+
+use std::collections::VecDeque;
+
+use glam::DVec2;
+
+use crate::arm::{ArmCheckCounts, MotionCheck, MotionVerdict, PlanarArm};
+use crate::primitives::segment_segment_distance;
+use crate::world2::World2;
+
+/// Parameters of [`PlanarArm::motion_certified`].
+#[derive(Debug, Clone, PartialEq)]
+pub struct CertifiedConfig {
+    /// Subtracted from every clearance before the test, in world units; covers rounding of the
+    /// forward kinematics and the distances (about 1e-13 at coordinates around 100). Must be
+    /// finite and `≥ 0`. Default: 1e-9.
+    pub margin: f64,
+    /// Bisection floor: the smallest sub-segment, as its largest joint change in radians, that
+    /// is still split. An uncertified sub-segment shorter than this makes the motion invalid.
+    /// Must be finite and `> 0`. Default: 1e-6 rad.
+    pub min_step: f64,
+    /// Most clearance queries (link and pair) for one motion; beyond it the motion is declared
+    /// invalid. Must be `> 0`. Default: 100 000.
+    pub max_queries: u64,
+}
+
+impl Default for CertifiedConfig {
+    fn default() -> Self {
+        CertifiedConfig { margin: 1e-9, min_step: 1e-6, max_queries: 100_000 }
+    }
+}
+
+/// Clearance cap slack: a stationary item (`Λ = 0`) only needs a positive clearance, so its
+/// queries are capped at this, in world units.
+const CAP_SLACK: f64 = 1e-9;
+
+/// One certified item: a link against the obstacles or a pair of non-adjacent links.
+#[derive(Debug, Clone, Copy)]
+enum Item {
+    Link(usize),
+    Pair(usize, usize),
+}
+
+/// A sub-segment waiting to be tested: its end poses (indices into the clearance table), its
+/// ends in `t`, and the offset of its pending-item bitset.
+#[derive(Debug, Clone, Copy)]
+struct Piece {
+    a: usize,
+    b: usize,
+    t0: f64,
+    t1: f64,
+    bits: usize,
+}
+
+struct Run<'a> {
+    arm: &'a PlanarArm,
+    world: &'a World2,
+    qa: &'a [f64],
+    qb: &'a [f64],
+    config: &'a CertifiedConfig,
+    items: Vec<Item>,
+    /// Λ of each item over the whole segment.
+    lambda: Vec<f64>,
+    /// Clearance of item `k` at pose `p` is `clear[p * items.len() + k]` (NaN if not evaluated).
+    clear: Vec<f64>,
+    q: Vec<f64>,
+    joints: Vec<[f64; 2]>,
+    counts: ArmCheckCounts,
+}
+
+impl Run<'_> {
+    /// Evaluates the items whose bit is set in `pending` at fraction `t`, each capped at
+    /// `h · Λ + CAP_SLACK` (what pieces of length `h` need). Returns the new pose's index, or
+    /// the collision.
+    fn pose(&mut self, t: f64, pending: &[u64], h: f64) -> Result<usize, MotionVerdict> {
+        let m = self.items.len();
+        let used = self.counts.queries();
+        let wanted = pending.iter().map(|w| u64::from(w.count_ones())).sum::<u64>();
+        if used + wanted > self.config.max_queries {
+            return Err(MotionVerdict::BudgetExhausted);
+        }
+        for (qi, (a, b)) in self.q.iter_mut().zip(self.qa.iter().zip(self.qb)) {
+            *qi = if t == 0.0 {
+                *a
+            } else if t == 1.0 {
+                *b
+            } else {
+                a + t * (b - a)
+            };
+        }
+        self.arm.forward_kinematics_into(&self.q, &mut self.joints);
+        self.counts.poses += 1;
+        let index = self.clear.len() / m;
+        self.clear.resize(self.clear.len() + m, f64::NAN);
+        let r = self.arm.link_radius();
+        let margin = self.config.margin;
+        let p = &self.joints;
+        for (w, &word) in pending.iter().enumerate() {
+            let mut bits = word;
+            while bits != 0 {
+                let k = w * 64 + bits.trailing_zeros() as usize;
+                bits &= bits - 1;
+                let c = match self.items[k] {
+                    Item::Link(i) => {
+                        self.counts.link_queries += 1;
+                        let cap = h * self.lambda[k] + CAP_SLACK;
+                        self.world.segment_distance(p[i], p[i + 1], r + margin + cap) - r - margin
+                    }
+                    Item::Pair(i, j) => {
+                        self.counts.pair_queries += 1;
+                        let v = |n: usize| DVec2::from_array(p[n]);
+                        segment_segment_distance(v(i), v(i + 1), v(j), v(j + 1)) - 2.0 * r - margin
+                    }
+                };
+                // `!(c > 0)` also catches NaN.
+                if !(c > 0.0) {
+                    return Err(MotionVerdict::Collision { t });
+                }
+                self.clear[index * m + k] = c;
+            }
+        }
+        Ok(index)
+    }
+}
+
+impl PlanarArm {
+    /// Certified check of the straight joint-space motion from `qa` to `qb`: valid only when
+    /// every pose along it is proven free of obstacles (and, with self-collision on, of itself)
+    /// and both ends are within the joint limits. See the [module docs](self) for the bounds,
+    /// the bisection and its floor.
+    ///
+    /// # Examples
+    /// ```
+    /// use pp_geometry::{CertifiedConfig, JointLimits, MotionVerdict, PlanarArm, World2};
+    /// use std::f64::consts::PI;
+    /// // Five 1 m links; a 1 cm post just off the tip's arc, half way through a π/100 turn.
+    /// let arm = PlanarArm::new([0.0, 0.0], &[1.0; 5], JointLimits::All([-PI, PI]), 0.05, false).unwrap();
+    /// let mid = PI / 200.0;
+    /// let world = World2::builder([-6.0, -6.0, 6.0, 6.0])
+    ///     .circle([4.99 * mid.cos(), 4.99 * mid.sin()], 0.01)
+    ///     .build()
+    ///     .unwrap();
+    /// let (qa, qb) = ([0.0; 5], [PI / 100.0, 0.0, 0.0, 0.0, 0.0]);
+    /// assert!(arm.motion_valid(&world, &qa, &qb, Some(PI / 100.0))); // both checked poses are free
+    /// let check = arm.motion_certified(&world, &qa, &qb, &CertifiedConfig::default());
+    /// assert!(matches!(check.verdict, MotionVerdict::Collision { .. })); // the middle one is not
+    /// // Far from the post the same turn is certified from its two ends alone.
+    /// let (qc, qd) = ([PI / 2.0, 0.0, 0.0, 0.0, 0.0], [PI / 2.0 + PI / 100.0, 0.0, 0.0, 0.0, 0.0]);
+    /// let free = arm.motion_certified(&world, &qc, &qd, &CertifiedConfig::default());
+    /// assert!(free.is_valid());
+    /// assert_eq!((free.counts.poses, free.counts.link_queries), (2, 10));
+    /// ```
+    pub fn motion_certified(&self, world: &World2, qa: &[f64], qb: &[f64], config: &CertifiedConfig) -> MotionCheck {
+        let mut run = Run {
+            arm: self,
+            world,
+            qa,
+            qb,
+            config,
+            items: Vec::new(),
+            lambda: Vec::new(),
+            clear: Vec::new(),
+            q: vec![0.0; self.n_joints()],
+            joints: Vec::with_capacity(self.n_joints() + 1),
+            counts: ArmCheckCounts::default(),
+        };
+        let verdict = certify(&mut run);
+        MotionCheck { verdict, counts: run.counts }
+    }
+}
+
+fn certify(run: &mut Run<'_>) -> MotionVerdict {
+    let arm = run.arm;
+    let n = arm.n_joints();
+    let (qa, qb, config) = (run.qa, run.qb, run.config);
+    let config_ok = config.margin.is_finite()
+        && config.margin >= 0.0
+        && config.min_step.is_finite()
+        && config.min_step > 0.0
+        && config.max_queries > 0;
+    if qa.len() != n || qb.len() != n || !qa.iter().chain(qb).all(|v| v.is_finite()) || !config_ok {
+        return MotionVerdict::BadInput;
+    }
+    if !arm.within_limits(qa) || !arm.within_limits(qb) {
+        return MotionVerdict::OutOfLimits;
+    }
+    let delta: Vec<f64> = qa.iter().zip(qb).map(|(a, b)| (b - a).abs()).collect();
+    let max_delta = delta.iter().copied().fold(0.0, f64::max);
+    // prefix[k] = L_0 + … + L_{k−1}, so S(j, i) = prefix[i + 1] − prefix[j].
+    let mut prefix = Vec::with_capacity(n + 1);
+    prefix.push(0.0);
+    for l in arm.links() {
+        prefix.push(prefix[prefix.len() - 1] + l);
+    }
+    let s = |j: usize, i: usize| prefix[i + 1] - prefix[j];
+    for i in 0..n {
+        run.items.push(Item::Link(i));
+        run.lambda.push((0..=i).map(|j| delta[j] * s(j, i)).sum());
+    }
+    if arm.self_collision() {
+        for i in 0..n {
+            for j in i + 2..n {
+                run.items.push(Item::Pair(i, j));
+                run.lambda.push((i + 1..=j).map(|k| delta[k] * s(k, j).min(s(i, k - 1))).sum());
+            }
+        }
+    }
+    let m = run.items.len();
+    let words = m.div_ceil(64);
+    let mut all = vec![0u64; words];
+    for k in 0..m {
+        all[k / 64] |= 1 << (k % 64);
+    }
+    let a = match run.pose(0.0, &all, 1.0) {
+        Ok(p) => p,
+        Err(v) => return v,
+    };
+    let b = match run.pose(1.0, &all, 1.0) {
+        Ok(p) => p,
+        Err(v) => return v,
+    };
+    // Pending-item bitsets of the queued pieces; two children share their parent's result.
+    let mut bit_arena: Vec<u64> = all;
+    let mut queue = VecDeque::from([Piece { a, b, t0: 0.0, t1: 1.0, bits: 0 }]);
+    let mut pending = vec![0u64; words];
+    while let Some(piece) = queue.pop_front() {
+        let h = piece.t1 - piece.t0;
+        let mut any = false;
+        for w in 0..words {
+            let mut word = bit_arena[piece.bits + w];
+            let mut bits = word;
+            while bits != 0 {
+                let k = w * 64 + bits.trailing_zeros() as usize;
+                bits &= bits - 1;
+                if run.clear[piece.a * m + k] + run.clear[piece.b * m + k] > h * run.lambda[k] {
+                    word &= !(1 << (k % 64));
+                }
+            }
+            pending[w] = word;
+            any |= word != 0;
+        }
+        if !any {
+            continue;
+        }
+        let tm = 0.5 * (piece.t0 + piece.t1);
+        if h * max_delta < config.min_step {
+            return MotionVerdict::Unresolved { t: tm };
+        }
+        let mid = match run.pose(tm, &pending, 0.5 * h) {
+            Ok(p) => p,
+            Err(v) => return v,
+        };
+        let bits = bit_arena.len();
+        bit_arena.extend_from_slice(&pending);
+        queue.push_back(Piece { a: piece.a, b: mid, t0: piece.t0, t1: tm, bits });
+        queue.push_back(Piece { a: mid, b: piece.b, t0: tm, t1: piece.t1, bits });
+    }
+    MotionVerdict::Valid
+}
