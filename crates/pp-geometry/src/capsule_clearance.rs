@@ -27,7 +27,7 @@
 use glam::DVec2;
 use parry2d_f64::partitioning::BvhNode;
 
-use crate::primitives::{point_segment_distance, segment_box_distance, segment_segment_distance};
+use crate::primitives::{point_box_distance, point_segment_distance, segment_segment_distance};
 use crate::world2::{Obstacle2, World2};
 
 impl Obstacle2 {
@@ -44,7 +44,7 @@ impl Obstacle2 {
     /// ```
     pub fn segment_distance(&self, a: [f64; 2], b: [f64; 2]) -> f64 {
         match self {
-            Obstacle2::Rect { min, max } => segment_box_distance(a, b, *min, *max),
+            Obstacle2::Rect { min, max } => segment_rect_distance(a, b, *min, *max),
             Obstacle2::Circle { center, radius } => (point_segment_distance(*center, a, b) - radius).max(0.0),
             Obstacle2::Polygon(poly) => {
                 if poly.contains(a) || poly.contains(b) {
@@ -92,9 +92,15 @@ impl World2 {
         // parry's find_best compares with `<` against the running best and skips nodes whose
         // cost equals f64::MAX, so an infinite cap is passed as f64::MAX.
         let cap = max_distance.min(f64::MAX);
+        // Node cost: the distance between the segment's bounding box and the node's box, a
+        // lower bound of the distance to anything inside the node, for a few flops.
+        let (lo, hi) = (DVec2::from_array(a).min(DVec2::from_array(b)), DVec2::from_array(a).max(DVec2::from_array(b)));
         let best = self.bvh.find_best(
             cap,
-            |node: &BvhNode, _best: f64| segment_box_distance(a, b, node.mins().to_array(), node.maxs().to_array()),
+            |node: &BvhNode, _best: f64| {
+                let gap = (node.mins() - hi).max(lo - node.maxs()).max(DVec2::ZERO);
+                gap.length()
+            },
             |leaf: u32, _best: f64| Some(obstacles[leaf as usize].segment_distance(a, b)),
         );
         match best {
@@ -104,9 +110,63 @@ impl World2 {
     }
 }
 
+/// Exact distance from the segment `a`–`b` to the closed rectangle `[lo, hi]`, specialised to
+/// 2D: 0 if the segment meets the rectangle (slab test), otherwise the least of the two
+/// endpoint-to-rectangle and four corner-to-segment distances (two disjoint convex polygons in
+/// the plane have a closest pair with a vertex of one of them).
+fn segment_rect_distance(a: [f64; 2], b: [f64; 2], lo: [f64; 2], hi: [f64; 2]) -> f64 {
+    // Slab test of the closed segment against the closed box.
+    let (mut t0, mut t1) = (0.0f64, 1.0f64);
+    let mut meets = true;
+    for k in 0..2 {
+        let d = b[k] - a[k];
+        if d == 0.0 {
+            if a[k] < lo[k] || a[k] > hi[k] {
+                meets = false;
+                break;
+            }
+        } else {
+            let (u, v) = ((lo[k] - a[k]) / d, (hi[k] - a[k]) / d);
+            let (u, v) = if u <= v { (u, v) } else { (v, u) };
+            t0 = t0.max(u);
+            t1 = t1.min(v);
+            if t0 > t1 {
+                meets = false;
+                break;
+            }
+        }
+    }
+    if meets {
+        return 0.0;
+    }
+    let ends = point_box_distance(a, lo, hi).min(point_box_distance(b, lo, hi));
+    let corners = [lo, [hi[0], lo[1]], hi, [lo[0], hi[1]]];
+    corners.iter().fold(ends, |m, c| m.min(point_segment_distance(*c, a, b)))
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
+    use crate::primitives::segment_box_distance;
+
+    #[test]
+    fn rect_distance_matches_the_general_form() {
+        let (lo, hi) = ([0.0, 0.0], [2.0, 1.0]);
+        let segs = [
+            ([-1.0, -1.0], [3.0, 2.0]),
+            ([-1.0, 2.0], [3.0, 3.0]),
+            ([0.5, 0.5], [0.7, 0.6]),
+            ([3.0, -2.0], [3.0, 5.0]),
+            ([-1.0, 1.0], [3.0, 1.0]),
+            ([5.0, 5.0], [5.0, 5.0]),
+            ([2.5, 0.5], [4.0, -3.0]),
+        ];
+        for (a, b) in segs {
+            let fast = segment_rect_distance(a, b, lo, hi);
+            let general = segment_box_distance(a, b, lo, hi);
+            assert!((fast - general).abs() < 1e-12, "{a:?}-{b:?}: {fast} vs {general}");
+        }
+    }
 
     #[test]
     fn single_obstacle_world_and_caps() {

@@ -53,6 +53,7 @@
 //! costs `2 M` queries. Each bisection level adds at most one query per uncertified item per
 //! piece; the floor bounds the depth by `log2(max_j Δ_j / min_step)`.
 
+use std::cell::RefCell;
 use std::collections::VecDeque;
 
 use glam::DVec2;
@@ -105,12 +106,9 @@ struct Piece {
     bits: usize,
 }
 
-struct Run<'a> {
-    arm: &'a PlanarArm,
-    world: &'a World2,
-    qa: &'a [f64],
-    qb: &'a [f64],
-    config: &'a CertifiedConfig,
+/// Buffers reused between calls on one thread (a motion check allocates nothing once warm).
+#[derive(Debug, Default)]
+struct Scratch {
     items: Vec<Item>,
     /// Λ of each item over the whole segment.
     lambda: Vec<f64>,
@@ -118,21 +116,54 @@ struct Run<'a> {
     clear: Vec<f64>,
     q: Vec<f64>,
     joints: Vec<[f64; 2]>,
+    delta: Vec<f64>,
+    prefix: Vec<f64>,
+    /// Pending-item bitsets of the queued pieces; two children share their parent's.
+    bit_arena: Vec<u64>,
+    pending: Vec<u64>,
+    queue: VecDeque<Piece>,
+}
+
+impl Scratch {
+    fn clear_all(&mut self) {
+        self.items.clear();
+        self.lambda.clear();
+        self.clear.clear();
+        self.delta.clear();
+        self.prefix.clear();
+        self.bit_arena.clear();
+        self.pending.clear();
+        self.queue.clear();
+    }
+}
+
+thread_local! {
+    static SCRATCH: RefCell<Scratch> = RefCell::new(Scratch::default());
+}
+
+struct Run<'a> {
+    arm: &'a PlanarArm,
+    world: &'a World2,
+    qa: &'a [f64],
+    qb: &'a [f64],
+    config: &'a CertifiedConfig,
+    s: &'a mut Scratch,
     counts: ArmCheckCounts,
 }
 
 impl Run<'_> {
-    /// Evaluates the items whose bit is set in `pending` at fraction `t`, each capped at
+    /// Evaluates the items whose bit is set in `s.pending` at fraction `t`, each capped at
     /// `h · Λ + CAP_SLACK` (what pieces of length `h` need). Returns the new pose's index, or
     /// the collision.
-    fn pose(&mut self, t: f64, pending: &[u64], h: f64) -> Result<usize, MotionVerdict> {
-        let m = self.items.len();
+    fn pose(&mut self, t: f64, h: f64) -> Result<usize, MotionVerdict> {
+        let s = &mut *self.s;
+        let m = s.items.len();
         let used = self.counts.queries();
-        let wanted = pending.iter().map(|w| u64::from(w.count_ones())).sum::<u64>();
+        let wanted = s.pending.iter().map(|w| u64::from(w.count_ones())).sum::<u64>();
         if used + wanted > self.config.max_queries {
             return Err(MotionVerdict::BudgetExhausted);
         }
-        for (qi, (a, b)) in self.q.iter_mut().zip(self.qa.iter().zip(self.qb)) {
+        for (qi, (a, b)) in s.q.iter_mut().zip(self.qa.iter().zip(self.qb)) {
             *qi = if t == 0.0 {
                 *a
             } else if t == 1.0 {
@@ -141,22 +172,22 @@ impl Run<'_> {
                 a + t * (b - a)
             };
         }
-        self.arm.forward_kinematics_into(&self.q, &mut self.joints);
+        self.arm.forward_kinematics_into(&s.q, &mut s.joints);
         self.counts.poses += 1;
-        let index = self.clear.len() / m;
-        self.clear.resize(self.clear.len() + m, f64::NAN);
+        let index = s.clear.len() / m;
+        s.clear.resize(s.clear.len() + m, f64::NAN);
         let r = self.arm.link_radius();
         let margin = self.config.margin;
-        let p = &self.joints;
-        for (w, &word) in pending.iter().enumerate() {
+        let p = &s.joints;
+        for (w, &word) in s.pending.iter().enumerate() {
             let mut bits = word;
             while bits != 0 {
                 let k = w * 64 + bits.trailing_zeros() as usize;
                 bits &= bits - 1;
-                let c = match self.items[k] {
+                let c = match s.items[k] {
                     Item::Link(i) => {
                         self.counts.link_queries += 1;
-                        let cap = h * self.lambda[k] + CAP_SLACK;
+                        let cap = h * s.lambda[k] + CAP_SLACK;
                         self.world.segment_distance(p[i], p[i + 1], r + margin + cap) - r - margin
                     }
                     Item::Pair(i, j) => {
@@ -169,7 +200,7 @@ impl Run<'_> {
                 if !(c > 0.0) {
                     return Err(MotionVerdict::Collision { t });
                 }
-                self.clear[index * m + k] = c;
+                s.clear[index * m + k] = c;
             }
         }
         Ok(index)
@@ -204,21 +235,18 @@ impl PlanarArm {
     /// assert_eq!((free.counts.poses, free.counts.link_queries), (2, 10));
     /// ```
     pub fn motion_certified(&self, world: &World2, qa: &[f64], qb: &[f64], config: &CertifiedConfig) -> MotionCheck {
-        let mut run = Run {
-            arm: self,
-            world,
-            qa,
-            qb,
-            config,
-            items: Vec::new(),
-            lambda: Vec::new(),
-            clear: Vec::new(),
-            q: vec![0.0; self.n_joints()],
-            joints: Vec::with_capacity(self.n_joints() + 1),
-            counts: ArmCheckCounts::default(),
+        let go = |s: &mut Scratch| {
+            s.clear_all();
+            let mut run = Run { arm: self, world, qa, qb, config, s, counts: ArmCheckCounts::default() };
+            let verdict = certify(&mut run);
+            MotionCheck { verdict, counts: run.counts }
         };
-        let verdict = certify(&mut run);
-        MotionCheck { verdict, counts: run.counts }
+        // A nested call on the same thread cannot happen (nothing here calls back into user
+        // code), but a fresh buffer keeps it correct if it ever did.
+        SCRATCH.with(|cell| match cell.try_borrow_mut() {
+            Ok(mut s) => go(&mut s),
+            Err(_) => go(&mut Scratch::default()),
+        })
     }
 }
 
@@ -237,59 +265,58 @@ fn certify(run: &mut Run<'_>) -> MotionVerdict {
     if !arm.within_limits(qa) || !arm.within_limits(qb) {
         return MotionVerdict::OutOfLimits;
     }
-    let delta: Vec<f64> = qa.iter().zip(qb).map(|(a, b)| (b - a).abs()).collect();
-    let max_delta = delta.iter().copied().fold(0.0, f64::max);
+    let s = &mut *run.s;
+    s.q.resize(n, 0.0);
+    s.delta.extend(qa.iter().zip(qb).map(|(a, b)| (b - a).abs()));
+    let max_delta = s.delta.iter().copied().fold(0.0, f64::max);
     // prefix[k] = L_0 + … + L_{k−1}, so S(j, i) = prefix[i + 1] − prefix[j].
-    let mut prefix = Vec::with_capacity(n + 1);
-    prefix.push(0.0);
+    s.prefix.push(0.0);
     for l in arm.links() {
-        prefix.push(prefix[prefix.len() - 1] + l);
+        s.prefix.push(s.prefix[s.prefix.len() - 1] + l);
     }
-    let s = |j: usize, i: usize| prefix[i + 1] - prefix[j];
+    let (prefix, delta) = (&s.prefix, &s.delta);
+    let span = |j: usize, i: usize| prefix[i + 1] - prefix[j];
     for i in 0..n {
-        run.items.push(Item::Link(i));
-        run.lambda.push((0..=i).map(|j| delta[j] * s(j, i)).sum());
+        s.items.push(Item::Link(i));
+        s.lambda.push((0..=i).map(|j| delta[j] * span(j, i)).sum());
     }
     if arm.self_collision() {
         for i in 0..n {
             for j in i + 2..n {
-                run.items.push(Item::Pair(i, j));
-                run.lambda.push((i + 1..=j).map(|k| delta[k] * s(k, j).min(s(i, k - 1))).sum());
+                s.items.push(Item::Pair(i, j));
+                s.lambda.push((i + 1..=j).map(|k| delta[k] * span(k, j).min(span(i, k - 1))).sum());
             }
         }
     }
-    let m = run.items.len();
+    let m = s.items.len();
     let words = m.div_ceil(64);
-    let mut all = vec![0u64; words];
+    s.bit_arena.resize(words, 0);
     for k in 0..m {
-        all[k / 64] |= 1 << (k % 64);
+        s.bit_arena[k / 64] |= 1 << (k % 64);
     }
-    let a = match run.pose(0.0, &all, 1.0) {
-        Ok(p) => p,
+    // The bitset of all items is at offset 0 of the arena, and pending for both ends.
+    s.pending.extend_from_slice(&s.bit_arena[..words]);
+    let ends = run.pose(0.0, 1.0).and_then(|a| Ok((a, run.pose(1.0, 1.0)?)));
+    let (a, b) = match ends {
+        Ok(ab) => ab,
         Err(v) => return v,
     };
-    let b = match run.pose(1.0, &all, 1.0) {
-        Ok(p) => p,
-        Err(v) => return v,
-    };
-    // Pending-item bitsets of the queued pieces; two children share their parent's result.
-    let mut bit_arena: Vec<u64> = all;
-    let mut queue = VecDeque::from([Piece { a, b, t0: 0.0, t1: 1.0, bits: 0 }]);
-    let mut pending = vec![0u64; words];
-    while let Some(piece) = queue.pop_front() {
+    run.s.queue.push_back(Piece { a, b, t0: 0.0, t1: 1.0, bits: 0 });
+    while let Some(piece) = run.s.queue.pop_front() {
+        let s = &mut *run.s;
         let h = piece.t1 - piece.t0;
         let mut any = false;
         for w in 0..words {
-            let mut word = bit_arena[piece.bits + w];
+            let mut word = s.bit_arena[piece.bits + w];
             let mut bits = word;
             while bits != 0 {
                 let k = w * 64 + bits.trailing_zeros() as usize;
                 bits &= bits - 1;
-                if run.clear[piece.a * m + k] + run.clear[piece.b * m + k] > h * run.lambda[k] {
+                if s.clear[piece.a * m + k] + s.clear[piece.b * m + k] > h * s.lambda[k] {
                     word &= !(1 << (k % 64));
                 }
             }
-            pending[w] = word;
+            s.pending[w] = word;
             any |= word != 0;
         }
         if !any {
@@ -299,14 +326,18 @@ fn certify(run: &mut Run<'_>) -> MotionVerdict {
         if h * max_delta < config.min_step {
             return MotionVerdict::Unresolved { t: tm };
         }
-        let mid = match run.pose(tm, &pending, 0.5 * h) {
+        let mid = match run.pose(tm, 0.5 * h) {
             Ok(p) => p,
             Err(v) => return v,
         };
-        let bits = bit_arena.len();
-        bit_arena.extend_from_slice(&pending);
-        queue.push_back(Piece { a: piece.a, b: mid, t0: piece.t0, t1: tm, bits });
-        queue.push_back(Piece { a: mid, b: piece.b, t0: tm, t1: piece.t1, bits });
+        let s = &mut *run.s;
+        let bits = s.bit_arena.len();
+        for w in 0..words {
+            let word = s.pending[w];
+            s.bit_arena.push(word);
+        }
+        s.queue.push_back(Piece { a: piece.a, b: mid, t0: piece.t0, t1: tm, bits });
+        s.queue.push_back(Piece { a: mid, b: piece.b, t0: tm, t1: piece.t1, bits });
     }
     MotionVerdict::Valid
 }

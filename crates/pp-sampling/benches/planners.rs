@@ -144,7 +144,7 @@ fn run_wall_hole(planner: &str, seed: u64, budget: Option<std::time::Duration>) 
 }
 
 fn run_arm(planner: &str, seed: u64, budget: Option<std::time::Duration>) -> SamplingResult<5> {
-    let space = ArmSpace::<5>::new(&ARM.0, &ARM.1, RESOLUTION).unwrap();
+    let space = ArmSpace::<5>::with_resolution(&ARM.0, &ARM.1, RESOLUTION).unwrap();
     run_nd(planner, &space, (START, GOAL, STEP), seed, budget)
 }
 

@@ -57,7 +57,7 @@ mod space;
 mod sphere3;
 mod tree;
 
-pub use arm::ArmSpace;
+pub use arm::{ArmMotionCheck, ArmSpace};
 pub use bit_star::{BitStarConfig, bit_star};
 pub use disc2::DiscSpace;
 pub use error::SamplingError;

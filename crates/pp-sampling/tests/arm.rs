@@ -1,10 +1,14 @@
 //! The seed arm case: a planar 5-link arm among obstacles, solved by RRT-Connect with a step of
-//! π/25 and motions checked every π/100, over 100 seeds; every returned path is re-checked by an
-//! independent oracle (own forward kinematics, own capsule-vs-rectangle distance).
+//! π/25 over 100 seeds, motions checked by ArmSpace's default (certified) check; every returned
+//! path, and its shortcut, is re-checked by an independent oracle (own forward kinematics, own
+//! capsule-vs-rectangle distance) with poses every 1e-3 rad.
 
 mod common;
 
 use common::arm::{GOAL, RESOLUTION, START, STEP, seed_scene};
+
+/// Spacing of the oracle's poses along each edge (largest joint change), radians.
+const DENSE: f64 = 1e-3;
 use pp_geometry::{JointLimits, PlanarArm, World2};
 use pp_sampling::*;
 
@@ -19,16 +23,16 @@ fn seed_arm_case_rrt_connect_succeeds_over_100_seeds() {
             .unwrap();
     let world =
         arm.rects.iter().fold(World2::builder([-6.0, -6.0, 6.0, 6.0]), |b, (lo, hi)| b.rect(*lo, *hi)).build().unwrap();
-    let space = ArmSpace::<5>::new(&planar, &world, RESOLUTION).unwrap();
+    let space = ArmSpace::<5>::new(&planar, &world).unwrap();
     let config = RrtConnectConfig { step: STEP, ..Default::default() };
     for seed in 0..100 {
         let r = rrt_connect(&space, START, GOAL, &config, seed).unwrap();
         let path = r.path.unwrap_or_else(|| panic!("seed {seed}: no path"));
         assert_eq!((path.states[0], *path.states.last().unwrap()), (START, GOAL));
         for w in path.states.windows(2) {
-            // every edge is at most one step in joint space and free at the stated resolution
+            // every edge is at most one step in joint space and free by the dense oracle
             assert!(euclidean(&w[0], &w[1]) <= STEP + 1e-12, "seed {seed}");
-            assert!(arm.motion_free(&w[0], &w[1], RESOLUTION), "seed {seed}: edge {:?}-{:?} collides", w[0], w[1]);
+            assert!(arm.motion_free(&w[0], &w[1], DENSE), "seed {seed}: edge {:?}-{:?} collides", w[0], w[1]);
         }
         if seed % 10 == 0 {
             // shortcut paths are re-checked edge by edge too
@@ -36,7 +40,7 @@ fn seed_arm_case_rrt_connect_succeeds_over_100_seeds() {
             assert!(short.cost <= path.cost + 1e-9);
             assert_eq!((short.states[0], *short.states.last().unwrap()), (START, GOAL));
             for w in short.states.windows(2) {
-                assert!(arm.motion_free(&w[0], &w[1], RESOLUTION), "seed {seed}: shortcut edge collides");
+                assert!(arm.motion_free(&w[0], &w[1], DENSE), "seed {seed}: shortcut edge collides");
             }
         }
     }
