@@ -196,8 +196,8 @@ impl Run<'_> {
                         segment_segment_distance(v(i), v(i + 1), v(j), v(j + 1)) - 2.0 * r - margin
                     }
                 };
-                // `!(c > 0)` also catches NaN.
-                if !(c > 0.0) {
+                // NaN counts as a collision too.
+                if c.is_nan() || c <= 0.0 {
                     return Err(MotionVerdict::Collision { t });
                 }
                 s.clear[index * m + k] = c;

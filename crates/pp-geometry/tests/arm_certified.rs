@@ -47,8 +47,9 @@ struct Problem {
 
 impl Problem {
     fn build(&self) -> (PlanarArm, World2, ArmOracle) {
-        let arm = PlanarArm::new([0.0, 0.0], &self.links, JointLimits::All([-PI, PI]), self.radius, self.self_collision)
-            .unwrap();
+        let arm =
+            PlanarArm::new([0.0, 0.0], &self.links, JointLimits::All([-PI, PI]), self.radius, self.self_collision)
+                .unwrap();
         let mut b = World2::builder([-8.0, -8.0, 8.0, 8.0]);
         let mut oracle = ArmOracle {
             base: [0.0, 0.0],
@@ -169,8 +170,7 @@ proptest! {
 fn the_property_sees_both_verdicts() {
     use proptest::strategy::ValueTree;
     use proptest::test_runner::{Config, RngAlgorithm, TestRng, TestRunner};
-    let mut runner =
-        TestRunner::new_with_rng(Config::default(), TestRng::from_seed(RngAlgorithm::ChaCha, &[7; 32]));
+    let mut runner = TestRunner::new_with_rng(Config::default(), TestRng::from_seed(RngAlgorithm::ChaCha, &[7; 32]));
     let (mut valid, mut invalid) = (0, 0);
     for _ in 0..40 {
         let p = problem(0.1).new_tree(&mut runner).unwrap().current();
@@ -227,7 +227,8 @@ fn joint_limits_bad_input_floor_and_budget() {
     // pose is free, but the bound cannot be met above the floor: declared unresolved (invalid).
     let one = PlanarArm::new([0.0, 0.0], &[1.0], JointLimits::All([-PI, PI]), 0.1, false).unwrap();
     let d = 1.0 + 0.1 + 0.2 + 1e-8; // link end + radius + post radius + gap
-    let post = World2::builder([-3.0, -3.0, 3.0, 3.0]).circle([d * 0.1f64.cos(), d * 0.1f64.sin()], 0.2).build().unwrap();
+    let post =
+        World2::builder([-3.0, -3.0, 3.0, 3.0]).circle([d * 0.1f64.cos(), d * 0.1f64.sin()], 0.2).build().unwrap();
     let graze = one.motion_certified(&post, &[0.0], &[0.2], &c);
     assert!(matches!(graze.verdict, MotionVerdict::Unresolved { .. }), "{graze:?}");
     // With a coarser floor it gives up sooner, with the same verdict.

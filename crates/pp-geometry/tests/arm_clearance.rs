@@ -36,7 +36,11 @@ fn point_distance(o: &Obstacle2, p: [f64; 2]) -> f64 {
                 }
                 j = i;
             }
-            if inside { 0.0 } else { (0..n).map(|k| point_segment(p, v[k], v[(k + 1) % n])).fold(f64::INFINITY, f64::min) }
+            if inside {
+                0.0
+            } else {
+                (0..n).map(|k| point_segment(p, v[k], v[(k + 1) % n])).fold(f64::INFINITY, f64::min)
+            }
         }
     }
 }

@@ -41,9 +41,13 @@ fn plan<const N: usize>(
             let c = RrtConfig { step: STEP, goal_tolerance: STEP, max_iterations: 20_000, ..Default::default() };
             rrt(space, start, goal, &c, seed)
         }
-        "rrt_connect" => {
-            rrt_connect(space, start, goal, &RrtConnectConfig { step: STEP, max_iterations: 20_000, ..Default::default() }, seed)
-        }
+        "rrt_connect" => rrt_connect(
+            space,
+            start,
+            goal,
+            &RrtConnectConfig { step: STEP, max_iterations: 20_000, ..Default::default() },
+            seed,
+        ),
         "rrt_star" => rrt_star(space, start, goal, &star, seed),
         "informed_rrt_star" => informed_rrt_star(space, start, goal, &star, seed),
         "bit_star" => {
