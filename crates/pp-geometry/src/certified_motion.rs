@@ -42,6 +42,14 @@
 //! never visited), and every clearance is reduced by [`CertifiedConfig::margin`], which covers
 //! floating-point rounding of the kinematics and distances.
 //!
+//! # Cache of end poses
+//! Planners check many motions out of the same vertex (RRT-Connect's CONNECT steps each start
+//! where the previous one ended), so each thread remembers the item clearances of the last 16
+//! end poses, for one arm (compared by value), one world (by an identity no other world gets)
+//! and one margin. A remembered value is used only when it is exact or a lower bound at least
+//! as large as the query's cap; a remembered collision is a collision again. Remembered values
+//! are not counted as queries.
+//!
 //! # Joint limits
 //! The limits are a box (one `[lo, hi]` interval per joint) and the segment is straight in
 //! joint space, so each joint moves monotonically between its two end values: the ends within
@@ -55,6 +63,7 @@
 
 use std::cell::RefCell;
 use std::collections::VecDeque;
+use std::sync::atomic::{AtomicU64, Ordering};
 
 use glam::DVec2;
 
@@ -122,6 +131,7 @@ struct Scratch {
     bit_arena: Vec<u64>,
     pending: Vec<u64>,
     queue: VecDeque<Piece>,
+    cache: PoseCache,
 }
 
 impl Scratch {
@@ -139,6 +149,69 @@ impl Scratch {
 
 thread_local! {
     static SCRATCH: RefCell<Scratch> = RefCell::new(Scratch::default());
+}
+
+/// Source of [`World2`] identities (never reused, unlike addresses).
+static NEXT_WORLD_ID: AtomicU64 = AtomicU64::new(1);
+
+pub(crate) fn next_world_id() -> u64 {
+    NEXT_WORLD_ID.fetch_add(1, Ordering::Relaxed)
+}
+
+/// Poses remembered between calls on one thread, for one arm (compared by value), one world
+/// (by identity) and one margin: planners check many motions out of the same vertex (RRT-Connect's
+/// CONNECT steps start where the last one ended), so an end's clearances are often known.
+#[derive(Debug, Default)]
+struct PoseCache {
+    arm: Option<PlanarArm>,
+    world: u64,
+    margin: f64,
+    poses: Vec<CachedPose>,
+    next: usize,
+}
+
+/// Clearances of one pose: `value[k]` is item `k`'s clearance (NaN: unknown); `capped[k]`
+/// says it is only a lower bound (the query hit its cap).
+#[derive(Debug, Default)]
+struct CachedPose {
+    q: Vec<f64>,
+    value: Vec<f64>,
+    capped: Vec<bool>,
+}
+
+/// Poses kept per thread.
+const CACHE_POSES: usize = 16;
+
+impl PoseCache {
+    /// The slot for pose `q` of (`arm`, `world`, `margin`) with `m` items, found or made.
+    fn slot(&mut self, arm: &PlanarArm, world: &World2, margin: f64, q: &[f64], m: usize) -> &mut CachedPose {
+        if self.world != world.id || self.margin.to_bits() != margin.to_bits() || self.arm.as_ref() != Some(arm) {
+            self.arm = Some(arm.clone());
+            self.world = world.id;
+            self.margin = margin;
+            self.poses.clear();
+            self.next = 0;
+        }
+        if let Some(k) = self.poses.iter().position(|p| p.q == q) {
+            return &mut self.poses[k];
+        }
+        let k = if self.poses.len() < CACHE_POSES {
+            self.poses.push(CachedPose::default());
+            self.poses.len() - 1
+        } else {
+            let k = self.next;
+            self.next = (self.next + 1) % CACHE_POSES;
+            k
+        };
+        let slot = &mut self.poses[k];
+        slot.q.clear();
+        slot.q.extend_from_slice(q);
+        slot.value.clear();
+        slot.value.resize(m, f64::NAN);
+        slot.capped.clear();
+        slot.capped.resize(m, false);
+        slot
+    }
 }
 
 struct Run<'a> {
@@ -172,30 +245,56 @@ impl Run<'_> {
                 a + t * (b - a)
             };
         }
-        self.arm.forward_kinematics_into(&s.q, &mut s.joints);
-        self.counts.poses += 1;
         let index = s.clear.len() / m;
         s.clear.resize(s.clear.len() + m, f64::NAN);
         let r = self.arm.link_radius();
         let margin = self.config.margin;
-        let p = &s.joints;
+        // The ends may be known from earlier calls; interior poses are new by construction.
+        let mut cached =
+            if t == 0.0 || t == 1.0 { Some(s.cache.slot(self.arm, self.world, margin, &s.q, m)) } else { None };
+        let mut kinematics = false;
         for (w, &word) in s.pending.iter().enumerate() {
             let mut bits = word;
             while bits != 0 {
                 let k = w * 64 + bits.trailing_zeros() as usize;
                 bits &= bits - 1;
-                let c = match s.items[k] {
+                let cap = h * s.lambda[k] + CAP_SLACK;
+                if let Some(slot) = cached.as_deref()
+                    && slot.value[k].is_finite()
+                    && (!slot.capped[k] || slot.value[k] >= cap)
+                {
+                    // A lower bound at least as good as the query would give (a cached
+                    // collision is exact, so it is found again here).
+                    let c = slot.value[k];
+                    if c <= 0.0 {
+                        return Err(MotionVerdict::Collision { t });
+                    }
+                    s.clear[index * m + k] = c;
+                    continue;
+                }
+                if !kinematics {
+                    self.arm.forward_kinematics_into(&s.q, &mut s.joints);
+                    self.counts.poses += 1;
+                    kinematics = true;
+                }
+                let p = &s.joints;
+                let (c, capped) = match s.items[k] {
                     Item::Link(i) => {
                         self.counts.link_queries += 1;
-                        let cap = h * s.lambda[k] + CAP_SLACK;
-                        self.world.segment_distance(p[i], p[i + 1], r + margin + cap) - r - margin
+                        let max = r + margin + cap;
+                        let d = self.world.segment_distance(p[i], p[i + 1], max);
+                        (d - r - margin, d >= max)
                     }
                     Item::Pair(i, j) => {
                         self.counts.pair_queries += 1;
                         let v = |n: usize| DVec2::from_array(p[n]);
-                        segment_segment_distance(v(i), v(i + 1), v(j), v(j + 1)) - 2.0 * r - margin
+                        (segment_segment_distance(v(i), v(i + 1), v(j), v(j + 1)) - 2.0 * r - margin, false)
                     }
                 };
+                if let Some(slot) = cached.as_deref_mut() {
+                    slot.value[k] = c;
+                    slot.capped[k] = capped;
+                }
                 // NaN counts as a collision too.
                 if c.is_nan() || c <= 0.0 {
                     return Err(MotionVerdict::Collision { t });

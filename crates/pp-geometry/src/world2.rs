@@ -332,6 +332,8 @@ pub struct World2 {
     /// Read by the capsule clearance query (`capsule_clearance.rs`).
     pub(crate) bvh: Bvh,
     checks: AtomicU64,
+    /// Unique per built world (clones share it): keys the certified arm check's pose cache.
+    pub(crate) id: u64,
 }
 
 impl Clone for World2 {
@@ -341,6 +343,7 @@ impl Clone for World2 {
             obstacles: self.obstacles.clone(),
             bvh: self.bvh.clone(),
             checks: AtomicU64::new(self.checks.load(Ordering::Relaxed)),
+            id: self.id,
         }
     }
 }
@@ -368,7 +371,7 @@ impl World2 {
             })
             .collect();
         let bvh = Bvh::from_leaves(BvhBuildStrategy::default(), &aabbs);
-        World2 { bounds, obstacles, bvh, checks: AtomicU64::new(0) }
+        World2 { bounds, obstacles, bvh, checks: AtomicU64::new(0), id: crate::certified_motion::next_world_id() }
     }
 
     /// The bounds `[xmin, ymin, xmax, ymax]` of the robot's centre.

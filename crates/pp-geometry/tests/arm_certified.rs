@@ -180,6 +180,38 @@ fn the_property_sees_both_verdicts() {
     assert!(valid >= 8 && invalid >= 8, "{valid} valid, {invalid} invalid");
 }
 
+/// The per-thread pose cache (ends known from earlier calls) changes no verdict: each case is
+/// checked warm (after the reversed motion, a shorter one from the same start and the same
+/// motion again) and cold (on a fresh thread).
+#[test]
+fn cached_ends_change_no_verdict() {
+    use proptest::strategy::ValueTree;
+    use proptest::test_runner::{Config, RngAlgorithm, TestRng, TestRunner};
+    let mut runner = TestRunner::new_with_rng(Config::default(), TestRng::from_seed(RngAlgorithm::ChaCha, &[9; 32]));
+    let c = CertifiedConfig::default();
+    for _ in 0..40 {
+        let p = problem(0.3).new_tree(&mut runner).unwrap().current();
+        let (arm, world, _) = p.build();
+        let half: Vec<f64> = p.qa.iter().zip(&p.qb).map(|(a, b)| a + 0.1 * (b - a)).collect();
+        let _ = arm.motion_certified(&world, &p.qb, &p.qa, &c);
+        let _ = arm.motion_certified(&world, &p.qa, &half, &c); // caches qa with a smaller cap
+        let warm = arm.motion_certified(&world, &p.qa, &p.qb, &c);
+        let again = arm.motion_certified(&world, &p.qa, &p.qb, &c);
+        let cold = std::thread::scope(|s| s.spawn(|| arm.motion_certified(&world, &p.qa, &p.qb, &c)).join().unwrap());
+        assert_eq!(warm.verdict, cold.verdict, "{p:?}");
+        assert_eq!(again.verdict, cold.verdict, "{p:?}");
+        assert!(again.counts.queries() <= cold.counts.queries());
+    }
+    // A colliding end stays a collision when its clearances come from the cache.
+    let arm = PlanarArm::new([0.0, 0.0], &[1.0, 1.0], JointLimits::All([-PI, PI]), 0.05, false).unwrap();
+    let world = World2::builder([-3.0, -3.0, 3.0, 3.0]).circle([2.0, 0.0], 0.2).build().unwrap();
+    let (hit, free) = ([0.0, 0.0], [1.5, 0.0]);
+    for _ in 0..3 {
+        assert_eq!(arm.motion_certified(&world, &hit, &free, &c).verdict, MotionVerdict::Collision { t: 0.0 });
+        assert_eq!(arm.motion_certified(&world, &free, &hit, &c).verdict, MotionVerdict::Collision { t: 1.0 });
+    }
+}
+
 /// The arm5 fixture's arm (five 1 m links, radius 0.05) and a 1 cm post on the tip's path half
 /// way through a π/100 base turn: the two poses the resolution form checks are free, the middle
 /// one is not.
@@ -255,7 +287,7 @@ fn self_collision_is_certified_with_the_relative_bound() {
     assert!(matches!(folded.verdict, MotionVerdict::Collision { .. }), "{folded:?}");
     assert!(folded.counts.pair_queries > 0);
     // A base turn alone never changes the links' relative pose: certified from the two ends.
-    let turn = with.motion_certified(&empty, &[0.0, 0.3, 0.3], &[3.0, 0.3, 0.3], &c);
+    let turn = with.motion_certified(&empty, &[0.1, 0.3, 0.3], &[3.0, 0.3, 0.3], &c); // ends not cached
     assert!(turn.is_valid());
     assert_eq!((turn.counts.poses, turn.counts.pair_queries), (2, 2));
 }
