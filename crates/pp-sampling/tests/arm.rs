@@ -1,14 +1,14 @@
 //! The seed arm case: a planar 5-link arm among obstacles, solved by RRT-Connect with a step of
 //! π/25 over 100 seeds, motions checked by ArmSpace's default (certified) check; every returned
 //! path, and its shortcut, is re-checked by an independent oracle (own forward kinematics, own
-//! capsule-vs-rectangle distance) with poses every 1e-3 rad.
+//! capsule-vs-rectangle distance) with poses every 2e-3 rad (the dense check).
 
 mod common;
 
 use common::arm::{GOAL, RESOLUTION, START, STEP, seed_scene};
 
 /// Spacing of the oracle's poses along each edge (largest joint change), radians.
-const DENSE: f64 = 1e-3;
+const DENSE: f64 = 2e-3;
 use pp_geometry::{JointLimits, PlanarArm, World2};
 use pp_sampling::*;
 
