@@ -240,6 +240,6 @@ fn main() {
         PlanarArm::new(a.base, &a.links, JointLimits::All([a.limits.0, a.limits.1]), a.link_radius, false).unwrap();
     let world =
         a.rects.iter().fold(World2::builder([-6.0, -6.0, 6.0, 6.0]), |b, (lo, hi)| b.rect(*lo, *hi)).build().unwrap();
-    let space = ArmSpace::<5>::new(&arm, &world, RESOLUTION).unwrap();
+    let space = ArmSpace::<5>::with_resolution(&arm, &world, RESOLUTION).unwrap(); // as the OMPL peer checks it
     row("arm5", &space, START, GOAL, seeds, budgets);
 }

@@ -70,7 +70,7 @@ mod termination;
 mod tree;
 
 pub use abit_star::{AbitStarConfig, abit_star};
-pub use arm::ArmSpace;
+pub use arm::{ArmMotionCheck, ArmSpace};
 pub use bit_star::{BitStarConfig, bit_star};
 pub use disc2::DiscSpace;
 pub use error::SamplingError;

@@ -16,8 +16,9 @@ use crate::{ArmScenario, Exploration, FacadeError, PathFrame, Report, Scenario, 
 
 const SPACES: &[SpaceKind] = &[SpaceKind::Continuous, SpaceKind::Grid, SpaceKind::Sphere, SpaceKind::Arm];
 
-/// Default joint-space motion resolution of arm scenarios, radians (π/100): the largest
-/// joint motion between the poses an edge check tests (parameter `resolution`).
+/// The joint-space resolution of the seeds' arm checks, radians (π/100). Arm motions are
+/// certified by default (clearance bounds, no sampling); the parameter `resolution` switches a
+/// planner to checks at a resolution such as this one, for comparison.
 ///
 /// ```
 /// assert!((pp_facade::ARM_RESOLUTION * 100.0 - std::f64::consts::PI).abs() < 1e-12);
@@ -31,8 +32,8 @@ const STEP: ParamDoc = ParamDoc {
 };
 const RESOLUTION: ParamDoc = ParamDoc {
     key: "resolution",
-    default: "π/100",
-    doc: "arms only: largest joint motion between the poses an edge check tests, radians",
+    default: "none: arm motions are certified (clearance bounds, Schwarzer-Saha-Latombe)",
+    doc: "arms only: check motions at this joint resolution instead, radians (discretised: may miss thin obstacles)",
 };
 const GOAL_BIAS: ParamDoc =
     ParamDoc { key: "goal_bias", default: "0.05", doc: "probability of sampling the goal, in [0, 1]" };
@@ -227,9 +228,14 @@ fn arm_dispatch(
         params: &Params<'_>,
         seed: u64,
     ) -> Result<Report, FacadeError> {
-        let resolution = params.float("resolution", ARM_RESOLUTION)?;
-        let space =
-            ArmSpace::<N>::new(&a.arm, &a.world, resolution).map_err(|e| params.error("resolution", e.to_string()))?;
+        // Certified motion checks unless a resolution is asked for explicitly.
+        let space = if params.table.contains_key("resolution") {
+            let resolution = params.float("resolution", ARM_RESOLUTION)?;
+            ArmSpace::<N>::with_resolution(&a.arm, &a.world, resolution)
+        } else {
+            ArmSpace::<N>::new(&a.arm, &a.world)
+        }
+        .map_err(|e| params.error("resolution", e.to_string()))?;
         // The loader checked the joint count: a query has N angles.
         let joints = |v: &[f64]| {
             <[f64; N]>::try_from(v).map_err(|_| params.error("resolution", format!("{N} joint angles expected")))
