@@ -100,7 +100,7 @@ fn run<const N: usize>(p: &ArmProblem, seeds: u64, passes: u64) {
     let resolution = ArmSpace::<N>::with_resolution(&arm, &world, PI / 100.0).unwrap();
     let start: [f64; N] = p.start.clone().try_into().unwrap();
     let goal: [f64; N] = p.goal.clone().try_into().unwrap();
-    let config = RrtConnectConfig { step: PI / 25.0, ..Default::default() };
+    let config = RrtConnectConfig { step: Some(PI / 25.0), ..Default::default() };
 
     // The motions RRT-Connect asks about, from a few seeds of the resolution form.
     let recorder = Recorder { space: &resolution, motions: RefCell::new(Vec::new()) };

@@ -12,15 +12,12 @@
 
 mod common;
 
-use std::f64::consts::PI;
-
 use common::arm::{ArmProblem, arm5, problems};
 use pp_geometry::ShortcutConfig;
 use pp_sampling::*;
 
 /// Spacing of the oracle's poses along each edge (largest joint change), radians.
 const DENSE: f64 = 1e-3;
-const STEP: f64 = PI / 25.0;
 const PLANNERS: [&str; 5] = ["rrt", "rrt_connect", "rrt_star", "informed_rrt_star", "bit_star"];
 
 /// Iteration caps: in the suite, RRT* and Informed RRT* draw 600 samples and BIT* runs 4
@@ -35,23 +32,30 @@ fn plan<const N: usize>(
     heavy: bool,
 ) -> SamplingResult<N> {
     let iterations = if heavy { 3000 } else { 600 };
-    let star = RrtStarConfig { step: STEP, goal_tolerance: STEP, max_iterations: iterations, ..Default::default() };
+    // The default step (0.2 × the diagonal of the joint bounds) and goal tolerance; iteration
+    // caps instead of the default time budget, so runs are reproducible.
+    let star = RrtStarConfig { termination: Termination::iterations(iterations), ..Default::default() };
     match planner {
         "rrt" => {
-            let c = RrtConfig { step: STEP, goal_tolerance: STEP, max_iterations: 20_000, ..Default::default() };
+            let c = RrtConfig { termination: Termination::iterations(20_000), ..Default::default() };
             rrt(space, start, goal, &c, seed)
         }
         "rrt_connect" => rrt_connect(
             space,
             start,
             goal,
-            &RrtConnectConfig { step: STEP, max_iterations: 20_000, ..Default::default() },
+            &RrtConnectConfig { termination: Termination::iterations(20_000), ..Default::default() },
             seed,
         ),
         "rrt_star" => rrt_star(space, start, goal, &star, seed),
         "informed_rrt_star" => informed_rrt_star(space, start, goal, &star, seed),
         "bit_star" => {
-            let c = BitStarConfig { batch_size: 100, max_batches: if heavy { 10 } else { 4 }, ..Default::default() };
+            let c = BitStarConfig {
+                batch_size: 100,
+                max_batches: if heavy { 10 } else { 4 },
+                termination: Termination::iterations(1_000_000),
+                ..Default::default()
+            };
             bit_star(space, start, goal, &c, seed)
         }
         _ => unreachable!("unknown planner {planner}"),
@@ -96,7 +100,8 @@ fn sweep<const N: usize>(p: &ArmProblem, seeds: std::ops::Range<u64>, heavy: boo
             if let Err(e) = check_path(p, &path.states) {
                 failures.push(format!("{} {planner} seed {seed}: {e}", p.name));
             }
-            let (short, _) = shortcut(&space, &path, &ShortcutConfig { iterations: 50, ..Default::default() }, seed);
+            let (short, _) =
+                shortcut(&space, &path, &ShortcutConfig { iterations: 50, ..Default::default() }, seed).unwrap();
             if let Err(e) = check_path(p, &short.states) {
                 failures.push(format!("{} {planner} seed {seed} shortcut: {e}", p.name));
             }

@@ -31,7 +31,7 @@ fn rrt_and_rrt_connect_solve_the_seed_arm_case_with_their_defaults() {
         .fold(World2::builder([-6.0, -6.0, 6.0, 6.0]), |b, (lo, hi)| b.rect(*lo, *hi))
         .build()
         .unwrap();
-    let space = ArmSpace::<5>::new(&arm, &world, RESOLUTION).unwrap();
+    let space = ArmSpace::<5>::new(&arm, &world).unwrap(); // certified motion checks
     let (lo, hi) = space.bounds();
     let step = default_step(&lo, &hi);
     assert!((step - 0.2 * (5.0f64).sqrt() * std::f64::consts::TAU).abs() < 1e-12);
