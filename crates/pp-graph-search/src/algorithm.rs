@@ -17,6 +17,7 @@ use std::str::FromStr;
 /// assert!(Algorithm::Dijkstra.is_optimal() && !Algorithm::Greedy.is_optimal());
 /// assert_eq!(Algorithm::ALL.len(), 7);
 /// assert_eq!("jps-block".parse::<Algorithm>(), Ok(Algorithm::JpsBlock));
+/// assert_eq!("nbs".parse::<Algorithm>(), Ok(Algorithm::Nbs));
 /// assert!(Algorithm::Jps.is_optimal() && Algorithm::ThetaStar.needs_unit_grid2());
 /// ```
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, PartialOrd, Ord)]
@@ -34,6 +35,9 @@ pub enum Algorithm {
     WeightedAstar,
     /// Bidirectional A* ([`crate::bidirectional_astar()`]): cheapest path.
     BidirectionalAstar,
+    /// NBS ([`crate::nbs()`]): bidirectional, cheapest path, at most twice the expansions of
+    /// A*'s necessary set. Not in [`Algorithm::ALL`] (named by `nbs`).
+    Nbs,
     /// Greedy best-first search ([`crate::greedy()`]): fast, not optimal.
     Greedy,
     /// Jump Point Search ([`crate::jps()`]): cheapest path, expands jump points only. 2D
@@ -102,6 +106,7 @@ impl Algorithm {
             Algorithm::Astar => "astar",
             Algorithm::WeightedAstar => "weighted-astar",
             Algorithm::BidirectionalAstar => "bidirectional-astar",
+            Algorithm::Nbs => "nbs",
             Algorithm::Greedy => "greedy",
             Algorithm::Jps => "jps",
             Algorithm::JpsBlock => "jps-block",
@@ -126,6 +131,7 @@ impl Algorithm {
             Algorithm::Dijkstra
                 | Algorithm::Astar
                 | Algorithm::BidirectionalAstar
+                | Algorithm::Nbs
                 | Algorithm::Jps
                 | Algorithm::JpsBlock
                 | Algorithm::JpsPlus
@@ -139,7 +145,14 @@ impl Algorithm {
     /// ```
     #[must_use]
     pub const fn uses_heuristic(self) -> bool {
-        matches!(self, Algorithm::Astar | Algorithm::WeightedAstar | Algorithm::BidirectionalAstar | Algorithm::Greedy)
+        matches!(
+            self,
+            Algorithm::Astar
+                | Algorithm::WeightedAstar
+                | Algorithm::BidirectionalAstar
+                | Algorithm::Nbs
+                | Algorithm::Greedy
+        )
     }
 }
 
@@ -153,7 +166,7 @@ impl FromStr for Algorithm {
     type Err = SearchError;
 
     fn from_str(s: &str) -> Result<Self, Self::Err> {
-        let known = || Algorithm::ALL.into_iter().chain(Algorithm::UNIT_GRID2);
+        let known = || Algorithm::ALL.into_iter().chain([Algorithm::Nbs]).chain(Algorithm::UNIT_GRID2);
         known().find(|a| a.name() == s).ok_or_else(|| SearchError::UnknownName {
             what: "algorithm",
             name: s.to_string(),

@@ -242,6 +242,10 @@ impl<G: GridCoords + ReverseGraph> Query<'_, G> {
                 let back = GridHeuristic::new(g, metric, starts);
                 crate::bidirectional_astar(g, s, self.goal_nodes, &h, &back, state, trace)
             }
+            Algorithm::Nbs => {
+                let back = GridHeuristic::new(g, metric, std::slice::from_ref(&self.start));
+                crate::nbs::search_cached(g, s, self.goal_nodes, &h, &back, trace)
+            }
             Algorithm::Greedy => crate::greedy(g, s, goal, &h, state, trace),
             // Dispatched by `search_grid2` before `run` and refused by `search_grid3`.
             Algorithm::Jps
