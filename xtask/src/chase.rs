@@ -36,7 +36,8 @@ pub struct Args {
     /// lines and lines starting with `#` are skipped.
     #[arg(long, value_name = "FILE", conflicts_with = "random_steps")]
     pub trajectory: Option<PathBuf>,
-    /// Without `--trajectory`: the target walks this many random steps (seeded by `--seed`).
+    /// Without `--trajectory`: the target walks this many random steps (seeded by `--seed`),
+    /// 1 to 1,000,000 (`MAX_TRAJECTORY_STEPS`); 0, or more than that, is refused.
     #[arg(long, value_name = "N", default_value_t = 200)]
     pub random_steps: usize,
     /// The target advances one cell every K hunter steps (1: as fast as the hunter).
@@ -261,7 +262,8 @@ pub fn run(args: &Args) -> anyhow::Result<std::process::ExitCode> {
         Some(file) => read_trajectory(file, &grid, &config, args.target)?,
         None => {
             let mut rng = ChaCha8Rng::seed_from_u64(args.seed);
-            random_trajectory(&grid, config.movement, args.target, args.random_steps.max(1), &mut || rng.next_u64())
+            random_trajectory(&grid, config.movement, args.target, args.random_steps, &mut || rng.next_u64())
+                .context("--random-steps")?
         }
     };
     let map_name = args.map.file_name().map(|n| n.to_string_lossy().into_owned()).unwrap_or_default();
@@ -447,7 +449,7 @@ mod tests {
         assert_eq!(run(&a).unwrap(), std::process::ExitCode::SUCCESS);
         let grid = Grid2::from_ascii(ROOM).unwrap();
         let mut rng = ChaCha8Rng::seed_from_u64(1);
-        let t = random_trajectory(&grid, Movement2::EIGHT, a.target, 200, &mut || rng.next_u64());
+        let t = random_trajectory(&grid, Movement2::EIGHT, a.target, 200, &mut || rng.next_u64()).unwrap();
         let outs: Vec<ChaseOutcome> =
             ChasePlanner::ALL.iter().map(|&p| chase(&grid, a.from, &t, p, &ChaseConfig::default()).unwrap()).collect();
         for o in &outs {
@@ -511,5 +513,20 @@ mod tests {
             ),
             "{e:?}"
         );
+    }
+
+    /// Issue 17: `--random-steps 0` and a huge count are errors naming the flag, not a silent
+    /// 1 or a capacity overflow.
+    #[test]
+    fn zero_and_huge_random_steps_are_refused() {
+        let dir = temp_dir("steps");
+        let mut a = args(&dir);
+        a.no_images = true;
+        for steps in [0, usize::MAX, 1 << 40] {
+            a.random_steps = steps;
+            let e = run(&a).unwrap_err();
+            let text = format!("{e:#}");
+            assert!(text.contains("--random-steps") && text.contains("random trajectory steps"), "{text}");
+        }
     }
 }

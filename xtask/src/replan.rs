@@ -17,11 +17,13 @@ use std::io::Write as _;
 use std::path::{Path, PathBuf};
 
 use anyhow::{Context as _, bail};
-use pp_facade::grid::{Cell2, Grid2, Movement2, movingai};
+use pp_facade::grid::{Cell2, Grid2, movingai};
+use pp_facade::search::SearchState;
 use pp_facade::search::dynamic::{
-    CellChange, ReplanPolicy, Replanner, SimulationConfig, SimulationOutcome, WalkRecord, hide_obstacles, simulate,
+    CellChange, MapSummary, ReplanPolicy, ReplanTotals as Totals, Replanner, SimulationConfig, SimulationOutcome,
+    WalkRecord, differences, hide_obstacles, map_scen_pairs, read_believed, scenario_problems, simulate_problems,
+    sum_maps,
 };
-use pp_facade::search::{GridGraph2, GridHeuristic, NoTrace, Octile, SearchState, astar};
 use pp_viz::{GifOptions, GridScene, Overlay, Scene, SvgOptions, TrajectoryStep};
 use rand::{Rng as _, SeedableRng as _};
 use rand_chacha::ChaCha8Rng;
@@ -84,41 +86,6 @@ pub struct Args {
     pub no_images: bool,
 }
 
-/// The believed map given with `--believed` does not fit the true map.
-#[derive(Debug, Clone, PartialEq, Eq)]
-pub enum BelievedMapError {
-    /// The two maps differ in size.
-    SizeMismatch {
-        /// The believed map's file.
-        file: PathBuf,
-        /// Its `(width, height)`.
-        believed: (u32, u32),
-        /// The true map's file.
-        truth_file: PathBuf,
-        /// Its `(width, height)`.
-        truth: (u32, u32),
-    },
-}
-
-impl std::fmt::Display for BelievedMapError {
-    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
-        match self {
-            BelievedMapError::SizeMismatch { file, believed, truth_file, truth } => write!(
-                f,
-                "believed map {}: {}x{} cells, but the true map {} has {}x{}",
-                file.display(),
-                believed.0,
-                believed.1,
-                truth_file.display(),
-                truth.0,
-                truth.1
-            ),
-        }
-    }
-}
-
-impl std::error::Error for BelievedMapError {}
-
 /// Replanning policies of `replan`.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, clap::ValueEnum)]
 pub enum Policy {
@@ -164,42 +131,6 @@ struct JsonRow<'a> {
     astar_same_walk_expanded: Option<usize>,
 }
 
-/// Per-planner sums over a set of problems.
-#[derive(Debug, Default, Clone, Copy, PartialEq, Eq)]
-pub(crate) struct Totals {
-    /// Simulated walks.
-    pub(crate) runs: usize,
-    /// Walks that reached the goal.
-    pub(crate) reached: usize,
-    /// Steps walked.
-    pub(crate) steps: usize,
-    /// Searches after the first plan.
-    pub(crate) replans: usize,
-    /// Nodes expanded over every plan and replan.
-    pub(crate) expanded: usize,
-    /// Planning time, microseconds.
-    pub(crate) planning_us: u64,
-    /// What a fresh A* expands at the same plan and replan points of the same walks.
-    pub(crate) baseline: usize,
-}
-
-impl Totals {
-    fn merge(&mut self, o: &Totals) {
-        self.runs += o.runs;
-        self.reached += o.reached;
-        self.steps += o.steps;
-        self.replans += o.replans;
-        self.expanded += o.expanded;
-        self.planning_us += o.planning_us;
-        self.baseline += o.baseline;
-    }
-
-    /// Same walks: A* from scratch at this planner's plan points / this planner.
-    fn same_walk_ratio(&self) -> f64 {
-        self.baseline as f64 / self.expanded.max(1) as f64
-    }
-}
-
 /// The planners named on the command line (all when none is).
 fn planners_of(names: &[String]) -> anyhow::Result<Vec<Replanner>> {
     if names.is_empty() {
@@ -224,18 +155,16 @@ fn policy_of(p: Policy) -> ReplanPolicy {
 /// planner names, a fraction outside 0..=1, a `--maps` folder without any map/scenario pair.
 pub fn run(args: &Args) -> anyhow::Result<std::process::ExitCode> {
     let planners = planners_of(&args.algorithms)?;
+    if args.every == 0 {
+        bail!("--every 0: give an integer >= 1 (rows 0, K, 2K, ...)");
+    }
     if !args.maps.is_empty() {
         return run_many(args, &planners);
     }
     let Some(map) = &args.map else { bail!("give MAP, or --maps DIR") };
     let truth = movingai::read_map(map)?;
     let problems: Vec<(usize, Cell2, Cell2)> = match (&args.scen, args.from, args.to) {
-        (Some(scen), _, _) => movingai::read_scen(scen)?
-            .iter()
-            .enumerate()
-            .step_by(args.every.max(1))
-            .map(|(i, r)| (i, r.start, r.goal))
-            .collect(),
+        (Some(scen), _, _) => scenario_problems(scen, args.every)?,
         (None, Some(from), Some(to)) => vec![(0, from, to)],
         _ => bail!("give --from X,Y and --to X,Y, or --scen FILE"),
     };
@@ -285,7 +214,7 @@ pub fn run(args: &Args) -> anyhow::Result<std::process::ExitCode> {
         )?;
     }
     let mut state = SearchState::new();
-    let (totals, failures) = run_problems(&truth, &believed, &problems, &planners, &config, &mut state, |row| {
+    let (totals, failures) = simulate_problems(&truth, &believed, &problems, &planners, &config, &mut state, |row| {
         let (id, from, to, planner, o) = row;
         if let (Some(scene), Some(record)) = (&scene, &o.record) {
             let base = args.out.join(format!("{stem}_{id}_{}", planner.name()));
@@ -310,7 +239,7 @@ pub fn run(args: &Args) -> anyhow::Result<std::process::ExitCode> {
                 writeln!(out, "{}", serde_json::to_string(&row)?)?;
             }
         }
-        Ok(())
+        Ok::<(), anyhow::Error>(())
     })?;
     if args.format == Format::Table {
         writeln!(out, "totals over {} problem(s):", problems.len())?;
@@ -366,38 +295,6 @@ pub fn run(args: &Args) -> anyhow::Result<std::process::ExitCode> {
     Ok(std::process::ExitCode::SUCCESS)
 }
 
-/// One problem's outcome for one planner: `(id, from, to, planner, outcome)`.
-type Row<'a> = (usize, Cell2, Cell2, Replanner, &'a SimulationOutcome);
-
-/// Simulates every problem with every planner; calls `on_row` after each walk. Returns the
-/// per-planner totals (in `planners` order) and the number of walks that did not reach a
-/// goal the true map connects to the start.
-fn run_problems(
-    truth: &Grid2,
-    believed: &Grid2,
-    problems: &[(usize, Cell2, Cell2)],
-    planners: &[Replanner],
-    config: &SimulationConfig,
-    state: &mut SearchState,
-    mut on_row: impl FnMut(Row<'_>) -> anyhow::Result<()>,
-) -> anyhow::Result<(Vec<Totals>, usize)> {
-    let mut totals = vec![Totals::default(); planners.len()];
-    let mut failures = 0usize;
-    for &(id, from, to) in problems {
-        let reachable = connected(truth, from, to, state).with_context(|| format!("problem {id}: {from} -> {to}"))?;
-        for (k, &planner) in planners.iter().enumerate() {
-            let o = simulate(truth, believed, from, to, planner, config)
-                .with_context(|| format!("problem {id}: {from} -> {to}"))?;
-            if reachable && !o.reached {
-                failures += 1;
-            }
-            add(&mut totals[k], &o);
-            on_row((id, from, to, planner, &o))?;
-        }
-    }
-    Ok((totals, failures))
-}
-
 fn json_row<'a>(
     map: &'a str,
     id: usize,
@@ -426,88 +323,6 @@ fn json_row<'a>(
     }
 }
 
-/// The Moving AI `NAME.map` files under `dir` (recursive) that have a `NAME.map.scen` next to
-/// them, sorted by path.
-pub(crate) fn map_scen_pairs(dir: &Path) -> anyhow::Result<Vec<(PathBuf, PathBuf)>> {
-    let mut pairs = Vec::new();
-    let mut stack = vec![dir.to_path_buf()];
-    while let Some(d) = stack.pop() {
-        for entry in std::fs::read_dir(&d).with_context(|| format!("reading {}", d.display()))? {
-            let path = entry.with_context(|| format!("reading {}", d.display()))?.path();
-            if path.is_dir() {
-                stack.push(path);
-            } else if path.extension().is_some_and(|e| e == "map") {
-                let scen = with_suffix(&path, "scen");
-                if scen.is_file() {
-                    pairs.push((path, scen));
-                }
-            }
-        }
-    }
-    pairs.sort();
-    Ok(pairs)
-}
-
-/// One map's sums in multi-map mode.
-#[derive(Debug, Clone, PartialEq)]
-pub(crate) struct MapSummary {
-    /// The map's path relative to its `--maps` folder.
-    pub(crate) name: String,
-    /// Index of the `--maps` folder it was found under.
-    pub(crate) group: usize,
-    /// Scenario rows run.
-    pub(crate) problems: usize,
-    /// Per planner, in command-line order.
-    pub(crate) totals: Vec<Totals>,
-    /// Walks that did not reach a reachable goal.
-    pub(crate) failures: usize,
-}
-
-/// Runs every map/scenario pair under `dirs` and returns one summary per map; `progress` is
-/// called after each map with its index, the number of maps and the summary.
-pub(crate) fn survey(
-    dirs: &[PathBuf],
-    args: &Args,
-    planners: &[Replanner],
-    mut progress: impl FnMut(usize, usize, &MapSummary, std::time::Duration) -> anyhow::Result<()>,
-) -> anyhow::Result<Vec<MapSummary>> {
-    let mut jobs = Vec::new();
-    for (group, dir) in dirs.iter().enumerate() {
-        let pairs = map_scen_pairs(dir)?;
-        if pairs.is_empty() {
-            bail!("--maps {}: no NAME.map with a NAME.map.scen under it", dir.display());
-        }
-        jobs.extend(pairs.into_iter().map(|(m, s)| (group, dir, m, s)));
-    }
-    let config = SimulationConfig {
-        sensor_radius: args.sensor_radius,
-        policy: policy_of(args.replan_on),
-        same_walk_baseline: true,
-        ..SimulationConfig::default()
-    };
-    let mut state = SearchState::new();
-    let mut out = Vec::with_capacity(jobs.len());
-    for (i, (group, dir, map, scen)) in jobs.iter().enumerate() {
-        let clock = std::time::Instant::now();
-        let truth = movingai::read_map(map)?;
-        let problems: Vec<(usize, Cell2, Cell2)> = movingai::read_scen(scen)?
-            .iter()
-            .enumerate()
-            .step_by(args.every.max(1))
-            .map(|(k, r)| (k, r.start, r.goal))
-            .collect();
-        let mut rng = ChaCha8Rng::seed_from_u64(args.seed);
-        let believed = hide_obstacles(&truth, args.unknown, &mut || rng.next_u64())?;
-        let name = map.strip_prefix(dir).unwrap_or(map).to_string_lossy().into_owned();
-        let (totals, failures) = run_problems(&truth, &believed, &problems, planners, &config, &mut state, |_| Ok(()))
-            .with_context(|| format!("map {}", map.display()))?;
-        let summary = MapSummary { name, group: *group, problems: problems.len(), totals, failures };
-        progress(i, jobs.len(), &summary, clock.elapsed())?;
-        out.push(summary);
-    }
-    Ok(out)
-}
-
 #[derive(serde::Serialize)]
 struct JsonSummary<'a> {
     /// `map`, `folder` or `grand_total`.
@@ -530,20 +345,29 @@ struct JsonSummary<'a> {
     same_walk_ratio: f64,
     /// astar-replan's own walks' expansions / this planner's (when astar-replan ran).
     independent_ratio: Option<f64>,
+    /// This planner's planning time / grid-astar-replan's (when it ran), same run.
+    time_vs_grid_astar: Option<f64>,
 }
 
-/// Sums of several maps: per planner, and the number of problems.
-fn sum_maps<'a>(maps: impl Iterator<Item = &'a MapSummary>, n_planners: usize) -> (usize, usize, Vec<Totals>) {
-    let mut totals = vec![Totals::default(); n_planners];
-    let (mut n, mut problems) = (0, 0);
-    for m in maps {
-        n += 1;
-        problems += m.problems;
-        for (t, mt) in totals.iter_mut().zip(&m.totals) {
-            t.merge(mt);
-        }
-    }
-    (n, problems, totals)
+/// [`pp_facade::search::dynamic::survey`] with the flags: rows every `--every`, the belief
+/// hiding `--unknown` of the obstacles by a ChaCha8 stream seeded with `--seed` per map.
+pub(crate) fn survey(
+    dirs: &[PathBuf],
+    args: &Args,
+    planners: &[Replanner],
+    progress: impl FnMut(usize, usize, &MapSummary, std::time::Duration) -> anyhow::Result<()>,
+) -> anyhow::Result<Vec<MapSummary>> {
+    let config = SimulationConfig {
+        sensor_radius: args.sensor_radius,
+        policy: policy_of(args.replan_on),
+        same_walk_baseline: true,
+        ..SimulationConfig::default()
+    };
+    let believe = |truth: &Grid2| {
+        let mut rng = ChaCha8Rng::seed_from_u64(args.seed);
+        Ok(hide_obstacles(truth, args.unknown, &mut || rng.next_u64())?)
+    };
+    pp_facade::search::dynamic::survey(dirs, args.every, planners, &config, believe, progress)
 }
 
 /// Multi-map mode (`--maps`).
@@ -557,6 +381,11 @@ fn run_many(args: &Args, planners: &[Replanner]) -> anyhow::Result<std::process:
     let mut out = std::io::stdout().lock();
     let astar = planners.iter().position(|&p| p == Replanner::AstarReplan);
     let lite = planners.iter().position(|&p| p == Replanner::DStarLite);
+    let grid_astar = planners.iter().position(|&p| p == Replanner::GridAstarReplan);
+    // Planning time against repeated grid A* (the fast path) in the same run.
+    let time_ratio = |totals: &[Totals], k: usize| {
+        grid_astar.map(|a| totals[k].planning_us as f64 / totals[a].planning_us.max(1) as f64)
+    };
     let independent =
         |totals: &[Totals], k: usize| astar.map(|a| totals[a].expanded as f64 / totals[k].expanded.max(1) as f64);
     let print = |out: &mut std::io::StdoutLock<'_>,
@@ -579,9 +408,10 @@ fn run_many(args: &Args, planners: &[Replanner]) -> anyhow::Result<std::process:
                         Some(r) if p != Replanner::AstarReplan => format!("{r:.2}"),
                         _ => "-".to_string(),
                     };
+                    let time = time_ratio(totals, k).map_or_else(|| "-".to_string(), |r| format!("{r:.2}"));
                     writeln!(
                         out,
-                        "{:<28} {:>5} {:<13} {:>5}/{:<5} {:>7} {:>13} {:>13} {:>9} {:>9} {:>11}",
+                        "{:<28} {:>5} {:<17} {:>5}/{:<5} {:>7} {:>13} {:>13} {:>9} {:>9} {:>11} {:>9}",
                         name,
                         problems,
                         p.name(),
@@ -592,7 +422,8 @@ fn run_many(args: &Args, planners: &[Replanner]) -> anyhow::Result<std::process:
                         t.baseline,
                         same,
                         ind,
-                        t.planning_us / 1000
+                        t.planning_us / 1000,
+                        time
                     )?;
                 }
                 Format::Jsonl => {
@@ -604,7 +435,7 @@ fn run_many(args: &Args, planners: &[Replanner]) -> anyhow::Result<std::process:
                         unknown: args.unknown,
                         sensor_radius: args.sensor_radius,
                         seed: args.seed,
-                        every: args.every.max(1),
+                        every: args.every,
                         algorithm: p.name(),
                         reached: t.reached,
                         runs: t.runs,
@@ -615,6 +446,7 @@ fn run_many(args: &Args, planners: &[Replanner]) -> anyhow::Result<std::process:
                         astar_same_walk_expanded: t.baseline,
                         same_walk_ratio: t.same_walk_ratio(),
                         independent_ratio: if p == Replanner::AstarReplan { None } else { independent(totals, k) },
+                        time_vs_grid_astar: time_ratio(totals, k),
                     };
                     writeln!(out, "{}", serde_json::to_string(&row)?)?;
                 }
@@ -631,17 +463,18 @@ fn run_many(args: &Args, planners: &[Replanner]) -> anyhow::Result<std::process:
             args.seed,
             args.sensor_radius,
             args.replan_on,
-            2 * args.every.max(1),
-            k = args.every.max(1)
+            2 * args.every,
+            k = args.every
         )?;
         writeln!(
             out,
             "same_walk = expanded by A* from scratch at this planner's plan points of the same walks / this planner; \
-             independent = astar-replan's own walks / this planner"
+             independent = astar-replan's own walks / this planner; \
+             time_vs_grid = planning time / grid-astar-replan's planning time (same run)"
         )?;
         writeln!(
             out,
-            "{:<28} {:>5} {:<13} {:>11} {:>7} {:>13} {:>13} {:>9} {:>9} {:>11}",
+            "{:<28} {:>5} {:<17} {:>11} {:>7} {:>13} {:>13} {:>9} {:>9} {:>11} {:>9}",
             "map",
             "probs",
             "algorithm",
@@ -651,7 +484,8 @@ fn run_many(args: &Args, planners: &[Replanner]) -> anyhow::Result<std::process:
             "astar_same",
             "same_walk",
             "indep",
-            "planning_ms"
+            "planning_ms",
+            "time_vs_grid"
         )?;
     }
     let summaries = survey(&args.maps, args, planners, |i, n, m, time| {
@@ -693,53 +527,6 @@ fn run_many(args: &Args, planners: &[Replanner]) -> anyhow::Result<std::process:
         return Ok(std::process::ExitCode::from(1));
     }
     Ok(std::process::ExitCode::SUCCESS)
-}
-
-fn add(t: &mut Totals, o: &SimulationOutcome) {
-    t.runs += 1;
-    t.reached += usize::from(o.reached);
-    t.steps += o.steps;
-    t.replans += o.replans;
-    t.expanded += o.expanded_total;
-    t.planning_us += o.planning_us;
-    t.baseline += o.baseline_expanded.unwrap_or(0);
-}
-
-/// Whether the true map connects `from` to `to` (so a planner that gives up is wrong).
-fn connected(truth: &Grid2, from: Cell2, to: Cell2, state: &mut SearchState) -> anyhow::Result<bool> {
-    truth.check_free("start", i64::from(from.x), i64::from(from.y))?;
-    truth.check_free("goal", i64::from(to.x), i64::from(to.y))?;
-    let g = GridGraph2::new(truth, Movement2::EIGHT);
-    let targets = [to];
-    let h = GridHeuristic::new(&g, Octile, &targets);
-    let (path, _) = astar(&g, truth.index(from), &truth.index(to), &h, state, &mut NoTrace);
-    Ok(path.is_some())
-}
-
-/// Reads the `--believed` map and checks that it has the true map's size.
-fn read_believed(file: &Path, truth_file: &Path, truth: &Grid2) -> anyhow::Result<Grid2> {
-    let believed = movingai::read_map(file)?;
-    if (believed.width(), believed.height()) != (truth.width(), truth.height()) {
-        return Err(BelievedMapError::SizeMismatch {
-            file: file.to_path_buf(),
-            believed: (believed.width(), believed.height()),
-            truth_file: truth_file.to_path_buf(),
-            truth: (truth.width(), truth.height()),
-        }
-        .into());
-    }
-    Ok(believed)
-}
-
-/// True obstacles the belief lacks, and believed obstacles the truth lacks.
-fn differences(truth: &Grid2, believed: &Grid2) -> (usize, usize) {
-    (0..truth.n_cells()).fold((0, 0), |(missing, extra), i| {
-        match (truth.is_blocked_index(i), believed.is_blocked_index(i)) {
-            (true, false) => (missing + 1, extra),
-            (false, true) => (missing, extra + 1),
-            _ => (missing, extra),
-        }
-    })
 }
 
 /// The picture of a grid: its blocked cells.
@@ -846,6 +633,7 @@ pub(crate) fn with_suffix(base: &Path, ext: &str) -> PathBuf {
 #[cfg(test)]
 mod tests {
     use super::*;
+    use pp_facade::search::dynamic::{DynamicError, simulate};
     use pp_viz::Ink;
 
     /// A 20x10 room split by a wall at x = 10 with a gap in the bottom row.
@@ -997,10 +785,10 @@ mod tests {
         a.believed = Some(dir.join("tall.map"));
         a.no_images = true;
         let err = run(&a).unwrap_err();
-        let typed = err.downcast_ref::<BelievedMapError>().expect("a BelievedMapError");
+        let typed = err.downcast_ref::<DynamicError>().expect("a DynamicError");
         assert_eq!(
             typed,
-            &BelievedMapError::SizeMismatch {
+            &DynamicError::BelievedSizeMismatch {
                 file: dir.join("tall.map"),
                 believed: (20, 11),
                 truth_file: dir.join("room.map"),
@@ -1069,7 +857,7 @@ mod tests {
                 for &&(sx, sy, gx, gy) in &picked {
                     let o =
                         simulate(grid, &believed, Cell2::new(sx, sy), Cell2::new(gx, gy), planner, &config).unwrap();
-                    add(&mut want, &o);
+                    want.add(&o);
                 }
                 let got = summary.totals[k];
                 assert_eq!(
@@ -1107,5 +895,29 @@ mod tests {
         a.no_images = true;
         assert_eq!(run(&a).unwrap(), std::process::ExitCode::SUCCESS);
         assert!(!dir.join("out").exists());
+    }
+
+    /// Issue 17: a folder that links to itself (and to its parent) is walked once, each map
+    /// counted once; `--every 0` is an error naming the flag.
+    #[cfg(unix)]
+    #[test]
+    fn symlink_cycles_end_and_every_zero_is_refused() {
+        let dir = temp_dir("cycle");
+        std::fs::create_dir_all(dir.join("maps/sub")).unwrap();
+        movingai::write_map_file(&Grid2::from_ascii(ROOM).unwrap(), &dir.join("maps/sub/room.map")).unwrap();
+        std::fs::write(dir.join("maps/sub/room.map.scen"), "version 1\n0\troom.map\t20\t10\t0\t0\t19\t0\t1\n").unwrap();
+        std::os::unix::fs::symlink(dir.join("maps"), dir.join("maps/sub/loop")).unwrap();
+        std::os::unix::fs::symlink(".", dir.join("maps/self")).unwrap();
+        std::os::unix::fs::symlink(dir.join("maps/sub/room.map"), dir.join("maps/alias.map")).unwrap();
+        let pairs = map_scen_pairs(&dir.join("maps")).unwrap();
+        assert_eq!(pairs.len(), 1, "{pairs:?}");
+        let mut a = args(dir.join("unused.map"), dir.join("out"));
+        a.map = None;
+        a.maps = vec![dir.join("maps")];
+        a.algorithms = vec!["dstar-lite".into()];
+        assert_eq!(run(&a).unwrap(), std::process::ExitCode::SUCCESS);
+        a.every = 0;
+        let err = run(&a).unwrap_err();
+        assert!(err.to_string().contains("--every 0"), "{err}");
     }
 }

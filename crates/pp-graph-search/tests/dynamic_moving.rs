@@ -110,7 +110,7 @@ fn chase_catches_a_slower_target() {
         x ^= x << 17;
         x
     };
-    let traj = random_trajectory(&grid, Movement2::EIGHT, Cell2::new(35, 5), 400, &mut rnd);
+    let traj = random_trajectory(&grid, Movement2::EIGHT, Cell2::new(35, 5), 400, &mut rnd).unwrap();
     let cfg = ChaseConfig::default();
     let mt = chase(&grid, Cell2::new(2, 2), &traj, ChasePlanner::MtDStarLite, &cfg).unwrap();
     let astar = chase(&grid, Cell2::new(2, 2), &traj, ChasePlanner::AstarReplan, &cfg).unwrap();
@@ -187,4 +187,19 @@ fn open_map_chase_expands_no_more_than_repeated_astar() {
         mt.expanded_total,
         astar.expanded_total
     );
+}
+
+/// Issue 17: a huge or zero step count for the random walk is refused before anything is
+/// allocated (it once overflowed the capacity or asked for 16 GB), and a blocked start too.
+#[test]
+fn random_trajectory_refuses_zero_huge_and_blocked() {
+    let mut grid = Grid2::new(4, 4).unwrap();
+    grid.set_blocked(Cell2::new(3, 3), true);
+    let mut rnd = || 7u64;
+    for len in [0, pp_graph_search::dynamic::MAX_TRAJECTORY_STEPS + 1, usize::MAX / 2, usize::MAX] {
+        let e = random_trajectory(&grid, Movement2::EIGHT, Cell2::new(0, 0), len, &mut rnd).unwrap_err();
+        assert!(e.to_string().contains("random trajectory steps"), "{e}");
+    }
+    assert!(random_trajectory(&grid, Movement2::EIGHT, Cell2::new(3, 3), 5, &mut rnd).is_err());
+    assert_eq!(random_trajectory(&grid, Movement2::EIGHT, Cell2::new(0, 0), 1, &mut rnd).unwrap(), vec![[0, 0]]);
 }

@@ -157,3 +157,22 @@ fn bad_simulation_input_is_a_typed_error() {
     assert!(simulate(&truth, &truth, Cell2::new(0, 0), Cell2::new(2, 2), Replanner::LpaStar, &bad).is_err());
     assert!(hide_obstacles(&truth, -0.1, &mut || 0).is_err());
 }
+
+/// Issue 17: a sensor radius far beyond the map (1e5: once a scan of (2e5)² cells per step) is
+/// clamped to the map, and sees what a radius just covering the map sees.
+#[test]
+fn huge_sensor_radius_is_clamped_to_the_map() {
+    let truth = Grid2::from_ascii("......\n.####.\n......\n").unwrap();
+    let believed = Grid2::new(6, 3).unwrap();
+    let (s, t) = (Cell2::new(0, 1), Cell2::new(5, 1));
+    let run = |r: f64| {
+        let c = SimulationConfig { sensor_radius: r, ..SimulationConfig::default() };
+        simulate(&truth, &believed, s, t, Replanner::DStarLite, &c).unwrap()
+    };
+    let (huge, covering) = (run(1e5), run(7.0));
+    assert!(huge.reached && huge.replans == 0);
+    assert_eq!(
+        (huge.steps, huge.cost_walked, huge.expanded_total),
+        (covering.steps, covering.cost_walked, covering.expanded_total)
+    );
+}

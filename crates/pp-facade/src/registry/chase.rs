@@ -55,7 +55,7 @@ pub(super) fn run(
         (Some(t), _) => t.clone(),
         (None, steps) => {
             let mut state = options.seed ^ (query as u64).wrapping_mul(0xA24B_AED4_963E_E407);
-            random_trajectory(&g.grid, g.movement, target_start, steps.unwrap_or(0), &mut || splitmix(&mut state))
+            random_trajectory(&g.grid, g.movement, target_start, steps.unwrap_or(0), &mut || splitmix(&mut state))?
         }
     };
     let config = ChaseConfig {

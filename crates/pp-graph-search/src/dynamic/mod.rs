@@ -40,15 +40,21 @@ pub mod dstar_lite;
 pub mod lpa_star;
 pub mod moving_target;
 pub mod simulate;
+pub mod survey;
 
 pub use dstar::DStar;
 pub use dstar_lite::DStarLite;
 pub use lpa_star::LpaStar;
 pub use moving_target::{
-    ChaseConfig, ChaseOutcome, ChasePlanner, MovingTargetDStarLite, chase, random_trajectory, validate_trajectory,
+    ChaseConfig, ChaseOutcome, ChasePlanner, MAX_TRAJECTORY_STEPS, MovingTargetDStarLite, chase, random_trajectory,
+    validate_trajectory,
 };
 pub use simulate::{
     ReplanPolicy, Replanner, SimulationConfig, SimulationOutcome, WalkRecord, WalkStep, hide_obstacles, simulate,
+};
+pub use survey::{
+    MapSummary, Problem, ReplanTotals, WalkRow, connected, differences, map_scen_pairs, read_believed,
+    scenario_problems, simulate_problems, sum_maps, survey, with_suffix,
 };
 
 use crate::{Graph, Heuristic, ReverseGraph, SearchError};
@@ -101,6 +107,47 @@ pub enum DynamicError {
         step: usize,
         /// Its coordinates.
         cell: Vec<i64>,
+    },
+    /// A believed map's size differs from the true map's.
+    #[error(
+        "believed map {}: {}x{} cells, but the true map {} has {}x{}",
+        file.display(), believed.0, believed.1, truth_file.display(), truth.0, truth.1
+    )]
+    BelievedSizeMismatch {
+        /// The believed map's file.
+        file: std::path::PathBuf,
+        /// Its `(width, height)`.
+        believed: (u32, u32),
+        /// The true map's file.
+        truth_file: std::path::PathBuf,
+        /// Its `(width, height)`.
+        truth: (u32, u32),
+    },
+    /// A folder given to a survey holds no `NAME.map` with a `NAME.map.scen`.
+    #[error("{}: no NAME.map with a NAME.map.scen under it", dir.display())]
+    NoMapPairs {
+        /// The folder.
+        dir: std::path::PathBuf,
+    },
+    /// An error while running one problem (scenario row) of a survey.
+    #[error("problem {row}: {from} -> {to}: {source}")]
+    Problem {
+        /// The scenario row.
+        row: usize,
+        /// Its start.
+        from: Cell2,
+        /// Its goal.
+        to: Cell2,
+        /// What went wrong.
+        source: Box<DynamicError>,
+    },
+    /// An error while loading or running one map of a survey.
+    #[error("map {}: {source}", map.display())]
+    InMap {
+        /// The map file.
+        map: std::path::PathBuf,
+        /// What went wrong.
+        source: Box<DynamicError>,
     },
     /// Two consecutive trajectory entries are not one legal move (or a wait) apart.
     #[error("target trajectory step {step}: {from:?} -> {to:?} is not a single legal move")]

@@ -243,17 +243,28 @@ pub fn validate_trajectory(
     Ok(cells)
 }
 
+/// The most entries [`random_trajectory`] makes: 10⁶ (16 MB of cells). A chase whose target
+/// walks longer than that is refused before anything is allocated.
+pub const MAX_TRAJECTORY_STEPS: usize = 1_000_000;
+
 /// A random walk of `len` entries from `from`: each entry a uniformly chosen legal move
 /// (or a wait when there is none), driven by `random`.
 ///
+/// # Errors
+/// [`GridError::BadParameter`] (wrapped) when `len` is 0 or above [`MAX_TRAJECTORY_STEPS`];
+/// [`GridError::OutOfBounds`] / [`GridError::Blocked`] for `from`.
+///
 /// ```
-/// use pp_graph_search::dynamic::{random_trajectory, validate_trajectory};
+/// use pp_graph_search::dynamic::{random_trajectory, validate_trajectory, MAX_TRAJECTORY_STEPS};
 /// use pp_grid::{Cell2, Grid2, Movement2};
 /// let g = Grid2::new(5, 5).unwrap();
 /// let mut x = 1u64;
-/// let t = random_trajectory(&g, Movement2::EIGHT, Cell2::new(2, 2), 20, &mut || { x = x.wrapping_mul(6364136223846793005).wrapping_add(1442695040888963407); x >> 33 });
+/// let mut next = || { x = x.wrapping_mul(6364136223846793005).wrapping_add(1442695040888963407); x >> 33 };
+/// let t = random_trajectory(&g, Movement2::EIGHT, Cell2::new(2, 2), 20, &mut next).unwrap();
 /// assert_eq!(t.len(), 20);
 /// assert!(validate_trajectory(&g, Movement2::EIGHT, &t).is_ok());
+/// assert!(random_trajectory(&g, Movement2::EIGHT, Cell2::new(2, 2), 0, &mut next).is_err());
+/// assert!(random_trajectory(&g, Movement2::EIGHT, Cell2::new(2, 2), MAX_TRAJECTORY_STEPS + 1, &mut next).is_err());
 /// ```
 pub fn random_trajectory(
     grid: &Grid2,
@@ -261,7 +272,16 @@ pub fn random_trajectory(
     from: Cell2,
     len: usize,
     random: &mut impl FnMut() -> u64,
-) -> Vec<[i64; 2]> {
+) -> Result<Vec<[i64; 2]>, DynamicError> {
+    if !(1..=MAX_TRAJECTORY_STEPS).contains(&len) {
+        return Err(GridError::BadParameter {
+            name: "random trajectory steps",
+            value: len as f64,
+            expected: "an integer in 1..=1000000 (MAX_TRAJECTORY_STEPS)",
+        }
+        .into());
+    }
+    grid.check_free("target", i64::from(from.x), i64::from(from.y))?;
     let mut out = Vec::with_capacity(len);
     let mut at = from;
     for _ in 0..len {
@@ -273,7 +293,7 @@ pub fn random_trajectory(
             at = Cell2::new((i64::from(at.x) + i64::from(dx)) as u32, (i64::from(at.y) + i64::from(dy)) as u32);
         }
     }
-    out
+    Ok(out)
 }
 
 /// A hunter starting at `hunter` chases a target that follows `trajectory` (checked with

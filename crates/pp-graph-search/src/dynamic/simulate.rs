@@ -3,7 +3,7 @@
 //! with repeated A* from scratch.
 
 use super::{CellChange, DStar, DStarLite, DynamicError, DynamicGraph, DynamicGrid2, LpaStar};
-use crate::{GridGraph2, GridHeuristic, NoTrace, Octile, Path, SearchError, SearchState, astar};
+use crate::{GridGraph2, GridHeuristic, GridSearchState, NoTrace, Octile, Path, SearchError, SearchState, astar};
 use pp_grid::{Cell2, Grid2, GridError, Movement2};
 use std::time::Instant;
 
@@ -25,14 +25,24 @@ pub enum Replanner {
     LpaStar,
     /// A* from scratch from the robot's position at every replan (the baseline).
     AstarReplan,
+    /// The grid fast path's A* ([`crate::grid_astar()`]) from scratch at every replan: its
+    /// prepared map is rebuilt (O(cells)) whenever the belief changed since the last search,
+    /// and that time counts as planning.
+    GridAstarReplan,
 }
 
 impl Replanner {
     /// Every planner, in command-line order.
-    pub const ALL: [Replanner; 4] =
-        [Replanner::DStar, Replanner::DStarLite, Replanner::LpaStar, Replanner::AstarReplan];
+    pub const ALL: [Replanner; 5] = [
+        Replanner::DStar,
+        Replanner::DStarLite,
+        Replanner::LpaStar,
+        Replanner::AstarReplan,
+        Replanner::GridAstarReplan,
+    ];
 
-    /// The command-line name: `dstar`, `dstar-lite`, `lpa-star`, `astar-replan`.
+    /// The command-line name: `dstar`, `dstar-lite`, `lpa-star`, `astar-replan`,
+    /// `grid-astar-replan`.
     #[must_use]
     pub fn name(self) -> &'static str {
         match self {
@@ -40,6 +50,7 @@ impl Replanner {
             Replanner::DStarLite => "dstar-lite",
             Replanner::LpaStar => "lpa-star",
             Replanner::AstarReplan => "astar-replan",
+            Replanner::GridAstarReplan => "grid-astar-replan",
         }
     }
 
@@ -84,7 +95,8 @@ pub enum ReplanPolicy {
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct SimulationConfig {
     /// Sensor range in cells: the robot sees every cell whose centre lies within this
-    /// Euclidean distance of its own. Default 5.0. Must be finite and ≥ 0.
+    /// Euclidean distance of its own. Default 5.0. Must be finite and ≥ 0; a radius beyond
+    /// the map is clamped to it (each sensing scans at most the map).
     pub sensor_radius: f64,
     /// Movement model. Default [`Movement2::EIGHT`] (8-connected, no corner cutting).
     pub movement: Movement2,
@@ -238,6 +250,7 @@ enum Live {
     Lite(Box<DStarLite<DynamicGrid2<Octile>>>),
     Lpa(Box<LpaStar<DynamicGrid2<Octile>>>),
     Astar { graph: Box<DynamicGrid2<Octile>>, state: SearchState, goal: Cell2 },
+    GridAstar { graph: Box<DynamicGrid2<Octile>>, state: Box<GridSearchState>, goal: Cell2 },
 }
 
 impl Live {
@@ -246,7 +259,7 @@ impl Live {
             Live::DStar(p) => p.graph(),
             Live::Lite(p) => p.graph(),
             Live::Lpa(p) => p.graph(),
-            Live::Astar { graph, .. } => graph,
+            Live::Astar { graph, .. } | Live::GridAstar { graph, .. } => graph,
         }
     }
 
@@ -255,7 +268,7 @@ impl Live {
             Live::DStar(p) => p.set_start(at),
             Live::Lite(p) => p.set_start(at),
             // LPA* restarts at the replan (set_start discards its search).
-            Live::Lpa(_) | Live::Astar { .. } => Ok(()),
+            Live::Lpa(_) | Live::Astar { .. } | Live::GridAstar { .. } => Ok(()),
         }
     }
 
@@ -264,7 +277,9 @@ impl Live {
             Live::DStar(p) => p.update_cells(changes).map(drop),
             Live::Lite(p) => p.update_cells(changes).map(drop),
             Live::Lpa(p) => p.update_cells(changes).map(drop),
-            Live::Astar { graph, .. } => super::apply_changes(graph.as_mut(), changes).map(drop),
+            Live::Astar { graph, .. } | Live::GridAstar { graph, .. } => {
+                super::apply_changes(graph.as_mut(), changes).map(drop)
+            }
         }
     }
 
@@ -291,6 +306,19 @@ impl Live {
                 let (path, s) = astar(&g, grid.index(at), &grid.index(*goal), &h, state, &mut NoTrace);
                 (path, s.expanded)
             }
+            Live::GridAstar { graph, state, goal } => {
+                // The thread's cached map is rebuilt when the belief differs from its grid.
+                let (path, s) = crate::grid_astar::search_cached(
+                    graph.grid(),
+                    graph.movement(),
+                    at,
+                    *goal,
+                    true,
+                    state,
+                    &mut NoTrace,
+                )?;
+                (path, s.expanded)
+            }
         })
     }
 }
@@ -299,10 +327,12 @@ impl Live {
 /// that turn the belief into the truth.
 fn sense(truth: &Grid2, belief: &Grid2, at: Cell2, radius: f64, out: &mut Vec<(Cell2, CellChange)>) {
     out.clear();
-    let r = radius.floor() as i64;
+    // Clamped to the map: a radius of 1e5 scans the map once, not (2e5)² cells.
+    let r = radius.floor().min(f64::from(truth.width().max(truth.height()))) as i64;
     let (x0, y0) = (i64::from(at.x), i64::from(at.y));
-    for dy in -r..=r {
-        for dx in -r..=r {
+    let (w, h) = (i64::from(truth.width()), i64::from(truth.height()));
+    for dy in (-r).max(-y0)..=r.min(h - 1 - y0) {
+        for dx in (-r).max(-x0)..=r.min(w - 1 - x0) {
             if radius * radius < (dx * dx + dy * dy) as f64 {
                 continue;
             }
@@ -401,6 +431,7 @@ pub fn simulate(
         Replanner::DStarLite => Live::Lite(Box::new(DStarLite::new(graph, start, goal)?)),
         Replanner::LpaStar => Live::Lpa(Box::new(LpaStar::new(graph, start, goal)?)),
         Replanner::AstarReplan => Live::Astar { graph: Box::new(graph), state: SearchState::new(), goal },
+        Replanner::GridAstarReplan => Live::GridAstar { graph: Box::new(graph), state: Box::default(), goal },
     };
     let mut shadow = config.same_walk_baseline.then(|| Live::Astar {
         graph: Box::new(live.graph().clone()),
