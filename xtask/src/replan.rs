@@ -347,6 +347,8 @@ struct JsonSummary<'a> {
     independent_ratio: Option<f64>,
     /// This planner's planning time / grid-astar-replan's (when it ran), same run.
     time_vs_grid_astar: Option<f64>,
+    /// The part of `planning_us` spent building prepared maps.
+    map_build_us: u64,
 }
 
 /// [`pp_facade::search::dynamic::survey`] with the flags: rows every `--every`, the belief
@@ -386,6 +388,13 @@ fn run_many(args: &Args, planners: &[Replanner]) -> anyhow::Result<std::process:
     let time_ratio = |totals: &[Totals], k: usize| {
         grid_astar.map(|a| totals[k].planning_us as f64 / totals[a].planning_us.max(1) as f64)
     };
+    // ... and against its searches alone (without rebuilding its prepared map after changes).
+    let search_ratio = |totals: &[Totals], k: usize| {
+        grid_astar.map(|a| {
+            let search = totals[a].planning_us - totals[a].map_build_us;
+            (totals[k].planning_us - totals[k].map_build_us) as f64 / search.max(1) as f64
+        })
+    };
     let independent =
         |totals: &[Totals], k: usize| astar.map(|a| totals[a].expanded as f64 / totals[k].expanded.max(1) as f64);
     let print = |out: &mut std::io::StdoutLock<'_>,
@@ -409,9 +418,10 @@ fn run_many(args: &Args, planners: &[Replanner]) -> anyhow::Result<std::process:
                         _ => "-".to_string(),
                     };
                     let time = time_ratio(totals, k).map_or_else(|| "-".to_string(), |r| format!("{r:.2}"));
+                    let search = search_ratio(totals, k).map_or_else(|| "-".to_string(), |r| format!("{r:.2}"));
                     writeln!(
                         out,
-                        "{:<28} {:>5} {:<17} {:>5}/{:<5} {:>7} {:>13} {:>13} {:>9} {:>9} {:>11} {:>9}",
+                        "{:<28} {:>5} {:<17} {:>5}/{:<5} {:>7} {:>13} {:>13} {:>9} {:>9} {:>11} {:>12} {:>9}",
                         name,
                         problems,
                         p.name(),
@@ -423,7 +433,8 @@ fn run_many(args: &Args, planners: &[Replanner]) -> anyhow::Result<std::process:
                         same,
                         ind,
                         t.planning_us / 1000,
-                        time
+                        time,
+                        search
                     )?;
                 }
                 Format::Jsonl => {
@@ -447,6 +458,7 @@ fn run_many(args: &Args, planners: &[Replanner]) -> anyhow::Result<std::process:
                         same_walk_ratio: t.same_walk_ratio(),
                         independent_ratio: if p == Replanner::AstarReplan { None } else { independent(totals, k) },
                         time_vs_grid_astar: time_ratio(totals, k),
+                        map_build_us: t.map_build_us,
                     };
                     writeln!(out, "{}", serde_json::to_string(&row)?)?;
                 }
@@ -470,11 +482,12 @@ fn run_many(args: &Args, planners: &[Replanner]) -> anyhow::Result<std::process:
             out,
             "same_walk = expanded by A* from scratch at this planner's plan points of the same walks / this planner; \
              independent = astar-replan's own walks / this planner; \
-             time_vs_grid = planning time / grid-astar-replan's planning time (same run)"
+             time_vs_grid = planning time / grid-astar-replan's planning time (same run); vs_search = the same \
+             without the time grid-astar-replan spends rebuilding its prepared map after changes"
         )?;
         writeln!(
             out,
-            "{:<28} {:>5} {:<17} {:>11} {:>7} {:>13} {:>13} {:>9} {:>9} {:>11} {:>9}",
+            "{:<28} {:>5} {:<17} {:>11} {:>7} {:>13} {:>13} {:>9} {:>9} {:>11} {:>12} {:>9}",
             "map",
             "probs",
             "algorithm",
@@ -485,7 +498,8 @@ fn run_many(args: &Args, planners: &[Replanner]) -> anyhow::Result<std::process:
             "same_walk",
             "indep",
             "planning_ms",
-            "time_vs_grid"
+            "time_vs_grid",
+            "vs_search"
         )?;
     }
     let summaries = survey(&args.maps, args, planners, |i, n, m, time| {

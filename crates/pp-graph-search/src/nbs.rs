@@ -121,7 +121,7 @@ where
     if bwd.is_reached(start) {
         best = Meeting { cost: 0.0, node: start };
     }
-    let mut layer_expanded = 0u32;
+    let mut layer_expanded = 0usize;
     let mut max_open = fwd.open + bwd.open;
     while q(best.cost) > c {
         fwd.promote(c);
@@ -141,7 +141,7 @@ where
             if let (Some(a), Some(b)) = (fwd.least_g(), bwd.least_g()) {
                 next = next.min(q(a.0 + b.0));
             }
-            let exhausted = (fwd.open == 0) || (bwd.open == 0);
+            let exhausted = fwd.open == 0 || bwd.open == 0;
             if exhausted || !next.is_finite() {
                 break;
             }
@@ -205,7 +205,7 @@ pub struct NbsState {
     fwd: Side,
     bwd: Side,
     /// `(C, expansions at that C)` of the last query, C increasing.
-    layers: Vec<(f64, u32)>,
+    layers: Vec<(f64, usize)>,
     ties: NbsTies,
 }
 
@@ -258,7 +258,7 @@ impl NbsState {
     /// necessary set.
     #[must_use]
     pub fn expansions_below(&self, bound: f64) -> usize {
-        self.layers.iter().filter(|&&(c, _)| c < bound).map(|&(_, e)| e as usize).sum()
+        self.layers.iter().filter(|&&(c, _)| c < bound).map(|&(_, e)| e).sum()
     }
 }
 

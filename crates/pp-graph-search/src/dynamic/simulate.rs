@@ -3,7 +3,9 @@
 //! with repeated A* from scratch.
 
 use super::{CellChange, DStar, DStarLite, DynamicError, DynamicGraph, DynamicGrid2, LpaStar};
-use crate::{GridGraph2, GridHeuristic, GridSearchState, NoTrace, Octile, Path, SearchError, SearchState, astar};
+use crate::{
+    GridAstarMap, GridGraph2, GridHeuristic, GridSearchState, NoTrace, Octile, Path, SearchError, SearchState, astar,
+};
 use pp_grid::{Cell2, Grid2, GridError, Movement2};
 use std::time::Instant;
 
@@ -26,8 +28,9 @@ pub enum Replanner {
     /// A* from scratch from the robot's position at every replan (the baseline).
     AstarReplan,
     /// The grid fast path's A* ([`crate::grid_astar()`]) from scratch at every replan: its
-    /// prepared map is rebuilt (O(cells)) whenever the belief changed since the last search,
-    /// and that time counts as planning.
+    /// prepared map is rebuilt (O(cells)) whenever the belief changed since the last search;
+    /// that time counts as planning and is also reported alone
+    /// ([`SimulationOutcome::map_build_us`]).
     GridAstarReplan,
 }
 
@@ -200,6 +203,9 @@ pub struct SimulationOutcome {
     pub expanded_total: usize,
     /// Wall time spent in the planner (change updates and searches), microseconds.
     pub planning_us: u64,
+    /// The part of `planning_us` spent building prepared maps ([`Replanner::GridAstarReplan`]
+    /// rebuilds its map after each change); 0 for the others.
+    pub map_build_us: u64,
     /// The walk, when [`SimulationConfig::record`] was set.
     pub record: Option<WalkRecord>,
     /// Nodes a fresh A* on the robot's belief expands at the same plan and replan points
@@ -249,8 +255,20 @@ enum Live {
     DStar(Box<DStar<DynamicGrid2<Octile>>>),
     Lite(Box<DStarLite<DynamicGrid2<Octile>>>),
     Lpa(Box<LpaStar<DynamicGrid2<Octile>>>),
-    Astar { graph: Box<DynamicGrid2<Octile>>, state: SearchState, goal: Cell2 },
-    GridAstar { graph: Box<DynamicGrid2<Octile>>, state: Box<GridSearchState>, goal: Cell2 },
+    Astar {
+        graph: Box<DynamicGrid2<Octile>>,
+        state: SearchState,
+        goal: Cell2,
+    },
+    GridAstar {
+        graph: Box<DynamicGrid2<Octile>>,
+        state: Box<GridSearchState>,
+        goal: Cell2,
+        /// The prepared map of the current belief; `None` after a change.
+        map: Option<Box<GridAstarMap>>,
+        /// Time spent building maps.
+        build: std::time::Duration,
+    },
 }
 
 impl Live {
@@ -277,7 +295,9 @@ impl Live {
             Live::DStar(p) => p.update_cells(changes).map(drop),
             Live::Lite(p) => p.update_cells(changes).map(drop),
             Live::Lpa(p) => p.update_cells(changes).map(drop),
-            Live::Astar { graph, .. } | Live::GridAstar { graph, .. } => {
+            Live::Astar { graph, .. } => super::apply_changes(graph.as_mut(), changes).map(drop),
+            Live::GridAstar { graph, map, .. } => {
+                *map = None;
                 super::apply_changes(graph.as_mut(), changes).map(drop)
             }
         }
@@ -306,17 +326,17 @@ impl Live {
                 let (path, s) = astar(&g, grid.index(at), &grid.index(*goal), &h, state, &mut NoTrace);
                 (path, s.expanded)
             }
-            Live::GridAstar { graph, state, goal } => {
-                // The thread's cached map is rebuilt when the belief differs from its grid.
-                let (path, s) = crate::grid_astar::search_cached(
-                    graph.grid(),
-                    graph.movement(),
-                    at,
-                    *goal,
-                    true,
-                    state,
-                    &mut NoTrace,
-                )?;
+            Live::GridAstar { graph, state, goal, map, build } => {
+                let map = match map {
+                    Some(m) => m,
+                    None => {
+                        let t = Instant::now();
+                        let built = Box::new(GridAstarMap::new(graph.grid(), graph.movement())?);
+                        *build += t.elapsed();
+                        map.insert(built)
+                    }
+                };
+                let (path, s) = crate::grid_astar(map, at, *goal, state, &mut NoTrace)?;
                 (path, s.expanded)
             }
         })
@@ -431,7 +451,13 @@ pub fn simulate(
         Replanner::DStarLite => Live::Lite(Box::new(DStarLite::new(graph, start, goal)?)),
         Replanner::LpaStar => Live::Lpa(Box::new(LpaStar::new(graph, start, goal)?)),
         Replanner::AstarReplan => Live::Astar { graph: Box::new(graph), state: SearchState::new(), goal },
-        Replanner::GridAstarReplan => Live::GridAstar { graph: Box::new(graph), state: Box::default(), goal },
+        Replanner::GridAstarReplan => Live::GridAstar {
+            graph: Box::new(graph),
+            state: Box::default(),
+            goal,
+            map: None,
+            build: std::time::Duration::ZERO,
+        },
     };
     let mut shadow = config.same_walk_baseline.then(|| Live::Astar {
         graph: Box::new(live.graph().clone()),
@@ -525,6 +551,10 @@ pub fn simulate(
         replans,
         expanded_total,
         planning_us: planning.as_micros() as u64,
+        map_build_us: match &live {
+            Live::GridAstar { build, .. } => build.as_micros() as u64,
+            _ => 0,
+        },
         record,
         baseline_expanded: shadow.is_some().then_some(baseline),
     })

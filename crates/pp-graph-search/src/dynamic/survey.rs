@@ -35,6 +35,8 @@ pub struct ReplanTotals {
     pub expanded: usize,
     /// Planning time, microseconds.
     pub planning_us: u64,
+    /// The part of `planning_us` spent building prepared maps.
+    pub map_build_us: u64,
     /// What a fresh A* expands at the same plan and replan points of the same walks.
     pub baseline: usize,
 }
@@ -48,6 +50,7 @@ impl ReplanTotals {
         self.replans += o.replans;
         self.expanded += o.expanded;
         self.planning_us += o.planning_us;
+        self.map_build_us += o.map_build_us;
         self.baseline += o.baseline;
     }
 
@@ -59,6 +62,7 @@ impl ReplanTotals {
         self.replans += o.replans;
         self.expanded += o.expanded_total;
         self.planning_us += o.planning_us;
+        self.map_build_us += o.map_build_us;
         self.baseline += o.baseline_expanded.unwrap_or(0);
     }
 
