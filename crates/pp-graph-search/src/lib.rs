@@ -47,6 +47,7 @@ pub mod grid_plan;
 pub mod grid_search;
 pub mod heuristic;
 pub mod hybrid_astar;
+pub mod nbs;
 pub mod path;
 pub mod state;
 pub mod stats;
@@ -71,6 +72,7 @@ pub use heuristic::{Chebyshev, Euclidean, GridHeuristic, Heuristic, Manhattan, N
 pub use hybrid_astar::{
     HybridAstar, HybridAstarConfig, HybridAstarError, HybridAstarPath, HybridAstarStats, hybrid_astar,
 };
+pub use nbs::{NbsState, nbs};
 pub use path::Path;
 pub use pp_grid::{Cell2, Cell3, Grid2, Grid3, GridError, Movement2, Movement3};
 pub use state::SearchState;
