@@ -43,6 +43,12 @@ pub enum Algorithm {
     JpsBlock,
     /// JPS+ ([`crate::jps_plus()`]): JPS over precomputed jump distances.
     JpsPlus,
+    /// Pruned block JPS ([`crate::jps2()`], JPS (B+P)): no diagonal jump point enters the
+    /// open list.
+    Jps2,
+    /// Pruned JPS+ ([`crate::jps2_plus()`], JPS+ (P)): [`Algorithm::Jps2`] over precomputed
+    /// jump distances.
+    Jps2Plus,
     /// Theta* ([`crate::theta_star()`]): any-angle, at most the grid-optimal length.
     ThetaStar,
     /// Lazy Theta* ([`crate::lazy_theta_star()`]): any-angle, fewer line-of-sight checks.
@@ -63,17 +69,25 @@ impl Algorithm {
     ];
 
     /// The planners for 2D grids without per-cell costs under [`Movement2::EIGHT`] (8-connected,
-    /// no corner cutting) and one goal: JPS, block JPS, JPS+, Theta*, Lazy Theta*.
+    /// no corner cutting) and one goal: JPS, block JPS, JPS+, their pruned forms, Theta*,
+    /// Lazy Theta*.
     /// [`crate::search_grid2`] refuses other inputs for them with a typed error and
     /// [`crate::search_grid3`] refuses them.
     ///
     /// ```
     /// use pp_graph_search::Algorithm;
     /// let names: Vec<_> = Algorithm::UNIT_GRID2.iter().map(|a| a.name()).collect();
-    /// assert_eq!(names, ["jps", "jps-block", "jps-plus", "theta-star", "lazy-theta-star"]);
+    /// assert_eq!(names, ["jps", "jps-block", "jps-plus", "jps2", "jps2-plus", "theta-star", "lazy-theta-star"]);
     /// ```
-    pub const UNIT_GRID2: [Algorithm; 5] =
-        [Algorithm::Jps, Algorithm::JpsBlock, Algorithm::JpsPlus, Algorithm::ThetaStar, Algorithm::LazyThetaStar];
+    pub const UNIT_GRID2: [Algorithm; 7] = [
+        Algorithm::Jps,
+        Algorithm::JpsBlock,
+        Algorithm::JpsPlus,
+        Algorithm::Jps2,
+        Algorithm::Jps2Plus,
+        Algorithm::ThetaStar,
+        Algorithm::LazyThetaStar,
+    ];
 
     /// Whether the algorithm is one of [`Algorithm::UNIT_GRID2`].
     ///
@@ -84,7 +98,13 @@ impl Algorithm {
     pub const fn needs_unit_grid2(self) -> bool {
         matches!(
             self,
-            Algorithm::Jps | Algorithm::JpsBlock | Algorithm::JpsPlus | Algorithm::ThetaStar | Algorithm::LazyThetaStar
+            Algorithm::Jps
+                | Algorithm::JpsBlock
+                | Algorithm::JpsPlus
+                | Algorithm::Jps2
+                | Algorithm::Jps2Plus
+                | Algorithm::ThetaStar
+                | Algorithm::LazyThetaStar
         )
     }
 
@@ -106,6 +126,8 @@ impl Algorithm {
             Algorithm::Jps => "jps",
             Algorithm::JpsBlock => "jps-block",
             Algorithm::JpsPlus => "jps-plus",
+            Algorithm::Jps2 => "jps2",
+            Algorithm::Jps2Plus => "jps2-plus",
             Algorithm::ThetaStar => "theta-star",
             Algorithm::LazyThetaStar => "lazy-theta-star",
         }
@@ -129,6 +151,8 @@ impl Algorithm {
                 | Algorithm::Jps
                 | Algorithm::JpsBlock
                 | Algorithm::JpsPlus
+                | Algorithm::Jps2
+                | Algorithm::Jps2Plus
         )
     }
 

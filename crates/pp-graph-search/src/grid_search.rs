@@ -247,6 +247,8 @@ impl<G: GridCoords + ReverseGraph> Query<'_, G> {
             Algorithm::Jps
             | Algorithm::JpsBlock
             | Algorithm::JpsPlus
+            | Algorithm::Jps2
+            | Algorithm::Jps2Plus
             | Algorithm::ThetaStar
             | Algorithm::LazyThetaStar => (None, SearchStats::default()),
         }

@@ -301,19 +301,23 @@ pub(crate) fn search<J: Jumper, T: Trace>(
     (Some(Path { nodes, cost: state.g(t) }), stats)
 }
 
-/// Expands a chain of cell indices whose consecutive entries lie on a common row, column
-/// or diagonal into every cell in between (row-major indices, grid `width`).
+/// Expands a chain of cell indices into every cell in between (row-major indices, grid
+/// `width`), joining consecutive entries by their canonical octile path: diagonal steps
+/// first, then straight ones. Entries on a common row, column or diagonal are joined by
+/// that line; the pruned search ([`crate::jps2()`]) also links a node to a straight jump
+/// point found from a cell of its diagonal, which this path passes through.
 pub(crate) fn expand_segments(corners: &[usize], width: usize) -> Vec<usize> {
     let mut out = Vec::with_capacity(corners.len());
     let Some(&first) = corners.first() else { return out };
     out.push(first);
     for pair in corners.windows(2) {
-        let (ax, ay) = ((pair[0] % width) as i64, (pair[0] / width) as i64);
+        let (mut x, mut y) = ((pair[0] % width) as i64, (pair[0] / width) as i64);
         let (bx, by) = ((pair[1] % width) as i64, (pair[1] / width) as i64);
-        let (sx, sy) = ((bx - ax).signum(), (by - ay).signum());
-        let n = (bx - ax).abs().max((by - ay).abs());
-        for k in 1..=n {
-            out.push(((ay + k * sy) as usize) * width + (ax + k * sx) as usize);
+        // Each axis steps while it differs: both at first (diagonal), then the longer one.
+        while (x, y) != (bx, by) {
+            x += (bx - x).signum();
+            y += (by - y).signum();
+            out.push(y as usize * width + x as usize);
         }
     }
     out
@@ -422,7 +426,7 @@ pub(crate) fn search_unit_grid2<T: Trace>(
             return Err(SearchError::BadParameter {
                 name: "number of goals",
                 value: goals.len() as f64,
-                expected: "exactly one goal for jps, jps-block, jps-plus, theta-star and lazy-theta-star",
+                expected: "exactly one goal for jps, jps-block, jps-plus, jps2, jps2-plus, theta-star and lazy-theta-star",
             });
         }
     };
@@ -434,6 +438,14 @@ pub(crate) fn search_unit_grid2<T: Trace>(
         Algorithm::JpsPlus => {
             let map = cached(&PLUS_MAP, |m| m.grid() == grid, || JpsPlusMap::new(grid))?;
             crate::jps_plus(&map, start, goal, state, trace)
+        }
+        Algorithm::Jps2 => {
+            let map = cached(&BLOCK_MAP, |m| m.grid() == grid, || JpsBlockMap::new(grid))?;
+            crate::jps2(&map, start, goal, state, trace)
+        }
+        Algorithm::Jps2Plus => {
+            let map = cached(&PLUS_MAP, |m| m.grid() == grid, || JpsPlusMap::new(grid))?;
+            crate::jps2_plus(&map, start, goal, state, trace)
         }
         Algorithm::ThetaStar => crate::theta_star(grid, start, goal, state, trace),
         Algorithm::LazyThetaStar => crate::lazy_theta_star(grid, start, goal, state, trace),

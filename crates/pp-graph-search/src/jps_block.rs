@@ -105,6 +105,21 @@ impl Lines {
         }
     }
 
+    /// Whether positions `a ..= b` of line `l` are all free (`0 ≤ a ≤ b` < the line's length).
+    #[inline]
+    fn all_free(&self, l: i32, a: i32, b: i32) -> bool {
+        let mut p0 = a;
+        while p0 <= b {
+            let n = (b - p0 + 1).min(64);
+            let mask = if n == 64 { u64::MAX } else { (1u64 << n) - 1 };
+            if self.window(l, p0) & mask != 0 {
+                return false;
+            }
+            p0 += 64;
+        }
+        true
+    }
+
     fn heap_bytes(&self) -> usize {
         self.words.len() * 8
     }
@@ -167,22 +182,40 @@ impl JpsBlockMap {
     }
 }
 
-struct BlockJumper<'a> {
-    map: &'a JpsBlockMap,
-    occ: Occupancy<'a>,
-}
-
-impl BlockJumper<'_> {
+impl JpsBlockMap {
+    /// The straight jump from `(x, y)` in the axis direction `(dx, dy)`: the first jump
+    /// point, or `goal` when it lies on the ray before it; `None` at an obstacle. Shared
+    /// with the pruned search ([`crate::jps2()`]).
     #[inline(always)]
-    fn straight(&self, x: i32, y: i32, dx: i32, dy: i32, goal: (i32, i32)) -> Option<(i32, i32)> {
+    pub(crate) fn straight(&self, x: i32, y: i32, dx: i32, dy: i32, goal: (i32, i32)) -> Option<(i32, i32)> {
         let (lines, l, p, g, dir) = if dy == 0 {
-            (&self.map.rows, y, x, (goal.1 == y).then_some(goal.0), dx)
+            (&self.rows, y, x, (goal.1 == y).then_some(goal.0), dx)
         } else {
-            (&self.map.cols, x, y, (goal.0 == x).then_some(goal.1), dy)
+            (&self.cols, x, y, (goal.0 == x).then_some(goal.1), dy)
         };
         let c = if dir > 0 { lines.scan_forward(l, p, g)? } else { lines.scan_backward(l, p, g)? };
         Some(if dy == 0 { (c, y) } else { (x, c) })
     }
+}
+
+impl JpsBlockMap {
+    /// Whether every cell strictly after `(x, y)` up to `to` (inclusive) along the row or
+    /// column they share is free (`to` differs from `(x, y)` in one coordinate only).
+    #[inline]
+    pub(crate) fn line_free(&self, x: i32, y: i32, to: (i32, i32)) -> bool {
+        if to.1 == y {
+            let (a, b) = if x < to.0 { (x + 1, to.0) } else { (to.0, x - 1) };
+            self.rows.all_free(y, a, b)
+        } else {
+            let (a, b) = if y < to.1 { (y + 1, to.1) } else { (to.1, y - 1) };
+            self.cols.all_free(x, a, b)
+        }
+    }
+}
+
+struct BlockJumper<'a> {
+    map: &'a JpsBlockMap,
+    occ: Occupancy<'a>,
 }
 
 impl Jumper for BlockJumper<'_> {
@@ -192,7 +225,7 @@ impl Jumper for BlockJumper<'_> {
 
     #[inline]
     fn jump(&self, x: i32, y: i32, dx: i32, dy: i32, goal: (i32, i32)) -> Option<(i32, i32)> {
-        jump_with(&self.occ, x, y, dx, dy, goal, |x, y, dx, dy| self.straight(x, y, dx, dy, goal))
+        jump_with(&self.occ, x, y, dx, dy, goal, |x, y, dx, dy| self.map.straight(x, y, dx, dy, goal))
     }
 }
 

@@ -103,6 +103,12 @@ impl JpsPlusMap {
         &self.grid
     }
 
+    /// The eight jump distances of the cell at row-major index `i` (see the module docs).
+    #[inline(always)]
+    pub(crate) fn distances(&self, i: usize) -> &[i32; 8] {
+        &self.dist[i]
+    }
+
     /// Bytes of heap memory held (the distance table and the grid copy).
     #[must_use]
     pub fn heap_bytes(&self) -> usize {

@@ -1,9 +1,9 @@
-//! JPS, block JPS and JPS+ against Dijkstra (the oracle) on random grids and on a sample
-//! of the Moving AI benchmark rows.
+//! JPS, block JPS, JPS+ and their pruned forms (jps2, jps2-plus) against Dijkstra (the
+//! oracle) on random grids and on a sample of the Moving AI benchmark rows.
 //!
 //! `PROPTEST_CASES` sets the number of random grids (default 64).
 
-use pp_graph_search::{GridGraph2, JpsBlockMap, JpsPlusMap, jps_block, jps_plus};
+use pp_graph_search::{GridGraph2, JpsBlockMap, JpsPlusMap, jps_block, jps_plus, jps2, jps2_plus};
 use pp_graph_search::{NoTrace, Path, RecordTrace, SearchError, SearchState, SearchStats, dijkstra, jps};
 use pp_grid::{Cell2, Grid2, Movement2};
 use proptest::prelude::*;
@@ -18,6 +18,8 @@ fn all_variants(grid: &Grid2, s: Cell2, t: Cell2, state: &mut SearchState) -> Ve
         ("jps", jps(grid, s, t, state, &mut NoTrace)),
         ("jps-block", jps_block(&block, s, t, state, &mut NoTrace)),
         ("jps-plus", jps_plus(&plus, s, t, state, &mut NoTrace)),
+        ("jps2", jps2(&block, s, t, state, &mut NoTrace)),
+        ("jps2-plus", jps2_plus(&plus, s, t, state, &mut NoTrace)),
     ]
 }
 
@@ -128,6 +130,19 @@ proptest! {
         prop_assert_eq!(plain_trace.expanded, block_trace.expanded);
     }
 
+    /// The pruned search scans online (jps2) or reads precomputed distances (jps2-plus):
+    /// the same successors with the same costs, so the same expansions and the same path.
+    #[test]
+    fn online_and_precomputed_pruned_jps_expand_the_same_nodes((grid, s, t) in prop_oneof![grid_and_query(), sized_grid_and_query(60..=150, 1..=8), sized_grid_and_query(1..=8, 60..=150)]) {
+        let mut state = SearchState::new();
+        let mut online_trace = RecordTrace::default();
+        let online = jps2(&JpsBlockMap::new(&grid).unwrap(), s, t, &mut state, &mut online_trace).unwrap();
+        let mut plus_trace = RecordTrace::default();
+        let plus = jps2_plus(&JpsPlusMap::new(&grid).unwrap(), s, t, &mut state, &mut plus_trace).unwrap();
+        prop_assert_eq!(&online, &plus, "\n{}", grid.to_ascii());
+        prop_assert_eq!(online_trace.expanded, plus_trace.expanded);
+    }
+
     #[test]
     fn state_reuse_does_not_change_results((grid, s, t) in grid_and_query(), (grid2, s2, t2) in grid_and_query()) {
         // A query on one grid must not leak into the next query on another grid.
@@ -209,6 +224,8 @@ fn movingai_sample_matches_published_lengths() {
                 ("jps", jps(&grid, row.start, row.goal, &mut state, &mut NoTrace)),
                 ("jps-block", jps_block(&block, row.start, row.goal, &mut state, &mut NoTrace)),
                 ("jps-plus", jps_plus(&plus, row.start, row.goal, &mut state, &mut NoTrace)),
+                ("jps2", jps2(&block, row.start, row.goal, &mut state, &mut NoTrace)),
+                ("jps2-plus", jps2_plus(&plus, row.start, row.goal, &mut state, &mut NoTrace)),
             ];
             for (algo, outcome) in outcomes {
                 let cost = outcome.unwrap().0.map(|p| p.cost);

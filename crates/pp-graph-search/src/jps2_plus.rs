@@ -1,0 +1,190 @@
+//! JPS+ with intermediate-node pruning (Harabor and Grastien 2014, JPS+ (P)): the pruned
+//! search of [`crate::jps2()`] over the precomputed jump distances of a [`JpsPlusMap`], so a
+//! straight jump is one table read and a diagonal walk hops from turning cell to turning
+//! cell.
+//!
+//! ```text
+//! diagonal (dx, dy) from c, with D = dist[c][d] (the JpsPlusMap encoding):
+//!   goal in d's quadrant, k = min(|Δx|, |Δy|) ≤ |D| steps: the goal-aligned cell a = c + k·d
+//!     |Δx| = |Δy|: the goal is on the diagonal → successor, stop
+//!     else the straight distance S from a toward the goal: the goal within |S| → successor
+//!   D ≤ 0: the diagonal ends (−D legal steps, no turning cell) → stop
+//!   D > 0: c ← c + D·d, a turning cell: its straight distances along (dx,0) and (0,dy) that
+//!          are > 0 give jump points → successors; repeat
+//! straight (dx, dy) from c, S = dist[c][d]: the goal on the ray within |S| → the goal;
+//!   else S > 0 → the jump point S steps away; else none
+//! ```
+//! Every successor is the one the online scans of [`crate::jps2()`] find, so both expand the
+//! same nodes; only the scanning is replaced by table reads.
+
+use crate::jps::{check_grid, dir_index};
+use crate::jps2::{PrunedJumper, search_pruned};
+use crate::{JpsPlusMap, Path, SearchError, SearchState, SearchStats, Trace};
+use pp_grid::{Cell2, Grid2};
+
+struct PlusPruned<'a> {
+    map: &'a JpsPlusMap,
+    width: usize,
+}
+
+impl PlusPruned<'_> {
+    /// The straight distance from `(x, y)` along axis direction `k` (an index of
+    /// [`crate::jps::DIRS`]) and the goal test: the goal when it lies `along` steps ahead on
+    /// this ray within reach (`along` ≤ 0 or `None`: not on the ray ahead).
+    #[inline(always)]
+    fn straight_to(
+        &self,
+        x: i32,
+        y: i32,
+        dx: i32,
+        dy: i32,
+        along: Option<i32>,
+        goal: (i32, i32),
+    ) -> Option<(i32, i32)> {
+        let d = self.map.distances(y as usize * self.width + x as usize)[dir_index(dx, dy)];
+        if let Some(a) = along
+            && 0 < a
+            && a <= d.abs()
+        {
+            return Some(goal);
+        }
+        (0 < d).then_some((x + d * dx, y + d * dy))
+    }
+}
+
+impl PrunedJumper for PlusPruned<'_> {
+    fn grid(&self) -> &Grid2 {
+        self.map.grid()
+    }
+
+    #[inline(always)]
+    fn straight(&self, x: i32, y: i32, dx: i32, dy: i32, goal: (i32, i32)) -> Option<(i32, i32)> {
+        let along = if dy == 0 {
+            (goal.1 == y).then_some((goal.0 - x) * dx)
+        } else {
+            (goal.0 == x).then_some((goal.1 - y) * dy)
+        };
+        self.straight_to(x, y, dx, dy, along, goal)
+    }
+
+    #[inline]
+    fn diagonal(&self, mut x: i32, mut y: i32, dx: i32, dy: i32, goal: (i32, i32), found: &mut impl FnMut(i32, i32)) {
+        let (k, kx, ky) = (dir_index(dx, dy), dir_index(dx, 0), dir_index(0, dy));
+        loop {
+            let dist = self.map.distances(y as usize * self.width + x as usize);
+            let d = dist[k];
+            // Steps to the goal along each axis of the direction (> 0: ahead).
+            let (ax, ay) = ((goal.0 - x) * dx, (goal.1 - y) * dy);
+            if 0 < ax && 0 < ay {
+                let m = ax.min(ay);
+                if m <= d.abs() {
+                    if ax == ay {
+                        found(goal.0, goal.1);
+                        return;
+                    }
+                    let (cx, cy) = (x + m * dx, y + m * dy);
+                    let reached = if ay < ax {
+                        self.straight_to(cx, cy, dx, 0, Some(ax - m), goal)
+                    } else {
+                        self.straight_to(cx, cy, 0, dy, Some(ay - m), goal)
+                    };
+                    if reached == Some(goal) {
+                        found(goal.0, goal.1);
+                    }
+                }
+            }
+            if d <= 0 {
+                return;
+            }
+            x += d * dx;
+            y += d * dy;
+            let turn = self.map.distances(y as usize * self.width + x as usize);
+            if 0 < turn[kx] {
+                found(x + turn[kx] * dx, y);
+            }
+            if 0 < turn[ky] {
+                found(x, y + turn[ky] * dy);
+            }
+        }
+    }
+
+    #[inline]
+    fn visible(&self, x: i32, y: i32, goal: (i32, i32)) -> bool {
+        let (dx, dy) = ((goal.0 - x).signum(), (goal.1 - y).signum());
+        let diagonal = (goal.0 - x).abs().min((goal.1 - y).abs());
+        let Some((x, y)) = self.reach(x, y, dx, dy, diagonal) else { return false };
+        let (sx, sy) = if goal.0 == x { (0, dy) } else { (dx, 0) };
+        self.reach(x, y, sx, sy, (goal.0 - x).abs().max((goal.1 - y).abs())).is_some()
+    }
+}
+
+impl PlusPruned<'_> {
+    /// The cell `steps` legal steps along `(dx, dy)` from `(x, y)`, hopping over jump points
+    /// by the stored distances; `None` when an obstacle (or an illegal diagonal step) comes
+    /// first.
+    #[inline]
+    fn reach(&self, mut x: i32, mut y: i32, dx: i32, dy: i32, mut steps: i32) -> Option<(i32, i32)> {
+        if steps == 0 {
+            return Some((x, y));
+        }
+        let k = dir_index(dx, dy);
+        loop {
+            let d = self.map.distances(y as usize * self.width + x as usize)[k];
+            if steps <= d.abs() {
+                return Some((x + steps * dx, y + steps * dy));
+            }
+            if d <= 0 {
+                return None;
+            }
+            (x, y, steps) = (x + d * dx, y + d * dy, steps - d);
+        }
+    }
+}
+
+/// JPS+ with intermediate-node pruning, JPS+ (P) of Harabor and Grastien (2014): the search
+/// of [`crate::jps2()`] over a [`JpsPlusMap`] of precomputed jump distances, so straight
+/// jumps are O(1) and diagonals hop between turning cells (module docs).
+///
+/// Same contract and results as [`crate::jps2()`] (same expansions): an optimal 8-connected
+/// path without corner cutting, [`Path::nodes`] every cell of it (row-major indices),
+/// [`Path::cost`] its exact length, [`SearchStats::expanded`] the nodes expanded.
+///
+/// # Complexity
+/// O(V log V) for V straight jump points; a diagonal costs O(1) per turning cell on it;
+/// preprocessing O(cells) once per map.
+///
+/// # Errors
+/// [`SearchError::Grid`] when `start` or `goal` is outside the grid or blocked. No path is
+/// `Ok((None, _))`.
+///
+/// # Examples
+/// ```
+/// use pp_graph_search::{jps2_plus, JpsPlusMap, NoTrace, SearchState};
+/// use pp_grid::{Cell2, Grid2};
+/// let grid = Grid2::from_ascii("\
+/// .....
+/// .###.
+/// .#...
+/// ...#.
+/// ").unwrap();
+/// let map = JpsPlusMap::new(&grid).unwrap();
+/// let (path, _) = jps2_plus(&map, Cell2::new(0, 3), Cell2::new(2, 2), &mut SearchState::new(), &mut NoTrace).unwrap();
+/// let path = path.unwrap();
+/// assert_eq!(path.cost, 3.0); // (1, 3) → (2, 2) would cut the corner of (1, 2)
+/// let cells: Vec<Cell2> = path.nodes.iter().map(|&n| grid.cell(n)).collect();
+/// assert_eq!(cells, [Cell2::new(0, 3), Cell2::new(1, 3), Cell2::new(2, 3), Cell2::new(2, 2)]);
+/// ```
+pub fn jps2_plus<T: Trace>(
+    map: &JpsPlusMap,
+    start: Cell2,
+    goal: Cell2,
+    state: &mut SearchState,
+    trace: &mut T,
+) -> Result<(Option<Path>, SearchStats), SearchError> {
+    let grid = map.grid();
+    check_grid(grid)?;
+    let start = grid.check_free("start", i64::from(start.x), i64::from(start.y))?;
+    let goal = grid.check_free("goal", i64::from(goal.x), i64::from(goal.y))?;
+    let jumper = PlusPruned { map, width: grid.width() as usize };
+    Ok(search_pruned(&jumper, start, goal, state, trace))
+}
