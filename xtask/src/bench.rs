@@ -64,6 +64,11 @@ pub struct Args {
     /// With `--voxel`: skip the 2D maps.
     #[arg(long)]
     pub voxel_only: bool,
+    /// Skip the reference planners (the peer, pp astar, pp grid-astar) on the 2D maps: only
+    /// the requested planners run (their ratio columns print NaN). For repeated runs beside
+    /// an outside program such as Warthog, where the reference costs most of the time.
+    #[arg(long)]
+    pub no_reference: bool,
 }
 
 #[derive(Debug, Clone, Copy, PartialEq, Eq, PartialOrd, Ord)]
@@ -224,7 +229,8 @@ pub fn run(args: &Args) -> Result<ExitCode> {
             return Ok(if 0 < mismatches { ExitCode::from(1) } else { ExitCode::SUCCESS });
         }
     }
-    let mut planners = vec![Planner::Peer, Planner::Astar, Planner::GridAstar];
+    let mut planners =
+        if args.no_reference { Vec::new() } else { vec![Planner::Peer, Planner::Astar, Planner::GridAstar] };
     let requested: Vec<Planner> = if args.algorithms.is_empty() {
         vec![Planner::Jps, Planner::JpsBlock, Planner::JpsPlus, Planner::Jps2, Planner::Jps2Plus]
     } else {
@@ -254,11 +260,9 @@ pub fn run(args: &Args) -> Result<ExitCode> {
     let mut state = States::default();
     for map_file in &maps {
         let results = bench_map(&args.maps, map_file, &planners, args, &mut state)?;
-        let family = map_file
-            .strip_prefix(&args.maps)
-            .ok()
-            .and_then(|p| p.components().next())
-            .map_or_else(String::new, |c| c.as_os_str().to_string_lossy().into_owned());
+        // The family is the map's folder (dao, street, ...), also when --maps names it.
+        let family =
+            map_file.parent().and_then(Path::file_name).map_or_else(String::new, |c| c.to_string_lossy().into_owned());
         let totals = families.entry(family).or_default();
         for (p, m) in results {
             any_mismatch |= 0 < m.mismatches;

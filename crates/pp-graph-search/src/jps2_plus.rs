@@ -24,7 +24,6 @@ use pp_grid::{Cell2, Grid2};
 
 struct PlusPruned<'a> {
     map: &'a JpsPlusMap,
-    width: usize,
 }
 
 impl PlusPruned<'_> {
@@ -41,7 +40,7 @@ impl PlusPruned<'_> {
         along: Option<i32>,
         goal: (i32, i32),
     ) -> Option<(i32, i32)> {
-        let d = self.map.distances(y as usize * self.width + x as usize)[dir_index(dx, dy)];
+        let d = self.map.distance(x, y, dir_index(dx, dy));
         if let Some(a) = along
             && 0 < a
             && a <= d.abs()
@@ -71,8 +70,7 @@ impl PrunedJumper for PlusPruned<'_> {
     fn diagonal(&self, mut x: i32, mut y: i32, dx: i32, dy: i32, goal: (i32, i32), found: &mut impl FnMut(i32, i32)) {
         let (k, kx, ky) = (dir_index(dx, dy), dir_index(dx, 0), dir_index(0, dy));
         loop {
-            let dist = self.map.distances(y as usize * self.width + x as usize);
-            let d = dist[k];
+            let d = self.map.distance(x, y, k);
             // Steps to the goal along each axis of the direction (> 0: ahead).
             let (ax, ay) = ((goal.0 - x) * dx, (goal.1 - y) * dy);
             if 0 < ax && 0 < ay {
@@ -98,12 +96,12 @@ impl PrunedJumper for PlusPruned<'_> {
             }
             x += d * dx;
             y += d * dy;
-            let turn = self.map.distances(y as usize * self.width + x as usize);
-            if 0 < turn[kx] {
-                found(x + turn[kx] * dx, y);
+            let (sx, sy) = (self.map.distance(x, y, kx), self.map.distance(x, y, ky));
+            if 0 < sx {
+                found(x + sx * dx, y);
             }
-            if 0 < turn[ky] {
-                found(x, y + turn[ky] * dy);
+            if 0 < sy {
+                found(x, y + sy * dy);
             }
         }
     }
@@ -129,7 +127,7 @@ impl PlusPruned<'_> {
         }
         let k = dir_index(dx, dy);
         loop {
-            let d = self.map.distances(y as usize * self.width + x as usize)[k];
+            let d = self.map.distance(x, y, k);
             if steps <= d.abs() {
                 return Some((x + steps * dx, y + steps * dy));
             }
@@ -185,6 +183,6 @@ pub fn jps2_plus<T: Trace>(
     check_grid(grid)?;
     let start = grid.check_free("start", i64::from(start.x), i64::from(start.y))?;
     let goal = grid.check_free("goal", i64::from(goal.x), i64::from(goal.y))?;
-    let jumper = PlusPruned { map, width: grid.width() as usize };
+    let jumper = PlusPruned { map };
     Ok(search_pruned(&jumper, start, goal, state, trace))
 }

@@ -2,7 +2,7 @@
 //! Jump Point Search with every jump distance precomputed, so a jump is O(1).
 //!
 //! ```text
-//! per free cell c and direction d (the 8 of DIRS), an i32 dist[c][d]:
+//! per free cell c and direction d (the 8 of DIRS), a distance dist[c][d]:
 //!   dist > 0   the cell dist steps away along d is a jump point (every step legal)
 //!   dist ≤ 0   −dist legal steps are possible before an obstacle, no jump point among them
 //! straight d:  next = c + d; 0 if next is blocked; 1 if next has a forced neighbour
@@ -15,6 +15,11 @@
 //!             the cell k diagonal steps away (aligned with the goal) is returned as a
 //!             jump point; it reaches the goal, or resumes the diagonal, when expanded
 //! ```
+//! storage: 8 × i16 per cell (16 bytes, one aligned half cache line); a distance beyond
+//!   ±32767 is stored as CHAIN (i16::MIN): 32767 legal steps along d without a jump point,
+//!   continue reading at c + 32767·d (along a run the distance changes by one per step, so
+//!   dist[c] = sign(v)·(32767 + |v|) for v = dist[c + 32767·d]); only lines longer than 32767
+//!   cells chain
 //! The diagonal target jump point adds at most one node per diagonal that passes the goal's
 //! row or column, so JPS+ can expand a few more nodes than [`crate::jps()`]; it remains optimal
 //! because every added node is a point of a legal straight/diagonal segment whose successors
@@ -26,7 +31,7 @@ use pp_grid::{Cell2, Grid2};
 
 /// The preprocessed grid of JPS+: eight jump distances per cell.
 ///
-/// Building it is O(cells) (eight sweeps); memory is 32 bytes per cell plus a copy of the
+/// Building it is O(cells) (eight sweeps); memory is 16 bytes per cell plus a copy of the
 /// grid. Build it once per map and reuse it; rebuild after any change to the grid.
 ///
 /// ```
@@ -34,13 +39,18 @@ use pp_grid::{Cell2, Grid2};
 /// use pp_grid::Grid2;
 /// let map = JpsPlusMap::new(&Grid2::from_ascii("....\n.#..\n").unwrap()).unwrap();
 /// assert_eq!(map.grid().n_blocked(), 1);
-/// assert!(map.heap_bytes() >= 8 * 4 * 8);
+/// assert!(map.heap_bytes() >= 8 * 16);
 /// ```
 #[derive(Debug, Clone, PartialEq, Eq)]
 pub struct JpsPlusMap {
     grid: Grid2,
-    dist: Vec<[i32; 8]>,
+    dist: Vec<[i16; 8]>,
 }
+
+/// The stored value that continues a distance past [`LINK`] steps (module docs).
+const CHAIN: i16 = i16::MIN;
+/// Steps covered by one [`CHAIN`] entry.
+const LINK: i32 = i16::MAX as i32;
 
 impl JpsPlusMap {
     /// Precomputes the jump distances of `grid` (copied) for [`jps_plus`].
@@ -94,6 +104,8 @@ impl JpsPlusMap {
                 }
             }
         }
+        let dist =
+            dist.iter().map(|d| d.map(|v| i16::try_from(v).ok().filter(|&v| v != CHAIN).unwrap_or(CHAIN))).collect();
         Ok(JpsPlusMap { grid: grid.clone(), dist })
     }
 
@@ -103,16 +115,35 @@ impl JpsPlusMap {
         &self.grid
     }
 
-    /// The eight jump distances of the cell at row-major index `i` (see the module docs).
+    /// The jump distance from `(x, y)` along direction `k` of [`DIRS`] (module docs: > 0 a
+    /// jump point that many steps away, ≤ 0 that many legal steps and no jump point).
     #[inline(always)]
-    pub(crate) fn distances(&self, i: usize) -> &[i32; 8] {
-        &self.dist[i]
+    pub(crate) fn distance(&self, x: i32, y: i32, k: usize) -> i32 {
+        let d = self.dist[y as usize * self.grid.width() as usize + x as usize][k];
+        if d == CHAIN { self.chained(x, y, k) } else { i32::from(d) }
+    }
+
+    /// [`JpsPlusMap::distance`] through [`CHAIN`] entries (lines over 32767 cells only).
+    #[cold]
+    fn chained(&self, mut x: i32, mut y: i32, k: usize) -> i32 {
+        let (dx, dy) = DIRS[k];
+        let mut skipped = 0;
+        loop {
+            let d = self.dist[y as usize * self.grid.width() as usize + x as usize][k];
+            if d != CHAIN {
+                let d = i32::from(d);
+                return if 0 < d { d + skipped } else { d - skipped };
+            }
+            skipped += LINK;
+            x += LINK * dx;
+            y += LINK * dy;
+        }
     }
 
     /// Bytes of heap memory held (the distance table and the grid copy).
     #[must_use]
     pub fn heap_bytes(&self) -> usize {
-        self.dist.len() * std::mem::size_of::<[i32; 8]>() + self.grid.heap_bytes()
+        self.dist.len() * std::mem::size_of::<[i16; 8]>() + self.grid.heap_bytes()
     }
 }
 
@@ -132,8 +163,7 @@ impl Jumper for PlusJumper<'_> {
 
     #[inline]
     fn jump(&self, x: i32, y: i32, dx: i32, dy: i32, goal: (i32, i32)) -> Option<(i32, i32)> {
-        let w = self.map.grid.width() as usize;
-        let d = self.map.dist[y as usize * w + x as usize][dir_index(dx, dy)];
+        let d = self.map.distance(x, y, dir_index(dx, dy));
         let reach = d.abs();
         // Steps to the goal along each axis of the direction (> 0: ahead).
         let (ax, ay) = ((goal.0 - x) * dx, (goal.1 - y) * dy);

@@ -293,3 +293,31 @@ fn search_grid2_runs_the_unit_grid_planners_by_name() {
         assert!(matches!(r, Err(SearchError::UnknownName { .. })), "{algorithm}");
     }
 }
+
+/// Lines longer than 32767 cells: JPS+ stores such distances as chained 16-bit entries, so
+/// a far jump point, a far dead end and a far goal must come out as with the online scans
+/// (rows and, transposed, columns).
+#[test]
+fn jump_distances_past_the_16_bit_range_chain() {
+    let n = 40_000u32;
+    let turn = 39_000u32;
+    for transposed in [false, true] {
+        let (w, h) = if transposed { (3, n) } else { (n, 3) };
+        let cell =
+            |along: u32, across: u32| if transposed { Cell2::new(across, along) } else { Cell2::new(along, across) };
+        let mut grid = Grid2::new(w, h).unwrap();
+        // Line 2 is blocked before `turn`: a forced neighbour on line 1 at `turn`.
+        for a in 0..turn {
+            grid.set_blocked(cell(a, 2), true);
+        }
+        let mut state = SearchState::new();
+        for (s, t) in [(cell(0, 1), cell(n - 1, 2)), (cell(0, 0), cell(n - 1, 0)), (cell(5, 1), cell(n - 2, 1))] {
+            let oracle = dijkstra_cost(&grid, s, t).unwrap();
+            for (name, outcome) in all_variants(&grid, s, t, &mut state) {
+                let path = outcome.unwrap().0.unwrap();
+                assert!((path.cost - oracle).abs() < 1e-6, "{name} {s} -> {t}: {} vs {oracle}", path.cost);
+                check_walk(&grid, &path, s, t).unwrap();
+            }
+        }
+    }
+}
