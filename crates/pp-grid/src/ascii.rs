@@ -14,7 +14,7 @@ impl Grid2 {
     ///
     /// # Errors
     /// [`GridError::Parse`] naming `<ascii>`, the line and the character for an unknown
-    /// character or a ragged row; [`GridError::ZeroSize`] for empty text.
+    /// character, a ragged row or an empty text (or first row).
     ///
     /// ```
     /// use pp_grid::{Cell2, Grid2};
@@ -31,7 +31,7 @@ impl Grid2 {
     /// Parses the ASCII format, naming `file` in errors and refusing grids past `limits`.
     ///
     /// # Errors
-    /// As [`Grid2::from_ascii`], plus [`GridError::TooLarge`].
+    /// As [`Grid2::from_ascii`], plus [`GridError::LimitExceeded`] past `limits`.
     ///
     /// ```
     /// let e = pp_grid::Grid2::from_ascii_named(".x\n", "m.txt", Default::default()).unwrap_err();
@@ -45,9 +45,15 @@ impl Grid2 {
         };
         let height = rows.len();
         let width = rows.first().map_or(0, |r| r.chars().count());
+        if width == 0 {
+            return Err(GridError::parse(file, 1, "expected at least one row of cells, found an empty first row"));
+        }
+        let dims = [width as u64, height as u64];
+        limits.check_in_file(&dims, file, height)?;
+        let too_wide = || GridError::parse(file, 1, format!("row has {width} cells, more than {}", u32::MAX));
         let mut grid = Grid2::with_limits(
-            u32::try_from(width).unwrap_or(u32::MAX),
-            u32::try_from(height).unwrap_or(u32::MAX),
+            u32::try_from(width).map_err(|_| too_wide())?,
+            u32::try_from(height).map_err(|_| too_wide())?,
             limits,
         )?;
         for (y, row) in rows.iter().enumerate() {
@@ -84,6 +90,24 @@ impl Grid2 {
             }
         }
         Ok(grid)
+    }
+
+    /// Reads an ASCII map file (at most `limits.max_file_bytes`), naming it in errors.
+    ///
+    /// # Errors
+    /// [`GridError::Io`] when unreadable (or a device), [`GridError::LimitExceeded`] for a
+    /// file past the length limit, otherwise as [`Grid2::from_ascii_named`].
+    ///
+    /// ```
+    /// let path = std::env::temp_dir().join("pp_grid_doc_read.txt");
+    /// std::fs::write(&path, "..#\n...\n").unwrap();
+    /// let g = pp_grid::Grid2::read_ascii(&path, Default::default()).unwrap();
+    /// assert_eq!((g.width(), g.height(), g.n_blocked()), (3, 2, 1));
+    /// assert!(pp_grid::Grid2::read_ascii(std::path::Path::new("/dev/zero"), Default::default()).is_err());
+    /// ```
+    pub fn read_ascii(path: &std::path::Path, limits: GridLimits) -> Result<Grid2, GridError> {
+        let text = crate::files::read_text(path, limits)?;
+        Self::from_ascii_named(&text, &path.to_string_lossy(), limits)
     }
 
     /// Writes the ASCII format: `#` blocked, `.` cost 1, the digit for costs 2..=9 and `+`

@@ -12,15 +12,18 @@ impl BitSet {
         BitSet { words: vec![0; len.div_ceil(64)], len }
     }
 
+    /// Bit `i`. Panics (in release builds too) for `i >= len`: the padding bits of the
+    /// last word are not cells.
     #[inline]
     pub(crate) fn get(&self, i: usize) -> bool {
-        debug_assert!(i < self.len);
+        assert!(i < self.len, "bit {i} out of range for {} bits", self.len);
         (self.words[i >> 6] >> (i & 63)) & 1 == 1
     }
 
+    /// Sets bit `i`; panics for `i >= len` as [`BitSet::get`] does.
     #[inline]
     pub(crate) fn set(&mut self, i: usize, value: bool) {
-        debug_assert!(i < self.len);
+        assert!(i < self.len, "bit {i} out of range for {} bits", self.len);
         let mask = 1u64 << (i & 63);
         if value {
             self.words[i >> 6] |= mask;

@@ -22,6 +22,21 @@ pub enum GridError {
         /// The limit in force.
         limit: u64,
     },
+    /// A size, count or length read from a file exceeds a [`crate::GridLimits`] field;
+    /// nothing was allocated for it.
+    #[error("{}{}: {what}, above the limit of {limit} (GridLimits::{field})", file.display(), at_line(*line))]
+    LimitExceeded {
+        /// The file.
+        file: PathBuf,
+        /// 1-based line of the value; 0 for the file's length.
+        line: usize,
+        /// What was asked for, with its value (for example "a 512×512×500 grid has 131072000 cells").
+        what: String,
+        /// The limit in force.
+        limit: u64,
+        /// The [`crate::GridLimits`] field that holds the limit.
+        field: &'static str,
+    },
     /// A cell lies outside the grid.
     #[error("{what} {cell:?} is outside the grid of size {dims:?}")]
     OutOfBounds {
@@ -86,6 +101,11 @@ pub enum GridError {
         /// The operating system's message.
         message: String,
     },
+}
+
+/// `:N` for a 1-based line, nothing for 0 (a problem of the whole file).
+fn at_line(line: usize) -> String {
+    if line == 0 { String::new() } else { format!(":{line}") }
 }
 
 impl GridError {

@@ -79,7 +79,7 @@ impl Grid2 {
     ///
     /// ```
     /// use pp_grid::{Grid2, GridLimits};
-    /// assert!(Grid2::with_limits(1000, 1000, GridLimits { max_cells: 999_999 }).is_err());
+    /// assert!(Grid2::with_limits(1000, 1000, GridLimits { max_cells: 999_999, ..pp_grid::GridLimits::DEFAULT }).is_err());
     /// ```
     pub fn with_limits(width: u32, height: u32, limits: GridLimits) -> Result<Self, GridError> {
         let cells = limits.check(&[u64::from(width), u64::from(height)])?;
@@ -104,20 +104,55 @@ impl Grid2 {
         self.width as usize * self.height as usize
     }
 
-    /// Row-major index of a cell. The cell must be in bounds (checked in debug builds).
+    /// Row-major index of a cell.
+    ///
+    /// Every accessor that takes a [`Cell2`] or an index (`is_blocked`, `set_blocked`,
+    /// `cost`, `set_cost`, their `_index` forms, `cell`, `for_each_neighbor`) has the same
+    /// contract: the cell is inside the grid (the index below [`Grid2::n_cells`]), checked
+    /// in release builds too, so a cell outside the width never aliases a cell of the next
+    /// row. Use [`Grid2::checked_index`], [`Grid2::cell_at`], [`Grid2::is_free_at`] or
+    /// [`Grid2::check_free`] for cells that may lie outside.
+    ///
+    /// # Panics
+    /// When the cell lies outside the grid.
     ///
     /// ```
     /// use pp_grid::{Cell2, Grid2};
-    /// assert_eq!(Grid2::new(10, 10).unwrap().index(Cell2::new(2, 3)), 32);
+    /// let g = Grid2::new(10, 10).unwrap();
+    /// assert_eq!(g.index(Cell2::new(2, 3)), 32);
+    /// // (10, 3) would be index 40 = (0, 4): refused instead of read.
+    /// assert!(std::panic::catch_unwind(|| g.index(Cell2::new(10, 3))).is_err());
     /// ```
     #[inline]
     #[must_use]
     pub fn index(&self, cell: Cell2) -> usize {
-        debug_assert!(cell.x < self.width && cell.y < self.height);
+        assert!(
+            cell.x < self.width && cell.y < self.height,
+            "cell {cell} is outside the {}×{} grid",
+            self.width,
+            self.height
+        );
         cell.y as usize * self.width as usize + cell.x as usize
     }
 
-    /// The cell of a row-major index (`index < n_cells`).
+    /// Row-major index of a cell, `None` when it lies outside the grid.
+    ///
+    /// ```
+    /// use pp_grid::{Cell2, Grid2};
+    /// let g = Grid2::new(10, 10).unwrap();
+    /// assert_eq!(g.checked_index(Cell2::new(2, 3)), Some(32));
+    /// assert_eq!(g.checked_index(Cell2::new(10, 3)), None);
+    /// ```
+    #[inline]
+    #[must_use]
+    pub fn checked_index(&self, cell: Cell2) -> Option<usize> {
+        (cell.x < self.width && cell.y < self.height).then(|| cell.y as usize * self.width as usize + cell.x as usize)
+    }
+
+    /// The cell of a row-major index.
+    ///
+    /// # Panics
+    /// When `index >= n_cells()`.
     ///
     /// ```
     /// use pp_grid::{Cell2, Grid2};
@@ -126,8 +161,14 @@ impl Grid2 {
     #[inline]
     #[must_use]
     pub fn cell(&self, index: usize) -> Cell2 {
+        self.check_index(index);
         let w = self.width as usize;
         Cell2 { x: (index % w) as u32, y: (index / w) as u32 }
+    }
+
+    #[inline]
+    fn check_index(&self, index: usize) {
+        assert!(index < self.n_cells(), "cell index {index} is outside the {}×{} grid", self.width, self.height);
     }
 
     /// Whether signed coordinates fall inside the grid.
@@ -156,7 +197,19 @@ impl Grid2 {
         self.contains(x, y).then(|| Cell2::new(x as u32, y as u32))
     }
 
-    /// Whether a cell (in bounds) is blocked.
+    /// Whether a cell is blocked.
+    ///
+    /// # Panics
+    /// When the cell lies outside the grid (see [`Grid2::index`]; [`Grid2::is_free_at`]
+    /// takes any coordinates).
+    ///
+    /// ```
+    /// use pp_grid::{Cell2, Grid2};
+    /// let g = Grid2::from_ascii(".#\n..\n").unwrap();
+    /// assert!(g.is_blocked(Cell2::new(1, 0)) && !g.is_blocked(Cell2::new(0, 1)));
+    /// // Before this check, (2, 0) read the cell (0, 1) in release builds.
+    /// assert!(std::panic::catch_unwind(|| g.is_blocked(Cell2::new(2, 0))).is_err());
+    /// ```
     #[inline]
     #[must_use]
     pub fn is_blocked(&self, cell: Cell2) -> bool {
@@ -164,6 +217,9 @@ impl Grid2 {
     }
 
     /// Whether the cell with this index is blocked.
+    ///
+    /// # Panics
+    /// When `index >= n_cells()`.
     ///
     /// ```
     /// let mut g = pp_grid::Grid2::new(3, 3).unwrap();
@@ -189,7 +245,11 @@ impl Grid2 {
         self.contains(x, y) && !self.blocked.get(y as usize * self.width as usize + x as usize)
     }
 
-    /// Blocks or frees a cell (in bounds).
+    /// Blocks or frees a cell.
+    ///
+    /// # Panics
+    /// When the cell lies outside the grid; [`Grid2::try_set_blocked`] returns an error
+    /// instead.
     ///
     /// ```
     /// use pp_grid::{Cell2, Grid2};
@@ -204,7 +264,34 @@ impl Grid2 {
         self.blocked.set(i, blocked);
     }
 
+    /// Blocks or frees a cell that may lie outside the grid.
+    ///
+    /// # Errors
+    /// [`GridError::OutOfBounds`] when it does; the grid is unchanged then.
+    ///
+    /// ```
+    /// use pp_grid::{Cell2, Grid2, GridError};
+    /// let mut g = Grid2::new(2, 2).unwrap();
+    /// assert!(g.try_set_blocked(Cell2::new(1, 1), true).is_ok());
+    /// assert!(matches!(g.try_set_blocked(Cell2::new(2, 0), true), Err(GridError::OutOfBounds { .. })));
+    /// assert_eq!(g.n_blocked(), 1);
+    /// ```
+    pub fn try_set_blocked(&mut self, cell: Cell2, blocked: bool) -> Result<(), GridError> {
+        let Some(i) = self.checked_index(cell) else {
+            return Err(GridError::OutOfBounds {
+                what: "cell",
+                cell: vec![i64::from(cell.x), i64::from(cell.y)],
+                dims: vec![u64::from(self.width), u64::from(self.height)],
+            });
+        };
+        self.blocked.set(i, blocked);
+        Ok(())
+    }
+
     /// Blocks or frees the cell with this index.
+    ///
+    /// # Panics
+    /// When `index >= n_cells()`.
     #[inline]
     pub fn set_blocked_index(&mut self, index: usize, blocked: bool) {
         self.blocked.set(index, blocked);
@@ -237,6 +324,9 @@ impl Grid2 {
 
     /// The traversal cost multiplier of a cell: 1..=255, 1 when the grid has no costs.
     ///
+    /// # Panics
+    /// When the cell lies outside the grid.
+    ///
     /// ```
     /// use pp_grid::{Cell2, Grid2};
     /// let mut g = Grid2::new(2, 2).unwrap();
@@ -252,16 +342,25 @@ impl Grid2 {
     }
 
     /// The cost multiplier of the cell with this index.
+    ///
+    /// # Panics
+    /// When `index >= n_cells()`.
     #[inline]
     #[must_use]
     pub fn cost_index(&self, index: usize) -> u8 {
         match &self.costs {
             Some(c) => c[index],
-            None => 1,
+            None => {
+                self.check_index(index);
+                1
+            }
         }
     }
 
     /// Sets a cell's cost multiplier; allocates the cost layer (all 1) on first use.
+    ///
+    /// # Panics
+    /// When the cell lies outside the grid.
     ///
     /// # Errors
     /// [`GridError::BadCost`] for 0 (every step must cost at least its length, which keeps
@@ -377,6 +476,9 @@ impl Grid2 {
     /// g.for_each_predecessor(1, Movement2::EIGHT, |u, c| into.push((u, c)));
     /// assert_eq!(into, vec![(2, 3.0), (0, 3.0)]);
     /// ```
+    ///
+    /// # Panics
+    /// When `index >= n_cells()`.
     #[inline]
     pub fn for_each_predecessor(&self, index: usize, movement: Movement2, mut f: impl FnMut(usize, f64)) {
         if self.costs.is_none() {
@@ -404,8 +506,12 @@ impl Grid2 {
     /// assert_eq!(n.len(), 8);
     /// assert_eq!(n[0], (5, 1.0));
     /// ```
+    ///
+    /// # Panics
+    /// When `index >= n_cells()`.
     #[inline]
     pub fn for_each_neighbor(&self, index: usize, movement: Movement2, mut f: impl FnMut(usize, f64)) {
+        self.check_index(index);
         let w = self.width as usize;
         let x = index % w;
         let y = index / w;

@@ -69,7 +69,7 @@ impl Grid3 {
     ///
     /// ```
     /// use pp_grid::{Grid3, GridLimits};
-    /// assert!(Grid3::with_limits(100, 100, 100, GridLimits { max_cells: 1000 }).is_err());
+    /// assert!(Grid3::with_limits(100, 100, 100, GridLimits { max_cells: 1000, ..pp_grid::GridLimits::DEFAULT }).is_err());
     /// ```
     pub fn with_limits(x: u32, y: u32, z: u32, limits: GridLimits) -> Result<Self, GridError> {
         let cells = limits.check(&[u64::from(x), u64::from(y), u64::from(z)])?;
@@ -88,18 +88,63 @@ impl Grid3 {
         self.dims.iter().map(|&d| d as usize).product()
     }
 
-    /// Index of a voxel (in bounds; checked in debug builds).
+    /// Index of a voxel.
+    ///
+    /// Every accessor that takes a [`Cell3`] or an index has this contract: the voxel is
+    /// inside the grid (the index below [`Grid3::n_cells`]), checked in release builds too,
+    /// so no voxel outside aliases another. Use [`Grid3::checked_index`],
+    /// [`Grid3::cell_at`], [`Grid3::is_free_at`] or [`Grid3::check_free`] otherwise.
+    ///
+    /// # Panics
+    /// When the voxel lies outside the grid.
+    ///
+    /// ```
+    /// use pp_grid::{Cell3, Grid3};
+    /// let g = Grid3::new(4, 3, 2).unwrap();
+    /// assert_eq!(g.index(Cell3::new(1, 2, 1)), 21);
+    /// assert!(std::panic::catch_unwind(|| g.index(Cell3::new(4, 0, 0))).is_err());
+    /// ```
     #[inline]
     #[must_use]
     pub fn index(&self, c: Cell3) -> usize {
-        debug_assert!(c.x < self.dims[0] && c.y < self.dims[1] && c.z < self.dims[2]);
+        assert!(
+            c.x < self.dims[0] && c.y < self.dims[1] && c.z < self.dims[2],
+            "voxel {c} is outside the {}×{}×{} grid",
+            self.dims[0],
+            self.dims[1],
+            self.dims[2]
+        );
         (c.z as usize * self.dims[1] as usize + c.y as usize) * self.dims[0] as usize + c.x as usize
     }
 
+    /// Index of a voxel, `None` when it lies outside the grid.
+    ///
+    /// ```
+    /// use pp_grid::{Cell3, Grid3};
+    /// let g = Grid3::new(4, 3, 2).unwrap();
+    /// assert_eq!(g.checked_index(Cell3::new(1, 2, 1)), Some(21));
+    /// assert_eq!(g.checked_index(Cell3::new(1, 3, 0)), None);
+    /// ```
+    #[inline]
+    #[must_use]
+    pub fn checked_index(&self, c: Cell3) -> Option<usize> {
+        (c.x < self.dims[0] && c.y < self.dims[1] && c.z < self.dims[2])
+            .then(|| (c.z as usize * self.dims[1] as usize + c.y as usize) * self.dims[0] as usize + c.x as usize)
+    }
+
+    #[inline]
+    fn check_index(&self, index: usize) {
+        assert!(index < self.n_cells(), "voxel index {index} is outside the {:?} grid", self.dims);
+    }
+
     /// The voxel of an index.
+    ///
+    /// # Panics
+    /// When `index >= n_cells()`.
     #[inline]
     #[must_use]
     pub fn cell(&self, index: usize) -> Cell3 {
+        self.check_index(index);
         let dx = self.dims[0] as usize;
         let dy = self.dims[1] as usize;
         Cell3 { x: (index % dx) as u32, y: ((index / dx) % dy) as u32, z: (index / (dx * dy)) as u32 }
@@ -128,7 +173,10 @@ impl Grid3 {
         self.contains(x, y, z).then(|| Cell3::new(x as u32, y as u32, z as u32))
     }
 
-    /// Whether a voxel (in bounds) is blocked.
+    /// Whether a voxel is blocked.
+    ///
+    /// # Panics
+    /// When the voxel lies outside the grid.
     #[inline]
     #[must_use]
     pub fn is_blocked(&self, c: Cell3) -> bool {
@@ -136,6 +184,9 @@ impl Grid3 {
     }
 
     /// Whether the voxel with this index is blocked.
+    ///
+    /// # Panics
+    /// When `index >= n_cells()`.
     #[inline]
     #[must_use]
     pub fn is_blocked_index(&self, index: usize) -> bool {
@@ -149,7 +200,11 @@ impl Grid3 {
         self.contains(x, y, z) && !self.blocked.get(self.index(Cell3::new(x as u32, y as u32, z as u32)))
     }
 
-    /// Blocks or frees a voxel (in bounds).
+    /// Blocks or frees a voxel.
+    ///
+    /// # Panics
+    /// When the voxel lies outside the grid; [`Grid3::try_set_blocked`] returns an error
+    /// instead.
     #[inline]
     pub fn set_blocked(&mut self, c: Cell3, blocked: bool) {
         let i = self.index(c);
@@ -157,9 +212,36 @@ impl Grid3 {
     }
 
     /// Blocks or frees the voxel with this index.
+    ///
+    /// # Panics
+    /// When `index >= n_cells()`.
     #[inline]
     pub fn set_blocked_index(&mut self, index: usize, blocked: bool) {
         self.blocked.set(index, blocked);
+    }
+
+    /// Blocks or frees a voxel that may lie outside the grid.
+    ///
+    /// # Errors
+    /// [`GridError::OutOfBounds`] when it does; the grid is unchanged then.
+    ///
+    /// ```
+    /// use pp_grid::{Cell3, Grid3};
+    /// let mut g = Grid3::new(2, 2, 2).unwrap();
+    /// assert!(g.try_set_blocked(Cell3::new(1, 1, 1), true).is_ok());
+    /// assert!(g.try_set_blocked(Cell3::new(0, 0, 2), true).is_err());
+    /// assert_eq!(g.n_blocked(), 1);
+    /// ```
+    pub fn try_set_blocked(&mut self, c: Cell3, blocked: bool) -> Result<(), GridError> {
+        let Some(i) = self.checked_index(c) else {
+            return Err(GridError::OutOfBounds {
+                what: "voxel",
+                cell: vec![i64::from(c.x), i64::from(c.y), i64::from(c.z)],
+                dims: self.dims.iter().map(|&d| u64::from(d)).collect(),
+            });
+        };
+        self.blocked.set(i, blocked);
+        Ok(())
     }
 
     /// Number of blocked voxels.
@@ -175,6 +257,9 @@ impl Grid3 {
     }
 
     /// The cost multiplier of a voxel, 1..=255 (1 without costs).
+    ///
+    /// # Panics
+    /// When the voxel lies outside the grid.
     #[inline]
     #[must_use]
     pub fn cost(&self, c: Cell3) -> u8 {
@@ -182,13 +267,25 @@ impl Grid3 {
     }
 
     /// The cost multiplier of the voxel with this index.
+    ///
+    /// # Panics
+    /// When `index >= n_cells()`.
     #[inline]
     #[must_use]
     pub fn cost_index(&self, index: usize) -> u8 {
-        self.costs.as_ref().map_or(1, |c| c[index])
+        match &self.costs {
+            Some(c) => c[index],
+            None => {
+                self.check_index(index);
+                1
+            }
+        }
     }
 
     /// Sets a voxel's cost multiplier, allocating the cost layer on first use.
+    ///
+    /// # Panics
+    /// When the voxel lies outside the grid.
     ///
     /// # Errors
     /// [`GridError::BadCost`] for 0.

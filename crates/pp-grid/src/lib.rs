@@ -24,7 +24,8 @@
 //! |---|---|
 //! | [`Grid2`], [`Grid3`] (crate root) | occupancy bits plus optional per-cell cost multipliers 1..=255 |
 //! | [`Movement2`], [`Movement3`] (crate root) | connectivity and corner-cutting rule, step lengths |
-//! | [`GridLimits`], [`GridError`] (crate root) | size limit checked before allocation; the error type |
+//! | [`GridLimits`], [`GridError`] (crate root) | cell, file-length and row limits checked before allocation; the error type |
+//! | [`find_files`] (crate root) | a folder walk that follows links but never loops |
 //! | [`ascii`] | a small text format for tests and docs (`Grid2::from_ascii`, `Grid2::to_ascii`) |
 //! | [`movingai`] | Moving AI `.map` and `.map.scen` readers/writers, scenario tolerances and checks |
 //! | [`voxel`] | Moving AI `.3dmap` and `.3dscen` readers/writers |
@@ -53,6 +54,7 @@ pub mod ros;
 pub mod voxel;
 
 pub use error::GridError;
+pub use files::{MAX_WALK_DEPTH, find_files};
 pub use grid2::{Cell2, Grid2};
 pub use grid3::{Cell3, Grid3};
 pub use inflate::{CostGradient, cost_gradient, distance_transform, squared_distance_transform};

@@ -38,7 +38,7 @@
 //! assert_eq!(rows[0].tolerance, 1e-6);
 //! ```
 
-use crate::files::{numbered_lines, quote, read_text, write_bytes};
+use crate::files::{numbered_lines, quote, read_head, read_text, write_bytes};
 use crate::{Cell2, Grid2, GridError, GridLimits};
 use std::path::Path;
 
@@ -160,8 +160,9 @@ impl TerrainMap {
     /// The occupancy grid: blocked where the terrain is not passable from ground.
     #[must_use]
     pub fn to_grid(&self) -> Grid2 {
-        let mut grid = Grid2::with_limits(self.width, self.height, GridLimits { max_cells: u64::MAX })
-            .expect("dimensions are positive: they were checked when the map was parsed");
+        let mut grid =
+            Grid2::with_limits(self.width, self.height, GridLimits { max_cells: u64::MAX, ..GridLimits::DEFAULT })
+                .expect("dimensions are positive: they were checked when the map was parsed");
         for (i, t) in self.cells.iter().enumerate() {
             if !t.is_passable() {
                 grid.set_blocked_index(i, true);
@@ -182,20 +183,15 @@ impl TerrainMap {
     }
 }
 
-/// Parses the header and rows, calling `cell(index, terrain)` for every cell after `alloc`
-/// accepted the dimensions.
-fn parse_map_with<T>(
-    text: &str,
+/// The header of a `.map`: width, height and the line of the `map` keyword. `next_line`
+/// yields the numbered lines.
+fn parse_header<'t>(
+    lines: &mut impl Iterator<Item = (usize, &'t str)>,
     file: &Path,
-    limits: GridLimits,
-    alloc: impl FnOnce(u32, u32) -> T,
-    mut cell: impl FnMut(&mut T, usize, Terrain),
-) -> Result<T, GridError> {
-    let mut lines = numbered_lines(text);
+) -> Result<(u32, u32, usize), GridError> {
     let mut last = 0;
-    let mut next = |expected: &str| -> Result<(usize, &str), GridError> {
-        let item = lines.next();
-        match item {
+    let mut next = |expected: &str| -> Result<(usize, &'t str), GridError> {
+        match lines.next() {
             Some((n, line)) => {
                 last = n;
                 Ok((n, line))
@@ -211,7 +207,7 @@ fn parse_map_with<T>(
     let (mut width, mut height) = (None, None);
     let map_line = loop {
         let (n, line) = next("`height N`, `width N` or `map`")?;
-        let words: Vec<&str> = line.split_whitespace().collect();
+        let words: Vec<&str> = line.split_whitespace().take(3).collect();
         match words.as_slice() {
             ["map"] => break n,
             [key @ ("height" | "width"), value] => {
@@ -243,10 +239,35 @@ fn parse_map_with<T>(
         let missing = if height.is_none() { "height" } else { "width" };
         return Err(GridError::parse(file, map_line, format!("expected a `{missing} N` line before `map`")));
     };
-    limits.check(&[u64::from(width), u64::from(height)])?;
+    Ok((width, height, map_line))
+}
+
+/// Parses the header and rows, calling `cell(index, terrain)` for every cell after `alloc`
+/// accepted the dimensions.
+fn parse_map_with<T>(
+    text: &str,
+    file: &Path,
+    limits: GridLimits,
+    alloc: impl FnOnce(u32, u32) -> T,
+    mut cell: impl FnMut(&mut T, usize, Terrain),
+) -> Result<T, GridError> {
+    let mut lines = numbered_lines(text);
+    let (width, height, map_line) = parse_header(&mut lines, file)?;
+    let cells = limits.check_in_file(&[u64::from(width), u64::from(height)], file, map_line)?;
+    // The rows hold one byte per cell at least: a header promising more than the file holds
+    // is refused before the cells are allocated.
+    if (text.len() as u64) < cells {
+        return Err(GridError::parse(
+            file,
+            map_line + 1,
+            format!(
+                "the header's {width}×{height} map needs at least {cells} bytes of rows, the file has {} bytes",
+                text.len()
+            ),
+        ));
+    }
     let mut out = alloc(width, height);
     let mut last = map_line;
-    let mut lines = lines;
     for y in 0..height as usize {
         let Some((n, line)) = lines.next() else {
             return Err(GridError::parse(
@@ -292,12 +313,32 @@ fn parse_map_with<T>(
     Ok(out)
 }
 
+/// The `(width, height)` of a `.map` file from its header alone (the first 4 KiB are
+/// read), so a caller can refuse a map too large for its search before loading it.
+///
+/// # Errors
+/// [`GridError::Io`] when unreadable; [`GridError::Parse`] for a malformed header.
+///
+/// ```
+/// use pp_grid::movingai::{read_map_size, write_map_file};
+/// let path = std::env::temp_dir().join("pp_grid_doc_size.map");
+/// write_map_file(&pp_grid::Grid2::new(7, 3).unwrap(), &path).unwrap();
+/// assert_eq!(read_map_size(&path).unwrap(), (7, 3));
+/// ```
+pub fn read_map_size(path: &Path) -> Result<(u32, u32), GridError> {
+    let head = read_head(path, 4096)?;
+    let text = String::from_utf8_lossy(&head);
+    let (width, height, _) = parse_header(&mut numbered_lines(&text), path)?;
+    Ok((width, height))
+}
+
 /// Parses a `.map` text into an occupancy grid; `file` names the source in errors.
 ///
 /// # Errors
 /// [`GridError::Parse`] (file, line, what was expected) for a malformed header, a ragged
-/// row, an unknown character, missing or extra rows; [`GridError::TooLarge`] when the
-/// header's size exceeds `limits` (checked before allocation).
+/// row, an unknown character, missing or extra rows, or a header promising more cells than
+/// the text holds; [`GridError::LimitExceeded`] (naming the file and line) when the
+/// header's size exceeds `limits` (both checked before allocation).
 ///
 /// ```
 /// use pp_grid::movingai::parse_map;
@@ -360,18 +401,19 @@ pub fn read_map(path: &Path) -> Result<Grid2, GridError> {
 /// Reads a `.map` file, refusing a header size past `limits` before allocating.
 ///
 /// # Errors
-/// As [`read_map`], plus [`GridError::TooLarge`].
+/// As [`read_map`], plus [`GridError::LimitExceeded`] (cells or file length).
 ///
 /// ```
 /// use pp_grid::movingai::{read_map_with_limits, write_map_file};
 /// use pp_grid::{Grid2, GridError, GridLimits};
 /// let path = std::env::temp_dir().join("pp_grid_doc_limits.map");
 /// write_map_file(&Grid2::new(20, 20).unwrap(), &path).unwrap();
-/// let e = read_map_with_limits(&path, GridLimits { max_cells: 100 }).unwrap_err();
-/// assert!(matches!(e, GridError::TooLarge { cells: 400, limit: 100 }));
+/// let e = read_map_with_limits(&path, GridLimits { max_cells: 100, ..GridLimits::DEFAULT }).unwrap_err();
+/// assert!(matches!(e, GridError::LimitExceeded { line: 4, limit: 100, field: "max_cells", .. }));
+/// assert!(e.to_string().ends_with("pp_grid_doc_limits.map:4: a 20×20 grid has 400 cells, above the limit of 100 (GridLimits::max_cells)"));
 /// ```
 pub fn read_map_with_limits(path: &Path, limits: GridLimits) -> Result<Grid2, GridError> {
-    parse_map(&read_text(path)?, path, limits)
+    parse_map(&read_text(path, limits)?, path, limits)
 }
 
 /// Reads a `.map` file keeping every cell's terrain class.
@@ -387,7 +429,7 @@ pub fn read_map_with_limits(path: &Path, limits: GridLimits) -> Result<Grid2, Gr
 /// assert_eq!(read_map_terrain(&path, GridLimits::DEFAULT).unwrap().width(), 3);
 /// ```
 pub fn read_map_terrain(path: &Path, limits: GridLimits) -> Result<TerrainMap, GridError> {
-    parse_map_terrain(&read_text(path)?, path, limits)
+    parse_map_terrain(&read_text(path, limits)?, path, limits)
 }
 
 fn header_text(width: u32, height: u32) -> String {
@@ -544,6 +586,27 @@ pub fn optimal_tolerance(printed: &str, value: f64) -> f64 {
 /// assert!(parse_scen("version 2\n", "b.map.scen").is_err());
 /// ```
 pub fn parse_scen(text: &str, file: impl AsRef<Path>) -> Result<Vec<ScenRow>, GridError> {
+    parse_scen_with_limits(text, file, GridLimits::DEFAULT)
+}
+
+/// [`parse_scen`], refusing more than `limits.max_rows` problems.
+///
+/// # Errors
+/// As [`parse_scen`], plus [`GridError::LimitExceeded`] naming the first row past the limit.
+///
+/// ```
+/// use pp_grid::movingai::parse_scen_with_limits;
+/// use pp_grid::{GridError, GridLimits};
+/// let text = "version 1\n0 m.map 4 4 0 0 1 1 1.41\n0 m.map 4 4 0 0 1 1 1.41\n";
+/// let one = GridLimits { max_rows: 1, ..GridLimits::DEFAULT };
+/// let e = parse_scen_with_limits(text, "m.map.scen", one).unwrap_err();
+/// assert!(matches!(e, GridError::LimitExceeded { line: 3, field: "max_rows", .. }));
+/// ```
+pub fn parse_scen_with_limits(
+    text: &str,
+    file: impl AsRef<Path>,
+    limits: GridLimits,
+) -> Result<Vec<ScenRow>, GridError> {
     let file = file.as_ref();
     let mut lines = numbered_lines(text).filter(|(_, l)| !l.trim().is_empty());
     let Some((n, first)) = lines.next() else {
@@ -559,6 +622,9 @@ pub fn parse_scen(text: &str, file: impl AsRef<Path>) -> Result<Vec<ScenRow>, Gr
     }
     let mut rows = Vec::new();
     for (n, line) in lines {
+        if limits.max_rows <= rows.len() as u64 {
+            return Err(too_many_rows(file, n, limits));
+        }
         let fields: Vec<&str> = line.split_whitespace().collect();
         if fields.len() != 9 {
             return Err(GridError::parse(
@@ -616,7 +682,36 @@ pub fn parse_scen(text: &str, file: impl AsRef<Path>) -> Result<Vec<ScenRow>, Gr
 /// assert_eq!(read_scen(&path).unwrap(), vec![row]);
 /// ```
 pub fn read_scen(path: &Path) -> Result<Vec<ScenRow>, GridError> {
-    parse_scen(&read_text(path)?, path)
+    read_scen_with_limits(path, GridLimits::DEFAULT)
+}
+
+/// Reads a `.map.scen` file under `limits` (file length and number of rows).
+///
+/// # Errors
+/// As [`read_scen`], plus [`GridError::LimitExceeded`].
+///
+/// ```
+/// use pp_grid::movingai::read_scen_with_limits;
+/// use pp_grid::{GridError, GridLimits};
+/// let path = std::env::temp_dir().join("pp_grid_doc_limits.map.scen");
+/// std::fs::write(&path, "version 1\n0 m.map 4 4 0 0 1 1 1.41\n").unwrap();
+/// let tiny = GridLimits { max_file_bytes: 10, ..GridLimits::DEFAULT };
+/// let e = read_scen_with_limits(&path, tiny).unwrap_err();
+/// assert!(matches!(e, GridError::LimitExceeded { field: "max_file_bytes", .. }));
+/// ```
+pub fn read_scen_with_limits(path: &Path, limits: GridLimits) -> Result<Vec<ScenRow>, GridError> {
+    parse_scen_with_limits(&read_text(path, limits)?, path, limits)
+}
+
+/// The error for a scenario row past `limits.max_rows`.
+pub(crate) fn too_many_rows(file: &Path, line: usize, limits: GridLimits) -> GridError {
+    GridError::LimitExceeded {
+        file: file.to_path_buf(),
+        line,
+        what: format!("the scenario has more than {} problems", limits.max_rows),
+        limit: limits.max_rows,
+        field: "max_rows",
+    }
 }
 
 /// Writes scenario rows in `.map.scen` format: `version 1`, tab-separated fields, optimal
@@ -758,10 +853,38 @@ mod tests {
     fn too_large_header_refused_before_allocation() {
         // 4 billion cells would need 512 MiB of bits; the limit refuses it before any allocation.
         let text = "type octile\nheight 65536\nwidth 65536\nmap\n";
-        let e = parse_map(text, "big.map", GridLimits { max_cells: 16 }).unwrap_err();
-        assert_eq!(e, GridError::TooLarge { cells: 1 << 32, limit: 16 });
+        let e = parse_map(text, "big.map", GridLimits { max_cells: 16, ..LIMITS }).unwrap_err();
+        assert_eq!(
+            e.to_string(),
+            "big.map:4: a 65536×65536 grid has 4294967296 cells, above the limit of 16 (GridLimits::max_cells)"
+        );
         let e = parse_map_terrain(text, "big.map", GridLimits::DEFAULT).unwrap_err();
-        assert!(matches!(e, GridError::TooLarge { .. }));
+        assert!(matches!(e, GridError::LimitExceeded { line: 4, field: "max_cells", .. }));
+    }
+
+    #[test]
+    fn header_promising_more_rows_than_the_text_holds_is_refused_before_allocation() {
+        // 11 585² cells fit the default limit (2²⁷), but a 45-byte file cannot hold them.
+        let text = "type octile\nheight 11585\nwidth 11585\nmap\n";
+        let e = err(text);
+        assert_eq!(
+            e,
+            "t.map:5: the header's 11585×11585 map needs at least 134212225 bytes of rows, the file has 41 bytes"
+        );
+        assert!(parse_map_terrain(text, "t.map", LIMITS).is_err());
+    }
+
+    #[test]
+    fn scen_row_limit() {
+        let text = "version 1\n0 m 4 4 0 0 1 1 2\n\n0 m 4 4 0 0 1 1 2\n";
+        let two = GridLimits { max_rows: 2, ..LIMITS };
+        assert_eq!(parse_scen_with_limits(text, "s", two).unwrap().len(), 2);
+        let one = GridLimits { max_rows: 1, ..LIMITS };
+        let e = parse_scen_with_limits(text, "s", one).unwrap_err();
+        assert_eq!(
+            e.to_string(),
+            "s:4: the scenario has more than 1 problems, above the limit of 1 (GridLimits::max_rows)"
+        );
     }
 
     #[test]

@@ -49,6 +49,17 @@ use crate::files::{quote, read_bytes, read_text, write_bytes};
 use crate::{Cell2, Grid2, GridError, GridLimits};
 use std::path::Path;
 
+/// Smallest `resolution` accepted, metres per cell (a micrometre): finer values make every
+/// world ↔ cell conversion lose its precision and are refused as input errors.
+pub const MIN_RESOLUTION: f64 = 1e-6;
+
+/// Largest `resolution` accepted, metres per cell (1000 km), so a map's extent stays far
+/// from overflowing f64.
+pub const MAX_RESOLUTION: f64 = 1e6;
+
+/// Largest magnitude of an `origin` coordinate (metres) or of its yaw (radians).
+pub const MAX_ORIGIN: f64 = 1e9;
+
 /// How `map_server` turns pixel values into occupancy (the YAML `mode` key).
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, Default)]
 pub enum RosMapMode {
@@ -71,9 +82,10 @@ pub enum RosMapMode {
 /// ```
 #[derive(Debug, Clone, PartialEq)]
 pub struct RosMapYaml {
-    /// The image file, relative to the YAML file's folder unless absolute.
+    /// The image file, relative to the YAML file's folder ([`read_ros_map_with`] refuses one
+    /// outside it).
     pub image: String,
-    /// Metres per cell (> 0).
+    /// Metres per cell, in [[`MIN_RESOLUTION`], [`MAX_RESOLUTION`]].
     pub resolution: f64,
     /// Pose `[x, y, yaw]` of the lower-left pixel: metres, metres, radians.
     pub origin: [f64; 3],
@@ -209,7 +221,8 @@ fn unquote(value: &str) -> &str {
 ///
 /// # Errors
 /// [`GridError::Parse`] naming the file and line (0 for a missing key) and what was
-/// expected: a malformed line, a bad value, a missing key, `resolution` ≤ 0, thresholds
+/// expected: a malformed line, a bad value, a missing key, `resolution` outside
+/// [[`MIN_RESOLUTION`], [`MAX_RESOLUTION`]], an `origin` past [`MAX_ORIGIN`], thresholds
 /// outside `[0, 1]` or `free_thresh > occupied_thresh`.
 ///
 /// ```
@@ -224,6 +237,7 @@ pub fn parse_ros_yaml(text: &str, file: impl AsRef<Path>) -> Result<RosMapYaml, 
     let (mut image, mut resolution, mut origin, mut occ, mut free, mut negate, mut mode) =
         (None, None, None, None, None, None, None);
     let mut resolution_line = 0;
+    let mut origin_line = 0;
     let mut thresh_line = 0;
     for (i, raw) in text.lines().enumerate() {
         let n = i + 1;
@@ -280,6 +294,7 @@ pub fn parse_ros_yaml(text: &str, file: impl AsRef<Path>) -> Result<RosMapYaml, 
                 set!(free, number(value)?);
             }
             "origin" => {
+                origin_line = n;
                 let inner = value.strip_prefix('[').and_then(|v| v.strip_suffix(']')).ok_or_else(|| {
                     GridError::parse(file, n, format!("`origin`: expected `[x, y, yaw]`, found {}", quote(value)))
                 })?;
@@ -335,11 +350,21 @@ pub fn parse_ros_yaml(text: &str, file: impl AsRef<Path>) -> Result<RosMapYaml, 
         negate: negate.unwrap_or(false),
         mode: mode.unwrap_or_default(),
     };
-    if yaml.resolution <= 0.0 {
+    if !(MIN_RESOLUTION..=MAX_RESOLUTION).contains(&yaml.resolution) {
         return Err(GridError::parse(
             file,
             resolution_line,
-            format!("`resolution`: expected metres per cell > 0, found {}", yaml.resolution),
+            format!(
+                "`resolution`: expected metres per cell in [{MIN_RESOLUTION:e}, {MAX_RESOLUTION:e}], found {:?}",
+                yaml.resolution
+            ),
+        ));
+    }
+    if yaml.origin[..2].iter().any(|v| MAX_ORIGIN < v.abs()) || MAX_ORIGIN < yaml.origin[2].abs() {
+        return Err(GridError::parse(
+            file,
+            origin_line,
+            format!("`origin`: expected coordinates and yaw of magnitude <= {MAX_ORIGIN:e}, found {:?}", yaml.origin),
         ));
     }
     let unit = 0.0..=1.0;
@@ -459,32 +484,29 @@ impl<'a> PgmTokens<'a> {
 /// let p = parse_pgm(b"P5\n# made by hand\n2 1\n255\n\x00\xfe", "a.pgm", GridLimits::DEFAULT).unwrap();
 /// assert_eq!((p.width, p.height, p.maxval, p.samples.clone()), (2, 1, 255, vec![0, 254]));
 /// let e = parse_pgm(b"P6\n1 1\n255\n", "c.ppm", GridLimits::DEFAULT).unwrap_err();
-/// assert_eq!(e.to_string(), "c.ppm:1: expected a PGM image (`P2` or `P5`), found \"P6\"");
+/// assert_eq!(e.to_string(), "c.ppm:1: expected a PGM image: the file does not start with `P2` or `P5`");
 /// ```
 pub fn parse_pgm(bytes: &[u8], file: impl AsRef<Path>, limits: GridLimits) -> Result<Pgm, GridError> {
     let file = file.as_ref();
     let mut t = PgmTokens { bytes, pos: 0, line: 1 };
-    let magic = t.next().unwrap_or_default();
-    let binary = match magic {
-        b"P5" => true,
-        b"P2" => false,
+    // The magic number must be the first two bytes. Nothing of what is found instead is
+    // echoed: the image path comes from a YAML file, and the message must not show the
+    // contents of whatever file it names.
+    let binary = match t.next() {
+        Some(b"P5") if bytes.starts_with(b"P5") => true,
+        Some(b"P2") if bytes.starts_with(b"P2") => false,
         _ => {
-            let shown: String = String::from_utf8_lossy(&magic[..magic.len().min(8)]).into_owned();
-            return Err(GridError::parse(
-                file,
-                1,
-                format!("expected a PGM image (`P2` or `P5`), found {}", quote(&shown)),
-            ));
+            return Err(GridError::parse(file, 1, "expected a PGM image: the file does not start with `P2` or `P5`"));
         }
     };
     let width = t.number(file, "the image width", u32::MAX)?;
     let height = t.number(file, "the image height", u32::MAX)?;
+    let size_line = t.line;
     let maxval = t.number(file, "the maximum grey value", 65535)?;
     if maxval == 0 {
         return Err(GridError::parse(file, t.line, "expected a maximum grey value in 1..=65535, found 0"));
     }
-    let n = limits.check(&[u64::from(width), u64::from(height)])? as usize;
-    let mut samples = Vec::with_capacity(n);
+    let n = limits.check_in_file(&[u64::from(width), u64::from(height)], file, size_line)? as usize;
     if binary {
         // Exactly one whitespace byte separates the header from the raster.
         if !bytes.get(t.pos).is_some_and(u8::is_ascii_whitespace) {
@@ -492,6 +514,7 @@ pub fn parse_pgm(bytes: &[u8], file: impl AsRef<Path>, limits: GridLimits) -> Re
         }
         let raster = &bytes[t.pos + 1..];
         let per = if maxval < 256 { 1 } else { 2 };
+        // Checked before the samples are allocated.
         if raster.len() < n * per {
             return Err(GridError::parse(
                 file,
@@ -499,6 +522,7 @@ pub fn parse_pgm(bytes: &[u8], file: impl AsRef<Path>, limits: GridLimits) -> Re
                 format!("expected {n} samples ({} bytes) after the header, found {} bytes", n * per, raster.len()),
             ));
         }
+        let mut samples = Vec::with_capacity(n);
         if per == 1 {
             samples.extend(raster[..n].iter().map(|&b| u16::from(b)));
         } else {
@@ -511,10 +535,13 @@ pub fn parse_pgm(bytes: &[u8], file: impl AsRef<Path>, limits: GridLimits) -> Re
                 format!("sample {} of the raster is {}, above the maximum grey value {maxval}", i + 1, samples[i]),
             ));
         }
-    } else {
-        for _ in 0..n {
-            samples.push(t.number(file, "a grey value", maxval)? as u16);
-        }
+        return Ok(Pgm { width, height, maxval: maxval as u16, samples });
+    }
+    // Each ASCII sample takes a digit and a separator (the last one may end the file), so
+    // the reservation never exceeds what the file can hold.
+    let mut samples = Vec::with_capacity(n.min((bytes.len() - t.pos) / 2 + 1));
+    for _ in 0..n {
+        samples.push(t.number(file, "a grey value", maxval)? as u16);
     }
     Ok(Pgm { width, height, maxval: maxval as u16, samples })
 }
@@ -633,17 +660,48 @@ pub fn read_ros_map(yaml_path: &Path) -> Result<(Grid2, RosMapInfo), GridError> 
     read_ros_map_with(yaml_path, &RosReadOptions::default())
 }
 
-/// Reads a `map_server` map: the YAML, then the PGM it names (relative to the YAML's
-/// folder unless absolute).
+/// Reads a `map_server` map: the YAML, then the PGM it names, which must lie inside the
+/// YAML's folder (a relative path without `..` that no symbolic link leads out of).
 ///
 /// # Errors
-/// [`GridError::Io`] naming the file that cannot be read; [`GridError::Parse`] naming the
-/// YAML or PGM file and line; [`GridError::TooLarge`] past `options.limits`.
+/// [`GridError::Io`] naming the file that cannot be read (or a device); [`GridError::Parse`]
+/// naming the YAML or PGM file and line, also for an `image` outside the YAML's folder;
+/// [`GridError::LimitExceeded`] past `options.limits` (cells or file length).
 pub fn read_ros_map_with(yaml_path: &Path, options: &RosReadOptions) -> Result<(Grid2, RosMapInfo), GridError> {
-    let yaml = parse_ros_yaml(&read_text(yaml_path)?, yaml_path)?;
-    let image_path = yaml_path.parent().unwrap_or(Path::new("")).join(&yaml.image);
-    let pgm = parse_pgm(&read_bytes(&image_path)?, &image_path, options.limits)?;
+    let text = read_text(yaml_path, options.limits)?;
+    let yaml = parse_ros_yaml(&text, yaml_path)?;
+    let image_path = image_inside_folder(&text, &yaml.image, yaml_path)?;
+    let pgm = parse_pgm(&read_bytes(&image_path, options.limits)?, &image_path, options.limits)?;
     occupancy_from_pgm(&pgm, &yaml, options)
+}
+
+/// The image path of a YAML file, which must name a file inside the YAML's folder: a
+/// relative path without `..`, and (symbolic links resolved) still inside that folder. A
+/// map file must not make the reader open, and describe in its errors, files elsewhere.
+fn image_inside_folder(text: &str, image: &str, yaml_path: &Path) -> Result<std::path::PathBuf, GridError> {
+    use std::path::Component;
+    let line = text.lines().position(|l| l.trim_start().starts_with("image")).map_or(0, |i| i + 1);
+    let refuse = |why: &str| {
+        GridError::parse(
+            yaml_path,
+            line,
+            format!("`image`: expected a file inside the YAML file's folder, found {} ({why})", quote(image)),
+        )
+    };
+    let relative = Path::new(image);
+    if !relative.components().all(|c| matches!(c, Component::Normal(_) | Component::CurDir)) {
+        return Err(refuse("an absolute path or one with `..`"));
+    }
+    let folder = yaml_path.parent().unwrap_or(Path::new(""));
+    let path = folder.join(relative);
+    // Resolve links; a missing file is reported when it is read.
+    let real_folder = if folder.as_os_str().is_empty() { Path::new(".") } else { folder }.canonicalize();
+    if let (Ok(real_folder), Ok(real)) = (real_folder, path.canonicalize())
+        && !real.starts_with(&real_folder)
+    {
+        return Err(refuse("a symbolic link leading out of the folder"));
+    }
+    Ok(path)
 }
 
 /// Writes a grid as a `map_server` map: `yaml_path` and, beside it, a `P5` PGM with the
@@ -711,7 +769,11 @@ mod tests {
         assert_eq!(yaml_err("image: a\nimage: b\n"), "m.yaml:2: key `image` given twice");
         assert_eq!(
             yaml_err(&YAML.replace("0.05", "0")),
-            "m.yaml:2: `resolution`: expected metres per cell > 0, found 0"
+            "m.yaml:2: `resolution`: expected metres per cell in [1e-6, 1e6], found 0.0"
+        );
+        assert_eq!(
+            yaml_err(&YAML.replace("0.05", "1e-300")),
+            "m.yaml:2: `resolution`: expected metres per cell in [1e-6, 1e6], found 1e-300"
         );
         assert_eq!(
             yaml_err(&YAML.replace("0.196", "0.9")),
@@ -748,15 +810,30 @@ mod tests {
             e(b"P5\n1 1\n300\n\x01\x2d"),
             "i.pgm:3: sample 1 of the raster is 301, above the maximum grey value 300"
         );
-        assert_eq!(e(b""), "i.pgm:1: expected a PGM image (`P2` or `P5`), found \"\"");
+        assert_eq!(e(b""), "i.pgm:1: expected a PGM image: the file does not start with `P2` or `P5`");
+        // Nothing of a file that is not a PGM is echoed (the YAML may name any file).
+        assert_eq!(e(b"secret: hunter2\n"), "i.pgm:1: expected a PGM image: the file does not start with `P2` or `P5`");
+        assert!(!e(b"P5secret 1 1 255 x").contains("secret"));
     }
 
     #[test]
     fn pgm_size_refused_before_allocation() {
         let e = parse_pgm(b"P5\n100000 100000\n255\n", "i.pgm", GridLimits::DEFAULT).unwrap_err();
-        assert!(matches!(e, GridError::TooLarge { cells: 10_000_000_000, .. }));
-        let e = parse_pgm(b"P2\n3 3\n255\n", "i.pgm", GridLimits { max_cells: 8 }).unwrap_err();
-        assert_eq!(e, GridError::TooLarge { cells: 9, limit: 8 });
+        assert_eq!(
+            e.to_string(),
+            "i.pgm:2: a 100000×100000 grid has 10000000000 cells, above the limit of 134217728 (GridLimits::max_cells)"
+        );
+        let e = parse_pgm(b"P2\n3 3\n255\n", "i.pgm", GridLimits { max_cells: 8, ..GridLimits::DEFAULT }).unwrap_err();
+        assert!(matches!(e, GridError::LimitExceeded { line: 2, limit: 8, field: "max_cells", .. }), "{e}");
+        // Within the cell limit, but the 18-byte file cannot hold 100 M samples: refused
+        // before the samples are allocated (binary) or reserved only as far as the bytes go.
+        let e = parse_pgm(b"P5\n10000 10000\n255\n", "i.pgm", GridLimits::DEFAULT).unwrap_err();
+        assert_eq!(
+            e.to_string(),
+            "i.pgm:3: expected 100000000 samples (100000000 bytes) after the header, found 0 bytes"
+        );
+        let e = parse_pgm(b"P2\n10000 10000\n255\n1 2", "i.pgm", GridLimits::DEFAULT).unwrap_err();
+        assert_eq!(e.to_string(), "i.pgm:4: unexpected end of file, expected a grey value");
     }
 
     #[test]

@@ -31,7 +31,7 @@
 //! assert_eq!((s.map.as_str(), s.rows[0].goal), ("t.3dmap", Cell3::new(3, 2, 1)));
 //! ```
 
-use crate::files::{numbered_lines, quote, read_text, write_bytes};
+use crate::files::{numbered_lines, quote, read_head, read_text, write_bytes};
 use crate::{Cell3, Grid3, GridError, GridLimits};
 use std::fmt::Write as _;
 use std::path::Path;
@@ -59,12 +59,34 @@ fn parse_u32s<const N: usize>(
     Ok(out)
 }
 
+/// The header line `voxel X Y Z`: the dimensions and the line number.
+fn parse_3dmap_header<'t>(
+    lines: &mut impl Iterator<Item = (usize, &'t str)>,
+    file: &Path,
+) -> Result<([u32; 3], usize), GridError> {
+    let Some((n, header)) = lines.next() else {
+        return Err(GridError::parse(file, 1, "unexpected end of file, expected `voxel X Y Z`"));
+    };
+    let fields: Vec<&str> = header.split_whitespace().take(5).collect();
+    if fields.len() != 4 || fields[0] != "voxel" {
+        return Err(GridError::parse(file, n, format!("expected `voxel X Y Z`, found {}", quote(header))));
+    }
+    let dims = parse_u32s(&fields[1..], file, n, ["X", "Y", "Z"])
+        .ok()
+        .filter(|d| d.iter().all(|&v| v > 0))
+        .ok_or_else(|| {
+            GridError::parse(file, n, format!("expected `voxel X Y Z` with positive integers, found {}", quote(header)))
+        })?;
+    Ok((dims, n))
+}
+
 /// Parses a `.3dmap` text; `file` names the source in errors.
 ///
 /// # Errors
 /// [`GridError::Parse`] (file, line, what was expected) for a bad header, a voxel line
-/// without three integers, or a voxel outside the dimensions; [`GridError::TooLarge`]
-/// when the header's size exceeds `limits` (checked before allocation).
+/// without three integers, or a voxel outside the dimensions; [`GridError::LimitExceeded`]
+/// (naming the file and line) when the header's size exceeds `limits` (checked before
+/// allocation).
 ///
 /// ```
 /// use pp_grid::voxel::parse_3dmap;
@@ -75,20 +97,9 @@ fn parse_u32s<const N: usize>(
 pub fn parse_3dmap(text: &str, file: impl AsRef<Path>, limits: GridLimits) -> Result<Grid3, GridError> {
     let file = file.as_ref();
     let mut lines = numbered_lines(text).filter(|(_, l)| !l.trim().is_empty());
-    let Some((n, header)) = lines.next() else {
-        return Err(GridError::parse(file, 1, "unexpected end of file, expected `voxel X Y Z`"));
-    };
-    let fields: Vec<&str> = header.split_whitespace().collect();
-    if fields.len() != 4 || fields[0] != "voxel" {
-        return Err(GridError::parse(file, n, format!("expected `voxel X Y Z`, found {}", quote(header))));
-    }
-    let dims = parse_u32s(&fields[1..], file, n, ["X", "Y", "Z"])
-        .ok()
-        .filter(|d| d.iter().all(|&v| v > 0))
-        .ok_or_else(|| {
-            GridError::parse(file, n, format!("expected `voxel X Y Z` with positive integers, found {}", quote(header)))
-        })?;
+    let (dims, n) = parse_3dmap_header(&mut lines, file)?;
     let [dx, dy, dz] = dims;
+    limits.check_in_file(&dims.map(u64::from), file, n)?;
     let mut grid = Grid3::with_limits(dx, dy, dz, limits)?;
     for (n, line) in lines {
         let fields: Vec<&str> = line.split_whitespace().collect();
@@ -124,18 +135,38 @@ pub fn read_3dmap(path: &Path) -> Result<Grid3, GridError> {
 /// Reads a `.3dmap` file, refusing a header size past `limits` before allocating.
 ///
 /// # Errors
-/// As [`read_3dmap`], plus [`GridError::TooLarge`].
+/// As [`read_3dmap`], plus [`GridError::LimitExceeded`] (voxels or file length).
 ///
 /// ```
 /// use pp_grid::voxel::{read_3dmap_with_limits, write_3dmap_file};
 /// use pp_grid::{Grid3, GridError, GridLimits};
 /// let path = std::env::temp_dir().join("pp_grid_doc_limits.3dmap");
 /// write_3dmap_file(&Grid3::new(10, 10, 10).unwrap(), &path).unwrap();
-/// let e = read_3dmap_with_limits(&path, GridLimits { max_cells: 999 }).unwrap_err();
-/// assert_eq!(e, GridError::TooLarge { cells: 1000, limit: 999 });
+/// let e = read_3dmap_with_limits(&path, GridLimits { max_cells: 999, ..GridLimits::DEFAULT }).unwrap_err();
+/// assert!(matches!(e, GridError::LimitExceeded { line: 1, limit: 999, field: "max_cells", .. }));
 /// ```
 pub fn read_3dmap_with_limits(path: &Path, limits: GridLimits) -> Result<Grid3, GridError> {
-    parse_3dmap(&read_text(path)?, path, limits)
+    parse_3dmap(&read_text(path, limits)?, path, limits)
+}
+
+/// The dimensions `[X, Y, Z]` of a `.3dmap` file from its header alone (the first 4 KiB
+/// are read): a voxel map lists only its blocked voxels, so an 18-byte file may declare
+/// 131 M voxels, and a caller can refuse a map too large for its search before loading it.
+///
+/// # Errors
+/// [`GridError::Io`] when unreadable; [`GridError::Parse`] for a malformed header.
+///
+/// ```
+/// use pp_grid::voxel::read_3dmap_size;
+/// let path = std::env::temp_dir().join("pp_grid_doc_size.3dmap");
+/// std::fs::write(&path, "voxel 512 512 500\n").unwrap();
+/// assert_eq!(read_3dmap_size(&path).unwrap(), [512, 512, 500]);
+/// ```
+pub fn read_3dmap_size(path: &Path) -> Result<[u32; 3], GridError> {
+    let head = read_head(path, 4096)?;
+    let text = String::from_utf8_lossy(&head);
+    let mut lines = numbered_lines(&text).filter(|(_, l)| !l.trim().is_empty());
+    Ok(parse_3dmap_header(&mut lines, path)?.0)
 }
 
 /// Writes a voxel grid in `.3dmap` format: the header, then the blocked voxels in index
@@ -226,6 +257,27 @@ pub struct VoxelScen {
 /// assert_eq!(e.to_string(), "m.3dscen:3: field 6: expected a non-negative integer goal z, found \"1.5\"");
 /// ```
 pub fn parse_3dscen(text: &str, file: impl AsRef<Path>) -> Result<VoxelScen, GridError> {
+    parse_3dscen_with_limits(text, file, GridLimits::DEFAULT)
+}
+
+/// [`parse_3dscen`], refusing more than `limits.max_rows` problems.
+///
+/// # Errors
+/// As [`parse_3dscen`], plus [`GridError::LimitExceeded`] naming the first row past the
+/// limit.
+///
+/// ```
+/// use pp_grid::voxel::parse_3dscen_with_limits;
+/// use pp_grid::{GridError, GridLimits};
+/// let text = "version 1\nm.3dmap\n0 0 0 1 0 0 1 1\n0 0 0 1 0 0 1 1\n";
+/// let one = GridLimits { max_rows: 1, ..GridLimits::DEFAULT };
+/// assert!(matches!(parse_3dscen_with_limits(text, "m", one), Err(GridError::LimitExceeded { line: 4, .. })));
+/// ```
+pub fn parse_3dscen_with_limits(
+    text: &str,
+    file: impl AsRef<Path>,
+    limits: GridLimits,
+) -> Result<VoxelScen, GridError> {
     let file = file.as_ref();
     let mut lines = numbered_lines(text).filter(|(_, l)| !l.trim().is_empty());
     let Some((n, first)) = lines.next() else {
@@ -243,6 +295,9 @@ pub fn parse_3dscen(text: &str, file: impl AsRef<Path>) -> Result<VoxelScen, Gri
     }
     let mut rows = Vec::new();
     for (n, line) in lines {
+        if limits.max_rows <= rows.len() as u64 {
+            return Err(crate::movingai::too_many_rows(file, n, limits));
+        }
         let fields: Vec<&str> = line.split_whitespace().collect();
         if fields.len() != 8 {
             return Err(GridError::parse(
@@ -287,7 +342,15 @@ pub fn parse_3dscen(text: &str, file: impl AsRef<Path>) -> Result<VoxelScen, Gri
 /// assert_eq!(read_3dscen(&path).unwrap(), scen);
 /// ```
 pub fn read_3dscen(path: &Path) -> Result<VoxelScen, GridError> {
-    parse_3dscen(&read_text(path)?, path)
+    read_3dscen_with_limits(path, GridLimits::DEFAULT)
+}
+
+/// Reads a `.3dscen` file under `limits` (file length and number of rows).
+///
+/// # Errors
+/// As [`read_3dscen`], plus [`GridError::LimitExceeded`].
+pub fn read_3dscen_with_limits(path: &Path, limits: GridLimits) -> Result<VoxelScen, GridError> {
+    parse_3dscen_with_limits(&read_text(path, limits)?, path, limits)
 }
 
 /// Writes a `.3dscen` text: `version 1`, the map name, rows with 8-decimal lengths and
@@ -379,9 +442,12 @@ mod tests {
     #[test]
     fn too_large_header_refused_before_allocation() {
         let e = parse_3dmap("voxel 100000 100000 100000\n", "v", GridLimits::DEFAULT).unwrap_err();
-        assert_eq!(e, GridError::TooLarge { cells: 1_000_000_000_000_000, limit: GridLimits::DEFAULT.max_cells });
-        let e = parse_3dmap("voxel 3 3 3\n", "v", GridLimits { max_cells: 26 }).unwrap_err();
-        assert_eq!(e, GridError::TooLarge { cells: 27, limit: 26 });
+        assert_eq!(
+            e.to_string(),
+            "v:1: a 100000×100000×100000 grid has 1000000000000000 cells, above the limit of 134217728 (GridLimits::max_cells)"
+        );
+        let e = parse_3dmap("\nvoxel 3 3 3\n", "v", GridLimits { max_cells: 26, ..GridLimits::DEFAULT }).unwrap_err();
+        assert!(matches!(e, GridError::LimitExceeded { line: 2, limit: 26, .. }), "{e}");
     }
 
     #[test]

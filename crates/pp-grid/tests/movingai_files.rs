@@ -97,10 +97,22 @@ fn error_messages_name_file_line_and_expectation() {
 fn too_large_header_is_refused_before_allocation() {
     // 10¹⁰ cells: far past any limit; a tiny limit refuses even the fixture.
     let e = read_map(&data("huge.map")).unwrap_err();
-    assert_eq!(e, GridError::TooLarge { cells: 10_000_000_000, limit: GridLimits::DEFAULT.max_cells });
-    let e = read_map_with_limits(&data("crlf_tiny.map"), GridLimits { max_cells: 23 }).unwrap_err();
-    assert_eq!(e, GridError::TooLarge { cells: 24, limit: 23 });
-    assert!(read_map_with_limits(&data("crlf_tiny.map"), GridLimits { max_cells: 24 }).is_ok());
+    assert!(
+        matches!(&e, GridError::LimitExceeded { file, limit, field: "max_cells", .. }
+            if file == &data("huge.map") && *limit == GridLimits::DEFAULT.max_cells),
+        "{e:?}"
+    );
+    let e = read_map_with_limits(&data("crlf_tiny.map"), GridLimits { max_cells: 23, ..pp_grid::GridLimits::DEFAULT })
+        .unwrap_err();
+    assert!(
+        e.to_string()
+            .ends_with("crlf_tiny.map:4: a 6×4 grid has 24 cells, above the limit of 23 (GridLimits::max_cells)"),
+        "{e}"
+    );
+    assert!(
+        read_map_with_limits(&data("crlf_tiny.map"), GridLimits { max_cells: 24, ..pp_grid::GridLimits::DEFAULT })
+            .is_ok()
+    );
 }
 
 #[test]

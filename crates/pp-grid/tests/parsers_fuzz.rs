@@ -9,7 +9,7 @@ use pp_grid::voxel::{parse_3dmap, parse_3dscen, write_3dmap};
 use pp_grid::{GridError, GridLimits};
 use proptest::prelude::*;
 
-const LIMITS: GridLimits = GridLimits { max_cells: 1 << 16 };
+const LIMITS: GridLimits = GridLimits { max_cells: 1 << 16, ..pp_grid::GridLimits::DEFAULT };
 
 const SEEDS: [&str; 6] = [
     "type octile\nheight 3\nwidth 4\nmap\n..@.\nGST.\n.W.O\n",
@@ -105,6 +105,6 @@ fn seeds_are_valid() {
     assert!(parse_pgm(SEEDS[5].as_bytes(), "s", LIMITS).is_ok());
     assert!(matches!(
         parse_map("type octile\nheight 300\nwidth 300\nmap\n", "s", LIMITS),
-        Err(GridError::TooLarge { .. })
+        Err(GridError::LimitExceeded { .. })
     ));
 }

@@ -97,9 +97,13 @@ fn broken_files_name_file_and_line() {
     assert!(matches!(&e, GridError::Io { file, .. } if file == &data("no_such_image.pgm")), "{e:?}");
     let e = read_ros_map(&data("no_such.yaml")).unwrap_err();
     assert!(matches!(&e, GridError::Io { file, .. } if file == &data("no_such.yaml")), "{e:?}");
-    let tiny = RosReadOptions { limits: pp_grid::GridLimits { max_cells: 39 }, ..RosReadOptions::default() };
-    assert_eq!(
-        read_ros_map_with(&data("ros_room.yaml"), &tiny).unwrap_err(),
-        GridError::TooLarge { cells: 40, limit: 39 }
+    let tiny = RosReadOptions {
+        limits: pp_grid::GridLimits { max_cells: 39, ..pp_grid::GridLimits::DEFAULT },
+        ..RosReadOptions::default()
+    };
+    let e = read_ros_map_with(&data("ros_room.yaml"), &tiny).unwrap_err();
+    assert!(
+        matches!(&e, GridError::LimitExceeded { file, limit: 39, field: "max_cells", .. } if file == &data("ros_room.pgm")),
+        "{e:?}"
     );
 }
