@@ -58,6 +58,17 @@ pub enum GeometryError {
         /// Second edge.
         edge_b: usize,
     },
+    /// A coordinate, span or count is beyond the range this crate supports (see
+    /// `world2::MAX_COORDINATE`, `world2::MAX_POLYGON_VERTICES`).
+    #[error("{what} is {}, beyond the limit of {}", short(*value), short(*limit))]
+    OutOfRange {
+        /// What the value was, e.g. "bounds span x" or "obstacle 3 (polygon) vertex count".
+        what: String,
+        /// The offending value.
+        value: f64,
+        /// The limit it exceeds (in magnitude).
+        limit: f64,
+    },
     /// A planar arm parameter is invalid (no links, negative length, lo > hi, wrong count).
     #[error("arm: {reason}")]
     InvalidArm {
@@ -106,7 +117,23 @@ pub enum GeometryError {
     },
 }
 
+/// A number for a message: integers up to 1e15 in full, anything else as `{:e}` (so 1e308
+/// is not printed with 309 digits).
+fn short(x: f64) -> String {
+    if x.fract() == 0.0 && x.abs() < 1e15 { format!("{x}") } else { format!("{x:e}") }
+}
+
 /// Checks that `value` is finite, naming it in the error.
 pub(crate) fn finite(what: impl FnOnce() -> String, value: f64) -> Result<f64, GeometryError> {
     if value.is_finite() { Ok(value) } else { Err(GeometryError::NonFinite { what: what(), value }) }
+}
+
+/// Checks that `value` is finite and at most `crate::world2::MAX_COORDINATE` in magnitude.
+pub(crate) fn coordinate(what: impl Fn() -> String, value: f64) -> Result<f64, GeometryError> {
+    finite(&what, value)?;
+    let limit = crate::world2::MAX_COORDINATE;
+    if limit < value.abs() {
+        return Err(GeometryError::OutOfRange { what: what(), value, limit });
+    }
+    Ok(value)
 }

@@ -2,7 +2,7 @@
 
 use glam::DVec2;
 
-use crate::error::{GeometryError, finite};
+use crate::error::{GeometryError, coordinate};
 use crate::primitives::{
     orient, point_in_polygon, point_segment_t, polygon_area2, segment_segment_distance, segments_intersect,
 };
@@ -41,9 +41,17 @@ impl Polygon {
     }
 
     pub(crate) fn with_index(vertices: &[[f64; 2]], index: usize) -> Result<Polygon, GeometryError> {
+        let limit = crate::world2::MAX_POLYGON_VERTICES;
+        if limit < vertices.len() {
+            return Err(GeometryError::OutOfRange {
+                what: format!("obstacle {index} (polygon) vertex count"),
+                value: vertices.len() as f64,
+                limit: limit as f64,
+            });
+        }
         for (k, v) in vertices.iter().enumerate() {
-            finite(|| format!("obstacle {index} vertex {k} x"), v[0])?;
-            finite(|| format!("obstacle {index} vertex {k} y"), v[1])?;
+            coordinate(|| format!("obstacle {index} vertex {k} x"), v[0])?;
+            coordinate(|| format!("obstacle {index} vertex {k} y"), v[1])?;
         }
         let degenerate = |reason: String| GeometryError::DegeneratePolygon { index, reason };
         let n = vertices.len();
@@ -72,16 +80,9 @@ impl Polygon {
                 return Err(GeometryError::SelfIntersectingPolygon { index, edge_a: ea, edge_b: eb });
             }
         }
-        for i in 0..n {
-            for j in i + 2..n {
-                if i == 0 && j == n - 1 {
-                    continue;
-                }
-                if segments_intersect(pts[i], pts[(i + 1) % n], pts[j], pts[(j + 1) % n]) {
-                    let (ea, eb) = original_edges(i, j, n, area2 < 0.0);
-                    return Err(GeometryError::SelfIntersectingPolygon { index, edge_a: ea, edge_b: eb });
-                }
-            }
+        if let Some((i, j)) = first_crossing(&pts) {
+            let (ea, eb) = original_edges(i, j, n, area2 < 0.0);
+            return Err(GeometryError::SelfIntersectingPolygon { index, edge_a: ea, edge_b: eb });
         }
         let convex = (0..n).all(|i| orient(pts[i], pts[(i + 1) % n], pts[(i + 2) % n]) >= 0.0);
         let min = pts.iter().fold(DVec2::splat(f64::INFINITY), |m, p| m.min(*p));
@@ -191,6 +192,41 @@ impl Polygon {
     }
 }
 
+/// Two non-adjacent edges `(i, j)`, `i < j`, that intersect, if any (edge `i` joins vertex
+/// `i` and `i + 1`); the pair with the smallest `i`, then `j`.
+///
+/// Sweep over x: edges sorted by their left end, each tested only against the edges whose
+/// x-interval overlaps its own (an active list, pruned as the sweep passes their right
+/// end). `O(n log n + k)` for `k` overlapping pairs, which is small for polygons whose
+/// edges are short compared with their extent; the exact test per pair is unchanged.
+fn first_crossing(pts: &[DVec2]) -> Option<(usize, usize)> {
+    let n = pts.len();
+    let span = |e: usize| {
+        let (a, b) = (pts[e], pts[(e + 1) % n]);
+        (a.x.min(b.x), a.x.max(b.x))
+    };
+    let mut order: Vec<usize> = (0..n).collect();
+    order.sort_by(|&a, &b| span(a).0.total_cmp(&span(b).0));
+    let mut active: Vec<usize> = Vec::new();
+    let mut best: Option<(usize, usize)> = None;
+    for &e in &order {
+        let (lo, _) = span(e);
+        active.retain(|&f| lo <= span(f).1);
+        for &f in &active {
+            let (i, j) = (e.min(f), e.max(f));
+            let adjacent = j == i + 1 || (i == 0 && j == n - 1);
+            if !adjacent
+                && best.is_none_or(|b| (i, j) < b)
+                && segments_intersect(pts[i], pts[(i + 1) % n], pts[j], pts[(j + 1) % n])
+            {
+                best = Some((i, j));
+            }
+        }
+        active.push(e);
+    }
+    best
+}
+
 /// Maps stored (possibly reversed) edge indices back to the caller's numbering.
 fn original_edges(i: usize, j: usize, n: usize, reversed: bool) -> (usize, usize) {
     if !reversed {
@@ -218,6 +254,46 @@ mod tests {
         assert!(matches!(nan, Err(GeometryError::NonFinite { .. })));
         let spike = Polygon::new(&[[0.0, 0.0], [2.0, 0.0], [1.0, 0.0], [1.0, 1.0]]);
         assert!(matches!(spike, Err(GeometryError::SelfIntersectingPolygon { .. })), "{spike:?}");
+    }
+
+    /// The sweep finds exactly the pairs the quadratic scan found, first pair first.
+    #[test]
+    fn sweep_matches_the_quadratic_scan() {
+        let mut x = 0x9e37_79b9_7f4a_7c15u64;
+        let mut rnd = || {
+            x ^= x << 13;
+            x ^= x >> 7;
+            x ^= x << 17;
+            (x % 1000) as f64 / 100.0
+        };
+        for _ in 0..300 {
+            let n = 4 + (rnd() as usize) % 9;
+            let pts: Vec<DVec2> = (0..n).map(|_| DVec2::new(rnd(), rnd())).collect();
+            let mut quadratic = None;
+            'scan: for i in 0..n {
+                for j in i + 2..n {
+                    if !(i == 0 && j == n - 1) && segments_intersect(pts[i], pts[(i + 1) % n], pts[j], pts[(j + 1) % n])
+                    {
+                        quadratic = Some((i, j));
+                        break 'scan;
+                    }
+                }
+            }
+            assert_eq!(first_crossing(&pts), quadratic, "{pts:?}");
+        }
+    }
+
+    #[test]
+    fn many_vertices_validate_fast_and_too_many_are_refused() {
+        // A 4096-gon (the limit) validates through the sweep; a 100 000-gon is refused
+        // before any work (issue 17: validation looked quadratic).
+        let circle = |k: usize| -> Vec<[f64; 2]> {
+            (0..k).map(|j| (std::f64::consts::TAU * j as f64 / k as f64).sin_cos()).map(|(s, c)| [c, s]).collect()
+        };
+        let p = Polygon::new(&circle(crate::world2::MAX_POLYGON_VERTICES)).unwrap();
+        assert!(p.is_convex());
+        let e = Polygon::new(&circle(100_000)).unwrap_err();
+        assert_eq!(e.to_string(), "obstacle 0 (polygon) vertex count is 100000, beyond the limit of 4096");
     }
 
     #[test]

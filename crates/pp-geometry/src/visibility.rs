@@ -51,11 +51,18 @@ use crate::mesh::NavMesh;
 use crate::primitives::orient;
 use crate::world2::{Obstacle2, World2};
 
+/// Largest [`VisibilityConfig::circle_segments`]: each grown obstacle gets up to this many
+/// vertices per corner, and the graph is quadratic in its vertices, so a huge count (from a
+/// scenario file) would exhaust time and memory. 1024 sides approximate a circle within a
+/// factor 1.000005.
+pub const MAX_CIRCLE_SEGMENTS: usize = 1024;
+
 /// Parameters of [`VisibilityGraph::from_world`].
 #[derive(Debug, Clone, PartialEq)]
 pub struct VisibilityConfig {
     /// Number of sides of the polygon that replaces a disc (the robot's, and circle
-    /// obstacles). At least 3. Default 32 (cost error at most 0.49% around circles).
+    /// obstacles). In `3..=`[`MAX_CIRCLE_SEGMENTS`]. Default 32 (cost error at most 0.49%
+    /// around circles).
     pub circle_segments: usize,
     /// Extra clearance added to the robot radius when growing obstacles, in world units, ≥ 0.
     /// Default 0. If positive, use at least `1e-7 × (1 + max |coordinate|)` (see Known limits).
@@ -100,7 +107,15 @@ impl VisibilityGraph {
     ///
     /// # Errors
     /// [`GeometryError::NegativeRadius`], [`GeometryError::NonFinite`] (radius or margin),
-    /// [`GeometryError::InvalidParameter`] (`circle_segments < 3`, negative margin).
+    /// [`GeometryError::InvalidParameter`] (`circle_segments` outside
+    /// `3..=`[`MAX_CIRCLE_SEGMENTS`], negative margin).
+    ///
+    /// ```
+    /// use pp_geometry::{GeometryError, VisibilityConfig, VisibilityGraph, World2};
+    /// let w = World2::builder([0.0, 0.0, 10.0, 10.0]).circle([5.0, 5.0], 1.0).build().unwrap();
+    /// let huge = VisibilityConfig { circle_segments: 1 << 40, ..VisibilityConfig::default() };
+    /// assert!(matches!(VisibilityGraph::from_world(&w, 0.5, &huge), Err(GeometryError::InvalidParameter { .. })));
+    /// ```
     pub fn from_world(
         world: &World2,
         radius: f64,
@@ -118,10 +133,10 @@ impl VisibilityGraph {
                 value: config.margin,
             });
         }
-        if config.circle_segments < 3 {
+        if !(3..=MAX_CIRCLE_SEGMENTS).contains(&config.circle_segments) {
             return Err(GeometryError::InvalidParameter {
                 what: "VisibilityConfig::circle_segments",
-                expected: ">= 3",
+                expected: "in 3..=1024 (MAX_CIRCLE_SEGMENTS)",
                 value: config.circle_segments as f64,
             });
         }
@@ -377,6 +392,9 @@ struct Boundary {
     coloc: Vec<u32>,
     coloc_start: Vec<u32>,
     coloc_items: Vec<u32>,
+    /// A world's bounds `[min, max]`, tested exactly (no tolerance): a point a tolerance
+    /// outside them is not free, so no node and no path leaves the bounds.
+    exact_bounds: Option<[DVec2; 2]>,
 }
 
 impl Boundary {
@@ -394,6 +412,7 @@ impl Boundary {
             coloc: Vec::new(),
             coloc_start: Vec::new(),
             coloc_items: Vec::new(),
+            exact_bounds: None,
         }
     }
 
@@ -426,6 +445,7 @@ impl Boundary {
             base
         };
         let [lo, hi] = bounds;
+        b.exact_bounds = Some(bounds);
         add_loop(&mut b, &[lo, DVec2::new(hi.x, lo.y), hi, DVec2::new(lo.x, hi.y)], true);
         let mut convex_vertices = Vec::new();
         for poly in pieces {
@@ -445,7 +465,8 @@ impl Boundary {
             .into_iter()
             .filter(|&(v, own)| {
                 let p = b.verts[v as usize];
-                b.pieces.iter().enumerate().all(|(k, piece)| k == own || !b.strictly_blocked_by(piece, p))
+                b.in_exact_bounds(p)
+                    && b.pieces.iter().enumerate().all(|(k, piece)| k == own || !b.strictly_blocked_by(piece, p))
             })
             .map(|(v, _)| v)
             .collect();
@@ -617,7 +638,13 @@ impl Boundary {
     }
 
     fn free(&self, p: DVec2) -> bool {
-        p.is_finite() && !self.pieces.iter().any(|piece| self.strictly_blocked_by(piece, p))
+        p.is_finite() && self.in_exact_bounds(p) && !self.pieces.iter().any(|piece| self.strictly_blocked_by(piece, p))
+    }
+
+    /// Whether `p` lies in the closed bounds of a world (always true for a mesh). The bounds
+    /// are convex, so a segment between two such points stays inside them.
+    fn in_exact_bounds(&self, p: DVec2) -> bool {
+        self.exact_bounds.is_none_or(|[lo, hi]| lo.x <= p.x && p.x <= hi.x && lo.y <= p.y && p.y <= hi.y)
     }
 
     /// Whether direction `d` leaving vertex `w` enters the free side.

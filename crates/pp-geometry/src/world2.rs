@@ -28,7 +28,18 @@ use parry2d_f64::math::Pose;
 use parry2d_f64::partitioning::{Bvh, BvhBuildStrategy, BvhNode, TraversalAction};
 use parry2d_f64::shape::SharedShape;
 
-use crate::error::{GeometryError, finite};
+use crate::error::{GeometryError, coordinate};
+
+/// Largest magnitude of any coordinate or radius of a world (bounds, obstacles), in world
+/// units: spans, squared distances and BVH boxes then stay finite, and a world's numbers
+/// keep at least 1e-4 absolute precision. Larger values are input errors
+/// ([`GeometryError::OutOfRange`]).
+pub const MAX_COORDINATE: f64 = 1e12;
+
+/// Most vertices a polygon obstacle may have. Every collision query visits a polygon's
+/// edges, triangulating a concave one (visibility graphs) is quadratic, so a 100 000-vertex
+/// polygon from a file would make planning crawl; it is refused before any of that.
+pub const MAX_POLYGON_VERTICES: usize = 4096;
 use crate::polygon::Polygon;
 use crate::primitives::{boxes_overlap, point_box_distance, point_segment_distance, segment_box_distance};
 
@@ -255,13 +266,23 @@ impl World2Builder {
     /// Validates everything and builds the world with its broad phase.
     ///
     /// # Errors
-    /// [`GeometryError::NonFinite`] (NaN or infinite number), [`GeometryError::EmptyBounds`],
+    /// [`GeometryError::NonFinite`] (NaN or infinite number), [`GeometryError::OutOfRange`]
+    /// (a coordinate or radius beyond [`MAX_COORDINATE`], a polygon with more than
+    /// [`MAX_POLYGON_VERTICES`] vertices), [`GeometryError::EmptyBounds`],
     /// [`GeometryError::InvertedBox`], [`GeometryError::NegativeRadius`],
     /// [`GeometryError::DegeneratePolygon`], [`GeometryError::SelfIntersectingPolygon`].
+    ///
+    /// ```
+    /// use pp_geometry::{GeometryError, World2};
+    /// // The span 2e308 of these bounds overflows f64: refused, not accepted and then useless.
+    /// let e = World2::builder([-1e308, 0.0, 1e308, 1.0]).build().unwrap_err();
+    /// assert!(matches!(e, GeometryError::OutOfRange { .. }), "{e}");
+    /// assert_eq!(e.to_string(), "bounds[0] is -1e308, beyond the limit of 1000000000000");
+    /// ```
     pub fn build(self) -> Result<World2, GeometryError> {
         let b = self.bounds;
         for (k, v) in b.iter().enumerate() {
-            finite(|| format!("bounds[{k}]"), *v)?;
+            coordinate(|| format!("bounds[{k}]"), *v)?;
         }
         if b[0] >= b[2] || b[1] >= b[3] {
             return Err(GeometryError::EmptyBounds { bounds: b.to_vec() });
@@ -277,8 +298,8 @@ impl World2Builder {
             obstacles.push(match item {
                 RawObstacle::Rect(min, max) => {
                     for k in 0..2 {
-                        finite(|| format!("obstacle {index} (rect) min[{k}]"), min[k])?;
-                        finite(|| format!("obstacle {index} (rect) max[{k}]"), max[k])?;
+                        coordinate(|| format!("obstacle {index} (rect) min[{k}]"), min[k])?;
+                        coordinate(|| format!("obstacle {index} (rect) max[{k}]"), max[k])?;
                     }
                     if min[0] > max[0] || min[1] > max[1] {
                         return Err(GeometryError::InvertedBox { index, min: min.to_vec(), max: max.to_vec() });
@@ -286,9 +307,9 @@ impl World2Builder {
                     Obstacle2::Rect { min, max }
                 }
                 RawObstacle::Circle(center, radius) => {
-                    finite(|| format!("obstacle {index} (circle) center x"), center[0])?;
-                    finite(|| format!("obstacle {index} (circle) center y"), center[1])?;
-                    finite(|| format!("obstacle {index} (circle) radius"), radius)?;
+                    coordinate(|| format!("obstacle {index} (circle) center x"), center[0])?;
+                    coordinate(|| format!("obstacle {index} (circle) center y"), center[1])?;
+                    coordinate(|| format!("obstacle {index} (circle) radius"), radius)?;
                     if radius < 0.0 {
                         return Err(GeometryError::NegativeRadius {
                             what: format!("obstacle {index} (circle)"),

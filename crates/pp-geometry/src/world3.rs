@@ -12,7 +12,7 @@ use glam::DVec3;
 use parry3d_f64::bounding_volume::Aabb;
 use parry3d_f64::partitioning::{Bvh, BvhBuildStrategy, BvhNode, TraversalAction};
 
-use crate::error::{GeometryError, finite};
+use crate::error::{GeometryError, coordinate};
 use crate::primitives::{boxes_overlap, point_box_distance, point_segment_distance, segment_box_distance};
 use crate::world2::valid_radius;
 
@@ -171,7 +171,7 @@ impl World3Builder {
     pub fn build(self) -> Result<World3, GeometryError> {
         let b = self.bounds;
         for (k, v) in b.iter().enumerate() {
-            finite(|| format!("bounds[{k}]"), *v)?;
+            coordinate(|| format!("bounds[{k}]"), *v)?;
         }
         if (0..3).any(|k| b[k] >= b[k + 3]) {
             return Err(GeometryError::EmptyBounds { bounds: b.to_vec() });
@@ -180,8 +180,8 @@ impl World3Builder {
             match o {
                 Obstacle3::Box { min, max } => {
                     for k in 0..3 {
-                        finite(|| format!("obstacle {index} (box) min[{k}]"), min[k])?;
-                        finite(|| format!("obstacle {index} (box) max[{k}]"), max[k])?;
+                        coordinate(|| format!("obstacle {index} (box) min[{k}]"), min[k])?;
+                        coordinate(|| format!("obstacle {index} (box) max[{k}]"), max[k])?;
                     }
                     if (0..3).any(|k| min[k] > max[k]) {
                         return Err(GeometryError::InvertedBox { index, min: min.to_vec(), max: max.to_vec() });
@@ -189,9 +189,9 @@ impl World3Builder {
                 }
                 Obstacle3::Sphere { center, radius } => {
                     for (k, c) in center.iter().enumerate() {
-                        finite(|| format!("obstacle {index} (sphere) center[{k}]"), *c)?;
+                        coordinate(|| format!("obstacle {index} (sphere) center[{k}]"), *c)?;
                     }
-                    finite(|| format!("obstacle {index} (sphere) radius"), *radius)?;
+                    coordinate(|| format!("obstacle {index} (sphere) radius"), *radius)?;
                     if *radius < 0.0 {
                         return Err(GeometryError::NegativeRadius {
                             what: format!("obstacle {index} (sphere)"),

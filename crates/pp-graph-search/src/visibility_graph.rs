@@ -95,8 +95,15 @@ pub fn visibility_graph_query(
 
 /// Visibility-graph planner for a disc robot of radius `radius` in `world`: grows the
 /// obstacles (see `VisibilityGraph::from_world` and `config`), connects start and goal and
-/// returns the shortest path on the graph. With `config.margin > 0` every segment of the
-/// returned path passes `world.segment_valid(a, b, radius)`.
+/// returns the shortest path on the graph.
+///
+/// Every returned path is checked independently before it is returned: every waypoint
+/// passes `world.point_valid(p, radius)` and every segment `world.segment_valid(a, b,
+/// radius)` (so it lies inside the bounds and keeps more than `radius` from every
+/// obstacle). A path that fails (with `r + margin = 0` a shortest path touches the
+/// obstacles, which the world's rule rejects) is searched again on obstacles grown by a
+/// larger margin (first `1e-6 · (1 + max |coordinate|)`, then ten times more, at most
+/// [`MARGIN_RETRIES`] times); if none passes, the answer is `None`, never an invalid path.
 ///
 /// # Errors
 /// [`GeometryError::InvalidEndpoint`] when `start` or `goal` is not a valid robot position
@@ -138,9 +145,49 @@ pub fn visibility_graph_path(
             return Err(GeometryError::InvalidEndpoint { what, point: p.to_vec(), radius, reason });
         }
     }
-    let (path, search) = visibility_graph_query(&mut graph, start, goal, &mut SearchState::new());
-    let stats = VisibilityStats { graph_nodes: graph.n_nodes(), graph_edges: graph.n_edges(), search };
-    Ok((path, stats))
+    let mut state = SearchState::new();
+    let mut margin = config.margin;
+    let mut stats = VisibilityStats::default();
+    for attempt in 0..=MARGIN_RETRIES {
+        if 0 < attempt {
+            // The path failed the exact check (it touches an obstacle: r + margin = 0, or
+            // the margin is below the segment test's tolerance): grow the obstacles more.
+            margin = (10.0 * margin).max(retry_margin_floor(world));
+            graph = VisibilityGraph::from_world(world, radius, &VisibilityConfig { margin, ..config.clone() })?;
+        }
+        let (path, search) = visibility_graph_query(&mut graph, start, goal, &mut state);
+        stats.graph_nodes = graph.n_nodes();
+        stats.graph_edges = graph.n_edges();
+        stats.search.expanded += search.expanded;
+        stats.search.generated += search.generated;
+        stats.search.path_nodes = search.path_nodes;
+        stats.search.max_open = stats.search.max_open.max(search.max_open);
+        let Some(path) = path else { return Ok((None, stats)) };
+        if path_valid_in(world, &path.points, radius) {
+            return Ok((Some(path), stats));
+        }
+    }
+    // Never returned: a path the world's own check rejects.
+    Ok((None, stats))
+}
+
+/// How many times [`visibility_graph_path`] regrows the obstacles with a larger margin
+/// when the graph's path fails `World2::segment_valid`.
+pub const MARGIN_RETRIES: usize = 3;
+
+/// The first retry margin: 1e-6 × (1 + largest coordinate of the world), the margin the
+/// property tests found safe (see `pp_geometry::visibility`, Known limits).
+fn retry_margin_floor(world: &World2) -> f64 {
+    let b = world.bounds();
+    let scale = world.obstacles().iter().flat_map(|o| o.aabb()).chain(b).fold(0.0f64, |m, v| m.max(v.abs()));
+    1e-6 * (1.0 + scale)
+}
+
+/// The independent check of a returned path: every waypoint and every segment valid for a
+/// disc of radius `radius` by the world's own exact test (bounds included).
+fn path_valid_in(world: &World2, points: &[[f64; 2]], radius: f64) -> bool {
+    points.iter().all(|&p| world.point_valid(p, radius))
+        && points.windows(2).all(|w| world.segment_valid(w[0], w[1], radius))
 }
 
 #[cfg(test)]
@@ -175,6 +222,37 @@ mod tests {
             visibility_graph_path(&w, -1.0, [8.0, 8.0], [9.0, 8.0], &cfg),
             Err(GeometryError::NegativeRadius { .. })
         ));
+    }
+
+    /// Issue 17: a rectangle spanning the world's whole height leaves no way around it,
+    /// but the search returned a path along the wall's edge just outside the bounds
+    /// (`(4.0, 10.0000000003)` with margin 1e-9), or touching it (margin 0).
+    #[test]
+    fn wall_across_the_whole_world_has_no_path() {
+        for margin in [0.0, 1e-9, 1e-6] {
+            for (lo, hi) in [([4.0, 0.0], [6.0, 10.0]), ([4.0, 0.0], [6.0, 11.0]), ([4.0, -1.0], [6.0, 10.0])] {
+                let w = World2::builder([0.0, 0.0, 10.0, 10.0]).rect(lo, hi).build().unwrap();
+                let cfg = VisibilityConfig { margin, ..VisibilityConfig::default() };
+                for r in [0.0, 0.25] {
+                    let (p, _) = visibility_graph_path(&w, r, [1.0, 5.0], [9.0, 5.0], &cfg).unwrap();
+                    assert_eq!(p, None, "margin {margin} wall {lo:?}..{hi:?} radius {r}");
+                }
+            }
+        }
+    }
+
+    #[test]
+    fn returned_paths_pass_the_exact_check_even_with_zero_margin() {
+        // Margin 0: the shortest path on the graph touches the wall's corners, which the
+        // world's rule "touching collides" rejects; the retry returns a valid path just
+        // longer than the supremum 2·√(3² + 3²) + 2 = 10.485.
+        let w = World2::builder([0.0, 0.0, 10.0, 10.0]).rect([4.0, 0.0], [6.0, 8.0]).build().unwrap();
+        let cfg = VisibilityConfig { margin: 0.0, ..VisibilityConfig::default() };
+        let (p, _) = visibility_graph_path(&w, 0.0, [1.0, 5.0], [9.0, 5.0], &cfg).unwrap();
+        let p = p.unwrap();
+        assert!(p.points.windows(2).all(|s| w.segment_valid(s[0], s[1], 0.0)));
+        let supremum = 2.0 * 18f64.sqrt() + 2.0;
+        assert!(supremum < p.cost && p.cost < supremum + 1e-4, "{}", p.cost);
     }
 
     #[test]
