@@ -4,6 +4,7 @@ mod bench;
 mod chase;
 mod compare;
 mod compare_images;
+mod fuzz; // issue 17: `cargo xtask fuzz` (cargo-fuzz targets of fuzz/, corpus replay test)
 mod gen_city;
 mod movingai;
 mod plan;
@@ -44,6 +45,8 @@ enum Command {
     Chase(chase::Args),
     /// Benchmark grid planners on Moving AI maps against the `pathfinding` crate.
     Bench(bench::Args),
+    /// Run the cargo-fuzz targets of fuzz/ (stable toolchain via RUSTC_BOOTSTRAP=1).
+    Fuzz(fuzz::Args),
 }
 
 fn main() -> std::process::ExitCode {
@@ -59,6 +62,7 @@ fn main() -> std::process::ExitCode {
         Command::Replan(args) => replan::run(args),
         Command::Chase(args) => chase::run(args),
         Command::Bench(args) => bench::run(args),
+        Command::Fuzz(args) => fuzz::run(args),
     };
     match result {
         Ok(code) => code,

@@ -22,7 +22,7 @@ pub struct Args {
     /// Algorithms to run (repeatable); default: the optimal ones.
     #[arg(long = "algorithm", value_name = "NAME")]
     pub algorithms: Vec<String>,
-    /// Run only rows 0, K, 2K, ... of each file.
+    /// Run only rows 0, K, 2K, ... of each file (K >= 1).
     #[arg(long, default_value_t = 1)]
     pub every: usize,
     /// Skip maps with more cells than this (reported as skipped). Default 2^25: the 89 M
@@ -52,17 +52,11 @@ struct MapReport {
     tallies: Vec<(Algorithm, Tally)>,
 }
 
-fn find_scenarios(dir: &Path, out: &mut Vec<PathBuf>) -> anyhow::Result<()> {
-    let entries = std::fs::read_dir(dir).with_context(|| format!("reading {}", dir.display()))?;
-    for entry in entries {
-        let path = entry?.path();
-        if path.is_dir() {
-            find_scenarios(&path, out)?;
-        } else if problems::is_scenario_file(&path) {
-            out.push(path);
-        }
-    }
-    Ok(())
+/// The scenario files under `dir`: symlinks are followed but every real folder is entered
+/// and every real file listed once (`pp_grid::find_files`), so a self-link or a link to a
+/// parent neither loops nor runs a file twice.
+fn find_scenarios(dir: &Path) -> anyhow::Result<Vec<PathBuf>> {
+    Ok(pp_facade::grid::find_files(dir, problems::is_scenario_file)?)
 }
 
 fn run_map(scen: &Path, root: &Path, algorithms: &[Algorithm], args: &Args) -> anyhow::Result<MapReport> {
@@ -71,16 +65,23 @@ fn run_map(scen: &Path, root: &Path, algorithms: &[Algorithm], args: &Args) -> a
         problems::map_for_scenario(scen).with_context(|| format!("{}: not a scenario file name", scen.display()))?;
     let mut report = MapReport { name, cells: 0, note: None, tallies: Vec::new() };
     // Check the size from the header before loading: a skipped map costs nothing.
-    let set = problems::load(&map, scen)?;
-    report.cells = set.n_cells();
+    let cells: u64 = if map.extension().is_some_and(|e| e == "3dmap") {
+        pp_facade::grid::voxel::read_3dmap_size(&map)?.iter().map(|&d| u64::from(d)).product()
+    } else {
+        let (w, h) = pp_facade::grid::movingai::read_map_size(&map)?;
+        u64::from(w) * u64::from(h)
+    };
+    report.cells = usize::try_from(cells).unwrap_or(usize::MAX);
     if args.max_cells < report.cells {
         report.note = Some(format!("skipped: {} cells > --max-cells {}", report.cells, args.max_cells));
         return Ok(report);
     }
+    let set = problems::load(&map, scen)?;
+    report.cells = set.n_cells();
     let mut state = SearchState::new();
     for &a in algorithms {
         let mut t = Tally::default();
-        for id in (0..set.len()).step_by(args.every.max(1)) {
+        for id in (0..set.len()).step_by(args.every) {
             let r = problems::run_row(&set, id, a, &mut state)?;
             if r.skipped {
                 t.skipped += 1;
@@ -107,16 +108,21 @@ fn run_map(scen: &Path, root: &Path, algorithms: &[Algorithm], args: &Args) -> a
 /// Runs `movingai`.
 ///
 /// # Errors
-/// Bad input: unreadable folder, malformed files, unknown algorithm names.
+/// Bad input: unreadable folder, malformed files, unknown algorithm names, `--every 0`,
+/// `--threads 0`. Exit status 1 also when a scenario file had no row run (all skipped).
 pub fn run(args: &Args) -> anyhow::Result<std::process::ExitCode> {
+    if args.every == 0 {
+        anyhow::bail!("--every 0: expected a row step of at least 1");
+    }
+    if args.threads == Some(0) {
+        anyhow::bail!("--threads 0: expected at least 1 worker thread");
+    }
     let algorithms = problems::parse_algorithms(&args.algorithms, &problems::optimal_algorithms())?;
-    let mut files = Vec::new();
-    find_scenarios(&args.dir, &mut files)?;
-    files.sort();
+    let files = find_scenarios(&args.dir)?;
     if files.is_empty() {
         anyhow::bail!("{}: no *.map.scen or *.3dscen files found", args.dir.display());
     }
-    let threads = args.threads.unwrap_or_else(|| std::thread::available_parallelism().map_or(1, |n| n.get())).max(1);
+    let threads = args.threads.unwrap_or_else(|| std::thread::available_parallelism().map_or(1, |n| n.get()));
     let next = AtomicUsize::new(0);
     let results: Mutex<Vec<(usize, anyhow::Result<MapReport>)>> = Mutex::new(Vec::new());
     let start = Instant::now();
@@ -139,12 +145,16 @@ pub fn run(args: &Args) -> anyhow::Result<std::process::ExitCode> {
         "map", "algorithm", "problems", "mismatches", "skipped", "mean_expand", "time_ms"
     );
     let mut total_mismatches = 0;
+    let mut nothing_run = Vec::new();
     let mut totals: Vec<(Algorithm, Tally)> = algorithms.iter().map(|&a| (a, Tally::default())).collect();
     for (_, r) in results {
         let r = r?;
         if let Some(note) = &r.note {
             println!("{:<36} {note}", r.name);
             continue;
+        }
+        if r.tallies.iter().all(|(_, t)| t.problems == 0) {
+            nothing_run.push(r.name.clone());
         }
         for (a, t) in &r.tallies {
             println!(
@@ -185,10 +195,47 @@ pub fn run(args: &Args) -> anyhow::Result<std::process::ExitCode> {
         );
     }
     eprintln!("{} scenario files in {:.1} s on {threads} threads", files.len(), start.elapsed().as_secs_f64());
-    if total_mismatches == 0 {
+    for name in &nothing_run {
+        eprintln!("{name}: no problem was run (every row skipped: start or goal not passable)");
+    }
+    if total_mismatches == 0 && nothing_run.is_empty() {
         Ok(std::process::ExitCode::SUCCESS)
     } else {
         eprintln!("{total_mismatches} mismatches by optimal planners");
         Ok(std::process::ExitCode::from(1))
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use std::process::ExitCode;
+
+    fn args(dir: PathBuf) -> Args {
+        Args { dir, algorithms: vec!["astar".into()], every: 1, max_cells: 1 << 25, threads: Some(1) }
+    }
+
+    #[cfg(unix)]
+    #[test]
+    fn symlink_cycles_run_each_file_once_and_zero_values_are_errors() {
+        let dir = std::env::temp_dir().join(format!("pp_xtask_movingai_{}", std::process::id()));
+        let _ = std::fs::remove_dir_all(&dir);
+        std::fs::create_dir_all(dir.join("sub")).unwrap();
+        std::fs::write(dir.join("sub/t.map"), "type octile\nheight 1\nwidth 3\nmap\n...\n").unwrap();
+        std::fs::write(dir.join("sub/t.map.scen"), "version 1\n0\tt.map\t3\t1\t0\t0\t2\t0\t2.00000000\n").unwrap();
+        // A self-link and a link to the parent: the walk used to recurse until the path
+        // grew too long and ran the file dozens of times.
+        std::os::unix::fs::symlink(".", dir.join("sub/self")).unwrap();
+        std::os::unix::fs::symlink(&dir, dir.join("sub/parent")).unwrap();
+        let files = find_scenarios(&dir).unwrap();
+        assert_eq!(files, vec![dir.join("sub/t.map.scen")]);
+        assert_eq!(run(&args(dir.clone())).unwrap(), ExitCode::SUCCESS);
+        let e = run(&Args { every: 0, ..args(dir.clone()) }).unwrap_err().to_string();
+        assert_eq!(e, "--every 0: expected a row step of at least 1");
+        assert!(run(&Args { threads: Some(0), ..args(dir.clone()) }).is_err());
+        // Every row skipped (start in trees): not a pass.
+        std::fs::write(dir.join("sub/t.map"), "type octile\nheight 1\nwidth 3\nmap\nT..\n").unwrap();
+        assert_eq!(run(&args(dir.clone())).unwrap(), ExitCode::from(1));
+        std::fs::remove_dir_all(&dir).unwrap();
     }
 }

@@ -17,6 +17,12 @@ use pp_viz::{PlotOptions, Series, SeriesPoint, Spread};
 
 use crate::gen_city::Mix;
 
+/// Largest map side `--sizes` accepts (and largest obstacle side): 4096² cells, 16 M.
+pub const MAX_SIZE: u32 = 4096;
+
+/// Most maps per size `--maps` accepts.
+pub const MAX_MAPS: usize = 100_000;
+
 /// Options of `sweep`.
 #[derive(Debug, Clone, clap::Args)]
 pub struct Args {
@@ -61,8 +67,8 @@ pub fn random_map(n: u32, density: f64, sides: (u32, u32), rng: &mut Mix) -> any
         let h = rng.range(sides.0 as usize, sides.1 as usize) as u32;
         let x0 = rng.range(0, (n - 1) as usize) as u32;
         let y0 = rng.range(0, (n - 1) as usize) as u32;
-        for y in y0..(y0 + h).min(n) {
-            for x in x0..(x0 + w).min(n) {
+        for y in y0..y0.saturating_add(h).min(n) {
+            for x in x0..x0.saturating_add(w).min(n) {
                 grid.set_blocked(Cell2::new(x, y), true);
             }
         }
@@ -123,6 +129,15 @@ pub fn run(args: &Args) -> anyhow::Result<std::process::ExitCode> {
     }
     if args.sizes.iter().any(|&n| n < 4) || args.maps == 0 {
         anyhow::bail!("--sizes must be >= 4 cells and --maps >= 1");
+    }
+    if let Some(n) = args.sizes.iter().find(|&&n| MAX_SIZE < n) {
+        anyhow::bail!("--sizes {n}: at most {MAX_SIZE} cells a side");
+    }
+    if MAX_SIZE < args.obstacle_max {
+        anyhow::bail!("--obstacle-max {}: at most {MAX_SIZE} cells", args.obstacle_max);
+    }
+    if MAX_MAPS < args.maps {
+        anyhow::bail!("--maps {}: at most {MAX_MAPS} maps per size", args.maps);
     }
     let names: Vec<String> = if args.algorithms.is_empty() {
         pp_facade::planners()
@@ -239,6 +254,18 @@ mod tests {
         let svg = std::fs::read_to_string(out.join("sweep_nodes.svg")).unwrap();
         roxmltree::Document::parse(&svg).unwrap();
         std::fs::remove_dir_all(&out).unwrap();
-        assert!(run(&Args { density: 0.9, ..args }).is_err());
+        assert!(run(&Args { density: 0.9, ..args.clone() }).is_err());
+        // Issue 17: zero and huge values are errors naming the flag, not panics or hours.
+        let err = |a: Args| run(&a).unwrap_err().to_string();
+        assert_eq!(err(Args { maps: 0, ..args.clone() }), "--sizes must be >= 4 cells and --maps >= 1");
+        assert_eq!(
+            err(Args { sizes: vec![20, 1 << 20], ..args.clone() }),
+            "--sizes 1048576: at most 4096 cells a side"
+        );
+        assert_eq!(
+            err(Args { obstacle_max: u32::MAX, ..args.clone() }),
+            "--obstacle-max 4294967295: at most 4096 cells"
+        );
+        assert!(err(Args { density: f64::NAN, ..args }).contains("--density NaN"));
     }
 }

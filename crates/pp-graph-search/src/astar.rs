@@ -27,6 +27,10 @@ impl<H: NodeHeuristic + ?Sized> Priority for GPlusH<'_, H> {
 /// (exact fixed-point costs and a bucket queue; see `cargo xtask bench`);
 /// [`crate::search_grid2`] uses it.
 ///
+/// No path (`None`) from a start that fails [`Graph::is_valid_node`], such as a blocked
+/// cell of a [`crate::GridGraph2`]: its successors are its free neighbours, so a search
+/// would otherwise leave the wall it starts in.
+///
 /// # Panics
 /// If `start >= graph.n_nodes()` or the graph yields an index out of range.
 ///
@@ -46,6 +50,10 @@ impl<H: NodeHeuristic + ?Sized> Priority for GPlusH<'_, H> {
 /// let path = path.unwrap();
 /// assert_eq!(path.cost, 5.0); // no corner cutting past the wall
 /// assert_eq!(path.nodes.len(), 6);
+/// // From inside the wall: no path (issue 17).
+/// let wall = grid.index(Cell2::new(1, 1));
+/// assert!(astar(&g, wall, &grid.index(goal), &h, &mut SearchState::new(), &mut NoTrace).0.is_none());
+/// assert!(astar(&g, wall, &wall, &h, &mut SearchState::new(), &mut NoTrace).0.is_none());
 /// ```
 pub fn astar<G, Q, H, T>(
     graph: &G,

@@ -10,7 +10,8 @@ pub(crate) trait Priority {
 }
 
 /// Best-first search from `start` until a goal is expanded. Closed nodes are never reopened
-/// (optimal for consistent priorities; for weighted A* the w-bound still holds).
+/// (optimal for consistent priorities; for weighted A* the w-bound still holds). No path
+/// from a start that fails `Graph::is_valid_node` (a blocked grid cell).
 ///
 /// # Panics
 /// If `start` or a successor index is `>= graph.n_nodes()`.
@@ -33,6 +34,11 @@ where
     assert!(start < n, "start node {start} is out of range for a graph of {n} nodes");
     state.begin(n);
     let mut stats = SearchStats::default();
+    // A blocked start (a grid cell that is not free) has no path, even to itself: its
+    // successors are the free neighbours, which used to make a path out of a wall.
+    if !graph.is_valid_node(start) {
+        return (None, stats);
+    }
     state.set(start, 0.0, None);
     state.push(start, priority.priority(start, 0.0), 0.0);
     stats.generated = 1;

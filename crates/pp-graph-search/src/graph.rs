@@ -27,6 +27,13 @@ pub trait Graph {
     /// Calls `f(successor, cost)` for every edge out of `node`. Costs must be finite and
     /// non-negative.
     fn for_each_successor(&self, node: usize, f: impl FnMut(usize, f64));
+
+    /// Whether `node` is a usable node: in range and, for graphs over grids, a free cell.
+    /// The best-first searches (Dijkstra, A*, weighted A*, greedy) return no path from a
+    /// start that is not. Default: `node < n_nodes()`.
+    fn is_valid_node(&self, node: usize) -> bool {
+        node < self.n_nodes()
+    }
 }
 
 /// A graph that can also enumerate the edges into a node, for backward and bidirectional
@@ -53,6 +60,11 @@ impl<G: Graph + ?Sized> Graph for &G {
     #[inline]
     fn for_each_successor(&self, node: usize, f: impl FnMut(usize, f64)) {
         (**self).for_each_successor(node, f);
+    }
+
+    #[inline]
+    fn is_valid_node(&self, node: usize) -> bool {
+        (**self).is_valid_node(node)
     }
 }
 

@@ -194,6 +194,12 @@ impl Graph for GridGraph2<'_> {
         self.grid.n_cells()
     }
 
+    /// A node is valid when it is a free cell (issue 17: A* from a blocked start found a path).
+    #[inline]
+    fn is_valid_node(&self, node: usize) -> bool {
+        node < self.grid.n_cells() && !self.grid.is_blocked_index(node)
+    }
+
     /// Same moves, order and costs as `Grid2::for_each_neighbor` (checked by the tests).
     #[inline]
     fn for_each_successor(&self, node: usize, mut f: impl FnMut(usize, f64)) {
@@ -321,6 +327,12 @@ impl Graph for GridGraph3<'_> {
     #[inline]
     fn n_nodes(&self) -> usize {
         self.grid.n_cells()
+    }
+
+    /// A node is valid when it is a free cell (issue 17: A* from a blocked start found a path).
+    #[inline]
+    fn is_valid_node(&self, node: usize) -> bool {
+        node < self.grid.n_cells() && !self.grid.is_blocked_index(node)
     }
 
     #[inline]

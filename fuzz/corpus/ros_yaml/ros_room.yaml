@@ -1,0 +1,8 @@
+# map_saver style
+image: ros_room.pgm
+mode: trinary
+resolution: 0.05
+origin: [-0.2, -0.1, 0.0]
+negate: 0
+occupied_thresh: 0.65
+free_thresh: 0.196
