@@ -20,8 +20,11 @@ use pp_facade::search::{Algorithm, GridSearchParams, NoTrace, SearchState, searc
 /// Small limits so a fuzzed header cannot make an execution slow.
 pub const LIMITS: GridLimits = GridLimits { max_cells: 1 << 16, max_file_bytes: 1 << 20, max_rows: 1 << 12 };
 
+/// A fuzz target's body.
+pub type Body = fn(&[u8]);
+
 /// The fuzz targets: name and body. `cargo xtask fuzz` and the replay test use this list.
-pub const TARGETS: &[(&str, fn(&[u8]))] = &[
+pub const TARGETS: &[(&str, Body)] = &[
     ("movingai_map", movingai_map),
     ("movingai_scen", movingai_scen),
     ("voxel_map", voxel_map),
