@@ -292,12 +292,22 @@ pub fn grid_planning(data: &[u8]) {
             | Algorithm::BidirectionalAstar
             | Algorithm::Jps
             | Algorithm::JpsBlock
-            | Algorithm::JpsPlus => {
+            | Algorithm::JpsPlus
+            | Algorithm::Jps2
+            | Algorithm::Jps2Plus
+            | Algorithm::Nbs => {
                 assert!((cost - opt).abs() <= tol, "{name}: cost {cost}, optimum {opt}");
             }
             Algorithm::WeightedAstar => assert!(cost <= params.weight * opt + tol, "{name}: {cost} > w · {opt}"),
-            Algorithm::ThetaStar | Algorithm::LazyThetaStar => {
-                assert!(cost <= opt + tol, "{name}: {cost} > grid optimum {opt}")
+            // Theta* is bounded by the grid optimum (its module docs prove it).
+            Algorithm::ThetaStar => assert!(cost <= opt + tol, "{name}: {cost} > grid optimum {opt}"),
+            // Lazy Theta* is not (its keys may be optimistic when popped; its docs say so, and
+            // fuzz/corpus/grid_planning/lazy_theta_star_above_grid_optimum.bin is such a case):
+            // it is bounded below by the straight line only.
+            Algorithm::LazyThetaStar => {
+                let line =
+                    (f64::from(p.start.x) - f64::from(p.goal.x)).hypot(f64::from(p.start.y) - f64::from(p.goal.y));
+                assert!(line - tol <= cost, "{name}: {cost} below the straight line {line}");
             }
             _ => assert!(opt - tol <= cost, "{name}: {cost} below the optimum {opt}"),
         }

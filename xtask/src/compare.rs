@@ -457,7 +457,18 @@ mod tests {
     #[test]
     fn default_comparison_is_stable() {
         let scenario = Scenario::load(&default_scenario()).unwrap();
-        let c = compare(&scenario, &[], &RunOptions::default(), 1, |_, _| {}).unwrap();
+        // The anytime planners run 1 s by default, which no snapshot can pin: iteration caps
+        // alone (no time budget) make them reproducible here.
+        let mut options = RunOptions::default();
+        for (name, table) in [
+            ("rrt-star", "max_iterations = 10000"),
+            ("informed-rrt-star", "max_iterations = 10000"),
+            ("bit-star", "max_iterations = 1000000\nmax_batches = 100"),
+            ("abit-star", "max_iterations = 1000000\nmax_batches = 100"),
+        ] {
+            options.params.insert(name.to_owned(), toml::from_str(table).unwrap());
+        }
+        let c = compare(&scenario, &[], &options, 1, |_, _| {}).unwrap();
         // Every graph search (all complete) and the navigation function solve every pair of
         // the city map, and the optimal ones agree with the reference.
         for r in &c.rows {
@@ -561,7 +572,12 @@ mod tests {
 
     #[test]
     fn continuous_3d_comparison_table() {
-        let params = ["rrt.max_iterations=20000", "bit-star.max_batches=3", "bit-star.batch_size=100"];
+        let params = [
+            "rrt.max_iterations=20000",
+            "bit-star.max_batches=3",
+            "bit-star.batch_size=100",
+            "bit-star.max_iterations=1000000",
+        ];
         let c = compare_fixture("wall3d.toml", &["rrt-connect", "rrt", "bit-star"], &params);
         assert!(c.rows.iter().all(|r| r.report.solved && r.report.path[0].len() == 3));
         insta::assert_snapshot!(table_without_times(c));
@@ -569,7 +585,12 @@ mod tests {
 
     #[test]
     fn arm_comparison_table() {
-        let params = ["rrt-connect.max_iterations=20000", "bit-star.max_batches=3", "bit-star.batch_size=100"];
+        let params = [
+            "rrt-connect.max_iterations=20000",
+            "bit-star.max_batches=3",
+            "bit-star.batch_size=100",
+            "bit-star.max_iterations=1000000",
+        ];
         let c = compare_fixture("arm5.toml", &["rrt-connect", "bit-star"], &params);
         assert!(c.rows.iter().all(|r| r.report.solved && r.report.path[0].len() == 5));
         insta::assert_snapshot!(table_without_times(c));

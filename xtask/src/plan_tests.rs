@@ -225,8 +225,11 @@ fn random_worlds_paths_pass_the_independent_checker() {
 fn same_seed_same_path_and_other_seeds_differ() {
     let loaded = load(&fixture("wall_gap.toml")).unwrap();
     let algorithms = names(&["rrt", "rrt-connect", "rrt-star", "potential-field-escape"]);
-    let a = plan(&loaded, &algorithms, 11, 2, &BTreeMap::new()).unwrap();
-    let b = plan(&loaded, &algorithms, 11, 2, &BTreeMap::new()).unwrap();
+    // RRT* runs 1 s by default; an iteration cap alone makes its runs reproducible.
+    let mut overrides = BTreeMap::new();
+    overrides.insert("rrt-star".to_owned(), toml::toml! { max_iterations = 3000 });
+    let a = plan(&loaded, &algorithms, 11, 2, &overrides).unwrap();
+    let b = plan(&loaded, &algorithms, 11, 2, &overrides).unwrap();
     assert_eq!(a.len(), b.len());
     for (x, y) in a.iter().zip(&b) {
         assert_eq!((&x.algorithm, x.seed, &x.path, x.iterations), (&y.algorithm, y.seed, &y.path, y.iterations));
@@ -504,7 +507,7 @@ fn malformed_scenarios_name_file_and_line() {
             "zero_step.toml",
             format!("{arm}[[query]]\nstart = [0.0, 0.1]\ngoal = [1.0, 0.0]\n[params.rrt-connect]\nstep = 0\n"),
             "rrt-connect",
-            9,
+            10, // the key's own line
             "step",
         ),
         (
