@@ -122,20 +122,20 @@ where
 /// 1 + the relative rounding of open-list priorities (plus one more unit for safety).
 const PRIORITY_SLACK: f64 = 1.0 + 1.0 / (1u64 << 31) as f64;
 
-/// The best meeting point so far.
-struct Meeting {
-    cost: f64,
-    node: usize,
+/// The best meeting point so far (shared with [`crate::nbs`]).
+pub(crate) struct Meeting {
+    pub(crate) cost: f64,
+    pub(crate) node: usize,
 }
 
-/// Which edges a half of the search follows.
-trait Direction {
+/// Which edges a half of the search follows (shared with [`crate::nbs`]).
+pub(crate) trait Direction {
     fn each_edge<G: ReverseGraph + ?Sized>(graph: &G, node: usize, f: impl FnMut(usize, f64));
     fn report<T: Trace>(trace: &mut T, node: usize);
 }
 
-struct Forward;
-struct Backward;
+pub(crate) struct Forward;
+pub(crate) struct Backward;
 
 impl Direction for Forward {
     #[inline]

@@ -1,5 +1,6 @@
 //! NBS: near-optimal bidirectional search (Chen, Holte, Zilles and Sturtevant, IJCAI 2017).
 
+use crate::bidirectional_astar::{Backward, Direction, Forward, Meeting};
 use crate::{NodeHeuristic, Path, ReverseGraph, SearchStats, Trace};
 use std::cmp::Reverse;
 use std::collections::BinaryHeap;
@@ -434,43 +435,6 @@ impl Side {
         }
         nodes.reverse();
         nodes
-    }
-}
-
-/// The best meeting point so far.
-struct Meeting {
-    cost: f64,
-    node: usize,
-}
-
-/// Which edges a side follows.
-trait Direction {
-    fn each_edge<G: ReverseGraph + ?Sized>(graph: &G, node: usize, f: impl FnMut(usize, f64));
-    fn report<T: Trace>(trace: &mut T, node: usize);
-}
-
-struct Forward;
-struct Backward;
-
-impl Direction for Forward {
-    #[inline]
-    fn each_edge<G: ReverseGraph + ?Sized>(graph: &G, node: usize, f: impl FnMut(usize, f64)) {
-        graph.for_each_successor(node, f);
-    }
-    #[inline]
-    fn report<T: Trace>(trace: &mut T, node: usize) {
-        trace.expanded(node);
-    }
-}
-
-impl Direction for Backward {
-    #[inline]
-    fn each_edge<G: ReverseGraph + ?Sized>(graph: &G, node: usize, f: impl FnMut(usize, f64)) {
-        graph.for_each_predecessor(node, f);
-    }
-    #[inline]
-    fn report<T: Trace>(trace: &mut T, node: usize) {
-        trace.expanded_backward(node);
     }
 }
 
