@@ -33,6 +33,22 @@
 //! test adds a lattice column by column, the worst case, and compares with brute force).
 //!
 //! # Examples
+//! A disc robot of radius 0.3 in a `pp_geometry::World2` with a wall and a gap, planned by
+//! RRT-Connect with its defaults (step 0.2 × the diagonal of the world, exact swept-disc
+//! motion checks):
+//! ```
+//! use pp_geometry::World2;
+//! use pp_sampling::{DiscSpace, RrtConnectConfig, rrt_connect};
+//! let world = World2::builder([0.0, 0.0, 10.0, 10.0])
+//!     .rect([4.5, 0.0], [5.5, 4.0]).rect([4.5, 6.0], [5.5, 10.0]).build().unwrap();
+//! let space = DiscSpace::new(&world, 0.3).unwrap();
+//! let result = rrt_connect(&space, [1.0, 5.0], [9.0, 1.0], &RrtConnectConfig::default(), 7).unwrap();
+//! let path = result.path.expect("the gap is wide enough");
+//! assert_eq!((path.states[0], *path.states.last().unwrap()), ([1.0, 5.0], [9.0, 1.0]));
+//! assert!(path.states.windows(2).all(|w| world.segment_valid(w[0], w[1], 0.3)));
+//! ```
+//!
+//! Your own robot implements [`StateSpace`] in a few lines:
 //! ```
 //! use pp_sampling::{rrt_connect, RrtConnectConfig, StateSpace};
 //! /// 10 x 10 square with the wall x in [4, 6], y < 8: the robot must go around its top.
