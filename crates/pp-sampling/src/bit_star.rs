@@ -561,43 +561,18 @@ mod tests {
     use super::*;
     use std::collections::HashSet;
 
-    /// A point robot among boxes, exact segment checks (slab method).
-    struct Boxes(Vec<([f64; 2], [f64; 2])>);
-    impl StateSpace<2> for Boxes {
-        fn bounds(&self) -> ([f64; 2], [f64; 2]) {
-            ([0.0, 0.0], [10.0, 10.0])
-        }
-        fn is_valid(&self, s: &[f64; 2]) -> bool {
-            !self.0.iter().any(|(l, h)| (0..2).all(|i| s[i] >= l[i] && s[i] <= h[i]))
-        }
-        fn motion_valid(&self, a: &[f64; 2], b: &[f64; 2]) -> bool {
-            !self.0.iter().any(|(l, h)| {
-                let (mut t0, mut t1) = (0.0f64, 1.0f64);
-                for i in 0..2 {
-                    let d = b[i] - a[i];
-                    if d == 0.0 {
-                        if a[i] < l[i] || a[i] > h[i] {
-                            return false;
-                        }
-                    } else {
-                        let (mut ta, mut tb) = ((l[i] - a[i]) / d, (h[i] - a[i]) / d);
-                        if ta > tb {
-                            std::mem::swap(&mut ta, &mut tb);
-                        }
-                        t0 = t0.max(ta);
-                        t1 = t1.min(tb);
-                        if t0 > t1 {
-                            return false;
-                        }
-                    }
-                }
-                true
-            })
-        }
-    }
-
-    fn world() -> Boxes {
-        Boxes(vec![([4.0, 0.0], [5.0, 6.0]), ([6.5, 4.0], [7.5, 10.0]), ([1.5, 6.5], [3.0, 8.0])])
+    /// A point robot among boxes: pp-geometry's exact swept check with radius 0.
+    fn world() -> crate::DiscSpace<'static> {
+        static WORLD: std::sync::OnceLock<pp_geometry::World2> = std::sync::OnceLock::new();
+        let world = WORLD.get_or_init(|| {
+            pp_geometry::World2::builder([0.0, 0.0, 10.0, 10.0])
+                .rect([4.0, 0.0], [5.0, 6.0])
+                .rect([6.5, 4.0], [7.5, 10.0])
+                .rect([1.5, 6.5], [3.0, 8.0])
+                .build()
+                .expect("valid boxes")
+        });
+        crate::DiscSpace::new(world, 0.0).expect("radius 0 is valid")
     }
 
     #[test]
