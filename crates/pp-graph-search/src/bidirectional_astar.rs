@@ -105,15 +105,7 @@ where
     }
     stats.max_open = max_open;
 
-    let path = best.cost.is_finite().then(|| {
-        let mut nodes = fwd.path_to(best.node);
-        let mut at = best.node;
-        while let Some(next) = bwd.parent(at) {
-            nodes.push(next);
-            at = next;
-        }
-        Path { nodes, cost: best.cost }
-    });
+    let path = best.cost.is_finite().then(|| best.path(fwd.path_to(best.node), |v| bwd.parent(v)));
     stats.path_nodes = path.as_ref().map_or(0, Path::len);
     *fwd.backward_mut() = bwd;
     (path, stats)
@@ -126,6 +118,19 @@ const PRIORITY_SLACK: f64 = 1.0 + 1.0 / (1u64 << 31) as f64;
 pub(crate) struct Meeting {
     pub(crate) cost: f64,
     pub(crate) node: usize,
+}
+
+impl Meeting {
+    /// The path through the meeting node: `to_meeting` (start … meeting node, from the forward
+    /// half), then the backward half's parents up to the goal.
+    pub(crate) fn path(&self, mut to_meeting: Vec<usize>, backward_parent: impl Fn(usize) -> Option<usize>) -> Path {
+        let mut at = self.node;
+        while let Some(next) = backward_parent(at) {
+            to_meeting.push(next);
+            at = next;
+        }
+        Path { nodes: to_meeting, cost: self.cost }
+    }
 }
 
 /// Which edges a half of the search follows (shared with [`crate::nbs`]).

@@ -180,15 +180,7 @@ where
     layers.push((c, layer_expanded));
     stats.max_open = max_open;
 
-    let path = best.cost.is_finite().then(|| {
-        let mut nodes = fwd.path_to(best.node);
-        let mut at = best.node;
-        while let Some(next) = bwd.parent_of(at) {
-            nodes.push(next);
-            at = next;
-        }
-        Path { nodes, cost: best.cost }
-    });
+    let path = best.cost.is_finite().then(|| best.path(fwd.path_to(best.node), |v| bwd.parent_of(v)));
     stats.path_nodes = path.as_ref().map_or(0, Path::len);
     (path, stats)
 }
