@@ -44,6 +44,6 @@ pub use registry::ARM_RESOLUTION;
 pub use registry::{ParamDoc, PlannerInfo, RunOptions, SpaceKind, planner, planners, run};
 pub use report::{Exploration, PathFrame, Report};
 pub use scenario::{
-    ArmQuery, ArmScenario, ContinuousQuery, ContinuousScenario, GridScenario, MapSpec, MovingSpec, QuerySpec,
+    ArmQuery, ArmScenario, ContinuousQuery, ContinuousScenario, Frame, GridScenario, MapSpec, MovingSpec, QuerySpec,
     RobotSpec, Scenario, ScenarioFile, Space, SphereScenario, TargetSpec, VoxelScenario, WorldSpec,
 };

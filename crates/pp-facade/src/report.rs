@@ -26,6 +26,12 @@ pub struct Report {
     /// Cost of the path: its length in cells times cell costs on grids, its Euclidean
     /// length in continuous spaces. 0 when unsolved.
     pub path_length: f64,
+    /// The path in metres, `[x, y]` in the map's world frame, for grid scenarios whose map
+    /// has a resolution and origin (ROS maps, or any map given them); `None` otherwise.
+    pub path_m: Option<Vec<[f64; 2]>>,
+    /// Length of the path in metres (cells' centre-to-centre length times the resolution),
+    /// when `path_m` is given; `None` otherwise or when unsolved.
+    pub length_m: Option<f64>,
     /// Nodes explored: grid cells expanded, or samples drawn by sampling planners, or
     /// steps taken by reactive planners.
     pub nodes_explored: usize,

@@ -102,6 +102,44 @@ pub struct MapSpec {
     /// 2D: `"four"`, `"eight"` (default) or `"eight-cutting"`; voxels: `"six"`,
     /// `"eighteen"` or `"twenty-six"` (default).
     pub movement: Option<String>,
+    /// A bare occupancy image (`.pgm` or `.png`, map_server's thresholds), read as a ROS
+    /// map without a YAML: give `resolution` and `origin` to plan in metres.
+    pub image: Option<PathBuf>,
+    /// Metres per cell, for maps whose file carries none (Moving AI, ASCII, images); ROS
+    /// maps take theirs from the YAML.
+    pub resolution: Option<f64>,
+    /// World position `[x, y]` or `[x, y, yaw]` of the lower-left corner of the map, metres
+    /// (as map_server's `origin`); with `resolution`. Default `[0, 0, 0]`.
+    pub origin: Option<Vec<f64>>,
+    /// What query positions and the robot radius are given in: `"cells"` (the default in a
+    /// scenario file) or `"world"` (metres; needs a map with a resolution).
+    pub frame: Option<Frame>,
+    /// Whether unknown cells (map_server's band between the thresholds) are obstacles.
+    /// Default false: unknown space is free, as map_server's `trinary` map leaves it to the
+    /// planner.
+    pub unknown_is_blocked: Option<bool>,
+    /// Distance beyond the robot's radius over which cell costs rise near obstacles (Nav2's
+    /// inflation layer), in the scenario's frame. Default: none (uniform costs).
+    pub inflation_radius: Option<f64>,
+    /// Exponential decay of that cost per unit of distance (Nav2's `cost_scaling_factor`),
+    /// in the scenario's frame. Default 1.0 per cell, or 1.0 per metre in the world frame.
+    pub cost_scaling_factor: Option<f64>,
+}
+
+/// The units of a grid scenario's query positions and robot radius.
+///
+/// ```
+/// let f: pp_facade::Frame = serde_json::from_str("\"world\"").unwrap();
+/// assert_eq!(f, pp_facade::Frame::World);
+/// ```
+#[derive(Debug, Clone, Copy, Default, PartialEq, Eq, Deserialize, serde::Serialize)]
+#[serde(rename_all = "lowercase")]
+pub enum Frame {
+    /// Integer cells `[x, y]` (column, row from the top of the file), radius in cells.
+    #[default]
+    Cells,
+    /// Metres in the map's world frame (map_server's: x right, y up from `origin`).
+    World,
 }
 
 impl MapSpec {
@@ -512,10 +550,35 @@ impl Scenario {
     /// ```
     pub fn from_map_file(map: &Path, queries: Vec<QuerySpec>) -> Result<Scenario, FacadeError> {
         let spec = ScenarioFile { map: Some(MapSpec::from_map_file(map)), queries, ..ScenarioFile::default() };
-        let ctx = Ctx { path: map, dir: Path::new(""), at: Locator::new(""), spec: &spec };
-        let space = grid::load(spec.map.as_ref().unwrap_or(&MapSpec::default()), &ctx)?;
-        let name = map.file_stem().map_or_else(|| "map".to_owned(), |s| s.to_string_lossy().into_owned());
-        Ok(Scenario { name, file: map.to_owned(), space, params: BTreeMap::new(), spec, text: String::new() })
+        Self::from_spec(spec, map)
+    }
+
+    /// A scenario from a spec built in code (a command line's flags): as [`Scenario::parse`]
+    /// on the equivalent file, with map paths taken as given (not relative to `path`) and
+    /// `path` naming the scenario in errors and reports.
+    ///
+    /// # Errors
+    /// As [`Scenario::load`]; line numbers are 0.
+    ///
+    /// ```
+    /// use pp_facade::{MapSpec, QuerySpec, Scenario, ScenarioFile};
+    /// let map = std::path::Path::new(concat!(env!("CARGO_MANIFEST_DIR"), "/../../fixtures/scenarios/maze.txt"));
+    /// let q = QuerySpec { start: vec![0.0, 0.0], goal: vec![19.0, 10.0], goal_tolerance: None };
+    /// let spec = ScenarioFile { map: Some(MapSpec { movement: Some("four".into()), ..MapSpec::from_map_file(map) }), queries: vec![q], ..Default::default() };
+    /// let s = Scenario::from_spec(spec, map).unwrap();
+    /// assert!(pp_facade::run(&s, 0, "bfs", &Default::default()).unwrap().solved);
+    /// ```
+    pub fn from_spec(spec: ScenarioFile, path: &Path) -> Result<Scenario, FacadeError> {
+        let ctx = Ctx { path, dir: Path::new(""), at: Locator::new(""), spec: &spec };
+        let space = match (&spec.map, &spec.world) {
+            (Some(map), None) => grid::load(map, &ctx)?,
+            _ => return Err(ctx.error(0, "a scenario built in code needs exactly a [map]".into())),
+        };
+        let name = spec
+            .name
+            .clone()
+            .unwrap_or_else(|| path.file_stem().map_or_else(|| "map".to_owned(), |s| s.to_string_lossy().into_owned()));
+        Ok(Scenario { name, file: path.to_owned(), space, params: spec.params.clone(), spec, text: String::new() })
     }
 
     /// Parses scenario text; relative map paths are resolved against `path`'s folder.
