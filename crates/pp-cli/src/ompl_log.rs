@@ -1266,3 +1266,19 @@ impl<'a> Lines<'a> {
         }
     }
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn sqlite_keywords_are_sorted_for_binary_search() {
+        assert!(SQLITE_KEYWORDS.is_sorted());
+        assert_eq!(sql_name("order"), "order_");
+        assert_eq!(sql_name("Order"), "Order_");
+        assert_eq!(sql_name("orders"), "orders");
+        assert_eq!(sql_name("best-cost"), "best_cost");
+        assert_eq!(sql_name("2nd"), "_2nd");
+        assert_eq!(sql_name(""), "_");
+    }
+}
