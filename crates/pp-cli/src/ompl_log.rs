@@ -399,6 +399,16 @@ pub enum OmplLogError {
         /// The value found (at most 80 characters of it).
         value: String,
     },
+    /// A planner has more progress runs than runs.
+    #[error("line {line}: {progress_runs} progress runs for a planner of {runs} runs")]
+    ProgressRuns {
+        /// The line of the progress run count.
+        line: usize,
+        /// The planner's runs.
+        runs: usize,
+        /// Its progress runs.
+        progress_runs: usize,
+    },
     /// A `<<<|` block has no closing `|>>>` line.
     #[error("line {line}: the block opened here has no closing |>>> line")]
     UnterminatedBlock {
@@ -1075,7 +1085,7 @@ fn parse_planner(lines: &mut Lines<'_>) -> Result<ParsedPlanner, OmplLogError> {
     let mut runs = Vec::new();
     for _ in 0..run_count {
         let (number, line) = lines.next("a run line \"v1; v2; …; \"")?;
-        runs.push(parse_values(number, line, "; ", &properties)?);
+        runs.push(parse_values(number, line, "; ", "a run line whose values each end in \"; \"", &properties)?);
     }
 
     let (number, line) = lines.next("the planner's end \".\" or its progress properties")?;
@@ -1088,8 +1098,13 @@ fn parse_planner(lines: &mut Lines<'_>) -> Result<ParsedPlanner, OmplLogError> {
         }
         let count: usize = parse_number(number, words[0], "the progress property count")?;
         let properties = parse_properties(lines, count)?;
+        let (count_line, _) = lines.peek().unwrap_or((0, ""));
         let progress_runs: usize = lines.number_line(&["runs"], "the progress run count")?;
-        let mut runs = Vec::new();
+        if progress_runs > runs.len() {
+            // ompl_benchmark_statistics ties the k-th progress run to the k-th run.
+            return Err(OmplLogError::ProgressRuns { line: count_line, runs: runs.len(), progress_runs });
+        }
+        let mut progress_samples = Vec::new();
         for _ in 0..progress_runs {
             let (number, line) = lines.next("a progress line \"a,b,c,;a,b,c,;…\"")?;
             let mut samples = Vec::new();
@@ -1098,15 +1113,21 @@ fn parse_planner(lines: &mut Lines<'_>) -> Result<ParsedPlanner, OmplLogError> {
                 return Err(expected(number, "a progress line ending in \";\"", line));
             }
             for sample in parts {
-                samples.push(parse_values(number, sample, ",", &properties)?);
+                samples.push(parse_values(
+                    number,
+                    sample,
+                    ",",
+                    "a progress sample whose values each end in \",\"",
+                    &properties,
+                )?);
             }
-            runs.push(samples);
+            progress_samples.push(samples);
         }
         let (number, line) = lines.next("the planner's end \".\"")?;
         if line.trim() != "." {
             return Err(expected(number, "the planner's end \".\"", line));
         }
-        Some(Progress { properties, runs })
+        Some(Progress { properties, runs: progress_samples })
     };
     Ok(ParsedPlanner { name, common, properties, runs, progress })
 }
@@ -1124,18 +1145,21 @@ fn parse_properties(lines: &mut Lines<'_>, count: usize) -> Result<Vec<Property>
     Ok(properties)
 }
 
-/// The values of `line`, each followed by `separator` (OMPL ends every value with it).
+/// The values of `line`, each followed by `separator` (OMPL ends every value with it); `what`
+/// names the line in an error.
 fn parse_values(
     number: usize,
     line: &str,
     separator: &str,
+    what: &'static str,
     properties: &[Property],
 ) -> Result<Vec<Value>, OmplLogError> {
     let mut fields: Vec<&str> = line.split(separator).collect();
-    // The text after the last separator must be empty; a line without values is empty.
+    // Every value ends in the separator, so the text after the last one is empty (and a line
+    // without values is empty); ompl_benchmark_statistics drops whatever follows it.
     let last = fields.pop().unwrap_or_default();
     if !last.trim().is_empty() {
-        fields.push(last);
+        return Err(expected(number, what, line));
     }
     if fields.len() != properties.len() {
         return Err(OmplLogError::ValueCount { line: number, expected: properties.len(), found: fields.len() });

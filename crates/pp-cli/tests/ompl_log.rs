@@ -498,6 +498,23 @@ fn bad_input_is_an_error_with_its_line_and_value() {
         "{err}"
     );
 
+    // ompl_benchmark_statistics would drop a last value that has no "; " after it.
+    let unended = run_line.strip_suffix("; ").unwrap();
+    let err = parse(&with_line(&text, first_run, unended)).unwrap_err();
+    assert!(matches!(err, OmplLogError::Expected { line, .. } if line == first_run), "{err}");
+
+    // The script ties the k-th progress run to the k-th run: more progress runs than runs.
+    let progress_runs = line_of(&text, "3 progress properties for each run") + 4;
+    assert_eq!(text.lines().nth(progress_runs - 1), Some("5 runs"));
+    let err = parse(&with_line(&text, progress_runs, "6 runs")).unwrap_err();
+    assert!(
+        matches!(err, OmplLogError::ProgressRuns { line, runs: 5, progress_runs: 6 } if line == progress_runs),
+        "{err}"
+    );
+    let sample = text.lines().nth(progress_runs).unwrap();
+    let err = parse(&with_line(&text, progress_runs + 1, sample.strip_suffix(",;").unwrap())).unwrap_err();
+    assert!(matches!(err, OmplLogError::Expected { line, .. } if line == progress_runs + 1), "{err}");
+
     let end = line_of(&text, "|>>>");
     let unclosed: String = text.lines().take(end - 1).map(|l| format!("{l}\n")).collect();
     let err = parse(&unclosed).unwrap_err();
@@ -513,7 +530,8 @@ fn bad_input_is_an_error_with_its_line_and_value() {
     // A count far beyond the text is the text ending, not an allocation.
     let runs = line_of(&text, "5 runs");
     let err = parse(&with_line(&text, runs, "18446744073709551615 runs")).unwrap_err();
-    assert!(matches!(err, OmplLogError::BadValue { .. } | OmplLogError::ValueCount { .. }), "{err}");
+    // The planner's end "." is read as a sixth run line.
+    assert!(matches!(err, OmplLogError::Expected { line, .. } if line == runs + 6), "{err}");
     let planners = line_of(&text, "4 planners");
     let err = parse(&with_line(&text, planners, "9999999999 planners")).unwrap_err();
     assert!(matches!(err, OmplLogError::UnexpectedEnd { line, .. } if line == last), "{err}");
@@ -590,14 +608,123 @@ fn integer(row: &serde_json::Value, column: &str) -> Option<i64> {
     }
 }
 
+/// Whether `db` (from SQLite) is `log` (what pp wrote) within `ulps` units in the last place:
+/// SQLite 3.40's text-to-REAL conversion rounds about one value in 10⁴ one unit off.
+fn close(db: Option<f64>, log: Option<f64>, ulps: u64) -> bool {
+    match (db, log) {
+        (Some(a), Some(b)) => {
+            let key = |x: f64| {
+                let bits = x.to_bits() as i64;
+                if bits < 0 { i64::MIN - bits } else { bits }
+            };
+            a == b || key(a).abs_diff(key(b)) <= ulps
+        }
+        (a, b) => a.is_none() && b.is_none(),
+    }
+}
+
+/// The rows of `runs` that `exp`'s log became, experiment `experiment_id`, planners numbered
+/// from `first_planner_id`; reals within `ulps`.
+fn check_pp_runs(rows: &[serde_json::Value], exp: &Experiment, experiment_id: i64, first_planner_id: i64, ulps: u64) {
+    let expected: Vec<(i64, &RunLog)> = exp
+        .planners
+        .iter()
+        .enumerate()
+        .flat_map(|(p, planner)| planner.runs.iter().map(move |r| (first_planner_id + p as i64, r)))
+        .collect();
+    assert_eq!(rows.len(), expected.len());
+    for (i, (row, (planner, run))) in rows.iter().zip(&expected).enumerate() {
+        let finite = |x: f64| x.is_finite().then_some(x);
+        let real_is = |column: &str, x: Option<f64>| {
+            assert!(
+                close(real(row, column), x, ulps),
+                "run {i}: {column}: {:?} in the database, {x:?} written",
+                real(row, column)
+            );
+        };
+        assert_eq!(integer(row, "experimentid"), Some(experiment_id));
+        assert_eq!(integer(row, "plannerid"), Some(*planner));
+        real_is("time", finite(run.time_s));
+        assert_eq!(integer(row, "solved"), Some(i64::from(run.solved)));
+        assert_eq!(integer(row, "approximate_solution"), Some(i64::from(run.approximate)));
+        real_is("solution_length", run.length.and_then(finite));
+        assert_eq!(integer(row, "graph_states"), run.graph_states.map(|n| n as i64));
+        assert_eq!(integer(row, "iterations"), run.iterations.map(|n| n as i64));
+        assert_eq!(integer(row, "collision_checks"), run.collision_checks.map(|n| n as i64));
+        assert_eq!(integer(row, "seed"), Some(run.seed as i64));
+        for (key, column) in EXTRA_COLUMNS {
+            real_is(column, run.extra.get(key).copied().and_then(finite));
+        }
+        for empty in ["memory", "graph_motions", "valid_segment_fraction"] {
+            assert_eq!(row[empty], serde_json::Value::Null);
+        }
+    }
+}
+
+/// A larger experiment of pseudo-random values over the whole range of each field
+/// (splitmix64, fixed seed), for the database round trip.
+fn random_experiment() -> Experiment {
+    let mut state = 0x0019_0019_u64;
+    let mut next = move || {
+        state = state.wrapping_add(0x9E37_79B9_7F4A_7C15);
+        let mut z = state;
+        z = (z ^ (z >> 30)).wrapping_mul(0xBF58_476D_1CE4_E5B9);
+        z = (z ^ (z >> 27)).wrapping_mul(0x94D0_49BB_1331_11EB);
+        z ^ (z >> 31)
+    };
+    let mut planners = Vec::new();
+    for p in 0..3 {
+        let mut runs = Vec::new();
+        for _ in 0..40 {
+            // A quarter any bit pattern (NaN and ∞ included), the rest in [0, 1000).
+            let from = |r: u64| match r % 4 {
+                0 => f64::from_bits(r),
+                _ => (r >> 11) as f64 / (1u64 << 53) as f64 * 1000.0,
+            };
+            let (a, b, c, d) = (next(), next(), next(), next());
+            let mut run = RunLog {
+                seed: a >> 1,
+                time_s: from(b),
+                solved: c % 3 != 0,
+                approximate: c % 5 == 0,
+                length: (c % 7 != 0).then(|| from(d)),
+                graph_states: (a % 3 != 0).then_some(b >> 1),
+                iterations: (a % 5 != 0).then_some(c >> 1),
+                collision_checks: (a % 7 != 0).then_some(d >> 1),
+                extra: BTreeMap::new(),
+            };
+            if d % 2 == 0 {
+                run.extra.insert("best-cost".into(), from(next()));
+            }
+            runs.push(run);
+        }
+        planners.push(PlannerLog { name: format!("random-{p}"), params: vec![], runs });
+    }
+    Experiment {
+        name: "random".into(),
+        host: "pp-ci".into(),
+        seed: 19,
+        time_limit_s: 1.0,
+        memory_limit_mb: 4096.0,
+        run_count: 40,
+        total_time_s: 1.0,
+        start_time: String::new(),
+        setup: String::new(),
+        planners,
+    }
+}
+
 #[test]
 fn ompl_benchmark_statistics_loads_pp_and_ompl_logs_intact() {
     let Some(tool) = statistics_tool() else { return };
     let dir = Path::new(env!("CARGO_TARGET_TMPDIR")).join(format!("ompl-stats-{}", std::process::id()));
     std::fs::create_dir_all(&dir).unwrap();
     let exp = pp_experiment();
+    let random = random_experiment();
     let pp_log = dir.join("pp.log");
     std::fs::write(&pp_log, write(&exp)).unwrap();
+    let random_log = dir.join("random.log");
+    std::fs::write(&random_log, write(&random)).unwrap();
     let reference_log = Path::new(env!("CARGO_MANIFEST_DIR")).join("tests/data/ompl/reference.log");
     let db = dir.join("benchmark.db");
     let output = Command::new(&tool)
@@ -605,6 +732,7 @@ fn ompl_benchmark_statistics_loads_pp_and_ompl_logs_intact() {
         .arg(&db)
         .arg(&pp_log)
         .arg(&reference_log)
+        .arg(&random_log)
         .output()
         .unwrap_or_else(|e| panic!("{}: {e}", tool.display()));
     assert!(
@@ -620,7 +748,7 @@ fn ompl_benchmark_statistics_loads_pp_and_ompl_logs_intact() {
     std::fs::remove_dir_all(&dir).ok();
 
     let experiments = dump["experiments"].as_array().unwrap();
-    assert_eq!(experiments.len(), 2);
+    assert_eq!(experiments.len(), 3);
     let ours = &experiments[0];
     assert_eq!(ours["name"], "wall_with_gap");
     assert_eq!(ours["version"], format!("pp {}", env!("CARGO_PKG_VERSION")));
@@ -628,6 +756,7 @@ fn ompl_benchmark_statistics_loads_pp_and_ompl_logs_intact() {
     assert_eq!(ours["seed"], "7");
     assert_eq!(ours["date"], "2026-12-20 18:00:00");
     assert_eq!(ours["setup"], exp.setup.as_str());
+    assert_eq!(ours["cpuinfo"], "");
     assert_eq!(real(ours, "timelimit"), Some(exp.time_limit_s));
     assert_eq!(real(ours, "memorylimit"), Some(f64::INFINITY));
     assert_eq!(real(ours, "totaltime"), Some(exp.total_time_s));
@@ -638,6 +767,8 @@ fn ompl_benchmark_statistics_loads_pp_and_ompl_logs_intact() {
     assert_eq!(theirs["seed"], "19");
     assert_eq!(real(theirs, "timelimit"), Some(0.25));
     assert_eq!(real(theirs, "world_size"), Some(10.0), "OMPL's experiment property became a column");
+    assert_eq!(experiments[2]["name"], "random");
+    assert_eq!(integer(&experiments[2], "runcount"), Some(40));
 
     let planners = dump["planners"].as_array().unwrap();
     let names: Vec<&str> = planners.iter().map(|p| p["name"].as_str().unwrap()).collect();
@@ -649,42 +780,22 @@ fn ompl_benchmark_statistics_loads_pp_and_ompl_logs_intact() {
             "geometric_RRT",
             "geometric_RRTConnect",
             "geometric_RRTstar",
-            "geometric_RRTConnect_tiny_range"
+            "geometric_RRTConnect_tiny_range",
+            "geometric_random-0",
+            "geometric_random-1",
+            "geometric_random-2",
         ]
     );
     assert_eq!(planners[0]["settings"], "goal_bias = 0.05\n;range = 2.5\n;");
     assert_eq!(planners[1]["settings"], "");
 
     let runs = dump["runs"].as_array().unwrap();
-    let expected_runs: Vec<(i64, i64, &RunLog)> = exp
-        .planners
-        .iter()
-        .enumerate()
-        .flat_map(|(p, planner)| planner.runs.iter().map(move |r| (1, p as i64 + 1, r)))
-        .collect();
-    let (pp_rows, ompl_rows) = runs.split_at(expected_runs.len());
-    for (row, (experiment, planner, run)) in pp_rows.iter().zip(&expected_runs) {
-        assert_eq!(integer(row, "experimentid"), Some(*experiment));
-        assert_eq!(integer(row, "plannerid"), Some(*planner));
-        let finite = |x: f64| x.is_finite().then_some(x);
-        assert_eq!(real(row, "time"), finite(run.time_s));
-        assert_eq!(integer(row, "solved"), Some(i64::from(run.solved)));
-        assert_eq!(integer(row, "approximate_solution"), Some(i64::from(run.approximate)));
-        assert_eq!(real(row, "solution_length"), run.length.and_then(finite));
-        assert_eq!(integer(row, "graph_states"), run.graph_states.map(|n| n as i64));
-        assert_eq!(integer(row, "iterations"), run.iterations.map(|n| n as i64));
-        assert_eq!(integer(row, "collision_checks"), run.collision_checks.map(|n| n as i64));
-        assert_eq!(integer(row, "seed"), Some(run.seed as i64));
-        for (key, column) in EXTRA_COLUMNS {
-            assert_eq!(real(row, column), run.extra.get(key).copied().and_then(finite), "{column}");
-        }
-        for empty in ["memory", "graph_motions", "valid_segment_fraction"] {
-            assert_eq!(row[empty], serde_json::Value::Null);
-        }
-    }
+    assert_eq!(runs.len(), 5 + 20 + 120);
+    check_pp_runs(&runs[..5], &exp, 1, 1, 0);
+    check_pp_runs(&runs[25..], &random, 3, 7, 1);
 
     // OMPL's own log: the runs the statistics script stored are those this crate's reader read.
-    assert_eq!(ompl_rows.len(), 20);
+    let ompl_rows = &runs[5..25];
     for (p, planner) in reference.planners.iter().enumerate() {
         let rows = &ompl_rows[p * 5..p * 5 + 5];
         for (i, row) in rows.iter().enumerate() {
@@ -698,5 +809,5 @@ fn ompl_benchmark_statistics_loads_pp_and_ompl_logs_intact() {
         }
     }
     assert_eq!(integer(&dump["progress"][0], "n"), Some(24), "RRTstar's progress samples");
-    assert!(!dump["best"].as_array().unwrap().is_empty(), "the script's views work on both");
+    assert!(!dump["best"].as_array().unwrap().is_empty(), "the script's views work on all three");
 }
