@@ -464,6 +464,21 @@ fn every_truncation_of_ompl_s_log_is_an_error_naming_a_line() {
     }
 }
 
+#[test]
+fn an_empty_progress_section_reads_as_one_without_samples() {
+    // OMPL writes no progress section for a planner without progress data; a section with no
+    // properties and no runs is read as well (ompl_benchmark_statistics accepts it too).
+    let text = write(&pp_experiment());
+    let first_end = text.find("\n.\n").unwrap() + 1;
+    let with_empty =
+        format!("{}0 progress properties for each run\n0 runs\n{}", &text[..first_end], &text[first_end..]);
+    let log = parse(&with_empty).unwrap();
+    let progress = log.planners[0].progress.as_ref().unwrap();
+    assert!(progress.properties.is_empty() && progress.runs.is_empty());
+    assert!(log.planners[1].progress.is_none());
+    assert_eq!(log.planners[0].runs, parse(&text).unwrap().planners[0].runs);
+}
+
 /// `text` with its line `number` (1-based) replaced by `line`.
 fn with_line(text: &str, number: usize, line: &str) -> String {
     let mut lines: Vec<&str> = text.lines().collect();
