@@ -142,7 +142,7 @@ pub struct RunLog {
 pub enum PropertyType {
     /// `REAL`: a floating-point number (`nan` and `inf` allowed, as OMPL writes them).
     Real,
-    /// `INTEGER`: a signed 64-bit integer.
+    /// `INTEGER`: an integer (read as i128, which holds both i64 and u64).
     Integer,
     /// `BOOLEAN`: `0` or `1` (`true`/`false` also read).
     Boolean,
@@ -197,8 +197,9 @@ pub enum Value {
     Missing,
     /// A `REAL` value (may be NaN or ±∞ when OMPL wrote `nan` or `inf`).
     Real(f64),
-    /// An `INTEGER` value.
-    Integer(i64),
+    /// An `INTEGER` value: i128 holds OMPL's signed values and pp's `u64` counts and seeds
+    /// alike (SQLite's INTEGER holds −2⁶³ … 2⁶³ − 1 exactly).
+    Integer(i128),
     /// A `BOOLEAN` value.
     Boolean(bool),
     /// An `ENUM` value's index.

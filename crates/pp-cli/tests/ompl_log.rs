@@ -298,6 +298,14 @@ fn pp_log_reads_back_field_for_field() {
     let status: Vec<&Value> = log.planners.iter().flat_map(|p| p.column("status").unwrap()).collect();
     assert_eq!(status, [&Value::Enum(6), &Value::Enum(6), &Value::Enum(5), &Value::Enum(0), &Value::Enum(4)]);
     assert_eq!(log.memory_limit_mb, f64::INFINITY);
+
+    // Counts and seeds above i64::MAX read back too (the reader's INTEGER once was an i64).
+    let mut big = exp.clone();
+    big.planners[0].runs[0].seed = u64::MAX;
+    big.planners[0].runs[0].graph_states = Some(u64::MAX - 1);
+    let log = parse(&write(&big)).unwrap();
+    assert_eq!(value(&log.planners[0], 0, "seed"), &Value::Integer(u64::MAX.into()));
+    assert_eq!(value(&log.planners[0], 0, "graph states"), &Value::Integer((u64::MAX - 1).into()));
 }
 
 /// Every field of `exp` is in `log` as `write` documents it.
@@ -326,7 +334,7 @@ fn check_round_trip(exp: &Experiment, log: &ParsedLog) {
         assert!(parsed.progress.is_none());
         for (i, run) in planner.runs.iter().enumerate() {
             let real = |x: f64| if x.is_finite() { Value::Real(x) } else { Value::Missing };
-            let integer = |n: Option<u64>| n.map_or(Value::Missing, |n| Value::Integer(n as i64));
+            let integer = |n: Option<u64>| n.map_or(Value::Missing, |n| Value::Integer(i128::from(n)));
             assert_eq!(value(parsed, i, "time"), &real(run.time_s));
             assert_eq!(value(parsed, i, "solved"), &Value::Boolean(run.solved));
             assert_eq!(value(parsed, i, "approximate solution"), &Value::Boolean(run.approximate));
@@ -384,23 +392,21 @@ fn any_run() -> impl Strategy<Value = RunLog> {
         any_real(),
         any::<(bool, bool)>(),
         prop::option::of(any_real()),
-        prop::option::of(any::<u32>()),
-        prop::option::of(0..u64::from(u32::MAX)),
+        prop::option::of(any::<u64>()),
+        prop::option::of(any::<u64>()),
         prop::option::of(any::<u16>()),
         (keys, prop::collection::vec(any_real(), 3)),
     )
-        .prop_map(|(seed, time_s, (solved, approximate), length, states, iterations, checks, (keys, xs))| {
-            RunLog {
-                seed: seed >> 1, // i64::MAX at most: SQLite's INTEGER and the reader's i64
-                time_s,
-                solved,
-                approximate,
-                length,
-                graph_states: states.map(u64::from),
-                iterations,
-                collision_checks: checks.map(u64::from),
-                extra: keys.into_iter().map(str::to_owned).zip(xs).collect(),
-            }
+        .prop_map(|(seed, time_s, (solved, approximate), length, states, iterations, checks, (keys, xs))| RunLog {
+            seed,
+            time_s,
+            solved,
+            approximate,
+            length,
+            graph_states: states,
+            iterations,
+            collision_checks: checks.map(u64::from),
+            extra: keys.into_iter().map(str::to_owned).zip(xs).collect(),
         })
 }
 
