@@ -27,10 +27,9 @@
 //! `(x, y)` to `origin + R(yaw) · ((x + ½)·res, (height − y − ½)·res)`.
 //!
 //! Supported images: binary (`P5`) and ASCII (`P2`) PGM with `maxval` up to 65535 (16-bit
-//! samples big-endian) and `#` comments. PNG and other formats are not read (convert with
-//! any image tool). The YAML reader understands the flat `key: value` subset above
-//! (comments, quoted strings, flow lists); other keys are ignored; nested YAML is an
-//! error. All errors name the file and line.
+//! samples big-endian) and `#` comments. The YAML is read completely, as map_server's
+//! yaml-cpp reads it ([`parse_ros_yaml`]: block or flow style, comments, quotes, document
+//! markers); other keys are ignored. All errors name the file and line.
 //!
 //! ```
 //! use pp_grid::ros::{occupancy_from_pgm, parse_pgm, parse_ros_yaml, RosReadOptions};
@@ -45,9 +44,13 @@
 //! assert_eq!(info.world_to_cell(1.75, 2.25), Some(Cell2::new(1, 0)));
 //! ```
 
+mod yaml;
+
+pub use yaml::MAX_YAML_DEPTH;
+
 use crate::files::{quote, read_bytes, read_text, write_bytes};
 use crate::{Cell2, Grid2, GridError, GridLimits};
-use std::path::Path;
+use std::path::{Path, PathBuf};
 
 /// Smallest `resolution` accepted, metres per cell (a micrometre): finer values make every
 /// world ↔ cell conversion lose its precision and are refused as input errors.
@@ -190,148 +193,193 @@ impl Default for RosReadOptions {
     }
 }
 
-/// Removes a `#` comment that is not inside quotes.
-fn strip_comment(line: &str) -> &str {
-    let mut quote_char = None;
-    for (i, ch) in line.char_indices() {
-        match (quote_char, ch) {
-            (None, '\'' | '"') => quote_char = Some(ch),
-            (Some(q), c) if c == q => quote_char = None,
-            (None, '#') => return &line[..i],
-            _ => {}
-        }
-    }
-    line
+/// Where the keys of a parsed YAML file were, for errors found later (the image file).
+#[derive(Debug, Clone, Copy, Default)]
+struct KeyLines {
+    image: usize,
 }
 
-fn unquote(value: &str) -> &str {
-    for q in ['\'', '"'] {
-        if let Some(inner) = value.strip_prefix(q).and_then(|v| v.strip_suffix(q)) {
-            return inner;
-        }
-    }
-    value
-}
-
-/// Parses the flat YAML subset of a `map_server` map file; `file` names it in errors.
+/// Parses the YAML of a `map_server` map file; `file` names it in errors.
 ///
-/// Required keys: `image`, `resolution`, `origin`, `occupied_thresh`, `free_thresh`;
-/// optional: `negate` (0/1/true/false, default false), `mode` (default trinary). Unknown
-/// keys are ignored; a key given twice is an error.
+/// The whole of YAML is read as `map_server`'s yaml-cpp reads it: block or flow mappings
+/// (`{image: m.pgm, resolution: 0.05, ...}`), block lists (`origin:` then `- -1.5` lines)
+/// or flow lists, comments, quoted strings, anchors and aliases, tags, directives and
+/// `---` / `...` markers; only the first document is read. Numbers may be quoted, as
+/// yaml-cpp converts any scalar.
+///
+/// Required keys: `image`, `resolution`, `origin` (3 numbers), `occupied_thresh`,
+/// `free_thresh`; optional: `negate` (an integer, non-zero meaning true, or a YAML 1.1
+/// boolean `true`/`false`/`yes`/`no`/`on`/`off`/`y`/`n` in any of yaml-cpp's spellings;
+/// default false), `mode` (`trinary`, `scale` or `raw`; default trinary). Other keys, of
+/// any shape, are ignored; a key given twice is an error.
 ///
 /// # Errors
 /// [`GridError::Parse`] naming the file and line (0 for a missing key) and what was
-/// expected: a malformed line, a bad value, a missing key, `resolution` outside
+/// expected: malformed YAML, a document that is not a mapping, nesting deeper than
+/// [`MAX_YAML_DEPTH`], a bad value, a missing key, `resolution` outside
 /// [[`MIN_RESOLUTION`], [`MAX_RESOLUTION`]], an `origin` past [`MAX_ORIGIN`], thresholds
 /// outside `[0, 1]` or `free_thresh > occupied_thresh`.
 ///
 /// ```
 /// use pp_grid::ros::parse_ros_yaml;
+/// let block = parse_ros_yaml("image: m.pgm\nresolution: 0.05\norigin:\n  - -1.5\n  - 0.5\n  - 0\n\
+///     occupied_thresh: 0.65\nfree_thresh: 0.196\nnegate: false\n", "m.yaml").unwrap();
+/// let flow = parse_ros_yaml("{image: m.pgm, resolution: 0.05, origin: [-1.5, 0.5, 0],\n \
+///     occupied_thresh: 0.65, free_thresh: 0.196, negate: 0}  # one flow mapping\n", "m.yaml").unwrap();
+/// assert_eq!(block, flow);
+/// assert_eq!(block.origin, [-1.5, 0.5, 0.0]);
 /// let e = parse_ros_yaml("image: m.pgm\nresolution: fast\n", "m.yaml").unwrap_err();
 /// assert_eq!(e.to_string(), "m.yaml:2: `resolution`: expected a number, found \"fast\"");
 /// let e = parse_ros_yaml("image: m.pgm\n", "m.yaml").unwrap_err();
 /// assert_eq!(e.to_string(), "m.yaml:0: missing key `resolution`");
 /// ```
 pub fn parse_ros_yaml(text: &str, file: impl AsRef<Path>) -> Result<RosMapYaml, GridError> {
-    let file = file.as_ref();
+    parse_ros_yaml_lines(text, file.as_ref()).map(|(yaml, _)| yaml)
+}
+
+/// The scalar of an entry, or an error naming what was found instead.
+fn entry_scalar<'e>(file: &Path, e: &'e yaml::Entry, expected: &str) -> Result<&'e yaml::Scalar, GridError> {
+    let found = match &e.value {
+        yaml::Value::Scalar(s) if !s.is_null() => return Ok(s),
+        yaml::Value::Scalar(_) => "nothing",
+        yaml::Value::List(_) => "a list",
+        yaml::Value::Other(what) => what,
+    };
+    Err(GridError::parse(file, e.line, format!("`{}`: expected {expected}, found {found}", e.key)))
+}
+
+/// A number as yaml-cpp's `as<double>` reads it (finite only).
+fn yaml_number(file: &Path, key: &str, s: &yaml::Scalar) -> Result<f64, GridError> {
+    s.text
+        .trim()
+        .parse::<f64>()
+        .ok()
+        .filter(|x| x.is_finite())
+        .ok_or_else(|| GridError::parse(file, s.line, format!("`{key}`: expected a number, found {}", quote(&s.text))))
+}
+
+/// `negate` as `map_server` reads it: yaml-cpp's `as<int>` (decimal or `0x` hex, non-zero
+/// true), else its `as<bool>`.
+fn yaml_negate(text: &str) -> Option<bool> {
+    let t = text.trim();
+    let unsigned = t.strip_prefix(['-', '+']).unwrap_or(t);
+    let int = match unsigned.strip_prefix("0x").or_else(|| unsigned.strip_prefix("0X")) {
+        Some(hex) if !t.starts_with('-') && !hex.is_empty() => u64::from_str_radix(hex, 16).ok(),
+        Some(_) => None,
+        None if !unsigned.is_empty() && unsigned.bytes().all(|b| b.is_ascii_digit()) => unsigned.parse::<u64>().ok(),
+        None => None,
+    };
+    if let Some(v) = int {
+        return Some(v != 0);
+    }
+    match t {
+        "y" | "Y" | "yes" | "Yes" | "YES" | "true" | "True" | "TRUE" | "on" | "On" | "ON" => Some(true),
+        "n" | "N" | "no" | "No" | "NO" | "false" | "False" | "FALSE" | "off" | "Off" | "OFF" => Some(false),
+        _ => None,
+    }
+}
+
+fn parse_ros_yaml_lines(text: &str, file: &Path) -> Result<(RosMapYaml, KeyLines), GridError> {
+    let entries = yaml::top_level(text, file)?;
     let (mut image, mut resolution, mut origin, mut occ, mut free, mut negate, mut mode) =
         (None, None, None, None, None, None, None);
-    let mut resolution_line = 0;
-    let mut origin_line = 0;
-    let mut thresh_line = 0;
-    for (i, raw) in text.lines().enumerate() {
-        let n = i + 1;
-        let raw = raw.strip_suffix('\r').unwrap_or(raw);
-        let line = strip_comment(raw).trim_end();
-        if line.trim().is_empty() || line == "---" {
-            continue;
-        }
-        if line.starts_with([' ', '\t']) {
-            return Err(GridError::parse(
-                file,
-                n,
-                format!("expected a top-level `key: value` line (nested YAML is not supported), found {}", quote(raw)),
-            ));
-        }
-        let Some((key, value)) = line.split_once(':') else {
-            return Err(GridError::parse(file, n, format!("expected `key: value`, found {}", quote(raw))));
-        };
-        let (key, value) = (key.trim(), value.trim());
-        let number = |v: &str| -> Result<f64, GridError> {
-            unquote(v)
-                .trim()
-                .parse::<f64>()
-                .ok()
-                .filter(|x| x.is_finite())
-                .ok_or_else(|| GridError::parse(file, n, format!("`{key}`: expected a number, found {}", quote(v))))
-        };
+    let mut lines = KeyLines::default();
+    let (mut resolution_line, mut origin_line, mut thresh_line) = (0, 0, 0);
+    for e in &entries {
+        let n = e.line;
         macro_rules! set {
             ($slot:ident, $value:expr) => {{
                 if $slot.is_some() {
-                    return Err(GridError::parse(file, n, format!("key `{key}` given twice")));
+                    return Err(GridError::parse(file, n, format!("key `{}` given twice", e.key)));
                 }
                 $slot = Some($value);
             }};
         }
-        match key {
+        let number = |e: &yaml::Entry| entry_scalar(file, e, "a number").and_then(|s| yaml_number(file, &e.key, s));
+        match e.key.as_str() {
             "image" => {
-                let v = unquote(value);
-                if v.is_empty() {
+                lines.image = n;
+                let s = entry_scalar(file, e, "a file name")?;
+                if s.text.is_empty() {
                     return Err(GridError::parse(file, n, "`image`: expected a file name, found nothing"));
                 }
-                set!(image, v.to_string());
+                set!(image, s.text.clone());
             }
             "resolution" => {
                 resolution_line = n;
-                set!(resolution, number(value)?);
+                set!(resolution, number(e)?);
             }
             "occupied_thresh" => {
                 thresh_line = n;
-                set!(occ, number(value)?);
+                set!(occ, number(e)?);
             }
             "free_thresh" => {
                 thresh_line = n;
-                set!(free, number(value)?);
+                set!(free, number(e)?);
             }
             "origin" => {
                 origin_line = n;
-                let inner = value.strip_prefix('[').and_then(|v| v.strip_suffix(']')).ok_or_else(|| {
-                    GridError::parse(file, n, format!("`origin`: expected `[x, y, yaw]`, found {}", quote(value)))
-                })?;
-                let parts: Vec<&str> = inner.split(',').map(str::trim).collect();
-                if parts.len() != 3 {
-                    return Err(GridError::parse(
-                        file,
-                        n,
-                        format!("`origin`: expected 3 numbers `[x, y, yaw]`, found {}", quote(value)),
-                    ));
-                }
-                set!(origin, [number(parts[0])?, number(parts[1])?, number(parts[2])?]);
-            }
-            "negate" => {
-                let v = match unquote(value) {
-                    "0" | "false" | "False" | "FALSE" => false,
-                    "1" | "true" | "True" | "TRUE" => true,
-                    _ => {
+                let items = match &e.value {
+                    yaml::Value::List(items) => items,
+                    yaml::Value::Scalar(s) if !s.is_null() => {
                         return Err(GridError::parse(
                             file,
                             n,
-                            format!("`negate`: expected 0, 1, true or false, found {}", quote(value)),
+                            format!("`origin`: expected a list `[x, y, yaw]`, found {}", quote(&s.text)),
                         ));
                     }
+                    yaml::Value::Scalar(_) => {
+                        return Err(GridError::parse(
+                            file,
+                            n,
+                            "`origin`: expected a list `[x, y, yaw]`, found nothing",
+                        ));
+                    }
+                    yaml::Value::Other(what) => {
+                        return Err(GridError::parse(
+                            file,
+                            n,
+                            format!("`origin`: expected a list `[x, y, yaw]`, found {what}"),
+                        ));
+                    }
+                };
+                if items.len() != 3 {
+                    let shown: Vec<&str> = items.iter().map(|s| s.text.as_str()).collect();
+                    return Err(GridError::parse(
+                        file,
+                        n,
+                        format!(
+                            "`origin`: expected 3 numbers `[x, y, yaw]`, found {} {}",
+                            items.len(),
+                            quote(&format!("[{}]", shown.join(", ")))
+                        ),
+                    ));
+                }
+                let v = items.iter().map(|s| yaml_number(file, "origin", s)).collect::<Result<Vec<f64>, _>>()?;
+                set!(origin, [v[0], v[1], v[2]]);
+            }
+            "negate" => {
+                let s = entry_scalar(file, e, "0, 1, true or false")?;
+                let Some(v) = yaml_negate(&s.text) else {
+                    return Err(GridError::parse(
+                        file,
+                        s.line,
+                        format!("`negate`: expected 0, 1, true or false, found {}", quote(&s.text)),
+                    ));
                 };
                 set!(negate, v);
             }
             "mode" => {
-                let v = match unquote(value) {
+                let s = entry_scalar(file, e, "trinary, scale or raw")?;
+                let v = match s.text.as_str() {
                     "trinary" => RosMapMode::Trinary,
                     "scale" => RosMapMode::Scale,
                     "raw" => RosMapMode::Raw,
-                    _ => {
+                    other => {
                         return Err(GridError::parse(
                             file,
-                            n,
-                            format!("`mode`: expected trinary, scale or raw, found {}", quote(value)),
+                            s.line,
+                            format!("`mode`: expected trinary, scale or raw, found {}", quote(other)),
                         ));
                     }
                 };
@@ -381,10 +429,11 @@ pub fn parse_ros_yaml(text: &str, file: impl AsRef<Path>) -> Result<RosMapYaml, 
             ),
         ));
     }
-    Ok(yaml)
+    Ok((yaml, lines))
 }
 
-/// Writes the YAML of a `map_server` map (all keys, `negate` as 0/1).
+/// Writes the YAML of a `map_server` map (all keys, `negate` as 0/1, the image name
+/// double-quoted so that any name reads back).
 ///
 /// ```
 /// use pp_grid::ros::{format_ros_yaml, parse_ros_yaml, RosMapMode, RosMapYaml};
@@ -402,7 +451,7 @@ pub fn format_ros_yaml(yaml: &RosMapYaml) -> String {
     let [x, y, yaw] = yaml.origin;
     format!(
         "image: {}\nmode: {mode}\nresolution: {:?}\norigin: [{x:?}, {y:?}, {yaw:?}]\nnegate: {}\noccupied_thresh: {:?}\nfree_thresh: {:?}\n",
-        yaml.image,
+        yaml::double_quoted(&yaml.image),
         yaml.resolution,
         u8::from(yaml.negate),
         yaml.occupied_thresh,
@@ -669,8 +718,8 @@ pub fn read_ros_map(yaml_path: &Path) -> Result<(Grid2, RosMapInfo), GridError> 
 /// [`GridError::LimitExceeded`] past `options.limits` (cells or file length).
 pub fn read_ros_map_with(yaml_path: &Path, options: &RosReadOptions) -> Result<(Grid2, RosMapInfo), GridError> {
     let text = read_text(yaml_path, options.limits)?;
-    let yaml = parse_ros_yaml(&text, yaml_path)?;
-    let image_path = image_inside_folder(&text, &yaml.image, yaml_path)?;
+    let (yaml, lines) = parse_ros_yaml_lines(&text, yaml_path)?;
+    let image_path = image_inside_folder(lines.image, &yaml.image, yaml_path)?;
     let pgm = parse_pgm(&read_bytes(&image_path, options.limits)?, &image_path, options.limits)?;
     occupancy_from_pgm(&pgm, &yaml, options)
 }
@@ -678,9 +727,8 @@ pub fn read_ros_map_with(yaml_path: &Path, options: &RosReadOptions) -> Result<(
 /// The image path of a YAML file, which must name a file inside the YAML's folder: a
 /// relative path without `..`, and (symbolic links resolved) still inside that folder. A
 /// map file must not make the reader open, and describe in its errors, files elsewhere.
-fn image_inside_folder(text: &str, image: &str, yaml_path: &Path) -> Result<std::path::PathBuf, GridError> {
+fn image_inside_folder(line: usize, image: &str, yaml_path: &Path) -> Result<PathBuf, GridError> {
     use std::path::Component;
-    let line = text.lines().position(|l| l.trim_start().starts_with("image")).map_or(0, |i| i + 1);
     let refuse = |why: &str| {
         GridError::parse(
             yaml_path,
@@ -751,22 +799,37 @@ mod tests {
 
     #[test]
     fn yaml_errors_name_the_line() {
-        assert_eq!(yaml_err("image m.pgm\n"), "m.yaml:1: expected `key: value`, found \"image m.pgm\"");
+        assert_eq!(
+            yaml_err("image m.pgm\n"),
+            "m.yaml:1: expected a YAML mapping of `key: value` pairs, found the scalar \"image m.pgm\""
+        );
+        assert_eq!(yaml_err(""), "m.yaml:0: expected a YAML mapping of `key: value` pairs, found an empty file");
+        assert_eq!(yaml_err("- a\n"), "m.yaml:1: expected a YAML mapping of `key: value` pairs, found a list");
         assert_eq!(
             yaml_err("image: m.pgm\norigin:\n  - 0\n"),
-            "m.yaml:2: `origin`: expected `[x, y, yaw]`, found \"\""
+            "m.yaml:2: `origin`: expected 3 numbers `[x, y, yaw]`, found 1 \"[0]\""
         );
+        assert_eq!(yaml_err("origin:\n"), "m.yaml:1: `origin`: expected a list `[x, y, yaw]`, found nothing");
+        assert_eq!(yaml_err("origin: {x: 1}\n"), "m.yaml:1: `origin`: expected a list `[x, y, yaw]`, found a mapping");
+        assert_eq!(yaml_err("origin: 1 2 3\n"), "m.yaml:1: `origin`: expected a list `[x, y, yaw]`, found \"1 2 3\"");
         assert_eq!(
-            yaml_err("image: m.pgm\n  nested: 1\n"),
-            "m.yaml:2: expected a top-level `key: value` line (nested YAML is not supported), found \"  nested: 1\""
+            yaml_err("origin:\n - 1\n - [2]\n - 3\n"),
+            "m.yaml:1: `origin`: expected a list `[x, y, yaw]`, found a nested list"
         );
+        // A number in a block list is reported on its own line.
+        assert_eq!(yaml_err("origin:\n - 1\n - two\n - 3\n"), "m.yaml:3: `origin`: expected a number, found \"two\"");
+        let e = yaml_err("image: m.pgm\n  nested: 1\n");
+        assert!(e.starts_with("m.yaml:2: expected YAML: "), "{e}");
         assert_eq!(
             yaml_err("origin: [1, 2]\n"),
-            "m.yaml:1: `origin`: expected 3 numbers `[x, y, yaw]`, found \"[1, 2]\""
+            "m.yaml:1: `origin`: expected 3 numbers `[x, y, yaw]`, found 2 \"[1, 2]\""
         );
         assert_eq!(yaml_err("negate: maybe\n"), "m.yaml:1: `negate`: expected 0, 1, true or false, found \"maybe\"");
+        assert_eq!(yaml_err("negate: [1]\n"), "m.yaml:1: `negate`: expected 0, 1, true or false, found a list");
         assert_eq!(yaml_err("mode: fancy\n"), "m.yaml:1: `mode`: expected trinary, scale or raw, found \"fancy\"");
         assert_eq!(yaml_err("image: a\nimage: b\n"), "m.yaml:2: key `image` given twice");
+        assert_eq!(yaml_err("image: ''\n"), "m.yaml:1: `image`: expected a file name, found nothing");
+        assert_eq!(yaml_err("image: ~\n"), "m.yaml:1: `image`: expected a file name, found nothing");
         assert_eq!(
             yaml_err(&YAML.replace("0.05", "0")),
             "m.yaml:2: `resolution`: expected metres per cell in [1e-6, 1e6], found 0.0"
@@ -776,20 +839,36 @@ mod tests {
             "m.yaml:2: `resolution`: expected metres per cell in [1e-6, 1e6], found 1e-300"
         );
         assert_eq!(
+            yaml_err(&YAML.replace("0.05", ".inf")),
+            "m.yaml:2: `resolution`: expected a number, found \".inf\""
+        );
+        assert_eq!(
             yaml_err(&YAML.replace("0.196", "0.9")),
             "m.yaml:5: expected 0 <= free_thresh <= occupied_thresh <= 1, found free_thresh 0.9 and occupied_thresh 0.65"
         );
     }
 
+    /// Every form yaml-cpp accepts for map_server's keys gives the same map description.
     #[test]
-    fn yaml_comments_quotes_crlf_and_unknown_keys() {
-        let text = "# saved by map_saver\r\nimage: \"my#map.pgm\" # the image\r\nresolution: 0.1\r\norigin: [ -1.5 , 2, 0.25 ]\r\n\
-            negate: true\r\noccupied_thresh: 0.7\r\nfree_thresh: 0.1\r\nextra_key: ignored\r\n";
-        let y = parse_ros_yaml(text, "m.yaml").unwrap();
-        assert_eq!(y.image, "my#map.pgm");
-        assert_eq!(y.origin, [-1.5, 2.0, 0.25]);
-        assert!(y.negate);
-        assert_eq!(y.mode, RosMapMode::Trinary);
+    fn yaml_forms_map_server_accepts() {
+        let expected = parse_ros_yaml(YAML, "m.yaml").unwrap();
+        for text in [
+            "image: m.pgm\nresolution: 0.05\norigin:\n  - 0.0\n  - 0\n  - 0\noccupied_thresh: 0.65\nfree_thresh: 0.196\n",
+            "image: m.pgm\nresolution: 0.05\norigin:\n- 0.0\n- 0\n- 0\noccupied_thresh: 0.65\nfree_thresh: 0.196\nnegate: false\n",
+            "{image: m.pgm, resolution: 0.05, origin: [0, 0, 0], occupied_thresh: 0.65, free_thresh: 0.196}",
+            "{\n  \"image\": \"m.pgm\",\n  \"resolution\": 0.05,\n  \"origin\": [0.0, 0.0, 0.0],\n  \"occupied_thresh\": 0.65,\n  \"free_thresh\": 0.196\n}\n",
+            "%YAML 1.2\n---\n# map\nimage: 'm.pgm'   # quoted\nresolution: \"0.05\"\norigin: [ 0 , 0 , 0 ]\noccupied_thresh: !!float 0.65\nfree_thresh: 0.196\nnegate: 0\n...\n",
+            "---\nimage: m.pgm\nresolution: &r 0.05\norigin: [0, 0, 0]\noccupied_thresh: 0.65\nfree_thresh: 0.196\nnegate: Off\nsaved_by: {tool: map_saver, args: [a, [b]]}\n---\nnot: [read\n",
+            "\u{feff}image: m.pgm\r\nresolution: 0.05\r\norigin: [0, 0, 0]\r\noccupied_thresh: 0.65\r\nfree_thresh: 0.196\r\nmode: trinary\r\n",
+        ] {
+            assert_eq!(parse_ros_yaml(text, "m.yaml").unwrap(), expected, "{text}");
+        }
+        for (negate, value) in
+            [("1", true), ("0", false), ("true", true), ("False", false), ("yes", true), ("2", true), ("0x0", false)]
+        {
+            let y = parse_ros_yaml(&format!("{YAML}negate: {negate}\n"), "m.yaml").unwrap();
+            assert_eq!(y.negate, value, "negate: {negate}");
+        }
     }
 
     #[test]

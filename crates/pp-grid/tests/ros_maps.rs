@@ -89,7 +89,7 @@ fn broken_files_name_file_and_line() {
     assert_eq!(
         e.to_string(),
         format!(
-            "{}:3: `origin`: expected 3 numbers `[x, y, yaw]`, found \"[-0.2, -0.1]\"",
+            "{}:3: `origin`: expected 3 numbers `[x, y, yaw]`, found 2 \"[-0.2, -0.1]\"",
             data("ros_bad_origin.yaml").display()
         )
     );
