@@ -29,7 +29,7 @@
 //! | [`ascii`] | a small text format for tests and docs (`Grid2::from_ascii`, `Grid2::to_ascii`) |
 //! | [`movingai`] | Moving AI `.map` and `.map.scen` readers/writers, scenario tolerances and checks |
 //! | [`voxel`] | Moving AI `.3dmap` and `.3dscen` readers/writers |
-//! | [`ros`] | ROS `map_server` YAML + PGM maps, world ↔ cell conversion |
+//! | [`ros`] | ROS `map_server` maps: YAML + PGM or PNG, bare images, unknown masks, world ↔ cell conversion |
 //! | [`inflate`] | exact linear-time Euclidean distance transform, inflation, Nav2-style cost gradient |
 //! | [`los`] | exact supercover line of sight between cell centres (Theta*, smoothing) |
 //! | [`blocked_rects`] (crate root) | blocked cells as disjoint rectangles (continuous planners on grid maps) |
@@ -63,5 +63,5 @@ pub use los::{Supercover, line_of_sight, line_of_sight_with, supercover};
 pub use movement::{Connectivity2, Connectivity3, Movement2, Movement3, SQRT_3};
 pub use movingai::{ScenRow, Terrain, TerrainMap};
 pub use rects::blocked_rects;
-pub use ros::{Pgm, RosMapInfo, RosMapMode, RosMapYaml, RosReadOptions};
+pub use ros::{ImageChannels, MapImage, Pgm, RosMap, RosMapInfo, RosMapMode, RosMapYaml, RosReadOptions};
 pub use voxel::{Scen3Row, VoxelScen};

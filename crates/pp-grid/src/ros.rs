@@ -1,4 +1,4 @@
-//! ROS `map_server` maps: a YAML description plus a PGM image.
+//! ROS `map_server` maps: a YAML description plus a PGM or PNG image, or a bare image.
 //!
 //! ```text
 //! image: room.pgm              # relative to the YAML file's folder
@@ -14,10 +14,10 @@
 //! occupancy probability, then a cell, as in `map_server`:
 //!
 //! ```text
-//! p = (maxval − v) / maxval          (negate: p = v / maxval)
+//! p = (maxval − v) / maxval          (negate: p = v / maxval; colour and alpha: occupancy_from_image)
 //! trinary:  p > occupied_thresh → blocked;  p < free_thresh → free;  otherwise unknown
 //! scale:    as trinary, but "unknown" cells are free with occupancy o = 99·(p − free)/(occ − free)
-//! raw:      o = v;  0 ≤ o < 100 free (occupancy o),  o = 100 blocked,  o > 100 unknown
+//! raw:      o = round(255 · v / maxval);  0 ≤ o < 100 free (occupancy o),  o = 100 blocked,  o > 100 unknown
 //! occupancy o (scale, raw) → cost multiplier 1 + round((max_cost − 1) · o / 100)
 //! unknown → blocked unless RosReadOptions::unknown_is_blocked is false (then free, cost 1)
 //! ```
@@ -27,9 +27,12 @@
 //! `(x, y)` to `origin + R(yaw) · ((x + ½)·res, (height − y − ½)·res)`.
 //!
 //! Supported images: binary (`P5`) and ASCII (`P2`) PGM with `maxval` up to 65535 (16-bit
-//! samples big-endian) and `#` comments. The YAML is read completely, as map_server's
-//! yaml-cpp reads it ([`parse_ros_yaml`]: block or flow style, comments, quotes, document
-//! markers); other keys are ignored. All errors name the file and line.
+//! samples big-endian) and `#` comments; PNG grey, grey + alpha, RGB, RGBA or palette, 1 to
+//! 16 bits ([`parse_png`]), told apart from PGM by its signature. [`read_ros_map_full`] and
+//! [`read_image_map`] (a bare image) also return which cells are unknown ([`RosMap`]).
+//! The YAML is read completely, as map_server's yaml-cpp reads it ([`parse_ros_yaml`]:
+//! block or flow style, comments, quotes, document markers); other keys are ignored. All
+//! errors name the file and line.
 //!
 //! ```
 //! use pp_grid::ros::{occupancy_from_pgm, parse_pgm, parse_ros_yaml, RosReadOptions};
@@ -44,8 +47,10 @@
 //! assert_eq!(info.world_to_cell(1.75, 2.25), Some(Cell2::new(1, 0)));
 //! ```
 
+mod image;
 mod yaml;
 
+pub use image::{ImageChannels, MapImage, PNG_SIGNATURE, parse_image, parse_png, write_png};
 pub use yaml::MAX_YAML_DEPTH;
 
 use crate::files::{quote, read_bytes, read_text, write_bytes};
@@ -100,6 +105,74 @@ pub struct RosMapYaml {
     pub negate: bool,
     /// How pixel values are interpreted. Default: [`RosMapMode::Trinary`].
     pub mode: RosMapMode,
+}
+
+/// map_server's default `occupied_thresh` (its `map_saver` writes it; Nav2's docs use it).
+pub const DEFAULT_OCCUPIED_THRESH: f64 = 0.65;
+
+/// map_server's default `free_thresh` (ROS 1 `map_saver`'s; Nav2's `map_saver` writes 0.25).
+pub const DEFAULT_FREE_THRESH: f64 = 0.196;
+
+impl RosMapYaml {
+    /// The description of a bare image with map_server's defaults: thresholds
+    /// [`DEFAULT_OCCUPIED_THRESH`] and [`DEFAULT_FREE_THRESH`], no `negate`, `trinary`.
+    ///
+    /// ```
+    /// let y = pp_grid::ros::RosMapYaml::for_image("m.png", 0.05, [-1.0, 2.0, 0.0]);
+    /// assert_eq!((y.occupied_thresh, y.free_thresh, y.negate), (0.65, 0.196, false));
+    /// ```
+    #[must_use]
+    pub fn for_image(image: impl Into<String>, resolution: f64, origin: [f64; 3]) -> RosMapYaml {
+        RosMapYaml {
+            image: image.into(),
+            resolution,
+            origin,
+            occupied_thresh: DEFAULT_OCCUPIED_THRESH,
+            free_thresh: DEFAULT_FREE_THRESH,
+            negate: false,
+            mode: RosMapMode::Trinary,
+        }
+    }
+
+    /// Checks the ranges [`parse_ros_yaml`] enforces, for a description built in code.
+    ///
+    /// # Errors
+    /// [`GridError::BadParameter`] naming the first field out of range.
+    ///
+    /// ```
+    /// use pp_grid::ros::RosMapYaml;
+    /// assert!(RosMapYaml::for_image("m.png", 0.05, [0.0; 3]).check().is_ok());
+    /// assert!(RosMapYaml::for_image("m.png", 0.0, [0.0; 3]).check().is_err());
+    /// assert!(RosMapYaml::for_image("m.png", 1.0, [f64::NAN, 0.0, 0.0]).check().is_err());
+    /// ```
+    pub fn check(&self) -> Result<(), GridError> {
+        if !(MIN_RESOLUTION..=MAX_RESOLUTION).contains(&self.resolution) {
+            return Err(GridError::BadParameter {
+                name: "resolution",
+                value: self.resolution,
+                expected: "metres per cell in [MIN_RESOLUTION, MAX_RESOLUTION]",
+            });
+        }
+        if let Some(&v) = self.origin.iter().find(|v| !v.is_finite() || MAX_ORIGIN < v.abs()) {
+            return Err(GridError::BadParameter {
+                name: "origin",
+                value: v,
+                expected: "finite, of magnitude <= MAX_ORIGIN",
+            });
+        }
+        let unit = 0.0..=1.0;
+        if !unit.contains(&self.free_thresh)
+            || !unit.contains(&self.occupied_thresh)
+            || self.occupied_thresh < self.free_thresh
+        {
+            return Err(GridError::BadParameter {
+                name: "free_thresh",
+                value: self.free_thresh,
+                expected: "0 <= free_thresh <= occupied_thresh <= 1",
+            });
+        }
+        Ok(())
+    }
 }
 
 /// Where a grid lies in the world: resolution, origin and size. Converts between world
@@ -615,12 +688,35 @@ pub fn write_pgm(pgm: &Pgm) -> Vec<u8> {
     out
 }
 
-/// Builds the grid (and its placement) from an image and its YAML with `map_server`
-/// semantics (see the [module docs](crate::ros)).
+/// A `map_server` map as read: the grid, where it lies, and which cells are unknown.
+///
+/// ```
+/// use pp_grid::ros::{occupancy_from_image, parse_ros_yaml, MapImage, Pgm, RosReadOptions};
+/// let yaml = parse_ros_yaml("{image: m.pgm, resolution: 1, origin: [0, 0, 0], occupied_thresh: 0.65, free_thresh: 0.196}", "m.yaml").unwrap();
+/// let img = MapImage::from(Pgm { width: 3, height: 1, maxval: 255, samples: vec![254, 205, 0] });
+/// let open = RosReadOptions { unknown_is_blocked: false, ..RosReadOptions::default() };
+/// let m = occupancy_from_image(&img, &yaml, &open).unwrap();
+/// assert_eq!(m.unknown, [false, true, false]);
+/// assert_eq!((0..3).map(|i| m.grid.is_blocked_index(i)).collect::<Vec<_>>(), [false, false, true]);
+/// ```
+#[derive(Debug, Clone, PartialEq)]
+pub struct RosMap {
+    /// The grid: blocked cells, and cost multipliers in `scale` and `raw` modes. Unknown
+    /// cells are blocked or free as [`RosReadOptions::unknown_is_blocked`] says.
+    pub grid: Grid2,
+    /// Resolution, origin and size.
+    pub info: RosMapInfo,
+    /// Whether each cell is unknown (between the thresholds in `trinary` mode, transparent
+    /// in `scale` mode, above 100 in `raw` mode), row-major like the grid's indices.
+    pub unknown: Vec<bool>,
+}
+
+/// Builds the grid (and its placement) from a PGM image and its YAML with `map_server`
+/// semantics (see the [module docs](crate::ros)); [`occupancy_from_image`] without the
+/// unknown mask.
 ///
 /// # Errors
-/// [`GridError::BadCost`] when `options.max_cost` is 0; [`GridError::BadParameter`] when
-/// the image holds fewer samples than width × height.
+/// As [`occupancy_from_image`].
 ///
 /// ```
 /// use pp_grid::ros::{occupancy_from_pgm, parse_ros_yaml, Pgm, RosReadOptions};
@@ -638,19 +734,76 @@ pub fn occupancy_from_pgm(
     yaml: &RosMapYaml,
     options: &RosReadOptions,
 ) -> Result<(Grid2, RosMapInfo), GridError> {
+    let m = occupancy(pgm.width, pgm.height, ImageChannels::Grey, pgm.maxval, &pgm.samples, yaml, options)?;
+    Ok((m.grid, m.info))
+}
+
+/// Builds the map from any [`MapImage`] and its YAML as Nav2's `map_server` does
+/// (`map_io.cpp`), with the unknown mask.
+///
+/// A pixel's shade is the mean of its colour samples (a grey sample counts as red, green
+/// and blue alike) over `maxval`; in `trinary` mode an image with alpha averages the alpha
+/// in as a fourth channel (so a transparent white pixel has shade ¾: occupancy ¼, unknown
+/// with the usual thresholds); in `scale` mode a pixel that is not opaque is unknown; `raw`
+/// mode reads `round(255 · shade)` as the occupancy percentage. Occupancy is
+/// `1 − shade` (`negate`: `shade`), then as in the [module docs](crate::ros).
+///
+/// # Errors
+/// [`GridError::BadCost`] when `options.max_cost` is 0; [`GridError::BadParameter`] when
+/// the image holds fewer samples than width × height × channels or its `maxval` is 0;
+/// [`GridError::TooLarge`] past `options.limits`.
+///
+/// ```
+/// use pp_grid::ros::{occupancy_from_image, parse_ros_yaml, ImageChannels, MapImage, RosReadOptions};
+/// let yaml = parse_ros_yaml("{image: m.png, resolution: 1, origin: [0, 0, 0], occupied_thresh: 0.65, free_thresh: 0.196}", "m.yaml").unwrap();
+/// // Opaque white: free. Transparent white: shade ¾, unknown. Opaque red: shade
+/// // (1 + 0 + 0 + 1) / 4 = ½, unknown. Opaque black: shade ¼, occupancy ¾, occupied.
+/// let img = MapImage { width: 4, height: 1, channels: ImageChannels::Rgba, maxval: 255,
+///     samples: vec![255, 255, 255, 255,  255, 255, 255, 0,  255, 0, 0, 255,  0, 0, 0, 255] };
+/// let m = occupancy_from_image(&img, &yaml, &RosReadOptions::default()).unwrap();
+/// assert_eq!(m.unknown, [false, true, true, false]);
+/// assert_eq!((0..4).map(|i| m.grid.is_blocked_index(i)).collect::<Vec<_>>(), [false, true, true, true]);
+/// ```
+pub fn occupancy_from_image(
+    image: &MapImage,
+    yaml: &RosMapYaml,
+    options: &RosReadOptions,
+) -> Result<RosMap, GridError> {
+    occupancy(image.width, image.height, image.channels, image.maxval, &image.samples, yaml, options)
+}
+
+fn occupancy(
+    width: u32,
+    height: u32,
+    channels: ImageChannels,
+    maxval: u16,
+    samples: &[u16],
+    yaml: &RosMapYaml,
+    options: &RosReadOptions,
+) -> Result<RosMap, GridError> {
     if options.max_cost == 0 {
         return Err(GridError::BadCost { cost: 0.0 });
     }
-    let n = pgm.width as usize * pgm.height as usize;
-    if pgm.samples.len() < n {
+    if maxval == 0 {
         return Err(GridError::BadParameter {
-            name: "pgm.samples",
-            value: pgm.samples.len() as f64,
-            expected: "at least width × height samples",
+            name: "image.maxval",
+            value: 0.0,
+            expected: "a maximum sample value >= 1",
         });
     }
-    let mut grid = Grid2::with_limits(pgm.width, pgm.height, options.limits)?;
-    let maxval = f64::from(pgm.maxval);
+    let k = channels.count();
+    let n = width as usize * height as usize;
+    if samples.len() < n * k {
+        return Err(GridError::BadParameter {
+            name: "image.samples",
+            value: samples.len() as f64,
+            expected: "at least width × height × channels samples",
+        });
+    }
+    let mut grid = Grid2::with_limits(width, height, options.limits)?;
+    let mut unknown = vec![false; n];
+    let max = u64::from(maxval);
+    let colours = if channels.has_alpha() { k - 1 } else { k } as u64;
     let cost_of = |o: f64| -> u8 {
         let c = 1.0 + ((f64::from(options.max_cost) - 1.0) * o / 100.0).round();
         c.clamp(1.0, f64::from(options.max_cost)) as u8
@@ -660,14 +813,23 @@ pub fn occupancy_from_pgm(
         Blocked,
         Unknown,
     }
-    for (i, &v) in pgm.samples[..n].iter().enumerate() {
-        let p = if yaml.negate { f64::from(v) / maxval } else { (maxval - f64::from(v)) / maxval };
+    for (i, pixel) in samples[..n * k].chunks_exact(k).enumerate() {
+        let colour_sum: u64 = pixel[..colours as usize].iter().map(|&s| u64::from(s)).sum();
+        let alpha = channels.has_alpha().then(|| u64::from(pixel[k - 1]));
+        // The shade as sum / denom: the colour mean, with alpha as a fourth channel in
+        // trinary mode (a grey sample standing for three equal colour channels).
+        let (sum, denom) = match alpha {
+            Some(a) if yaml.mode == RosMapMode::Trinary => (colour_sum * (3 / colours) + a, 4 * max),
+            _ => (colour_sum, colours * max),
+        };
+        let p = if yaml.negate { sum as f64 / denom as f64 } else { (denom - sum) as f64 / denom as f64 };
         let cell = match yaml.mode {
-            RosMapMode::Raw => match v {
-                0..=99 => Cell::Free(cost_of(f64::from(v))),
+            RosMapMode::Raw => match (2 * 255 * sum + denom) / (2 * denom) {
+                v @ 0..=99 => Cell::Free(cost_of(v as f64)),
                 100 => Cell::Blocked,
                 _ => Cell::Unknown,
             },
+            RosMapMode::Scale if alpha.is_some_and(|a| a != max) => Cell::Unknown,
             _ if yaml.occupied_thresh < p => Cell::Blocked,
             _ if p < yaml.free_thresh => Cell::Free(1),
             RosMapMode::Trinary => Cell::Unknown,
@@ -679,19 +841,24 @@ pub fn occupancy_from_pgm(
         };
         match cell {
             Cell::Blocked => grid.set_blocked_index(i, true),
-            Cell::Unknown if options.unknown_is_blocked => grid.set_blocked_index(i, true),
-            Cell::Unknown | Cell::Free(1) => {}
+            Cell::Unknown => {
+                unknown[i] = true;
+                if options.unknown_is_blocked {
+                    grid.set_blocked_index(i, true);
+                }
+            }
+            Cell::Free(1) => {}
             Cell::Free(c) => {
                 let cell = grid.cell(i);
                 grid.set_cost(cell, c)?;
             }
         }
     }
-    let info = RosMapInfo { resolution: yaml.resolution, origin: yaml.origin, width: pgm.width, height: pgm.height };
-    Ok((grid, info))
+    let info = RosMapInfo { resolution: yaml.resolution, origin: yaml.origin, width, height };
+    Ok(RosMap { grid, info, unknown })
 }
 
-/// Reads a `map_server` map (YAML + PGM) with [`RosReadOptions::default`].
+/// Reads a `map_server` map (YAML + PGM or PNG) with [`RosReadOptions::default`].
 ///
 /// # Errors
 /// As [`read_ros_map_with`].
@@ -710,18 +877,57 @@ pub fn read_ros_map(yaml_path: &Path) -> Result<(Grid2, RosMapInfo), GridError> 
 }
 
 /// Reads a `map_server` map: the YAML, then the PGM it names, which must lie inside the
+/// YAML's folder (a relative path without `..` that no symbolic link leads out of);
+/// [`read_ros_map_full`] without the unknown mask.
+///
+/// # Errors
+/// As [`read_ros_map_full`].
+pub fn read_ros_map_with(yaml_path: &Path, options: &RosReadOptions) -> Result<(Grid2, RosMapInfo), GridError> {
+    read_ros_map_full(yaml_path, options).map(|m| (m.grid, m.info))
+}
+
+/// Reads a `map_server` map with its unknown mask: the YAML, then the image it names (PGM
+/// or PNG, told apart by their first bytes, not by the name), which must lie inside the
 /// YAML's folder (a relative path without `..` that no symbolic link leads out of).
 ///
 /// # Errors
 /// [`GridError::Io`] naming the file that cannot be read (or a device); [`GridError::Parse`]
-/// naming the YAML or PGM file and line, also for an `image` outside the YAML's folder;
+/// naming the YAML or image file and line, also for an `image` outside the YAML's folder;
 /// [`GridError::LimitExceeded`] past `options.limits` (cells or file length).
-pub fn read_ros_map_with(yaml_path: &Path, options: &RosReadOptions) -> Result<(Grid2, RosMapInfo), GridError> {
+///
+/// ```
+/// use pp_grid::ros::{read_ros_map_full, RosReadOptions};
+/// let yaml = std::path::Path::new(concat!(env!("CARGO_MANIFEST_DIR"), "/../../fixtures/ros/flow_png.yaml"));
+/// let m = read_ros_map_full(yaml, &RosReadOptions { unknown_is_blocked: false, ..Default::default() }).unwrap();
+/// assert_eq!((m.info.width, m.info.height), (60, 40));
+/// assert!(m.unknown.iter().any(|&u| u));
+/// ```
+pub fn read_ros_map_full(yaml_path: &Path, options: &RosReadOptions) -> Result<RosMap, GridError> {
     let text = read_text(yaml_path, options.limits)?;
     let (yaml, lines) = parse_ros_yaml_lines(&text, yaml_path)?;
     let image_path = image_inside_folder(lines.image, &yaml.image, yaml_path)?;
-    let pgm = parse_pgm(&read_bytes(&image_path, options.limits)?, &image_path, options.limits)?;
-    occupancy_from_pgm(&pgm, &yaml, options)
+    let image = parse_image(&read_bytes(&image_path, options.limits)?, &image_path, options.limits)?;
+    occupancy_from_image(&image, &yaml, options)
+}
+
+/// Reads a bare map image (PGM or PNG) as `map_server` would with `yaml` (build one with
+/// [`RosMapYaml::for_image`]); `yaml.image` is not used, `image_path` is read as given.
+///
+/// # Errors
+/// [`GridError::BadParameter`] for a `yaml` outside the ranges [`parse_ros_yaml`] accepts;
+/// otherwise as [`read_ros_map_full`], naming the image.
+///
+/// ```
+/// use pp_grid::ros::{read_image_map, RosMapYaml, RosReadOptions};
+/// let png = std::path::Path::new(concat!(env!("CARGO_MANIFEST_DIR"), "/../../fixtures/ros/flow_png.png"));
+/// let yaml = RosMapYaml::for_image("flow_png.png", 0.1, [0.0, 0.0, 0.0]);
+/// let m = read_image_map(png, &yaml, &RosReadOptions::default()).unwrap();
+/// assert_eq!((m.info.width, m.info.resolution), (60, 0.1));
+/// ```
+pub fn read_image_map(image_path: &Path, yaml: &RosMapYaml, options: &RosReadOptions) -> Result<RosMap, GridError> {
+    yaml.check()?;
+    let image = parse_image(&read_bytes(image_path, options.limits)?, image_path, options.limits)?;
+    occupancy_from_image(&image, yaml, options)
 }
 
 /// The image path of a YAML file, which must name a file inside the YAML's folder: a
@@ -931,6 +1137,45 @@ mod tests {
         let (g, _) = occupancy_from_pgm(&pgm, &negated, &known).unwrap();
         let blocked: Vec<bool> = (0..5).map(|i| g.is_blocked_index(i)).collect();
         assert_eq!(blocked, [false, false, false, true, true]);
+    }
+
+    #[test]
+    fn image_channels_follow_nav2() {
+        let yaml = parse_ros_yaml(YAML, "m.yaml").unwrap();
+        let open = RosReadOptions { unknown_is_blocked: false, ..RosReadOptions::default() };
+        let blocked = |m: &RosMap| (0..m.grid.n_cells()).map(|i| m.grid.is_blocked_index(i)).collect::<Vec<_>>();
+        // 16-bit grey + alpha: opaque white, transparent white ((3 + 0) / 4 = ¾: unknown),
+        // opaque black ((0 + 1) / 4 = ¼: occupancy ¾, occupied).
+        let ga = MapImage {
+            width: 3,
+            height: 1,
+            channels: ImageChannels::GreyAlpha,
+            maxval: 65535,
+            samples: vec![65535, 65535, 65535, 0, 0, 65535],
+        };
+        let m = occupancy_from_image(&ga, &yaml, &open).unwrap();
+        assert_eq!((m.unknown.clone(), blocked(&m)), (vec![false, true, false], vec![false, false, true]));
+        // Scale mode leaves alpha out of the shade: any pixel not opaque is unknown.
+        let scale = RosMapYaml { mode: RosMapMode::Scale, ..yaml.clone() };
+        let m = occupancy_from_image(&ga, &scale, &open).unwrap();
+        assert_eq!((m.unknown.clone(), blocked(&m)), (vec![false, true, false], vec![false, false, true]));
+        // RGB: the mean of the channels. (255, 255, 0): shade ⅔, occupancy ⅓, unknown.
+        let rgb = MapImage {
+            width: 2,
+            height: 1,
+            channels: ImageChannels::Rgb,
+            maxval: 255,
+            samples: vec![255, 255, 0, 10, 0, 20],
+        };
+        let m = occupancy_from_image(&rgb, &yaml, &open).unwrap();
+        assert_eq!((m.unknown.clone(), blocked(&m)), (vec![true, false], vec![false, true]));
+        // Raw: round(255 · shade): (10 + 0 + 20) / 3 = 10 % occupancy, a cost.
+        let raw = RosMapYaml { mode: RosMapMode::Raw, ..yaml.clone() };
+        let m = occupancy_from_image(&rgb, &raw, &open).unwrap();
+        assert_eq!((m.unknown.clone(), m.grid.cost_index(1)), (vec![true, false], 1 + (99.0f64 * 0.1).round() as u8));
+        // A 16-bit raw value is scaled to 0..=255 first, as Nav2 reads it.
+        let pgm16 = MapImage::from(Pgm { width: 1, height: 1, maxval: 65535, samples: vec![100 * 257] });
+        assert!(occupancy_from_image(&pgm16, &raw, &open).unwrap().grid.is_blocked_index(0));
     }
 
     #[test]
