@@ -28,9 +28,14 @@ pub struct Report {
     pub path_length: f64,
     /// The path in metres, `[x, y]` in the map's world frame, for grid scenarios whose map
     /// has a resolution and origin (ROS maps, or any map given them); `None` otherwise.
+    /// Each cell of `path` becomes its centre (`RosMapInfo::cell_to_world`), each point of
+    /// a planner moving in the grid's plane `RosMapInfo::point_to_world` of it.
     pub path_m: Option<Vec<[f64; 2]>>,
-    /// Length of the path in metres (cells' centre-to-centre length times the resolution),
-    /// when `path_m` is given; `None` otherwise or when unsolved.
+    /// Length of the path in metres: its geometric length (segment by segment, centre to
+    /// centre) times the resolution, when `path_m` is given; `None` otherwise or when
+    /// unsolved. On a map with uniform costs it equals `path_length × resolution`; on a
+    /// map with costs (a cost gradient, `scale` ROS maps) `path_length` stays the cost and
+    /// this the distance travelled.
     pub length_m: Option<f64>,
     /// Nodes explored: grid cells expanded, or samples drawn by sampling planners, or
     /// steps taken by reactive planners.

@@ -5,7 +5,7 @@
 //!
 //! | file | space | queries |
 //! |---|---|---|
-//! | `[map]` with `movingai`, `ascii`, `ascii_inline` or `ros` | [`Space::Grid`] | cells `[x, y]` |
+//! | `[map]` with `movingai`, `ascii`, `ascii_inline`, `ros` or `image` | [`Space::Grid`] | cells `[x, y]`, or metres with `frame = "world"` |
 //! | `[map]` with `voxel = "FILE.3dmap"` | [`Space::Voxel`] | cells `[x, y, z]` |
 //! | `[world]` with four bounds, `[robot] radius` | [`Space::Continuous`] (a disc) | points `[x, y]` |
 //! | `[world]` with six bounds, `boxes`, `spheres` | [`Space::Sphere`] (a sphere) | points `[x, y, z]` |
@@ -14,8 +14,10 @@
 //! ```toml
 //! name = "city250"
 //! [map]
-//! movingai = "city250.map"     # or: ascii = "map.txt", ascii_inline = "...", ros = "map.yaml", voxel = "x.3dmap"
+//! movingai = "city250.map"     # or: ascii = "map.txt", ascii_inline = "...", ros = "map.yaml", image = "m.png", voxel = "x.3dmap"
 //! movement = "eight"           # "four", "eight" (default), "eight-cutting"; voxels: "six", "eighteen", "twenty-six" (default)
+//! # resolution = 0.05          # metres per cell (ROS maps: from the YAML); origin = [x, y, yaw]
+//! # frame = "world"            # queries and radius in metres (default "cells")
 //! [robot]
 //! radius = 0.0                 # cells; > 0 inflates a 2D map by an exact distance transform
 //! [[query]]
@@ -144,8 +146,8 @@ pub enum Frame {
 
 impl MapSpec {
     /// The map spec of a bare map file, chosen by its extension: `.map` Moving AI, `.3dmap`
-    /// voxels, `.yaml`/`.yml` ROS, anything else pp's ASCII format. For a command line that
-    /// takes a map without a scenario file.
+    /// voxels, `.yaml`/`.yml` ROS, `.pgm`/`.png` a bare occupancy image, anything else pp's
+    /// ASCII format. For a command line that takes a map without a scenario file.
     ///
     /// ```
     /// use pp_facade::MapSpec;
@@ -154,14 +156,18 @@ impl MapSpec {
     /// assert!(MapSpec::from_map_file("a.3dmap".as_ref()).voxel.is_some());
     /// assert!(MapSpec::from_map_file("room.yaml".as_ref()).ros.is_some());
     /// assert!(MapSpec::from_map_file("maze.txt".as_ref()).ascii.is_some());
+    /// assert!(MapSpec::from_map_file("scan.PNG".as_ref()).image.is_some());
+    /// assert!(MapSpec::from_map_file("room.pgm".as_ref()).image.is_some());
     /// ```
     #[must_use]
     pub fn from_map_file(path: &Path) -> MapSpec {
         let file = Some(path.to_owned());
-        match path.extension().and_then(|e| e.to_str()) {
+        let extension = path.extension().and_then(|e| e.to_str()).map(str::to_ascii_lowercase);
+        match extension.as_deref() {
             Some("map") => MapSpec { movingai: file, ..MapSpec::default() },
             Some("3dmap") => MapSpec { voxel: file, ..MapSpec::default() },
             Some("yaml" | "yml") => MapSpec { ros: file, ..MapSpec::default() },
+            Some("pgm" | "png") => MapSpec { image: file, ..MapSpec::default() },
             _ => MapSpec { ascii: file, ..MapSpec::default() },
         }
     }
@@ -251,6 +257,9 @@ pub struct GridScenario {
     /// converting metres to cells and back ([`RosMapInfo::cell_to_world`],
     /// [`RosMapInfo::world_to_cell`]).
     pub frame: Option<RosMapInfo>,
+    /// Which cells of the map are unknown (map_server's band between the thresholds), for
+    /// ROS maps and images: row-major like the grid's indices. `None` for other maps.
+    pub unknown: Option<Vec<bool>>,
 }
 
 /// A 3D voxel-grid scenario ready to plan on.
@@ -526,6 +535,7 @@ impl Scenario {
                 queries,
                 target: None,
                 frame: None,
+                unknown: None,
             }),
             params: BTreeMap::new(),
             spec: ScenarioFile::default(),

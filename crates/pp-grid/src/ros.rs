@@ -210,8 +210,25 @@ impl RosMapInfo {
     /// ```
     #[must_use]
     pub fn cell_to_world(&self, cell: Cell2) -> (f64, f64) {
-        let lx = (f64::from(cell.x) + 0.5) * self.resolution;
-        let ly = (f64::from(self.height) - f64::from(cell.y) - 0.5) * self.resolution;
+        self.point_to_world(f64::from(cell.x) + 0.5, f64::from(cell.y) + 0.5)
+    }
+
+    /// The world coordinates (metres) of a point of the grid's plane in cell units, with y
+    /// down as the grid's rows: cell `(x, y)` covers `[x, x+1] × [y, y+1]`, so its centre
+    /// `(x + ½, y + ½)` maps to [`RosMapInfo::cell_to_world`] of the cell. For the paths of
+    /// planners that move in that plane (sampling planners on grids).
+    ///
+    /// ```
+    /// use pp_grid::ros::RosMapInfo;
+    /// use pp_grid::Cell2;
+    /// let info = RosMapInfo { resolution: 0.5, origin: [-1.0, 2.0, 0.0], width: 4, height: 3 };
+    /// assert_eq!(info.point_to_world(0.0, 3.0), (-1.0, 2.0)); // the origin: bottom-left corner
+    /// assert_eq!(info.point_to_world(1.5, 0.5), info.cell_to_world(Cell2::new(1, 0)));
+    /// ```
+    #[must_use]
+    pub fn point_to_world(&self, x: f64, y: f64) -> (f64, f64) {
+        let lx = x * self.resolution;
+        let ly = (f64::from(self.height) - y) * self.resolution;
         let (s, c) = self.origin[2].sin_cos();
         (self.origin[0] + c * lx - s * ly, self.origin[1] + s * lx + c * ly)
     }

@@ -434,5 +434,30 @@ pub fn run(scenario: &Scenario, query: usize, name: &str, options: &RunOptions) 
     report.algorithm = name.to_owned();
     report.query = query;
     report.nodes_in_path = report.path.len();
+    fill_metres(scenario, &mut report);
     Ok(report)
+}
+
+/// [`Report::path_m`] and [`Report::length_m`] of a run on a grid scenario whose map has a
+/// world frame: cells' centres (or the points of planners that move in the grid's plane)
+/// in metres, and the path's geometric length in cell units times the resolution. On a
+/// map with uniform costs that is `path_length × resolution`; on a map with costs
+/// (`scale` or `raw` ROS maps, a cost gradient) `path_length` stays the cost and `length_m`
+/// the distance travelled.
+fn fill_metres(scenario: &Scenario, report: &mut Report) {
+    let Space::Grid(GridScenario { frame: Some(info), .. }) = &scenario.space else { return };
+    let shift = if report.frame == crate::PathFrame::Cells { 0.5 } else { 0.0 };
+    let plane: Vec<[f64; 2]> =
+        report.path.iter().filter(|p| p.len() == 2).map(|p| [p[0] + shift, p[1] + shift]).collect();
+    let length_cells: f64 = plane.windows(2).map(|w| (w[1][0] - w[0][0]).hypot(w[1][1] - w[0][1])).sum();
+    report.length_m = report.solved.then_some(length_cells * info.resolution);
+    report.path_m = Some(
+        plane
+            .iter()
+            .map(|&[x, y]| {
+                let (wx, wy) = info.point_to_world(x, y);
+                [wx, wy]
+            })
+            .collect(),
+    );
 }
