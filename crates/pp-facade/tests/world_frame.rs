@@ -103,6 +103,12 @@ fn metres_plan_the_cells_the_cell_form_plans() {
             // Uniform costs: the length in metres is the cost in cells times the resolution.
             assert!((rw.length_m.unwrap() - rw.path_length * resolution).abs() < 1e-9, "{yaml} {}", p.name);
         }
+        // A planner moving in the grid's plane (points, cell (x, y) covering [x, x+1] × [y, y+1])
+        // reports metres too, starting at the start cell's centre.
+        let r = run(&world, "rrt-connect");
+        let (sx, sy) = info.cell_to_world(START);
+        let first = r.path_m.as_ref().unwrap()[0];
+        assert!(r.solved && (first[0] - sx).abs() < 1e-9 && (first[1] - sy).abs() < 1e-9, "{first:?}");
     }
 }
 
@@ -209,6 +215,37 @@ fn world_frame_errors_name_file_line_and_value() {
         err("[map]\nros = \"block_pgm.yaml\"\nframe = \"world\"\n[[query]]\nstart = [0.1]\ngoal = [1, 0]\n"),
         format!("{f}:5: query 0: start [0.1] must be two numbers [x, y] (metres)")
     );
+}
+
+/// The example scenario in metres: the cells of the metres, a cost gradient, path_m from
+/// the start's centre.
+#[test]
+fn example_scenario_in_metres() {
+    let s = Scenario::load(&fixtures().join("room_world.toml")).unwrap();
+    let g = grid(&s);
+    assert_eq!(g.queries, vec![(START, GOAL)]);
+    assert!(g.grid.has_costs() && g.raw_grid.n_blocked() < g.grid.n_blocked());
+    let r = run(&s, "astar");
+    check_report(g, &r, false);
+    assert_eq!(r.path_m.as_ref().unwrap()[0], [-1.225, 0.725]);
+    // The door (rows 20..=24, one row wide after inflation) costs more than the wide gap
+    // at the top of the wall (rows 1..=9) under the gradient; without it the door wins.
+    assert!(cells(&r).iter().any(|c| c.x == 40 && (1..=9).contains(&c.y)), "{:?}", r.path);
+    let text = std::fs::read_to_string(fixtures().join("room_world.toml")).unwrap();
+    // docs/scenarios.md: the same scenario in cells plans the same cells.
+    let in_cells = text
+        .replace("frame = \"world\"", "frame = \"cells\"")
+        .replace("radius = 0.1 ", "radius = 2.0 ")
+        .replace("inflation_radius = 0.2", "inflation_radius = 4.0")
+        .replace("cost_scaling_factor = 10.0", "cost_scaling_factor = 0.5")
+        .replace("[-1.225, 0.725]", "[5, 35]")
+        .replace("[1.275, 1.475]", "[55, 20]");
+    let cell_scenario = Scenario::parse(&in_cells, &fixtures().join("room_world.toml")).unwrap();
+    assert_eq!(grid(&cell_scenario).grid, g.grid);
+    assert_eq!(run(&cell_scenario, "astar").path, r.path);
+    let plain = text.replace("inflation_radius = 0.2", "").replace("cost_scaling_factor = 10.0", "");
+    let r = run(&Scenario::parse(&plain, &fixtures().join("room_world.toml")).unwrap(), "astar");
+    assert!(cells(&r).iter().any(|c| c.x == 40 && (20..=24).contains(&c.y)), "{:?}", r.path);
 }
 
 /// A Moving AI or ASCII map given a resolution plans in metres too, and the cost gradient's
