@@ -6,7 +6,7 @@
 
 use std::path::{Path, PathBuf};
 
-use pp_grid::ros::{ImageChannels, MapImage, Pgm, RosReadOptions, read_ros_map_full, write_pgm, write_png};
+use pp_grid::ros::{ImageChannels, MapImage, Pgm, RosReadOptions, parse_png, read_ros_map_full, write_pgm, write_png};
 use pp_grid::{Cell2, Grid2};
 
 #[derive(Clone, Copy, PartialEq, Eq, Debug)]
@@ -109,7 +109,14 @@ fn fixtures_are_what_the_generator_writes() {
             std::fs::write(&path, &bytes).unwrap();
         }
         let committed = std::fs::read(&path).unwrap_or_default();
-        assert!(committed == bytes, "{} differs from the generator; rerun with PP_BLESS_FIXTURES=1", path.display());
+        // PNG: the pixels, not the bytes (another png version may compress differently).
+        let same = if name.ends_with(".png") {
+            let limits = pp_grid::GridLimits::DEFAULT;
+            parse_png(&committed, &path, limits).ok() == Some(parse_png(&bytes, "generated.png", limits).unwrap())
+        } else {
+            committed == bytes
+        };
+        assert!(same, "{} differs from the generator; rerun with PP_BLESS_FIXTURES=1", path.display());
     }
 }
 
