@@ -1,4 +1,4 @@
-//! ROS `map_server` maps: a YAML description plus a PGM image.
+//! ROS `map_server` maps: a YAML description plus a PGM or PNG image, or a bare image.
 //!
 //! ```text
 //! image: room.pgm              # relative to the YAML file's folder
@@ -14,10 +14,10 @@
 //! occupancy probability, then a cell, as in `map_server`:
 //!
 //! ```text
-//! p = (maxval − v) / maxval          (negate: p = v / maxval)
+//! p = (maxval − v) / maxval          (negate: p = v / maxval; colour and alpha: occupancy_from_image)
 //! trinary:  p > occupied_thresh → blocked;  p < free_thresh → free;  otherwise unknown
 //! scale:    as trinary, but "unknown" cells are free with occupancy o = 99·(p − free)/(occ − free)
-//! raw:      o = v;  0 ≤ o < 100 free (occupancy o),  o = 100 blocked,  o > 100 unknown
+//! raw:      o = round(255 · v / maxval);  0 ≤ o < 100 free (occupancy o),  o = 100 blocked,  o > 100 unknown
 //! occupancy o (scale, raw) → cost multiplier 1 + round((max_cost − 1) · o / 100)
 //! unknown → blocked unless RosReadOptions::unknown_is_blocked is false (then free, cost 1)
 //! ```
@@ -27,10 +27,12 @@
 //! `(x, y)` to `origin + R(yaw) · ((x + ½)·res, (height − y − ½)·res)`.
 //!
 //! Supported images: binary (`P5`) and ASCII (`P2`) PGM with `maxval` up to 65535 (16-bit
-//! samples big-endian) and `#` comments. PNG and other formats are not read (convert with
-//! any image tool). The YAML reader understands the flat `key: value` subset above
-//! (comments, quoted strings, flow lists); other keys are ignored; nested YAML is an
-//! error. All errors name the file and line.
+//! samples big-endian) and `#` comments; PNG grey, grey + alpha, RGB, RGBA or palette, 1 to
+//! 16 bits ([`parse_png`]), told apart from PGM by its signature. [`read_ros_map_full`] and
+//! [`read_image_map`] (a bare image) also return which cells are unknown ([`RosMap`]).
+//! The YAML is read completely, as map_server's yaml-cpp reads it ([`parse_ros_yaml`]:
+//! block or flow style, comments, quotes, document markers); other keys are ignored. All
+//! errors name the file and line.
 //!
 //! ```
 //! use pp_grid::ros::{occupancy_from_pgm, parse_pgm, parse_ros_yaml, RosReadOptions};
@@ -45,9 +47,15 @@
 //! assert_eq!(info.world_to_cell(1.75, 2.25), Some(Cell2::new(1, 0)));
 //! ```
 
+mod image;
+mod yaml;
+
+pub use image::{ImageChannels, MapImage, PNG_SIGNATURE, parse_image, parse_png, write_png};
+pub use yaml::MAX_YAML_DEPTH;
+
 use crate::files::{quote, read_bytes, read_text, write_bytes};
 use crate::{Cell2, Grid2, GridError, GridLimits};
-use std::path::Path;
+use std::path::{Path, PathBuf};
 
 /// Smallest `resolution` accepted, metres per cell (a micrometre): finer values make every
 /// world ↔ cell conversion lose its precision and are refused as input errors.
@@ -99,6 +107,74 @@ pub struct RosMapYaml {
     pub mode: RosMapMode,
 }
 
+/// map_server's default `occupied_thresh` (its `map_saver` writes it; Nav2's docs use it).
+pub const DEFAULT_OCCUPIED_THRESH: f64 = 0.65;
+
+/// map_server's default `free_thresh` (ROS 1 `map_saver`'s; Nav2's `map_saver` writes 0.25).
+pub const DEFAULT_FREE_THRESH: f64 = 0.196;
+
+impl RosMapYaml {
+    /// The description of a bare image with map_server's defaults: thresholds
+    /// [`DEFAULT_OCCUPIED_THRESH`] and [`DEFAULT_FREE_THRESH`], no `negate`, `trinary`.
+    ///
+    /// ```
+    /// let y = pp_grid::ros::RosMapYaml::for_image("m.png", 0.05, [-1.0, 2.0, 0.0]);
+    /// assert_eq!((y.occupied_thresh, y.free_thresh, y.negate), (0.65, 0.196, false));
+    /// ```
+    #[must_use]
+    pub fn for_image(image: impl Into<String>, resolution: f64, origin: [f64; 3]) -> RosMapYaml {
+        RosMapYaml {
+            image: image.into(),
+            resolution,
+            origin,
+            occupied_thresh: DEFAULT_OCCUPIED_THRESH,
+            free_thresh: DEFAULT_FREE_THRESH,
+            negate: false,
+            mode: RosMapMode::Trinary,
+        }
+    }
+
+    /// Checks the ranges [`parse_ros_yaml`] enforces, for a description built in code.
+    ///
+    /// # Errors
+    /// [`GridError::BadParameter`] naming the first field out of range.
+    ///
+    /// ```
+    /// use pp_grid::ros::RosMapYaml;
+    /// assert!(RosMapYaml::for_image("m.png", 0.05, [0.0; 3]).check().is_ok());
+    /// assert!(RosMapYaml::for_image("m.png", 0.0, [0.0; 3]).check().is_err());
+    /// assert!(RosMapYaml::for_image("m.png", 1.0, [f64::NAN, 0.0, 0.0]).check().is_err());
+    /// ```
+    pub fn check(&self) -> Result<(), GridError> {
+        if !(MIN_RESOLUTION..=MAX_RESOLUTION).contains(&self.resolution) {
+            return Err(GridError::BadParameter {
+                name: "resolution",
+                value: self.resolution,
+                expected: "metres per cell in [MIN_RESOLUTION, MAX_RESOLUTION]",
+            });
+        }
+        if let Some(&v) = self.origin.iter().find(|v| !v.is_finite() || MAX_ORIGIN < v.abs()) {
+            return Err(GridError::BadParameter {
+                name: "origin",
+                value: v,
+                expected: "finite, of magnitude <= MAX_ORIGIN",
+            });
+        }
+        let unit = 0.0..=1.0;
+        if !unit.contains(&self.free_thresh)
+            || !unit.contains(&self.occupied_thresh)
+            || self.occupied_thresh < self.free_thresh
+        {
+            return Err(GridError::BadParameter {
+                name: "free_thresh",
+                value: self.free_thresh,
+                expected: "0 <= free_thresh <= occupied_thresh <= 1",
+            });
+        }
+        Ok(())
+    }
+}
+
 /// Where a grid lies in the world: resolution, origin and size. Converts between world
 /// coordinates (metres) and cells.
 ///
@@ -134,8 +210,25 @@ impl RosMapInfo {
     /// ```
     #[must_use]
     pub fn cell_to_world(&self, cell: Cell2) -> (f64, f64) {
-        let lx = (f64::from(cell.x) + 0.5) * self.resolution;
-        let ly = (f64::from(self.height) - f64::from(cell.y) - 0.5) * self.resolution;
+        self.point_to_world(f64::from(cell.x) + 0.5, f64::from(cell.y) + 0.5)
+    }
+
+    /// The world coordinates (metres) of a point of the grid's plane in cell units, with y
+    /// down as the grid's rows: cell `(x, y)` covers `[x, x+1] × [y, y+1]`, so its centre
+    /// `(x + ½, y + ½)` maps to [`RosMapInfo::cell_to_world`] of the cell. For the paths of
+    /// planners that move in that plane (sampling planners on grids).
+    ///
+    /// ```
+    /// use pp_grid::ros::RosMapInfo;
+    /// use pp_grid::Cell2;
+    /// let info = RosMapInfo { resolution: 0.5, origin: [-1.0, 2.0, 0.0], width: 4, height: 3 };
+    /// assert_eq!(info.point_to_world(0.0, 3.0), (-1.0, 2.0)); // the origin: bottom-left corner
+    /// assert_eq!(info.point_to_world(1.5, 0.5), info.cell_to_world(Cell2::new(1, 0)));
+    /// ```
+    #[must_use]
+    pub fn point_to_world(&self, x: f64, y: f64) -> (f64, f64) {
+        let lx = x * self.resolution;
+        let ly = (f64::from(self.height) - y) * self.resolution;
         let (s, c) = self.origin[2].sin_cos();
         (self.origin[0] + c * lx - s * ly, self.origin[1] + s * lx + c * ly)
     }
@@ -190,148 +283,193 @@ impl Default for RosReadOptions {
     }
 }
 
-/// Removes a `#` comment that is not inside quotes.
-fn strip_comment(line: &str) -> &str {
-    let mut quote_char = None;
-    for (i, ch) in line.char_indices() {
-        match (quote_char, ch) {
-            (None, '\'' | '"') => quote_char = Some(ch),
-            (Some(q), c) if c == q => quote_char = None,
-            (None, '#') => return &line[..i],
-            _ => {}
-        }
-    }
-    line
+/// Where the keys of a parsed YAML file were, for errors found later (the image file).
+#[derive(Debug, Clone, Copy, Default)]
+struct KeyLines {
+    image: usize,
 }
 
-fn unquote(value: &str) -> &str {
-    for q in ['\'', '"'] {
-        if let Some(inner) = value.strip_prefix(q).and_then(|v| v.strip_suffix(q)) {
-            return inner;
-        }
-    }
-    value
-}
-
-/// Parses the flat YAML subset of a `map_server` map file; `file` names it in errors.
+/// Parses the YAML of a `map_server` map file; `file` names it in errors.
 ///
-/// Required keys: `image`, `resolution`, `origin`, `occupied_thresh`, `free_thresh`;
-/// optional: `negate` (0/1/true/false, default false), `mode` (default trinary). Unknown
-/// keys are ignored; a key given twice is an error.
+/// The whole of YAML is read as `map_server`'s yaml-cpp reads it: block or flow mappings
+/// (`{image: m.pgm, resolution: 0.05, ...}`), block lists (`origin:` then `- -1.5` lines)
+/// or flow lists, comments, quoted strings, anchors and aliases, tags, directives and
+/// `---` / `...` markers; only the first document is read. Numbers may be quoted, as
+/// yaml-cpp converts any scalar.
+///
+/// Required keys: `image`, `resolution`, `origin` (3 numbers), `occupied_thresh`,
+/// `free_thresh`; optional: `negate` (an integer, non-zero meaning true, or a YAML 1.1
+/// boolean `true`/`false`/`yes`/`no`/`on`/`off`/`y`/`n` in any of yaml-cpp's spellings;
+/// default false), `mode` (`trinary`, `scale` or `raw`; default trinary). Other keys, of
+/// any shape, are ignored; a key given twice is an error.
 ///
 /// # Errors
 /// [`GridError::Parse`] naming the file and line (0 for a missing key) and what was
-/// expected: a malformed line, a bad value, a missing key, `resolution` outside
+/// expected: malformed YAML, a document that is not a mapping, nesting deeper than
+/// [`MAX_YAML_DEPTH`], a bad value, a missing key, `resolution` outside
 /// [[`MIN_RESOLUTION`], [`MAX_RESOLUTION`]], an `origin` past [`MAX_ORIGIN`], thresholds
 /// outside `[0, 1]` or `free_thresh > occupied_thresh`.
 ///
 /// ```
 /// use pp_grid::ros::parse_ros_yaml;
+/// let block = parse_ros_yaml("image: m.pgm\nresolution: 0.05\norigin:\n  - -1.5\n  - 0.5\n  - 0\n\
+///     occupied_thresh: 0.65\nfree_thresh: 0.196\nnegate: false\n", "m.yaml").unwrap();
+/// let flow = parse_ros_yaml("{image: m.pgm, resolution: 0.05, origin: [-1.5, 0.5, 0],\n \
+///     occupied_thresh: 0.65, free_thresh: 0.196, negate: 0}  # one flow mapping\n", "m.yaml").unwrap();
+/// assert_eq!(block, flow);
+/// assert_eq!(block.origin, [-1.5, 0.5, 0.0]);
 /// let e = parse_ros_yaml("image: m.pgm\nresolution: fast\n", "m.yaml").unwrap_err();
 /// assert_eq!(e.to_string(), "m.yaml:2: `resolution`: expected a number, found \"fast\"");
 /// let e = parse_ros_yaml("image: m.pgm\n", "m.yaml").unwrap_err();
 /// assert_eq!(e.to_string(), "m.yaml:0: missing key `resolution`");
 /// ```
 pub fn parse_ros_yaml(text: &str, file: impl AsRef<Path>) -> Result<RosMapYaml, GridError> {
-    let file = file.as_ref();
+    parse_ros_yaml_lines(text, file.as_ref()).map(|(yaml, _)| yaml)
+}
+
+/// The scalar of an entry, or an error naming what was found instead.
+fn entry_scalar<'e>(file: &Path, e: &'e yaml::Entry, expected: &str) -> Result<&'e yaml::Scalar, GridError> {
+    let found = match &e.value {
+        yaml::Value::Scalar(s) if !s.is_null() => return Ok(s),
+        yaml::Value::Scalar(_) => "nothing",
+        yaml::Value::List(_) => "a list",
+        yaml::Value::Other(what) => what,
+    };
+    Err(GridError::parse(file, e.line, format!("`{}`: expected {expected}, found {found}", e.key)))
+}
+
+/// A number as yaml-cpp's `as<double>` reads it (finite only).
+fn yaml_number(file: &Path, key: &str, s: &yaml::Scalar) -> Result<f64, GridError> {
+    s.text
+        .trim()
+        .parse::<f64>()
+        .ok()
+        .filter(|x| x.is_finite())
+        .ok_or_else(|| GridError::parse(file, s.line, format!("`{key}`: expected a number, found {}", quote(&s.text))))
+}
+
+/// `negate` as `map_server` reads it: yaml-cpp's `as<int>` (decimal or `0x` hex, non-zero
+/// true), else its `as<bool>`.
+fn yaml_negate(text: &str) -> Option<bool> {
+    let t = text.trim();
+    let unsigned = t.strip_prefix(['-', '+']).unwrap_or(t);
+    let int = match unsigned.strip_prefix("0x").or_else(|| unsigned.strip_prefix("0X")) {
+        Some(hex) if !t.starts_with('-') && !hex.is_empty() => u64::from_str_radix(hex, 16).ok(),
+        Some(_) => None,
+        None if !unsigned.is_empty() && unsigned.bytes().all(|b| b.is_ascii_digit()) => unsigned.parse::<u64>().ok(),
+        None => None,
+    };
+    if let Some(v) = int {
+        return Some(v != 0);
+    }
+    match t {
+        "y" | "Y" | "yes" | "Yes" | "YES" | "true" | "True" | "TRUE" | "on" | "On" | "ON" => Some(true),
+        "n" | "N" | "no" | "No" | "NO" | "false" | "False" | "FALSE" | "off" | "Off" | "OFF" => Some(false),
+        _ => None,
+    }
+}
+
+fn parse_ros_yaml_lines(text: &str, file: &Path) -> Result<(RosMapYaml, KeyLines), GridError> {
+    let entries = yaml::top_level(text, file)?;
     let (mut image, mut resolution, mut origin, mut occ, mut free, mut negate, mut mode) =
         (None, None, None, None, None, None, None);
-    let mut resolution_line = 0;
-    let mut origin_line = 0;
-    let mut thresh_line = 0;
-    for (i, raw) in text.lines().enumerate() {
-        let n = i + 1;
-        let raw = raw.strip_suffix('\r').unwrap_or(raw);
-        let line = strip_comment(raw).trim_end();
-        if line.trim().is_empty() || line == "---" {
-            continue;
-        }
-        if line.starts_with([' ', '\t']) {
-            return Err(GridError::parse(
-                file,
-                n,
-                format!("expected a top-level `key: value` line (nested YAML is not supported), found {}", quote(raw)),
-            ));
-        }
-        let Some((key, value)) = line.split_once(':') else {
-            return Err(GridError::parse(file, n, format!("expected `key: value`, found {}", quote(raw))));
-        };
-        let (key, value) = (key.trim(), value.trim());
-        let number = |v: &str| -> Result<f64, GridError> {
-            unquote(v)
-                .trim()
-                .parse::<f64>()
-                .ok()
-                .filter(|x| x.is_finite())
-                .ok_or_else(|| GridError::parse(file, n, format!("`{key}`: expected a number, found {}", quote(v))))
-        };
+    let mut lines = KeyLines::default();
+    let (mut resolution_line, mut origin_line, mut thresh_line) = (0, 0, 0);
+    for e in &entries {
+        let n = e.line;
         macro_rules! set {
             ($slot:ident, $value:expr) => {{
                 if $slot.is_some() {
-                    return Err(GridError::parse(file, n, format!("key `{key}` given twice")));
+                    return Err(GridError::parse(file, n, format!("key `{}` given twice", e.key)));
                 }
                 $slot = Some($value);
             }};
         }
-        match key {
+        let number = |e: &yaml::Entry| entry_scalar(file, e, "a number").and_then(|s| yaml_number(file, &e.key, s));
+        match e.key.as_str() {
             "image" => {
-                let v = unquote(value);
-                if v.is_empty() {
+                lines.image = n;
+                let s = entry_scalar(file, e, "a file name")?;
+                if s.text.is_empty() {
                     return Err(GridError::parse(file, n, "`image`: expected a file name, found nothing"));
                 }
-                set!(image, v.to_string());
+                set!(image, s.text.clone());
             }
             "resolution" => {
                 resolution_line = n;
-                set!(resolution, number(value)?);
+                set!(resolution, number(e)?);
             }
             "occupied_thresh" => {
                 thresh_line = n;
-                set!(occ, number(value)?);
+                set!(occ, number(e)?);
             }
             "free_thresh" => {
                 thresh_line = n;
-                set!(free, number(value)?);
+                set!(free, number(e)?);
             }
             "origin" => {
                 origin_line = n;
-                let inner = value.strip_prefix('[').and_then(|v| v.strip_suffix(']')).ok_or_else(|| {
-                    GridError::parse(file, n, format!("`origin`: expected `[x, y, yaw]`, found {}", quote(value)))
-                })?;
-                let parts: Vec<&str> = inner.split(',').map(str::trim).collect();
-                if parts.len() != 3 {
-                    return Err(GridError::parse(
-                        file,
-                        n,
-                        format!("`origin`: expected 3 numbers `[x, y, yaw]`, found {}", quote(value)),
-                    ));
-                }
-                set!(origin, [number(parts[0])?, number(parts[1])?, number(parts[2])?]);
-            }
-            "negate" => {
-                let v = match unquote(value) {
-                    "0" | "false" | "False" | "FALSE" => false,
-                    "1" | "true" | "True" | "TRUE" => true,
-                    _ => {
+                let items = match &e.value {
+                    yaml::Value::List(items) => items,
+                    yaml::Value::Scalar(s) if !s.is_null() => {
                         return Err(GridError::parse(
                             file,
                             n,
-                            format!("`negate`: expected 0, 1, true or false, found {}", quote(value)),
+                            format!("`origin`: expected a list `[x, y, yaw]`, found {}", quote(&s.text)),
                         ));
                     }
+                    yaml::Value::Scalar(_) => {
+                        return Err(GridError::parse(
+                            file,
+                            n,
+                            "`origin`: expected a list `[x, y, yaw]`, found nothing",
+                        ));
+                    }
+                    yaml::Value::Other(what) => {
+                        return Err(GridError::parse(
+                            file,
+                            n,
+                            format!("`origin`: expected a list `[x, y, yaw]`, found {what}"),
+                        ));
+                    }
+                };
+                if items.len() != 3 {
+                    let shown: Vec<&str> = items.iter().map(|s| s.text.as_str()).collect();
+                    return Err(GridError::parse(
+                        file,
+                        n,
+                        format!(
+                            "`origin`: expected 3 numbers `[x, y, yaw]`, found {} {}",
+                            items.len(),
+                            quote(&format!("[{}]", shown.join(", ")))
+                        ),
+                    ));
+                }
+                let v = items.iter().map(|s| yaml_number(file, "origin", s)).collect::<Result<Vec<f64>, _>>()?;
+                set!(origin, [v[0], v[1], v[2]]);
+            }
+            "negate" => {
+                let s = entry_scalar(file, e, "0, 1, true or false")?;
+                let Some(v) = yaml_negate(&s.text) else {
+                    return Err(GridError::parse(
+                        file,
+                        s.line,
+                        format!("`negate`: expected 0, 1, true or false, found {}", quote(&s.text)),
+                    ));
                 };
                 set!(negate, v);
             }
             "mode" => {
-                let v = match unquote(value) {
+                let s = entry_scalar(file, e, "trinary, scale or raw")?;
+                let v = match s.text.as_str() {
                     "trinary" => RosMapMode::Trinary,
                     "scale" => RosMapMode::Scale,
                     "raw" => RosMapMode::Raw,
-                    _ => {
+                    other => {
                         return Err(GridError::parse(
                             file,
-                            n,
-                            format!("`mode`: expected trinary, scale or raw, found {}", quote(value)),
+                            s.line,
+                            format!("`mode`: expected trinary, scale or raw, found {}", quote(other)),
                         ));
                     }
                 };
@@ -381,10 +519,11 @@ pub fn parse_ros_yaml(text: &str, file: impl AsRef<Path>) -> Result<RosMapYaml, 
             ),
         ));
     }
-    Ok(yaml)
+    Ok((yaml, lines))
 }
 
-/// Writes the YAML of a `map_server` map (all keys, `negate` as 0/1).
+/// Writes the YAML of a `map_server` map (all keys, `negate` as 0/1, the image name
+/// double-quoted so that any name reads back).
 ///
 /// ```
 /// use pp_grid::ros::{format_ros_yaml, parse_ros_yaml, RosMapMode, RosMapYaml};
@@ -402,7 +541,7 @@ pub fn format_ros_yaml(yaml: &RosMapYaml) -> String {
     let [x, y, yaw] = yaml.origin;
     format!(
         "image: {}\nmode: {mode}\nresolution: {:?}\norigin: [{x:?}, {y:?}, {yaw:?}]\nnegate: {}\noccupied_thresh: {:?}\nfree_thresh: {:?}\n",
-        yaml.image,
+        yaml::double_quoted(&yaml.image),
         yaml.resolution,
         u8::from(yaml.negate),
         yaml.occupied_thresh,
@@ -566,12 +705,35 @@ pub fn write_pgm(pgm: &Pgm) -> Vec<u8> {
     out
 }
 
-/// Builds the grid (and its placement) from an image and its YAML with `map_server`
-/// semantics (see the [module docs](crate::ros)).
+/// A `map_server` map as read: the grid, where it lies, and which cells are unknown.
+///
+/// ```
+/// use pp_grid::ros::{occupancy_from_image, parse_ros_yaml, MapImage, Pgm, RosReadOptions};
+/// let yaml = parse_ros_yaml("{image: m.pgm, resolution: 1, origin: [0, 0, 0], occupied_thresh: 0.65, free_thresh: 0.196}", "m.yaml").unwrap();
+/// let img = MapImage::from(Pgm { width: 3, height: 1, maxval: 255, samples: vec![254, 205, 0] });
+/// let open = RosReadOptions { unknown_is_blocked: false, ..RosReadOptions::default() };
+/// let m = occupancy_from_image(&img, &yaml, &open).unwrap();
+/// assert_eq!(m.unknown, [false, true, false]);
+/// assert_eq!((0..3).map(|i| m.grid.is_blocked_index(i)).collect::<Vec<_>>(), [false, false, true]);
+/// ```
+#[derive(Debug, Clone, PartialEq)]
+pub struct RosMap {
+    /// The grid: blocked cells, and cost multipliers in `scale` and `raw` modes. Unknown
+    /// cells are blocked or free as [`RosReadOptions::unknown_is_blocked`] says.
+    pub grid: Grid2,
+    /// Resolution, origin and size.
+    pub info: RosMapInfo,
+    /// Whether each cell is unknown (between the thresholds in `trinary` mode, transparent
+    /// in `scale` mode, above 100 in `raw` mode), row-major like the grid's indices.
+    pub unknown: Vec<bool>,
+}
+
+/// Builds the grid (and its placement) from a PGM image and its YAML with `map_server`
+/// semantics (see the [module docs](crate::ros)); [`occupancy_from_image`] without the
+/// unknown mask.
 ///
 /// # Errors
-/// [`GridError::BadCost`] when `options.max_cost` is 0; [`GridError::BadParameter`] when
-/// the image holds fewer samples than width × height.
+/// As [`occupancy_from_image`].
 ///
 /// ```
 /// use pp_grid::ros::{occupancy_from_pgm, parse_ros_yaml, Pgm, RosReadOptions};
@@ -589,19 +751,76 @@ pub fn occupancy_from_pgm(
     yaml: &RosMapYaml,
     options: &RosReadOptions,
 ) -> Result<(Grid2, RosMapInfo), GridError> {
+    let m = occupancy(pgm.width, pgm.height, ImageChannels::Grey, pgm.maxval, &pgm.samples, yaml, options)?;
+    Ok((m.grid, m.info))
+}
+
+/// Builds the map from any [`MapImage`] and its YAML as Nav2's `map_server` does
+/// (`map_io.cpp`), with the unknown mask.
+///
+/// A pixel's shade is the mean of its colour samples (a grey sample counts as red, green
+/// and blue alike) over `maxval`; in `trinary` mode an image with alpha averages the alpha
+/// in as a fourth channel (so a transparent white pixel has shade ¾: occupancy ¼, unknown
+/// with the usual thresholds); in `scale` mode a pixel that is not opaque is unknown; `raw`
+/// mode reads `round(255 · shade)` as the occupancy percentage. Occupancy is
+/// `1 − shade` (`negate`: `shade`), then as in the [module docs](crate::ros).
+///
+/// # Errors
+/// [`GridError::BadCost`] when `options.max_cost` is 0; [`GridError::BadParameter`] when
+/// the image holds fewer samples than width × height × channels or its `maxval` is 0;
+/// [`GridError::TooLarge`] past `options.limits`.
+///
+/// ```
+/// use pp_grid::ros::{occupancy_from_image, parse_ros_yaml, ImageChannels, MapImage, RosReadOptions};
+/// let yaml = parse_ros_yaml("{image: m.png, resolution: 1, origin: [0, 0, 0], occupied_thresh: 0.65, free_thresh: 0.196}", "m.yaml").unwrap();
+/// // Opaque white: free. Transparent white: shade ¾, unknown. Opaque red: shade
+/// // (1 + 0 + 0 + 1) / 4 = ½, unknown. Opaque black: shade ¼, occupancy ¾, occupied.
+/// let img = MapImage { width: 4, height: 1, channels: ImageChannels::Rgba, maxval: 255,
+///     samples: vec![255, 255, 255, 255,  255, 255, 255, 0,  255, 0, 0, 255,  0, 0, 0, 255] };
+/// let m = occupancy_from_image(&img, &yaml, &RosReadOptions::default()).unwrap();
+/// assert_eq!(m.unknown, [false, true, true, false]);
+/// assert_eq!((0..4).map(|i| m.grid.is_blocked_index(i)).collect::<Vec<_>>(), [false, true, true, true]);
+/// ```
+pub fn occupancy_from_image(
+    image: &MapImage,
+    yaml: &RosMapYaml,
+    options: &RosReadOptions,
+) -> Result<RosMap, GridError> {
+    occupancy(image.width, image.height, image.channels, image.maxval, &image.samples, yaml, options)
+}
+
+fn occupancy(
+    width: u32,
+    height: u32,
+    channels: ImageChannels,
+    maxval: u16,
+    samples: &[u16],
+    yaml: &RosMapYaml,
+    options: &RosReadOptions,
+) -> Result<RosMap, GridError> {
     if options.max_cost == 0 {
         return Err(GridError::BadCost { cost: 0.0 });
     }
-    let n = pgm.width as usize * pgm.height as usize;
-    if pgm.samples.len() < n {
+    if maxval == 0 {
         return Err(GridError::BadParameter {
-            name: "pgm.samples",
-            value: pgm.samples.len() as f64,
-            expected: "at least width × height samples",
+            name: "image.maxval",
+            value: 0.0,
+            expected: "a maximum sample value >= 1",
         });
     }
-    let mut grid = Grid2::with_limits(pgm.width, pgm.height, options.limits)?;
-    let maxval = f64::from(pgm.maxval);
+    let k = channels.count();
+    let n = width as usize * height as usize;
+    if samples.len() < n * k {
+        return Err(GridError::BadParameter {
+            name: "image.samples",
+            value: samples.len() as f64,
+            expected: "at least width × height × channels samples",
+        });
+    }
+    let mut grid = Grid2::with_limits(width, height, options.limits)?;
+    let mut unknown = vec![false; n];
+    let max = u64::from(maxval);
+    let colours = if channels.has_alpha() { k - 1 } else { k } as u64;
     let cost_of = |o: f64| -> u8 {
         let c = 1.0 + ((f64::from(options.max_cost) - 1.0) * o / 100.0).round();
         c.clamp(1.0, f64::from(options.max_cost)) as u8
@@ -611,14 +830,23 @@ pub fn occupancy_from_pgm(
         Blocked,
         Unknown,
     }
-    for (i, &v) in pgm.samples[..n].iter().enumerate() {
-        let p = if yaml.negate { f64::from(v) / maxval } else { (maxval - f64::from(v)) / maxval };
+    for (i, pixel) in samples[..n * k].chunks_exact(k).enumerate() {
+        let colour_sum: u64 = pixel[..colours as usize].iter().map(|&s| u64::from(s)).sum();
+        let alpha = channels.has_alpha().then(|| u64::from(pixel[k - 1]));
+        // The shade as sum / denom: the colour mean, with alpha as a fourth channel in
+        // trinary mode (a grey sample standing for three equal colour channels).
+        let (sum, denom) = match alpha {
+            Some(a) if yaml.mode == RosMapMode::Trinary => (colour_sum * (3 / colours) + a, 4 * max),
+            _ => (colour_sum, colours * max),
+        };
+        let p = if yaml.negate { sum as f64 / denom as f64 } else { (denom - sum) as f64 / denom as f64 };
         let cell = match yaml.mode {
-            RosMapMode::Raw => match v {
-                0..=99 => Cell::Free(cost_of(f64::from(v))),
+            RosMapMode::Raw => match (2 * 255 * sum + denom) / (2 * denom) {
+                v @ 0..=99 => Cell::Free(cost_of(v as f64)),
                 100 => Cell::Blocked,
                 _ => Cell::Unknown,
             },
+            RosMapMode::Scale if alpha.is_some_and(|a| a != max) => Cell::Unknown,
             _ if yaml.occupied_thresh < p => Cell::Blocked,
             _ if p < yaml.free_thresh => Cell::Free(1),
             RosMapMode::Trinary => Cell::Unknown,
@@ -630,19 +858,24 @@ pub fn occupancy_from_pgm(
         };
         match cell {
             Cell::Blocked => grid.set_blocked_index(i, true),
-            Cell::Unknown if options.unknown_is_blocked => grid.set_blocked_index(i, true),
-            Cell::Unknown | Cell::Free(1) => {}
+            Cell::Unknown => {
+                unknown[i] = true;
+                if options.unknown_is_blocked {
+                    grid.set_blocked_index(i, true);
+                }
+            }
+            Cell::Free(1) => {}
             Cell::Free(c) => {
                 let cell = grid.cell(i);
                 grid.set_cost(cell, c)?;
             }
         }
     }
-    let info = RosMapInfo { resolution: yaml.resolution, origin: yaml.origin, width: pgm.width, height: pgm.height };
-    Ok((grid, info))
+    let info = RosMapInfo { resolution: yaml.resolution, origin: yaml.origin, width, height };
+    Ok(RosMap { grid, info, unknown })
 }
 
-/// Reads a `map_server` map (YAML + PGM) with [`RosReadOptions::default`].
+/// Reads a `map_server` map (YAML + PGM or PNG) with [`RosReadOptions::default`].
 ///
 /// # Errors
 /// As [`read_ros_map_with`].
@@ -661,26 +894,64 @@ pub fn read_ros_map(yaml_path: &Path) -> Result<(Grid2, RosMapInfo), GridError> 
 }
 
 /// Reads a `map_server` map: the YAML, then the PGM it names, which must lie inside the
+/// YAML's folder (a relative path without `..` that no symbolic link leads out of);
+/// [`read_ros_map_full`] without the unknown mask.
+///
+/// # Errors
+/// As [`read_ros_map_full`].
+pub fn read_ros_map_with(yaml_path: &Path, options: &RosReadOptions) -> Result<(Grid2, RosMapInfo), GridError> {
+    read_ros_map_full(yaml_path, options).map(|m| (m.grid, m.info))
+}
+
+/// Reads a `map_server` map with its unknown mask: the YAML, then the image it names (PGM
+/// or PNG, told apart by their first bytes, not by the name), which must lie inside the
 /// YAML's folder (a relative path without `..` that no symbolic link leads out of).
 ///
 /// # Errors
 /// [`GridError::Io`] naming the file that cannot be read (or a device); [`GridError::Parse`]
-/// naming the YAML or PGM file and line, also for an `image` outside the YAML's folder;
+/// naming the YAML or image file and line, also for an `image` outside the YAML's folder;
 /// [`GridError::LimitExceeded`] past `options.limits` (cells or file length).
-pub fn read_ros_map_with(yaml_path: &Path, options: &RosReadOptions) -> Result<(Grid2, RosMapInfo), GridError> {
+///
+/// ```
+/// use pp_grid::ros::{read_ros_map_full, RosReadOptions};
+/// let yaml = std::path::Path::new(concat!(env!("CARGO_MANIFEST_DIR"), "/../../fixtures/ros/flow_png.yaml"));
+/// let m = read_ros_map_full(yaml, &RosReadOptions { unknown_is_blocked: false, ..Default::default() }).unwrap();
+/// assert_eq!((m.info.width, m.info.height), (60, 40));
+/// assert!(m.unknown.iter().any(|&u| u));
+/// ```
+pub fn read_ros_map_full(yaml_path: &Path, options: &RosReadOptions) -> Result<RosMap, GridError> {
     let text = read_text(yaml_path, options.limits)?;
-    let yaml = parse_ros_yaml(&text, yaml_path)?;
-    let image_path = image_inside_folder(&text, &yaml.image, yaml_path)?;
-    let pgm = parse_pgm(&read_bytes(&image_path, options.limits)?, &image_path, options.limits)?;
-    occupancy_from_pgm(&pgm, &yaml, options)
+    let (yaml, lines) = parse_ros_yaml_lines(&text, yaml_path)?;
+    let image_path = image_inside_folder(lines.image, &yaml.image, yaml_path)?;
+    let image = parse_image(&read_bytes(&image_path, options.limits)?, &image_path, options.limits)?;
+    occupancy_from_image(&image, &yaml, options)
+}
+
+/// Reads a bare map image (PGM or PNG) as `map_server` would with `yaml` (build one with
+/// [`RosMapYaml::for_image`]); `yaml.image` is not used, `image_path` is read as given.
+///
+/// # Errors
+/// [`GridError::BadParameter`] for a `yaml` outside the ranges [`parse_ros_yaml`] accepts;
+/// otherwise as [`read_ros_map_full`], naming the image.
+///
+/// ```
+/// use pp_grid::ros::{read_image_map, RosMapYaml, RosReadOptions};
+/// let png = std::path::Path::new(concat!(env!("CARGO_MANIFEST_DIR"), "/../../fixtures/ros/flow_png.png"));
+/// let yaml = RosMapYaml::for_image("flow_png.png", 0.1, [0.0, 0.0, 0.0]);
+/// let m = read_image_map(png, &yaml, &RosReadOptions::default()).unwrap();
+/// assert_eq!((m.info.width, m.info.resolution), (60, 0.1));
+/// ```
+pub fn read_image_map(image_path: &Path, yaml: &RosMapYaml, options: &RosReadOptions) -> Result<RosMap, GridError> {
+    yaml.check()?;
+    let image = parse_image(&read_bytes(image_path, options.limits)?, image_path, options.limits)?;
+    occupancy_from_image(&image, yaml, options)
 }
 
 /// The image path of a YAML file, which must name a file inside the YAML's folder: a
 /// relative path without `..`, and (symbolic links resolved) still inside that folder. A
 /// map file must not make the reader open, and describe in its errors, files elsewhere.
-fn image_inside_folder(text: &str, image: &str, yaml_path: &Path) -> Result<std::path::PathBuf, GridError> {
+fn image_inside_folder(line: usize, image: &str, yaml_path: &Path) -> Result<PathBuf, GridError> {
     use std::path::Component;
-    let line = text.lines().position(|l| l.trim_start().starts_with("image")).map_or(0, |i| i + 1);
     let refuse = |why: &str| {
         GridError::parse(
             yaml_path,
@@ -751,22 +1022,37 @@ mod tests {
 
     #[test]
     fn yaml_errors_name_the_line() {
-        assert_eq!(yaml_err("image m.pgm\n"), "m.yaml:1: expected `key: value`, found \"image m.pgm\"");
+        assert_eq!(
+            yaml_err("image m.pgm\n"),
+            "m.yaml:1: expected a YAML mapping of `key: value` pairs, found the scalar \"image m.pgm\""
+        );
+        assert_eq!(yaml_err(""), "m.yaml:0: expected a YAML mapping of `key: value` pairs, found an empty file");
+        assert_eq!(yaml_err("- a\n"), "m.yaml:1: expected a YAML mapping of `key: value` pairs, found a list");
         assert_eq!(
             yaml_err("image: m.pgm\norigin:\n  - 0\n"),
-            "m.yaml:2: `origin`: expected `[x, y, yaw]`, found \"\""
+            "m.yaml:2: `origin`: expected 3 numbers `[x, y, yaw]`, found 1 \"[0]\""
         );
+        assert_eq!(yaml_err("origin:\n"), "m.yaml:1: `origin`: expected a list `[x, y, yaw]`, found nothing");
+        assert_eq!(yaml_err("origin: {x: 1}\n"), "m.yaml:1: `origin`: expected a list `[x, y, yaw]`, found a mapping");
+        assert_eq!(yaml_err("origin: 1 2 3\n"), "m.yaml:1: `origin`: expected a list `[x, y, yaw]`, found \"1 2 3\"");
         assert_eq!(
-            yaml_err("image: m.pgm\n  nested: 1\n"),
-            "m.yaml:2: expected a top-level `key: value` line (nested YAML is not supported), found \"  nested: 1\""
+            yaml_err("origin:\n - 1\n - [2]\n - 3\n"),
+            "m.yaml:1: `origin`: expected a list `[x, y, yaw]`, found a nested list"
         );
+        // A number in a block list is reported on its own line.
+        assert_eq!(yaml_err("origin:\n - 1\n - two\n - 3\n"), "m.yaml:3: `origin`: expected a number, found \"two\"");
+        let e = yaml_err("image: m.pgm\n  nested: 1\n");
+        assert!(e.starts_with("m.yaml:2: expected YAML: "), "{e}");
         assert_eq!(
             yaml_err("origin: [1, 2]\n"),
-            "m.yaml:1: `origin`: expected 3 numbers `[x, y, yaw]`, found \"[1, 2]\""
+            "m.yaml:1: `origin`: expected 3 numbers `[x, y, yaw]`, found 2 \"[1, 2]\""
         );
         assert_eq!(yaml_err("negate: maybe\n"), "m.yaml:1: `negate`: expected 0, 1, true or false, found \"maybe\"");
+        assert_eq!(yaml_err("negate: [1]\n"), "m.yaml:1: `negate`: expected 0, 1, true or false, found a list");
         assert_eq!(yaml_err("mode: fancy\n"), "m.yaml:1: `mode`: expected trinary, scale or raw, found \"fancy\"");
         assert_eq!(yaml_err("image: a\nimage: b\n"), "m.yaml:2: key `image` given twice");
+        assert_eq!(yaml_err("image: ''\n"), "m.yaml:1: `image`: expected a file name, found nothing");
+        assert_eq!(yaml_err("image: ~\n"), "m.yaml:1: `image`: expected a file name, found nothing");
         assert_eq!(
             yaml_err(&YAML.replace("0.05", "0")),
             "m.yaml:2: `resolution`: expected metres per cell in [1e-6, 1e6], found 0.0"
@@ -776,20 +1062,36 @@ mod tests {
             "m.yaml:2: `resolution`: expected metres per cell in [1e-6, 1e6], found 1e-300"
         );
         assert_eq!(
+            yaml_err(&YAML.replace("0.05", ".inf")),
+            "m.yaml:2: `resolution`: expected a number, found \".inf\""
+        );
+        assert_eq!(
             yaml_err(&YAML.replace("0.196", "0.9")),
             "m.yaml:5: expected 0 <= free_thresh <= occupied_thresh <= 1, found free_thresh 0.9 and occupied_thresh 0.65"
         );
     }
 
+    /// Every form yaml-cpp accepts for map_server's keys gives the same map description.
     #[test]
-    fn yaml_comments_quotes_crlf_and_unknown_keys() {
-        let text = "# saved by map_saver\r\nimage: \"my#map.pgm\" # the image\r\nresolution: 0.1\r\norigin: [ -1.5 , 2, 0.25 ]\r\n\
-            negate: true\r\noccupied_thresh: 0.7\r\nfree_thresh: 0.1\r\nextra_key: ignored\r\n";
-        let y = parse_ros_yaml(text, "m.yaml").unwrap();
-        assert_eq!(y.image, "my#map.pgm");
-        assert_eq!(y.origin, [-1.5, 2.0, 0.25]);
-        assert!(y.negate);
-        assert_eq!(y.mode, RosMapMode::Trinary);
+    fn yaml_forms_map_server_accepts() {
+        let expected = parse_ros_yaml(YAML, "m.yaml").unwrap();
+        for text in [
+            "image: m.pgm\nresolution: 0.05\norigin:\n  - 0.0\n  - 0\n  - 0\noccupied_thresh: 0.65\nfree_thresh: 0.196\n",
+            "image: m.pgm\nresolution: 0.05\norigin:\n- 0.0\n- 0\n- 0\noccupied_thresh: 0.65\nfree_thresh: 0.196\nnegate: false\n",
+            "{image: m.pgm, resolution: 0.05, origin: [0, 0, 0], occupied_thresh: 0.65, free_thresh: 0.196}",
+            "{\n  \"image\": \"m.pgm\",\n  \"resolution\": 0.05,\n  \"origin\": [0.0, 0.0, 0.0],\n  \"occupied_thresh\": 0.65,\n  \"free_thresh\": 0.196\n}\n",
+            "%YAML 1.2\n---\n# map\nimage: 'm.pgm'   # quoted\nresolution: \"0.05\"\norigin: [ 0 , 0 , 0 ]\noccupied_thresh: !!float 0.65\nfree_thresh: 0.196\nnegate: 0\n...\n",
+            "---\nimage: m.pgm\nresolution: &r 0.05\norigin: [0, 0, 0]\noccupied_thresh: 0.65\nfree_thresh: 0.196\nnegate: Off\nsaved_by: {tool: map_saver, args: [a, [b]]}\n---\nnot: [read\n",
+            "\u{feff}image: m.pgm\r\nresolution: 0.05\r\norigin: [0, 0, 0]\r\noccupied_thresh: 0.65\r\nfree_thresh: 0.196\r\nmode: trinary\r\n",
+        ] {
+            assert_eq!(parse_ros_yaml(text, "m.yaml").unwrap(), expected, "{text}");
+        }
+        for (negate, value) in
+            [("1", true), ("0", false), ("true", true), ("False", false), ("yes", true), ("2", true), ("0x0", false)]
+        {
+            let y = parse_ros_yaml(&format!("{YAML}negate: {negate}\n"), "m.yaml").unwrap();
+            assert_eq!(y.negate, value, "negate: {negate}");
+        }
     }
 
     #[test]
@@ -852,6 +1154,45 @@ mod tests {
         let (g, _) = occupancy_from_pgm(&pgm, &negated, &known).unwrap();
         let blocked: Vec<bool> = (0..5).map(|i| g.is_blocked_index(i)).collect();
         assert_eq!(blocked, [false, false, false, true, true]);
+    }
+
+    #[test]
+    fn image_channels_follow_nav2() {
+        let yaml = parse_ros_yaml(YAML, "m.yaml").unwrap();
+        let open = RosReadOptions { unknown_is_blocked: false, ..RosReadOptions::default() };
+        let blocked = |m: &RosMap| (0..m.grid.n_cells()).map(|i| m.grid.is_blocked_index(i)).collect::<Vec<_>>();
+        // 16-bit grey + alpha: opaque white, transparent white ((3 + 0) / 4 = ¾: unknown),
+        // opaque black ((0 + 1) / 4 = ¼: occupancy ¾, occupied).
+        let ga = MapImage {
+            width: 3,
+            height: 1,
+            channels: ImageChannels::GreyAlpha,
+            maxval: 65535,
+            samples: vec![65535, 65535, 65535, 0, 0, 65535],
+        };
+        let m = occupancy_from_image(&ga, &yaml, &open).unwrap();
+        assert_eq!((m.unknown.clone(), blocked(&m)), (vec![false, true, false], vec![false, false, true]));
+        // Scale mode leaves alpha out of the shade: any pixel not opaque is unknown.
+        let scale = RosMapYaml { mode: RosMapMode::Scale, ..yaml.clone() };
+        let m = occupancy_from_image(&ga, &scale, &open).unwrap();
+        assert_eq!((m.unknown.clone(), blocked(&m)), (vec![false, true, false], vec![false, false, true]));
+        // RGB: the mean of the channels. (255, 255, 0): shade ⅔, occupancy ⅓, unknown.
+        let rgb = MapImage {
+            width: 2,
+            height: 1,
+            channels: ImageChannels::Rgb,
+            maxval: 255,
+            samples: vec![255, 255, 0, 10, 0, 20],
+        };
+        let m = occupancy_from_image(&rgb, &yaml, &open).unwrap();
+        assert_eq!((m.unknown.clone(), blocked(&m)), (vec![true, false], vec![false, true]));
+        // Raw: round(255 · shade): (10 + 0 + 20) / 3 = 10 % occupancy, a cost.
+        let raw = RosMapYaml { mode: RosMapMode::Raw, ..yaml.clone() };
+        let m = occupancy_from_image(&rgb, &raw, &open).unwrap();
+        assert_eq!((m.unknown.clone(), m.grid.cost_index(1)), (vec![true, false], 1 + (99.0f64 * 0.1).round() as u8));
+        // A 16-bit raw value is scaled to 0..=255 first, as Nav2 reads it.
+        let pgm16 = MapImage::from(Pgm { width: 1, height: 1, maxval: 65535, samples: vec![100 * 257] });
+        assert!(occupancy_from_image(&pgm16, &raw, &open).unwrap().grid.is_blocked_index(0));
     }
 
     #[test]
