@@ -1,5 +1,5 @@
-//! `pp`: plan on a map, compare planners, list them.
+//! `pp`: plan on a map, compare planners, list them. See `pp --help` and docs/output.md.
 
 fn main() -> std::process::ExitCode {
-    std::process::ExitCode::from(2)
+    pp_cli::cli::main()
 }

@@ -1,4 +1,9 @@
-//! Pictures, animations and the HTML index of `cargo xtask compare`, drawn with pp-viz.
+//! Pictures, animations and the HTML index of a comparison (`pp compare --out DIR`,
+//! `pp plan --out DIR`, `cargo xtask compare`), drawn with pp-viz: an SVG per query,
+//! planner and view (3D spaces: a top and a side projection), an animated GIF per query and
+//! planner and a side-by-side animation per query in 2D, convergence plots of the optimising
+//! sampling planners, and an `index.html` with the tables. Pictures show run 0 of each
+//! planner (the recorded one).
 
 use std::path::Path;
 use std::sync::Mutex;
@@ -14,13 +19,24 @@ use pp_viz::{
 };
 
 use crate::compare::Comparison;
+use crate::record::Record;
 
 /// Planners shown together in the side-by-side animation of each pair, when they ran.
 const SIDE_BY_SIDE: [&str; 4] = ["dijkstra", "astar", "bidirectional-astar", "jps"];
 
-/// File-name stem of a pair and planner.
+/// File-name stem of a query and planner.
+///
+/// ```
+/// assert_eq!(pp_cli::images::stem(3, "astar"), "query3_astar");
+/// ```
+#[must_use]
 pub fn stem(query: usize, algorithm: &str) -> String {
-    format!("pair{query}_{algorithm}")
+    format!("query{query}_{algorithm}")
+}
+
+/// The rows of run 0 (the recorded runs), in order.
+fn first_runs(c: &Comparison) -> impl Iterator<Item = &crate::compare::Row> {
+    c.rows.iter().filter(|r| r.run == 0)
 }
 
 /// Maps a path point (cells or world coordinates, of the scenario's dimension) into a view.
@@ -197,7 +213,7 @@ fn overlay(report: &Report, scenario: &Scenario, view: &View) -> Overlay {
     let family = pp_facade::planner(&report.algorithm).map_or("", |p| p.family);
     let (start, goal) = endpoints(scenario, report.query);
     let (start, goal) = (start.map(|p| point(&p)), goal.map(|p| point(&p)));
-    let title = format!("{} — pair {} — {}", scenario.name, report.query, report.algorithm);
+    let title = format!("{} — query {} — {}", scenario.name, report.query, report.algorithm);
     if let Space::Arm(a) = &scenario.space {
         // The arm's tip traces the path; its body is drawn at poses along it.
         let tip = |q: &[f64]| a.arm.forward_kinematics(q).last().map_or((0.0, 0.0), |p| (p[0], p[1]));
@@ -263,8 +279,9 @@ fn animation(scene: &Scene, o: &Overlay, opts: &GifOptions) -> pp_viz::Result<Ve
     }
 }
 
-/// Writes an SVG and a GIF per pair and planner, a side-by-side GIF per pair of a grid
-/// scenario, and `index.html` with the tables. Rendering runs on all cores.
+/// Writes an SVG and a GIF per query and planner (run 0), a side-by-side GIF per query of a
+/// grid scenario, convergence plots, and `index.html` with the tables of
+/// [`Comparison::records`]. Rendering runs on all cores.
 ///
 /// # Errors
 /// When a file cannot be written or a renderer rejects its input.
@@ -275,6 +292,7 @@ pub fn write_images(scenario: &Scenario, c: &Comparison, out: &Path) -> anyhow::
     let animate = matches!(scenario.space, Space::Grid(_) | Space::Continuous(_));
     let svg_opts = SvgOptions::default();
     let gif_opts = GifOptions { max_side_px: 500, frames: 40, ..GifOptions::default() };
+    let rows: Vec<&crate::compare::Row> = first_runs(c).collect();
     let next = AtomicUsize::new(0);
     let errors: Mutex<Vec<anyhow::Error>> = Mutex::new(Vec::new());
     let threads = std::thread::available_parallelism().map_or(1, |n| n.get());
@@ -283,7 +301,7 @@ pub fn write_images(scenario: &Scenario, c: &Comparison, out: &Path) -> anyhow::
             s.spawn(|| {
                 loop {
                     let i = next.fetch_add(1, Ordering::Relaxed);
-                    let Some(row) = c.rows.get(i) else { break };
+                    let Some(row) = rows.get(i) else { break };
                     let r = &row.report;
                     for view in &views {
                         let o = overlay(r, scenario, view);
@@ -305,27 +323,29 @@ pub fn write_images(scenario: &Scenario, c: &Comparison, out: &Path) -> anyhow::
     if let Some(e) = errors.into_inner().unwrap_or_else(std::sync::PoisonError::into_inner).pop() {
         return Err(e);
     }
-    let n_pairs = c.optimal.len();
-    let mut sections = Vec::new();
-    let (per_pair, avg) = crate::compare::table_strings(c);
-    sections.push(Section {
-        title: format!("Average over {n_pairs} pairs"),
-        tables: vec![Table { header: crate::compare::HEADER.map(str::to_owned).to_vec(), rows: avg }],
-        ..Section::default()
-    });
+    let records = c.records();
+    let sections = crate::record::sections(&records);
+    let table = |records: &[&Record], summary: bool| {
+        let (header, rows) = crate::record::table_rows(records, summary);
+        Table { header: header.into_iter().map(str::to_owned).collect(), rows }
+    };
+    let mut page_sections = Vec::new();
+    if let Some((title, _, overall)) = sections.last().filter(|(_, runs, _)| runs.is_empty()) {
+        page_sections.push(Section { title: title.clone(), tables: vec![table(overall, true)], ..Section::default() });
+    }
     let side_opts = GifOptions { max_side_px: 320, frames: 40, ..GifOptions::default() };
-    for (q, (title, rows)) in per_pair.into_iter().enumerate() {
+    for (q, (title, runs, summaries)) in sections.iter().filter(|(_, runs, _)| !runs.is_empty()).enumerate() {
         let mut images = Vec::new();
         if let (true, Some(View { scene: Scene::Grid(grid_scene), .. })) = (animate, views.first()) {
             let chosen: Vec<&Report> = SIDE_BY_SIDE
                 .iter()
-                .filter_map(|name| c.rows.iter().map(|r| &r.report).find(|r| r.query == q && r.algorithm == *name))
+                .filter_map(|name| first_runs(c).map(|r| &r.report).find(|r| r.query == q && r.algorithm == *name))
                 .collect();
             if 2 <= chosen.len() {
                 let overlays: Vec<Overlay> = chosen.iter().map(|r| overlay(r, scenario, &views[0])).collect();
                 let runs: Vec<(&GridScene, &Overlay)> = overlays.iter().map(|o| (grid_scene, o)).collect();
                 let gif = pp_viz::exploration_gif_side_by_side(&runs, &side_opts)?;
-                let file = format!("pair{q}_side_by_side.gif");
+                let file = format!("query{q}_side_by_side.gif");
                 pp_viz::save_bytes(&out.join(&file), &gif)?;
                 let names: Vec<&str> = chosen.iter().map(|r| r.algorithm.as_str()).collect();
                 images.push(Image { file, caption: format!("{} side by side", names.join(", ")) });
@@ -333,9 +353,7 @@ pub fn write_images(scenario: &Scenario, c: &Comparison, out: &Path) -> anyhow::
         }
         // Convergence of the optimising sampling planners: best cost against time (as OMPL's
         // Planner Arena plots it), one chart per pair.
-        let series: Vec<Series> = c
-            .rows
-            .iter()
+        let series: Vec<Series> = first_runs(c)
             .filter(|r| r.report.query == q && 2 <= r.report.exploration.cost_history.len())
             .map(|r| {
                 let points: Vec<(f64, f64)> = r
@@ -350,18 +368,18 @@ pub fn write_images(scenario: &Scenario, c: &Comparison, out: &Path) -> anyhow::
             .collect();
         if !series.is_empty() {
             let opts = PlotOptions {
-                title: format!("{} — pair {q}: best cost against time", c.scenario),
+                title: format!("{} — query {q}: best cost against time", c.scenario),
                 x_label: "time (ms)".into(),
                 y_label: "best path cost".into(),
                 x_log: true,
                 spread: Spread::Hidden,
                 ..PlotOptions::default()
             };
-            let file = format!("pair{q}_convergence.svg");
+            let file = format!("query{q}_convergence.svg");
             pp_viz::write_line_chart_svg(&out.join(&file), &series, &opts)?;
             images.push(Image { file, caption: "convergence of the optimising sampling planners".into() });
         }
-        for row in c.rows.iter().filter(|r| r.report.query == q) {
+        for row in first_runs(c).filter(|r| r.report.query == q) {
             let st = stem(q, &row.report.algorithm);
             for view in &views {
                 let caption = format!("{}{}", row.report.algorithm, view.suffix.replace('_', " — "));
@@ -372,14 +390,13 @@ pub fn write_images(scenario: &Scenario, c: &Comparison, out: &Path) -> anyhow::
                     .push(Image { file: format!("{st}.gif"), caption: format!("{} exploring", row.report.algorithm) });
             }
         }
-        sections.push(Section {
-            title,
-            tables: vec![Table { header: crate::compare::HEADER.map(str::to_owned).to_vec(), rows }],
-            images,
-            ..Section::default()
-        });
+        let mut tables = vec![table(runs, false)];
+        if !summaries.is_empty() {
+            tables.push(table(summaries, true));
+        }
+        page_sections.push(Section { title: title.clone(), tables, images, ..Section::default() });
     }
-    let page = Page { title: format!("pp comparison on {}", c.scenario), sections };
+    let page = Page { title: format!("pp comparison on {}", c.scenario), sections: page_sections };
     pp_viz::write_index(out, &page).with_context(|| format!("writing {}/index.html", out.display()))?;
     Ok(())
 }
@@ -414,7 +431,7 @@ mod tests {
         // Per pair: a side-by-side animation, then an SVG and a GIF per planner.
         // Plus a convergence plot for each pair where an optimising planner improved.
         let plots: Vec<_> =
-            (0..2).map(|q| out.join(format!("pair{q}_convergence.svg"))).filter(|p| p.exists()).collect();
+            (0..2).map(|q| out.join(format!("query{q}_convergence.svg"))).filter(|p| p.exists()).collect();
         for p in &plots {
             roxmltree::Document::parse(&std::fs::read_to_string(p).unwrap()).unwrap();
         }
@@ -448,7 +465,7 @@ mod tests {
     /// the 3D spaces, the arm drawn at poses, no animations, every linked file written.
     #[test]
     fn pictures_of_3d_worlds_voxel_maps_and_arms() {
-        let root = Path::new(env!("CARGO_MANIFEST_DIR")).join("../fixtures/scenarios");
+        let root = Path::new(env!("CARGO_MANIFEST_DIR")).join("../../fixtures/scenarios");
         let cases: [(&str, &[&str], &[&str]); 3] = [
             ("wall3d.toml", &["rrt-connect"], &["_top", "_side"]),
             ("voxel.toml", &["astar", "bfs"], &["_top", "_side"]),

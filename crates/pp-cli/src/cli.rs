@@ -1,0 +1,285 @@
+//! The `pp` command line: `pp plan`, `pp compare`, `pp planners`.
+//!
+//! Exit status: 0 when a path was found (every run of `pp plan`; every query by some
+//! planner in `pp compare`), 1 when not, 2 on bad input, with the error (naming the file,
+//! line and value) on stderr.
+//!
+//! ```
+//! let map = concat!(env!("CARGO_MANIFEST_DIR"), "/../../fixtures/scenarios/maze.txt");
+//! let (code, out) = pp_cli::cli::run_to_string(["pp", "plan", map, "--from", "0,0", "--to", "19,10", "--format", "csv"]);
+//! assert_eq!(code, 0, "{out}");
+//! assert!(out.starts_with("kind,statistic,scenario"));
+//! ```
+
+use std::io::Write as _;
+use std::path::{Path, PathBuf};
+use std::time::Instant;
+
+use anyhow::Context as _;
+use clap::{Parser, Subcommand};
+use pp_facade::{RunOptions, Scenario};
+
+use crate::compare::{Comparison, compare, parse_params};
+use crate::input::{Input, default_algorithm, load};
+use crate::record::{Format, render};
+
+/// The `pp` command.
+#[derive(Debug, Parser)]
+#[command(
+    name = "pp",
+    version,
+    about = "Plan paths on maps and scenarios, compare planners, list them",
+    after_help = "Exit status: 0 a path was found, 1 no path, 2 bad input.\nOutput fields: docs/output.md."
+)]
+pub struct Cli {
+    /// The command.
+    #[command(subcommand)]
+    pub command: Command,
+}
+
+/// The subcommands.
+#[derive(Debug, Subcommand)]
+pub enum Command {
+    /// Plan on a map (`--from`, `--to`) or a scenario file: one record per query, planner and run.
+    Plan(PlanArgs),
+    /// Run every planner (or those named) on a scenario's queries: runs, summaries, pictures.
+    Compare(CompareArgs),
+    /// List the planners: names, the spaces they take, their parameters and defaults.
+    Planners(PlannersArgs),
+}
+
+/// What `plan` and `compare` share beyond the input.
+#[derive(Debug, Clone, clap::Args)]
+pub struct RunArgs {
+    /// Seed of randomised planners; run r uses seed + r.
+    #[arg(long, default_value_t = 0)]
+    pub seed: u64,
+    /// Runs per planner and query, each its own record (seeded), plus median and mean
+    /// summary records.
+    #[arg(long, default_value_t = 1, value_name = "N")]
+    pub repeat: u64,
+    /// Output format on standard output (`ompl-log`, OMPL's benchmark log, is coming).
+    #[arg(long, value_enum, default_value_t = Format::Table)]
+    pub format: Format,
+    /// Write pictures (SVG, GIF), `index.html` and `report.{md,csv,json}` to this folder.
+    #[arg(long, value_name = "DIR")]
+    pub out: Option<PathBuf>,
+    /// A planner parameter, `NAME.KEY=VALUE` with VALUE in TOML (repeatable), for example
+    /// `--param weighted-astar.weight=3`; `pp planners` lists them.
+    #[arg(long = "param", value_name = "NAME.KEY=VALUE")]
+    pub params: Vec<String>,
+}
+
+/// Options of `pp plan`.
+#[derive(Debug, Clone, clap::Args)]
+pub struct PlanArgs {
+    /// The map or scenario.
+    #[command(flatten)]
+    pub input: Input,
+    /// Planner (repeatable). Default: `astar` on grids, `rrt-connect` in continuous
+    /// worlds and joint spaces.
+    #[arg(long = "algorithm", value_name = "NAME")]
+    pub algorithms: Vec<String>,
+    /// Seeds, repeats, format, output folder, parameters.
+    #[command(flatten)]
+    pub run: RunArgs,
+}
+
+/// Options of `pp compare`.
+#[derive(Debug, Clone, clap::Args)]
+pub struct CompareArgs {
+    /// The scenario (or a map with `--from`, `--to`).
+    #[command(flatten)]
+    pub input: Input,
+    /// Planners to run (repeatable). Default: every registered planner that applies.
+    #[arg(long = "algorithm", value_name = "NAME")]
+    pub algorithms: Vec<String>,
+    /// Seeds, repeats, format, output folder, parameters.
+    #[command(flatten)]
+    pub run: RunArgs,
+}
+
+/// Options of `pp planners`.
+#[derive(Debug, Clone, clap::Args)]
+pub struct PlannersArgs {
+    /// `table` or `jsonl` (one object per planner).
+    #[arg(long, value_enum, default_value_t = PlannersFormat::Table)]
+    pub format: PlannersFormat,
+}
+
+/// Formats of `pp planners`.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, clap::ValueEnum)]
+pub enum PlannersFormat {
+    /// A line per planner, then its parameters indented.
+    Table,
+    /// One JSON object per planner: `name`, `family`, `optimal`, `spaces`,
+    /// `unit_grid_only`, `params` (`key`, `default`, `doc`).
+    Jsonl,
+}
+
+/// One planner as `pp planners --format jsonl` prints it.
+#[derive(Debug, serde::Serialize)]
+struct PlannerLine {
+    name: &'static str,
+    family: &'static str,
+    optimal: bool,
+    spaces: Vec<&'static str>,
+    unit_grid_only: bool,
+    params: Vec<ParamLine>,
+}
+
+#[derive(Debug, serde::Serialize)]
+struct ParamLine {
+    key: &'static str,
+    default: &'static str,
+    doc: &'static str,
+}
+
+/// The text of `pp planners`.
+///
+/// # Errors
+/// Never in practice (serialising plain data).
+///
+/// ```
+/// use pp_cli::cli::{PlannersFormat, planners_text};
+/// let text = planners_text(PlannersFormat::Jsonl).unwrap();
+/// assert_eq!(text.lines().count(), pp_facade::planners().len());
+/// assert!(planners_text(PlannersFormat::Table).unwrap().contains("weight"));
+/// ```
+pub fn planners_text(format: PlannersFormat) -> anyhow::Result<String> {
+    use std::fmt::Write as _;
+    let mut s = String::new();
+    for p in pp_facade::planners() {
+        let line = PlannerLine {
+            name: p.name,
+            family: p.family,
+            optimal: p.optimal,
+            spaces: p.applies_to.iter().map(|k| k.name()).collect(),
+            unit_grid_only: p.unit_grid_only,
+            params: p.params.iter().map(|d| ParamLine { key: d.key, default: d.default, doc: d.doc }).collect(),
+        };
+        match format {
+            PlannersFormat::Jsonl => {
+                s.push_str(&serde_json::to_string(&line)?);
+                s.push('\n');
+            }
+            PlannersFormat::Table => {
+                let optimal = if line.optimal { ", optimal" } else { "" };
+                let unit = if line.unit_grid_only { " (unit-cost 8-connected grids)" } else { "" };
+                let _ =
+                    writeln!(s, "{:<24} {}{optimal}; spaces: {}{unit}", line.name, line.family, line.spaces.join(", "));
+                for d in &line.params {
+                    let _ = writeln!(s, "    {} = {}  {}", d.key, d.default, d.doc);
+                }
+            }
+        }
+    }
+    Ok(s)
+}
+
+/// Runs the comparison of `plan` or `compare` and writes the output folder.
+fn run_comparison(scenario: &Scenario, algorithms: &[String], args: &RunArgs) -> anyhow::Result<Comparison> {
+    let options = RunOptions { seed: args.seed, record: args.out.is_some(), params: parse_params(&args.params)? };
+    let c = compare(scenario, algorithms, &options, args.repeat, |_, _| {})?;
+    if let Some(out) = &args.out {
+        write_outputs(scenario, &c, out, true)?;
+    }
+    Ok(c)
+}
+
+/// Writes `report.md`, `report.csv`, `report.json` (an array of the records) and, when
+/// `images`, the pictures and `index.html` of a comparison into `out`.
+///
+/// # Errors
+/// When the folder or a file cannot be written, or a renderer rejects its input.
+pub fn write_outputs(scenario: &Scenario, c: &Comparison, out: &Path, images: bool) -> anyhow::Result<()> {
+    std::fs::create_dir_all(out).with_context(|| format!("creating {}", out.display()))?;
+    let write = |name: &str, text: &str| -> anyhow::Result<()> {
+        let p = out.join(name);
+        std::fs::write(&p, text).with_context(|| format!("writing {}", p.display()))
+    };
+    let records = c.records();
+    write("report.md", &crate::compare::to_markdown(&records))?;
+    write("report.csv", &crate::record::to_csv(&records)?)?;
+    write("report.json", &serde_json::to_string_pretty(&records)?)?;
+    if images {
+        crate::images::write_images(scenario, c, out)?;
+    }
+    Ok(())
+}
+
+/// What a command printed and its exit status.
+struct Outcome {
+    text: String,
+    code: u8,
+}
+
+fn execute(cli: &Cli) -> anyhow::Result<Outcome> {
+    match &cli.command {
+        Command::Plan(a) => {
+            let scenario = load(&a.input)?;
+            let algorithms =
+                if a.algorithms.is_empty() { vec![default_algorithm(&scenario)] } else { a.algorithms.clone() };
+            let c = run_comparison(&scenario, &algorithms, &a.run)?;
+            Ok(Outcome { text: render(&c.records(), a.run.format)?, code: u8::from(c.some_run_unsolved()) })
+        }
+        Command::Compare(a) => {
+            let started = Instant::now();
+            let scenario = load(&a.input)?;
+            let c = run_comparison(&scenario, &a.algorithms, &a.run)?;
+            if let Some(out) = &a.run.out {
+                eprintln!(
+                    "{} runs in {:.1} s; reports and pictures in {}",
+                    c.rows.len(),
+                    started.elapsed().as_secs_f64(),
+                    out.display()
+                );
+            }
+            Ok(Outcome { text: render(&c.records(), a.run.format)?, code: u8::from(c.some_query_unsolved_by_all()) })
+        }
+        Command::Planners(a) => Ok(Outcome { text: planners_text(a.format)?, code: 0 }),
+    }
+}
+
+/// Runs `pp` on arguments and returns the exit status and standard output (errors go to
+/// stderr; a usage error is status 2 with clap's message as the output).
+pub fn run_to_string<I, T>(args: I) -> (u8, String)
+where
+    I: IntoIterator<Item = T>,
+    T: Into<std::ffi::OsString> + Clone,
+{
+    let cli = match Cli::try_parse_from(args) {
+        Ok(cli) => cli,
+        Err(e) => return (if e.use_stderr() { 2 } else { 0 }, e.to_string()),
+    };
+    match execute(&cli) {
+        Ok(o) => (o.code, o.text),
+        Err(e) => {
+            eprintln!("error: {e:#}");
+            (2, String::new())
+        }
+    }
+}
+
+/// The `pp` binary: parses the process's arguments, prints, returns the exit status.
+#[must_use]
+pub fn main() -> std::process::ExitCode {
+    let cli = Cli::parse();
+    let outcome = match execute(&cli) {
+        Ok(o) => o,
+        Err(e) => {
+            eprintln!("error: {e:#}");
+            return std::process::ExitCode::from(2);
+        }
+    };
+    let mut stdout = std::io::stdout().lock();
+    // A closed pipe (`pp ... | head`) is not an error of the planner.
+    match stdout.write_all(outcome.text.as_bytes()).and_then(|()| stdout.flush()) {
+        Ok(()) => std::process::ExitCode::from(outcome.code),
+        Err(e) if e.kind() == std::io::ErrorKind::BrokenPipe => std::process::ExitCode::from(outcome.code),
+        Err(e) => {
+            eprintln!("error: writing the output: {e}");
+            std::process::ExitCode::from(2)
+        }
+    }
+}

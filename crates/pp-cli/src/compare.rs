@@ -1,0 +1,356 @@
+//! Running planners over a scenario's queries, `repeat` seeded runs each, and turning the
+//! reports into [`Record`]s: what `pp plan`, `pp compare`, `cargo xtask compare` and
+//! `cargo xtask plan` all do.
+//!
+//! Run `r` of a planner on a query uses seed `seed + r`. The reference optimum of a query
+//! is the cost the first optimal planner that applies finds (from its own run when it was
+//! among those run, else from a separate unrecorded run); it gives `ratio_to_optimal`.
+//!
+//! ```
+//! use std::path::Path;
+//! let text = "[map]\nascii_inline = \"....\\n.##.\\n....\\n\"\n[[query]]\nstart = [0, 0]\ngoal = [3, 2]\n";
+//! let scenario = pp_facade::Scenario::parse(text, Path::new("tiny.toml")).unwrap();
+//! let names = vec!["astar".to_owned(), "greedy".to_owned()];
+//! let c = pp_cli::compare::compare(&scenario, &names, &Default::default(), 3, |_, _| {}).unwrap();
+//! assert_eq!(c.rows.len(), 2 * 3);
+//! let records = c.records();
+//! assert_eq!(records.iter().filter(|r| r.kind == pp_cli::record::Kind::Run).count(), 6);
+//! assert_eq!(records[0].ratio_to_optimal, Some(1.0));
+//! ```
+
+use std::collections::BTreeMap;
+
+use anyhow::Context as _;
+use pp_facade::{FacadeError, Report, RunOptions, Scenario, Space};
+
+use crate::record::{Kind, Record};
+
+/// One run: a report, its run index and seed, and its ratio to the query's optimum.
+#[derive(Debug, Clone)]
+pub struct Row {
+    /// The planner's report.
+    pub report: Report,
+    /// Index of the run among the repeats (0-based).
+    pub run: u64,
+    /// The seed it ran with.
+    pub seed: u64,
+    /// Cost divided by the query's optimal cost (`None` when unsolved or no optimum is
+    /// known; 1 when both are 0).
+    pub ratio_to_optimal: Option<f64>,
+}
+
+/// The runs of a comparison.
+#[derive(Debug, Clone)]
+pub struct Comparison {
+    /// Scenario name.
+    pub scenario: String,
+    /// The space's kind ([`Space::kind`]).
+    pub space: &'static str,
+    /// Planners in the order run.
+    pub planners: Vec<String>,
+    /// The optimal cost per query, from an optimal planner (`None` if none applies).
+    pub optimal: Vec<Option<f64>>,
+    /// Runs per planner and query.
+    pub repeat: u64,
+    /// Rows: query-major, then planner, then run.
+    pub rows: Vec<Row>,
+}
+
+/// Parses `NAME.KEY=VALUE` parameters (VALUE in TOML, or a bare string) into per-planner
+/// tables.
+///
+/// # Errors
+/// When a parameter is not of that form.
+///
+/// ```
+/// let p = pp_cli::compare::parse_params(&["weighted-astar.weight=3".to_owned()]).unwrap();
+/// assert_eq!(p["weighted-astar"]["weight"].as_integer(), Some(3));
+/// assert!(pp_cli::compare::parse_params(&["nodot=3".to_owned()]).is_err());
+/// ```
+pub fn parse_params(items: &[String]) -> anyhow::Result<BTreeMap<String, toml::Table>> {
+    let mut out: BTreeMap<String, toml::Table> = BTreeMap::new();
+    for item in items {
+        let (lhs, value) =
+            item.split_once('=').with_context(|| format!("--param {item:?}: expected NAME.KEY=VALUE"))?;
+        let (name, key) = lhs.split_once('.').with_context(|| format!("--param {item:?}: expected NAME.KEY=VALUE"))?;
+        let parsed: toml::Table = toml::from_str(&format!("v = {value}"))
+            .or_else(|_| toml::from_str(&format!("v = {value:?}")))
+            .with_context(|| format!("--param {item:?}: VALUE is not a TOML value"))?;
+        let v = parsed.get("v").cloned().context("parsed parameter")?;
+        out.entry(name.to_owned()).or_default().insert(key.to_owned(), v);
+    }
+    Ok(out)
+}
+
+/// The planners to run: the names given (each checked to exist and apply), or every
+/// registered planner that applies.
+///
+/// # Errors
+/// [`FacadeError::UnknownAlgorithm`] or [`FacadeError::NotApplicable`] (listing those that
+/// apply).
+///
+/// ```
+/// let s = pp_facade::Scenario::parse("[map]\nascii_inline = \"..\"\n[[query]]\nstart = [0, 0]\ngoal = [1, 0]\n", "a.toml".as_ref()).unwrap();
+/// assert!(pp_cli::compare::planner_names(&s, &[]).unwrap().contains(&"astar".to_owned()));
+/// assert!(pp_cli::compare::planner_names(&s, &["rrt-star-x".to_owned()]).is_err());
+/// ```
+pub fn planner_names(scenario: &Scenario, names: &[String]) -> Result<Vec<String>, FacadeError> {
+    let all = pp_facade::planners();
+    if names.is_empty() {
+        return Ok(all.iter().filter(|p| p.applies(&scenario.space)).map(|p| p.name.to_owned()).collect());
+    }
+    for n in names {
+        if !pp_facade::planner(n)?.applies(&scenario.space) {
+            let applicable: Vec<&str> = all.iter().filter(|p| p.applies(&scenario.space)).map(|p| p.name).collect();
+            return Err(FacadeError::NotApplicable {
+                algorithm: n.clone(),
+                kind: scenario.space.kind(),
+                applicable: applicable.join(", "),
+            });
+        }
+    }
+    Ok(names.to_vec())
+}
+
+/// Runs `planner_names` (every applicable planner when empty) on every query, `repeat`
+/// times each with seeds `options.seed + r`; `progress(done, total)` is told after each
+/// run. Only run 0 records its exploration (when `options.record`), for the pictures.
+///
+/// # Errors
+/// Unknown or inapplicable planners, parameters for no planner or with bad values, a
+/// planner rejecting its input, `repeat` = 0 or a seed overflow.
+pub fn compare(
+    scenario: &Scenario,
+    planner_names: &[String],
+    options: &RunOptions,
+    repeat: u64,
+    mut progress: impl FnMut(usize, usize),
+) -> anyhow::Result<Comparison> {
+    if repeat == 0 {
+        anyhow::bail!("--repeat must be at least 1");
+    }
+    if options.seed.checked_add(repeat - 1).is_none() {
+        anyhow::bail!("--seed {} + --repeat {repeat} overflows u64", options.seed);
+    }
+    for name in options.params.keys() {
+        pp_facade::planner(name).map_err(|e| anyhow::anyhow!("--param {name}.*: {e}"))?;
+    }
+    let names = self::planner_names(scenario, planner_names)?;
+    let all = pp_facade::planners();
+    let reference = all.iter().find(|p| p.optimal && p.applies(&scenario.space)).map(|p| p.name);
+    let nq = scenario.space.n_queries();
+    let total = nq * names.len() * repeat as usize;
+    let mut rows = Vec::with_capacity(total);
+    let mut optimal = Vec::with_capacity(nq);
+    for q in 0..nq {
+        let first = rows.len();
+        for name in &names {
+            for run in 0..repeat {
+                let seed = options.seed + run;
+                let opts = RunOptions { seed, record: options.record && run == 0, params: options.params.clone() };
+                let report = pp_facade::run(scenario, q, name, &opts)?;
+                rows.push(Row { report, run, seed, ratio_to_optimal: None });
+                progress(rows.len(), total);
+            }
+        }
+        let opt = match reference {
+            Some(r) => match rows[first..].iter().find(|row| row.report.algorithm == r) {
+                Some(row) => row.report.solved.then_some(row.report.path_length),
+                None => {
+                    let quiet = RunOptions { record: false, ..options.clone() };
+                    let rep = pp_facade::run(scenario, q, r, &quiet)?;
+                    rep.solved.then_some(rep.path_length)
+                }
+            },
+            None => None,
+        };
+        optimal.push(opt);
+        for row in &mut rows[first..] {
+            row.ratio_to_optimal = match (row.report.solved, opt) {
+                (true, Some(o)) if 0.0 < o => Some(row.report.path_length / o),
+                (true, Some(_)) => Some(1.0),
+                _ => None,
+            };
+        }
+    }
+    Ok(Comparison {
+        scenario: scenario.name.clone(),
+        space: scenario.space.kind(),
+        planners: names,
+        optimal,
+        repeat,
+        rows,
+    })
+}
+
+/// The Euclidean length of a polyline of any dimension.
+fn polyline_length(path: &[Vec<f64>]) -> f64 {
+    path.windows(2).map(|w| w[0].iter().zip(&w[1]).map(|(a, b)| (b - a).powi(2)).sum::<f64>().sqrt()).sum()
+}
+
+impl Comparison {
+    /// The record of one row.
+    #[must_use]
+    pub fn record(&self, row: &Row) -> Record {
+        let r = &row.report;
+        let family = pp_facade::planner(&r.algorithm).map_or("", |p| p.family);
+        let stat = |key: &str| r.stats.get(key).copied();
+        let path = (!r.path.is_empty()).then(|| r.path.clone());
+        let solved = r.solved;
+        let (mut path_cells, mut path_m, mut path_rad) = (None, None, None);
+        let (mut length_cells, mut length_m, mut length_rad) = (None, None, None);
+        match self.space {
+            "continuous" | "continuous-3d" => {
+                path_m = path;
+                length_m = solved.then_some(r.path_length);
+            }
+            "planar-arm" => {
+                path_rad = path;
+                length_rad = solved.then_some(r.path_length);
+            }
+            _ => {
+                length_cells = solved.then(|| polyline_length(&r.path));
+                path_cells = path;
+                path_m = r.path_m.as_ref().map(|p| p.iter().map(|xy| xy.to_vec()).collect());
+                length_m = if solved { r.length_m } else { None };
+            }
+        }
+        let reactive = family == "reactive";
+        Record {
+            kind: Kind::Run,
+            statistic: None,
+            scenario: self.scenario.clone(),
+            space: self.space.to_owned(),
+            algorithm: r.algorithm.clone(),
+            query: Some(r.query),
+            run: Some(row.run),
+            seed: Some(row.seed),
+            n_runs: 1,
+            solved: Some(solved),
+            solved_fraction: if solved { 1.0 } else { 0.0 },
+            time_us: r.time_us,
+            first_solution_us: stat("first_solution_us"),
+            nodes_explored: r.nodes_explored as f64,
+            nodes_in_path: solved.then_some(r.nodes_in_path as f64),
+            iterations: match family {
+                "sampling" => stat("iterations"),
+                "reactive" | "chase" => stat("steps"),
+                _ => stat("expanded"),
+            },
+            tree_size: stat("tree_size"),
+            collision_checks: stat("collision_checks"),
+            cost: solved.then_some(r.path_length),
+            optimal_cost: self.optimal.get(r.query).copied().flatten(),
+            ratio_to_optimal: row.ratio_to_optimal,
+            length_cells,
+            length_m,
+            length_rad,
+            outcome: reactive.then(|| {
+                r.stats
+                    .keys()
+                    .find_map(|k| k.strip_prefix("outcome_"))
+                    .map_or_else(|| if solved { "reached" } else { "stuck" }.to_owned(), str::to_owned)
+            }),
+            stuck_at: match (stat("stuck_x"), stat("stuck_y")) {
+                (Some(x), Some(y)) if reactive => Some([x, y]),
+                _ => None,
+            },
+            min_clearance: stat("min_clearance").filter(|c| reactive && c.is_finite()),
+            path_cells,
+            path_m,
+            path_rad,
+        }
+    }
+
+    /// The run records (in row order) followed by the summaries: per planner and query
+    /// when `repeat` > 1, then per planner over the whole scenario when it has more than
+    /// one run row. Each summary is a `median` and a `mean` record.
+    #[must_use]
+    pub fn records(&self) -> Vec<Record> {
+        let runs: Vec<Record> = self.rows.iter().map(|row| self.record(row)).collect();
+        let mut out = Vec::new();
+        let n_queries = self.optimal.len();
+        for q in 0..n_queries {
+            let of_query: Vec<&Record> = runs.iter().filter(|r| r.query == Some(q)).collect();
+            out.extend(of_query.iter().map(|r| (*r).clone()));
+            if 1 < self.repeat {
+                for name in &self.planners {
+                    let group: Vec<Record> =
+                        of_query.iter().filter(|r| &r.algorithm == name).map(|r| (*r).clone()).collect();
+                    out.extend(crate::record::summaries(&group, Some(q)));
+                }
+            }
+        }
+        if 1 < n_queries * self.repeat as usize {
+            for name in &self.planners {
+                let group: Vec<Record> = runs.iter().filter(|r| &r.algorithm == name).cloned().collect();
+                out.extend(crate::record::summaries(&group, None));
+            }
+        }
+        out
+    }
+
+    /// Whether some query was solved by no planner in any run (`pp compare` exits 1 then).
+    #[must_use]
+    pub fn some_query_unsolved_by_all(&self) -> bool {
+        (0..self.optimal.len()).any(|q| !self.rows.iter().any(|r| r.report.query == q && r.report.solved))
+    }
+
+    /// Whether some run did not solve its query (`pp plan` exits 1 then).
+    #[must_use]
+    pub fn some_run_unsolved(&self) -> bool {
+        self.rows.iter().any(|r| !r.report.solved)
+    }
+
+    /// Whether an optimal planner failed a query whose optimum is known (a bug: `cargo
+    /// xtask compare` exits 1 then).
+    #[must_use]
+    pub fn optimal_planner_failed(&self) -> bool {
+        self.rows.iter().any(|r| {
+            !r.report.solved
+                && self.optimal[r.report.query].is_some()
+                && pp_facade::planner(&r.report.algorithm).is_ok_and(|p| p.optimal)
+        })
+    }
+}
+
+/// Markdown tables of records: the summaries over the scenario first, then each query.
+///
+/// ```
+/// let text = "[map]\nascii_inline = \"...\"\n[[query]]\nstart = [0, 0]\ngoal = [2, 0]\n";
+/// let s = pp_facade::Scenario::parse(text, "t.toml".as_ref()).unwrap();
+/// let c = pp_cli::compare::compare(&s, &["astar".to_owned()], &Default::default(), 2, |_, _| {}).unwrap();
+/// let md = pp_cli::compare::to_markdown(&c.records());
+/// assert!(md.contains("| astar |") && md.contains("| algorithm | statistic | n_runs |"));
+/// ```
+#[must_use]
+pub fn to_markdown(records: &[Record]) -> String {
+    use std::fmt::Write as _;
+    let scenario = records.first().map_or("", |r| r.scenario.as_str());
+    let mut s = format!("# Comparison on {scenario}\n");
+    let mut sections = crate::record::sections(records);
+    if sections.last().is_some_and(|(_, runs, _)| runs.is_empty()) {
+        let last = sections.pop().into_iter();
+        sections = last.chain(sections).collect();
+    }
+    for (title, runs, summaries) in sections {
+        let _ = writeln!(s, "\n## {title}");
+        for (records, summary) in [(runs, false), (summaries, true)] {
+            if records.is_empty() {
+                continue;
+            }
+            let (header, rows) = crate::record::table_rows(&records, summary);
+            let _ = writeln!(s, "\n| {} |\n|{}", header.join(" | "), "---|".repeat(header.len()));
+            for r in rows {
+                let _ = writeln!(s, "| {} |", r.join(" | "));
+            }
+        }
+    }
+    s
+}
+
+/// Whether the space is drawn with animations (2D grids and continuous 2D worlds).
+#[must_use]
+pub fn animated(space: &Space) -> bool {
+    matches!(space, Space::Grid(_) | Space::Continuous(_))
+}
