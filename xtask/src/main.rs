@@ -3,7 +3,6 @@
 mod bench;
 mod chase;
 mod compare;
-mod compare_images;
 mod fuzz; // issue 17: `cargo xtask fuzz` (cargo-fuzz targets of fuzz/, corpus replay test)
 mod gen_city;
 mod movingai;

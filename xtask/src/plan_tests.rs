@@ -1,6 +1,7 @@
 //! Tests of `plan`: every returned path checked by an independent model of the scenario's
 //! obstacles, records and tables, and errors naming file and line.
 
+use std::fmt::Write as _;
 use std::path::Path;
 
 use super::*;
@@ -23,6 +24,11 @@ const SAMPLING: [&str; 5] = ["rrt", "rrt-star", "rrt-connect", "informed-rrt-sta
 
 fn fixture(name: &str) -> PathBuf {
     Path::new(env!("CARGO_MANIFEST_DIR")).join("../fixtures/scenarios").join(name)
+}
+
+/// The path of a record, whatever its unit.
+fn points_of(r: &Record) -> Vec<Vec<f64>> {
+    r.path_cells.clone().or_else(|| r.path_rad.clone()).or_else(|| r.path_m.clone()).unwrap_or_default()
 }
 
 fn names(list: &[&str]) -> Vec<String> {
@@ -140,27 +146,29 @@ fn wall_gap_solved_paths_pass_an_independent_dense_checker() {
     let records = plan(&loaded, &names(&ALGORITHMS), 0, 4, &overrides).unwrap();
     assert_eq!(records.len(), ALGORITHMS.len() * 4);
     for r in &records {
-        let what = format!("{} seed {}", r.algorithm, r.seed);
+        let what = format!("{} seed {:?}", r.algorithm, r.seed);
+        let p = points_of(r);
         if SAMPLING.contains(&r.algorithm.as_str()) || r.algorithm == "visibility-graph" {
-            assert!(r.solved, "{what}: the gap is wide enough");
+            assert!(r.is_solved(), "{what}: the gap is wide enough");
         }
-        if !r.solved {
+        if !r.is_solved() {
             assert_eq!(r.cost, None, "{what}");
             continue;
         }
-        assert_eq!(r.path.first(), Some(&vec![1.0, 1.0]), "{what}");
-        let last = r.path.last().unwrap();
+        assert_eq!(p.first(), Some(&vec![1.0, 1.0]), "{what}");
+        let last = p.last().unwrap();
         let to_goal = (last[0] - 9.0).hypot(last[1] - 9.0);
-        if let Some(x) = &r.reactive {
-            assert_eq!(x.outcome, "reached", "{what}");
+        if let Some(outcome) = &r.outcome {
+            assert_eq!(outcome, "reached", "{what}");
             assert!(to_goal <= 0.5 + 1e-9, "{what}: ends {to_goal} from the goal");
         } else {
             assert_eq!(last, &vec![9.0, 9.0], "{what}");
         }
-        let length: f64 = r.path.windows(2).map(|w| (w[1][0] - w[0][0]).hypot(w[1][1] - w[0][1])).sum();
+        let length: f64 = p.windows(2).map(|w| (w[1][0] - w[0][0]).hypot(w[1][1] - w[0][1])).sum();
         assert!((r.cost.unwrap() - length).abs() < 1e-6, "{what}: cost {:?} vs length {length}", r.cost);
+        assert_eq!(r.length_m, r.cost, "{what}: a continuous world's length is in metres");
         assert!(length >= 8.0 * 2f64.sqrt() - 1e-9, "{what}: shorter than the straight line");
-        assert_eq!(oracle.first_collision(&r.path), None, "{what}: collides");
+        assert_eq!(oracle.first_collision(&p), None, "{what}: collides");
     }
     // The optimum (visibility graph) is no longer than any sampled path.
     let best = records.iter().find(|r| r.algorithm == "visibility-graph").and_then(|r| r.cost).unwrap();
@@ -212,9 +220,9 @@ fn random_worlds_paths_pass_the_independent_checker() {
         overrides.insert("rrt-star".to_owned(), toml::toml! { max_iterations = 1500 });
         let algorithms = names(&["rrt", "rrt-connect", "rrt-star", "visibility-graph"]);
         for r in plan(&loaded, &algorithms, world, 2, &overrides).unwrap() {
-            if r.solved {
+            if r.is_solved() {
                 checked += 1;
-                assert_eq!(oracle.first_collision(&r.path), None, "{} on {text}", r.algorithm);
+                assert_eq!(oracle.first_collision(&points_of(&r)), None, "{} on {text}", r.algorithm);
             }
         }
     }
@@ -232,18 +240,21 @@ fn same_seed_same_path_and_other_seeds_differ() {
     let b = plan(&loaded, &algorithms, 11, 2, &overrides).unwrap();
     assert_eq!(a.len(), b.len());
     for (x, y) in a.iter().zip(&b) {
-        assert_eq!((&x.algorithm, x.seed, &x.path, x.iterations), (&y.algorithm, y.seed, &y.path, y.iterations));
+        assert_eq!(
+            (&x.algorithm, x.seed, points_of(x), x.iterations),
+            (&y.algorithm, y.seed, points_of(y), y.iterations)
+        );
     }
     let rrt: Vec<&Record> = a.iter().filter(|r| r.algorithm == "rrt").collect();
-    assert_eq!((rrt[0].seed, rrt[1].seed), (11, 12));
-    assert_ne!(rrt[0].path, rrt[1].path, "seeds 11 and 12 give the same RRT path");
+    assert_eq!((rrt[0].seed, rrt[1].seed), (Some(11), Some(12)));
+    assert_eq!((rrt[0].run, rrt[1].run), (Some(0), Some(1)));
+    assert_ne!(points_of(rrt[0]), points_of(rrt[1]), "seeds 11 and 12 give the same RRT path");
     // Runs of the 3D and arm paths are seeded the same way.
     let arm = load(&fixture("arm5.toml")).unwrap();
     let one = names(&["rrt-connect"]);
-    assert_eq!(
-        plan(&arm, &one, 3, 1, &BTreeMap::new()).unwrap()[0].path,
-        plan(&arm, &one, 3, 1, &BTreeMap::new()).unwrap()[0].path
-    );
+    let arm_path = |seed| points_of(&plan(&arm, &one, seed, 1, &BTreeMap::new()).unwrap()[0]);
+    assert_eq!(arm_path(3), arm_path(3));
+    assert!(arm_path(3)[0].len() == 5, "joint configurations of 5 joints");
 }
 
 #[test]
@@ -254,44 +265,32 @@ fn jsonl_records_parse_and_carry_every_field() {
     overrides.insert("rrt-star".to_owned(), toml::toml! { max_iterations = 500 });
     overrides.insert("informed-rrt-star".to_owned(), toml::toml! { max_iterations = 500 });
     let records = plan(&loaded, &names(&ALGORITHMS), 0, 2, &overrides).unwrap();
-    let text = render_jsonl(&records).unwrap();
+    let text = pp_cli::record::to_jsonl(&records).unwrap();
     let lines: Vec<&str> = text.lines().collect();
     assert_eq!(lines.len(), records.len());
-    let base = [
-        "algorithm",
-        "query",
-        "seed",
-        "solved",
-        "cost",
-        "iterations",
-        "tree_size",
-        "collision_checks",
-        "time_us",
-        "first_solution_us",
-        "path",
-    ];
-    let reactive = ["outcome", "stuck_at", "min_clearance"];
     for (line, r) in lines.iter().zip(&records) {
         let v: serde_json::Value = serde_json::from_str(line).unwrap();
         let o = v.as_object().unwrap();
         let is_reactive = r.algorithm.starts_with("potential-field") || r.algorithm == "navigation-function";
-        let mut expected: Vec<&str> = base.to_vec();
-        if is_reactive {
-            expected.extend(reactive);
-        }
+        // Every record carries every field of the schema, null when it does not apply.
         let mut keys: Vec<&str> = o.keys().map(String::as_str).collect();
+        let mut expected = pp_cli::record::FIELDS.to_vec();
         keys.sort_unstable();
         expected.sort_unstable();
         assert_eq!(keys, expected, "{line}");
+        assert_eq!((o["kind"].as_str(), o["space"].as_str()), (Some("run"), Some("continuous")));
         assert_eq!(o["algorithm"], r.algorithm.as_str());
         assert_eq!(o["query"], 0);
-        assert_eq!(o["seed"].as_u64(), Some(r.seed));
+        assert_eq!(o["seed"].as_u64(), r.seed);
+        assert_eq!(o["seed"].as_u64(), o["run"].as_u64(), "seed 0 + run");
         let solved = o["solved"].as_bool().unwrap();
         assert_eq!(o["cost"].is_number(), solved, "{line}");
+        assert_eq!(o["length_m"].is_number(), solved, "{line}");
+        assert!(o["length_cells"].is_null() && o["length_rad"].is_null() && o["path_cells"].is_null(), "{line}");
         assert!(o["time_us"].as_f64().unwrap() >= 0.0);
         assert!(o["iterations"].is_u64());
-        let path = o["path"].as_array().unwrap();
-        assert!(path.iter().all(|p| p.as_array().is_some_and(|q| q.len() == 2 && q.iter().all(|c| c.is_f64()))));
+        let path = o["path_m"].as_array().unwrap();
+        assert!(path.iter().all(|p| p.as_array().is_some_and(|q| q.len() == 2 && q.iter().all(|c| c.is_number()))));
         if solved {
             assert!(!path.is_empty());
         }
@@ -306,13 +305,15 @@ fn jsonl_records_parse_and_carry_every_field() {
             let stuck = &o["stuck_at"];
             assert_eq!(stuck.is_array(), outcome == "stuck", "{line}");
             if let Some(p) = stuck.as_array() {
-                assert!(p.len() == 2 && p.iter().all(serde_json::Value::is_f64));
+                assert!(p.len() == 2 && p.iter().all(serde_json::Value::is_number));
             }
             assert!(o["min_clearance"].as_f64().is_some_and(|c| c >= 0.0), "{line}");
+        } else {
+            assert!(o["outcome"].is_null() && o["min_clearance"].is_null(), "{line}");
         }
     }
     // The table prints one section per query with a line per record.
-    let table = render_table(&loaded, &records);
+    let table = pp_cli::record::to_table(&records).unwrap();
     assert_eq!(table.lines().filter(|l| l.starts_with("rrt-connect ")).count(), 2, "{table}");
     assert!(table.contains("outcome") && table.contains("min_clearance"));
 }
@@ -342,11 +343,11 @@ fn wall3d_is_solved_by_rrt_connect_and_paths_clear_the_wall() {
     let records = plan(&loaded, &names(&["rrt-connect"]), 0, 10, &BTreeMap::new()).unwrap();
     assert_eq!(records.len(), 10);
     for r in &records {
-        assert!(r.solved, "seed {}", r.seed);
-        assert_eq!(r.path.first(), Some(&vec![1.0, 3.0, 3.0]));
-        assert_eq!(r.path.last(), Some(&vec![9.0, 3.0, 3.0]));
+        assert!(r.is_solved(), "seed {:?}", r.seed);
+        assert_eq!(points_of(r).first(), Some(&vec![1.0, 3.0, 3.0]));
+        assert_eq!(points_of(r).last(), Some(&vec![9.0, 3.0, 3.0]));
         let mut through_hole = false;
-        for w in r.path.windows(2) {
+        for w in points_of(r).windows(2) {
             let (a, b) = (&w[0], &w[1]);
             let len = ((b[0] - a[0]).powi(2) + (b[1] - a[1]).powi(2) + (b[2] - a[2]).powi(2)).sqrt();
             assert!(len <= 0.5 + 1e-9, "step 0.5 from the file's [params.rrt-connect]");
@@ -354,13 +355,13 @@ fn wall3d_is_solved_by_rrt_connect_and_paths_clear_the_wall() {
             for k in 0..=n {
                 let s = k as f64 / n as f64;
                 let p = [a[0] + (b[0] - a[0]) * s, a[1] + (b[1] - a[1]) * s, a[2] + (b[2] - a[2]) * s];
-                assert!(clear(p), "seed {}: {p:?} collides", r.seed);
+                assert!(clear(p), "seed {:?}: {p:?} collides", r.seed);
                 if (4.5..=5.5).contains(&p[0]) {
                     through_hole |= (6.0..=8.0).contains(&p[1]) && (6.0..=8.0).contains(&p[2]);
                 }
             }
         }
-        assert!(through_hole, "seed {}: the path must pass the hole", r.seed);
+        assert!(through_hole, "seed {:?}: the path must pass the hole", r.seed);
     }
 }
 
@@ -411,20 +412,20 @@ fn arm5_is_solved_by_rrt_connect_and_poses_are_free() {
     let loaded = load(&path).unwrap();
     let records = plan(&loaded, &names(&["rrt-connect"]), 0, 5, &BTreeMap::new()).unwrap();
     for r in &records {
-        assert!(r.solved, "seed {}", r.seed);
-        assert_eq!((r.path[0].as_slice(), r.path.last().unwrap().as_slice()), (&start[..], &goal[..]));
-        for w in r.path.windows(2) {
+        assert!(r.is_solved(), "seed {:?}", r.seed);
+        assert_eq!((points_of(r)[0].as_slice(), points_of(r).last().unwrap().as_slice()), (&start[..], &goal[..]));
+        for w in points_of(r).windows(2) {
             let delta = w[0].iter().zip(&w[1]).map(|(a, b)| (b - a).abs()).fold(0.0, f64::max);
             let len = w[0].iter().zip(&w[1]).map(|(a, b)| (b - a).powi(2)).sum::<f64>().sqrt();
             // The default step: 0.2 × the diagonal of the joint bounds [-π, π]^5.
             let step = 0.2 * 2.0 * std::f64::consts::PI * 5f64.sqrt();
-            assert!(len <= step + 1e-9, "seed {}: an edge longer than the step", r.seed);
+            assert!(len <= step + 1e-9, "seed {:?}: an edge longer than the step", r.seed);
             // A dense independent check: no joint moves more than 1e-3 rad between checked poses.
             let n = (delta / 1e-3).ceil().max(1.0) as usize;
             for k in 0..=n {
                 let s = k as f64 / n as f64;
                 let q: Vec<f64> = w[0].iter().zip(&w[1]).map(|(a, b)| a + (b - a) * s).collect();
-                assert!(pose_free(&q), "seed {}: pose {q:?} collides", r.seed);
+                assert!(pose_free(&q), "seed {:?}: pose {q:?} collides", r.seed);
             }
         }
     }

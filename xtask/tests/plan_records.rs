@@ -1,6 +1,7 @@
 //! `cargo xtask plan` prints the same records for the same scenarios, seeds and parameters:
 //! the jsonl of every fixture case below is compared with `fixtures/plan_records/NAME.jsonl`
-//! (captured before the scenario loader moved from xtask into pp-facade), times redacted.
+//! (captured before the scenario loader moved from xtask into pp-facade, refreshed when the
+//! records took the one schema of docs/output.md), times redacted.
 //!
 //! Parameters are pinned on the command line so that a changed planner default does not
 //! change the records; a changed algorithm does, on purpose. To refresh the snapshots after
@@ -142,12 +143,18 @@ fn plan_records_are_unchanged() {
     let update = std::env::var_os("PP_UPDATE_PLAN_RECORDS").is_some();
     for case in CASES {
         let got = records(case);
+        let runs = got.iter().filter(|v| v["kind"] == "run").count();
         assert_eq!(
-            got.len(),
+            runs,
             case.queries * case.algorithms.len() * case.runs as usize,
-            "{}: one record per query, planner and run",
+            "{}: one run record per query, planner and run",
             case.name
         );
+        // A median and a mean per planner and query over its runs, and per planner over the
+        // whole scenario.
+        let per_query = if 1 < case.runs { case.queries } else { 0 };
+        let overall = usize::from(1 < case.queries * case.runs as usize);
+        assert_eq!(got.len() - runs, 2 * case.algorithms.len() * (per_query + overall), "{}: summaries", case.name);
         let file = repo().join("fixtures/plan_records").join(format!("{}.jsonl", case.name));
         if update {
             let text: String = got.iter().map(|v| format!("{v}\n")).collect();
