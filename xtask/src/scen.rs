@@ -1,4 +1,10 @@
 //! `cargo xtask scen MAP SCEN`: every problem of one Moving AI scenario file.
+//!
+//! Prints the records of docs/output.md (`pp_cli::record`): one run record per problem and
+//! algorithm (`query` is the problem's row, `optimal_cost` the file's optimal length, the
+//! path itself is not kept), then a median and a mean per algorithm over the problems.
+//! Skipped rows (start or goal not passable ground) print no record; their reason goes to
+//! stderr.
 
 use std::io::Write as _;
 use std::path::PathBuf;
@@ -54,20 +60,33 @@ fn skip_reason(set: &problems::ProblemSet, id: usize) -> String {
     }
 }
 
-/// Output formats of `scen`.
-#[derive(Debug, Clone, Copy, clap::ValueEnum)]
-pub enum Format {
-    /// A human table, one line per problem and algorithm, then totals.
-    Table,
-    /// One JSON object per problem and algorithm.
-    Jsonl,
-}
+pub use pp_cli::record::Format;
+use pp_cli::record::{Kind, Record};
 
-#[derive(serde::Serialize)]
-struct JsonRow<'a> {
-    map: String,
-    #[serde(flatten)]
-    row: &'a RowResult,
+/// The record of one problem run.
+fn record(scenario: &str, space: &str, r: &RowResult) -> Record {
+    let solved = r.cost.is_some();
+    Record {
+        kind: Kind::Run,
+        scenario: scenario.to_owned(),
+        space: space.to_owned(),
+        algorithm: r.algorithm.clone(),
+        query: Some(r.id),
+        run: Some(0),
+        seed: Some(0),
+        solved: Some(solved),
+        solved_fraction: if solved { 1.0 } else { 0.0 },
+        time_us: r.time_us,
+        nodes_explored: r.expanded as f64,
+        nodes_in_path: solved.then_some(r.path_cells as f64),
+        iterations: Some(r.expanded as f64),
+        cost: r.cost,
+        optimal_cost: Some(r.optimal),
+        ratio_to_optimal: r.cost.map(|c| if 0.0 < r.optimal { c / r.optimal } else { 1.0 }),
+        // Moving AI maps have unit costs: the cost is the length in cells.
+        length_cells: r.cost,
+        ..Record::default()
+    }
 }
 
 /// Runs `scen`. Exit status 1 when an optimal planner misses an optimal length or when
@@ -90,23 +109,28 @@ pub fn run(args: &Args) -> anyhow::Result<std::process::ExitCode> {
         );
     }
     let set = problems::load(&args.map, &args.scen)?;
-    let map_name = args.map.file_name().map(|n| n.to_string_lossy().into_owned()).unwrap_or_default();
+    let scenario = args.scen.file_name().map(|n| n.to_string_lossy().into_owned()).unwrap_or_default();
+    let space = if args.map.extension().is_some_and(|e| e == "3dmap") { "voxel" } else { "grid" };
     let mut state = SearchState::new();
     let mut out = std::io::stdout().lock();
     let mut mismatches = 0usize;
-    if matches!(args.format, Format::Table) {
-        writeln!(
-            out,
-            "{:>6} {:<22} {:>14} {:>14} {:>5} {:>9} {:>6} {:>10}",
-            "id", "algorithm", "cost", "optimal", "ok", "expanded", "cells", "time_us"
-        )?;
+    if args.format == Format::Csv {
+        write!(out, "{}", pp_cli::record::csv_header())?;
     }
+    let mut records = Vec::new();
     let (mut run, mut skipped) = (0usize, 0usize);
     for id in (0..set.len()).step_by(args.every) {
         for (k, &a) in algorithms.iter().enumerate() {
             let r = problems::run_row(&set, id, a, &mut state)?;
             if a.is_optimal() && !r.skipped && !r.matches {
                 mismatches += 1;
+                eprintln!(
+                    "{}: row {id}: {} found {:?}, the file's optimum is {}",
+                    args.scen.display(),
+                    r.algorithm,
+                    r.cost,
+                    r.optimal
+                );
             }
             if k == 0 {
                 if r.skipped {
@@ -116,27 +140,36 @@ pub fn run(args: &Args) -> anyhow::Result<std::process::ExitCode> {
                     run += 1;
                 }
             }
-            match args.format {
-                Format::Jsonl => {
-                    serde_json::to_writer(&mut out, &JsonRow { map: map_name.clone(), row: &r })?;
-                    writeln!(out)?;
-                }
-                Format::Table => {
-                    let cost = r.cost.map_or_else(|| "none".to_owned(), |c| format!("{c:.6}"));
-                    let ok = if r.skipped {
-                        "skip"
-                    } else if r.matches {
-                        "yes"
-                    } else {
-                        "NO"
-                    };
-                    writeln!(
-                        out,
-                        "{:>6} {:<22} {:>14} {:>14.6} {:>5} {:>9} {:>6} {:>10.1}",
-                        r.id, r.algorithm, cost, r.optimal, ok, r.expanded, r.path_cells, r.time_us
-                    )?;
-                }
+            if r.skipped {
+                continue;
             }
+            let rec = record(&scenario, space, &r);
+            // Runs stream as they finish; the table waits for every row.
+            match args.format {
+                Format::Jsonl => writeln!(out, "{}", serde_json::to_string(&rec)?)?,
+                Format::Csv => write!(out, "{}", pp_cli::record::csv_line(&rec)?)?,
+                Format::Table => {}
+            }
+            records.push(rec);
+        }
+    }
+    let mut summaries = Vec::new();
+    if 1 < run {
+        for a in &algorithms {
+            let group: Vec<Record> = records.iter().filter(|r| r.algorithm == a.name()).cloned().collect();
+            summaries.extend(pp_cli::record::summaries(&group, None));
+        }
+    }
+    match args.format {
+        Format::Jsonl => write!(out, "{}", pp_cli::record::to_jsonl(&summaries)?)?,
+        Format::Csv => {
+            for s in &summaries {
+                write!(out, "{}", pp_cli::record::csv_line(s)?)?;
+            }
+        }
+        Format::Table => {
+            records.extend(summaries);
+            write!(out, "{}", pp_cli::record::to_table(&records)?)?;
         }
     }
     if run == 0 {

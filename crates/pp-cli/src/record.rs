@@ -335,14 +335,36 @@ fn csv_cell(v: &serde_json::Value) -> String {
 /// assert!(csv.lines().nth(1).unwrap().contains("\"[[0,0],[1,1]]\""));
 /// ```
 pub fn to_csv(records: &[Record]) -> Result<String, serde_json::Error> {
-    let mut s = FIELDS.join(",");
-    s.push('\n');
-    for o in values(records)? {
-        let cells: Vec<String> = FIELDS.iter().map(|f| csv_cell(&o[*f])).collect();
-        s.push_str(&cells.join(","));
-        s.push('\n');
+    let mut s = csv_header();
+    for r in records {
+        s.push_str(&csv_line(r)?);
     }
     Ok(s)
+}
+
+/// The CSV header line ([`FIELDS`] and a newline), for writers that stream records.
+///
+/// ```
+/// assert!(pp_cli::record::csv_header().starts_with("kind,statistic,scenario,"));
+/// ```
+#[must_use]
+pub fn csv_header() -> String {
+    format!("{}\n", FIELDS.join(","))
+}
+
+/// One record as a CSV line (with its newline), under [`csv_header`].
+///
+/// # Errors
+/// As [`to_jsonl`].
+///
+/// ```
+/// let line = pp_cli::record::csv_line(&pp_cli::record::Record::default()).unwrap();
+/// assert_eq!(line.matches(',').count(), pp_cli::record::FIELDS.len() - 1);
+/// ```
+pub fn csv_line(record: &Record) -> Result<String, serde_json::Error> {
+    let o = values(std::slice::from_ref(record))?.pop().unwrap_or_default();
+    let cells: Vec<String> = FIELDS.iter().map(|f| csv_cell(&o[*f])).collect();
+    Ok(format!("{}\n", cells.join(",")))
 }
 
 /// The columns of a table: always shown, or shown when some row has a value.
