@@ -192,6 +192,15 @@ fn run_comparison(scenario: &Scenario, algorithms: &[String], args: &RunArgs) ->
 ///
 /// # Errors
 /// When the folder or a file cannot be written, or a renderer rejects its input.
+///
+/// ```
+/// let s = pp_facade::Scenario::parse("[map]\nascii_inline = \"...\"\n[[query]]\nstart = [0, 0]\ngoal = [2, 0]\n", "t.toml".as_ref()).unwrap();
+/// let c = pp_cli::compare::compare(&s, &["astar".to_owned()], &Default::default(), 1, |_, _| {}).unwrap();
+/// let out = std::env::temp_dir().join(format!("pp-cli-doc-{}", std::process::id()));
+/// pp_cli::cli::write_outputs(&s, &c, &out, false).unwrap();
+/// assert!(std::fs::read_to_string(out.join("report.csv")).unwrap().starts_with("kind,"));
+/// std::fs::remove_dir_all(&out).unwrap();
+/// ```
 pub fn write_outputs(scenario: &Scenario, c: &Comparison, out: &Path, images: bool) -> anyhow::Result<()> {
     std::fs::create_dir_all(out).with_context(|| format!("creating {}", out.display()))?;
     let write = |name: &str, text: &str| -> anyhow::Result<()> {
@@ -243,6 +252,13 @@ fn execute(cli: &Cli) -> anyhow::Result<Outcome> {
 
 /// Runs `pp` on arguments and returns the exit status and standard output (errors go to
 /// stderr; a usage error is status 2 with clap's message as the output).
+///
+/// ```
+/// let (code, text) = pp_cli::cli::run_to_string(["pp", "planners", "--format", "jsonl"]);
+/// assert_eq!(code, 0);
+/// assert!(text.lines().any(|l| l.starts_with("{\"name\":\"astar\"")));
+/// assert_eq!(pp_cli::cli::run_to_string(["pp", "plan"]).0, 2, "MAP is required");
+/// ```
 pub fn run_to_string<I, T>(args: I) -> (u8, String)
 where
     I: IntoIterator<Item = T>,

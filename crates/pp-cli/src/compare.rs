@@ -119,6 +119,17 @@ pub fn planner_names(scenario: &Scenario, names: &[String]) -> Result<Vec<String
 /// # Errors
 /// Unknown or inapplicable planners, parameters for no planner or with bad values, a
 /// planner rejecting its input, `repeat` = 0 or a seed overflow.
+///
+/// ```
+/// let text = "[world]\nbounds = [0, 0, 10, 10]\n[[query]]\nstart = [1, 1]\ngoal = [9, 9]\n";
+/// let s = pp_facade::Scenario::parse(text, "open.toml".as_ref()).unwrap();
+/// let options = pp_facade::RunOptions { seed: 4, ..Default::default() };
+/// let c = pp_cli::compare::compare(&s, &["rrt-connect".to_owned()], &options, 2, |_, _| {}).unwrap();
+/// assert_eq!(c.rows.iter().map(|r| (r.run, r.seed)).collect::<Vec<_>>(), [(0, 4), (1, 5)]);
+/// // The visibility graph is the reference optimum in the plane: the straight line here.
+/// assert!((c.optimal[0].unwrap() - 8.0 * 2f64.sqrt()).abs() < 1e-9);
+/// assert!(pp_cli::compare::compare(&s, &[], &options, 0, |_, _| {}).is_err());
+/// ```
 pub fn compare(
     scenario: &Scenario,
     planner_names: &[String],
@@ -190,6 +201,14 @@ fn polyline_length(path: &[Vec<f64>]) -> f64 {
 
 impl Comparison {
     /// The record of one row.
+    ///
+    /// ```
+    /// let s = pp_facade::Scenario::parse("[map]\nascii_inline = \"...\"\n[[query]]\nstart = [0, 0]\ngoal = [2, 0]\n", "t.toml".as_ref()).unwrap();
+    /// let c = pp_cli::compare::compare(&s, &["bfs".to_owned()], &Default::default(), 1, |_, _| {}).unwrap();
+    /// let r = c.record(&c.rows[0]);
+    /// assert_eq!((r.space.as_str(), r.length_cells, r.length_m), ("grid", Some(2.0), None));
+    /// assert_eq!(r.path_cells, Some(vec![vec![0.0, 0.0], vec![1.0, 0.0], vec![2.0, 0.0]]));
+    /// ```
     #[must_use]
     pub fn record(&self, row: &Row) -> Record {
         let r = &row.report;
@@ -265,6 +284,16 @@ impl Comparison {
     /// The run records (in row order) followed by the summaries: per planner and query
     /// when `repeat` > 1, then per planner over the whole scenario when it has more than
     /// one run row. Each summary is a `median` and a `mean` record.
+    ///
+    /// ```
+    /// use pp_cli::record::{Kind, Statistic};
+    /// let s = pp_facade::Scenario::parse("[map]\nascii_inline = \"...\"\n[[query]]\nstart = [0, 0]\ngoal = [2, 0]\n", "t.toml".as_ref()).unwrap();
+    /// let c = pp_cli::compare::compare(&s, &["astar".to_owned()], &Default::default(), 3, |_, _| {}).unwrap();
+    /// let r = c.records();
+    /// // 3 runs, then median and mean for query 0, then for the whole scenario.
+    /// assert_eq!(r.iter().map(|r| r.kind).collect::<Vec<_>>(), [Kind::Run, Kind::Run, Kind::Run, Kind::Summary, Kind::Summary, Kind::Summary, Kind::Summary]);
+    /// assert_eq!((r[3].statistic, r[3].query, r[5].query, r[5].n_runs), (Some(Statistic::Median), Some(0), None, 3));
+    /// ```
     #[must_use]
     pub fn records(&self) -> Vec<Record> {
         let runs: Vec<Record> = self.rows.iter().map(|row| self.record(row)).collect();
@@ -291,6 +320,12 @@ impl Comparison {
     }
 
     /// Whether some query was solved by no planner in any run (`pp compare` exits 1 then).
+    ///
+    /// ```
+    /// let s = pp_facade::Scenario::parse("[map]\nascii_inline = \".#.\"\n[[query]]\nstart = [0, 0]\ngoal = [2, 0]\n", "t.toml".as_ref()).unwrap();
+    /// let c = pp_cli::compare::compare(&s, &["astar".to_owned()], &Default::default(), 1, |_, _| {}).unwrap();
+    /// assert!(c.some_query_unsolved_by_all() && c.some_run_unsolved() && !c.optimal_planner_failed());
+    /// ```
     #[must_use]
     pub fn some_query_unsolved_by_all(&self) -> bool {
         (0..self.optimal.len()).any(|q| !self.rows.iter().any(|r| r.report.query == q && r.report.solved))

@@ -66,6 +66,11 @@ pub struct Input {
 
 impl Input {
     /// An input of a file with no flags.
+    ///
+    /// ```
+    /// let i = pp_cli::input::Input::new("a.map");
+    /// assert!(i.from.is_none() && !i.unknown_is_blocked);
+    /// ```
     #[must_use]
     pub fn new(file: impl Into<PathBuf>) -> Input {
         Input { file: file.into(), ..Input::default() }
@@ -109,6 +114,10 @@ pub enum MovementArg {
 
 impl MovementArg {
     /// The scenario file's name of the movement.
+    ///
+    /// ```
+    /// assert_eq!(pp_cli::input::MovementArg::EightCutting.name(), "eight-cutting");
+    /// ```
     #[must_use]
     pub fn name(self) -> &'static str {
         match self {
@@ -269,6 +278,13 @@ fn scenario_with_flags(input: &Input) -> anyhow::Result<Scenario> {
 /// error of the facade's loaders (a malformed map or scenario naming its file and line, a
 /// start or goal off the map or blocked). After flags were written into a scenario file,
 /// line numbers refer to the rewritten file.
+///
+/// ```
+/// use pp_cli::input::{Input, load};
+/// let map = concat!(env!("CARGO_MANIFEST_DIR"), "/../../fixtures/scenarios/maze.txt");
+/// let off = Input { from: Some("0,0".into()), to: Some("99,0".into()), ..Input::new(map) };
+/// assert!(load(&off).unwrap_err().to_string().contains("outside the grid"));
+/// ```
 pub fn load(input: &Input) -> anyhow::Result<Scenario> {
     let path = &input.file;
     if is_scenario(path) {
