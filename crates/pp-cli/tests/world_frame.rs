@@ -1,10 +1,8 @@
 //! `pp plan` in metres on ROS map_server maps (YAML + PGM, block and flow YAML styles) and
 //! bare images gives the path the cell form gives, converted.
 //!
-//! These tests need the world frame of the facade's grid loader (`MapSpec::frame`,
-//! `image`, `resolution`, `origin`, `Report::path_m`, `Report::length_m`), which lands with
-//! issue 19's formats work; until it is merged they are ignored, and the lead removes the
-//! `ignore` at the merge.
+//! They exercise the world frame of the facade's grid loader (`MapSpec::frame`, `image`,
+//! `resolution`, `origin`, `Report::path_m`, `Report::length_m`) through the binary.
 
 use std::path::{Path, PathBuf};
 use std::process::{Command, Output};
@@ -38,7 +36,6 @@ fn points(o: &serde_json::Map<String, serde_json::Value>, key: &str) -> Vec<Vec<
 }
 
 #[test]
-#[ignore = "needs the world frame of issue 19's formats work in pp-facade (merged by the lead)"]
 fn metres_on_ros_maps_and_images_give_the_cell_path_converted() {
     let yaml = repo("fixtures/scenarios/room.yaml");
     let (_, info) = read_ros_map(&yaml).unwrap();
@@ -113,8 +110,7 @@ fn metres_on_ros_maps_and_images_give_the_cell_path_converted() {
 
 #[test]
 fn a_world_frame_on_a_map_without_resolution_is_bad_input() {
-    // Today (frame ignored) this fails as non-integer cells, after the merge as a frame
-    // without a resolution: either way a status-2 error naming the map file, never a panic.
+    // A world frame needs a resolution: a status-2 error naming the map file, never a panic.
     let map = Path::new(env!("CARGO_MANIFEST_DIR")).join("tests/data/small.map");
     let map = map.display().to_string();
     let out = pp(&["plan", &map, "--frame", "world", "--from", "0.5,0.5", "--to", "3.5,0.5"]);
