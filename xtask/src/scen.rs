@@ -148,7 +148,7 @@ pub fn run(args: &Args) -> anyhow::Result<std::process::ExitCode> {
             match args.format {
                 Format::Jsonl => writeln!(out, "{}", serde_json::to_string(&rec)?)?,
                 Format::Csv => write!(out, "{}", pp_cli::record::csv_line(&rec)?)?,
-                Format::Table => {}
+                Format::Table | Format::OmplLog => {}
             }
             records.push(rec);
         }
@@ -171,6 +171,8 @@ pub fn run(args: &Args) -> anyhow::Result<std::process::ExitCode> {
             records.extend(summaries);
             write!(out, "{}", pp_cli::record::to_table(&records)?)?;
         }
+        // One OMPL run per problem row, written when all are in (the log counts its runs first).
+        Format::OmplLog => write!(out, "{}", pp_cli::record::to_ompl_log(&records))?,
     }
     if run == 0 {
         eprintln!("{}: no problem was run ({skipped} rows skipped)", args.scen.display());

@@ -58,7 +58,7 @@ pub struct RunArgs {
     /// summary records.
     #[arg(long, default_value_t = 1, value_name = "N")]
     pub repeat: u64,
-    /// Output format on standard output (`ompl-log`, OMPL's benchmark log, is coming).
+    /// Output format on standard output (`ompl-log`: OMPL's benchmark log of the runs).
     #[arg(long, value_enum, default_value_t = Format::Table)]
     pub format: Format,
     /// Write pictures (SVG, GIF), `index.html` and `report.{md,csv,json}` to this folder.

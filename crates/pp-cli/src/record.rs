@@ -23,6 +23,9 @@ use std::fmt::Write as _;
 
 use serde::{Deserialize, Serialize};
 
+mod ompl;
+pub use ompl::to_ompl_log;
+
 /// What a record is.
 #[derive(Debug, Clone, Copy, Default, PartialEq, Eq, Serialize, Deserialize)]
 #[serde(rename_all = "lowercase")]
@@ -282,6 +285,9 @@ pub enum Format {
     Jsonl,
     /// CSV with a header of every field; null is an empty cell.
     Csv,
+    /// OMPL's benchmark log (`ompl::tools::Benchmark`), which `ompl_benchmark_statistics`
+    /// and Planner Arena read: the run records, each (query, run) one OMPL run.
+    OmplLog,
 }
 
 /// The records as JSON values with the keys of [`FIELDS`].
@@ -542,6 +548,7 @@ pub fn render(records: &[Record], format: Format) -> Result<String, serde_json::
         Format::Table => to_table(records),
         Format::Jsonl => to_jsonl(records),
         Format::Csv => to_csv(records),
+        Format::OmplLog => Ok(to_ompl_log(records)),
     }
 }
 

@@ -832,3 +832,69 @@ fn ompl_benchmark_statistics_loads_pp_and_ompl_logs_intact() {
     assert_eq!(integer(&dump["progress"][0], "n"), Some(24), "RRTstar's progress samples");
     assert!(!dump["best"].as_array().unwrap().is_empty(), "the script's views work on all three");
 }
+
+// ---- the `pp` command's `--format ompl-log` ----
+
+/// `pp compare` on a scenario, stdout.
+fn pp_compare(format: &str) -> String {
+    let scenario = Path::new(env!("CARGO_MANIFEST_DIR")).join("../../fixtures/scenarios/wall_gap.toml");
+    let out = Command::new(env!("CARGO_BIN_EXE_pp"))
+        .arg("compare")
+        .arg(&scenario)
+        .args(["--algorithm", "rrt-connect", "--algorithm", "rrt", "--repeat", "3", "--seed", "5", "--format", format])
+        .output()
+        .expect("run pp");
+    assert!(out.status.code().is_some_and(|c| c <= 1), "{}", String::from_utf8_lossy(&out.stderr));
+    String::from_utf8(out.stdout).unwrap()
+}
+
+#[test]
+fn pp_compare_writes_the_runs_as_an_ompl_log_the_statistics_tool_loads() {
+    let text = pp_compare("ompl-log");
+    let log = parse(&text).expect("pp's ompl-log output parses");
+    // The same seeds give the same runs: solved flags, lengths and seeds equal jsonl's run rows.
+    let runs: Vec<serde_json::Value> = pp_compare("jsonl")
+        .lines()
+        .map(|l| serde_json::from_str(l).unwrap())
+        .filter(|v: &serde_json::Value| v["kind"] == "run")
+        .collect();
+    let names: Vec<&str> = log.planners.iter().map(|p| p.name.as_str()).collect();
+    assert_eq!(names, ["geometric_rrt-connect", "geometric_rrt"]);
+    for planner in &log.planners {
+        let mine: Vec<&serde_json::Value> =
+            runs.iter().filter(|r| format!("geometric_{}", r["algorithm"].as_str().unwrap()) == planner.name).collect();
+        assert_eq!(mine.len(), 3, "{}: one OMPL run per pp run", planner.name);
+        assert_eq!(planner.runs.len(), mine.len());
+        for (k, r) in mine.iter().enumerate() {
+            assert_eq!(value(planner, k, "solved"), &Value::Boolean(r["solved"].as_bool().unwrap()));
+            assert_eq!(value(planner, k, "seed"), &Value::Integer(i128::from(r["seed"].as_u64().unwrap())));
+            // serde_json's default float parsing may land one unit in the last place off.
+            match (value(planner, k, "solution length"), r["cost"].as_f64()) {
+                (Value::Real(a), Some(b)) => assert!((a - b).abs() <= 1e-12 * b.abs(), "{a} vs {b}"),
+                (got, want) => assert!(matches!(got, Value::Missing) && want.is_none(), "{got:?} vs {want:?}"),
+            }
+        }
+    }
+    let Some(tool) = statistics_tool() else { return };
+    let dir = Path::new(env!("CARGO_TARGET_TMPDIR")).join(format!("ompl-pp-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    let (pp_log, db) = (dir.join("pp.log"), dir.join("pp.db"));
+    std::fs::write(&pp_log, &text).unwrap();
+    let output = Command::new(&tool).arg("-d").arg(&db).arg(&pp_log).output().unwrap();
+    assert!(output.status.success(), "{}", String::from_utf8_lossy(&output.stderr));
+    let dump = Command::new(tool_python(&tool)).arg("-c").arg(DUMP).arg(&db).output().unwrap();
+    assert!(dump.status.success(), "{}", String::from_utf8_lossy(&dump.stderr));
+    let dump: serde_json::Value = serde_json::from_slice(&dump.stdout).unwrap();
+    std::fs::remove_dir_all(&dir).ok();
+    assert_eq!(dump["experiments"][0]["name"], "wall-gap");
+    let planners: Vec<&str> =
+        dump["planners"].as_array().unwrap().iter().map(|p| p["name"].as_str().unwrap()).collect();
+    assert_eq!(planners, names);
+    let rows = dump["runs"].as_array().unwrap();
+    assert_eq!(rows.len(), runs.len());
+    for (row, r) in rows.iter().zip(&runs) {
+        assert_eq!(integer(row, "solved"), Some(i64::from(r["solved"].as_bool().unwrap())));
+        assert_eq!(row["query"], serde_json::Value::Null, "no column of that name");
+        assert_eq!(real(row, "query_index"), r["query"].as_f64());
+    }
+}
