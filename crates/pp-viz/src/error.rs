@@ -70,6 +70,9 @@ pub enum VizError {
     /// The GIF encoder reported an error.
     #[error("GIF encoding failed: {0}")]
     Gif(String),
+    /// The PNG encoder reported an error.
+    #[error("PNG encoding failed: {0}")]
+    Png(String),
     /// plotters reported an error while drawing a chart.
     #[error("plot drawing failed: {0}")]
     Plot(String),

@@ -55,9 +55,11 @@ pub enum Ink {
     Arrow = 11,
     /// Gaps between side-by-side panels (mid grey).
     Separator = 12,
+    /// Unknown space, cells of [`GridScene::unknown`] (warm grey `#beb496`).
+    Unknown = 13,
 }
 
-const INKS: [Ink; 13] = [
+const INKS: [Ink; 14] = [
     Ink::Free,
     Ink::Wall,
     Ink::Explored,
@@ -71,12 +73,13 @@ const INKS: [Ink; 13] = [
     Ink::Trajectory,
     Ink::Arrow,
     Ink::Separator,
+    Ink::Unknown,
 ];
 
 /// Palette index used for "unchanged" pixels in delta frames.
 const TRANSPARENT: u8 = 15;
-/// Palette indices for anti-aliased title text (light and dark grey); text cores use `Ink::Wall`.
-const TEXT_LIGHT: u8 = 13;
+/// Palette indices for anti-aliased text edges (light and dark grey); text cores use `Ink::Wall`.
+const TEXT_LIGHT: u8 = Ink::HiddenWall as u8;
 const TEXT_DARK: u8 = 14;
 
 impl Ink {
@@ -101,6 +104,7 @@ impl Ink {
             Ink::Trajectory => style::TRAJECTORY,
             Ink::Arrow => style::ARROW,
             Ink::Separator => style::SEPARATOR,
+            Ink::Unknown => style::UNKNOWN,
         }
     }
 }
@@ -112,7 +116,6 @@ fn palette() -> Vec<u8> {
         let i = ink as usize * 3;
         p[i..i + 3].copy_from_slice(&[r, g, b]);
     }
-    p[usize::from(TEXT_LIGHT) * 3..usize::from(TEXT_LIGHT) * 3 + 3].copy_from_slice(&[180, 180, 180]);
     p[usize::from(TEXT_DARK) * 3..usize::from(TEXT_DARK) * 3 + 3].copy_from_slice(&[100, 100, 100]);
     p
 }
@@ -619,20 +622,7 @@ pub fn encode_gif_side_by_side(panels: &[(&Scene, &[Frame])], opts: &GifOptions)
             return Err(VizError::InvalidInput { what: "GIF panels", detail: format!("panel {i} has no frames") });
         }
     }
-    let layout = Layout::new(panels.iter().map(|(s, _)| *s), opts)?;
-    let mut canvas = Canvas {
-        width: layout.width,
-        height: layout.height,
-        px: vec![Ink::Separator as u8; layout.width * layout.height],
-    };
-    // Base picture of every panel (and its title), kept for frames that reset.
-    for (i, (panel, (scene, _))) in layout.panels.iter().zip(panels).enumerate() {
-        draw_base(&mut canvas, panel, scene, opts.hide_walls);
-        if panel.top > 0 {
-            let title = opts.titles.get(i).map_or("", String::as_str);
-            draw_title(&mut canvas, panel, title)?;
-        }
-    }
+    let (layout, mut canvas) = base_canvas(panels.iter().map(|(s, _)| *s), opts)?;
     let base = canvas.px.clone();
     let n_frames = panels.iter().map(|(_, f)| f.len()).max().unwrap_or(0);
     let timing = panels.iter().max_by_key(|(_, f)| f.len()).map(|(_, f)| *f).unwrap_or(&[]);
@@ -676,6 +666,98 @@ pub fn encode_gif_side_by_side(panels: &[(&Scene, &[Frame])], opts: &GifOptions)
         }
     }
     encoder.into_inner().map_err(gif_err)?;
+    Ok(bytes)
+}
+
+/// The layout of the panels and the canvas with every panel's base picture, title and
+/// scale bar (kept for frames that reset).
+fn base_canvas<'a>(scenes: impl Iterator<Item = &'a Scene> + Clone, opts: &GifOptions) -> Result<(Layout, Canvas)> {
+    let layout = Layout::new(scenes.clone(), opts)?;
+    let mut canvas = Canvas {
+        width: layout.width,
+        height: layout.height,
+        px: vec![Ink::Separator as u8; layout.width * layout.height],
+    };
+    for (i, (panel, scene)) in layout.panels.iter().zip(scenes).enumerate() {
+        draw_base(&mut canvas, panel, scene, opts.hide_walls);
+        if panel.top > 0 {
+            let title = opts.titles.get(i).map_or("", String::as_str);
+            draw_title(&mut canvas, panel, title)?;
+        }
+        if let Scene::Grid(g) = scene {
+            draw_scale_bar(&mut canvas, panel, g)?;
+        }
+    }
+    Ok((layout, canvas))
+}
+
+/// A still picture of one run as PNG bytes (8-bit indexed, the GIF palette): the scene's
+/// base picture as in the GIFs (walls, unknown cells, title band from `overlay.title` unless
+/// `opts.titles` is set, scale bar), every explored cell in [`Ink::Explored`], the tree,
+/// arrows, trajectory, path and markers; the final frame of [`exploration_gif`] /
+/// [`tree_gif`] without the animation. Same scale as the GIFs (whole pixels per cell on grids).
+///
+/// # Errors
+/// Invalid scene, overlay or options; an image side above 65535 px; PNG encoding failure
+/// ([`VizError::Png`]).
+///
+/// # Examples
+/// ```
+/// use pp_viz::{GifOptions, GridScene, Overlay, render_png};
+/// let scene = GridScene::from_ascii("...\n.#.\n...").unwrap().with_unknown(vec![false, false, false, false, false, false, true, true, false]).unwrap();
+/// let overlay = Overlay { explored: vec![0, 1, 2], path: vec![(0.5, 0.5), (2.5, 0.5)], ..Overlay::default() };
+/// let bytes = render_png(&scene.into(), &overlay, &GifOptions { max_side_px: 30, ..GifOptions::default() }).unwrap();
+/// assert_eq!(&bytes[1..4], b"PNG");
+/// ```
+pub fn render_png(scene: &Scene, overlay: &Overlay, opts: &GifOptions) -> Result<Vec<u8>> {
+    opts.validate()?;
+    scene.validate()?;
+    overlay.validate(scene)?;
+    let opts = with_titles(opts, [overlay]);
+    let (layout, mut canvas) = base_canvas(std::iter::once(scene), &opts)?;
+    let panel = &layout.panels[0];
+    let mut ops = Vec::new();
+    if !overlay.explored.is_empty() {
+        ops.push(DrawOp::Cells { cells: overlay.explored.clone(), ink: Ink::Explored });
+    }
+    if !overlay.tree_edges.is_empty() {
+        ops.push(DrawOp::Segments { segments: overlay.tree_edges.clone(), ink: Ink::Tree });
+    }
+    let frame = final_frame(overlay, panel.scale(), &opts, ops);
+    for op in &frame.ops {
+        draw_op(&mut canvas, panel, scene, op)?;
+    }
+    encode_png(&canvas)
+}
+
+/// Renders like [`render_png`] and writes the bytes to `path`.
+///
+/// # Errors
+/// As [`render_png`], plus [`VizError::Io`] naming `path`.
+///
+/// # Examples
+/// ```
+/// use pp_viz::{GifOptions, GridScene, Overlay, write_png};
+/// let file = std::env::temp_dir().join("pp_viz_doc_write_png.png");
+/// let scene = GridScene::from_ascii("..#").unwrap().with_metres_per_cell(0.5).unwrap();
+/// write_png(&file, &scene.into(), &Overlay::default(), &GifOptions::default()).unwrap();
+/// assert!(std::fs::metadata(&file).unwrap().len() > 0);
+/// ```
+pub fn write_png(path: &std::path::Path, scene: &Scene, overlay: &Overlay, opts: &GifOptions) -> Result<()> {
+    let bytes = render_png(scene, overlay, opts)?;
+    crate::error::write_file(path, &bytes)
+}
+
+fn encode_png(canvas: &Canvas) -> Result<Vec<u8>> {
+    let png_err = |e: png::EncodingError| VizError::Png(e.to_string());
+    let mut bytes = Vec::new();
+    let mut encoder = png::Encoder::new(&mut bytes, canvas.width as u32, canvas.height as u32);
+    encoder.set_color(png::ColorType::Indexed);
+    encoder.set_depth(png::BitDepth::Eight);
+    encoder.set_palette(palette());
+    let mut writer = encoder.write_header().map_err(png_err)?;
+    writer.write_image_data(&canvas.px).map_err(png_err)?;
+    writer.finish().map_err(png_err)?;
     Ok(bytes)
 }
 
@@ -795,6 +877,10 @@ struct Layout {
 
 const GIF_LIMIT: u64 = u16::MAX as u64;
 
+/// Height in pixels of the band below a grid panel that holds its scale bar (only when a
+/// panel has [`GridScene::metres_per_cell`]).
+const SCALE_BAND_PX: usize = 20;
+
 impl Layout {
     fn new<'a>(scenes: impl Iterator<Item = &'a Scene> + Clone, opts: &GifOptions) -> Result<Self> {
         // Common scale: world units of all panels side by side must fit max_side_px.
@@ -822,7 +908,7 @@ impl Layout {
         let mut panels = Vec::with_capacity(n);
         let mut left = 0usize;
         let top = top as usize;
-        for scene in scenes {
+        for scene in scenes.clone() {
             let panel = match scene {
                 Scene::Grid(g) => Panel {
                     left,
@@ -843,7 +929,12 @@ impl Layout {
             panels.push(panel);
         }
         let width = left.saturating_sub(opts.gap_px as usize).max(1);
-        let height = top + panels.iter().map(|p| p.height).max().unwrap_or(1).max(1);
+        let bottom = if scenes.clone().any(|s| matches!(s, Scene::Grid(g) if g.scale_bar().is_some())) {
+            SCALE_BAND_PX
+        } else {
+            0
+        };
+        let height = top + panels.iter().map(|p| p.height).max().unwrap_or(1).max(1) + bottom;
         if width as u64 > GIF_LIMIT || height as u64 > GIF_LIMIT {
             return Err(VizError::ImageTooLarge { width: width as u64, height: height as u64, limit: GIF_LIMIT });
         }
@@ -890,9 +981,16 @@ fn draw_base(canvas: &mut Canvas, panel: &Panel, scene: &Scene, hide_walls: bool
     match scene {
         Scene::Grid(g) => {
             let s = panel.scale() as i64;
-            for (i, _) in g.blocked.iter().enumerate().filter(|(_, b)| **b) {
+            for i in 0..g.n_cells() {
+                let ink = if g.is_unknown(i) {
+                    Ink::Unknown as u8
+                } else if g.blocked[i] {
+                    wall
+                } else {
+                    continue;
+                };
                 let (x, y) = ((i % g.width as usize) as i64, (i / g.width as usize) as i64);
-                canvas.fill(panel, x * s, y * s, (x + 1) * s, (y + 1) * s, wall);
+                canvas.fill(panel, x * s, y * s, (x + 1) * s, (y + 1) * s, ink);
             }
         }
         Scene::Continuous(c) => draw_continuous_base(canvas, panel, c, wall),
@@ -1070,20 +1168,58 @@ fn draw_line(canvas: &mut Canvas, panel: &Panel, a: Point, b: Point, width: u32,
 /// Draws `text` in the band above `panel` (white background, dark anti-aliased glyphs),
 /// clipped to the panel's width.
 fn draw_title(canvas: &mut Canvas, panel: &Panel, text: &str) -> Result<()> {
-    use ab_glyph::{Font, FontRef, ScaleFont, point};
     let band = panel.top;
     for y in 0..band {
         let i = y * canvas.width + panel.left;
         canvas.px[i..i + panel.width].fill(Ink::Free as u8);
     }
+    draw_text(canvas, (panel.left, 0, panel.width, band), 3.0, text)
+}
+
+/// Draws the scale bar in the band below `panel`: a bar of the bar's length in cells with
+/// end ticks, starting 6 px from the panel's left edge, and its label to the right.
+fn draw_scale_bar(canvas: &mut Canvas, panel: &Panel, g: &GridScene) -> Result<()> {
+    let (Some(bar), Some(metres_per_cell)) = (g.scale_bar(), g.metres_per_cell) else { return Ok(()) };
+    let top = panel.top + panel.height;
+    let band = SCALE_BAND_PX.min(canvas.height - top);
+    for y in top..top + band {
+        let i = y * canvas.width + panel.left;
+        canvas.px[i..i + panel.width].fill(Ink::Free as u8);
+    }
+    let length = (bar.cells(metres_per_cell) * panel.scale()).round() as usize;
+    let (x0, x1) = (6, 6 + length);
+    let mid = top + band / 2;
+    let mut fill = |xa: usize, xb: usize, ya: usize, yb: usize| {
+        for y in ya..yb {
+            let row = y * canvas.width + panel.left;
+            let (xa, xb) = (xa.min(panel.width), xb.min(panel.width));
+            canvas.px[row + xa..row + xb].fill(Ink::Wall as u8);
+        }
+    };
+    fill(x0, x1 + 1, mid - 1, mid + 1);
+    fill(x0, x0 + 2, mid - band / 4, mid + band / 4);
+    fill(x1 - 1, x1 + 1, mid - band / 4, mid + band / 4);
+    draw_text(canvas, (panel.left, top, panel.width, band), (x1 + 6) as f32, &bar.label())
+}
+
+/// Draws `text` in the box `(left, top, width, height)` of the canvas (dark anti-aliased
+/// glyphs over what is there, text about 70% of the height, vertically centred), starting
+/// `x` pixels from the box's left edge, clipped to the box.
+fn draw_text(
+    canvas: &mut Canvas,
+    (left, top, width, height): (usize, usize, usize, usize),
+    x: f32,
+    text: &str,
+) -> Result<()> {
+    use ab_glyph::{Font, FontRef, ScaleFont, point};
     if text.is_empty() {
         return Ok(());
     }
     let font = FontRef::try_from_slice(dejavu::sans::regular())
         .map_err(|_| VizError::Gif("embedded DejaVu Sans font rejected".into()))?;
-    let scaled = font.as_scaled(band as f32 * 0.7);
-    let baseline = (band as f32 + scaled.ascent() + scaled.descent()) / 2.0;
-    let mut x = 3.0f32;
+    let scaled = font.as_scaled(height as f32 * 0.7);
+    let baseline = (height as f32 + scaled.ascent() + scaled.descent()) / 2.0;
+    let mut x = x;
     let mut previous = None;
     for c in text.chars() {
         let id = scaled.glyph_id(c);
@@ -1098,7 +1234,7 @@ fn draw_title(canvas: &mut Canvas, panel: &Panel, text: &str) -> Result<()> {
         outline.draw(|gx, gy, coverage| {
             let px = bounds.min.x as i64 + i64::from(gx);
             let py = bounds.min.y as i64 + i64::from(gy);
-            if px < 0 || py < 0 || px as usize >= panel.width || py as usize >= band {
+            if px < 0 || py < 0 || px as usize >= width || py as usize >= height {
                 return;
             }
             let ink = match coverage {
@@ -1107,9 +1243,9 @@ fn draw_title(canvas: &mut Canvas, panel: &Panel, text: &str) -> Result<()> {
                 c if c > 0.15 => TEXT_LIGHT,
                 _ => return,
             };
-            canvas.px[py as usize * canvas.width + panel.left + px as usize] = ink;
+            canvas.px[(top + py as usize) * canvas.width + left + px as usize] = ink;
         });
-        if x as usize > panel.width {
+        if x as usize > width {
             break;
         }
     }

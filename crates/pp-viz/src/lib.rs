@@ -4,7 +4,8 @@
 //! Architecture Invariant: pp-viz depends on no other pp crate, and no planner depends on
 //! pp-viz. Callers convert their maps and traces into the plain types of [`scene`]:
 //! [`GridScene`] (width, height, blocked cells row-major with `x` = column, `y` = row, `(0, 0)`
-//! top-left, optional per-cell cost), [`ContinuousScene`] (bounds plus [`Obstacle`]s), and an
+//! top-left, optional per-cell cost, optional unknown mask, optional metres per cell for a
+//! [`ScaleBar`]), [`ContinuousScene`] (bounds plus [`Obstacle`]s), and an
 //! [`Overlay`] per run (explored cells in expansion order, path, start, goal, tree edges,
 //! arrows, trajectory). Grid coordinates are in cells: the centre of cell `(x, y)` is
 //! `(x + 0.5, y + 0.5)`.
@@ -20,7 +21,7 @@
 //! 2. Per algorithm, fill an [`Overlay`] from the planner's report and write
 //!    [`write_svg`] (`<pair>_<algo>.svg`) and [`exploration_gif`] (or [`tree_gif`] for
 //!    sampling planners; [`trajectory_frames`] + [`encode_gif`] with `hide_walls` for robot
-//!    runs) saved with [`save_bytes`]. Frames are plain data ([`Frame`], [`DrawOp`]), so other
+//!    runs) saved with [`save_bytes`]; [`write_png`] for a still picture. Frames are plain data ([`Frame`], [`DrawOp`]), so other
 //!    animations can be built by hand.
 //! 3. Once per pair, [`exploration_gif_side_by_side`] for two or more runs on the same map.
 //! 4. For sweeps, [`write_line_chart_svg`] / [`write_line_chart_png`] with one [`Series`] per planner.
@@ -73,18 +74,22 @@ pub mod error;
 pub mod gif;
 pub mod html;
 mod lzw;
+mod outline;
 pub mod plot;
+pub mod scale_bar;
 pub mod scene;
 mod style;
 pub mod svg;
 
 pub use crate::gif::{
     DrawOp, Frame, GifOptions, Ink, TrajectoryStep, chunk_size, encode_gif, encode_gif_side_by_side,
-    exploration_frames, exploration_gif, exploration_gif_side_by_side, trajectory_frames, tree_frames, tree_gif,
+    exploration_frames, exploration_gif, exploration_gif_side_by_side, render_png, trajectory_frames, tree_frames,
+    tree_gif, write_png,
 };
 pub use error::{Result, VizError};
 pub use html::{Image, Link, Page, Section, Table, linked_files, render_html, write_index};
 pub use plot::{PlotOptions, Series, SeriesPoint, Spread, line_chart_svg, write_line_chart_png, write_line_chart_svg};
+pub use scale_bar::ScaleBar;
 pub use scene::{Arrow, ContinuousScene, GridScene, Obstacle, Overlay, Point, Scene};
 pub use svg::{SvgOptions, render_svg, write_svg};
 

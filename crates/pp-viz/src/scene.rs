@@ -1,6 +1,7 @@
 //! Plain input types: what to draw. Nothing here knows about any planner.
 
 use crate::error::{Result, VizError};
+use crate::scale_bar::ScaleBar;
 
 /// A point in scene coordinates: cell units for grid scenes (the centre of cell `(x, y)` is
 /// `(x + 0.5, y + 0.5)`), world units for continuous scenes.
@@ -27,6 +28,16 @@ pub struct GridScene {
     /// Optional per-cell traversal cost (any finite unit), `width * height` values, row-major;
     /// free cells are shaded by it (cheapest lightest). `None` (default) draws free cells white.
     pub cost: Option<Vec<f32>>,
+    /// Optional `width * height` flags, row-major; `true` = unknown (never observed, as in a
+    /// ROS occupancy grid's `-1` cells). Unknown cells are drawn in their own shade, warm grey
+    /// `#beb496`, whether or not they are also `blocked` (a planner that treats unknown space
+    /// as blocked keeps them blocked; the picture still tells the two apart). `None` (default):
+    /// every cell is known.
+    pub unknown: Option<Vec<bool>>,
+    /// Optional size of a cell in metres (a ROS map's `resolution`), finite and `> 0`. When
+    /// set, the renderers draw a scale bar below the map (see [`crate::scale_bar`]). `None`
+    /// (default): no scale bar.
+    pub metres_per_cell: Option<f64>,
 }
 
 impl GridScene {
@@ -42,7 +53,7 @@ impl GridScene {
     /// assert!(matches!(GridScene::new(2, 2, vec![false; 3]), Err(VizError::LengthMismatch { .. })));
     /// ```
     pub fn new(width: u32, height: u32, blocked: Vec<bool>) -> Result<Self> {
-        let scene = Self { width, height, blocked, cost: None };
+        let scene = Self { width, height, blocked, cost: None, unknown: None, metres_per_cell: None };
         scene.validate()?;
         Ok(scene)
     }
@@ -103,6 +114,68 @@ impl GridScene {
         Ok(self)
     }
 
+    /// Marks cells as unknown (drawn in the unknown shade, `#beb496`, above free and blocked).
+    ///
+    /// # Errors
+    /// [`VizError::LengthMismatch`] if `unknown` does not have one flag per cell.
+    ///
+    /// # Examples
+    /// ```
+    /// use pp_viz::{GridScene, VizError};
+    /// let scene = GridScene::from_ascii("..#").unwrap().with_unknown(vec![true, false, false]).unwrap();
+    /// assert_eq!(scene.unknown.as_deref(), Some(&[true, false, false][..]));
+    /// let short = GridScene::from_ascii("..#").unwrap().with_unknown(vec![true]);
+    /// assert!(matches!(short, Err(VizError::LengthMismatch { expected: 3, actual: 1, .. })));
+    /// ```
+    pub fn with_unknown(mut self, unknown: Vec<bool>) -> Result<Self> {
+        self.unknown = Some(unknown);
+        self.validate()?;
+        Ok(self)
+    }
+
+    /// Sets the size of a cell in metres, so the renderers draw a scale bar.
+    ///
+    /// # Errors
+    /// [`VizError::NonFinite`] for NaN or an infinity, [`VizError::InvalidInput`] for zero or
+    /// a negative size.
+    ///
+    /// # Examples
+    /// ```
+    /// use pp_viz::GridScene;
+    /// let scene = GridScene::new(200, 100, vec![false; 20_000]).unwrap().with_metres_per_cell(0.05).unwrap();
+    /// assert_eq!(scene.metres_per_cell, Some(0.05));
+    /// // 200 cells of 5 cm = 10 m wide: the bar is 2 m (20% of the width).
+    /// assert_eq!(scene.scale_bar().unwrap().label(), "2 m");
+    /// assert!(GridScene::from_ascii("..").unwrap().with_metres_per_cell(0.0).is_err());
+    /// assert!(GridScene::from_ascii("..").unwrap().with_metres_per_cell(f64::NAN).is_err());
+    /// ```
+    pub fn with_metres_per_cell(mut self, metres_per_cell: f64) -> Result<Self> {
+        self.metres_per_cell = Some(metres_per_cell);
+        self.validate()?;
+        Ok(self)
+    }
+
+    /// The scale bar the renderers draw: `None` without [`GridScene::metres_per_cell`].
+    ///
+    /// # Examples
+    /// ```
+    /// use pp_viz::GridScene;
+    /// let scene = GridScene::new(30, 1, vec![false; 30]).unwrap();
+    /// assert!(scene.scale_bar().is_none());
+    /// let bar = scene.with_metres_per_cell(0.1).unwrap().scale_bar().unwrap(); // 3 m wide
+    /// assert_eq!((bar.metres, bar.label().as_str()), (0.5, "50 cm"));
+    /// assert_eq!(bar.cells(0.1), 5.0);
+    /// ```
+    pub fn scale_bar(&self) -> Option<ScaleBar> {
+        let m = self.metres_per_cell?;
+        ScaleBar::for_width(f64::from(self.width) * m).ok()
+    }
+
+    /// Is cell `i` drawn as unknown?
+    pub(crate) fn is_unknown(&self, i: usize) -> bool {
+        self.unknown.as_ref().is_some_and(|u| u[i])
+    }
+
     /// Number of cells, `width * height`.
     ///
     /// # Examples
@@ -131,8 +204,9 @@ impl GridScene {
     ///
     /// # Errors
     /// [`VizError::InvalidInput`] for a zero side or more than `u32::MAX` cells,
-    /// [`VizError::LengthMismatch`] for `blocked`/`cost` of the wrong length,
-    /// [`VizError::NonFinite`] for a non-finite cost.
+    /// [`VizError::LengthMismatch`] for `blocked`/`cost`/`unknown` of the wrong length,
+    /// [`VizError::NonFinite`] for a non-finite cost or `metres_per_cell`,
+    /// [`VizError::InvalidInput`] for `metres_per_cell <= 0`.
     ///
     /// # Examples
     /// ```
@@ -160,6 +234,24 @@ impl GridScene {
                 expected: self.n_cells(),
                 actual: self.blocked.len(),
             });
+        }
+        if let Some(unknown) = &self.unknown
+            && unknown.len() != self.n_cells()
+        {
+            return Err(VizError::LengthMismatch {
+                what: "GridScene::unknown",
+                expected: self.n_cells(),
+                actual: unknown.len(),
+            });
+        }
+        if let Some(m) = self.metres_per_cell {
+            check_finite("GridScene::metres_per_cell", m)?;
+            if m <= 0.0 {
+                return Err(VizError::InvalidInput {
+                    what: "GridScene::metres_per_cell",
+                    detail: format!("{m} is not > 0"),
+                });
+            }
         }
         if let Some(cost) = &self.cost {
             if cost.len() != self.n_cells() {

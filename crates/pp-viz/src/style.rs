@@ -16,6 +16,9 @@ pub(crate) const HIDDEN_WALL: Rgb = (204, 204, 204);
 pub(crate) const TRAJECTORY: Rgb = (140, 86, 75);
 pub(crate) const ARROW: Rgb = (99, 99, 99);
 pub(crate) const SEPARATOR: Rgb = (136, 136, 136);
+/// Unknown space: a warm grey, between free (white) and blocked (near black) and unlike the
+/// neutral light grey of hidden walls and the blue explored ramp.
+pub(crate) const UNKNOWN: Rgb = (190, 180, 150);
 
 /// Light end of the explored-order ramp (first expansions).
 const RAMP_LIGHT: Rgb = (198, 219, 239);

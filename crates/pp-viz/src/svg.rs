@@ -1,20 +1,28 @@
 //! SVG pictures of a scene and one run, written as text directly (no dependency).
 //!
-//! Output is byte-for-byte deterministic for the same input. Files stay small on large maps:
-//! blocked cells are merged into one `<rect>` per horizontal run, explored cells into one
-//! `<path>` per colour bin (runs of equal bin per row).
+//! Output is byte-for-byte deterministic for the same input. Files stay small on large maps,
+//! and blocked regions are solid: each 4-connected region of blocked cells is one `<path>`
+//! tracing its outline (outer boundary and holes, corners only), so no seams show where
+//! rows meet under anti-aliasing. Unknown cells are drawn the same way in their own shade.
+//! Explored cells are one `<path>` per colour bin (runs of equal bin per row).
 //!
 //! Structure (ids are stable, tests and CSS can rely on them): `<rect id="background">`,
-//! `<g id="cost">` (grid cost shading, one `<path>` per bin), `<g id="explored">` (one `<path>`
-//! per order bin, light = early, dark = late), `<g id="walls">` (`<rect>`s or obstacle shapes),
+//! `<g id="cost">` (grid cost shading, one `<path>` per bin), `<g id="unknown">` (one `<path>`
+//! per 4-connected region of unknown cells, `#beb496`), `<g id="explored">` (one `<path>`
+//! per order bin, light = early, dark = late), `<g id="walls">` (grids: one `<path>` per
+//! 4-connected region of known blocked cells; continuous scenes: obstacle shapes),
 //! `<path id="tree">`, `<path id="arrows">`, `<g id="poses">` (one `<polyline>` per pose),
 //! `<polyline id="trajectory">`, `<polyline id="path">`,
-//! `<circle id="start">`, `<circle id="goal">`, `<text id="title">`. Absent parts are omitted.
+//! `<circle id="start">`, `<circle id="goal">`, `<text id="title">`, and below the map, for a
+//! grid with [`GridScene::metres_per_cell`], `<g id="scale">` holding `<path id="scale-bar">`
+//! (the bar, ends at `x = 8` and `x = 8 + length`) and `<text id="scale-label">`. Absent
+//! parts are omitted.
 
 use std::fmt::Write as _;
 use std::path::Path;
 
 use crate::error::{Result, VizError, write_file};
+use crate::outline::region_paths;
 use crate::scene::{ContinuousScene, GridScene, Obstacle, Overlay, Point, Scene, arrow_strokes};
 use crate::style::{self, escape, hex, num};
 
@@ -95,12 +103,17 @@ pub fn render_svg(scene: &Scene, overlay: &Overlay, opts: &SvgOptions) -> Result
     let map_w = (world_w * scale).round().max(1.0);
     let map_h = (world_h * scale).round().max(1.0);
     let band = if overlay.title.is_empty() { 0.0 } else { f64::from(opts.title_px) };
+    let scale_bar = match scene {
+        Scene::Grid(g) => g.scale_bar().zip(g.metres_per_cell),
+        Scene::Continuous(_) => None,
+    };
+    let scale_band = if scale_bar.is_some() { SCALE_BAND_PX } else { 0.0 };
     // Marker radius: at least 5 px, and at least 0.3 cells (grids) or 1/120 of the world (continuous).
     let min_r = if matches!(scene, Scene::Grid(_)) { 0.3 } else { world_w.max(world_h) / 120.0 };
     let marker_r = (5.0 / scale).max(min_r);
 
     let mut out = String::with_capacity(4096);
-    let total_h = map_h + band;
+    let total_h = map_h + band + scale_band;
     let _ = writeln!(
         out,
         "<svg xmlns=\"http://www.w3.org/2000/svg\" width=\"{}\" height=\"{}\" viewBox=\"0 0 {} {}\">",
@@ -151,7 +164,26 @@ pub fn render_svg(scene: &Scene, overlay: &Overlay, opts: &SvgOptions) -> Result
         Scene::Continuous(c) => continuous_walls(&mut out, c),
     }
     overlay_layers(&mut out, overlay, marker_r);
-    out.push_str("</g>\n</svg>\n");
+    out.push_str("</g>\n");
+    if let Some((bar, metres_per_cell)) = scale_bar {
+        let length = bar.cells(metres_per_cell) * scale;
+        let top = band + map_h;
+        let _ = writeln!(
+            out,
+            "<g id=\"scale\" transform=\"translate(0 {})\">\n<path id=\"scale-bar\" d=\"M8 5v14M8 12h{}M{} 5v14\" stroke=\"{}\" stroke-width=\"2\" fill=\"none\"/>",
+            num(top),
+            num(length),
+            num(8.0 + length),
+            hex(style::WALL)
+        );
+        let _ = writeln!(
+            out,
+            "<text id=\"scale-label\" x=\"{}\" y=\"17\" font-family=\"sans-serif\" font-size=\"13\">{}</text>\n</g>",
+            num(14.0 + length),
+            escape(&bar.label())
+        );
+    }
+    out.push_str("</svg>\n");
     Ok(out)
 }
 
@@ -210,16 +242,18 @@ fn bin_paths(
 fn grid_layers(out: &mut String, g: &GridScene, overlay: &Overlay, opts: &SvgOptions) {
     let n = g.n_cells();
     if let Some(cost) = &g.cost {
-        let free = || cost.iter().zip(&g.blocked).filter(|(_, b)| !**b).map(|(c, _)| *c);
+        // Shaded: known free cells.
+        let shaded = |i: usize| !g.blocked[i] && !g.is_unknown(i);
+        let free = || cost.iter().enumerate().filter(|(i, _)| shaded(*i)).map(|(_, c)| *c);
         let lo = free().fold(f32::INFINITY, f32::min);
         let hi = free().fold(f32::NEG_INFINITY, f32::max);
         if lo < hi {
             let bins = opts.cost_bins as usize;
             let cell_bins: Vec<u16> = cost
                 .iter()
-                .zip(&g.blocked)
-                .map(|(c, b)| {
-                    if *b {
+                .enumerate()
+                .map(|(i, c)| {
+                    if !shaded(i) {
                         u16::MAX
                     } else {
                         let t = f64::from((*c - lo) / (hi - lo));
@@ -231,6 +265,9 @@ fn grid_layers(out: &mut String, g: &GridScene, overlay: &Overlay, opts: &SvgOpt
             bin_paths(out, g.width, g.height, &cell_bins, |b| hex(style::cost_ramp(b, bins)), bins);
             out.push_str("</g>\n");
         }
+    }
+    if let Some(unknown) = &g.unknown {
+        region_group(out, "unknown", style::UNKNOWN, &region_paths(g.width, g.height, unknown));
     }
     if !overlay.explored.is_empty() {
         let bins = opts.explored_bins as usize;
@@ -246,21 +283,16 @@ fn grid_layers(out: &mut String, g: &GridScene, overlay: &Overlay, opts: &SvgOpt
         bin_paths(out, g.width, g.height, &cell_bins, |b| hex(style::ramp(b, bins)), bins);
         out.push_str("</g>\n");
     }
-    let _ = writeln!(out, "<g id=\"walls\" fill=\"{}\">", hex(style::WALL));
-    for y in 0..g.height as usize {
-        let row = &g.blocked[y * g.width as usize..(y + 1) * g.width as usize];
-        let mut x = 0;
-        while x < row.len() {
-            if row[x] {
-                let start = x;
-                while x < row.len() && row[x] {
-                    x += 1;
-                }
-                let _ = writeln!(out, "<rect x=\"{start}\" y=\"{y}\" width=\"{}\" height=\"1\"/>", x - start);
-            } else {
-                x += 1;
-            }
-        }
+    let known_blocked: Vec<bool> = (0..n).map(|i| g.blocked[i] && !g.is_unknown(i)).collect();
+    region_group(out, "walls", style::WALL, &region_paths(g.width, g.height, &known_blocked));
+}
+
+/// `<g id=ID fill=COLOUR fill-rule="evenodd">` with one `<path>` per region (the group is
+/// written even when empty, so `walls` is always there).
+fn region_group(out: &mut String, id: &str, colour: style::Rgb, paths: &[String]) {
+    let _ = writeln!(out, "<g id=\"{id}\" fill=\"{}\" fill-rule=\"evenodd\">", hex(colour));
+    for d in paths {
+        let _ = writeln!(out, "<path d=\"{d}\"/>");
     }
     out.push_str("</g>\n");
 }
@@ -301,6 +333,9 @@ fn continuous_walls(out: &mut String, c: &ContinuousScene) {
     }
     out.push_str("</g>\n");
 }
+
+/// Height in pixels of the band below the map that holds the scale bar.
+const SCALE_BAND_PX: f64 = 24.0;
 
 const STROKE: &str =
     "fill=\"none\" vector-effect=\"non-scaling-stroke\" stroke-linejoin=\"round\" stroke-linecap=\"round\"";

@@ -6,6 +6,8 @@ use std::collections::BTreeMap;
 use pp_viz::*;
 use proptest::prelude::*;
 
+mod common;
+
 fn cases() -> u32 {
     std::env::var("PROPTEST_CASES").ok().and_then(|v| v.parse().ok()).unwrap_or(32)
 }
@@ -50,22 +52,23 @@ proptest! {
         let text = render_svg(&scene.clone().into(), &overlay, &opts).unwrap();
         let doc = roxmltree::Document::parse(&text).unwrap();
 
-        // Walls: one rect per maximal horizontal run, covering exactly the blocked cells.
+        // Walls: no rect; one path per 4-connected region, whose loops cover exactly that
+        // region's cells; together exactly the blocked cells.
         let walls = by_id(&doc, "walls").unwrap();
-        let mut covered = vec![false; scene.n_cells()];
-        let mut n_rects = 0;
-        for rect in walls.children().filter(|n| n.has_tag_name("rect")) {
-            n_rects += 1;
-            let get = |a: &str| rect.attribute(a).unwrap().parse::<u32>().unwrap();
-            for x in get("x")..get("x") + get("width") {
-                covered[(get("y") * scene.width + x) as usize] = true;
+        prop_assert_eq!(walls.attribute("fill-rule"), Some("evenodd"));
+        prop_assert_eq!(walls.children().filter(|n| n.has_tag_name("rect")).count(), 0);
+        let paths: Vec<_> = walls.children().filter(|n| n.has_tag_name("path")).collect();
+        prop_assert_eq!(paths.len(), common::count_regions(&scene.blocked, scene.width));
+        let mut union = vec![false; scene.n_cells()];
+        for path in &paths {
+            let inside = common::cells_inside(&common::loops_of_path(path.attribute("d").unwrap()), scene.width, scene.height);
+            prop_assert_eq!(common::count_regions(&inside, scene.width), 1);
+            for (i, c) in inside.iter().enumerate() {
+                prop_assert!(!(*c && union[i]), "cell {} in two paths", i);
+                union[i] |= *c;
             }
         }
-        prop_assert_eq!(&covered, &scene.blocked);
-        let runs: usize = scene.blocked.chunks(scene.width as usize)
-            .map(|row| row.iter().enumerate().filter(|&(i, b)| *b && (i == 0 || !row[i - 1])).count())
-            .sum();
-        prop_assert_eq!(n_rects, runs);
+        prop_assert_eq!(&union, &scene.blocked);
 
         // Explored: each first-expanded cell appears in exactly one bin path, and the bins
         // (paths in order, light to dark) follow the expansion order.
@@ -218,5 +221,105 @@ fn small_svg_snapshot() {
         ..Overlay::default()
     };
     let opts = SvgOptions { max_side_px: 200, explored_bins: 4, ..SvgOptions::default() };
+    insta::assert_snapshot!(render_svg(&scene.into(), &overlay, &opts).unwrap());
+}
+
+/// Regression for the seams between rows (issue 19): each obstacle is one path tracing its
+/// outline (corners only), not one rectangle per row; the union is exactly the blocked cells.
+#[test]
+fn blocked_regions_are_one_outline_each() {
+    let scene = GridScene::from_ascii(
+        "
+.........
+.###.....
+.###..##.
+.#.#..##.
+.###.....
+.........",
+    )
+    .unwrap();
+    let text = render_svg(&scene.clone().into(), &Overlay::default(), &SvgOptions::default()).unwrap();
+    let doc = roxmltree::Document::parse(&text).unwrap();
+    let walls = by_id(&doc, "walls").unwrap();
+    assert!(walls.descendants().all(|n| !n.has_tag_name("rect")));
+    let paths: Vec<&str> =
+        walls.children().filter(|n| n.has_tag_name("path")).map(|n| n.attribute("d").unwrap()).collect();
+    assert_eq!(paths.len(), 2, "{paths:?}");
+    // The ring: outer boundary and its one-cell hole; the square: four corners.
+    assert_eq!(
+        common::loops_of_path(paths[0]),
+        [vec![(1, 1), (4, 1), (4, 5), (1, 5)], vec![(2, 3), (2, 4), (3, 4), (3, 3)]]
+    );
+    assert_eq!(common::loops_of_path(paths[1]), [vec![(6, 2), (8, 2), (8, 4), (6, 4)]]);
+    let mut union = vec![false; scene.n_cells()];
+    for d in &paths {
+        for (i, c) in common::cells_inside(&common::loops_of_path(d), scene.width, scene.height).into_iter().enumerate()
+        {
+            union[i] |= c;
+        }
+    }
+    assert_eq!(union, scene.blocked);
+}
+
+#[test]
+fn unknown_cells_have_their_own_layer() {
+    // Unknown border (some of it also blocked, as with unknown_is_blocked), known wall inside.
+    let scene = GridScene::from_ascii("######\n#....#\n#.#..#\n######").unwrap();
+    let unknown: Vec<bool> = (0..24).map(|i| i < 6 || i % 6 == 0 || (18..21).contains(&i)).collect();
+    let scene = scene.with_unknown(unknown.clone()).unwrap();
+    let text = render_svg(&scene.clone().into(), &Overlay::default(), &SvgOptions::default()).unwrap();
+    let doc = roxmltree::Document::parse(&text).unwrap();
+    let cells_of = |id: &str| {
+        let group = by_id(&doc, id).unwrap();
+        let mut union = vec![false; scene.n_cells()];
+        for path in group.children().filter(|n| n.has_tag_name("path")) {
+            let loops = common::loops_of_path(path.attribute("d").unwrap());
+            for (i, c) in common::cells_inside(&loops, scene.width, scene.height).into_iter().enumerate() {
+                union[i] |= c;
+            }
+        }
+        (group.attribute("fill").unwrap().to_string(), union)
+    };
+    let (unknown_fill, unknown_cells) = cells_of("unknown");
+    assert_eq!(unknown_fill, "#beb496");
+    assert_eq!(unknown_cells, unknown);
+    // Walls: blocked and known only (the right column, the rest of the bottom row, the pillar).
+    let (wall_fill, wall_cells) = cells_of("walls");
+    assert_eq!(wall_fill, "#222222");
+    let known_blocked: Vec<bool> = scene.blocked.iter().zip(&unknown).map(|(b, u)| *b && !*u).collect();
+    assert_eq!(wall_cells, known_blocked);
+    // Without a mask there is no unknown layer.
+    let plain = render_svg(&GridScene::from_ascii("#.").unwrap().into(), &Overlay::default(), &SvgOptions::default());
+    assert!(!plain.unwrap().contains("id=\"unknown\""));
+}
+
+#[test]
+fn scale_bar_below_world_frame_maps() {
+    // 300 cells of 5 cm = 15 m: the bar is 2 m (13.3%), 40 cells = 100 px at 2.5 px per cell.
+    let scene = GridScene::new(300, 100, vec![false; 30_000]).unwrap().with_metres_per_cell(0.05).unwrap();
+    let text = render_svg(&scene.into(), &Overlay::default(), &SvgOptions::default()).unwrap();
+    let doc = roxmltree::Document::parse(&text).unwrap();
+    assert_eq!(by_id(&doc, "scale-label").unwrap().text(), Some("2 m"));
+    assert_eq!(by_id(&doc, "scale-bar").unwrap().attribute("d"), Some("M8 5v14M8 12h100M108 5v14"));
+    // The band adds 24 px below the 250 px map.
+    let root = doc.root_element();
+    assert_eq!((root.attribute("width"), root.attribute("height")), (Some("750"), Some("274")));
+    assert_eq!(by_id(&doc, "scale").unwrap().attribute("transform"), Some("translate(0 250)"));
+    // Cell-frame maps have none.
+    let cells = render_svg(&GridScene::from_ascii("..").unwrap().into(), &Overlay::default(), &SvgOptions::default());
+    assert!(!cells.unwrap().contains("scale-bar"));
+}
+
+#[test]
+fn small_world_svg_snapshot() {
+    // 4 cells of 50 cm: 2 m wide, a 50 cm bar; the left column unknown, (0, 0) also blocked.
+    let scene = GridScene::from_ascii("#..#\n.#..\n....")
+        .unwrap()
+        .with_unknown(vec![true, false, false, false, true, false, false, false, true, false, false, false])
+        .unwrap()
+        .with_metres_per_cell(0.5)
+        .unwrap();
+    let overlay = Overlay { path: vec![(1.5, 0.5), (3.5, 2.5)], ..Overlay::default() };
+    let opts = SvgOptions { max_side_px: 200, ..SvgOptions::default() };
     insta::assert_snapshot!(render_svg(&scene.into(), &overlay, &opts).unwrap());
 }
