@@ -201,7 +201,8 @@ pub struct Frame {
 #[derive(Debug, Clone, PartialEq)]
 pub struct GifOptions {
     /// Upper bound on the longer side of the panels in pixels (a title band adds `title_px`
-    /// to the height). Grid cells are scaled by the largest whole factor that fits (at least 1,
+    /// to the height, and a grid with [`GridScene::metres_per_cell`] a 20 px scale-bar band
+    /// below the panels). Grid cells are scaled by the largest whole factor that fits (at least 1,
     /// so a map wider than this gives 1 px per cell). Default 750.
     pub max_side_px: u32,
     /// Most frames a builder emits before the final one (at least 1). Default 60.
