@@ -1,18 +1,21 @@
-//! Outlines of cell regions: the boundary of every 4-connected region of a cell mask as
-//! closed rectilinear loops, so a region is drawn as one solid shape (no seams where the
+//! Outlines of cell regions: the boundary of every 4-connected region of cells of one class
+//! as closed rectilinear loops, so a region is drawn as one solid shape (no seams where the
 //! rows of separate rectangles meet under anti-aliasing).
 //!
 //! ```text
 //! Vertices are lattice points (x, y), 0 <= x <= width, 0 <= y <= height, y down.
-//! Every side of a mask cell whose neighbour is outside the mask is a directed edge with
-//! the cell on its right (clockwise on screen): top E, right S, bottom W, left N.
+//! Every side of a classed cell whose neighbour has another class (or none, or lies outside
+//! the grid) is a directed edge with the cell on its right (clockwise on screen): top E,
+//! right S, bottom W, left N. (vertex, direction) names one side and its right-hand cell.
 //! At a vertex the successor of an incoming edge is the outgoing edge that turns right,
-//! else goes straight, else turns left. Each vertex has at most two incoming and two
-//! outgoing edges, and the rule pairs them one to one, so the successor map is a
-//! permutation of the edges and its cycles are the loops. Preferring the right turn hugs
-//! the region at a pinch (two cells meeting only at a corner), so every loop bounds one
-//! 4-connected region: its outer boundary (clockwise) or a hole (anticlockwise). Filled
-//! with either fill rule, the loops of a region cover exactly its cells.
+//! else goes straight, else turns left: the right turn is the same cell's next side; no
+//! right turn means the cell ahead has the same class, and so on, so the successor's cell
+//! is in the same region. Each vertex has as many outgoing as incoming edges and the rule
+//! pairs them one to one, so the successor map is a permutation of the edges and its
+//! cycles are the loops. Preferring the right turn hugs the region at a pinch (two cells
+//! meeting only at a corner), so every loop bounds one 4-connected region: its outer
+//! boundary (clockwise) or a hole (anticlockwise). Filled with either fill rule, the loops
+//! of a region cover exactly its cells.
 //! ```
 //!
 //! Cost: O(width · height) time and memory.
@@ -22,39 +25,60 @@ use std::fmt::Write as _;
 /// Direction bits and steps: E, S, W, N (clockwise on screen, y down).
 const STEP: [(i64, i64); 4] = [(1, 0), (0, 1), (-1, 0), (0, -1)];
 
+/// Class of cells that belong to no region.
+pub(crate) const NO_CLASS: u16 = u16::MAX;
+
 /// One `d` attribute per 4-connected region of `mask` (row-major, `width * height` cells),
 /// in the row-major order of each region's first cell. Each `d` holds the region's outer
 /// loop and then its holes, as `M x y` followed by relative `h`/`v` runs and `z`.
 pub(crate) fn region_paths(width: u32, height: u32, mask: &[bool]) -> Vec<String> {
+    let class: Vec<u16> = mask.iter().map(|&m| if m { 0 } else { NO_CLASS }).collect();
+    class_region_paths(width, height, &class).into_iter().map(|(_, d)| d).collect()
+}
+
+/// Like [`region_paths`] for every class at once: one `(class, d)` per 4-connected region
+/// of cells of equal class (`NO_CLASS` cells belong to none), in one pass over the grid.
+pub(crate) fn class_region_paths(width: u32, height: u32, class: &[u16]) -> Vec<(u16, String)> {
     let (w, h) = (width as usize, height as usize);
-    debug_assert_eq!(mask.len(), w * h);
-    let labels = label_regions(w, h, mask);
+    debug_assert_eq!(class.len(), w * h);
+    let labels = label_regions(w, h, class);
     let n_regions = labels.iter().filter(|&&l| l != u32::MAX).max().map_or(0, |&m| m as usize + 1);
-    let mut paths = vec![String::new(); n_regions];
+    let mut paths = vec![(NO_CLASS, String::new()); n_regions];
     if n_regions == 0 {
         return paths;
     }
-    let inside =
-        |x: i64, y: i64| x >= 0 && y >= 0 && (x as usize) < w && (y as usize) < h && mask[y as usize * w + x as usize];
+    for (c, l) in class.iter().zip(&labels) {
+        if *l != u32::MAX {
+            paths[*l as usize].0 = *c;
+        }
+    }
+    let class_at = |x: i64, y: i64| {
+        if x >= 0 && y >= 0 && (x as usize) < w && (y as usize) < h {
+            class[y as usize * w + x as usize]
+        } else {
+            NO_CLASS
+        }
+    };
     // out[v]: bit d set if an edge leaves vertex v in direction d.
     let vw = w + 1;
     let mut out = vec![0u8; vw * (h + 1)];
     for y in 0..h {
         for x in 0..w {
-            if !mask[y * w + x] {
+            let c = class[y * w + x];
+            if c == NO_CLASS {
                 continue;
             }
             let (xi, yi) = (x as i64, y as i64);
-            if !inside(xi, yi - 1) {
+            if class_at(xi, yi - 1) != c {
                 out[y * vw + x] |= 1; // top, E from (x, y)
             }
-            if !inside(xi + 1, yi) {
+            if class_at(xi + 1, yi) != c {
                 out[y * vw + x + 1] |= 2; // right, S from (x + 1, y)
             }
-            if !inside(xi, yi + 1) {
+            if class_at(xi, yi + 1) != c {
                 out[(y + 1) * vw + x + 1] |= 4; // bottom, W from (x + 1, y + 1)
             }
-            if !inside(xi - 1, yi) {
+            if class_at(xi - 1, yi) != c {
                 out[(y + 1) * vw + x] |= 8; // left, N from (x, y + 1)
             }
         }
@@ -62,6 +86,8 @@ pub(crate) fn region_paths(width: u32, height: u32, mask: &[bool]) -> Vec<String
     let all = out.clone();
     let next_dir = |v: usize, incoming: usize| -> usize {
         let bits = all[v];
+        // At a vertex where several classes meet, an edge in each direction may leave it;
+        // the first of right, straight, left is still the one of the incoming edge's region.
         // Right turn, straight, left turn; one exists because every loop closes.
         [(incoming + 1) % 4, incoming, (incoming + 3) % 4]
             .into_iter()
@@ -79,7 +105,7 @@ pub(crate) fn region_paths(width: u32, height: u32, mask: &[bool]) -> Vec<String
                 2 => (sx - 1, sy - 1),
                 _ => (sx, sy - 1),
             };
-            let d = &mut paths[labels[cy as usize * w + cx as usize] as usize];
+            let d = &mut paths[labels[cy as usize * w + cx as usize] as usize].1;
             let _ = write!(d, "M{sx} {sy}");
             let (mut v, mut dir) = (start, start_dir);
             let mut run = 0i64;
@@ -113,14 +139,15 @@ fn push_run(d: &mut String, dir: usize, run: i64) {
     };
 }
 
-/// 4-connected labels of the mask cells in row-major order of their first cell; `u32::MAX`
-/// outside the mask.
-fn label_regions(w: usize, h: usize, mask: &[bool]) -> Vec<u32> {
+/// Labels of the 4-connected regions of equal class in row-major order of their first
+/// cell; `u32::MAX` for `NO_CLASS` cells.
+fn label_regions(w: usize, h: usize, class: &[u16]) -> Vec<u32> {
     let mut labels = vec![u32::MAX; w * h];
     let mut next = 0u32;
     let mut stack = Vec::new();
     for first in 0..w * h {
-        if !mask[first] || labels[first] != u32::MAX {
+        let region_class = class[first];
+        if region_class == NO_CLASS || labels[first] != u32::MAX {
             continue;
         }
         labels[first] = next;
@@ -128,7 +155,7 @@ fn label_regions(w: usize, h: usize, mask: &[bool]) -> Vec<u32> {
         while let Some(c) = stack.pop() {
             let (x, y) = (c % w, c / w);
             let mut visit = |n: usize| {
-                if mask[n] && labels[n] == u32::MAX {
+                if class[n] == region_class && labels[n] == u32::MAX {
                     labels[n] = next;
                     stack.push(n);
                 }
@@ -179,6 +206,19 @@ mod tests {
         assert_eq!(region_paths(w, h, &m), ["M0 0h1v1h-1z", "M1 1h1v1h-1z"]);
         let (w, h, m) = mask(&[".#", "#."]);
         assert_eq!(region_paths(w, h, &m), ["M1 0h1v1h-1z", "M0 1h1v1h-1z"]);
+    }
+
+    #[test]
+    fn classes_meeting_at_a_vertex() {
+        // Checkerboard of two classes: four one-cell regions, each its own square.
+        let class = [0, 1, 1, 0];
+        let paths = class_region_paths(2, 2, &class);
+        let expected = [(0, "M0 0h1v1h-1z"), (1, "M1 0h1v1h-1z"), (1, "M0 1h1v1h-1z"), (0, "M1 1h1v1h-1z")];
+        assert_eq!(paths, expected.map(|(c, d)| (c, d.to_string())));
+        // An L of class 0 around a cell of class 1, next to unclassed cells.
+        let class = [0, 0, NO_CLASS, 0, 1, NO_CLASS];
+        let paths = class_region_paths(3, 2, &class);
+        assert_eq!(paths, [(0, "M0 0h2v1h-1v1h-1z".to_string()), (1, "M1 1h1v1h-1z".to_string())]);
     }
 
     #[test]

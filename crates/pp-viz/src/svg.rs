@@ -4,7 +4,7 @@
 //! and blocked regions are solid: each 4-connected region of blocked cells is one `<path>`
 //! tracing its outline (outer boundary and holes, corners only), so no seams show where
 //! rows meet under anti-aliasing. Unknown cells are drawn the same way in their own shade.
-//! Explored cells are one `<path>` per colour bin (runs of equal bin per row).
+//! Explored cells and cost shading are one `<path>` per colour bin, outlining the bin's regions.
 //!
 //! Structure (ids are stable, tests and CSS can rely on them): `<rect id="background">`,
 //! `<g id="cost">` (grid cost shading, one `<path>` per bin), `<g id="unknown">` (one `<path>`
@@ -22,7 +22,7 @@ use std::fmt::Write as _;
 use std::path::Path;
 
 use crate::error::{Result, VizError, write_file};
-use crate::outline::region_paths;
+use crate::outline::{class_region_paths, region_paths};
 use crate::scene::{ContinuousScene, GridScene, Obstacle, Overlay, Point, Scene, arrow_strokes};
 use crate::style::{self, escape, hex, num};
 
@@ -207,7 +207,8 @@ pub fn write_svg(path: &Path, scene: &Scene, overlay: &Overlay, opts: &SvgOption
     write_file(path, text.as_bytes())
 }
 
-/// Appends one `<path>` per bin; `bin_of_cell[i]` is the bin of cell `i` or `u16::MAX` for none.
+/// Appends one `<path>` per non-empty bin, holding the outlines of the bin's 4-connected
+/// regions; `bin_of_cell[i]` is the bin of cell `i` or `u16::MAX` for none.
 fn bin_paths(
     out: &mut String,
     width: u32,
@@ -216,21 +217,9 @@ fn bin_paths(
     colour: impl Fn(usize) -> String,
     n: usize,
 ) {
-    let mut d: Vec<String> = vec![String::new(); n];
-    for y in 0..height as usize {
-        let row = &bin_of_cell[y * width as usize..(y + 1) * width as usize];
-        let mut x = 0;
-        while x < row.len() {
-            let bin = row[x];
-            let start = x;
-            while x < row.len() && row[x] == bin {
-                x += 1;
-            }
-            if bin != u16::MAX {
-                let len = x - start;
-                let _ = write!(d[bin as usize], "M{start} {y}h{len}v1h-{len}z");
-            }
-        }
+    let mut d = vec![String::new(); n];
+    for (bin, region) in class_region_paths(width, height, bin_of_cell) {
+        d[usize::from(bin)].push_str(&region);
     }
     for (bin, d) in d.iter().enumerate() {
         if !d.is_empty() {
@@ -261,7 +250,7 @@ fn grid_layers(out: &mut String, g: &GridScene, overlay: &Overlay, opts: &SvgOpt
                     }
                 })
                 .collect();
-            out.push_str("<g id=\"cost\">\n");
+            out.push_str("<g id=\"cost\" fill-rule=\"evenodd\">\n");
             bin_paths(out, g.width, g.height, &cell_bins, |b| hex(style::cost_ramp(b, bins)), bins);
             out.push_str("</g>\n");
         }
@@ -279,7 +268,7 @@ fn grid_layers(out: &mut String, g: &GridScene, overlay: &Overlay, opts: &SvgOpt
                 *slot = style::bin_of(i, total, bins) as u16;
             }
         }
-        out.push_str("<g id=\"explored\">\n");
+        out.push_str("<g id=\"explored\" fill-rule=\"evenodd\">\n");
         bin_paths(out, g.width, g.height, &cell_bins, |b| hex(style::ramp(b, bins)), bins);
         out.push_str("</g>\n");
     }

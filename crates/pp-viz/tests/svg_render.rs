@@ -16,17 +16,10 @@ fn by_id<'a>(doc: &'a roxmltree::Document, id: &str) -> Option<roxmltree::Node<'
     doc.descendants().find(|n| n.attribute("id") == Some(id))
 }
 
-/// Cells covered by a path of `M x y h len v1 h-len z` runs.
-fn cells_of_path(d: &str, width: u32) -> Vec<u32> {
-    let mut cells = Vec::new();
-    for run in d.split('M').filter(|r| !r.is_empty()) {
-        let (xy, rest) = run.split_once('h').expect("run has h");
-        let (x, y) = xy.split_once(' ').expect("x y");
-        let len = rest.split_once('v').expect("run has v").0;
-        let (x, y, len): (u32, u32, u32) = (x.parse().unwrap(), y.parse().unwrap(), len.parse().unwrap());
-        cells.extend((x..x + len).map(|cx| y * width + cx));
-    }
-    cells
+/// Cells covered by a path of closed rectilinear loops (even-odd).
+fn cells_of_path(d: &str, scene: &GridScene) -> Vec<u32> {
+    let inside = common::cells_inside(&common::loops_of_path(d), scene.width, scene.height);
+    (0..scene.n_cells() as u32).filter(|&i| inside[i as usize]).collect()
 }
 
 fn grid_case() -> impl Strategy<Value = (GridScene, Vec<u32>)> {
@@ -80,7 +73,7 @@ proptest! {
         if let Some(group) = by_id(&doc, "explored") {
             let colours: Vec<_> = group.children().filter(|n| n.has_tag_name("path")).collect();
             for (k, path) in colours.iter().enumerate() {
-                for c in cells_of_path(path.attribute("d").unwrap(), scene.width) {
+                for c in cells_of_path(path.attribute("d").unwrap(), &scene) {
                     let fill = path.attribute("fill").unwrap().to_string();
                     prop_assert!(seen.insert(c, (k, fill)).is_none(), "cell {} twice", c);
                 }
