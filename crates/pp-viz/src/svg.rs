@@ -44,11 +44,17 @@ pub struct SvgOptions {
     pub cost_bins: u32,
     /// Height in pixels of the title band above the map (only when the title is non-empty). Default 24.
     pub title_px: u32,
+    /// Draw the grid cell layers (cost, unknown, explored, walls) with
+    /// `shape-rendering="crispEdges"`: edges snap to device pixels, so no faint light line
+    /// shows where two bins of different colour meet (each region is anti-aliased on its
+    /// own otherwise). Cells smaller than a pixel may then drop out when the picture is shown
+    /// shrunk, so the default is `false`. Blocked regions are seamless either way.
+    pub crisp_cells: bool,
 }
 
 impl Default for SvgOptions {
     fn default() -> Self {
-        Self { max_side_px: 750, explored_bins: 16, cost_bins: 8, title_px: 24 }
+        Self { max_side_px: 750, explored_bins: 16, cost_bins: 8, title_px: 24, crisp_cells: false }
     }
 }
 
@@ -250,13 +256,13 @@ fn grid_layers(out: &mut String, g: &GridScene, overlay: &Overlay, opts: &SvgOpt
                     }
                 })
                 .collect();
-            out.push_str("<g id=\"cost\" fill-rule=\"evenodd\">\n");
+            let _ = writeln!(out, "<g id=\"cost\" fill-rule=\"evenodd\"{}>", crisp(opts));
             bin_paths(out, g.width, g.height, &cell_bins, |b| hex(style::cost_ramp(b, bins)), bins);
             out.push_str("</g>\n");
         }
     }
     if let Some(unknown) = &g.unknown {
-        region_group(out, "unknown", style::UNKNOWN, &region_paths(g.width, g.height, unknown));
+        region_group(out, "unknown", style::UNKNOWN, &region_paths(g.width, g.height, unknown), opts);
     }
     if !overlay.explored.is_empty() {
         let bins = opts.explored_bins as usize;
@@ -268,18 +274,23 @@ fn grid_layers(out: &mut String, g: &GridScene, overlay: &Overlay, opts: &SvgOpt
                 *slot = style::bin_of(i, total, bins) as u16;
             }
         }
-        out.push_str("<g id=\"explored\" fill-rule=\"evenodd\">\n");
+        let _ = writeln!(out, "<g id=\"explored\" fill-rule=\"evenodd\"{}>", crisp(opts));
         bin_paths(out, g.width, g.height, &cell_bins, |b| hex(style::ramp(b, bins)), bins);
         out.push_str("</g>\n");
     }
     let known_blocked: Vec<bool> = (0..n).map(|i| g.blocked[i] && !g.is_unknown(i)).collect();
-    region_group(out, "walls", style::WALL, &region_paths(g.width, g.height, &known_blocked));
+    region_group(out, "walls", style::WALL, &region_paths(g.width, g.height, &known_blocked), opts);
+}
+
+/// The attribute of [`SvgOptions::crisp_cells`], with its leading space, or nothing.
+fn crisp(opts: &SvgOptions) -> &'static str {
+    if opts.crisp_cells { " shape-rendering=\"crispEdges\"" } else { "" }
 }
 
 /// `<g id=ID fill=COLOUR fill-rule="evenodd">` with one `<path>` per region (the group is
 /// written even when empty, so `walls` is always there).
-fn region_group(out: &mut String, id: &str, colour: style::Rgb, paths: &[String]) {
-    let _ = writeln!(out, "<g id=\"{id}\" fill=\"{}\" fill-rule=\"evenodd\">", hex(colour));
+fn region_group(out: &mut String, id: &str, colour: style::Rgb, paths: &[String], opts: &SvgOptions) {
+    let _ = writeln!(out, "<g id=\"{id}\" fill=\"{}\" fill-rule=\"evenodd\"{}>", hex(colour), crisp(opts));
     for d in paths {
         let _ = writeln!(out, "<path d=\"{d}\"/>");
     }

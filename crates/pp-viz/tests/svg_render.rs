@@ -281,6 +281,15 @@ fn unknown_cells_have_their_own_layer() {
     assert_eq!(wall_fill, "#222222");
     let known_blocked: Vec<bool> = scene.blocked.iter().zip(&unknown).map(|(b, u)| *b && !*u).collect();
     assert_eq!(wall_cells, known_blocked);
+    assert!(!text.contains("shape-rendering"));
+    let crisp = SvgOptions { crisp_cells: true, ..SvgOptions::default() };
+    let explored = Overlay { explored: vec![7, 8], ..Overlay::default() };
+    let text = render_svg(&scene.clone().with_cost(vec![1.0; 24]).unwrap().into(), &explored, &crisp).unwrap();
+    let doc = roxmltree::Document::parse(&text).unwrap();
+    for id in ["unknown", "explored", "walls"] {
+        assert_eq!(by_id(&doc, id).unwrap().attribute("shape-rendering"), Some("crispEdges"), "{id}");
+    }
+    assert_eq!(by_id(&doc, "path"), None);
     // Without a mask there is no unknown layer.
     let plain = render_svg(&GridScene::from_ascii("#.").unwrap().into(), &Overlay::default(), &SvgOptions::default());
     assert!(!plain.unwrap().contains("id=\"unknown\""));
