@@ -86,9 +86,9 @@ pub(crate) fn class_region_paths(width: u32, height: u32, class: &[u16]) -> Vec<
     let all = out.clone();
     let next_dir = |v: usize, incoming: usize| -> usize {
         let bits = all[v];
-        // At a vertex where several classes meet, an edge in each direction may leave it;
-        // the first of right, straight, left is still the one of the incoming edge's region.
-        // Right turn, straight, left turn; one exists because every loop closes.
+        // Right turn, straight, left turn: the first that exists is the incoming edge's
+        // region's (see the module docs), also where several classes meet. One exists
+        // because every vertex has as many edges out as in; `unwrap_or` is never taken.
         [(incoming + 1) % 4, incoming, (incoming + 3) % 4]
             .into_iter()
             .find(|d| bits & (1 << d) != 0)
