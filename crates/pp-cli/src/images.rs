@@ -76,11 +76,15 @@ fn views(scenario: &Scenario) -> anyhow::Result<Vec<View>> {
         Space::Grid(g) => {
             let grid = &g.raw_grid;
             let blocked = (0..grid.n_cells()).map(|i| grid.is_blocked_index(i)).collect();
-            vec![View {
-                suffix: "",
-                scene: GridScene::new(grid.width(), grid.height(), blocked)?.into(),
-                project: identity(),
-            }]
+            // Unknown space in its own shade, and a scale bar in metres for maps with a frame.
+            let mut scene = GridScene::new(grid.width(), grid.height(), blocked)?;
+            if let Some(unknown) = &g.unknown {
+                scene = scene.with_unknown(unknown.clone())?;
+            }
+            if let Some(frame) = &g.frame {
+                scene = scene.with_metres_per_cell(frame.resolution)?;
+            }
+            vec![View { suffix: "", scene: scene.into(), project: identity() }]
         }
         Space::Continuous(c) => {
             let [x0, y0, x1, y1] = c.world.bounds();
