@@ -1,6 +1,7 @@
 //! Sampling-based motion planners over a generic state space of const dimension `D`:
 //! [`rrt()`], [`rrt_star()`], [`rrt_connect()`], [`informed_rrt_star()`], [`bit_star()`] and
-//! [`abit_star()`].
+//! [`abit_star()`]; for car-like robots on Dubins and Reeds–Shepp curves, [`car_rrt()`],
+//! [`car_rrt_star()`] and [`car_rrt_connect()`] over a [`CurveSpace`] such as [`CarSpace`].
 //!
 //! Every planner is a function `planner(space, start, goal, &config, seed)` that returns a
 //! [`SamplingResult`]: the path (or `None` when the budget ran out), a [`SamplingStats`] with public
@@ -71,6 +72,10 @@
 mod abit_star;
 mod arm;
 mod bit_star;
+mod car;
+mod car_rrt;
+mod car_rrt_connect;
+mod car_rrt_star;
 mod disc2;
 mod error;
 mod informed;
@@ -88,6 +93,10 @@ mod tree;
 pub use abit_star::{AbitStarConfig, abit_star};
 pub use arm::{ArmMotionCheck, ArmSpace};
 pub use bit_star::{BitStarConfig, bit_star};
+pub use car::{CarSpace, CurveKind, CurveSpace, car_default_step, car_path_curves};
+pub use car_rrt::{CarRrtConfig, car_rrt};
+pub use car_rrt_connect::{CarRrtConnectConfig, car_rrt_connect};
+pub use car_rrt_star::{CarRrtStarConfig, car_rrt_star};
 pub use disc2::DiscSpace;
 pub use error::SamplingError;
 pub use informed::{prolate_hyperspheroid_frame, sample_unit_ball};
