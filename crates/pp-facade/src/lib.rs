@@ -44,6 +44,7 @@ pub use registry::ARM_RESOLUTION;
 pub use registry::{ParamDoc, PlannerInfo, RunOptions, SpaceKind, planner, planners, run};
 pub use report::{Exploration, PathFrame, Report};
 pub use scenario::{
-    ArmQuery, ArmScenario, ContinuousQuery, ContinuousScenario, Frame, GridScenario, MapSpec, MovingSpec, QuerySpec,
-    RobotSpec, Scenario, ScenarioFile, Space, SphereScenario, TargetSpec, VoxelScenario, WorldSpec,
+    ArmQuery, ArmScenario, CarQuery, CarScenario, CarWorld, ContinuousQuery, ContinuousScenario, Frame, GridScenario,
+    MapSpec, MovingSpec, QuerySpec, RobotSpec, Scenario, ScenarioFile, Space, SphereScenario, TargetSpec,
+    VoxelScenario, WorldSpec,
 };

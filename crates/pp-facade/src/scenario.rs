@@ -33,6 +33,7 @@
 //! `scenario/`, a [`crate::SpaceKind`], and the planners of the registry that take it.
 
 mod arm;
+mod car;
 mod grid;
 mod world;
 
@@ -44,6 +45,8 @@ use pp_grid::ros::RosMapInfo;
 use pp_grid::{Cell2, Cell3, Grid2, Grid3, Movement2, Movement3};
 use pp_reactive::MovingCircle;
 use serde::Deserialize;
+
+pub use car::{CarQuery, CarScenario, CarWorld};
 
 use crate::FacadeError;
 use crate::locate::{Locator, line_of};
@@ -220,6 +223,15 @@ pub struct RobotSpec {
     pub link_radius: Option<f64>,
     /// Whether non-adjacent links must stay apart. Default false.
     pub self_collision: Option<bool>,
+    /// A car's rectangle `[length, width]` or `[length, width, rear_offset]`; makes the
+    /// scenario a car scenario (see [`CarScenario`]).
+    pub footprint: Option<Vec<f64>>,
+    /// A car's minimum turning radius (> 0; required with `footprint`).
+    pub min_turning_radius: Option<f64>,
+    /// Whether a car may reverse (Reeds–Shepp). Default false (Dubins).
+    pub reverse: Option<bool>,
+    /// Clearance of a car's swept-footprint check, > 0. Default 0.05.
+    pub sweep_margin: Option<f64>,
 }
 
 /// One start/goal query.
@@ -364,6 +376,8 @@ pub enum Space {
     Sphere(SphereScenario),
     /// A planar arm among 2D obstacles, planned in joint space.
     Arm(ArmScenario),
+    /// A car-like robot in SE(2) on a grid map or in a 2D world.
+    Car(CarScenario),
 }
 
 impl Space {
@@ -381,11 +395,12 @@ impl Space {
             Space::Continuous(c) => c.queries.len(),
             Space::Sphere(s) => s.queries.len(),
             Space::Arm(a) => a.queries.len(),
+            Space::Car(c) => c.queries.len(),
         }
     }
 
     /// `"grid"`, `"chase"` (a grid with a moving target), `"voxel"`, `"continuous"`,
-    /// `"continuous-3d"` or `"planar-arm"`, for messages.
+    /// `"continuous-3d"`, `"planar-arm"` or `"car"`, for messages.
     ///
     /// ```
     /// let s = pp_facade::Scenario::parse("[world]\nbounds = [0, 0, 0, 1, 1, 1]\n[[query]]\nstart = [0.1, 0.1, 0.1]\ngoal = [0.9, 0.9, 0.9]\n", std::path::Path::new("a.toml")).unwrap();
@@ -400,6 +415,7 @@ impl Space {
             Space::Continuous(_) => "continuous",
             Space::Sphere(_) => "continuous-3d",
             Space::Arm(_) => "planar-arm",
+            Space::Car(_) => "car",
         }
     }
 }
@@ -615,6 +631,7 @@ impl Scenario {
         let dir = path.parent().unwrap_or(Path::new("."));
         let ctx = Ctx { path, dir, at, spec: &spec };
         let space = match (&spec.map, &spec.world) {
+            (map, world) if car::is_car(&spec.robot) => Space::Car(car::load(map.as_ref(), world.as_ref(), &ctx)?),
             (Some(_), Some(_)) => {
                 return Err(ctx.error(
                     ctx.at.line(&[crate::locate::Step::Key("world")]),

@@ -6,6 +6,7 @@
 //! harness. One file per planner family glues the family's crate to the uniform
 //! [`Report`]; none holds an algorithm.
 
+mod car;
 mod chase;
 mod graph_search;
 mod reactive;
@@ -48,12 +49,21 @@ pub enum SpaceKind {
     Arm,
     /// Grid maps with a moving target to catch (a `[target]` table).
     Chase,
+    /// Car-like robots in SE(2) (a `[robot] footprint`).
+    Car,
 }
 
 impl SpaceKind {
     /// Every kind, in the order of the docs.
-    pub const ALL: [SpaceKind; 6] =
-        [SpaceKind::Grid, SpaceKind::Voxel, SpaceKind::Continuous, SpaceKind::Sphere, SpaceKind::Arm, SpaceKind::Chase];
+    pub const ALL: [SpaceKind; 7] = [
+        SpaceKind::Grid,
+        SpaceKind::Voxel,
+        SpaceKind::Continuous,
+        SpaceKind::Sphere,
+        SpaceKind::Arm,
+        SpaceKind::Chase,
+        SpaceKind::Car,
+    ];
 
     /// The name [`Space::kind`] gives a space of this kind.
     ///
@@ -69,6 +79,7 @@ impl SpaceKind {
             SpaceKind::Sphere => "continuous-3d",
             SpaceKind::Arm => "planar-arm",
             SpaceKind::Chase => "chase",
+            SpaceKind::Car => "car",
         }
     }
 
@@ -87,6 +98,7 @@ impl SpaceKind {
             Space::Continuous(_) => SpaceKind::Continuous,
             Space::Sphere(_) => SpaceKind::Sphere,
             Space::Arm(_) => SpaceKind::Arm,
+            Space::Car(_) => SpaceKind::Car,
         }
     }
 }
@@ -159,6 +171,7 @@ pub fn planners() -> Vec<PlannerInfo> {
     all.extend(reactive::planners());
     all.extend(visibility::planners());
     all.extend(chase::planners());
+    all.extend(car::planners());
     all
 }
 
@@ -416,6 +429,7 @@ pub fn run(scenario: &Scenario, query: usize, name: &str, options: &RunOptions) 
     }
     let params = merged_params(&info, scenario, options)?;
     let result = match info.family {
+        _ if SpaceKind::of(&scenario.space) == SpaceKind::Car => car::run(&info, scenario, query, &params, options),
         "graph-search" => graph_search::run(&info, scenario, query, &params, options),
         "sampling" => sampling::run(&info, scenario, query, &params, options),
         "reactive" => reactive::run(&info, scenario, query, &params, options),

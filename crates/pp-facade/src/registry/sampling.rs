@@ -15,6 +15,9 @@ use super::{ParamDoc, Params, PlannerInfo, SpaceKind, plane_problem, query_error
 use crate::{ArmScenario, Exploration, FacadeError, PathFrame, Report, Scenario, Space};
 
 const SPACES: &[SpaceKind] = &[SpaceKind::Continuous, SpaceKind::Grid, SpaceKind::Sphere, SpaceKind::Arm];
+/// RRT, RRT* and RRT-Connect also drive cars (`registry/car.rs`).
+const CAR_SPACES: &[SpaceKind] =
+    &[SpaceKind::Continuous, SpaceKind::Grid, SpaceKind::Sphere, SpaceKind::Arm, SpaceKind::Car];
 
 /// The joint-space resolution of the seeds' arm checks, radians (π/100). Arm motions are
 /// certified by default (clearance bounds, no sampling); the parameter `resolution` switches a
@@ -97,7 +100,7 @@ pub(super) fn planners() -> Vec<PlannerInfo> {
         name,
         family: "sampling",
         optimal: false,
-        applies_to: SPACES,
+        applies_to: if matches!(name, "rrt" | "rrt-star" | "rrt-connect") { CAR_SPACES } else { SPACES },
         params,
         unit_grid_only: false,
     };
@@ -114,7 +117,7 @@ pub(super) fn planners() -> Vec<PlannerInfo> {
 /// The termination condition from `max_iterations`, `max_time_ms` and `cost_threshold` over the
 /// planner's default (`default`): an iteration cap given alone drops the default time budget,
 /// so that a run with `max_iterations` is reproducible.
-fn termination(params: &Params<'_>, default: Termination) -> Result<Termination, FacadeError> {
+pub(super) fn termination(params: &Params<'_>, default: Termination) -> Result<Termination, FacadeError> {
     let time = max_time(params)?;
     let mut t = if params.table.contains_key("max_iterations") {
         let n = params.uint("max_iterations", default.max_iterations)?;
@@ -148,7 +151,7 @@ fn max_time(params: &Params<'_>) -> Result<Option<Duration>, FacadeError> {
 }
 
 /// A parameter that must be a finite number > 0 when given; `None` when absent.
-fn optional_positive(params: &Params<'_>, key: &str) -> Result<Option<f64>, FacadeError> {
+pub(super) fn optional_positive(params: &Params<'_>, key: &str) -> Result<Option<f64>, FacadeError> {
     if !params.table.contains_key(key) {
         return Ok(None);
     }
