@@ -12,8 +12,8 @@
 //! costs      L · (reverse_penalty if reverse) · (turn_penalty if an arc)
 //!            + gear_change_penalty at each change of direction (cusp)
 //! h          max( Reeds–Shepp (or Dubins) length ignoring obstacles,
-//!                 2D Dijkstra distance to the goal on the grid's free cells ),
-//!            the Dijkstra computed once per goal cell and cached
+//!                 (D − 1) · cell with D the king-move distance to the goal cell over free
+//!                 cells ), the distances computed once per goal cell (a BFS) and cached
 //! goal       an analytic expansion: the shortest Reeds–Shepp / Dubins curve to the exact
 //!            goal pose, tried at the first expansion, then every ⌊h / (ratio · cell)⌋
 //!            expansions and at every state in the goal's (x, y) cell; accepted when its swept
@@ -26,19 +26,36 @@
 //! Hybrid A* is complete only up to its resolution and not optimal: a cell keeps one pose.
 //! The returned path is a [`CurvePath`] of radius R from the start pose to the goal pose.
 //!
-//! # Heuristics
+//! # Heuristics (both admissible, proven below)
 //! Both terms are lower bounds on the length still to drive, and the cost is at least the
-//! length (penalties are multipliers `≥ 1` and non-negative additions). The curve term is the
-//! exact shortest length without obstacles. The grid term is the 8-connected Dijkstra distance
-//! `D` between cell centres over free cells, made conservative for a continuous path that may
-//! start and end anywhere in its cells and run at any angle: `max(0, D / 1.0824 − √2 · cell)`
-//! (1.0824 = √(4 − 2√2), the largest ratio of the octile to the Euclidean distance). A
-//! reference point in or touching a blocked cell always collides (it lies in the footprint),
-//! so the car's path stays in free cells and a goal cell the Dijkstra cannot reach is
-//! unreachable (the search returns `None` at once). That the scaled term never exceeds the
-//! remaining length is argued (an 8-connected path through the cells the curve crosses is at
-//! most 1.0824 times its length plus the offsets inside the end cells), not proven; the
-//! obstacle-free tests bound the effect, and `obstacle_heuristic = false` drops the term.
+//! length (penalties are multipliers `≥ 1` and non-negative additions), so `h` never exceeds
+//! the cost still to pay. The curve term is the exact shortest length without obstacles. The
+//! grid term is `max(0, D − 1) · cell`, where `D` is the number of king moves (to any of the
+//! 8 neighbours, no corner rule) from the pose's cell to the goal's cell through free cells.
+//!
+//! ```text
+//! Claim. Let γ be a curve of length ℓ from p to q that touches no blocked cell and stays in
+//!        the grid, a the cell of p and b the cell of q (cells are closed squares of side c,
+//!        a point's cell is the one its floor coordinates name). Then (D(a, b) − 1) · c ≤ ℓ.
+//! Proof. Let a₀ = a, s₀ = 0; γ(s₀) lies in the closed square a₀. While γ leaves the open
+//!        3 × 3 block of cells around aₖ after sₖ, let sₖ₊₁ be the first arc length at which
+//!        it reaches the block's outer boundary and aₖ₊₁ a ring cell whose closed square holds
+//!        γ(sₖ₊₁). That cell is free (γ touches no blocked cell) and a king move from aₖ, and
+//!        the closed square aₖ is at distance c from the outer boundary (in L∞, so also
+//!        Euclidean): sₖ₊₁ − sₖ ≥ c. With K such exits K · c ≤ ℓ, and after the last one γ
+//!        stays inside the open block of a_K, so q's cell b is a_K or one king move from it:
+//!        a₀ … a_K (b) is a king path through free cells, D(a, b) ≤ K + 1.  ∎
+//! ```
+//!
+//! The footprint contains the reference point and every checked pose keeps it off blocked
+//! cells (a pose touching a blocked cell or leaving the grid collides; the sweep between checked
+//! poses is covered by the grown footprints), so the claim applies to every path the search
+//! can return, and a goal cell the BFS cannot reach is unreachable (the search returns `None`
+//! at once). The bound is tight along the axes and about `1/√2` of the length on diagonals.
+//! It replaces an 8-connected Dijkstra without corner cutting scaled by `1/1.0824` minus `√2`
+//! cells, which overestimates in a one-cell diagonal staircase corridor (2 moves per diagonal
+//! cell the curve crosses in `√2`; the regression test `staircase_corridor_bound` failed
+//! with it). `obstacle_heuristic = false` drops the term.
 //!
 //! Cells are [`Grid2`] cells of side `cell_size`: cell `(x, y)` covers `[x, x+1) · cell_size`
 //! by `[y, y+1) · cell_size`, with `y` growing downwards as in the grid's rows (headings are
@@ -68,10 +85,7 @@ use pp_geometry::dubins::{dubins_length, dubins_path};
 use pp_geometry::footprint::{Footprint, GridSpace, OccupancyGrid, SweptFootprint};
 use pp_geometry::reeds_shepp::{reeds_shepp_length, reeds_shepp_path};
 use pp_geometry::se2::{CurveError, CurvePath, CurveSegment, Gear, Pose2, Steer, wrap_angle};
-use pp_grid::{Grid2, Movement2};
-
-/// Largest ratio of the octile to the Euclidean distance, √(4 − 2√2).
-const OCTILE_OVER_EUCLID: f64 = 1.082_392_200_292_394;
+use pp_grid::Grid2;
 
 /// A [`Grid2`] with a cell size, as pp-geometry's [`OccupancyGrid`].
 ///
@@ -231,7 +245,7 @@ pub struct HybridAstarStats {
     pub checked_poses: usize,
     /// Analytic expansions tried.
     pub shots: usize,
-    /// Cells the 2D Dijkstra heuristic settled (0 when cached or disabled).
+    /// Cells the grid-distance heuristic's BFS reached (0 when cached or disabled).
     pub heuristic_cells: usize,
     /// Whether the search stopped at `max_expansions`.
     pub limit_reached: bool,
@@ -290,7 +304,8 @@ pub struct HybridAstar<'a> {
     sweep: SweptFootprint,
     step: f64,
     heuristic_goal: Option<usize>,
-    /// Conservative grid distance to the goal per cell, `f64::INFINITY` where unreachable.
+    /// Lower bound of the length to the goal per cell (module docs), `f64::INFINITY` where
+    /// the goal cell cannot be reached.
     heuristic: Vec<f64>,
 }
 
@@ -371,40 +386,63 @@ impl<'a> HybridAstar<'a> {
         Some(cell * bins + b)
     }
 
-    /// 8-connected Dijkstra from the goal cell over free cells, made conservative (module docs).
+    /// King-move BFS from the goal cell over free cells, `(D − 1) · cell` (module docs).
     fn ensure_heuristic(&mut self, goal_cell: usize, stats: &mut HybridAstarStats) {
         if !self.config.obstacle_heuristic || self.heuristic_goal == Some(goal_cell) {
             return;
         }
         let n = self.grid.n_cells();
-        let mut dist = vec![f64::INFINITY; n];
-        let mut heap = BinaryHeap::new();
-        dist[goal_cell] = 0.0;
-        heap.push(Open { f: 0.0, g: 0.0, node: goal_cell as u32 });
-        let w = self.grid.width() as usize;
-        while let Some(Open { f: d, node, .. }) = heap.pop() {
-            let i = node as usize;
-            if d > dist[i] {
-                continue;
-            }
+        let (w, h) = (i64::from(self.grid.width()), i64::from(self.grid.height()));
+        let mut moves = vec![u32::MAX; n];
+        let mut queue = std::collections::VecDeque::new();
+        if self.grid.is_free_at(goal_cell as i64 % w, goal_cell as i64 / w) {
+            moves[goal_cell] = 0;
+            queue.push_back(goal_cell);
+        }
+        while let Some(i) = queue.pop_front() {
             stats.heuristic_cells += 1;
-            self.grid.for_each_neighbor(i, Movement2::EIGHT, |j, _| {
-                let step = if j.abs_diff(i) == 1 || j.abs_diff(i) == w { 1.0 } else { SQRT_2 };
-                let nd = d + step;
-                if nd < dist[j] {
-                    dist[j] = nd;
-                    heap.push(Open { f: nd, g: 0.0, node: j as u32 });
+            let (x, y) = (i as i64 % w, i as i64 / w);
+            for (dx, dy) in [(-1, -1), (0, -1), (1, -1), (-1, 0), (1, 0), (-1, 1), (0, 1), (1, 1)] {
+                let (nx, ny) = (x + dx, y + dy);
+                if 0 <= nx && nx < w && 0 <= ny && ny < h && self.grid.is_free_at(nx, ny) {
+                    let j = (ny * w + nx) as usize;
+                    if moves[j] == u32::MAX {
+                        moves[j] = moves[i] + 1;
+                        queue.push_back(j);
+                    }
                 }
-            });
+            }
         }
         let cs = self.config.cell_size;
-        for d in &mut dist {
-            if d.is_finite() {
-                *d = (*d * cs / OCTILE_OVER_EUCLID - SQRT_2 * cs).max(0.0);
-            }
-        }
-        self.heuristic = dist;
+        self.heuristic = moves
+            .iter()
+            .map(|&d| if d == u32::MAX { f64::INFINITY } else { f64::from(d.saturating_sub(1)) * cs })
+            .collect();
         self.heuristic_goal = Some(goal_cell);
+    }
+
+    /// The grid term of the heuristic: a lower bound of the length of every curve from
+    /// `from` to `goal` (positions in world units) that touches no blocked cell and stays in
+    /// the grid (the module docs prove it); infinity when no such curve exists, 0 when a
+    /// position is outside the grid. Computes the BFS of the goal's cell unless cached.
+    ///
+    /// ```
+    /// use pp_graph_search::hybrid_astar::{HybridAstar, HybridAstarConfig};
+    /// let grid = pp_grid::Grid2::from_ascii("..........\n..........\n").unwrap();
+    /// let mut planner = HybridAstar::new(&grid, HybridAstarConfig::default()).unwrap();
+    /// // 8 king moves from cell 0 to cell 8 of the row: at least 7 cells of driving.
+    /// assert_eq!(planner.grid_lower_bound([0.5, 0.5], [8.5, 0.5]), 7.0);
+    /// assert!(planner.grid_lower_bound([0.5, 0.5], [8.5, 0.5]) <= 8.0);
+    /// ```
+    pub fn grid_lower_bound(&mut self, from: [f64; 2], goal: [f64; 2]) -> f64 {
+        let (Some(f), Some(g)) = (self.cell_of(from[0], from[1]), self.cell_of(goal[0], goal[1])) else {
+            return 0.0;
+        };
+        let obstacle_heuristic = self.config.obstacle_heuristic;
+        self.config.obstacle_heuristic = true;
+        self.ensure_heuristic(g, &mut HybridAstarStats::default());
+        self.config.obstacle_heuristic = obstacle_heuristic;
+        self.heuristic[f]
     }
 
     fn curve_length(&self, from: Pose2, to: Pose2) -> f64 {

@@ -308,3 +308,104 @@ fn bad_input_is_a_typed_error() {
     let (found, stats) = hybrid_astar(&grid, &tight, ok, Pose2::new(7.0, 2.0, PI)).unwrap();
     assert!(found.is_none() && stats.limit_reached);
 }
+
+/// Oracle: the closed segment `a`–`b` stays strictly inside the grid and touches no blocked
+/// cell (each closed cell square tested exactly by clipping the segment to it).
+fn segment_in_free_cells(grid: &Grid2, a: P, b: P) -> bool {
+    let (w, h) = (f64::from(grid.width()), f64::from(grid.height()));
+    if [a, b].iter().any(|p| p[0] <= 0.0 || p[1] <= 0.0 || p[0] >= w || p[1] >= h) {
+        return false;
+    }
+    let touches = |x0: f64, y0: f64| {
+        // Liang–Barsky clip of the segment to [x0, x0 + 1] × [y0, y0 + 1], closed.
+        let (mut t0, mut t1) = (0.0f64, 1.0f64);
+        let d = [b[0] - a[0], b[1] - a[1]];
+        for (p, q) in [(-d[0], a[0] - x0), (d[0], x0 + 1.0 - a[0]), (-d[1], a[1] - y0), (d[1], y0 + 1.0 - a[1])] {
+            if p == 0.0 {
+                if q < 0.0 {
+                    return false;
+                }
+            } else {
+                let r = q / p;
+                if p < 0.0 { t0 = t0.max(r) } else { t1 = t1.min(r) }
+            }
+        }
+        t0 <= t1
+    };
+    for y in 0..grid.height() {
+        for x in 0..grid.width() {
+            if !grid.is_free_at(i64::from(x), i64::from(y)) && touches(f64::from(x), f64::from(y)) {
+                return false;
+            }
+        }
+    }
+    true
+}
+
+#[test]
+fn staircase_corridor_bound() {
+    // A one-cell diagonal staircase corridor: free cells (i, i+1) and (i, i+2). The line
+    // y = x + 1.5 runs through it 0.35 cells from every blocked cell, √2 per diagonal step.
+    // Every diagonal move of the corridor has one blocked side cell, so the old 8-connected
+    // Dijkstra without corner cutting needed 2 moves per step: 2n / 1.0824 − √2 = 17.06 cells
+    // for n = 10, above the line's 14.14.
+    let n = 10usize;
+    let size = n + 4;
+    let mut rows = vec![vec!['#'; size]; size];
+    for i in 0..=n {
+        rows[i + 1][i] = '.';
+        rows[i + 2][i] = '.';
+    }
+    let text: String = rows.iter().map(|r| r.iter().collect::<String>() + "\n").collect();
+    let grid = Grid2::from_ascii(&text).unwrap();
+    let (p, q) = ([0.5, 2.0], [n as f64 + 0.5, n as f64 + 2.0]);
+    assert!(segment_in_free_cells(&grid, p, q));
+    let length = (q[0] - p[0]).hypot(q[1] - p[1]);
+    // No diagonal of the corridor has both side cells free: the old term was 2n / 1.0824 − √2.
+    for i in 0..n as i64 {
+        assert!(!grid.is_free_at(i + 1, i + 1) && !grid.is_free_at(i, i + 3));
+    }
+    let old = 2.0 * n as f64 / 1.082_392_200_292_394 - std::f64::consts::SQRT_2;
+    assert!(old > length, "the old term {old} exceeded the length {length}");
+    let mut planner = HybridAstar::new(&grid, HybridAstarConfig::default()).unwrap();
+    let bound = planner.grid_lower_bound(p, q);
+    assert!(bound <= length, "bound {bound} exceeds the length {length} of a free straight line");
+    assert_eq!(bound, (n - 1) as f64); // n king moves along the corridor
+}
+
+#[test]
+fn grid_bound_never_exceeds_a_free_polyline() {
+    // Random grids, random polylines whose every segment touches no blocked cell: the grid
+    // term between the ends is at most the polyline's length (the module docs' claim).
+    let mut rng = Rng(seed().wrapping_mul(0x2545_F491_4F6C_DD1D) | 1);
+    let mut tested = 0;
+    for _ in 0..20 {
+        let (w, h) = (24usize, 18usize);
+        let text: String = (0..h)
+            .map(|_| (0..w).map(|_| if rng.next() < 0.22 { '#' } else { '.' }).collect::<String>() + "\n")
+            .collect();
+        let grid = Grid2::from_ascii(&text).unwrap();
+        let mut planner = HybridAstar::new(&grid, HybridAstarConfig::default()).unwrap();
+        for _ in 0..60 {
+            let mut p = [rng.range(0.0, w as f64), rng.range(0.0, h as f64)];
+            if !segment_in_free_cells(&grid, p, p) {
+                continue;
+            }
+            let start = p;
+            let mut length = 0.0;
+            for _ in 0..(1 + (rng.next() * 12.0) as usize) {
+                let step = rng.range(0.2, 6.0);
+                let angle = rng.range(-PI, PI);
+                let next = [p[0] + step * angle.cos(), p[1] + step * angle.sin()];
+                if segment_in_free_cells(&grid, p, next) {
+                    length += step;
+                    p = next;
+                }
+            }
+            let bound = planner.grid_lower_bound(start, p);
+            assert!(bound <= length + 1e-9, "bound {bound} > polyline {length} from {start:?} to {p:?}\n{text}");
+            tested += usize::from(0.0 < length);
+        }
+    }
+    assert!(tested > 300, "only {tested} polylines");
+}
