@@ -121,12 +121,7 @@ fn main() {
                     cost.push(path.cost);
                 }
             }
-            println!(
-                "| {} | {label} | RRT* | {solved}/{seeds} | {:.1} | {:.3} |",
-                p.name,
-                median(first),
-                median(cost)
-            );
+            println!("| {} | {label} | RRT* | {solved}/{seeds} | {:.1} | {:.3} |", p.name, median(first), median(cost));
         }
     }
 }
