@@ -83,6 +83,9 @@ fn hybrid_astar_and_car_sampling_planners_run_on_the_yard() {
             assert!(r.stats.contains_key("cusps"), "{name}");
         }
     }
+    // The city delivery round loads (its runs are the `compare --scenario` table).
+    let city = Scenario::load(&fixture("scenarios/car_city.toml")).unwrap();
+    assert_eq!((city.space.kind(), city.space.n_queries()), ("car", 3));
     // A planner of another space does not apply.
     assert!(pp_facade::run(&s, 0, "astar", &RunOptions::default()).is_err());
     assert!(pp_facade::run(&s, 0, "bit-star", &RunOptions::default()).is_err());
