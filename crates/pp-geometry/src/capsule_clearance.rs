@@ -27,7 +27,7 @@
 use glam::DVec2;
 use parry2d_f64::partitioning::BvhNode;
 
-use crate::primitives::{point_box_distance, point_segment_distance, segment_segment_distance};
+use crate::primitives::{point_segment_distance, point_segment_t, segment_segment_distance_sq};
 use crate::world2::{Obstacle2, World2};
 
 impl Obstacle2 {
@@ -47,11 +47,12 @@ impl Obstacle2 {
             Obstacle2::Rect { min, max } => segment_rect_distance(a, b, *min, *max),
             Obstacle2::Circle { center, radius } => (point_segment_distance(*center, a, b) - radius).max(0.0),
             Obstacle2::Polygon(poly) => {
-                if poly.contains(a) || poly.contains(b) {
-                    return 0.0;
-                }
+                // A segment that crosses no edge lies wholly inside or wholly outside, so one
+                // end decides; outside, the nearest point of the solid is on an edge.
                 let (pa, pb) = (DVec2::from_array(a), DVec2::from_array(b));
-                poly.edges().map(|(p, q)| segment_segment_distance(pa, pb, p, q)).fold(f64::INFINITY, f64::min)
+                let sq =
+                    poly.edges().map(|(p, q)| segment_segment_distance_sq(pa, pb, p, q)).fold(f64::INFINITY, f64::min);
+                if sq == 0.0 || poly.contains(a) { 0.0 } else { sq.sqrt() }
             }
         }
     }
@@ -95,12 +96,21 @@ impl World2 {
         // Node cost: the distance between the segment's bounding box and the node's box, a
         // lower bound of the distance to anything inside the node, for a few flops.
         let (lo, hi) = (DVec2::from_array(a).min(DVec2::from_array(b)), DVec2::from_array(a).max(DVec2::from_array(b)));
+        let gap = |min: DVec2, max: DVec2| (min - hi).max(lo - max).max(DVec2::ZERO).length();
+        if obstacles.len() <= LINEAR_SCAN_MAX {
+            // A few obstacles: the same bound and the same exact distances, without the tree.
+            let mut best = cap;
+            for o in obstacles {
+                let [x0, y0, x1, y1] = o.aabb();
+                if gap(DVec2::new(x0, y0), DVec2::new(x1, y1)) < best {
+                    best = best.min(o.segment_distance(a, b));
+                }
+            }
+            return if best < cap { best } else { max_distance };
+        }
         let best = self.bvh.find_best(
             cap,
-            |node: &BvhNode, _best: f64| {
-                let gap = (node.mins() - hi).max(lo - node.maxs()).max(DVec2::ZERO);
-                gap.length()
-            },
+            |node: &BvhNode, _best: f64| gap(node.mins(), node.maxs()),
             |leaf: u32, _best: f64| Some(obstacles[leaf as usize].segment_distance(a, b)),
         );
         match best {
@@ -139,10 +149,20 @@ fn segment_rect_distance(a: [f64; 2], b: [f64; 2], lo: [f64; 2], hi: [f64; 2]) -
     if meets {
         return 0.0;
     }
-    let ends = point_box_distance(a, lo, hi).min(point_box_distance(b, lo, hi));
+    // Squared distances, one square root at the end.
+    let box_sq = |p: [f64; 2]| {
+        let e = |k: usize| (lo[k] - p[k]).max(p[k] - hi[k]).max(0.0);
+        e(0) * e(0) + e(1) * e(1)
+    };
+    let ends = box_sq(a).min(box_sq(b));
     let corners = [lo, [hi[0], lo[1]], hi, [lo[0], hi[1]]];
-    corners.iter().fold(ends, |m, c| m.min(point_segment_distance(*c, a, b)))
+    corners.iter().fold(ends, |m, c| m.min(point_segment_t(*c, a, b).0)).sqrt()
 }
+
+/// Worlds with at most this many obstacles are scanned in a loop (each behind the same box
+/// bound the tree uses) rather than through the BVH, whose traversal costs more than it saves
+/// there (instruction counts of the arm motion benchmark, `benches/arm_motion.rs`).
+const LINEAR_SCAN_MAX: usize = 8;
 
 #[cfg(test)]
 mod tests {

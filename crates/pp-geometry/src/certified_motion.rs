@@ -44,8 +44,9 @@
 //!
 //! # Cache of end poses
 //! Planners check many motions out of the same vertex (RRT-Connect's CONNECT steps each start
-//! where the previous one ended), so each thread remembers the item clearances of the last 16
-//! end poses, for one arm (compared by value), one world (by an identity no other world gets)
+//! where the previous one ended, and every tree vertex was once the far end of an accepted
+//! motion), so each thread remembers the item clearances of end poses in a direct-mapped table
+//! of 1024 slots keyed by the pose's bits, for one arm (compared by value), one world (by an identity no other world gets)
 //! and one margin. A remembered value is used only when it is exact or a lower bound at least
 //! as large as the query's cap; a remembered collision is a collision again. Remembered values
 //! are not counted as queries.
@@ -159,58 +160,86 @@ pub(crate) fn next_world_id() -> u64 {
 }
 
 /// Poses remembered between calls on one thread, for one arm (compared by value), one world
-/// (by identity) and one margin: planners check many motions out of the same vertex (RRT-Connect's
-/// CONNECT steps start where the last one ended), so an end's clearances are often known.
+/// (by identity) and one margin: planners check many motions out of the same vertex, and every
+/// tree vertex was once the far end of an accepted motion, so an end's clearances are often
+/// known. A direct-mapped table keyed by the pose's bits: a pose evicts only the one in its slot.
 #[derive(Debug, Default)]
 struct PoseCache {
     arm: Option<PlanarArm>,
     world: u64,
     margin: f64,
-    poses: Vec<CachedPose>,
-    next: usize,
-}
-
-/// Clearances of one pose: `value[k]` is item `k`'s clearance (NaN: unknown); `capped[k]`
-/// says it is only a lower bound (the query hit its cap).
-#[derive(Debug, Default)]
-struct CachedPose {
+    /// Joints and items per slot.
+    n: usize,
+    m: usize,
+    /// Slot `i` holds a pose of the current arm and world only if `generation[i] == current`
+    /// (a new arm or world bumps `current` instead of clearing the table).
+    generation: Vec<u32>,
+    current: u32,
+    /// Slot `i`'s pose is `q[i * n..][..n]`.
     q: Vec<f64>,
+    /// Slot `i`'s item clearances, `value[i * m + k]` (NaN: unknown).
     value: Vec<f64>,
+    /// Whether `value[i * m + k]` is only a lower bound (the query hit its cap).
     capped: Vec<bool>,
 }
 
-/// Poses kept per thread.
-const CACHE_POSES: usize = 16;
+/// The remembered clearances of one pose, in the cache's flat tables.
+struct CachedPose<'a> {
+    value: &'a mut [f64],
+    capped: &'a mut [bool],
+}
+
+/// Slots per thread (a power of two). With 7 joints and 28 items a slot holds about 500
+/// bytes, so the table stays within a few hundred kilobytes.
+const CACHE_POSES: usize = 1024;
+
+/// The slot of pose `q`: a multiplicative hash of its coordinates' bits.
+fn cache_index(q: &[f64]) -> usize {
+    let mut h: u64 = 0x9e37_79b9_7f4a_7c15;
+    for v in q {
+        h = (h ^ v.to_bits()).wrapping_mul(0x0100_0000_01b3).rotate_left(29);
+    }
+    // Truncation to the table size is the point.
+    #[allow(clippy::cast_possible_truncation)]
+    let i = (h.wrapping_mul(0x9e37_79b9_7f4a_7c15) >> 54) as usize;
+    i % CACHE_POSES
+}
 
 impl PoseCache {
     /// The slot for pose `q` of (`arm`, `world`, `margin`) with `m` items, found or made.
-    fn slot(&mut self, arm: &PlanarArm, world: &World2, margin: f64, q: &[f64], m: usize) -> &mut CachedPose {
+    fn slot(&mut self, arm: &PlanarArm, world: &World2, margin: f64, q: &[f64], m: usize) -> CachedPose<'_> {
+        let n = q.len();
+        if self.n != n || self.m != m || self.generation.is_empty() {
+            (self.n, self.m) = (n, m);
+            self.q.clear();
+            self.q.resize(CACHE_POSES * n, 0.0);
+            self.value.clear();
+            self.value.resize(CACHE_POSES * m, f64::NAN);
+            self.capped.clear();
+            self.capped.resize(CACHE_POSES * m, false);
+            self.generation.clear();
+            self.generation.resize(CACHE_POSES, 0);
+            self.arm = None;
+        }
         if self.world != world.id || self.margin.to_bits() != margin.to_bits() || self.arm.as_ref() != Some(arm) {
             self.arm = Some(arm.clone());
-            self.world = world.id;
-            self.margin = margin;
-            self.poses.clear();
-            self.next = 0;
+            (self.world, self.margin) = (world.id, margin);
+            self.current = self.current.wrapping_add(1);
+            if self.current == 0 {
+                self.generation.fill(0);
+                self.current = 1;
+            }
         }
-        if let Some(k) = self.poses.iter().position(|p| p.q == q) {
-            return &mut self.poses[k];
+        let i = cache_index(q);
+        let (value, capped) = (&mut self.value[i * m..][..m], &mut self.capped[i * m..][..m]);
+        let slot_q = &mut self.q[i * n..][..n];
+        if self.generation[i] != self.current || slot_q != q {
+            self.generation[i] = self.current;
+            slot_q.copy_from_slice(q);
+            value.fill(f64::NAN);
+            capped.fill(false);
         }
-        let k = if self.poses.len() < CACHE_POSES {
-            self.poses.push(CachedPose::default());
-            self.poses.len() - 1
-        } else {
-            let k = self.next;
-            self.next = (self.next + 1) % CACHE_POSES;
-            k
-        };
-        let slot = &mut self.poses[k];
-        slot.q.clear();
-        slot.q.extend_from_slice(q);
-        slot.value.clear();
-        slot.value.resize(m, f64::NAN);
-        slot.capped.clear();
-        slot.capped.resize(m, false);
-        slot
+        CachedPose { value, capped }
     }
 }
 
@@ -259,7 +288,7 @@ impl Run<'_> {
                 let k = w * 64 + bits.trailing_zeros() as usize;
                 bits &= bits - 1;
                 let cap = h * s.lambda[k] + CAP_SLACK;
-                if let Some(slot) = cached.as_deref()
+                if let Some(slot) = &cached
                     && slot.value[k].is_finite()
                     && (!slot.capped[k] || slot.value[k] >= cap)
                 {
@@ -291,7 +320,7 @@ impl Run<'_> {
                         (segment_segment_distance(v(i), v(i + 1), v(j), v(j + 1)) - 2.0 * r - margin, false)
                     }
                 };
-                if let Some(slot) = cached.as_deref_mut() {
+                if let Some(slot) = cached.as_mut() {
                     slot.value[k] = c;
                     slot.capped[k] = capped;
                 }

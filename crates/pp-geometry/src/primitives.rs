@@ -151,13 +151,21 @@ pub(crate) fn segments_intersect(p1: DVec2, p2: DVec2, q1: DVec2, q2: DVec2) -> 
 
 /// Distance between the closed segments `p1`–`p2` and `q1`–`q2` (0 when they intersect).
 pub(crate) fn segment_segment_distance(p1: DVec2, p2: DVec2, q1: DVec2, q2: DVec2) -> f64 {
+    // The square root is monotone and correctly rounded, so the root of the least square is
+    // the least of the roots, bit for bit.
+    segment_segment_distance_sq(p1, p2, q1, q2).sqrt()
+}
+
+/// Squared distance between the closed segments `p1`–`p2` and `q1`–`q2` (0 when they
+/// intersect): the least of the four endpoint-to-segment squared distances otherwise.
+pub(crate) fn segment_segment_distance_sq(p1: DVec2, p2: DVec2, q1: DVec2, q2: DVec2) -> f64 {
     if segments_intersect(p1, p2, q1, q2) {
         return 0.0;
     }
-    let a = point_segment_distance(p1.to_array(), q1.to_array(), q2.to_array());
-    let b = point_segment_distance(p2.to_array(), q1.to_array(), q2.to_array());
-    let c = point_segment_distance(q1.to_array(), p1.to_array(), p2.to_array());
-    let d = point_segment_distance(q2.to_array(), p1.to_array(), p2.to_array());
+    let a = point_segment_t(p1.to_array(), q1.to_array(), q2.to_array()).0;
+    let b = point_segment_t(p2.to_array(), q1.to_array(), q2.to_array()).0;
+    let c = point_segment_t(q1.to_array(), p1.to_array(), p2.to_array()).0;
+    let d = point_segment_t(q2.to_array(), p1.to_array(), p2.to_array()).0;
     a.min(b).min(c).min(d)
 }
 

@@ -11,7 +11,9 @@
 //!   paths an independent dense oracle (poses every 1e-3 rad) finds colliding.
 //!
 //! Run: `cargo bench -p pp-sampling --bench arm_motion` (seeds `PP_ARM_SEEDS`, default 51;
-//! timing passes `PP_ARM_PASSES`, default 5). Without `--bench` (as under
+//! timing passes `PP_ARM_PASSES`, default 5; `PP_ARM_ONLY=NAME` runs one problem;
+//! `PP_ARM_FORM=certified|resolution|none` only checks the recorded motions with one form, for
+//! instruction counts under callgrind). Without `--bench` (as under
 //! `cargo test --benches`) it runs 2 seeds and 1 pass as a smoke test.
 
 #[path = "../tests/common/mod.rs"]
@@ -78,7 +80,8 @@ fn main() {
         "res bad",
         "solved"
     );
-    for p in problems() {
+    let only = std::env::var("PP_ARM_ONLY").ok();
+    for p in problems().into_iter().filter(|p| only.as_deref().is_none_or(|o| o == p.name)) {
         match p.start.len() {
             3 => run::<3>(&p, seeds, passes),
             4 => run::<4>(&p, seeds, passes),
@@ -117,20 +120,43 @@ fn run<const N: usize>(p: &ArmProblem, seeds: u64, passes: u64) {
         }
     }
     assert_eq!(cert_only, 0, "{}: certified accepted a motion the resolution form refused", p.name);
+    // Instruction counts: `PP_ARM_FORM=certified|resolution` checks the recorded motions once
+    // with that form alone and stops, for `valgrind --tool=callgrind` (counts, unlike times, do
+    // not depend on the machine's load).
+    if let Ok(form) = std::env::var("PP_ARM_FORM") {
+        let n = match form.as_str() {
+            "certified" => {
+                // A new world: the certified check's pose cache starts empty, as in a planner.
+                let (arm, world) = p.oracle.to_pp();
+                let fresh = ArmSpace::<N>::new(&arm, &world).unwrap();
+                motions.iter().filter(|(a, b)| fresh.motion_valid(black_box(a), black_box(b))).count()
+            }
+            "resolution" => motions.iter().filter(|(a, b)| resolution.motion_valid(black_box(a), black_box(b))).count(),
+            _ => 0, // the recording alone, to subtract
+        };
+        println!("{} {form}: {n} of {} motions valid", p.name, motions.len());
+        return;
+    }
     let time = |space: &ArmSpace<'_, N>| {
         let t = Instant::now();
         let n = motions.iter().filter(|(a, b)| space.motion_valid(black_box(a), black_box(b))).count();
         black_box(n);
         t.elapsed().as_nanos() as f64 / motions.len().max(1) as f64
     };
+    // Each certified pass gets a new world, so its pose cache starts empty as in a planner
+    // (a pass over the same motions would otherwise find the last pass's poses remembered).
+    let time_certified = || {
+        let (arm, world) = p.oracle.to_pp();
+        time(&ArmSpace::<N>::new(&arm, &world).unwrap())
+    };
     let (mut cert_ns, mut res_ns) = (f64::INFINITY, f64::INFINITY);
     for pass in 0..passes {
         if pass % 2 == 0 {
-            cert_ns = cert_ns.min(time(&certified));
+            cert_ns = cert_ns.min(time_certified());
             res_ns = res_ns.min(time(&resolution));
         } else {
             res_ns = res_ns.min(time(&resolution));
-            cert_ns = cert_ns.min(time(&certified));
+            cert_ns = cert_ns.min(time_certified());
         }
     }
     // Queries per motion check (one pass over the motions).
@@ -141,13 +167,17 @@ fn run<const N: usize>(p: &ArmProblem, seeds: u64, passes: u64) {
         }
         space.counts().queries() as f64 / motions.len().max(1) as f64
     };
-    let (cert_q, res_q) = (per_check(&certified), per_check(&resolution));
+    let (fresh_arm, fresh_world) = p.oracle.to_pp();
+    let (cert_q, res_q) = (per_check(&ArmSpace::<N>::new(&fresh_arm, &fresh_world).unwrap()), per_check(&resolution));
 
     // RRT-Connect, both forms on the same seeds, alternating which goes first.
     let (mut cert_first, mut res_first) = (Vec::new(), Vec::new());
     let (mut cert_bad, mut res_bad, mut solved) = (0, 0, 0);
     for seed in 0..seeds {
         let run_one = |space: &ArmSpace<'_, N>| rrt_connect(space, start, goal, &config, seed).unwrap();
+        // A new world per certified run: no pose is remembered from another seed's run.
+        let (seed_arm, seed_world) = p.oracle.to_pp();
+        let certified = ArmSpace::<N>::new(&seed_arm, &seed_world).unwrap();
         let (c, r) = if seed % 2 == 0 {
             let c = run_one(&certified);
             (c, run_one(&resolution))
