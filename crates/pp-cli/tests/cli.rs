@@ -309,3 +309,18 @@ fn scenario_files_voxel_maps_and_pictures() {
     assert_eq!(json.len(), 4 + 4, "4 runs, a median and a mean per planner over the scenario");
     std::fs::remove_dir_all(&dir).unwrap();
 }
+
+#[test]
+fn pictures_of_a_ros_map_shade_unknown_space_and_carry_a_metre_scale_bar() {
+    // fixtures/ros/block_pgm: 60 × 40 cells of 0.05 m with an unknown door at x = 40.
+    let scenario = repo("fixtures/ros/room_world.toml").display().to_string();
+    let dir = scratch("ros-pictures");
+    let out = pp(&["compare", &scenario, "--algorithm", "astar", "--out", dir.to_str().unwrap()]);
+    assert_eq!(out.status.code(), Some(0), "{}", stderr(&out));
+    let svg = std::fs::read_to_string(dir.join("query0_astar.svg")).unwrap();
+    assert!(svg.contains("<g id=\"unknown\""), "unknown space has its own layer");
+    // 3 m wide: the largest 1-2-5 length within a quarter of it (0.75 m) is 50 cm.
+    let label = svg.split("id=\"scale-label\"").nth(1).and_then(|t| t.split('>').nth(1)).unwrap_or_default();
+    assert!(label.starts_with("50 cm<"), "scale label {label:?}");
+    std::fs::remove_dir_all(&dir).unwrap();
+}
