@@ -37,6 +37,9 @@
 
 pub mod dstar;
 pub mod dstar_lite;
+pub mod grid_dstar_lite;
+mod grid_incremental;
+pub mod grid_lpa_star;
 pub mod lpa_star;
 pub mod moving_target;
 pub mod simulate;
@@ -44,6 +47,8 @@ pub mod survey;
 
 pub use dstar::DStar;
 pub use dstar_lite::DStarLite;
+pub use grid_dstar_lite::GridDStarLite;
+pub use grid_lpa_star::GridLpaStar;
 pub use lpa_star::LpaStar;
 pub use moving_target::{
     ChaseConfig, ChaseOutcome, ChasePlanner, MAX_TRAJECTORY_STEPS, MovingTargetDStarLite, chase, random_trajectory,

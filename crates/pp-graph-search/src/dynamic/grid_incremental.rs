@@ -1,0 +1,763 @@
+//! The engine of [`super::GridDStarLite`] and [`super::GridLpaStar`]: LPA*'s and D* Lite's
+//! repair loop (the generic [`super::LpaStar`] / [`super::DStarLite`] with the same two
+//! departures from the papers) specialised to 2D grids, one code for both directions.
+//!
+//! ```text
+//! map     one byte per cell of a copy with a blocked border (0 = blocked, else the cost
+//!         multiplier) and one byte per cell naming its free neighbours; a table turns that
+//!         byte into the legal moves (R, L, D, U, DR, DL, UR, UL: pp-grid's order), so no
+//!         bounds checks and no per-neighbour corner tests. Kept in sync by update_cells.
+//! costs   exact integers in fixed point: orthogonal S = 2^k, diagonal D = round(√2 · 2^k),
+//!         times the entered cell's multiplier; k ≤ 32 such that every finite g < 2⁶⁰
+//! h       octile (Manhattan for 4-connected) in the same fixed point, unscaled (costs may
+//!         change, every multiplier is ≥ 1): consistent and symmetric, exactly
+//! state   32 bytes per cell: g, rhs and the node's queued key (k1 = u64::MAX: not queued)
+//! queue   one binary heap with lazy deletion for the under- and overconsistent nodes of
+//!         the generic planners' two queues, merged into one order that pops what they pop:
+//!           (k1, kind, k2', node) ascending, kind 0 = under (k2' = g), 1 = over
+//!           (k2' = 2⁶² − 1 − rhs: larger rhs first); an entry is live while it equals
+//!           the node's stored key
+//! first   the first search is an A* on Dial's bucket queue (the grid fast path's), ties
+//!         toward larger g, then smaller cell index: the generic first search's order
+//! km      D* Lite's key modifier in the same fixed point; past 2⁶¹ every queued key is
+//!         recomputed with km = 0 (exact keys instead of lower bounds: the same expansions)
+//! ```
+//!
+//! Direction: backward (D* Lite) the root (rhs = 0) is the goal and the target (where the
+//! loop stops, what h is measured from) the start; `rhs(s)` is the least `c(s → t) + g(t)`.
+//! Forward (LPA*) the root is the start and the target the goal; `rhs(s)` is the least
+//! `g(p) + c(p → s)`. A step costs its length times the multiplier of the cell it enters,
+//! and step legality is symmetric, so both directions read the same legal moves.
+//!
+//! In exact arithmetic the generic planners' rounding rules (`KEY_TOLERANCE`, keys rounded
+//! to 2⁻⁴⁰) never fire, so on 4-connected grids, where the generic planners' `f64` sums
+//! are exact integers too, the two expand exactly the same nodes (the tests check it). On
+//! 8-connected grids sums of √2 in another order may differ in the last bit in `f64`, which
+//! breaks some `k1`/`k2` ties differently there: the expansions may differ by such ties,
+//! the path costs agree.
+
+use super::{CellChange, DynamicError, IncrementalTotals};
+use crate::bucket_queue::BucketQueue;
+use crate::{Path, SearchError, SearchStats};
+use pp_grid::{Cell2, Connectivity2, Grid2, GridError, Movement2};
+use std::cmp::Reverse;
+use std::collections::BinaryHeap;
+
+/// An infinite (unknown or unreachable) g or rhs.
+const INF: u64 = u64::MAX;
+/// A node's stored `k1` when it is not queued.
+const NOT_QUEUED: u64 = u64::MAX;
+/// The kind bit of an overconsistent node's `k2`.
+const OVER: u64 = 1 << 62;
+/// Every finite g (and h) is below `2^G_BITS`.
+const G_BITS: u32 = 60;
+/// When `km` passes this, every queued key is recomputed with `km = 0`.
+pub(crate) const KM_LIMIT: u64 = 1 << 61;
+
+/// Moves by bit, pp-grid's neighbour order: right, left, down, up, down-right, down-left,
+/// up-right, up-left.
+const MOVE_DX: [isize; 8] = [1, -1, 0, 0, 1, -1, 1, -1];
+const MOVE_DY: [isize; 8] = [0, 0, 1, -1, 1, 1, -1, -1];
+
+/// A cell's search state.
+#[derive(Debug, Clone, Copy)]
+struct Node {
+    g: u64,
+    rhs: u64,
+    /// The queued key, `k1 = NOT_QUEUED` when not queued.
+    k1: u64,
+    k2: u64,
+}
+
+const FRESH: Node = Node { g: INF, rhs: INF, k1: NOT_QUEUED, k2: 0 };
+
+/// A heap entry, ordered `(k1, k2, node)`; popped least first through `Reverse`.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, PartialOrd, Ord)]
+struct Entry {
+    k1: u64,
+    k2: u64,
+    node: u32,
+}
+
+/// LPA* (`FORWARD`) or D* Lite (backward) on a prepared 2D grid.
+#[derive(Debug, Clone)]
+pub(crate) struct Engine<const FORWARD: bool> {
+    grid: Grid2,
+    movement: Movement2,
+    /// Padded row length: `width + 2`.
+    stride: usize,
+    /// Per padded cell: 0 = blocked (and the border), else the cost multiplier.
+    cells: Vec<u8>,
+    /// Per padded cell: its free neighbours as move bits; 0 for a blocked cell.
+    free: Vec<u8>,
+    /// Legal moves from a free cell by its free-neighbour bits.
+    legal: [u8; 256],
+    /// Padded index offset of each move.
+    offset: [isize; 8],
+    /// Fixed-point length of each move.
+    len: [u64; 8],
+    orth: u64,
+    diag: u64,
+    eight: bool,
+    max_cost: u64,
+    /// `⌈2⁶⁴ / stride⌉`: row of a padded index by a multiply.
+    row_magic: u64,
+    nodes: Vec<Node>,
+    heap: BinaryHeap<Reverse<Entry>>,
+    /// Queued nodes now, and the most since the last `compute_path` began.
+    queued: usize,
+    max_queued: usize,
+    /// The node with rhs = 0: the goal backward, the start forward.
+    pub(crate) root: usize,
+    /// Where the loop stops and h is measured from: the start backward, the goal forward.
+    pub(crate) target: usize,
+    target_xy: (usize, usize),
+    /// The target when km was last brought up to date.
+    last: usize,
+    km: u64,
+    pub(crate) km_limit: u64,
+    searched: bool,
+    totals: IncrementalTotals,
+    generated: usize,
+    first: BucketQueue,
+    /// Scratch of update_cells: probed nodes, their old out-edge costs, changed edges.
+    probe: Vec<usize>,
+    before: Vec<[u64; 8]>,
+    edges: Vec<(usize, usize, u64, u64)>,
+    /// Nodes generated by the first search (handed over to the queue after it), and
+    /// (forward only) every node whose g or rhs may be finite, flagged in `marked`.
+    open_list: Vec<usize>,
+    touched: Vec<usize>,
+    marked: Vec<bool>,
+}
+
+impl<const FORWARD: bool> Engine<FORWARD> {
+    /// An engine on `grid`; `root` and `target` are checked free (`root_what`,
+    /// `target_what` name them in errors).
+    pub(crate) fn new(
+        grid: Grid2,
+        movement: Movement2,
+        (root, root_what): (Cell2, &'static str),
+        (target, target_what): (Cell2, &'static str),
+    ) -> Result<Self, DynamicError> {
+        let (width, height) = (grid.width() as usize, grid.height() as usize);
+        let stride = width + 2;
+        let n = stride * (height + 2);
+        if crate::state::MAX_NODES < n {
+            return Err(SearchError::TooManyNodes { n_nodes: n, limit: crate::state::MAX_NODES }.into());
+        }
+        let mut cells = vec![0u8; n];
+        for y in 0..height {
+            for x in 0..width {
+                let i = y * width + x;
+                if !grid.is_blocked_index(i) {
+                    cells[(y + 1) * stride + x + 1] = grid.cost_index(i);
+                }
+            }
+        }
+        // Largest finite g: fewer than n steps, each below 2 · 255 · S.
+        let bound = 2 * n as u128 * 255;
+        let bits = 128 - bound.leading_zeros();
+        let k = 32.min(G_BITS - bits);
+        let orth = 1u64 << k;
+        let diag = (std::f64::consts::SQRT_2 * orth as f64).round() as u64;
+        let offset: [isize; 8] = std::array::from_fn(|m| MOVE_DY[m] * stride as isize + MOVE_DX[m]);
+        let len: [u64; 8] = std::array::from_fn(|m| if m < 4 { orth } else { diag });
+        let eight = movement.connectivity == Connectivity2::Eight;
+        let legal = std::array::from_fn(|mask| legal_moves(movement, mask as u8));
+        let max_cost = u64::from(cells.iter().copied().max().unwrap_or(1).max(1));
+        let mut e = Engine {
+            grid,
+            movement,
+            stride,
+            cells,
+            free: vec![0; n],
+            legal,
+            offset,
+            len,
+            orth,
+            diag,
+            eight,
+            max_cost,
+            row_magic: u64::MAX / stride as u64 + 1,
+            nodes: vec![FRESH; n],
+            heap: BinaryHeap::new(),
+            queued: 0,
+            max_queued: 0,
+            root: 0,
+            target: 0,
+            target_xy: (0, 0),
+            last: 0,
+            km: 0,
+            km_limit: KM_LIMIT,
+            searched: false,
+            totals: IncrementalTotals::default(),
+            generated: 0,
+            first: BucketQueue::default(),
+            probe: Vec::new(),
+            before: Vec::new(),
+            edges: Vec::new(),
+            open_list: Vec::new(),
+            touched: Vec::new(),
+            marked: if FORWARD { vec![false; n] } else { Vec::new() },
+        };
+        for p in 0..n {
+            e.free[p] = e.free_bits(p);
+        }
+        // The start is checked first, as the generic planners do.
+        if FORWARD {
+            e.root = e.free_node(root_what, root)?;
+            e.target = e.free_node(target_what, target)?;
+        } else {
+            e.target = e.free_node(target_what, target)?;
+            e.root = e.free_node(root_what, root)?;
+        }
+        e.target_xy = e.xy(e.target);
+        e.last = e.target;
+        e.reset();
+        Ok(e)
+    }
+
+    /// The grid with every reported change applied.
+    pub(crate) fn grid(&self) -> &Grid2 {
+        &self.grid
+    }
+
+    pub(crate) fn movement(&self) -> Movement2 {
+        self.movement
+    }
+
+    pub(crate) fn totals(&self) -> IncrementalTotals {
+        self.totals
+    }
+
+    pub(crate) fn cell_of(&self, p: usize) -> Cell2 {
+        let (x, y) = self.xy(p);
+        Cell2::new(x as u32 - 1, y as u32 - 1)
+    }
+
+    /// Padded index of an in-bounds free cell, or the error naming it.
+    pub(crate) fn free_node(&self, what: &'static str, c: Cell2) -> Result<usize, DynamicError> {
+        let p = self.padded(what, c)?;
+        if self.cells[p] == 0 {
+            return Err(GridError::Blocked { what, cell: vec![i64::from(c.x), i64::from(c.y)] }.into());
+        }
+        Ok(p)
+    }
+
+    fn padded(&self, what: &'static str, c: Cell2) -> Result<usize, DynamicError> {
+        if self.grid.width() <= c.x || self.grid.height() <= c.y {
+            return Err(GridError::OutOfBounds {
+                what,
+                cell: vec![i64::from(c.x), i64::from(c.y)],
+                dims: vec![u64::from(self.grid.width()), u64::from(self.grid.height())],
+            }
+            .into());
+        }
+        Ok((c.y as usize + 1) * self.stride + c.x as usize + 1)
+    }
+
+    #[inline(always)]
+    fn xy(&self, p: usize) -> (usize, usize) {
+        let y = ((u128::from(self.row_magic) * p as u128) >> 64) as usize;
+        (p - y * self.stride, y)
+    }
+
+    /// The grid's row-major index of a padded index.
+    #[inline]
+    fn grid_index(&self, p: usize) -> usize {
+        let (x, y) = self.xy(p);
+        (y - 1) * (self.stride - 2) + (x - 1)
+    }
+
+    /// The free-neighbour bits of a padded cell (0 when it is blocked).
+    fn free_bits(&self, p: usize) -> u8 {
+        if self.cells[p] == 0 {
+            return 0;
+        }
+        let mut bits = 0u8;
+        for m in 0..8 {
+            bits |= u8::from(self.cells[p.wrapping_add_signed(self.offset[m])] != 0) << m;
+        }
+        bits
+    }
+
+    /// The legal moves out of (and, symmetric, into) cell `p`.
+    #[inline(always)]
+    fn moves(&self, p: usize) -> u32 {
+        u32::from(self.legal[usize::from(self.free[p])])
+    }
+
+    /// h between the target and `p`.
+    #[inline(always)]
+    fn h(&self, p: usize) -> u64 {
+        let (x, y) = self.xy(p);
+        let (dx, dy) = (x.abs_diff(self.target_xy.0) as u64, y.abs_diff(self.target_xy.1) as u64);
+        if self.eight { dx.abs_diff(dy) * self.orth + dx.min(dy) * self.diag } else { (dx + dy) * self.orth }
+    }
+
+    /// h between two cells.
+    fn h_between(&self, a: usize, b: usize) -> u64 {
+        let ((ax, ay), (bx, by)) = (self.xy(a), self.xy(b));
+        let (dx, dy) = (ax.abs_diff(bx) as u64, ay.abs_diff(by) as u64);
+        if self.eight { dx.abs_diff(dy) * self.orth + dx.min(dy) * self.diag } else { (dx + dy) * self.orth }
+    }
+
+    /// The cost of the edge between `s` and its neighbour `t = s + offset[m]` that `s`'s
+    /// lookahead uses: `c(s → t)` backward, `c(t → s)` forward (the entered cell's multiplier).
+    #[inline(always)]
+    fn look_cost(&self, s: usize, t: usize, m: usize) -> u64 {
+        let head = if FORWARD { s } else { t };
+        self.len[m] * u64::from(self.cells[head])
+    }
+
+    /// `rhs` from scratch: the least lookahead cost + g over the neighbours, and the
+    /// neighbour (first listed on ties).
+    #[inline]
+    fn best(&self, s: usize) -> (usize, u64) {
+        let mut best = (usize::MAX, INF);
+        let mut moves = self.moves(s);
+        while moves != 0 {
+            let m = moves.trailing_zeros() as usize;
+            moves &= moves - 1;
+            let t = s.wrapping_add_signed(self.offset[m]);
+            let v = self.look_cost(s, t, m).saturating_add(self.nodes[t].g);
+            if v < best.1 {
+                best = (t, v);
+            }
+        }
+        best
+    }
+
+    /// The key of an inconsistent node (see the module doc).
+    #[inline(always)]
+    fn key(&self, u: usize) -> (u64, u64) {
+        let n = self.nodes[u];
+        let m = n.g.min(n.rhs);
+        let k1 = m.saturating_add(self.h(u)).saturating_add(self.km);
+        let k2 = if n.g < n.rhs { n.g } else { OVER + (OVER - 1 - n.rhs) };
+        (k1, k2)
+    }
+
+    #[inline(always)]
+    fn mark(&mut self, u: usize) {
+        if FORWARD && !self.marked[u] {
+            self.marked[u] = true;
+            self.touched.push(u);
+        }
+    }
+
+    /// Queues an inconsistent node with its current key, removes a consistent one.
+    #[inline]
+    fn update_vertex(&mut self, u: usize) {
+        self.mark(u);
+        let n = self.nodes[u];
+        if n.g != n.rhs {
+            let (k1, k2) = self.key(u);
+            if n.k1 == NOT_QUEUED {
+                self.queued += 1;
+                self.generated += 1;
+                self.max_queued = self.max_queued.max(self.queued);
+            } else if (n.k1, n.k2) == (k1, k2) {
+                return;
+            }
+            self.nodes[u].k1 = k1;
+            self.nodes[u].k2 = k2;
+            self.heap.push(Reverse(Entry { k1, k2, node: u as u32 }));
+        } else {
+            self.dequeue(u);
+        }
+    }
+
+    #[inline]
+    fn dequeue(&mut self, u: usize) {
+        if self.nodes[u].k1 != NOT_QUEUED {
+            self.nodes[u].k1 = NOT_QUEUED;
+            self.queued -= 1;
+        }
+    }
+
+    /// The live entry of least key.
+    #[inline]
+    fn top(&mut self) -> Option<Entry> {
+        while let Some(&Reverse(e)) = self.heap.peek() {
+            let n = &self.nodes[e.node as usize];
+            if n.k1 == e.k1 && n.k2 == e.k2 {
+                return Some(e);
+            }
+            self.heap.pop();
+        }
+        None
+    }
+
+    /// Forgets the search: every g and rhs ∞ but the root's rhs, 0.
+    fn reset(&mut self) {
+        if FORWARD {
+            for &s in &self.touched {
+                self.nodes[s] = FRESH;
+                self.marked[s] = false;
+            }
+            self.touched.clear();
+        }
+        self.heap.clear();
+        self.queued = 0;
+        self.km = 0;
+        self.last = self.target;
+        self.searched = false;
+        self.nodes[self.root].rhs = 0;
+        self.update_vertex(self.root);
+    }
+
+    /// Moves the target (D* Lite's start); km catches up at the next key computation.
+    pub(crate) fn set_target(&mut self, t: usize) {
+        self.target = t;
+    }
+
+    /// Moves the root (LPA*'s start) and forgets the search.
+    pub(crate) fn restart_at_root(&mut self, r: usize) {
+        if r != self.root {
+            self.nodes[self.root].rhs = INF;
+            self.nodes[self.root].g = INF;
+            self.mark(self.root);
+            self.root = r;
+            self.reset();
+        }
+    }
+
+    /// Brings km up to date after the target moved (D* Lite), re-keying past the limit.
+    fn sync_target(&mut self) {
+        if self.target != self.last {
+            self.km += self.h_between(self.last, self.target);
+            self.last = self.target;
+            self.target_xy = self.xy(self.target);
+            if self.km_limit < self.km {
+                self.rekey();
+            }
+        }
+    }
+
+    /// Recomputes every queued key with km = 0.
+    fn rekey(&mut self) {
+        self.km = 0;
+        let mut entries = std::mem::take(&mut self.heap).into_vec();
+        entries.retain(|&Reverse(e)| {
+            let n = &self.nodes[e.node as usize];
+            n.k1 == e.k1 && n.k2 == e.k2
+        });
+        for Reverse(e) in &mut entries {
+            let (k1, k2) = self.key(e.node as usize);
+            (e.k1, e.k2) = (k1, k2);
+            let n = &mut self.nodes[e.node as usize];
+            (n.k1, n.k2) = (k1, k2);
+        }
+        self.heap = BinaryHeap::from(entries);
+    }
+
+    /// Applies checked changes and updates the nodes whose lookahead edges changed.
+    pub(crate) fn update_cells(&mut self, changes: &[(Cell2, CellChange)]) -> Result<usize, DynamicError> {
+        for &(c, ch) in changes {
+            self.padded("changed cell", c)?;
+            if ch == CellChange::Cost(0) {
+                return Err(GridError::BadCost { cost: 0.0 }.into());
+            }
+        }
+        let mut probe = std::mem::take(&mut self.probe);
+        probe.clear();
+        for &(c, _) in changes {
+            let p = (c.y as usize + 1) * self.stride + c.x as usize + 1;
+            for dy in 0..3 {
+                for dx in 0..3 {
+                    probe.push(p + dy * self.stride + dx - self.stride - 1);
+                }
+            }
+        }
+        probe.sort_unstable();
+        probe.dedup();
+        let mut before = std::mem::take(&mut self.before);
+        before.clear();
+        before.extend(probe.iter().map(|&u| self.out_costs(u)));
+        for &(c, ch) in changes {
+            let i = self.grid.index(c);
+            let p = (c.y as usize + 1) * self.stride + c.x as usize + 1;
+            match ch {
+                CellChange::Block => self.grid.set_blocked(c, true),
+                CellChange::Free => self.grid.set_blocked(c, false),
+                CellChange::Cost(v) => {
+                    // Checked above: v >= 1.
+                    let _ = self.grid.set_cost(c, v);
+                    self.max_cost = self.max_cost.max(u64::from(v));
+                }
+            }
+            self.cells[p] = if self.grid.is_blocked_index(i) { 0 } else { self.grid.cost_index(i) };
+        }
+        for &(c, _) in changes {
+            let p = (c.y as usize + 1) * self.stride + c.x as usize + 1;
+            for dy in 0..3 {
+                for dx in 0..3 {
+                    let q = p + dy * self.stride + dx - self.stride - 1;
+                    self.free[q] = self.free_bits(q);
+                }
+            }
+        }
+        let mut edges = std::mem::take(&mut self.edges);
+        edges.clear();
+        for (&u, old) in probe.iter().zip(&before) {
+            let new = self.out_costs(u);
+            for m in 0..8 {
+                if old[m] != new[m] {
+                    edges.push((u, u.wrapping_add_signed(self.offset[m]), old[m], new[m]));
+                }
+            }
+        }
+        self.totals.cell_changes += changes.len();
+        self.totals.edge_changes += edges.len();
+        if !edges.is_empty() {
+            self.sync_target();
+        }
+        for &(u, v, c_old, c_new) in &edges {
+            // The node whose lookahead the edge u → v is in, and the neighbour across it.
+            let (s, t) = if FORWARD { (v, u) } else { (u, v) };
+            let gt = self.nodes[t].g;
+            if s != self.root {
+                if c_new < c_old {
+                    let rhs = self.nodes[s].rhs.min(c_new.saturating_add(gt));
+                    self.nodes[s].rhs = rhs;
+                } else if self.nodes[s].rhs == c_old.saturating_add(gt) {
+                    self.nodes[s].rhs = self.best(s).1;
+                }
+            }
+            self.update_vertex(s);
+        }
+        let n = edges.len();
+        self.probe = probe;
+        self.before = before;
+        self.edges = edges;
+        Ok(n)
+    }
+
+    /// Costs of the out-edges of `u` by move, ∞ for none.
+    fn out_costs(&self, u: usize) -> [u64; 8] {
+        let mut out = [INF; 8];
+        let moves = if self.cells[u] == 0 { 0 } else { self.moves(u) };
+        for (m, o) in out.iter_mut().enumerate() {
+            if moves >> m & 1 == 1 {
+                *o = self.len[m] * u64::from(self.cells[u.wrapping_add_signed(self.offset[m])]);
+            }
+        }
+        out
+    }
+
+    /// Repairs the search and returns the path (root to target forward, target to root
+    /// backward: start to goal either way) with this call's stats.
+    pub(crate) fn compute_path(&mut self) -> (Option<Path>, SearchStats) {
+        self.sync_target();
+        self.max_queued = self.queued;
+        let mut stats = SearchStats::default();
+        self.generated = 0;
+        if self.searched {
+            self.repair(&mut stats);
+        } else {
+            self.searched = true;
+            self.first_search(&mut stats);
+        }
+        stats.generated = self.generated;
+        stats.max_open = stats.max_open.max(self.max_queued);
+        let path = self.read_path();
+        stats.path_nodes = path.as_ref().map_or(0, Path::len);
+        self.totals.computes += 1;
+        self.totals.expanded += stats.expanded;
+        self.totals.generated += stats.generated;
+        (path, stats)
+    }
+
+    /// The generic planners' loop with the two queues merged (see the module doc).
+    fn repair(&mut self, stats: &mut SearchStats) {
+        loop {
+            let t = self.nodes[self.target];
+            let kt1 = t.g.min(t.rhs).saturating_add(self.km);
+            let top = self.top();
+            let need = top.is_some_and(|e| e.k1 < kt1 || (e.k1 == kt1 && e.k2 < OVER));
+            if !(need || t.g != t.rhs) {
+                break;
+            }
+            let Some(e) = top else { break };
+            let u = e.node as usize;
+            let k_new = self.key(u);
+            if (e.k1, e.k2) < k_new {
+                (self.nodes[u].k1, self.nodes[u].k2) = k_new;
+                self.heap.push(Reverse(Entry { k1: k_new.0, k2: k_new.1, node: e.node }));
+                continue;
+            }
+            stats.expanded += 1;
+            let n = self.nodes[u];
+            let mut moves = self.moves(u);
+            if n.rhs < n.g {
+                let gu = n.rhs;
+                self.nodes[u].g = gu;
+                self.dequeue(u);
+                while moves != 0 {
+                    let m = moves.trailing_zeros() as usize;
+                    moves &= moves - 1;
+                    let s = u.wrapping_add_signed(self.offset[m]);
+                    if s != self.root {
+                        let v = self.offer(u, s, m).saturating_add(gu);
+                        if v < self.nodes[s].rhs {
+                            self.nodes[s].rhs = v;
+                        }
+                    }
+                    self.update_vertex(s);
+                }
+            } else {
+                let g_old = n.g;
+                self.nodes[u].g = INF;
+                while moves != 0 {
+                    let m = moves.trailing_zeros() as usize;
+                    moves &= moves - 1;
+                    let s = u.wrapping_add_signed(self.offset[m]);
+                    if s != self.root && self.nodes[s].rhs == self.offer(u, s, m).saturating_add(g_old) {
+                        self.nodes[s].rhs = self.best(s).1;
+                    }
+                    self.update_vertex(s);
+                }
+                if u != self.root {
+                    self.nodes[u].rhs = self.best(u).1;
+                }
+                self.update_vertex(u);
+            }
+        }
+    }
+
+    /// The cost of the edge between the expanded `u` and its neighbour `s = u + offset[m]`
+    /// in `s`'s lookahead: `c(s → u)` backward, `c(u → s)` forward.
+    #[inline(always)]
+    fn offer(&self, u: usize, s: usize, m: usize) -> u64 {
+        let head = if FORWARD { s } else { u };
+        self.len[m] * u64::from(self.cells[head])
+    }
+
+    /// The first search: an A* from the root toward the target on the engine's own g and
+    /// rhs, as the generic planners' `first_search` (see [`super::DStarLite`]), on Dial's
+    /// bucket queue; every generated node not expanded goes into the queue after it.
+    fn first_search(&mut self, stats: &mut SearchStats) {
+        self.dequeue(self.root);
+        self.heap.clear();
+        let f0 = self.h(self.root);
+        // Open priorities lie within two of the longest steps above the least.
+        let span = 2 * self.diag * self.max_cost;
+        self.first.clear(self.orth.trailing_zeros().saturating_sub(6), span, f0);
+        self.first.push(f0, 0, !(self.root as u32));
+        let mut open_list = std::mem::take(&mut self.open_list);
+        open_list.clear();
+        let (mut open, mut max_open, mut generated) = (1usize, 1usize, 0usize);
+        loop {
+            let nodes = &self.nodes;
+            let Some((code, _)) = self.first.pop_live(|c| nodes[!c as usize].g == INF) else { break };
+            let u = !code as usize;
+            // Stale: expanded since (with its current, least value).
+            if self.nodes[u].g != INF {
+                continue;
+            }
+            stats.expanded += 1;
+            open -= 1;
+            let gu = self.nodes[u].rhs;
+            self.nodes[u].g = gu;
+            let mut moves = self.moves(u);
+            while moves != 0 {
+                let m = moves.trailing_zeros() as usize;
+                moves &= moves - 1;
+                let s = u.wrapping_add_signed(self.offset[m]);
+                let v = self.offer(u, s, m) + gu;
+                let n = &mut self.nodes[s];
+                if n.g == INF && v < n.rhs {
+                    if n.rhs == INF {
+                        generated += 1;
+                        open += 1;
+                        open_list.push(s);
+                    }
+                    n.rhs = v;
+                    let f = v + self.h(s);
+                    self.first.push(f, v, !(s as u32));
+                }
+            }
+            max_open = max_open.max(open);
+            if u == self.target {
+                break;
+            }
+        }
+        // The hand-over is no new generation (update_vertex would count each open node).
+        let counted = self.generated + generated;
+        for &s in &open_list {
+            // update_vertex marks s (forward) and queues it when it is still open.
+            self.update_vertex(s);
+        }
+        self.generated = counted;
+        self.open_list = open_list;
+        stats.max_open = max_open;
+    }
+
+    /// The path read off g (start to goal), its cost summed in `f64` along it as the
+    /// generic planners sum it; `None` when the target is unreachable.
+    fn read_path(&self) -> Option<Path> {
+        let t = self.nodes[self.target];
+        let reachable = if FORWARD { t.g != INF } else { t.rhs != INF };
+        if !reachable && self.target != self.root {
+            return None;
+        }
+        let mut nodes = vec![self.grid_index(self.target)];
+        let mut at = self.target;
+        let limit = self.grid.n_cells();
+        let mut cost = 0.0;
+        while at != self.root {
+            if limit < nodes.len() {
+                return None;
+            }
+            let (next, v) = self.best(at);
+            if v == INF {
+                return None;
+            }
+            if !FORWARD {
+                cost += self.step_cost(at, next);
+            }
+            nodes.push(self.grid_index(next));
+            at = next;
+        }
+        if FORWARD {
+            nodes.reverse();
+            cost = self.path_cost(&nodes);
+        }
+        Some(Path { nodes, cost })
+    }
+
+    /// Step cost in `f64`, as the generic planners' graphs charge it.
+    fn step_cost(&self, from: usize, to: usize) -> f64 {
+        let m = f64::from(self.cells[to]);
+        let d = from.abs_diff(to);
+        if d == 1 || d == self.stride { m } else { std::f64::consts::SQRT_2 * m }
+    }
+
+    /// Cost of a path of grid indices, summed from its first node.
+    fn path_cost(&self, nodes: &[usize]) -> f64 {
+        let w = self.stride - 2;
+        let pad = |i: usize| (i / w + 1) * self.stride + i % w + 1;
+        nodes.windows(2).map(|s| self.step_cost(pad(s[0]), pad(s[1]))).sum()
+    }
+}
+
+/// The legal moves out of a free cell whose free neighbours are `free` (move bits): an
+/// orthogonal move when its cell is free, a diagonal when its cell is free and both
+/// orthogonal cells beside it are (either, with corner cutting), none but orthogonal ones
+/// 4-connected. pp-grid's rule, bounds included (the border is blocked).
+fn legal_moves(movement: Movement2, free: u8) -> u8 {
+    let mut moves = free & 0x0F;
+    if movement.connectivity == Connectivity2::Eight {
+        // (diagonal, its two orthogonal cells): DR (R, D), DL (L, D), UR (R, U), UL (L, U).
+        for (m, a, b) in [(4, 0, 2), (5, 1, 2), (6, 0, 3), (7, 1, 3)] {
+            let (a, b) = (free >> a & 1 == 1, free >> b & 1 == 1);
+            let ok = if movement.corner_cutting { a || b } else { a && b };
+            if free >> m & 1 == 1 && ok {
+                moves |= 1 << m;
+            }
+        }
+    }
+    moves
+}

@@ -1,0 +1,290 @@
+//! The grid D* Lite and LPA* against a fresh Dijkstra and against the generic planners:
+//! after every random batch of changes (block, free, new cost) and robot moves, the path
+//! costs equal a fresh Dijkstra's on the changed map and the generic planner's, every path
+//! is valid on the current map by an independent check, and on 4-connected grids the
+//! expansions are exactly the generic planner's (on 8-connected ones `f64` sums of √2 may
+//! break ties differently; there the totals are compared against a loose bound).
+
+use pp_graph_search::dynamic::{CellChange, DStarLite, DynamicError, DynamicGrid2, GridDStarLite, GridLpaStar, LpaStar};
+use pp_graph_search::{GridGraph2, Heuristic, Manhattan, NoTrace, Octile, Path, SearchState, dijkstra};
+use pp_grid::{Cell2, Grid2, GridError, Movement2};
+use proptest::prelude::*;
+
+fn cases() -> u32 {
+    std::env::var("PROPTEST_CASES").ok().and_then(|v| v.parse().ok()).unwrap_or(96)
+}
+
+/// A random grid, its movement model, start, goal, change batches and robot steps.
+#[derive(Debug, Clone)]
+struct Scenario {
+    grid: Grid2,
+    movement: Movement2,
+    start: Cell2,
+    goal: Cell2,
+    batches: Vec<Vec<(Cell2, CellChange)>>,
+    moves: Vec<bool>,
+}
+
+fn change_strategy() -> impl Strategy<Value = CellChange> {
+    prop_oneof![
+        4 => Just(CellChange::Block),
+        3 => Just(CellChange::Free),
+        2 => (1u8..=5).prop_map(CellChange::Cost),
+    ]
+}
+
+/// Open maps (few obstacles) give many k1 ties, the case the planners order most carefully.
+fn scenario() -> impl Strategy<Value = Scenario> {
+    (2u32..13, 2u32..13, 0usize..3, any::<bool>(), 0u8..4).prop_flat_map(|(w, h, m, costs, density)| {
+        let n = (w * h) as usize;
+        (
+            proptest::collection::vec(0u8..12, n),
+            0..n,
+            0..n,
+            proptest::collection::vec(proptest::collection::vec((0..n, change_strategy()), 1..6), 1..9),
+            proptest::collection::vec(any::<bool>(), 9),
+        )
+            .prop_map(move |(cells, s, g, batches, moves)| {
+                let mut grid = Grid2::new(w, h).unwrap();
+                for (i, &v) in cells.iter().enumerate() {
+                    let c = grid.cell(i);
+                    if v < density {
+                        grid.set_blocked(c, true);
+                    } else if costs && v < 7 {
+                        grid.set_cost(c, v.max(2)).unwrap();
+                    }
+                }
+                let (start, goal) = (grid.cell(s), grid.cell(g));
+                grid.set_blocked(start, false);
+                grid.set_blocked(goal, false);
+                let movement = [Movement2::FOUR, Movement2::EIGHT, Movement2::EIGHT_CUTTING][m];
+                let batches = batches
+                    .into_iter()
+                    .map(|b| b.into_iter().map(|(i, ch)| (grid.cell(i), ch)).filter(|&(c, _)| c != goal).collect())
+                    .collect();
+                Scenario { grid, movement, start, goal, batches, moves }
+            })
+    })
+}
+
+/// Checks a path on `grid` independently of the planners: from `start` to `goal`, every
+/// step legal under `movement`, its cost the sum of step length times entered cost.
+fn check_path(grid: &Grid2, movement: Movement2, path: &Path, start: Cell2, goal: Cell2) {
+    assert_eq!(path.nodes.first(), Some(&grid.index(start)));
+    assert_eq!(path.nodes.last(), Some(&grid.index(goal)));
+    let mut sum = 0.0;
+    for w in path.nodes.windows(2) {
+        let (a, b) = (grid.cell(w[0]), grid.cell(w[1]));
+        let (dx, dy) = (i64::from(b.x) - i64::from(a.x), i64::from(b.y) - i64::from(a.y));
+        assert!(dx.abs() <= 1 && dy.abs() <= 1, "jump {a:?} -> {b:?}");
+        assert!(grid.can_step(a, dx as i32, dy as i32, movement), "illegal step {a:?} -> {b:?}");
+        let len = if dx == 0 || dy == 0 { 1.0 } else { std::f64::consts::SQRT_2 };
+        sum += len * f64::from(grid.cost(b));
+    }
+    assert!((sum - path.cost).abs() < 1e-9, "path cost {} but its steps sum to {sum}", path.cost);
+}
+
+fn same_cost(what: &str, got: Option<&Path>, want: Option<f64>) {
+    match (got, want) {
+        (Some(a), Some(b)) => assert!((a.cost - b).abs() < 1e-9, "{what}: cost {} but optimal {b}", a.cost),
+        (None, None) => {}
+        _ => panic!("{what}: found {:?}, oracle {want:?}", got.map(|p| p.cost)),
+    }
+}
+
+fn oracle(grid: &Grid2, movement: Movement2, start: Cell2, goal: Cell2) -> Option<f64> {
+    let g = GridGraph2::new(grid, movement);
+    dijkstra(&g, grid.index(start), &grid.index(goal), &mut SearchState::new(), &mut NoTrace).0.map(|p| p.cost)
+}
+
+/// Expansions of the grid planner and the generic one, summed over a scenario.
+#[derive(Debug, Default)]
+struct Counts {
+    grid: usize,
+    generic: usize,
+}
+
+/// D* Lite: the grid planner and the generic one (metric `H`) walk the same walk (the robot
+/// steps along the grid planner's path); returns their expansions.
+fn run_dstar_lite<H: Heuristic>(s: &Scenario, metric: H, km_limit: Option<u64>) -> Counts {
+    let generic_graph = DynamicGrid2::new(s.grid.clone(), s.movement, metric).unwrap();
+    let mut generic = DStarLite::new(generic_graph, s.start, s.goal).unwrap();
+    let mut fast = GridDStarLite::new(s.grid.clone(), s.movement, s.start, s.goal).unwrap();
+    if let Some(limit) = km_limit {
+        fast.set_km_limit(limit);
+    }
+    let exact = s.movement == Movement2::FOUR;
+    let mut counts = Counts::default();
+    let mut start = s.start;
+    for (round, batch) in std::iter::once(&Vec::new()).chain(&s.batches).enumerate() {
+        // The robot's cell is never reported blocked (it stands there).
+        let batch: Vec<_> = batch.iter().copied().filter(|&(c, _)| c != start).collect();
+        let n_fast = fast.update_cells(&batch).unwrap();
+        let n_generic = generic.update_cells(&batch).unwrap();
+        assert_eq!(n_fast, n_generic, "round {round}: changed edges");
+        assert_eq!(fast.grid(), generic.graph().grid());
+        let (got, stats) = fast.compute_path();
+        let (want, want_stats) = generic.compute_path();
+        let best = oracle(fast.grid(), s.movement, start, s.goal);
+        if let Some(p) = &got {
+            check_path(fast.grid(), s.movement, p, start, s.goal);
+        }
+        same_cost(&format!("grid D* Lite round {round} vs Dijkstra"), got.as_ref(), best);
+        same_cost(&format!("grid D* Lite round {round} vs generic"), got.as_ref(), want.as_ref().map(|p| p.cost));
+        if exact {
+            assert_eq!(stats.expanded, want_stats.expanded, "round {round}: expansions");
+            assert_eq!(got, want, "round {round}: the same path");
+        }
+        counts.grid += stats.expanded;
+        counts.generic += want_stats.expanded;
+        if s.moves.get(round).copied().unwrap_or(false)
+            && let Some(p) = &got
+            && 1 < p.nodes.len()
+        {
+            start = fast.grid().cell(p.nodes[1]);
+            fast.set_start(start).unwrap();
+            generic.set_start(start).unwrap();
+            assert_eq!(fast.start(), start);
+        }
+    }
+    counts
+}
+
+/// LPA*: repairs at a fixed start, and restarts (`set_start`) along the grid planner's path.
+fn run_lpa_star<H: Heuristic>(s: &Scenario, metric: H) -> Counts {
+    let generic_graph = DynamicGrid2::new(s.grid.clone(), s.movement, metric).unwrap();
+    let mut generic = LpaStar::new(generic_graph, s.start, s.goal).unwrap();
+    let mut fast = GridLpaStar::new(s.grid.clone(), s.movement, s.start, s.goal).unwrap();
+    let exact = s.movement == Movement2::FOUR;
+    let mut counts = Counts::default();
+    let mut start = s.start;
+    for (round, batch) in std::iter::once(&Vec::new()).chain(&s.batches).enumerate() {
+        let batch: Vec<_> = batch.iter().copied().filter(|&(c, _)| c != start).collect();
+        assert_eq!(fast.update_cells(&batch).unwrap(), generic.update_cells(&batch).unwrap(), "round {round}");
+        let (got, stats) = fast.compute_path();
+        let (want, want_stats) = generic.compute_path();
+        let best = oracle(fast.grid(), s.movement, start, s.goal);
+        if let Some(p) = &got {
+            check_path(fast.grid(), s.movement, p, start, s.goal);
+        }
+        same_cost(&format!("grid LPA* round {round} vs Dijkstra"), got.as_ref(), best);
+        same_cost(&format!("grid LPA* round {round} vs generic"), got.as_ref(), want.as_ref().map(|p| p.cost));
+        if exact {
+            assert_eq!(stats.expanded, want_stats.expanded, "round {round}: expansions");
+            assert_eq!(got, want, "round {round}: the same path");
+        }
+        counts.grid += stats.expanded;
+        counts.generic += want_stats.expanded;
+        if s.moves.get(round).copied().unwrap_or(false)
+            && let Some(p) = &got
+            && 1 < p.nodes.len()
+        {
+            start = fast.grid().cell(p.nodes[1]);
+            fast.set_start(start).unwrap();
+            generic.set_start(start).unwrap();
+            assert_eq!(fast.start(), start);
+        }
+    }
+    counts
+}
+
+/// On 8-connected grids the expansions may differ by ties: the totals stay close.
+fn close(what: &str, c: &Counts) {
+    assert!(c.grid <= 2 * c.generic + 8 && c.generic <= 2 * c.grid + 8, "{what}: expansions {c:?}");
+}
+
+proptest! {
+    #![proptest_config(ProptestConfig::with_cases(cases()))]
+
+    #[test]
+    fn grid_dstar_lite_equals_dijkstra_and_the_generic_planner(s in scenario()) {
+        let c = if s.movement == Movement2::FOUR {
+            run_dstar_lite(&s, Manhattan, None)
+        } else {
+            run_dstar_lite(&s, Octile, None)
+        };
+        close("D* Lite", &c);
+    }
+
+    #[test]
+    fn grid_lpa_star_equals_dijkstra_and_the_generic_planner(s in scenario()) {
+        let c = if s.movement == Movement2::FOUR { run_lpa_star(&s, Manhattan) } else { run_lpa_star(&s, Octile) };
+        close("LPA*", &c);
+    }
+
+    /// With a km limit of one step every robot move re-keys the whole queue: the answers
+    /// (and on 4-connected grids the expansions) stay those of the generic planner.
+    #[test]
+    fn rekeying_the_queue_keeps_the_answers(s in scenario()) {
+        if s.movement == Movement2::FOUR {
+            run_dstar_lite(&s, Manhattan, Some(1));
+        } else {
+            run_dstar_lite(&s, Octile, Some(1));
+        }
+    }
+}
+
+#[test]
+fn bad_changes_are_typed_errors_and_apply_nothing() {
+    let grid = Grid2::new(4, 3).unwrap();
+    let mut lite = GridDStarLite::new(grid.clone(), Movement2::EIGHT, Cell2::new(0, 0), Cell2::new(3, 2)).unwrap();
+    let mut lpa = GridLpaStar::new(grid.clone(), Movement2::EIGHT, Cell2::new(0, 0), Cell2::new(3, 2)).unwrap();
+    let outside = [(Cell2::new(1, 1), CellChange::Block), (Cell2::new(4, 0), CellChange::Free)];
+    let want = DynamicError::Grid(GridError::OutOfBounds { what: "changed cell", cell: vec![4, 0], dims: vec![4, 3] });
+    assert_eq!(lite.update_cells(&outside).unwrap_err(), want);
+    assert_eq!(lpa.update_cells(&outside).unwrap_err(), want);
+    let zero = [(Cell2::new(1, 1), CellChange::Block), (Cell2::new(2, 1), CellChange::Cost(0))];
+    assert_eq!(lite.update_cells(&zero).unwrap_err(), DynamicError::Grid(GridError::BadCost { cost: 0.0 }));
+    assert_eq!(lpa.update_cells(&zero).unwrap_err(), DynamicError::Grid(GridError::BadCost { cost: 0.0 }));
+    assert_eq!(lite.grid(), &grid);
+    assert_eq!(lpa.grid(), &grid);
+    let cost = lite.compute_path().0.unwrap().cost;
+    assert!((cost - (1.0 + 2.0 * std::f64::consts::SQRT_2)).abs() < 1e-12, "{cost}");
+    let blocked = Grid2::from_ascii("..\n.#\n").unwrap();
+    assert_eq!(
+        GridDStarLite::new(blocked.clone(), Movement2::FOUR, Cell2::new(0, 0), Cell2::new(1, 1)).unwrap_err(),
+        DynamicError::Grid(GridError::Blocked { what: "goal", cell: vec![1, 1] })
+    );
+    assert_eq!(
+        GridLpaStar::new(blocked, Movement2::FOUR, Cell2::new(5, 0), Cell2::new(0, 0)).unwrap_err(),
+        DynamicError::Grid(GridError::OutOfBounds { what: "start", cell: vec![5, 0], dims: vec![2, 2] })
+    );
+    assert!(lite.set_start(Cell2::new(0, 9)).is_err());
+    assert_eq!(lite.start(), Cell2::new(0, 0));
+}
+
+/// A robot walking to its goal on an open map with a wall appearing in front of it, one
+/// step per replan, exercises km over many moves: costs against Dijkstra at every step,
+/// expansions equal to the generic planner's (4-connected).
+#[test]
+fn long_walk_with_a_growing_wall() {
+    let (w, h) = (30u32, 20u32);
+    let grid = Grid2::new(w, h).unwrap();
+    let (goal, mut at) = (Cell2::new(29, 10), Cell2::new(0, 10));
+    let mut fast = GridDStarLite::new(grid.clone(), Movement2::FOUR, at, goal).unwrap();
+    let mut generic = DStarLite::new(DynamicGrid2::new(grid, Movement2::FOUR, Manhattan).unwrap(), at, goal).unwrap();
+    let mut total = 0;
+    for step in 0..200 {
+        if at == goal {
+            break;
+        }
+        let (p, s) = fast.compute_path();
+        let (q, t) = generic.compute_path();
+        let p = p.unwrap();
+        same_cost(&format!("step {step}"), Some(&p), oracle(fast.grid(), Movement2::FOUR, at, goal));
+        assert_eq!(Some(&p), q.as_ref());
+        assert_eq!(s.expanded, t.expanded, "step {step}");
+        total += s.expanded;
+        at = fast.grid().cell(p.nodes[1]);
+        fast.set_start(at).unwrap();
+        generic.set_start(at).unwrap();
+        // A wall at x = 20 grows by one cell per step, from the middle outward.
+        let y = (10 + if step % 2 == 0 { step / 2 } else { -(step / 2) - 1 }) as u32;
+        if step < 19 && y < h {
+            let ch = [(Cell2::new(20, y), CellChange::Block)];
+            assert_eq!(fast.update_cells(&ch).unwrap(), generic.update_cells(&ch).unwrap());
+        }
+    }
+    assert_eq!(at, goal);
+    assert_eq!(fast.totals().expanded, total);
+}
