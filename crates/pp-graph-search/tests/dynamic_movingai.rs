@@ -19,7 +19,7 @@ fn dao_maps_reached_and_dstar_lite_expands_less() {
         return;
     };
     let every: usize = std::env::var("PP_REPLAN_EVERY").ok().and_then(|v| v.parse().ok()).unwrap_or(400);
-    let mut totals = [0usize; 5];
+    let mut totals = [0usize; Replanner::ALL.len()];
     let mut problems = 0;
     for name in ["arena2", "den201d", "den312d"] {
         let map = dir.join(format!("{name}.map"));
@@ -51,7 +51,7 @@ fn dao_maps_reached_and_dstar_lite_expands_less() {
             }
         }
     }
-    let [dstar, lite, lpa, astar, grid_astar] = totals;
+    let [dstar, lite, lpa, astar, grid_astar, ..] = totals;
     eprintln!(
         "{problems} problems: expanded dstar {dstar}, dstar-lite {lite}, lpa-star {lpa}, astar-replan {astar}, grid-astar-replan {grid_astar}; astar/dstar-lite = {:.2}",
         astar as f64 / lite as f64

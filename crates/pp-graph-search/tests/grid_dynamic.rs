@@ -5,7 +5,9 @@
 //! expansions are exactly the generic planner's (on 8-connected ones `f64` sums of √2 may
 //! break ties differently; there the totals are compared against a loose bound).
 
-use pp_graph_search::dynamic::{CellChange, DStarLite, DynamicError, DynamicGrid2, GridDStarLite, GridLpaStar, LpaStar};
+use pp_graph_search::dynamic::{
+    CellChange, DStarLite, DynamicError, DynamicGrid2, GridDStarLite, GridLpaStar, LpaStar,
+};
 use pp_graph_search::{GridGraph2, Heuristic, Manhattan, NoTrace, Octile, Path, SearchState, dijkstra};
 use pp_grid::{Cell2, Grid2, GridError, Movement2};
 use proptest::prelude::*;

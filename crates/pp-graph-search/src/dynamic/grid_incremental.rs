@@ -59,17 +59,24 @@ pub(crate) const KM_LIMIT: u64 = 1 << 61;
 const MOVE_DX: [isize; 8] = [1, -1, 0, 0, 1, -1, 1, -1];
 const MOVE_DY: [isize; 8] = [0, 0, 1, -1, 1, 1, -1, -1];
 
-/// A cell's search state.
+/// A cell's search values (16 bytes: what the lookahead reads of a neighbour is in one
+/// place, the queued key apart).
 #[derive(Debug, Clone, Copy)]
 struct Node {
     g: u64,
     rhs: u64,
-    /// The queued key, `k1 = NOT_QUEUED` when not queued.
+}
+
+const FRESH: Node = Node { g: INF, rhs: INF };
+
+/// A cell's queued key, `k1 = NOT_QUEUED` when not queued.
+#[derive(Debug, Clone, Copy)]
+struct Queued {
     k1: u64,
     k2: u64,
 }
 
-const FRESH: Node = Node { g: INF, rhs: INF, k1: NOT_QUEUED, k2: 0 };
+const UNQUEUED: Queued = Queued { k1: NOT_QUEUED, k2: 0 };
 
 /// A heap entry, ordered `(k1, k2, node)`; popped least first through `Reverse`.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, PartialOrd, Ord)]
@@ -103,6 +110,7 @@ pub(crate) struct Engine<const FORWARD: bool> {
     /// `⌈2⁶⁴ / stride⌉`: row of a padded index by a multiply.
     row_magic: u64,
     nodes: Vec<Node>,
+    keys: Vec<Queued>,
     heap: BinaryHeap<Reverse<Entry>>,
     /// Queued nodes now, and the most since the last `compute_path` began.
     queued: usize,
@@ -181,6 +189,7 @@ impl<const FORWARD: bool> Engine<FORWARD> {
             max_cost,
             row_magic: u64::MAX / stride as u64 + 1,
             nodes: vec![FRESH; n],
+            keys: vec![UNQUEUED; n],
             heap: BinaryHeap::new(),
             queued: 0,
             max_queued: 0,
@@ -354,15 +363,15 @@ impl<const FORWARD: bool> Engine<FORWARD> {
         let n = self.nodes[u];
         if n.g != n.rhs {
             let (k1, k2) = self.key(u);
-            if n.k1 == NOT_QUEUED {
+            let q = self.keys[u];
+            if q.k1 == NOT_QUEUED {
                 self.queued += 1;
                 self.generated += 1;
                 self.max_queued = self.max_queued.max(self.queued);
-            } else if (n.k1, n.k2) == (k1, k2) {
+            } else if (q.k1, q.k2) == (k1, k2) {
                 return;
             }
-            self.nodes[u].k1 = k1;
-            self.nodes[u].k2 = k2;
+            self.keys[u] = Queued { k1, k2 };
             self.heap.push(Reverse(Entry { k1, k2, node: u as u32 }));
         } else {
             self.dequeue(u);
@@ -371,8 +380,8 @@ impl<const FORWARD: bool> Engine<FORWARD> {
 
     #[inline]
     fn dequeue(&mut self, u: usize) {
-        if self.nodes[u].k1 != NOT_QUEUED {
-            self.nodes[u].k1 = NOT_QUEUED;
+        if self.keys[u].k1 != NOT_QUEUED {
+            self.keys[u].k1 = NOT_QUEUED;
             self.queued -= 1;
         }
     }
@@ -381,8 +390,8 @@ impl<const FORWARD: bool> Engine<FORWARD> {
     #[inline]
     fn top(&mut self) -> Option<Entry> {
         while let Some(&Reverse(e)) = self.heap.peek() {
-            let n = &self.nodes[e.node as usize];
-            if n.k1 == e.k1 && n.k2 == e.k2 {
+            let q = &self.keys[e.node as usize];
+            if q.k1 == e.k1 && q.k2 == e.k2 {
                 return Some(e);
             }
             self.heap.pop();
@@ -395,6 +404,7 @@ impl<const FORWARD: bool> Engine<FORWARD> {
         if FORWARD {
             for &s in &self.touched {
                 self.nodes[s] = FRESH;
+                self.keys[s] = UNQUEUED;
                 self.marked[s] = false;
             }
             self.touched.clear();
@@ -441,14 +451,13 @@ impl<const FORWARD: bool> Engine<FORWARD> {
         self.km = 0;
         let mut entries = std::mem::take(&mut self.heap).into_vec();
         entries.retain(|&Reverse(e)| {
-            let n = &self.nodes[e.node as usize];
-            n.k1 == e.k1 && n.k2 == e.k2
+            let q = &self.keys[e.node as usize];
+            q.k1 == e.k1 && q.k2 == e.k2
         });
         for Reverse(e) in &mut entries {
             let (k1, k2) = self.key(e.node as usize);
             (e.k1, e.k2) = (k1, k2);
-            let n = &mut self.nodes[e.node as usize];
-            (n.k1, n.k2) = (k1, k2);
+            self.keys[e.node as usize] = Queued { k1, k2 };
         }
         self.heap = BinaryHeap::from(entries);
     }
@@ -584,7 +593,7 @@ impl<const FORWARD: bool> Engine<FORWARD> {
             let u = e.node as usize;
             let k_new = self.key(u);
             if (e.k1, e.k2) < k_new {
-                (self.nodes[u].k1, self.nodes[u].k2) = k_new;
+                self.keys[u] = Queued { k1: k_new.0, k2: k_new.1 };
                 self.heap.push(Reverse(Entry { k1: k_new.0, k2: k_new.1, node: e.node }));
                 continue;
             }
@@ -599,13 +608,14 @@ impl<const FORWARD: bool> Engine<FORWARD> {
                     let m = moves.trailing_zeros() as usize;
                     moves &= moves - 1;
                     let s = u.wrapping_add_signed(self.offset[m]);
-                    if s != self.root {
-                        let v = self.offer(u, s, m).saturating_add(gu);
-                        if v < self.nodes[s].rhs {
-                            self.nodes[s].rhs = v;
-                        }
+                    // Only a lowered rhs changes s's state: an unchanged node keeps its
+                    // queued key, a lower bound re-keyed lazily when popped, which is
+                    // where the generic planner would re-key it too.
+                    let v = self.offer(u, s, m).saturating_add(gu);
+                    if s != self.root && v < self.nodes[s].rhs {
+                        self.nodes[s].rhs = v;
+                        self.update_vertex(s);
                     }
-                    self.update_vertex(s);
                 }
             } else {
                 let g_old = n.g;

@@ -2,7 +2,7 @@
 //! discovers the true cells around it and replans with one of the incremental planners or
 //! with repeated A* from scratch.
 
-use super::{CellChange, DStar, DStarLite, DynamicError, DynamicGraph, DynamicGrid2, LpaStar};
+use super::{CellChange, DStar, DStarLite, DynamicError, DynamicGrid2, GridDStarLite, GridLpaStar, LpaStar};
 use crate::{
     GridAstarMap, GridGraph2, GridHeuristic, GridSearchState, NoTrace, Octile, Path, SearchError, SearchState, astar,
 };
@@ -32,20 +32,28 @@ pub enum Replanner {
     /// that time counts as planning and is also reported alone
     /// ([`SimulationOutcome::map_build_us`]).
     GridAstarReplan,
+    /// [`GridDStarLite`]: D* Lite on the grid's flat per-cell state, the search kept and
+    /// repaired.
+    GridDStarLite,
+    /// [`GridLpaStar`]: LPA* on the grid's flat per-cell state, restarted from the robot's
+    /// position at every replan (as [`Replanner::LpaStar`]).
+    GridLpaStar,
 }
 
 impl Replanner {
     /// Every planner, in command-line order.
-    pub const ALL: [Replanner; 5] = [
+    pub const ALL: [Replanner; 7] = [
         Replanner::DStar,
         Replanner::DStarLite,
         Replanner::LpaStar,
         Replanner::AstarReplan,
         Replanner::GridAstarReplan,
+        Replanner::GridDStarLite,
+        Replanner::GridLpaStar,
     ];
 
     /// The command-line name: `dstar`, `dstar-lite`, `lpa-star`, `astar-replan`,
-    /// `grid-astar-replan`.
+    /// `grid-astar-replan`, `grid-dstar-lite`, `grid-lpa-star`.
     #[must_use]
     pub fn name(self) -> &'static str {
         match self {
@@ -54,6 +62,8 @@ impl Replanner {
             Replanner::LpaStar => "lpa-star",
             Replanner::AstarReplan => "astar-replan",
             Replanner::GridAstarReplan => "grid-astar-replan",
+            Replanner::GridDStarLite => "grid-dstar-lite",
+            Replanner::GridLpaStar => "grid-lpa-star",
         }
     }
 
@@ -255,6 +265,8 @@ enum Live {
     DStar(Box<DStar<DynamicGrid2<Octile>>>),
     Lite(Box<DStarLite<DynamicGrid2<Octile>>>),
     Lpa(Box<LpaStar<DynamicGrid2<Octile>>>),
+    GridLite(Box<GridDStarLite>),
+    GridLpa(Box<GridLpaStar>),
     Astar {
         graph: Box<DynamicGrid2<Octile>>,
         state: SearchState,
@@ -272,12 +284,15 @@ enum Live {
 }
 
 impl Live {
-    fn graph(&self) -> &DynamicGrid2<Octile> {
+    /// The planner's belief.
+    fn grid(&self) -> &Grid2 {
         match self {
-            Live::DStar(p) => p.graph(),
-            Live::Lite(p) => p.graph(),
-            Live::Lpa(p) => p.graph(),
-            Live::Astar { graph, .. } | Live::GridAstar { graph, .. } => graph,
+            Live::DStar(p) => p.graph().grid(),
+            Live::Lite(p) => p.graph().grid(),
+            Live::Lpa(p) => p.graph().grid(),
+            Live::GridLite(p) => p.grid(),
+            Live::GridLpa(p) => p.grid(),
+            Live::Astar { graph, .. } | Live::GridAstar { graph, .. } => graph.grid(),
         }
     }
 
@@ -285,8 +300,9 @@ impl Live {
         match self {
             Live::DStar(p) => p.set_start(at),
             Live::Lite(p) => p.set_start(at),
+            Live::GridLite(p) => p.set_start(at),
             // LPA* restarts at the replan (set_start discards its search).
-            Live::Lpa(_) | Live::Astar { .. } | Live::GridAstar { .. } => Ok(()),
+            Live::Lpa(_) | Live::GridLpa(_) | Live::Astar { .. } | Live::GridAstar { .. } => Ok(()),
         }
     }
 
@@ -295,6 +311,8 @@ impl Live {
             Live::DStar(p) => p.update_cells(changes).map(drop),
             Live::Lite(p) => p.update_cells(changes).map(drop),
             Live::Lpa(p) => p.update_cells(changes).map(drop),
+            Live::GridLite(p) => p.update_cells(changes).map(drop),
+            Live::GridLpa(p) => p.update_cells(changes).map(drop),
             Live::Astar { graph, .. } => super::apply_changes(graph.as_mut(), changes).map(drop),
             Live::GridAstar { graph, map, .. } => {
                 *map = None;
@@ -314,6 +332,15 @@ impl Live {
                 (path, s.expanded)
             }
             Live::Lpa(p) => {
+                p.set_start(at)?;
+                let (path, s) = p.compute_path();
+                (path, s.expanded)
+            }
+            Live::GridLite(p) => {
+                let (path, s) = p.compute_path();
+                (path, s.expanded)
+            }
+            Live::GridLpa(p) => {
                 p.set_start(at)?;
                 let (path, s) = p.compute_path();
                 (path, s.expanded)
@@ -445,11 +472,18 @@ pub fn simulate(
     apply_to(&mut belief, &changes);
     let graph = DynamicGrid2::new(belief.clone(), config.movement, Octile)?;
 
+    let shadow_graph = config.same_walk_baseline.then(|| graph.clone());
+    // The grid planners' copy of the belief, made before the clock as the generic ones' is.
+    let grid_belief = belief.clone();
     let clock = Instant::now();
     let mut live = match planner {
         Replanner::DStar => Live::DStar(Box::new(DStar::new(graph, start, goal)?)),
         Replanner::DStarLite => Live::Lite(Box::new(DStarLite::new(graph, start, goal)?)),
         Replanner::LpaStar => Live::Lpa(Box::new(LpaStar::new(graph, start, goal)?)),
+        Replanner::GridDStarLite => {
+            Live::GridLite(Box::new(GridDStarLite::new(grid_belief, config.movement, start, goal)?))
+        }
+        Replanner::GridLpaStar => Live::GridLpa(Box::new(GridLpaStar::new(grid_belief, config.movement, start, goal)?)),
         Replanner::AstarReplan => Live::Astar { graph: Box::new(graph), state: SearchState::new(), goal },
         Replanner::GridAstarReplan => Live::GridAstar {
             graph: Box::new(graph),
@@ -459,11 +493,7 @@ pub fn simulate(
             build: std::time::Duration::ZERO,
         },
     };
-    let mut shadow = config.same_walk_baseline.then(|| Live::Astar {
-        graph: Box::new(live.graph().clone()),
-        state: SearchState::new(),
-        goal,
-    });
+    let mut shadow = shadow_graph.map(|g| Live::Astar { graph: Box::new(g), state: SearchState::new(), goal });
     let (mut plan, mut expanded_total) = live.plan(start)?;
     let mut planning = clock.elapsed();
     let mut baseline = 0;
@@ -511,12 +541,12 @@ pub fn simulate(
         let t = Instant::now();
         live.set_start(at)?;
         if !discovered.is_empty() {
-            let old_rest = rest_cost(live.graph(), path, index);
+            let old_rest = rest_cost(live.grid(), config.movement, path, index);
             apply_to(&mut belief, &discovered);
             live.update(&discovered)?;
             // Conservative: any freed cell or new cost may open a cheaper way.
             let cheaper = discovered.iter().any(|&(_, ch)| ch != CellChange::Block);
-            let new_rest = rest_cost(live.graph(), path, index);
+            let new_rest = rest_cost(live.grid(), config.movement, path, index);
             let dearer = !new_rest.is_finite() || old_rest + 1e-9 * old_rest.max(1.0) < new_rest;
             if config.policy == ReplanPolicy::AnyChange || cheaper || dearer {
                 let (p, e) = live.plan(at)?;
@@ -574,7 +604,19 @@ fn apply_to(grid: &mut Grid2, changes: &[(Cell2, CellChange)]) {
     }
 }
 
-/// The cost of the plan from position `index` to its end under the graph's current costs.
-fn rest_cost(graph: &DynamicGrid2<Octile>, path: &Path, index: usize) -> f64 {
-    path.nodes[index..].windows(2).map(|w| graph.edge_cost(w[0], w[1])).sum()
+/// The cost of the plan from position `index` to its end on the belief `grid` (∞ when a
+/// step is no longer legal): what [`DynamicGrid2`]'s edge costs sum to.
+fn rest_cost(grid: &Grid2, movement: Movement2, path: &Path, index: usize) -> f64 {
+    path.nodes[index..]
+        .windows(2)
+        .map(|w| {
+            let (a, b) = (grid.cell(w[0]), grid.cell(w[1]));
+            let (dx, dy) = (i64::from(b.x) - i64::from(a.x), i64::from(b.y) - i64::from(a.y));
+            if grid.is_blocked(a) || !grid.can_step(a, dx as i32, dy as i32, movement) {
+                return f64::INFINITY;
+            }
+            let len = if dx == 0 || dy == 0 { 1.0 } else { std::f64::consts::SQRT_2 };
+            len * f64::from(grid.cost(b))
+        })
+        .sum()
 }
