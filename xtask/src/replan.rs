@@ -1,6 +1,7 @@
 //! `cargo xtask replan MAP --from X,Y --to X,Y`: a robot with a partly unknown map walks to
 //! its goal, senses the true cells around it and replans; D*, D* Lite, LPA* (restarted at
-//! the robot) and repeated A* compared on the same map and start/goal.
+//! the robot), their grid versions (`grid-dstar-lite`, `grid-lpa-star`), repeated A* and
+//! repeated grid A* compared on the same map and start/goal.
 //!
 //! `cargo xtask replan --maps DIR [--maps DIR]... --every K`: the same over every Moving AI
 //! `NAME.map` + `NAME.map.scen` pair under the folders (recursive), rows 0, K, 2K, ... of each
@@ -19,6 +20,9 @@ use std::path::{Path, PathBuf};
 use anyhow::{Context as _, bail};
 use pp_facade::grid::{Cell2, Grid2, movingai};
 use pp_facade::search::SearchState;
+/// `base` with `.ext` appended to its file name (map stems may contain dots, so not
+/// `with_extension`): the library's, also for `chase`.
+pub(crate) use pp_facade::search::dynamic::with_suffix;
 use pp_facade::search::dynamic::{
     CellChange, MapSummary, ReplanPolicy, ReplanTotals as Totals, Replanner, SimulationConfig, SimulationOutcome,
     WalkRecord, differences, hide_obstacles, map_scen_pairs, read_believed, scenario_problems, simulate_problems,
@@ -66,7 +70,8 @@ pub struct Args {
     /// Seed of the ChaCha8 stream that picks the missing obstacles.
     #[arg(long, default_value_t = 1)]
     pub seed: u64,
-    /// Planners (repeatable): dstar, dstar-lite, lpa-star, astar-replan. Default: all.
+    /// Planners (repeatable): dstar, dstar-lite, lpa-star, astar-replan, grid-astar-replan,
+    /// grid-dstar-lite, grid-lpa-star. Default: all.
     #[arg(long = "algorithm", value_name = "NAME")]
     pub algorithms: Vec<String>,
     /// When to replan: `path` (only when what was sensed can change the plan) or `any`
@@ -209,7 +214,7 @@ pub fn run(args: &Args) -> anyhow::Result<std::process::ExitCode> {
         )?;
         writeln!(
             out,
-            "{:>5} {:<13} {:>7} {:>6} {:>11} {:>7} {:>14} {:>12}",
+            "{:>5} {:<17} {:>7} {:>6} {:>11} {:>7} {:>14} {:>12}",
             "id", "algorithm", "reached", "steps", "cost_walked", "replans", "expanded_total", "planning_us"
         )?;
     }
@@ -224,7 +229,7 @@ pub fn run(args: &Args) -> anyhow::Result<std::process::ExitCode> {
         match args.format {
             Format::Table => writeln!(
                 out,
-                "{:>5} {:<13} {:>7} {:>6} {:>11.3} {:>7} {:>14} {:>12}",
+                "{:>5} {:<17} {:>7} {:>6} {:>11.3} {:>7} {:>14} {:>12}",
                 id,
                 planner.name(),
                 o.reached,
@@ -241,53 +246,21 @@ pub fn run(args: &Args) -> anyhow::Result<std::process::ExitCode> {
         }
         Ok::<(), anyhow::Error>(())
     })?;
+    let summary = Summary { args, planners: &planners };
     if args.format == Format::Table {
-        writeln!(out, "totals over {} problem(s):", problems.len())?;
-        for (k, &planner) in planners.iter().enumerate() {
-            let t = totals[k];
-            writeln!(
-                out,
-                "      {:<13} reached {:>4}/{:<4} steps {:>8} replans {:>7} expanded_total {:>12} planning_us {:>10}",
-                planner.name(),
-                t.reached,
-                t.runs,
-                t.steps,
-                t.replans,
-                t.expanded,
-                t.planning_us
-            )?;
-        }
-        let find = |p: Replanner| planners.iter().position(|&q| q == p).map(|k| totals[k]);
-        if let (Some(a), Some(base)) = (find(Replanner::AstarReplan), find(Replanner::DStarLite)) {
-            writeln!(
-                out,
-                "expanded_total astar-replan / dstar-lite = {:.2} (independent walks)",
-                a.expanded as f64 / base.expanded.max(1) as f64
-            )?;
-        }
-        for p in [Replanner::DStarLite, Replanner::DStar, Replanner::LpaStar] {
-            if let Some(t) = find(p) {
-                let target = if p == Replanner::DStarLite { " (issue 5 target: >= 5)" } else { "" };
-                writeln!(
-                    out,
-                    "same walks: A* from scratch at {}'s replan points / {} = {:.2}{target}",
-                    p.name(),
-                    p.name(),
-                    t.same_walk_ratio()
-                )?;
-            }
-        }
-        if let (Some(a), Some(base)) = (find(Replanner::AstarReplan), find(Replanner::DStar)) {
-            writeln!(
-                out,
-                "expanded_total astar-replan / dstar = {:.2}",
-                a.expanded as f64 / base.expanded.max(1) as f64
-            )?;
-        }
+        writeln!(out, "totals over {} problem(s) ({}):", problems.len(), Summary::LEGEND)?;
+        summary.header(&mut out)?;
     }
+    summary.print(&mut out, "total", &map_name, 1, problems.len(), &totals)?;
+    summary.targets(&mut out, &totals)?;
     if 0 < written {
         eprintln!("wrote {written} picture(s) under {}", args.out.display());
     }
+    exit_status(failures)
+}
+
+/// Exit status 1 (with a message) when some walk did not reach a reachable goal.
+fn exit_status(failures: usize) -> anyhow::Result<std::process::ExitCode> {
     if 0 < failures {
         eprintln!("{failures} run(s) did not reach a goal that the true map connects to the start");
         return Ok(std::process::ExitCode::from(1));
@@ -325,7 +298,7 @@ fn json_row<'a>(
 
 #[derive(serde::Serialize)]
 struct JsonSummary<'a> {
-    /// `map`, `folder` or `grand_total`.
+    /// `total` (one map), `map`, `folder` or `grand_total`.
     summary: &'static str,
     name: &'a str,
     maps: usize,
@@ -347,8 +320,187 @@ struct JsonSummary<'a> {
     independent_ratio: Option<f64>,
     /// This planner's planning time / grid-astar-replan's (when it ran), same run.
     time_vs_grid_astar: Option<f64>,
+    /// The same, both without the time spent building prepared maps.
+    time_vs_grid_astar_search: Option<f64>,
+    /// This planner's planning time / dstar-lite's (when it ran), same run.
+    time_vs_dstar_lite: Option<f64>,
     /// The part of `planning_us` spent building prepared maps.
     map_build_us: u64,
+}
+
+/// `a / b`, a `b` of 0 counted as 1.
+fn ratio(a: f64, b: f64) -> f64 {
+    a / b.max(1.0)
+}
+
+/// The summary rows of a set of walks: per planner its sums and its ratios against the
+/// peers that ran in the same run (repeated A*, repeated grid A*, the generic D* Lite).
+struct Summary<'a> {
+    args: &'a Args,
+    planners: &'a [Replanner],
+}
+
+impl Summary<'_> {
+    const LEGEND: &'static str = "same_walk = expanded by A* from scratch at this planner's plan points of the same \
+        walks / this planner; indep = astar-replan's own walks / this planner; time_vs_grid = planning time / \
+        grid-astar-replan's planning time (same run); vs_search = the same without the time spent rebuilding prepared \
+        maps after changes; vs_lite = planning time / dstar-lite's (same run)";
+
+    fn position(&self, p: Replanner) -> Option<usize> {
+        self.planners.iter().position(|&q| q == p)
+    }
+
+    /// `(same_walk, independent, time_vs_grid, vs_search, vs_lite)` of planner `k`.
+    fn ratios(&self, totals: &[Totals], k: usize) -> (f64, Option<f64>, Option<f64>, Option<f64>, Option<f64>) {
+        let t = &totals[k];
+        let time =
+            |p: Replanner, f: fn(&Totals) -> u64| self.position(p).map(|a| ratio(f(t) as f64, f(&totals[a]) as f64));
+        let independent = match self.position(Replanner::AstarReplan) {
+            Some(a) if a != k => Some(ratio(totals[a].expanded as f64, t.expanded as f64)),
+            _ => None,
+        };
+        (
+            t.same_walk_ratio(),
+            independent,
+            time(Replanner::GridAstarReplan, |t| t.planning_us),
+            time(Replanner::GridAstarReplan, Totals::search_us),
+            time(Replanner::DStarLite, |t| t.planning_us),
+        )
+    }
+
+    fn header(&self, out: &mut impl std::io::Write) -> anyhow::Result<()> {
+        if self.args.format == Format::Table {
+            writeln!(
+                out,
+                "{:<28} {:>5} {:<17} {:>11} {:>7} {:>13} {:>13} {:>9} {:>9} {:>11} {:>12} {:>9} {:>8}",
+                "map",
+                "probs",
+                "algorithm",
+                "reached",
+                "replans",
+                "expanded",
+                "astar_same",
+                "same_walk",
+                "indep",
+                "planning_ms",
+                "time_vs_grid",
+                "vs_search",
+                "vs_lite"
+            )?;
+        }
+        Ok(())
+    }
+
+    fn print(
+        &self,
+        out: &mut impl std::io::Write,
+        kind: &'static str,
+        name: &str,
+        maps: usize,
+        problems: usize,
+        totals: &[Totals],
+    ) -> anyhow::Result<()> {
+        let args = self.args;
+        for (k, &p) in self.planners.iter().enumerate() {
+            let t = &totals[k];
+            let (same, independent, time, search, lite) = self.ratios(totals, k);
+            match args.format {
+                Format::Table => {
+                    let show = |r: Option<f64>| r.map_or_else(|| "-".to_string(), |r| format!("{r:.2}"));
+                    let same = if p == Replanner::AstarReplan { "-".to_string() } else { format!("{same:.2}") };
+                    writeln!(
+                        out,
+                        "{:<28} {:>5} {:<17} {:>5}/{:<5} {:>7} {:>13} {:>13} {:>9} {:>9} {:>11} {:>12} {:>9} {:>8}",
+                        name,
+                        problems,
+                        p.name(),
+                        t.reached,
+                        t.runs,
+                        t.replans,
+                        t.expanded,
+                        t.baseline,
+                        same,
+                        show(independent),
+                        t.planning_us / 1000,
+                        show(time),
+                        show(search),
+                        show(lite)
+                    )?;
+                }
+                Format::Jsonl => {
+                    let row = JsonSummary {
+                        summary: kind,
+                        name,
+                        maps,
+                        problems,
+                        unknown: args.unknown,
+                        sensor_radius: args.sensor_radius,
+                        seed: args.seed,
+                        every: args.every,
+                        algorithm: p.name(),
+                        reached: t.reached,
+                        runs: t.runs,
+                        steps: t.steps,
+                        replans: t.replans,
+                        expanded_total: t.expanded,
+                        planning_us: t.planning_us,
+                        astar_same_walk_expanded: t.baseline,
+                        same_walk_ratio: same,
+                        independent_ratio: independent,
+                        time_vs_grid_astar: time,
+                        time_vs_grid_astar_search: search,
+                        time_vs_dstar_lite: lite,
+                        map_build_us: t.map_build_us,
+                    };
+                    writeln!(out, "{}", serde_json::to_string(&row)?)?;
+                }
+            }
+        }
+        Ok(())
+    }
+
+    /// The lines the issues' targets are judged on (table format only): issue 5's same-walk
+    /// ratio for D* Lite, and issue 20's for the grid planners (planning time against repeated
+    /// grid A*'s searches; expansions against A* over the same walks and the generic D* Lite).
+    fn targets(&self, out: &mut impl std::io::Write, totals: &[Totals]) -> anyhow::Result<()> {
+        if self.args.format != Format::Table {
+            return Ok(());
+        }
+        if let Some(k) = self.position(Replanner::DStarLite) {
+            let t = &totals[k];
+            let independent = self.ratios(totals, k).1;
+            writeln!(
+                out,
+                "same walks: A* from scratch / dstar-lite = {} / {} = {:.2} (issue 5 target: >= 5){}",
+                t.baseline,
+                t.expanded,
+                t.same_walk_ratio(),
+                independent
+                    .map_or_else(String::new, |r| format!("; independent walks astar-replan / dstar-lite = {r:.2}"))
+            )?;
+        }
+        for p in [Replanner::GridDStarLite, Replanner::GridLpaStar] {
+            let Some(k) = self.position(p) else { continue };
+            let t = &totals[k];
+            let (same, _, time, search, lite) = self.ratios(totals, k);
+            let show = |r: Option<f64>| r.map_or_else(|| "-".to_string(), |r| format!("{r:.2}"));
+            let expanded =
+                self.position(Replanner::DStarLite).map(|l| ratio(t.expanded as f64, totals[l].expanded as f64));
+            writeln!(
+                out,
+                "{}: planning time / grid-astar-replan's searches = {} (issue 20 target: <= 1 on every family, \
+                 <= 0.2 on Dragon Age), with its map builds = {}, / dstar-lite = {}; expanded / dstar-lite = {}; \
+                 same walks A* / {} = {same:.2}",
+                p.name(),
+                show(search),
+                show(time),
+                show(lite),
+                show(expanded),
+                p.name()
+            )?;
+        }
+        Ok(())
+    }
 }
 
 /// [`pp_facade::search::dynamic::survey`] with the flags: rows every `--every`, the belief
@@ -381,91 +533,7 @@ fn run_many(args: &Args, planners: &[Replanner]) -> anyhow::Result<std::process:
         }
     }
     let mut out = std::io::stdout().lock();
-    let astar = planners.iter().position(|&p| p == Replanner::AstarReplan);
-    let lite = planners.iter().position(|&p| p == Replanner::DStarLite);
-    let grid_astar = planners.iter().position(|&p| p == Replanner::GridAstarReplan);
-    // Planning time against repeated grid A* (the fast path) in the same run.
-    let time_ratio = |totals: &[Totals], k: usize| {
-        grid_astar.map(|a| totals[k].planning_us as f64 / totals[a].planning_us.max(1) as f64)
-    };
-    // ... and against its searches alone (without rebuilding its prepared map after changes).
-    let search_ratio = |totals: &[Totals], k: usize| {
-        grid_astar.map(|a| {
-            let search = totals[a].planning_us - totals[a].map_build_us;
-            (totals[k].planning_us - totals[k].map_build_us) as f64 / search.max(1) as f64
-        })
-    };
-    let independent =
-        |totals: &[Totals], k: usize| astar.map(|a| totals[a].expanded as f64 / totals[k].expanded.max(1) as f64);
-    let print = |out: &mut std::io::StdoutLock<'_>,
-                 kind: &'static str,
-                 name: &str,
-                 maps: usize,
-                 problems: usize,
-                 totals: &[Totals]|
-     -> anyhow::Result<()> {
-        for (k, &p) in planners.iter().enumerate() {
-            let t = &totals[k];
-            match args.format {
-                Format::Table => {
-                    let same = if p == Replanner::AstarReplan {
-                        "-".to_string()
-                    } else {
-                        format!("{:.2}", t.same_walk_ratio())
-                    };
-                    let ind = match independent(totals, k) {
-                        Some(r) if p != Replanner::AstarReplan => format!("{r:.2}"),
-                        _ => "-".to_string(),
-                    };
-                    let time = time_ratio(totals, k).map_or_else(|| "-".to_string(), |r| format!("{r:.2}"));
-                    let search = search_ratio(totals, k).map_or_else(|| "-".to_string(), |r| format!("{r:.2}"));
-                    writeln!(
-                        out,
-                        "{:<28} {:>5} {:<17} {:>5}/{:<5} {:>7} {:>13} {:>13} {:>9} {:>9} {:>11} {:>12} {:>9}",
-                        name,
-                        problems,
-                        p.name(),
-                        t.reached,
-                        t.runs,
-                        t.replans,
-                        t.expanded,
-                        t.baseline,
-                        same,
-                        ind,
-                        t.planning_us / 1000,
-                        time,
-                        search
-                    )?;
-                }
-                Format::Jsonl => {
-                    let row = JsonSummary {
-                        summary: kind,
-                        name,
-                        maps,
-                        problems,
-                        unknown: args.unknown,
-                        sensor_radius: args.sensor_radius,
-                        seed: args.seed,
-                        every: args.every,
-                        algorithm: p.name(),
-                        reached: t.reached,
-                        runs: t.runs,
-                        steps: t.steps,
-                        replans: t.replans,
-                        expanded_total: t.expanded,
-                        planning_us: t.planning_us,
-                        astar_same_walk_expanded: t.baseline,
-                        same_walk_ratio: t.same_walk_ratio(),
-                        independent_ratio: if p == Replanner::AstarReplan { None } else { independent(totals, k) },
-                        time_vs_grid_astar: time_ratio(totals, k),
-                        map_build_us: t.map_build_us,
-                    };
-                    writeln!(out, "{}", serde_json::to_string(&row)?)?;
-                }
-            }
-        }
-        Ok(())
-    };
+    let summary = Summary { args, planners };
     if args.format == Format::Table {
         writeln!(
             out,
@@ -478,33 +546,12 @@ fn run_many(args: &Args, planners: &[Replanner]) -> anyhow::Result<std::process:
             2 * args.every,
             k = args.every
         )?;
-        writeln!(
-            out,
-            "same_walk = expanded by A* from scratch at this planner's plan points of the same walks / this planner; \
-             independent = astar-replan's own walks / this planner; \
-             time_vs_grid = planning time / grid-astar-replan's planning time (same run); vs_search = the same \
-             without the time grid-astar-replan spends rebuilding its prepared map after changes"
-        )?;
-        writeln!(
-            out,
-            "{:<28} {:>5} {:<17} {:>11} {:>7} {:>13} {:>13} {:>9} {:>9} {:>11} {:>12} {:>9}",
-            "map",
-            "probs",
-            "algorithm",
-            "reached",
-            "replans",
-            "expanded",
-            "astar_same",
-            "same_walk",
-            "indep",
-            "planning_ms",
-            "time_vs_grid",
-            "vs_search"
-        )?;
+        writeln!(out, "{}", Summary::LEGEND)?;
+        summary.header(&mut out)?;
     }
     let summaries = survey(&args.maps, args, planners, |i, n, m, time| {
         eprintln!("[{}/{n}] {}: {} problem(s) in {:.1} s", i + 1, m.name, m.problems, time.as_secs_f64());
-        print(&mut std::io::stdout().lock(), "map", &m.name, 1, m.problems, &m.totals)
+        summary.print(&mut std::io::stdout().lock(), "map", &m.name, 1, m.problems, &m.totals)
     })?;
     if 1 < args.maps.len() {
         for (g, dir) in args.maps.iter().enumerate() {
@@ -513,34 +560,16 @@ fn run_many(args: &Args, planners: &[Replanner]) -> anyhow::Result<std::process:
             if args.format == Format::Table {
                 writeln!(out, "-- {name}: {n} map(s)")?;
             }
-            print(&mut out, "folder", &name, n, problems, &totals)?;
+            summary.print(&mut out, "folder", &name, n, problems, &totals)?;
         }
     }
     let (n, problems, totals) = sum_maps(summaries.iter(), planners.len());
     if args.format == Format::Table {
         writeln!(out, "== GRAND TOTAL over {n} map(s), {problems} problem(s)")?;
     }
-    print(&mut out, "grand_total", "GRAND TOTAL", n, problems, &totals)?;
-    if args.format == Format::Table
-        && let Some(k) = lite
-    {
-        let t = &totals[k];
-        writeln!(
-            out,
-            "GRAND TOTAL same walks: A* from scratch / dstar-lite = {} / {} = {:.2} (issue 5 target: >= 5){}",
-            t.baseline,
-            t.expanded,
-            t.same_walk_ratio(),
-            independent(&totals, k)
-                .map_or_else(String::new, |r| format!("; independent walks astar-replan / dstar-lite = {r:.2}"))
-        )?;
-    }
-    let failures: usize = summaries.iter().map(|m| m.failures).sum();
-    if 0 < failures {
-        eprintln!("{failures} run(s) did not reach a goal that the true map connects to the start");
-        return Ok(std::process::ExitCode::from(1));
-    }
-    Ok(std::process::ExitCode::SUCCESS)
+    summary.print(&mut out, "grand_total", "GRAND TOTAL", n, problems, &totals)?;
+    summary.targets(&mut out, &totals)?;
+    exit_status(summaries.iter().map(|m| m.failures).sum())
 }
 
 /// The picture of a grid: its blocked cells.
@@ -634,14 +663,6 @@ fn write_walk_images(
     };
     pp_viz::write_svg(&with_suffix(base, "svg"), &scene_any, &overlay, &SvgOptions::default())?;
     Ok(())
-}
-
-/// `base` with `.ext` appended (map stems may contain dots, so not `with_extension`).
-pub(crate) fn with_suffix(base: &Path, ext: &str) -> PathBuf {
-    let mut name = base.as_os_str().to_os_string();
-    name.push(".");
-    name.push(ext);
-    PathBuf::from(name)
 }
 
 #[cfg(test)]

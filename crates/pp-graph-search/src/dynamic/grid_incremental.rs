@@ -12,7 +12,7 @@
 //! h       octile (Manhattan for 4-connected) in the same fixed point, unscaled (costs may
 //!         change, every multiplier is ≥ 1): consistent and symmetric, exactly
 //! state   32 bytes per cell: g, rhs and the node's queued key (k1 = u64::MAX: not queued)
-//! queue   one binary heap with lazy deletion for the under- and overconsistent nodes of
+//! queue   one 4-ary heap with lazy deletion for the under- and overconsistent nodes of
 //!         the generic planners' two queues, merged into one order that pops what they pop:
 //!           (k1, kind, k2', node) ascending, kind 0 = under (k2' = g), 1 = over
 //!           (k2' = 2⁶² − 1 − rhs: larger rhs first); an entry is live while it equals
@@ -40,8 +40,6 @@ use super::{CellChange, DynamicError, IncrementalTotals};
 use crate::bucket_queue::BucketQueue;
 use crate::{Path, SearchError, SearchStats};
 use pp_grid::{Cell2, Connectivity2, Grid2, GridError, Movement2};
-use std::cmp::Reverse;
-use std::collections::BinaryHeap;
 
 /// An infinite (unknown or unreachable) g or rhs.
 const INF: u64 = u64::MAX;
@@ -78,12 +76,92 @@ struct Queued {
 
 const UNQUEUED: Queued = Queued { k1: NOT_QUEUED, k2: 0 };
 
-/// A heap entry, ordered `(k1, k2, node)`; popped least first through `Reverse`.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, PartialOrd, Ord)]
+/// A heap entry, ordered `(k1, k2, node)` (the keys compared as one `u128`).
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
 struct Entry {
     k1: u64,
     k2: u64,
     node: u32,
+}
+
+impl Entry {
+    #[inline(always)]
+    fn key(&self) -> u128 {
+        u128::from(self.k1) << 64 | u128::from(self.k2)
+    }
+}
+
+impl PartialOrd for Entry {
+    fn partial_cmp(&self, other: &Self) -> Option<std::cmp::Ordering> {
+        Some(self.cmp(other))
+    }
+}
+
+impl Ord for Entry {
+    #[inline(always)]
+    fn cmp(&self, other: &Self) -> std::cmp::Ordering {
+        (self.key(), self.node).cmp(&(other.key(), other.node))
+    }
+}
+
+/// A 4-ary min-heap of entries: half the depth of a binary heap, the four children of a
+/// node in one or two cache lines.
+#[derive(Debug, Clone, Default)]
+struct QuadHeap {
+    v: Vec<Entry>,
+}
+
+impl QuadHeap {
+    #[inline]
+    fn push(&mut self, e: Entry) {
+        let mut i = self.v.len();
+        self.v.push(e);
+        while 0 < i {
+            let parent = (i - 1) / 4;
+            if self.v[parent] <= e {
+                break;
+            }
+            self.v[i] = self.v[parent];
+            i = parent;
+        }
+        self.v[i] = e;
+    }
+
+    #[inline]
+    fn peek(&self) -> Option<&Entry> {
+        self.v.first()
+    }
+
+    #[inline]
+    fn pop(&mut self) -> Option<Entry> {
+        let last = self.v.pop()?;
+        let Some(&top) = self.v.first() else { return Some(last) };
+        let n = self.v.len();
+        let mut i = 0;
+        loop {
+            let first = 4 * i + 1;
+            if n <= first {
+                break;
+            }
+            let mut least = first;
+            for c in first + 1..(first + 4).min(n) {
+                if self.v[c] < self.v[least] {
+                    least = c;
+                }
+            }
+            if last <= self.v[least] {
+                break;
+            }
+            self.v[i] = self.v[least];
+            i = least;
+        }
+        self.v[i] = last;
+        Some(top)
+    }
+
+    fn clear(&mut self) {
+        self.v.clear();
+    }
 }
 
 /// LPA* (`FORWARD`) or D* Lite (backward) on a prepared 2D grid.
@@ -111,7 +189,7 @@ pub(crate) struct Engine<const FORWARD: bool> {
     row_magic: u64,
     nodes: Vec<Node>,
     keys: Vec<Queued>,
-    heap: BinaryHeap<Reverse<Entry>>,
+    heap: QuadHeap,
     /// Queued nodes now, and the most since the last `compute_path` began.
     queued: usize,
     max_queued: usize,
@@ -190,7 +268,7 @@ impl<const FORWARD: bool> Engine<FORWARD> {
             row_magic: u64::MAX / stride as u64 + 1,
             nodes: vec![FRESH; n],
             keys: vec![UNQUEUED; n],
-            heap: BinaryHeap::new(),
+            heap: QuadHeap::default(),
             queued: 0,
             max_queued: 0,
             root: 0,
@@ -372,7 +450,7 @@ impl<const FORWARD: bool> Engine<FORWARD> {
                 return;
             }
             self.keys[u] = Queued { k1, k2 };
-            self.heap.push(Reverse(Entry { k1, k2, node: u as u32 }));
+            self.heap.push(Entry { k1, k2, node: u as u32 });
         } else {
             self.dequeue(u);
         }
@@ -389,7 +467,7 @@ impl<const FORWARD: bool> Engine<FORWARD> {
     /// The live entry of least key.
     #[inline]
     fn top(&mut self) -> Option<Entry> {
-        while let Some(&Reverse(e)) = self.heap.peek() {
+        while let Some(&e) = self.heap.peek() {
             let q = &self.keys[e.node as usize];
             if q.k1 == e.k1 && q.k2 == e.k2 {
                 return Some(e);
@@ -449,17 +527,19 @@ impl<const FORWARD: bool> Engine<FORWARD> {
     /// Recomputes every queued key with km = 0.
     fn rekey(&mut self) {
         self.km = 0;
-        let mut entries = std::mem::take(&mut self.heap).into_vec();
-        entries.retain(|&Reverse(e)| {
+        let mut entries = std::mem::take(&mut self.heap.v);
+        entries.retain(|e| {
             let q = &self.keys[e.node as usize];
             q.k1 == e.k1 && q.k2 == e.k2
         });
-        for Reverse(e) in &mut entries {
+        for e in &mut entries {
             let (k1, k2) = self.key(e.node as usize);
             (e.k1, e.k2) = (k1, k2);
             self.keys[e.node as usize] = Queued { k1, k2 };
         }
-        self.heap = BinaryHeap::from(entries);
+        for &e in &entries {
+            self.heap.push(e);
+        }
     }
 
     /// Applies checked changes and updates the nodes whose lookahead edges changed.
@@ -594,7 +674,7 @@ impl<const FORWARD: bool> Engine<FORWARD> {
             let k_new = self.key(u);
             if (e.k1, e.k2) < k_new {
                 self.keys[u] = Queued { k1: k_new.0, k2: k_new.1 };
-                self.heap.push(Reverse(Entry { k1: k_new.0, k2: k_new.1, node: e.node }));
+                self.heap.push(Entry { k1: k_new.0, k2: k_new.1, node: e.node });
                 continue;
             }
             stats.expanded += 1;

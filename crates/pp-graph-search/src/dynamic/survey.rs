@@ -66,6 +66,18 @@ impl ReplanTotals {
         self.baseline += o.baseline_expanded.unwrap_or(0);
     }
 
+    /// Planning time without the part spent building prepared maps, microseconds.
+    ///
+    /// ```
+    /// use pp_graph_search::dynamic::ReplanTotals;
+    /// let t = ReplanTotals { planning_us: 10, map_build_us: 4, ..ReplanTotals::default() };
+    /// assert_eq!(t.search_us(), 6);
+    /// ```
+    #[must_use]
+    pub fn search_us(&self) -> u64 {
+        self.planning_us.saturating_sub(self.map_build_us)
+    }
+
     /// Same walks: A* from scratch at this planner's plan points / this planner.
     #[must_use]
     pub fn same_walk_ratio(&self) -> f64 {
