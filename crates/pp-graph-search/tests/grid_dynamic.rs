@@ -290,3 +290,81 @@ fn long_walk_with_a_growing_wall() {
     assert_eq!(at, goal);
     assert_eq!(fast.totals().expanded, total);
 }
+
+/// The Moving AI `dao` folder: `PP_MOVINGAI/dao` when that variable is set, else
+/// `../shared/movingai/dao` beside the checkout; `None` when absent.
+fn dao() -> Option<std::path::PathBuf> {
+    let base = std::env::var_os("PP_MOVINGAI").map_or_else(
+        || std::path::PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("../../../shared/movingai"),
+        std::path::PathBuf::from,
+    );
+    let d = base.join("dao");
+    d.is_dir().then_some(d)
+}
+
+/// On a real map in unknown terrain, where octile k1 ties are everywhere: replaying the grid
+/// D* Lite's own recorded walks (and LPA*'s restarts and repairs along them), every plan is
+/// valid on the robot's belief and exactly as cheap as a fresh grid A* from the robot's cell.
+#[test]
+fn grid_planners_on_a_dao_map_cost_what_a_fresh_astar_costs() {
+    use pp_graph_search::dynamic::{Replanner, SimulationConfig, simulate};
+    use pp_graph_search::{GridAstarMap, GridSearchState, grid_astar};
+    let Some(dir) = dao() else {
+        eprintln!("Moving AI dao maps not present: nothing to check");
+        return;
+    };
+    let truth = pp_grid::movingai::read_map(&dir.join("den520d.map")).unwrap();
+    let rows = pp_grid::movingai::read_scen(&dir.join("den520d.map.scen")).unwrap();
+    let believed = Grid2::new(truth.width(), truth.height()).unwrap();
+    let config = SimulationConfig { record: true, ..SimulationConfig::default() };
+    let mut state = GridSearchState::new();
+    let mut checked = 0;
+    for row in rows.iter().skip(300).step_by(300) {
+        let o = simulate(&truth, &believed, row.start, row.goal, Replanner::GridDStarLite, &config).unwrap();
+        assert!(o.reached, "line {}", row.line);
+        let record = o.record.unwrap();
+        let mut belief = believed.clone();
+        for &(c, _) in &record.initial_discovered {
+            belief.set_blocked(c, true);
+        }
+        let mut lite = GridDStarLite::new(belief.clone(), Movement2::EIGHT, row.start, row.goal).unwrap();
+        let mut lpa = GridLpaStar::new(belief.clone(), Movement2::EIGHT, row.start, row.goal).unwrap();
+        let mut at = row.start;
+        for (i, s) in std::iter::once(None).chain(record.steps.iter().map(Some)).enumerate() {
+            if let Some(s) = s {
+                at = s.position;
+                lite.set_start(at).unwrap();
+                lite.update_cells(&s.discovered).unwrap();
+                lpa.update_cells(&s.discovered).unwrap();
+                for &(c, _) in &s.discovered {
+                    belief.set_blocked(c, true);
+                }
+                // LPA* restarts every 5th step and repairs in between.
+                if i % 5 == 0 {
+                    lpa.set_start(at).unwrap();
+                }
+                if s.plan.is_none() && i % 7 != 0 {
+                    continue;
+                }
+            }
+            let map = GridAstarMap::new(&belief, Movement2::EIGHT).unwrap();
+            let (want, _) = grid_astar(&map, at, row.goal, &mut state, &mut NoTrace).unwrap();
+            let want = want.map(|p| p.cost);
+            let (got, _) = lite.compute_path();
+            if let Some(p) = &got {
+                check_path(&belief, Movement2::EIGHT, p, at, row.goal);
+            }
+            same_cost(&format!("line {} step {i}: grid D* Lite", row.line), got.as_ref(), want);
+            let (got, _) = lpa.compute_path();
+            let from = lpa.start();
+            let (want, _) = grid_astar(&map, from, row.goal, &mut state, &mut NoTrace).unwrap();
+            if let Some(p) = &got {
+                check_path(&belief, Movement2::EIGHT, p, from, row.goal);
+            }
+            same_cost(&format!("line {} step {i}: grid LPA*", row.line), got.as_ref(), want.map(|p| p.cost));
+            checked += 1;
+        }
+    }
+    eprintln!("{checked} plans checked");
+    assert!(20 < checked, "only {checked} plans checked");
+}
