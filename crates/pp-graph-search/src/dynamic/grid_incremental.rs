@@ -704,10 +704,11 @@ impl<const FORWARD: bool> Engine<FORWARD> {
                     let m = moves.trailing_zeros() as usize;
                     moves &= moves - 1;
                     let s = u.wrapping_add_signed(self.offset[m]);
+                    // Only a recomputed rhs can change s's state (see the overconsistent case).
                     if s != self.root && self.nodes[s].rhs == self.offer(u, s, m).saturating_add(g_old) {
                         self.nodes[s].rhs = self.best(s).1;
+                        self.update_vertex(s);
                     }
-                    self.update_vertex(s);
                 }
                 if u != self.root {
                     self.nodes[u].rhs = self.best(u).1;
