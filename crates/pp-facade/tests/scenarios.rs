@@ -271,3 +271,18 @@ fn movingai_voxel_map_by_path() {
         assert!(row.matches_optimal(r.path_length), "row {q}: {} vs {}", r.path_length, row.optimal);
     }
 }
+
+#[test]
+fn moving_obstacles_with_non_finite_motion_are_refused_at_their_line() {
+    let world = "[world]\nbounds = [0.0, 0.0, 10.0, 10.0]\n";
+    let query = "[[query]]\nstart = [1.0, 1.0]\ngoal = [9.0, 9.0]\n";
+    for (circle, velocity) in
+        [("[5.0, 5.0, 1.0]", "[nan, 0.0]"), ("[5.0, inf, 1.0]", "[0.0, 0.0]"), ("[5.0, 5.0, -1.0]", "[0.0, 0.0]")]
+    {
+        let text = format!("{world}[[world.moving]]\ncircle = {circle}\nvelocity = {velocity}\n{query}");
+        let err = parse_err(&text);
+        assert!(err.starts_with("bad.toml:3:") && err.contains("must be finite"), "{err}");
+    }
+    let fine = format!("{world}[[world.moving]]\ncircle = [5.0, 5.0, 1.0]\nvelocity = [0.5, 0.0]\n{query}");
+    assert!(Scenario::parse(&fine, Path::new("ok.toml")).is_ok());
+}

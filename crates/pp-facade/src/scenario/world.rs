@@ -48,11 +48,21 @@ pub(super) fn load_disc(world: &WorldSpec, ctx: &Ctx<'_>) -> Result<ContinuousSc
     )?;
     let built = world2(world, bounds, ctx)?;
     let radius = ctx.radius()?;
-    let moving = world
-        .moving
-        .iter()
-        .map(|m| MovingCircle { center: [m.circle[0], m.circle[1]], radius: m.circle[2], velocity: m.velocity })
-        .collect();
+    let mut moving = Vec::with_capacity(world.moving.len());
+    for (i, m) in world.moving.iter().enumerate() {
+        // A NaN or infinite centre, radius or velocity would make every distance NaN: the
+        // reactive planners would neither collide nor reach, silently.
+        if !m.circle.iter().chain(&m.velocity).all(|v| v.is_finite()) || m.circle[2] < 0.0 {
+            return Err(ctx.error(
+                ctx.at.line(&[Step::Key("world"), Step::Key("moving"), Step::Index(i)]),
+                format!(
+                    "[[world.moving]] {i}: circle {:?} and velocity {:?} must be finite, with a radius >= 0",
+                    m.circle, m.velocity
+                ),
+            ));
+        }
+        moving.push(MovingCircle { center: [m.circle[0], m.circle[1]], radius: m.circle[2], velocity: m.velocity });
+    }
     let mut queries = Vec::with_capacity(ctx.spec.queries.len());
     for (qi, q) in ctx.spec.queries.iter().enumerate() {
         let point = |what: &str, v: &[f64]| -> Result<[f64; 2], FacadeError> {
