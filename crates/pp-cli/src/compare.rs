@@ -100,14 +100,7 @@ pub fn planner_names(scenario: &Scenario, names: &[String]) -> Result<Vec<String
         return Ok(all.iter().filter(|p| p.applies(&scenario.space)).map(|p| p.name.to_owned()).collect());
     }
     for n in names {
-        if !pp_facade::planner(n)?.applies(&scenario.space) {
-            let applicable: Vec<&str> = all.iter().filter(|p| p.applies(&scenario.space)).map(|p| p.name).collect();
-            return Err(FacadeError::NotApplicable {
-                algorithm: n.clone(),
-                kind: scenario.space.kind(),
-                applicable: applicable.join(", "),
-            });
-        }
+        pp_facade::planner(n)?.check(&scenario.space)?;
     }
     Ok(names.to_vec())
 }

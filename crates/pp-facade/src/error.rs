@@ -69,12 +69,14 @@ pub enum FacadeError {
         message: String,
     },
     /// A planner does not apply to this kind of scenario.
-    #[error("algorithm `{algorithm}` does not apply to {kind} scenarios (these do: {applicable})")]
+    #[error("algorithm `{algorithm}` does not apply to {kind} scenarios{reason} (these do: {applicable})")]
     NotApplicable {
         /// The planner.
         algorithm: String,
         /// The scenario kind ([`crate::Space::kind`]).
         kind: &'static str,
+        /// Why, when the kind is right but the map is not (`": it needs …"`), else empty.
+        reason: String,
         /// The planners that apply, comma separated.
         applicable: String,
     },

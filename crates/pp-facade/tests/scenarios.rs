@@ -286,3 +286,20 @@ fn moving_obstacles_with_non_finite_motion_are_refused_at_their_line() {
     let fine = format!("{world}[[world.moving]]\ncircle = [5.0, 5.0, 1.0]\nvelocity = [0.5, 0.0]\n{query}");
     assert!(Scenario::parse(&fine, Path::new("ok.toml")).is_ok());
 }
+
+#[test]
+fn jps_and_theta_star_name_what_about_the_grid_stops_them() {
+    let costs = Scenario::load(&fixture("scenarios/costs_inline.toml")).unwrap();
+    for name in ["jps", "theta-star"] {
+        let e = pp_facade::run(&costs, 0, name, &RunOptions::default()).unwrap_err().to_string();
+        assert!(e.contains("this one has cell costs") && e.contains("(these do: bfs,"), "{e}");
+    }
+    let four =
+        "[map]\nascii_inline = \"....\\n....\\n\"\nmovement = \"four\"\n[[query]]\nstart = [0, 0]\ngoal = [3, 1]\n";
+    let s = Scenario::parse(four, Path::new("four.toml")).unwrap();
+    let e = pp_facade::run(&s, 0, "jps", &RunOptions::default()).unwrap_err().to_string();
+    assert!(e.contains("this one has four-connected moves"), "{e}");
+    // A planner of another space says no more than that.
+    let e = pp_facade::run(&s, 0, "mt-dstar-lite", &RunOptions::default()).unwrap_err().to_string();
+    assert!(e.starts_with("algorithm `mt-dstar-lite` does not apply to grid scenarios (these do:"), "{e}");
+}

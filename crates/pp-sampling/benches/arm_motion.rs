@@ -11,10 +11,13 @@
 //!   paths an independent dense oracle (poses every 1e-3 rad) finds colliding.
 //!
 //! Run: `cargo bench -p pp-sampling --bench arm_motion` (seeds `PP_ARM_SEEDS`, default 51;
-//! timing passes `PP_ARM_PASSES`, default 5; `PP_ARM_ONLY=NAME` runs one problem;
-//! `PP_ARM_FORM=certified|resolution|none` only checks the recorded motions with one form, for
-//! instruction counts under callgrind). Without `--bench` (as under
-//! `cargo test --benches`) it runs 2 seeds and 1 pass as a smoke test.
+//! timing passes `PP_ARM_PASSES`, default 5; `PP_ARM_ONLY=NAME` runs one problem). Without
+//! `--bench` (as under `cargo test --benches`) it runs 2 seeds and 1 pass as a smoke test.
+//!
+//! Instruction counts (load-independent, under `valgrind --tool=callgrind`):
+//! `PP_ARM_FORM=certified` or `resolution` checks the recorded motions once with that form and
+//! stops, `none` stops after recording (to subtract); `rrt-certified` or `rrt-resolution` runs
+//! RRT-Connect to its first solution on seeds `0..PP_ARM_SEEDS` with that form.
 
 #[path = "../tests/common/mod.rs"]
 mod common;
@@ -120,9 +123,8 @@ fn run<const N: usize>(p: &ArmProblem, seeds: u64, passes: u64) {
         }
     }
     assert_eq!(cert_only, 0, "{}: certified accepted a motion the resolution form refused", p.name);
-    // Instruction counts: `PP_ARM_FORM=certified|resolution` checks the recorded motions once
-    // with that form alone and stops, for `valgrind --tool=callgrind` (counts, unlike times, do
-    // not depend on the machine's load).
+    // Instruction counts (`PP_ARM_FORM`, see the module docs): counts, unlike times, do not
+    // depend on the machine's load.
     if let Ok(form) = std::env::var("PP_ARM_FORM") {
         let n = match form.as_str() {
             "certified" => {
@@ -132,6 +134,18 @@ fn run<const N: usize>(p: &ArmProblem, seeds: u64, passes: u64) {
                 motions.iter().filter(|(a, b)| fresh.motion_valid(black_box(a), black_box(b))).count()
             }
             "resolution" => motions.iter().filter(|(a, b)| resolution.motion_valid(black_box(a), black_box(b))).count(),
+            // RRT-Connect to its first solution on seeds 0..PP_ARM_SEEDS with one form (fresh
+            // world per run): the planner-level cost, in instructions.
+            "rrt-certified" | "rrt-resolution" => {
+                let mut solved = 0;
+                for seed in 0..seeds {
+                    let (seed_arm, seed_world) = p.oracle.to_pp();
+                    let fresh = ArmSpace::<N>::new(&seed_arm, &seed_world).unwrap();
+                    let space = if form == "rrt-certified" { &fresh } else { &resolution };
+                    solved += usize::from(rrt_connect(space, start, goal, &config, seed).unwrap().path.is_some());
+                }
+                solved
+            }
             _ => 0, // the recording alone, to subtract
         };
         println!("{} {form}: {n} of {} motions valid", p.name, motions.len());

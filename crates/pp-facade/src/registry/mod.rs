@@ -148,12 +148,58 @@ impl PlannerInfo {
         };
         self.applies_to.contains(&SpaceKind::of(space)) && (unit_grid || !self.unit_grid_only)
     }
+
+    /// [`PlannerInfo::applies`] as a result: the error lists the planners that do apply and,
+    /// for JPS and Theta* on a grid they cannot take, says what about the grid stops them.
+    ///
+    /// # Errors
+    /// [`FacadeError::NotApplicable`] when the planner does not run on `space`.
+    ///
+    /// ```
+    /// let text = "[map]\nascii_inline = \"...\"\nmovement = \"four\"\n[[query]]\nstart = [0, 0]\ngoal = [2, 0]\n";
+    /// let s = pp_facade::Scenario::parse(text, std::path::Path::new("a.toml")).unwrap();
+    /// assert!(pp_facade::planner("astar").unwrap().check(&s.space).is_ok());
+    /// let err = pp_facade::planner("jps").unwrap().check(&s.space).unwrap_err().to_string();
+    /// assert!(err.contains("this one has four-connected moves"), "{err}");
+    /// ```
+    pub fn check(&self, space: &Space) -> Result<(), FacadeError> {
+        if self.applies(space) { Ok(()) } else { Err(not_applicable(self.name, space)) }
+    }
 }
 
-/// The error for a planner that does not apply to a space, listing those that do.
+/// The error for a planner that does not apply to a space, listing those that do, and naming
+/// the cause when the planner runs on the space's kind but not on this map (JPS and Theta* on
+/// a four-connected, corner-cutting or cost grid).
 pub(crate) fn not_applicable(name: &str, space: &Space) -> FacadeError {
     let applicable: Vec<&str> = planners().iter().filter(|p| p.applies(space)).map(|p| p.name).collect();
-    FacadeError::NotApplicable { algorithm: name.to_owned(), kind: space.kind(), applicable: applicable.join(", ") }
+    let unit_only =
+        planners().iter().any(|p| p.name == name && p.unit_grid_only && p.applies_to.contains(&SpaceKind::of(space)));
+    let reason = match space {
+        Space::Grid(g) if unit_only => {
+            let mut has = Vec::new();
+            if g.movement != pp_grid::Movement2::EIGHT {
+                has.push(if g.movement == pp_grid::Movement2::FOUR {
+                    "four-connected moves"
+                } else {
+                    "corner-cutting moves"
+                });
+            }
+            if g.grid.has_costs() {
+                has.push("cell costs");
+            }
+            format!(
+                ": it needs an eight-connected grid without corner cutting and without cell costs, and this one has {}",
+                has.join(" and ")
+            )
+        }
+        _ => String::new(),
+    };
+    FacadeError::NotApplicable {
+        algorithm: name.to_owned(),
+        kind: space.kind(),
+        reason,
+        applicable: applicable.join(", "),
+    }
 }
 
 /// Every registered planner: graph search, then sampling, reactive and visibility graph.
