@@ -43,6 +43,12 @@ impl Obstacle2 {
     /// assert_eq!(disc.segment_distance([-5.0, 3.0], [5.0, 3.0]), 2.0);
     /// ```
     pub fn segment_distance(&self, a: [f64; 2], b: [f64; 2]) -> f64 {
+        self.segment_distance_below(a, b, f64::INFINITY)
+    }
+
+    /// [`Obstacle2::segment_distance`] when it is below `best`; otherwise some value `≥ best`
+    /// (polygon edges whose boxes lie `best` or more away from the segment's box are skipped).
+    fn segment_distance_below(&self, a: [f64; 2], b: [f64; 2], best: f64) -> f64 {
         match self {
             Obstacle2::Rect { min, max } => segment_rect_distance(a, b, *min, *max),
             Obstacle2::Circle { center, radius } => (point_segment_distance(*center, a, b) - radius).max(0.0),
@@ -50,8 +56,14 @@ impl Obstacle2 {
                 // A segment that crosses no edge lies wholly inside or wholly outside, so one
                 // end decides; outside, the nearest point of the solid is on an edge.
                 let (pa, pb) = (DVec2::from_array(a), DVec2::from_array(b));
-                let sq =
-                    poly.edges().map(|(p, q)| segment_segment_distance_sq(pa, pb, p, q)).fold(f64::INFINITY, f64::min);
+                let (lo, hi) = (pa.min(pb), pa.max(pb));
+                let mut sq = best * best;
+                for (p, q) in poly.edges() {
+                    let gap = (p.min(q) - hi).max(lo - p.max(q)).max(DVec2::ZERO);
+                    if gap.length_squared() < sq {
+                        sq = sq.min(segment_segment_distance_sq(pa, pb, p, q));
+                    }
+                }
                 if sq == 0.0 || poly.contains(a) { 0.0 } else { sq.sqrt() }
             }
         }
@@ -103,7 +115,7 @@ impl World2 {
             for o in obstacles {
                 let [x0, y0, x1, y1] = o.aabb();
                 if gap(DVec2::new(x0, y0), DVec2::new(x1, y1)) < best {
-                    best = best.min(o.segment_distance(a, b));
+                    best = best.min(o.segment_distance_below(a, b, best));
                 }
             }
             return if best < cap { best } else { max_distance };
@@ -111,7 +123,7 @@ impl World2 {
         let best = self.bvh.find_best(
             cap,
             |node: &BvhNode, _best: f64| gap(node.mins(), node.maxs()),
-            |leaf: u32, _best: f64| Some(obstacles[leaf as usize].segment_distance(a, b)),
+            |leaf: u32, best: f64| Some(obstacles[leaf as usize].segment_distance_below(a, b, best)),
         );
         match best {
             Some((_, d)) => d,
