@@ -251,9 +251,12 @@ fn continuous_3d_and_arm_scenarios_load_and_plan() {
 /// The Moving AI voxel benchmark by path (not copied into the repository): the first rows
 /// of `Simple.3dmap.3dscen` through a scenario built from the bare map file.
 #[test]
-#[ignore = "reads ../shared/movingai-voxel beside the checkout"]
 fn movingai_voxel_map_by_path() {
     let dir = Path::new(env!("CARGO_MANIFEST_DIR")).join("../../../shared/movingai-voxel");
+    if !dir.join("Simple.3dmap").is_file() {
+        eprintln!("skipped: no Moving AI voxel maps at {}", dir.display());
+        return;
+    }
     let scen = pp_facade::grid::voxel::read_3dscen(&dir.join("Simple.3dmap.3dscen")).unwrap();
     let rows: Vec<_> = scen.rows.iter().step_by(50).take(10).collect();
     let queries = rows

@@ -11,9 +11,9 @@
 //!   collides half way; the certified check refuses it.
 //!
 //! Under `cargo test` (test profile) the property runs `PROPTEST_CASES` cases (default 48) on
-//! segments whose largest joint change is at most 0.3 rad. The heavier sweep (2000 cases,
-//! segments up to 1 rad) is `#[ignore]`d; run it in release:
-//! `cargo test --release -p pp-geometry --test arm_certified -- --ignored`.
+//! segments whose largest joint change is at most 0.3 rad, and `PP_ARM_HEAVY_CASES` cases
+//! (default 16) on segments up to 1 rad; CI runs 2000 of the latter in release:
+//! `PP_ARM_HEAVY_CASES=2000 cargo test --release -p pp-geometry --test arm_certified`.
 
 #[path = "../../pp-sampling/tests/common/arm.rs"]
 #[allow(dead_code)]
@@ -154,12 +154,15 @@ proptest! {
     }
 }
 
-proptest! {
-    #![proptest_config(ProptestConfig::with_cases(cases(2000)))]
+fn heavy_cases() -> u32 {
+    std::env::var("PP_ARM_HEAVY_CASES").ok().and_then(|s| s.parse().ok()).unwrap_or(16)
+}
 
-    /// The heavy sweep: `cargo test --release -p pp-geometry --test arm_certified -- --ignored`.
+proptest! {
+    #![proptest_config(ProptestConfig::with_cases(heavy_cases()))]
+
+    /// Long segments: `PP_ARM_HEAVY_CASES=2000 cargo test --release -p pp-geometry --test arm_certified`.
     #[test]
-    #[ignore = "heavy: 2000 cases with segments up to 1 rad; run in release"]
     fn certified_valid_means_dense_free_heavy(p in problem(1.0)) {
         check(&p)?;
     }

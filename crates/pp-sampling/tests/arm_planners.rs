@@ -5,8 +5,9 @@
 //! oracle (own kinematics and distances, poses every 1e-3 rad, joint limits, exact ends): 0
 //! invalid paths.
 //!
-//! In the test suite: seeds 0..10 per planner and problem. The 100-seed sweep is `#[ignore]`d;
-//! run it in release: `cargo test --release -p pp-sampling --test arm_planners -- --ignored`.
+//! In the test suite: seeds 0..10 per planner and problem. The 100-seed sweep is the same test
+//! with `PP_ARM_SWEEP=full`, in release (CI runs it):
+//! `PP_ARM_SWEEP=full cargo test --release -p pp-sampling --test arm_planners`.
 //! The arm5 problem is checked against fixtures/scenarios/arm5.toml, so the scene the planners
 //! see is the fixture's.
 
@@ -130,26 +131,24 @@ fn sweep_all(seeds: std::ops::Range<u64>, heavy: bool) -> Vec<(&'static str, Vec
         .collect()
 }
 
+/// Seeds 0..10 with the test caps; `PP_ARM_SWEEP=full` (CI, in release) runs seeds 0..100
+/// with the release caps.
 #[test]
-fn every_planner_on_every_arm_problem_10_seeds_no_invalid_path() {
-    let all = sweep_all(0..10, false);
+fn every_planner_on_every_arm_problem_no_invalid_path() {
+    let full = std::env::var("PP_ARM_SWEEP").as_deref() == Ok("full");
+    let n: u64 = if full { 100 } else { 10 };
+    let all = sweep_all(0..n, full);
     // Not vacuous: RRT-Connect solves every problem on most seeds, and every planner solves
     // something (under these caps the single-tree planners rarely thread arm5's and the slot's
     // narrow passages; seven_polygons is solved by all).
     for (name, solved) in &all {
         let connect = solved.iter().find(|(p, _)| *p == "rrt_connect").map_or(0, |s| s.1);
-        assert!(connect >= 8, "{name}: rrt_connect solved {connect}/10");
+        assert!(connect * 10 >= 8 * n, "{name}: rrt_connect solved {connect}/{n}");
     }
     for planner in PLANNERS {
         let total: u64 = all.iter().map(|(_, s)| s.iter().find(|(p, _)| *p == planner).map_or(0, |x| x.1)).sum();
-        assert!(total >= 5, "{planner} solved only {total} of 50 runs");
+        assert!(total * 10 >= 5 * n, "{planner} solved only {total} of {} runs", 5 * n);
     }
-}
-
-#[test]
-#[ignore = "100 seeds x 5 planners x 5 problems; run in release"]
-fn every_planner_on_every_arm_problem_100_seeds_no_invalid_path() {
-    sweep_all(0..100, true);
 }
 
 /// Reads the numbers after `key =` on its line (or the following lines up to the closing `]`).
