@@ -447,22 +447,8 @@ pub(crate) fn validate_car_problem<S: CurveSpace + ?Sized>(
     goal: &[f64; 3],
 ) -> Result<([f64; 3], [f64; 3]), SamplingError> {
     let (lo, hi) = space.bounds();
-    for (what, v) in [("lower bound", &lo), ("upper bound", &hi), ("start", start), ("goal", goal)] {
-        if let Some(axis) = v.iter().position(|x| !x.is_finite()) {
-            return Err(SamplingError::NonFinite { what, axis, value: v[axis] });
-        }
-    }
-    if let Some(axis) = (0..3).find(|&i| lo[i] >= hi[i]) {
-        return Err(SamplingError::EmptyBounds { axis, lo: lo[axis], hi: hi[axis] });
-    }
-    for (what, s) in [("start", start), ("goal", goal)] {
-        if let Some(axis) = (0..2).find(|&i| s[i] < lo[i] || s[i] > hi[i]) {
-            return Err(SamplingError::OutOfBounds { what, state: s.to_vec(), axis, lo: lo[axis], hi: hi[axis] });
-        }
-        if !space.is_valid(s) {
-            return Err(SamplingError::InCollision { what, state: s.to_vec() });
-        }
-    }
+    // The heading is any angle: only (x, y) must lie in the bounds.
+    crate::validate_states(&lo, &hi, start, goal, 2, |s| space.is_valid(s))?;
     Ok((lo, hi))
 }
 

@@ -220,7 +220,22 @@ pub(crate) fn validate_problem<const D: usize, S: StateSpace<D> + ?Sized>(
     goal: &[f64; D],
 ) -> Result<([f64; D], [f64; D]), SamplingError> {
     let (lo, hi) = space.bounds();
-    for (what, v) in [("lower bound", &lo), ("upper bound", &hi), ("start", start), ("goal", goal)] {
+    validate_states(&lo, &hi, start, goal, D, |s| space.is_valid(s))?;
+    Ok((lo, hi))
+}
+
+/// The checks of [`validate_problem`] on given bounds: everything finite, the bounds a
+/// non-empty box, start and goal inside it on the first `bounded_axes` axes (a car's heading
+/// is not bounded) and valid.
+pub(crate) fn validate_states<const D: usize>(
+    lo: &[f64; D],
+    hi: &[f64; D],
+    start: &[f64; D],
+    goal: &[f64; D],
+    bounded_axes: usize,
+    is_valid: impl Fn(&[f64; D]) -> bool,
+) -> Result<(), SamplingError> {
+    for (what, v) in [("lower bound", lo), ("upper bound", hi), ("start", start), ("goal", goal)] {
         if let Some(axis) = v.iter().position(|x| !x.is_finite()) {
             return Err(SamplingError::NonFinite { what, axis, value: v[axis] });
         }
@@ -229,14 +244,14 @@ pub(crate) fn validate_problem<const D: usize, S: StateSpace<D> + ?Sized>(
         return Err(SamplingError::EmptyBounds { axis, lo: lo[axis], hi: hi[axis] });
     }
     for (what, s) in [("start", start), ("goal", goal)] {
-        if let Some(axis) = (0..D).find(|&i| s[i] < lo[i] || s[i] > hi[i]) {
+        if let Some(axis) = (0..bounded_axes).find(|&i| s[i] < lo[i] || s[i] > hi[i]) {
             return Err(SamplingError::OutOfBounds { what, state: s.to_vec(), axis, lo: lo[axis], hi: hi[axis] });
         }
-        if !space.is_valid(s) {
+        if !is_valid(s) {
             return Err(SamplingError::InCollision { what, state: s.to_vec() });
         }
     }
-    Ok((lo, hi))
+    Ok(())
 }
 
 /// The default steering step, OMPL's default range: 0.2 × the longest extent of the space,
