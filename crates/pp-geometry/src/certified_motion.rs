@@ -64,6 +64,7 @@
 
 use std::cell::RefCell;
 use std::collections::VecDeque;
+use std::f64::consts::{FRAC_PI_2, FRAC_PI_4};
 use std::sync::atomic::{AtomicU64, Ordering};
 
 use glam::DVec2;
@@ -113,6 +114,8 @@ struct Piece {
     b: usize,
     t0: f64,
     t1: f64,
+    /// `t1 − t0 = 2^−level`.
+    level: usize,
     bits: usize,
 }
 
@@ -126,6 +129,17 @@ struct Scratch {
     clear: Vec<f64>,
     q: Vec<f64>,
     joints: Vec<[f64; 2]>,
+    /// Link directions `(cos θ_i, sin θ_i)` of pose `p` at `dirs[p * n + i]`, valid when
+    /// `has_dirs[p]` (the ends get theirs only when needed; midpoints at once).
+    dirs: Vec<[f64; 2]>,
+    has_dirs: Vec<bool>,
+    /// `turn[i] = Σ_{j ≤ i} (qb_j − qa_j)`: how far link `i`'s direction turns over the segment.
+    turn: Vec<f64>,
+    /// Per bisection level `ℓ` (pieces of length `2^−ℓ`) and link `i`: `half_cos[ℓ n + i]` is
+    /// `cos(2^−ℓ turn[i] / 2)` and `half_k[ℓ n + i] = 1 / (2 half_cos)`, or NaN where the half
+    /// turn exceeds π/4 (that link's midpoint direction is then taken from sin and cos).
+    half_cos: Vec<f64>,
+    half_k: Vec<f64>,
     delta: Vec<f64>,
     prefix: Vec<f64>,
     /// Pending-item bitsets of the queued pieces; two children share their parent's.
@@ -140,6 +154,11 @@ impl Scratch {
         self.items.clear();
         self.lambda.clear();
         self.clear.clear();
+        self.dirs.clear();
+        self.has_dirs.clear();
+        self.turn.clear();
+        self.half_cos.clear();
+        self.half_k.clear();
         self.delta.clear();
         self.prefix.clear();
         self.bit_arena.clear();
@@ -251,21 +270,144 @@ struct Run<'a> {
     config: &'a CertifiedConfig,
     s: &'a mut Scratch,
     counts: ArmCheckCounts,
+    /// Whether midpoint directions come from the half-angle identity (false when its error
+    /// bound is not small, for huge angles; every direction then comes from sin and cos).
+    identity: bool,
+    /// `margin` plus the kinematics bound of midpoint poses ([`mid_kinematics_error`]).
+    mid_margin: f64,
+}
+
+/// Unit roundoff of f64 (`2^−53`).
+const U: f64 = f64::EPSILON / 2.0;
+
+/// `Σ L_i` and `|base_x| + |base_y|`, the scale of the joint positions' rounding.
+fn arm_scale(arm: &PlanarArm) -> (f64, f64) {
+    (arm.links().iter().sum(), arm.base()[0].abs() + arm.base()[1].abs())
+}
+
+/// Bound on how far any computed joint position lies from the exact one when every computed
+/// link direction lies within `dir_err` of the exact unit vector: the direction errors of the
+/// links before it (`≤ Σ L_i · dir_err`) plus the rounding of the sums
+/// `p_{i+1} = p_i + L_i u_i` (at most `2 (n + 1) u (|base| + Σ L)` per coordinate).
+fn position_error(arm: &PlanarArm, dir_err: f64) -> f64 {
+    let (total, base) = arm_scale(arm);
+    let n = arm.n_joints() as f64;
+    total * dir_err + 4.0 * (n + 1.0) * U * (base + total)
+}
+
+/// Direction error of a pose whose link directions are `sin` and `cos` of the rounded
+/// cumulative angles `θ_i = q_0 + … + q_i`, with `a = Σ |q_j|` (or a bound of it over the
+/// segment): each `q_j(t) = qa_j + t (qb_j − qa_j)` is within `9 u max(|qa_j|, |qb_j|)`, the
+/// running sum adds at most `n u a`, a direction moves by at most its angle's error, and `sin`,
+/// `cos` are within an ulp each (`≤ 3 u` together). Doubled for safety.
+fn sincos_direction_error(n: usize, a: f64) -> f64 {
+    2.0 * ((n as f64 + 10.0) * U * a + 3.0 * U)
+}
+
+/// Bound on the clearance error at an end pose `q` (its directions from `sin` and `cos`):
+/// twice the position error, which covers a link (both its ends move by at most that) and a
+/// link pair (each of the two).
+fn end_kinematics_error(arm: &PlanarArm, q: &[f64]) -> f64 {
+    end_kinematics_error_bound(arm, q.iter().map(|v| v.abs()).sum::<f64>())
+}
+
+/// [`end_kinematics_error`] for any pose with `Σ |q_j| ≤ a` (midpoints taken from sin and cos
+/// alone, when the identity is not used).
+fn end_kinematics_error_bound(arm: &PlanarArm, a: f64) -> f64 {
+    2.0 * position_error(arm, sincos_direction_error(arm.n_joints(), a))
+}
+
+/// Bound on the clearance error at a midpoint pose, whose link directions come from the
+/// half-angle identity `u(t_m) = (u(t_0) + u(t_1)) / (2 cos(φ / 2))`, `φ = θ(t_1) − θ(t_0)`,
+/// applied only where `|φ| ≤ π/2` (module docs, "Midpoint kinematics"), with `a = Σ_j
+/// max(|qa_j|, |qb_j|)`, `sd = Σ_j |qb_j − qa_j|` and at most `depth` levels of bisection.
+/// `None` when the bound is not small (the identity is then not used).
+fn mid_kinematics_error(arm: &PlanarArm, a: f64, sd: f64, depth: f64) -> Option<f64> {
+    let n = arm.n_joints() as f64;
+    let e0 = sincos_direction_error(arm.n_joints(), a);
+    // Relative error of the factor 1 / (2 cos(φ/2)).
+    let eta = (n + 4.0) * U * sd + 16.0 * U;
+    let per_level = eta + 3.0 * U;
+    if !(depth * per_level <= 1e-6 && e0 <= 1e-6) {
+        return None;
+    }
+    // φ / sin φ ≤ π/2 for |φ| ≤ π/2 bounds the growth over all levels; (1 + η)^depth (1 + 3u)^depth
+    // ≤ 2 while depth · per_level ≤ 1/2.
+    let dir = 2.0 * FRAC_PI_2 * (e0 + depth * per_level);
+    Some(2.0 * position_error(arm, dir))
+}
+
+/// Link directions `(cos θ_i, sin θ_i)` of pose `q`, as [`PlanarArm::forward_kinematics_into`]
+/// computes them.
+fn sincos_dirs(q: &[f64], out: &mut [[f64; 2]]) {
+    let mut theta = 0.0;
+    for (o, &v) in out.iter_mut().zip(q) {
+        theta += v;
+        let (s, c) = theta.sin_cos();
+        *o = [c, s];
+    }
+}
+
+/// Joint positions from the link directions: `p_0 = base`, `p_{i+1} = p_i + L_i u_i`.
+fn joints_from_dirs(arm: &PlanarArm, dirs: &[[f64; 2]], out: &mut Vec<[f64; 2]>) {
+    out.clear();
+    let mut p = arm.base();
+    out.push(p);
+    for (&l, u) in arm.links().iter().zip(dirs) {
+        p = [p[0] + l * u[0], p[1] + l * u[1]];
+        out.push(p);
+    }
 }
 
 impl Run<'_> {
-    /// Evaluates the items whose bit is set in `s.pending` at fraction `t`, each capped at
-    /// `h · Λ + CAP_SLACK` (what pieces of length `h` need). Returns the new pose's index, or
-    /// the collision.
-    fn pose(&mut self, t: f64, h: f64) -> Result<usize, MotionVerdict> {
+    /// Makes sure the end pose `p` (0: `qa`, 1: `qb`) has its link directions.
+    fn end_dirs(&mut self, p: usize) {
         let s = &mut *self.s;
-        let m = s.items.len();
+        if !s.has_dirs[p] {
+            let n = self.qa.len();
+            sincos_dirs(if p == 0 { self.qa } else { self.qb }, &mut s.dirs[p * n..][..n]);
+            s.has_dirs[p] = true;
+        }
+    }
+
+    /// The half-angle factors of level `level` (pieces of length `2^−level`), made if new:
+    /// the cosine of the half turn directly where it first drops to π/4 or less, and from the
+    /// level above by `cos(x/2) = sqrt((1 + cos x) / 2)` below that.
+    fn half_factors(&mut self, level: usize) {
+        let s = &mut *self.s;
+        let n = self.qa.len();
+        while s.half_cos.len() < (level + 1) * n {
+            let l = s.half_cos.len() / n;
+            // Exact: a power of two (levels stay far below the exponent range).
+            let hl = 0.5f64.powi(i32::try_from(l).unwrap_or(i32::MAX));
+            for i in 0..n {
+                let half = 0.5 * hl * s.turn[i];
+                let c = if !self.identity || half.abs() > FRAC_PI_4 {
+                    f64::NAN
+                } else if l > 0 && s.half_cos[(l - 1) * n + i].is_finite() {
+                    (0.5 * (1.0 + s.half_cos[(l - 1) * n + i])).sqrt()
+                } else {
+                    half.cos()
+                };
+                s.half_cos.push(c);
+                s.half_k.push(0.5 / c);
+            }
+        }
+    }
+
+    /// Evaluates the items whose bit is set in `s.pending` at fraction `t`, each capped at
+    /// `h · Λ + CAP_SLACK` (what pieces of length `h` need). `parent` is the piece whose
+    /// midpoint this is (its end poses and level), `None` for the segment's ends. Returns the
+    /// new pose's index, or the collision.
+    fn pose(&mut self, t: f64, h: f64, parent: Option<(usize, usize, usize)>) -> Result<usize, MotionVerdict> {
+        let m = self.s.items.len();
+        let n = self.qa.len();
         let used = self.counts.queries();
-        let wanted = s.pending.iter().map(|w| u64::from(w.count_ones())).sum::<u64>();
+        let wanted = self.s.pending.iter().map(|w| u64::from(w.count_ones())).sum::<u64>();
         if used + wanted > self.config.max_queries {
             return Err(MotionVerdict::BudgetExhausted);
         }
-        for (qi, (a, b)) in s.q.iter_mut().zip(self.qa.iter().zip(self.qb)) {
+        for (qi, (a, b)) in self.s.q.iter_mut().zip(self.qa.iter().zip(self.qb)) {
             *qi = if t == 0.0 {
                 *a
             } else if t == 1.0 {
@@ -274,13 +416,42 @@ impl Run<'_> {
                 a + t * (b - a)
             };
         }
-        let index = s.clear.len() / m;
-        s.clear.resize(s.clear.len() + m, f64::NAN);
+        let index = self.s.clear.len() / m;
+        self.s.clear.resize(self.s.clear.len() + m, f64::NAN);
+        self.s.dirs.resize(self.s.dirs.len() + n, [f64::NAN; 2]);
+        self.s.has_dirs.push(false);
+        let margin = match parent {
+            Some((a, b, level)) => {
+                // Midpoint directions: the bisector of the ends' (half-angle identity) where the
+                // piece turns the link by at most π/2, sin and cos of the angle elsewhere.
+                self.end_dirs(a);
+                self.end_dirs(b);
+                self.half_factors(level);
+                let s = &mut *self.s;
+                let mut theta = 0.0;
+                for i in 0..n {
+                    theta += s.q[i];
+                    let k = s.half_k[level * n + i];
+                    let (ua, ub) = (s.dirs[a * n + i], s.dirs[b * n + i]);
+                    s.dirs[index * n + i] = if k.is_finite() {
+                        [(ua[0] + ub[0]) * k, (ua[1] + ub[1]) * k]
+                    } else {
+                        let (sn, cs) = theta.sin_cos();
+                        [cs, sn]
+                    };
+                }
+                s.has_dirs[index] = true;
+                self.mid_margin
+            }
+            None => self.config.margin + end_kinematics_error(self.arm, &self.s.q),
+        };
+        let s = &mut *self.s;
         let r = self.arm.link_radius();
-        let margin = self.config.margin;
         // The ends may be known from earlier calls; interior poses are new by construction.
+        // (The cache is keyed by `config.margin`; the end's kinematics bound depends on the
+        // pose alone, so a remembered value was computed with the same total margin.)
         let mut cached =
-            if t == 0.0 || t == 1.0 { Some(s.cache.slot(self.arm, self.world, margin, &s.q, m)) } else { None };
+            if parent.is_none() { Some(s.cache.slot(self.arm, self.world, self.config.margin, &s.q, m)) } else { None };
         let mut kinematics = false;
         for (w, &word) in s.pending.iter().enumerate() {
             let mut bits = word;
@@ -302,7 +473,12 @@ impl Run<'_> {
                     continue;
                 }
                 if !kinematics {
-                    self.arm.forward_kinematics_into(&s.q, &mut s.joints);
+                    let dirs = &mut s.dirs[index * n..][..n];
+                    if !s.has_dirs[index] {
+                        sincos_dirs(&s.q, dirs);
+                        s.has_dirs[index] = true;
+                    }
+                    joints_from_dirs(self.arm, dirs, &mut s.joints);
                     self.counts.poses += 1;
                     kinematics = true;
                 }
@@ -365,7 +541,17 @@ impl PlanarArm {
     pub fn motion_certified(&self, world: &World2, qa: &[f64], qb: &[f64], config: &CertifiedConfig) -> MotionCheck {
         let go = |s: &mut Scratch| {
             s.clear_all();
-            let mut run = Run { arm: self, world, qa, qb, config, s, counts: ArmCheckCounts::default() };
+            let mut run = Run {
+                arm: self,
+                world,
+                qa,
+                qb,
+                config,
+                s,
+                counts: ArmCheckCounts::default(),
+                identity: false,
+                mid_margin: config.margin,
+            };
             let verdict = certify(&mut run);
             MotionCheck { verdict, counts: run.counts }
         };
@@ -424,12 +610,29 @@ fn certify(run: &mut Run<'_>) -> MotionVerdict {
     }
     // The bitset of all items is at offset 0 of the arena, and pending for both ends.
     s.pending.extend_from_slice(&s.bit_arena[..words]);
-    let ends = run.pose(0.0, 1.0).and_then(|a| Ok((a, run.pose(1.0, 1.0)?)));
+    // Midpoint kinematics (module docs): how far each link's direction turns, and the bound
+    // of the half-angle identity's error over at most `depth` levels.
+    let s = &mut *run.s;
+    let mut turn = 0.0;
+    for (a, b) in qa.iter().zip(qb) {
+        turn += b - a;
+        s.turn.push(turn);
+    }
+    let a_max = qa.iter().zip(qb).map(|(a, b)| a.abs().max(b.abs())).sum::<f64>();
+    let sd = s.delta.iter().sum::<f64>();
+    let depth = (max_delta / config.min_step).log2().ceil().max(0.0) + 2.0;
+    if let Some(e) = mid_kinematics_error(arm, a_max, sd, depth) {
+        run.identity = true;
+        run.mid_margin = config.margin + e;
+    } else {
+        run.mid_margin = config.margin + end_kinematics_error_bound(arm, a_max);
+    }
+    let ends = run.pose(0.0, 1.0, None).and_then(|a| Ok((a, run.pose(1.0, 1.0, None)?)));
     let (a, b) = match ends {
         Ok(ab) => ab,
         Err(v) => return v,
     };
-    run.s.queue.push_back(Piece { a, b, t0: 0.0, t1: 1.0, bits: 0 });
+    run.s.queue.push_back(Piece { a, b, t0: 0.0, t1: 1.0, level: 0, bits: 0 });
     while let Some(piece) = run.s.queue.pop_front() {
         let s = &mut *run.s;
         let h = piece.t1 - piece.t0;
@@ -454,7 +657,7 @@ fn certify(run: &mut Run<'_>) -> MotionVerdict {
         if h * max_delta < config.min_step {
             return MotionVerdict::Unresolved { t: tm };
         }
-        let mid = match run.pose(tm, 0.5 * h) {
+        let mid = match run.pose(tm, 0.5 * h, Some((piece.a, piece.b, piece.level))) {
             Ok(p) => p,
             Err(v) => return v,
         };
@@ -464,8 +667,9 @@ fn certify(run: &mut Run<'_>) -> MotionVerdict {
             let word = s.pending[w];
             s.bit_arena.push(word);
         }
-        s.queue.push_back(Piece { a: piece.a, b: mid, t0: piece.t0, t1: tm, bits });
-        s.queue.push_back(Piece { a: mid, b: piece.b, t0: tm, t1: piece.t1, bits });
+        let level = piece.level + 1;
+        s.queue.push_back(Piece { a: piece.a, b: mid, t0: piece.t0, t1: tm, level, bits });
+        s.queue.push_back(Piece { a: mid, b: piece.b, t0: tm, t1: piece.t1, level, bits });
     }
     MotionVerdict::Valid
 }
