@@ -40,7 +40,40 @@
 //! Clearances are exact ([`World2::segment_distance`], closed-form segment–segment distance),
 //! each query capped at what the test on the pieces still to come can use (a far obstacle is
 //! never visited), and every clearance is reduced by [`CertifiedConfig::margin`], which covers
-//! floating-point rounding of the kinematics and distances.
+//! floating-point rounding of the distances, plus a proven bound of the kinematics' error at
+//! that pose (below).
+//!
+//! # Midpoint kinematics
+//! Link `i`'s direction `u_i(t) = (cos θ_i(t), sin θ_i(t))` turns at a constant rate along the
+//! segment, `θ_i(t) = θ_i(0) + t D_i` with `D_i = Σ_{j ≤ i} (qb_j − qa_j)`, so at the midpoint
+//! of a piece that turns it by `φ = h D_i`
+//! ```text
+//! u_i(t_m) = (u_i(t_0) + u_i(t_1)) · k,   k = 1 / (2 cos(φ / 2))      (|φ| < π)
+//! ```
+//! Only the ends' directions come from `sin` and `cos`; a midpoint's are the bisector of its
+//! piece's ends', scaled, wherever `|φ| ≤ π/2` (elsewhere, and below level 48, from `sin` and
+//! `cos` of the angle). `k` depends only on the level: `cos(φ/2)` is computed directly where
+//! the half turn first drops to π/4 or less and by `cos(x/2) = sqrt((1 + cos x) / 2)` below.
+//!
+//! Error bound (`u = 2^−53`, `a = Σ_j max(|qa_j|, |qb_j|)`, `sd = Σ_j |qb_j − qa_j|`):
+//! - an end's (or a `sin`/`cos` midpoint's) directions are within
+//!   `E0 = 2 ((n + 10) u a + 3 u)` of the exact ones (rounding of `q_j(t)` and of the running
+//!   sum, an ulp each for `sin` and `cos`, doubled);
+//! - the computed `k` is within a relative `η = (n + 4) u sd + 16 u` of the exact factor
+//!   (`D_i`'s rounding moves `φ / 2` by at most `(n + 1) u sd / 2`, which `tan(φ/2) ≤ 1` passes
+//!   on; `cos`, the recurrence and the division add a few `u`);
+//! - with ends within `E` of the exact directions, the midpoint is within
+//!   `E (1 + η)(1 + 3u) / cos(φ/2) + η + 3u` (the sum, the factor and two roundings); over the
+//!   levels below a piece of turn `φ0 ≤ π/2` the factors `1 / cos(φ0 / 2^l)` multiply to at
+//!   most `φ0 / sin φ0 ≤ π/2`, so after at most `d` levels every direction is within
+//!   `E_mid = 2 (π/2) (E0 + d (η + 3u))` (the 2 covers `(1 + η)^d (1 + 3u)^d` while
+//!   `d (η + 3u) ≤ 1e-6`; beyond that, or with `E0 > 1e-6`, the identity is not used).
+//!
+//! Joint `p_{i+1} = p_i + L_i u_i` then lies within `Σ L · E + 4 (n + 1) u (|base| + Σ L)` of
+//! the exact one, and a clearance within twice that (a link's two ends, or a pair's two links).
+//! That bound (with `E = E0` of the pose at an end, `E_mid` at a midpoint) is subtracted from
+//! every clearance besides the margin: at the default margin it is far below it (about 1e-13
+//! for the fixtures), so it never changes a verdict there, but it is what the proof uses.
 //!
 //! # Cache of end poses
 //! Planners check many motions out of the same vertex (RRT-Connect's CONNECT steps each start
@@ -77,7 +110,8 @@ use crate::world2::World2;
 #[derive(Debug, Clone, PartialEq)]
 pub struct CertifiedConfig {
     /// Subtracted from every clearance before the test, in world units; covers rounding of the
-    /// forward kinematics and the distances (about 1e-13 at coordinates around 100). Must be
+    /// distances (about 1e-13 at coordinates around 100). The kinematics' rounding is bounded
+    /// separately and subtracted too ([module docs](self), "Midpoint kinematics"). Must be
     /// finite and `≥ 0`. Default: 1e-9.
     pub margin: f64,
     /// Bisection floor: the smallest sub-segment, as its largest joint change in radians, that
@@ -200,12 +234,17 @@ struct PoseCache {
     value: Vec<f64>,
     /// Whether `value[i * m + k]` is only a lower bound (the query hit its cap).
     capped: Vec<bool>,
+    /// Slot `i`'s link directions, `dirs[i * n..][..n]`, valid when `has_dirs[i]`.
+    dirs: Vec<[f64; 2]>,
+    has_dirs: Vec<bool>,
 }
 
 /// The remembered clearances of one pose, in the cache's flat tables.
 struct CachedPose<'a> {
     value: &'a mut [f64],
     capped: &'a mut [bool],
+    dirs: &'a mut [[f64; 2]],
+    has_dirs: &'a mut bool,
 }
 
 /// Slots per thread (a power of two). With 7 joints and 28 items a slot holds about 500
@@ -236,6 +275,10 @@ impl PoseCache {
             self.value.resize(CACHE_POSES * m, f64::NAN);
             self.capped.clear();
             self.capped.resize(CACHE_POSES * m, false);
+            self.dirs.clear();
+            self.dirs.resize(CACHE_POSES * n, [0.0; 2]);
+            self.has_dirs.clear();
+            self.has_dirs.resize(CACHE_POSES, false);
             self.generation.clear();
             self.generation.resize(CACHE_POSES, 0);
             self.arm = None;
@@ -257,8 +300,9 @@ impl PoseCache {
             slot_q.copy_from_slice(q);
             value.fill(f64::NAN);
             capped.fill(false);
+            self.has_dirs[i] = false;
         }
-        CachedPose { value, capped }
+        CachedPose { value, capped, dirs: &mut self.dirs[i * n..][..n], has_dirs: &mut self.has_dirs[i] }
     }
 }
 
@@ -276,6 +320,26 @@ struct Run<'a> {
     /// `margin` plus the kinematics bound of midpoint poses ([`mid_kinematics_error`]).
     mid_margin: f64,
 }
+
+/// `floor(log2(x))` for finite `x ≥ 1` from its exponent bits (an upper bound of
+/// `log2(x) − 1`), saturated for infinity.
+trait Log2Floor {
+    fn log2_floor_bound(self) -> u32;
+}
+
+impl Log2Floor for f64 {
+    fn log2_floor_bound(self) -> u32 {
+        // Bits 52..63 of a positive f64 hold its biased exponent; 1023 is log2 = 0.
+        #[allow(clippy::cast_possible_truncation)]
+        let e = ((self.to_bits() >> 52) & 0x7ff) as u32;
+        e.saturating_sub(1023)
+    }
+}
+
+/// Deepest bisection level whose midpoints take the half-angle identity: down to it the
+/// fractions `t` are multiples of `2^−ℓ` in `[0, 1]`, exact in f64, so a midpoint is exactly
+/// half way (deeper midpoints, never reached with sensible floors, take sin and cos).
+const IDENTITY_LEVELS: u32 = 48;
 
 /// Unit roundoff of f64 (`2^−53`).
 const U: f64 = f64::EPSILON / 2.0;
@@ -349,13 +413,24 @@ fn sincos_dirs(q: &[f64], out: &mut [[f64; 2]]) {
 }
 
 /// Joint positions from the link directions: `p_0 = base`, `p_{i+1} = p_i + L_i u_i`.
-fn joints_from_dirs(arm: &PlanarArm, dirs: &[[f64; 2]], out: &mut Vec<[f64; 2]>) {
-    out.clear();
+/// `cos(half)` for a half turn `|half| ≤ π/4`, from the level above's `prev = cos(2 half)` by
+/// `cos x = sqrt((1 + cos 2x) / 2)` when known (not NaN), else directly.
+fn half_cos(prev: f64, half: f64) -> f64 {
+    if prev.is_finite() { (0.5 * (1.0 + prev)).sqrt() } else { half.cos() }
+}
+
+/// The midpoint direction from the ends' `ua`, `ub` and `k = 1 / (2 cos(φ/2))`.
+fn bisect_dir(ua: [f64; 2], ub: [f64; 2], k: f64) -> [f64; 2] {
+    [(ua[0] + ub[0]) * k, (ua[1] + ub[1]) * k]
+}
+
+/// `out` holds `n + 1` points.
+fn joints_from_dirs(arm: &PlanarArm, dirs: &[[f64; 2]], out: &mut [[f64; 2]]) {
     let mut p = arm.base();
-    out.push(p);
-    for (&l, u) in arm.links().iter().zip(dirs) {
+    out[0] = p;
+    for ((&l, u), o) in arm.links().iter().zip(dirs).zip(&mut out[1..]) {
         p = [p[0] + l * u[0], p[1] + l * u[1]];
-        out.push(p);
+        *o = p;
     }
 }
 
@@ -382,12 +457,10 @@ impl Run<'_> {
             let hl = 0.5f64.powi(i32::try_from(l).unwrap_or(i32::MAX));
             for i in 0..n {
                 let half = 0.5 * hl * s.turn[i];
-                let c = if !self.identity || half.abs() > FRAC_PI_4 {
+                let c = if !self.identity || half.abs() > FRAC_PI_4 || l > IDENTITY_LEVELS as usize {
                     f64::NAN
-                } else if l > 0 && s.half_cos[(l - 1) * n + i].is_finite() {
-                    (0.5 * (1.0 + s.half_cos[(l - 1) * n + i])).sqrt()
                 } else {
-                    half.cos()
+                    half_cos(if l > 0 { s.half_cos[(l - 1) * n + i] } else { f64::NAN }, half)
                 };
                 s.half_cos.push(c);
                 s.half_k.push(0.5 / c);
@@ -395,63 +468,111 @@ impl Run<'_> {
         }
     }
 
-    /// Evaluates the items whose bit is set in `s.pending` at fraction `t`, each capped at
-    /// `h · Λ + CAP_SLACK` (what pieces of length `h` need). `parent` is the piece whose
-    /// midpoint this is (its end poses and level), `None` for the segment's ends. Returns the
-    /// new pose's index, or the collision.
-    fn pose(&mut self, t: f64, h: f64, parent: Option<(usize, usize, usize)>) -> Result<usize, MotionVerdict> {
-        let m = self.s.items.len();
-        let n = self.qa.len();
-        let used = self.counts.queries();
+    /// Checks the budget for the items pending in `s.pending`.
+    fn budget(&self) -> Result<(), MotionVerdict> {
         let wanted = self.s.pending.iter().map(|w| u64::from(w.count_ones())).sum::<u64>();
-        if used + wanted > self.config.max_queries {
+        if self.counts.queries() + wanted > self.config.max_queries {
             return Err(MotionVerdict::BudgetExhausted);
         }
-        for (qi, (a, b)) in self.s.q.iter_mut().zip(self.qa.iter().zip(self.qb)) {
-            *qi = if t == 0.0 {
-                *a
-            } else if t == 1.0 {
-                *b
+        Ok(())
+    }
+
+    /// Evaluates the items whose bit is set in `s.pending` at the midpoint `t` of the piece
+    /// from pose `a` to pose `b` at `level`, each capped at `h · Λ + CAP_SLACK` (what pieces of
+    /// length `h` need). Returns the new pose's index, or the collision.
+    fn midpoint(&mut self, t: f64, h: f64, a: usize, b: usize, level: usize) -> Result<usize, MotionVerdict> {
+        self.budget()?;
+        // Directions: the bisector of the ends' (half-angle identity) where the piece turns the
+        // link by at most π/2, sin and cos of the angle elsewhere.
+        self.end_dirs(a);
+        self.end_dirs(b);
+        self.half_factors(level);
+        let n = self.qa.len();
+        let (qa, qb, links) = (self.qa, self.qb, self.arm.links());
+        let s = &mut *self.s;
+        let m = s.items.len();
+        let index = s.has_dirs.len();
+        s.has_dirs.push(true);
+        let start = s.dirs.len();
+        s.dirs.resize(start + n, [0.0; 2]);
+        let (before, mid) = s.dirs.split_at_mut(start);
+        let (da, db) = (&before[a * n..][..n], &before[b * n..][..n]);
+        let ks = &s.half_k[level * n..][..n];
+        let joints = &mut s.joints[..=n];
+        let mut p = self.arm.base();
+        joints[0] = p;
+        let mut theta = 0.0;
+        for i in 0..n {
+            // θ_i(t) as sin and cos would see it (only used where the identity is not).
+            theta += qa[i] + t * (qb[i] - qa[i]);
+            let k = ks[i];
+            let u = if k.is_finite() {
+                bisect_dir(da[i], db[i], k)
             } else {
-                a + t * (b - a)
+                let (sn, cs) = theta.sin_cos();
+                [cs, sn]
             };
+            mid[i] = u;
+            p = [p[0] + links[i] * u[0], p[1] + links[i] * u[1]];
+            joints[i + 1] = p;
         }
-        let index = self.s.clear.len() / m;
+        self.counts.poses += 1;
+        let start = s.clear.len();
+        s.clear.resize(start + m, f64::NAN);
+        let clear = &mut s.clear[start..];
+        let (r, margin) = (self.arm.link_radius(), self.mid_margin);
+        let p = &*joints;
+        for (w, &word) in s.pending.iter().enumerate() {
+            let mut bits = word;
+            while bits != 0 {
+                let k = w * 64 + bits.trailing_zeros() as usize;
+                bits &= bits - 1;
+                let cap = h * s.lambda[k] + CAP_SLACK;
+                let c = match s.items[k] {
+                    Item::Link(i) => {
+                        self.counts.link_queries += 1;
+                        self.world.segment_distance(p[i], p[i + 1], r + margin + cap) - r - margin
+                    }
+                    Item::Pair(i, j) => {
+                        self.counts.pair_queries += 1;
+                        let v = |n: usize| DVec2::from_array(p[n]);
+                        segment_segment_distance(v(i), v(i + 1), v(j), v(j + 1)) - 2.0 * r - margin
+                    }
+                };
+                // NaN counts as a collision too.
+                if c.is_nan() || c <= 0.0 {
+                    return Err(MotionVerdict::Collision { t });
+                }
+                clear[k] = c;
+            }
+        }
+        Ok(index)
+    }
+
+    /// Evaluates the items whose bit is set in `s.pending` at the end `t` (0 or 1), each
+    /// capped at `Λ + CAP_SLACK`, with the pose cache. Returns the new pose's index, or the
+    /// collision.
+    fn end_pose(&mut self, t: f64) -> Result<usize, MotionVerdict> {
+        self.budget()?;
+        let h = 1.0;
+        let m = self.s.items.len();
+        let n = self.qa.len();
+        // The end's angles key the cache.
+        self.s.q.copy_from_slice(if t == 0.0 { self.qa } else { self.qb });
+        let index = self.s.has_dirs.len();
         self.s.clear.resize(self.s.clear.len() + m, f64::NAN);
         self.s.dirs.resize(self.s.dirs.len() + n, [f64::NAN; 2]);
         self.s.has_dirs.push(false);
-        let margin = match parent {
-            Some((a, b, level)) => {
-                // Midpoint directions: the bisector of the ends' (half-angle identity) where the
-                // piece turns the link by at most π/2, sin and cos of the angle elsewhere.
-                self.end_dirs(a);
-                self.end_dirs(b);
-                self.half_factors(level);
-                let s = &mut *self.s;
-                let mut theta = 0.0;
-                for i in 0..n {
-                    theta += s.q[i];
-                    let k = s.half_k[level * n + i];
-                    let (ua, ub) = (s.dirs[a * n + i], s.dirs[b * n + i]);
-                    s.dirs[index * n + i] = if k.is_finite() {
-                        [(ua[0] + ub[0]) * k, (ua[1] + ub[1]) * k]
-                    } else {
-                        let (sn, cs) = theta.sin_cos();
-                        [cs, sn]
-                    };
-                }
-                s.has_dirs[index] = true;
-                self.mid_margin
-            }
-            None => self.config.margin + end_kinematics_error(self.arm, &self.s.q),
-        };
+        let margin = self.config.margin + end_kinematics_error(self.arm, &self.s.q);
         let s = &mut *self.s;
         let r = self.arm.link_radius();
-        // The ends may be known from earlier calls; interior poses are new by construction.
-        // (The cache is keyed by `config.margin`; the end's kinematics bound depends on the
+        // The ends may be known from earlier calls. (The cache is keyed by `config.margin`; the end's kinematics bound depends on the
         // pose alone, so a remembered value was computed with the same total margin.)
-        let mut cached =
-            if parent.is_none() { Some(s.cache.slot(self.arm, self.world, self.config.margin, &s.q, m)) } else { None };
+        let slot = s.cache.slot(self.arm, self.world, self.config.margin, &s.q, m);
+        if *slot.has_dirs {
+            s.dirs[index * n..][..n].copy_from_slice(slot.dirs);
+            s.has_dirs[index] = true;
+        }
         let mut kinematics = false;
         for (w, &word) in s.pending.iter().enumerate() {
             let mut bits = word;
@@ -459,10 +580,7 @@ impl Run<'_> {
                 let k = w * 64 + bits.trailing_zeros() as usize;
                 bits &= bits - 1;
                 let cap = h * s.lambda[k] + CAP_SLACK;
-                if let Some(slot) = &cached
-                    && slot.value[k].is_finite()
-                    && (!slot.capped[k] || slot.value[k] >= cap)
-                {
+                if slot.value[k].is_finite() && (!slot.capped[k] || slot.value[k] >= cap) {
                     // A lower bound at least as good as the query would give (a cached
                     // collision is exact, so it is found again here).
                     let c = slot.value[k];
@@ -477,6 +595,8 @@ impl Run<'_> {
                     if !s.has_dirs[index] {
                         sincos_dirs(&s.q, dirs);
                         s.has_dirs[index] = true;
+                        slot.dirs.copy_from_slice(dirs);
+                        *slot.has_dirs = true;
                     }
                     joints_from_dirs(self.arm, dirs, &mut s.joints);
                     self.counts.poses += 1;
@@ -496,10 +616,8 @@ impl Run<'_> {
                         (segment_segment_distance(v(i), v(i + 1), v(j), v(j + 1)) - 2.0 * r - margin, false)
                     }
                 };
-                if let Some(slot) = cached.as_mut() {
-                    slot.value[k] = c;
-                    slot.capped[k] = capped;
-                }
+                slot.value[k] = c;
+                slot.capped[k] = capped;
                 // NaN counts as a collision too.
                 if c.is_nan() || c <= 0.0 {
                     return Err(MotionVerdict::Collision { t });
@@ -581,6 +699,7 @@ fn certify(run: &mut Run<'_>) -> MotionVerdict {
     }
     let s = &mut *run.s;
     s.q.resize(n, 0.0);
+    s.joints.resize(n + 1, [0.0; 2]);
     s.delta.extend(qa.iter().zip(qb).map(|(a, b)| (b - a).abs()));
     let max_delta = s.delta.iter().copied().fold(0.0, f64::max);
     // prefix[k] = L_0 + … + L_{k−1}, so S(j, i) = prefix[i + 1] − prefix[j].
@@ -620,14 +739,18 @@ fn certify(run: &mut Run<'_>) -> MotionVerdict {
     }
     let a_max = qa.iter().zip(qb).map(|(a, b)| a.abs().max(b.abs())).sum::<f64>();
     let sd = s.delta.iter().sum::<f64>();
-    let depth = (max_delta / config.min_step).log2().ceil().max(0.0) + 2.0;
+    // Levels of bisection: a piece of level ℓ is split only while 2^−ℓ max_delta ≥ min_step,
+    // so ℓ ≤ log2(max_delta / min_step) < its binary exponent + 1.
+    let ratio = max_delta / config.min_step;
+    // The identity is used down to level IDENTITY_LEVELS only (module docs).
+    let depth = if ratio >= 1.0 { f64::from(ratio.log2_floor_bound().min(IDENTITY_LEVELS)) + 3.0 } else { 2.0 };
     if let Some(e) = mid_kinematics_error(arm, a_max, sd, depth) {
         run.identity = true;
         run.mid_margin = config.margin + e;
     } else {
         run.mid_margin = config.margin + end_kinematics_error_bound(arm, a_max);
     }
-    let ends = run.pose(0.0, 1.0, None).and_then(|a| Ok((a, run.pose(1.0, 1.0, None)?)));
+    let ends = run.end_pose(0.0).and_then(|a| Ok((a, run.end_pose(1.0)?)));
     let (a, b) = match ends {
         Ok(ab) => ab,
         Err(v) => return v,
@@ -657,7 +780,7 @@ fn certify(run: &mut Run<'_>) -> MotionVerdict {
         if h * max_delta < config.min_step {
             return MotionVerdict::Unresolved { t: tm };
         }
-        let mid = match run.pose(tm, 0.5 * h, Some((piece.a, piece.b, piece.level))) {
+        let mid = match run.midpoint(tm, 0.5 * h, piece.a, piece.b, piece.level) {
             Ok(p) => p,
             Err(v) => return v,
         };
@@ -672,4 +795,67 @@ fn certify(run: &mut Run<'_>) -> MotionVerdict {
         s.queue.push_back(Piece { a: mid, b: piece.b, t0: tm, t1: piece.t1, level, bits });
     }
     MotionVerdict::Valid
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// Walks bisection chains the way the check does (half-angle factors per level, each
+    /// midpoint the bisector of its piece's ends) down to level 40, and compares every direction
+    /// with sin and cos of its angle: within the proven bound `E_mid`, which is itself tiny.
+    #[test]
+    fn midpoint_directions_stay_within_the_bound() {
+        let mut seed = 0x2545_f491_4f6c_dd1d_u64;
+        let mut next = move || {
+            seed ^= seed << 13;
+            seed ^= seed >> 7;
+            seed ^= seed << 17;
+            (seed >> 11) as f64 / (1u64 << 53) as f64
+        };
+        let mut worst = 0.0f64;
+        for _ in 0..200 {
+            // One link whose angle runs from θ0 to θ0 + D, |D| ≤ π/2 (the identity's range at
+            // level 0), |θ| up to 20 (seven joints near ±π).
+            let theta0 = 40.0 * next() - 20.0;
+            let turn = (next() - 0.5) * std::f64::consts::PI;
+            let (a, sd, n, depth) = (theta0.abs() + (theta0 + turn).abs(), turn.abs(), 1usize, 42.0);
+            let e_mid =
+                2.0 * FRAC_PI_2 * (sincos_direction_error(n, a) + depth * ((n as f64 + 4.0) * U * sd + 19.0 * U));
+            assert!(e_mid < 1e-12, "{e_mid}");
+            let dir = |t: f64| {
+                let (s, c) = (theta0 + t * turn).sin_cos();
+                [c, s]
+            };
+            let (mut t0, mut t1, mut u0, mut u1) = (0.0, 1.0, dir(0.0), dir(1.0));
+            let mut prev = f64::NAN;
+            for level in 0..40 {
+                let h = 0.5f64.powi(level);
+                let c = half_cos(prev, 0.5 * h * turn);
+                prev = c;
+                let tm = 0.5 * (t0 + t1);
+                let um = bisect_dir(u0, u1, 0.5 / c);
+                let exact = dir(tm);
+                let err = (um[0] - exact[0]).hypot(um[1] - exact[1]);
+                // `exact` carries its own sin/cos rounding (E0), hence the bound plus E0.
+                assert!(err <= e_mid + sincos_direction_error(n, a), "level {level}: {err} > {e_mid}");
+                worst = worst.max(err);
+                if next() < 0.5 {
+                    (t1, u1) = (tm, um);
+                } else {
+                    (t0, u0) = (tm, um);
+                }
+            }
+        }
+        assert!(worst > 0.0 && worst < 1e-13, "{worst}");
+    }
+
+    #[test]
+    fn log2_floor_bound_brackets_log2() {
+        for x in [1.0, 1.5, 2.0, 3.99, 4.0, 1e6, 1e300] {
+            let f = f64::from(x.log2_floor_bound());
+            assert!(f <= x.log2() && x.log2() < f + 1.0, "{x}");
+        }
+        assert_eq!(f64::INFINITY.log2_floor_bound(), 1024);
+    }
 }

@@ -189,15 +189,23 @@ fn run<const N: usize>(p: &ArmProblem, seeds: u64, passes: u64) {
     let (mut cert_bad, mut res_bad, mut solved) = (0, 0, 0);
     for seed in 0..seeds {
         let run_one = |space: &ArmSpace<'_, N>| rrt_connect(space, start, goal, &config, seed).unwrap();
-        // A new world per certified run: no pose is remembered from another seed's run.
-        let (seed_arm, seed_world) = p.oracle.to_pp();
-        let certified = ArmSpace::<N>::new(&seed_arm, &seed_world).unwrap();
+        // A new world per run, for both forms: no pose is remembered from another seed's run
+        // (the certified pose cache), and each form starts with a world of its own, built
+        // just before it runs.
+        let certified_run = || {
+            let (seed_arm, seed_world) = p.oracle.to_pp();
+            run_one(&ArmSpace::<N>::new(&seed_arm, &seed_world).unwrap())
+        };
+        let resolution_run = || {
+            let (seed_arm, seed_world) = p.oracle.to_pp();
+            run_one(&ArmSpace::<N>::with_resolution(&seed_arm, &seed_world, PI / 100.0).unwrap())
+        };
         let (c, r) = if seed % 2 == 0 {
-            let c = run_one(&certified);
-            (c, run_one(&resolution))
+            let c = certified_run();
+            (c, resolution_run())
         } else {
-            let r = run_one(&resolution);
-            (run_one(&certified), r)
+            let r = resolution_run();
+            (certified_run(), r)
         };
         if let Some(t) = c.stats.first_solution_us {
             cert_first.push(t as f64);
