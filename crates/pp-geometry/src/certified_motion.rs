@@ -79,7 +79,7 @@
 //! Planners check many motions out of the same vertex (RRT-Connect's CONNECT steps each start
 //! where the previous one ended, and every tree vertex was once the far end of an accepted
 //! motion), so each thread remembers the item clearances of end poses in a direct-mapped table
-//! of 1024 slots keyed by the pose's bits, for one arm (compared by value), one world (by an identity no other world gets)
+//! of 256 slots keyed by the pose's bits, for one arm (compared by value), one world (by an identity no other world gets)
 //! and one margin. A remembered value is used only when it is exact or a lower bound at least
 //! as large as the query's cap; a remembered collision is a collision again. Remembered values
 //! are not counted as queries.
@@ -224,32 +224,31 @@ struct PoseCache {
     /// Joints and items per slot.
     n: usize,
     m: usize,
-    /// Slot `i` holds a pose of the current arm and world only if `generation[i] == current`
-    /// (a new arm or world bumps `current` instead of clearing the table).
-    generation: Vec<u32>,
+    /// The slots, one after the other, each `[generation, has_dirs, q (n), value (m),
+    /// capped (m), dirs (2 n)]` in f64s: one pose's data in a few adjacent cache lines (a
+    /// planner's short runs find the table cold; one slot is then a few misses, not one per
+    /// field). A slot holds a pose of the current arm and world only if its generation is
+    /// `current` (a new arm or world bumps `current` instead of clearing the table); `value`
+    /// is NaN where unknown, `capped` 1 where the value is only a lower bound (the query hit
+    /// its cap), `dirs` the link directions when `has_dirs` is 1.
+    data: Vec<f64>,
     current: u32,
-    /// Slot `i`'s pose is `q[i * n..][..n]`.
-    q: Vec<f64>,
-    /// Slot `i`'s item clearances, `value[i * m + k]` (NaN: unknown).
-    value: Vec<f64>,
-    /// Whether `value[i * m + k]` is only a lower bound (the query hit its cap).
-    capped: Vec<bool>,
-    /// Slot `i`'s link directions, `dirs[i * n..][..n]`, valid when `has_dirs[i]`.
-    dirs: Vec<[f64; 2]>,
-    has_dirs: Vec<bool>,
 }
 
-/// The remembered clearances of one pose, in the cache's flat tables.
+/// The remembered clearances of one pose, in its slot.
 struct CachedPose<'a> {
     value: &'a mut [f64],
-    capped: &'a mut [bool],
-    dirs: &'a mut [[f64; 2]],
-    has_dirs: &'a mut bool,
+    capped: &'a mut [f64],
+    /// `(cos θ_i, sin θ_i)` pairs, flat.
+    dirs: &'a mut [f64],
+    has_dirs: &'a mut f64,
 }
 
-/// Slots per thread (a power of two). With 7 joints and 28 items a slot holds about 500
-/// bytes, so the table stays within a few hundred kilobytes.
-const CACHE_POSES: usize = 1024;
+/// Slots per thread (a power of two). With 7 joints and 7 items a slot holds 296 bytes (600
+/// with 28 items), so the table stays within L2 (76 to 150 KB): a planner's short runs start
+/// with it cold, and with 1024 slots RRT-Connect's median time to a first solution on the arm
+/// bench was 10–20 % longer for a few percent fewer queries (`benches/arm_motion.rs`).
+const CACHE_POSES: usize = 256;
 
 /// The slot of pose `q`: a multiplicative hash of its coordinates' bits.
 fn cache_index(q: &[f64]) -> usize {
@@ -267,20 +266,13 @@ impl PoseCache {
     /// The slot for pose `q` of (`arm`, `world`, `margin`) with `m` items, found or made.
     fn slot(&mut self, arm: &PlanarArm, world: &World2, margin: f64, q: &[f64], m: usize) -> CachedPose<'_> {
         let n = q.len();
-        if self.n != n || self.m != m || self.generation.is_empty() {
+        let stride = 2 + 3 * n + 2 * m;
+        if self.n != n || self.m != m || self.data.is_empty() {
             (self.n, self.m) = (n, m);
-            self.q.clear();
-            self.q.resize(CACHE_POSES * n, 0.0);
-            self.value.clear();
-            self.value.resize(CACHE_POSES * m, f64::NAN);
-            self.capped.clear();
-            self.capped.resize(CACHE_POSES * m, false);
-            self.dirs.clear();
-            self.dirs.resize(CACHE_POSES * n, [0.0; 2]);
-            self.has_dirs.clear();
-            self.has_dirs.resize(CACHE_POSES, false);
-            self.generation.clear();
-            self.generation.resize(CACHE_POSES, 0);
+            self.data.clear();
+            // Generation 0 is never current.
+            self.data.resize(CACHE_POSES * stride, 0.0);
+            self.current = 0;
             self.arm = None;
         }
         if self.world != world.id || self.margin.to_bits() != margin.to_bits() || self.arm.as_ref() != Some(arm) {
@@ -288,21 +280,27 @@ impl PoseCache {
             (self.world, self.margin) = (world.id, margin);
             self.current = self.current.wrapping_add(1);
             if self.current == 0 {
-                self.generation.fill(0);
+                for slot in self.data.chunks_exact_mut(stride) {
+                    slot[0] = 0.0;
+                }
                 self.current = 1;
             }
         }
-        let i = cache_index(q);
-        let (value, capped) = (&mut self.value[i * m..][..m], &mut self.capped[i * m..][..m]);
-        let slot_q = &mut self.q[i * n..][..n];
-        if self.generation[i] != self.current || slot_q != q {
-            self.generation[i] = self.current;
+        let current = f64::from(self.current);
+        let slot = &mut self.data[cache_index(q) * stride..][..stride];
+        let (head, rest) = slot.split_at_mut(2);
+        let (slot_q, rest) = rest.split_at_mut(n);
+        let (value, rest) = rest.split_at_mut(m);
+        let (capped, dirs) = rest.split_at_mut(m);
+        if head[0] != current || slot_q != q {
+            head[0] = current;
+            head[1] = 0.0;
             slot_q.copy_from_slice(q);
             value.fill(f64::NAN);
-            capped.fill(false);
-            self.has_dirs[i] = false;
+            capped.fill(0.0);
         }
-        CachedPose { value, capped, dirs: &mut self.dirs[i * n..][..n], has_dirs: &mut self.has_dirs[i] }
+        let has_dirs = &mut head[1];
+        CachedPose { value, capped, dirs, has_dirs }
     }
 }
 
@@ -569,8 +567,10 @@ impl Run<'_> {
         // The ends may be known from earlier calls. (The cache is keyed by `config.margin`; the end's kinematics bound depends on the
         // pose alone, so a remembered value was computed with the same total margin.)
         let slot = s.cache.slot(self.arm, self.world, self.config.margin, &s.q, m);
-        if *slot.has_dirs {
-            s.dirs[index * n..][..n].copy_from_slice(slot.dirs);
+        if *slot.has_dirs != 0.0 {
+            for (d, c) in s.dirs[index * n..][..n].iter_mut().zip(slot.dirs.chunks_exact(2)) {
+                *d = [c[0], c[1]];
+            }
             s.has_dirs[index] = true;
         }
         let mut kinematics = false;
@@ -580,7 +580,7 @@ impl Run<'_> {
                 let k = w * 64 + bits.trailing_zeros() as usize;
                 bits &= bits - 1;
                 let cap = h * s.lambda[k] + CAP_SLACK;
-                if slot.value[k].is_finite() && (!slot.capped[k] || slot.value[k] >= cap) {
+                if slot.value[k].is_finite() && (slot.capped[k] == 0.0 || slot.value[k] >= cap) {
                     // A lower bound at least as good as the query would give (a cached
                     // collision is exact, so it is found again here).
                     let c = slot.value[k];
@@ -595,8 +595,10 @@ impl Run<'_> {
                     if !s.has_dirs[index] {
                         sincos_dirs(&s.q, dirs);
                         s.has_dirs[index] = true;
-                        slot.dirs.copy_from_slice(dirs);
-                        *slot.has_dirs = true;
+                        for (c, d) in slot.dirs.chunks_exact_mut(2).zip(dirs.iter()) {
+                            c.copy_from_slice(d);
+                        }
+                        *slot.has_dirs = 1.0;
                     }
                     joints_from_dirs(self.arm, dirs, &mut s.joints);
                     self.counts.poses += 1;
@@ -617,7 +619,7 @@ impl Run<'_> {
                     }
                 };
                 slot.value[k] = c;
-                slot.capped[k] = capped;
+                slot.capped[k] = if capped { 1.0 } else { 0.0 };
                 // NaN counts as a collision too.
                 if c.is_nan() || c <= 0.0 {
                     return Err(MotionVerdict::Collision { t });

@@ -18,6 +18,7 @@
 //! `PP_ARM_FORM=certified` or `resolution` checks the recorded motions once with that form and
 //! stops, `none` stops after recording (to subtract); `rrt-certified` or `rrt-resolution` runs
 //! RRT-Connect to its first solution on seeds `0..PP_ARM_SEEDS` with that form.
+//! `PP_ARM_PERSEED=1` prints each seed's RRT-Connect times and iterations for both forms.
 
 #[path = "../tests/common/mod.rs"]
 mod common;
@@ -207,6 +208,15 @@ fn run<const N: usize>(p: &ArmProblem, seeds: u64, passes: u64) {
             let r = resolution_run();
             (certified_run(), r)
         };
+        if std::env::var("PP_ARM_PERSEED").is_ok() {
+            println!(
+                "seed {seed}: cert {:?} us it {:?}, res {:?} us it {:?}",
+                c.stats.first_solution_us,
+                c.stats.first_solution_iteration,
+                r.stats.first_solution_us,
+                r.stats.first_solution_iteration
+            );
+        }
         if let Some(t) = c.stats.first_solution_us {
             cert_first.push(t as f64);
         }
