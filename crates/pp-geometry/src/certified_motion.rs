@@ -78,9 +78,9 @@
 //! # Cache of end poses
 //! Planners check many motions out of the same vertex (RRT-Connect's CONNECT steps each start
 //! where the previous one ended, and every tree vertex was once the far end of an accepted
-//! motion), so each thread remembers the item clearances of end poses in a direct-mapped table
-//! of 256 slots keyed by the pose's bits, for one arm (compared by value), one world (by an identity no other world gets)
-//! and one margin. A remembered value is used only when it is exact or a lower bound at least
+//! motion), so each thread remembers the item clearances and link directions of end poses in
+//! a direct-mapped table of 256 slots keyed by the pose's bits, for one arm (compared by
+//! value), one world (by an identity no other world gets) and one margin. A remembered value is used only when it is exact or a lower bound at least
 //! as large as the query's cap; a remembered collision is a collision again. Remembered values
 //! are not counted as queries.
 //!
