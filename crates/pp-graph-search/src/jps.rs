@@ -34,19 +34,12 @@ use std::rc::Rc;
 /// `DIRS[i]`.
 pub(crate) const DIRS: [(i32, i32); 8] = [(1, 0), (-1, 0), (0, 1), (0, -1), (1, 1), (-1, 1), (1, -1), (-1, -1)];
 
-/// The index of `(dx, dy)` in [`DIRS`].
-#[inline]
+/// The index of `(dx, dy)` in [`DIRS`] (both components in −1..=1, not both 0).
+#[inline(always)]
 pub(crate) fn dir_index(dx: i32, dy: i32) -> usize {
-    match (dx, dy) {
-        (1, 0) => 0,
-        (-1, 0) => 1,
-        (0, 1) => 2,
-        (0, -1) => 3,
-        (1, 1) => 4,
-        (-1, 1) => 5,
-        (1, -1) => 6,
-        _ => 7,
-    }
+    // Indexed by 3 (dy + 1) + (dx + 1); the centre entry (no move) is never read.
+    const INDEX: [u8; 9] = [7, 3, 6, 1, 0, 0, 5, 2, 4];
+    INDEX[(3 * (dy + 1) + (dx + 1)) as usize] as usize
 }
 
 /// Read-only occupancy lookups with "outside = blocked", straight on the grid's bit words.
@@ -94,21 +87,28 @@ impl<'a> Occupancy<'a> {
     /// start), as a bit mask over [`DIRS`].
     #[inline]
     pub(crate) fn successor_dirs(&self, x: i32, y: i32, arrival: Option<(i32, i32)>) -> u8 {
-        let Some((dx, dy)) = arrival else { return 0xff };
-        let bit = |dx: i32, dy: i32| 1u8 << dir_index(dx, dy);
-        if dx != 0 && dy != 0 {
-            return bit(dx, 0) | bit(0, dy) | bit(dx, dy);
-        }
-        let mut mask = bit(dx, dy);
-        for s in [-1, 1] {
-            // (sx, sy): the side offset; (bx, by): the cell behind on that side.
-            let (sx, sy, bx, by) = if dy == 0 { (0, s, -dx, s) } else { (s, 0, s, -dy) };
-            if !self.free(x + bx, y + by) && self.free(x + sx, y + sy) {
-                mask |= bit(sx, sy) | bit(dx + sx, dy + sy);
-            }
-        }
-        mask
+        successor_dirs_with(|x, y| self.free(x, y), x, y, arrival)
     }
+}
+
+/// [`Occupancy::successor_dirs`] over any occupancy test `free` (which must read cells
+/// outside the grid as blocked): the natural and forced directions of the pruning rules.
+#[inline(always)]
+pub(crate) fn successor_dirs_with(free: impl Fn(i32, i32) -> bool, x: i32, y: i32, arrival: Option<(i32, i32)>) -> u8 {
+    let Some((dx, dy)) = arrival else { return 0xff };
+    let bit = |dx: i32, dy: i32| 1u8 << dir_index(dx, dy);
+    if dx != 0 && dy != 0 {
+        return bit(dx, 0) | bit(0, dy) | bit(dx, dy);
+    }
+    let mut mask = bit(dx, dy);
+    for s in [-1, 1] {
+        // (sx, sy): the side offset; (bx, by): the cell behind on that side.
+        let (sx, sy, bx, by) = if dy == 0 { (0, s, -dx, s) } else { (s, 0, s, -dy) };
+        if !free(x + bx, y + by) && free(x + sx, y + sy) {
+            mask |= bit(sx, sy) | bit(dx + sx, dy + sy);
+        }
+    }
+    mask
 }
 
 /// How a JPS variant finds the next jump point; the search loop is [`search`].

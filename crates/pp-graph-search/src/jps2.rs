@@ -11,7 +11,7 @@
 //!   walk the whole diagonal c1, c2, ... while the step is legal; at every cell run both
 //!   straight scans; every jump point s found is a successor of n itself:
 //!     g(s) = g(n) + octile(n, s)      (the diagonal to the turning cell, then straight)
-//!   diagonal cells are never pushed; the goal on the diagonal or on a scan is a successor
+//!   diagonal cells are never pushed; the scans do not look for the goal (below)
 //! goal shortcut: when the goal's direction (its octant's diagonal, or its axis) is among
 //!   n's successor directions and the canonical path n → goal is clear, the goal is n's only
 //!   successor: g(n) + octile(n, goal) = f(n) is the least f open, so it is popped next
@@ -27,23 +27,33 @@
 //! the open list holds roughly half the nodes on game maps (no diagonal jump points), at the
 //! price of scanning a diagonal past the first turning cell in one expansion.
 
-use crate::jps::{DIRS, Occupancy, check_grid, dir_index, expand_segments, octile};
+use crate::jps::{DIRS, check_grid, dir_index, expand_segments, octile, successor_dirs_with};
 use crate::{JpsBlockMap, Path, SearchError, SearchState, SearchStats, Trace};
 use pp_grid::{Cell2, Grid2};
 
 /// How a pruned JPS variant scans; the search loop is [`search_pruned`].
+///
+/// No scan looks for the goal: whenever a scan in a successor direction `d` of a node `n`
+/// would reach the goal, the goal's direction from `n` is `d` (the goal lies on `d`'s ray,
+/// or on a straight scan from a cell of `d`'s diagonal, inside `d`'s octant) and the
+/// canonical octile path to it is the scanned one, so the goal shortcut of the search loop
+/// (`visible`) has already made the goal `n`'s only successor.
 pub(crate) trait PrunedJumper {
     /// The grid searched.
     fn grid(&self) -> &Grid2;
 
+    /// The successor directions of the free cell `(x, y)` reached by the move `arrival`
+    /// (`None`: the start), a mask over [`DIRS`] ([`successor_dirs_with`]).
+    fn successor_dirs(&self, x: i32, y: i32, arrival: Option<(i32, i32)>) -> u8;
+
     /// The straight jump from `(x, y)` along the axis direction `(dx, dy)`: the first jump
-    /// point, or `goal` when it lies on the ray first; `None` at an obstacle.
-    fn straight(&self, x: i32, y: i32, dx: i32, dy: i32, goal: (i32, i32)) -> Option<(i32, i32)>;
+    /// point, `None` at an obstacle.
+    fn straight(&self, x: i32, y: i32, dx: i32, dy: i32) -> Option<(i32, i32)>;
 
     /// Walks the diagonal `(dx, dy)` from `(x, y)` while the step is legal and calls `found`
     /// with every straight jump point reached from a diagonal cell along `(dx, 0)` or
-    /// `(0, dy)`, and with `goal` when it lies on the diagonal or on one of those scans.
-    fn diagonal(&self, x: i32, y: i32, dx: i32, dy: i32, goal: (i32, i32), found: &mut impl FnMut(i32, i32));
+    /// `(0, dy)`.
+    fn diagonal(&self, x: i32, y: i32, dx: i32, dy: i32, found: &mut impl FnMut(i32, i32));
 
     /// Whether the canonical octile path from `(x, y)` to `goal` (its diagonal steps first,
     /// all legal, then its straight cells, all free) is clear; `goal` ≠ `(x, y)`.
@@ -76,7 +86,6 @@ pub(crate) fn search_pruned<J: PrunedJumper, T: Trace>(
     trace: &mut T,
 ) -> (Option<Path>, SearchStats) {
     let grid = jumper.grid();
-    let occ = Occupancy::new(grid);
     let w = grid.width() as usize;
     state.begin(grid.n_cells());
     let mut stats = SearchStats::default();
@@ -98,17 +107,13 @@ pub(crate) fn search_pruned<J: PrunedJumper, T: Trace>(
         let (x, y) = ((node % w) as i32, (node / w) as i32);
         let g = state.g(node);
         let arrival = state.parent(node).map(|p| last_move((p % w) as i32, (p / w) as i32, x, y));
-        let mut mask = occ.successor_dirs(x, y, arrival);
+        let mut mask = jumper.successor_dirs(x, y, arrival);
         // The goal's direction: its octant's diagonal, or the axis it lies on.
         let to_goal = dir_index((gx - x).signum(), (gy - y).signum());
         let mut relax = |jx: i32, jy: i32| {
             let j = jy as usize * w + jx as usize;
-            if state.is_closed(j) {
-                return;
-            }
             let ng = g + octile(x, y, jx, jy);
-            if ng < state.g(j) {
-                state.set(j, ng, Some(node));
+            if state.relax(j, ng, node) {
                 state.push(j, ng + octile(jx, jy, gx, gy), ng);
                 stats.generated += 1;
                 trace.generated(j);
@@ -124,11 +129,11 @@ pub(crate) fn search_pruned<J: PrunedJumper, T: Trace>(
             let (dx, dy) = DIRS[mask.trailing_zeros() as usize];
             mask &= mask - 1;
             if dx == 0 || dy == 0 {
-                if let Some((jx, jy)) = jumper.straight(x, y, dx, dy, (gx, gy)) {
+                if let Some((jx, jy)) = jumper.straight(x, y, dx, dy) {
                     relax(jx, jy);
                 }
             } else {
-                jumper.diagonal(x, y, dx, dy, (gx, gy), &mut relax);
+                jumper.diagonal(x, y, dx, dy, &mut relax);
             }
         }
     }
@@ -142,10 +147,9 @@ pub(crate) fn search_pruned<J: PrunedJumper, T: Trace>(
 }
 
 /// The online jumper: straight runs by the 64-cell scans of a [`JpsBlockMap`], diagonals
-/// cell by cell.
+/// cell by cell on its padded rows (no bounds tests).
 struct BlockPruned<'a> {
     map: &'a JpsBlockMap,
-    occ: Occupancy<'a>,
 }
 
 impl PrunedJumper for BlockPruned<'_> {
@@ -154,26 +158,22 @@ impl PrunedJumper for BlockPruned<'_> {
     }
 
     #[inline(always)]
-    fn straight(&self, x: i32, y: i32, dx: i32, dy: i32, goal: (i32, i32)) -> Option<(i32, i32)> {
-        self.map.straight(x, y, dx, dy, goal)
+    fn successor_dirs(&self, x: i32, y: i32, arrival: Option<(i32, i32)>) -> u8 {
+        successor_dirs_with(|x, y| self.map.free(x, y), x, y, arrival)
+    }
+
+    #[inline(always)]
+    fn straight(&self, x: i32, y: i32, dx: i32, dy: i32) -> Option<(i32, i32)> {
+        self.map.straight_to(x, y, dx, dy, None)
     }
 
     #[inline]
-    fn diagonal(&self, mut x: i32, mut y: i32, dx: i32, dy: i32, goal: (i32, i32), found: &mut impl FnMut(i32, i32)) {
-        while self.occ.diagonal_ok(x, y, dx, dy) {
-            x += dx;
-            y += dy;
-            if (x, y) == goal {
-                // Every cell further on costs more than the goal: nothing there is needed.
-                found(x, y);
-                return;
-            }
-            if let Some((jx, jy)) = self.map.straight(x, y, dx, 0, goal) {
-                found(jx, jy);
-            }
-            if let Some((jx, jy)) = self.map.straight(x, y, 0, dy, goal) {
-                found(jx, jy);
-            }
+    fn diagonal(&self, x: i32, y: i32, dx: i32, dy: i32, found: &mut impl FnMut(i32, i32)) {
+        match (dx, dy) {
+            (1, 1) => self.map.diagonal_scans::<1, 1>(x, y, found),
+            (-1, 1) => self.map.diagonal_scans::<-1, 1>(x, y, found),
+            (1, -1) => self.map.diagonal_scans::<1, -1>(x, y, found),
+            _ => self.map.diagonal_scans::<-1, -1>(x, y, found),
         }
     }
 
@@ -181,7 +181,7 @@ impl PrunedJumper for BlockPruned<'_> {
     fn visible(&self, mut x: i32, mut y: i32, goal: (i32, i32)) -> bool {
         let (dx, dy) = ((goal.0 - x).signum(), (goal.1 - y).signum());
         for _ in 0..(goal.0 - x).abs().min((goal.1 - y).abs()) {
-            if !self.occ.diagonal_ok(x, y, dx, dy) {
+            if !self.map.diagonal_ok(x, y, dx, dy) {
                 return false;
             }
             x += dx;
@@ -241,5 +241,5 @@ pub fn jps2<T: Trace>(
     check_grid(grid)?;
     let start = grid.check_free("start", i64::from(start.x), i64::from(start.y))?;
     let goal = grid.check_free("goal", i64::from(goal.x), i64::from(goal.y))?;
-    Ok(search_pruned(&BlockPruned { map, occ: Occupancy::new(grid) }, start, goal, state, trace))
+    Ok(search_pruned(&BlockPruned { map }, start, goal, state, trace))
 }

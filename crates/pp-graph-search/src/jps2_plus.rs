@@ -5,50 +5,25 @@
 //!
 //! ```text
 //! diagonal (dx, dy) from c, with D = dist[c][d] (the JpsPlusMap encoding):
-//!   goal in d's quadrant, k = min(|Δx|, |Δy|) ≤ |D| steps: the goal-aligned cell a = c + k·d
-//!     |Δx| = |Δy|: the goal is on the diagonal → successor, stop
-//!     else the straight distance S from a toward the goal: the goal within |S| → successor
 //!   D ≤ 0: the diagonal ends (−D legal steps, no turning cell) → stop
 //!   D > 0: c ← c + D·d, a turning cell: its straight distances along (dx,0) and (0,dy) that
 //!          are > 0 give jump points → successors; repeat
-//! straight (dx, dy) from c, S = dist[c][d]: the goal on the ray within |S| → the goal;
-//!   else S > 0 → the jump point S steps away; else none
+//! straight (dx, dy) from c, S = dist[c][d]: S > 0 → the jump point S steps away; else none
+//! the goal: never looked for by the scans; the goal shortcut of the shared search loop
+//!   (the canonical path to the goal clear, by hops over the stored distances) finds it
+//!   first whenever a scan would (crate::jps2's PrunedJumper docs)
 //! ```
 //! Every successor is the one the online scans of [`crate::jps2()`] find, so both expand the
 //! same nodes; only the scanning is replaced by table reads.
 
-use crate::jps::{check_grid, dir_index};
+use crate::jps::{Occupancy, check_grid, dir_index};
 use crate::jps2::{PrunedJumper, search_pruned};
 use crate::{JpsPlusMap, Path, SearchError, SearchState, SearchStats, Trace};
 use pp_grid::{Cell2, Grid2};
 
 struct PlusPruned<'a> {
     map: &'a JpsPlusMap,
-}
-
-impl PlusPruned<'_> {
-    /// The straight distance from `(x, y)` along axis direction `k` (an index of
-    /// [`crate::jps::DIRS`]) and the goal test: the goal when it lies `along` steps ahead on
-    /// this ray within reach (`along` ≤ 0 or `None`: not on the ray ahead).
-    #[inline(always)]
-    fn straight_to(
-        &self,
-        x: i32,
-        y: i32,
-        dx: i32,
-        dy: i32,
-        along: Option<i32>,
-        goal: (i32, i32),
-    ) -> Option<(i32, i32)> {
-        let d = self.map.distance(x, y, dir_index(dx, dy));
-        if let Some(a) = along
-            && 0 < a
-            && a <= d.abs()
-        {
-            return Some(goal);
-        }
-        (0 < d).then_some((x + d * dx, y + d * dy))
-    }
+    occ: Occupancy<'a>,
 }
 
 impl PrunedJumper for PlusPruned<'_> {
@@ -57,40 +32,21 @@ impl PrunedJumper for PlusPruned<'_> {
     }
 
     #[inline(always)]
-    fn straight(&self, x: i32, y: i32, dx: i32, dy: i32, goal: (i32, i32)) -> Option<(i32, i32)> {
-        let along = if dy == 0 {
-            (goal.1 == y).then_some((goal.0 - x) * dx)
-        } else {
-            (goal.0 == x).then_some((goal.1 - y) * dy)
-        };
-        self.straight_to(x, y, dx, dy, along, goal)
+    fn successor_dirs(&self, x: i32, y: i32, arrival: Option<(i32, i32)>) -> u8 {
+        self.occ.successor_dirs(x, y, arrival)
+    }
+
+    #[inline(always)]
+    fn straight(&self, x: i32, y: i32, dx: i32, dy: i32) -> Option<(i32, i32)> {
+        let d = self.map.distance(x, y, dir_index(dx, dy));
+        (0 < d).then_some((x + d * dx, y + d * dy))
     }
 
     #[inline]
-    fn diagonal(&self, mut x: i32, mut y: i32, dx: i32, dy: i32, goal: (i32, i32), found: &mut impl FnMut(i32, i32)) {
+    fn diagonal(&self, mut x: i32, mut y: i32, dx: i32, dy: i32, found: &mut impl FnMut(i32, i32)) {
         let (k, kx, ky) = (dir_index(dx, dy), dir_index(dx, 0), dir_index(0, dy));
         loop {
             let d = self.map.distance(x, y, k);
-            // Steps to the goal along each axis of the direction (> 0: ahead).
-            let (ax, ay) = ((goal.0 - x) * dx, (goal.1 - y) * dy);
-            if 0 < ax && 0 < ay {
-                let m = ax.min(ay);
-                if m <= d.abs() {
-                    if ax == ay {
-                        found(goal.0, goal.1);
-                        return;
-                    }
-                    let (cx, cy) = (x + m * dx, y + m * dy);
-                    let reached = if ay < ax {
-                        self.straight_to(cx, cy, dx, 0, Some(ax - m), goal)
-                    } else {
-                        self.straight_to(cx, cy, 0, dy, Some(ay - m), goal)
-                    };
-                    if reached == Some(goal) {
-                        found(goal.0, goal.1);
-                    }
-                }
-            }
             if d <= 0 {
                 return;
             }
@@ -183,6 +139,6 @@ pub fn jps2_plus<T: Trace>(
     check_grid(grid)?;
     let start = grid.check_free("start", i64::from(start.x), i64::from(start.y))?;
     let goal = grid.check_free("goal", i64::from(goal.x), i64::from(goal.y))?;
-    let jumper = PlusPruned { map };
+    let jumper = PlusPruned { map, occ: Occupancy::new(grid) };
     Ok(search_pruned(&jumper, start, goal, state, trace))
 }

@@ -20,56 +20,94 @@ use crate::jps::{Jumper, Occupancy, check_grid, jump_with, search};
 use crate::{Path, SearchError, SearchState, SearchStats, Trace};
 use pp_grid::{Cell2, Grid2};
 
-/// Padded bit lines: the rows of a grid, or its columns.
+/// Padded bit lines: the rows of a grid, or its columns, one bit per cell (1 = blocked),
+/// read as unaligned little-endian 64-bit words at any byte.
 #[derive(Debug, Clone, PartialEq, Eq)]
 struct Lines {
-    words: Vec<u64>,
-    /// Words per line (2 pad words plus the data words).
+    bytes: Vec<u8>,
+    /// Bytes per line ([`PAD_BEFORE`] pad bytes, the data bytes, [`PAD_AFTER`] pad bytes).
     stride: usize,
 }
+
+/// Blocked bytes before a line's data: position `p` is bit `p + 64` of its line.
+const PAD_BEFORE: usize = 8;
+/// Blocked bytes after a line's data: a forward window that can still stop inside the data
+/// (or at its first pad bit) starts at most 7 bytes before that bit's byte and reads 8.
+const PAD_AFTER: usize = 16;
 
 impl Lines {
     /// `n_lines` lines of `len` positions; `blocked(line, pos)` gives the occupancy.
     fn build(n_lines: usize, len: usize, mut blocked: impl FnMut(usize, usize) -> bool) -> Lines {
-        let data = len.div_ceil(64);
-        let stride = data + 2;
-        // Pad lines above and below, and one spare word so unaligned reads stay in bounds.
-        let mut words = vec![u64::MAX; (n_lines + 2) * stride + 1];
+        let data = len.div_ceil(8);
+        let stride = PAD_BEFORE + data + PAD_AFTER;
+        // Pad lines above and below.
+        let mut bytes = vec![u8::MAX; (n_lines + 2) * stride];
         for l in 0..n_lines {
-            let base = (l + 1) * stride + 1;
+            let base = (l + 1) * stride + PAD_BEFORE;
             for k in 0..data {
-                let mut word = 0u64;
-                for bit in 0..64 {
-                    let pos = k * 64 + bit;
+                let mut byte = 0u8;
+                for bit in 0..8 {
+                    let pos = k * 8 + bit;
                     if len <= pos || blocked(l, pos) {
-                        word |= 1 << bit;
+                        byte |= 1 << bit;
                     }
                 }
-                words[base + k] = word;
+                bytes[base + k] = byte;
             }
         }
-        Lines { words, stride }
+        Lines { bytes, stride }
     }
 
-    /// Bits of positions `p .. p + 64` of line `l` (`−1 ≤ l ≤ n_lines`, `−64 ≤ p`).
+    /// The bit index of position `p` of line `l` in `bytes` (`−1 ≤ l ≤ n_lines`, `−64 ≤ p`).
     #[inline(always)]
-    fn window(&self, l: i32, p: i32) -> u64 {
-        let q = ((l + 1) as usize * self.stride) * 64 + (p + 64) as usize;
-        let (i, s) = (q >> 6, q & 63);
-        if s == 0 { self.words[i] } else { (self.words[i] >> s) | (self.words[i + 1] << (64 - s)) }
+    fn bit_of(&self, l: i32, p: i32) -> usize {
+        (l + 1) as usize * self.stride * 8 + (p + 64) as usize
+    }
+
+    /// The 64 bits at byte `b` (bit `i` is bit `8 b + i`).
+    #[inline(always)]
+    fn word_at(&self, b: usize) -> u64 {
+        let mut w = [0u8; 8];
+        w.copy_from_slice(&self.bytes[b..b + 8]);
+        u64::from_le_bytes(w)
+    }
+
+    /// Whether position `p` of line `l` is blocked (`−1 ≤ l ≤ n_lines`, `−64 ≤ p` up to the
+    /// pad after the data).
+    #[inline(always)]
+    fn blocked(&self, l: i32, p: i32) -> bool {
+        self.blocked_at(self.bit_of(l, p))
+    }
+
+    /// Whether the cell at bit `q` ([`Lines::bit_of`]) is blocked.
+    #[inline(always)]
+    fn blocked_at(&self, q: usize) -> bool {
+        (self.bytes[q >> 3] >> (q & 7)) & 1 == 1
     }
 
     /// Scans line `l` from position `p` toward larger positions: the first jump point, or
     /// `goal` (a position on this line) if it comes first; `None` at an obstacle.
-    #[inline]
+    ///
+    /// Windows of 64 bits start at byte boundaries and advance by 7 bytes, so each keeps the
+    /// last byte of the previous one: the cells behind the first new bit are present.
+    #[inline(always)]
     fn scan_forward(&self, l: i32, p: i32, goal: Option<i32>) -> Option<i32> {
-        let mut p0 = p;
+        self.scan_forward_at(self.bit_of(l, p), p, goal)
+    }
+
+    /// [`Lines::scan_forward`] from position `p` at bit `q` ([`Lines::bit_of`]).
+    #[inline(always)]
+    fn scan_forward_at(&self, q: usize, p: i32, goal: Option<i32>) -> Option<i32> {
+        let stride = self.stride;
+        let mut b = q >> 3;
+        // The first window: bits up to p (bit q & 7) are not candidates.
+        let mut keep = u64::MAX << ((q & 7) + 1);
         loop {
-            let (u, m, d) = (self.window(l - 1, p0), self.window(l, p0), self.window(l + 1, p0));
-            let stop = (((u << 1) & !u) | ((d << 1) & !d) | m) & !1;
+            let (u, m, d) = (self.word_at(b - stride), self.word_at(b), self.word_at(b + stride));
+            let stop = (((u << 1) & !u) | ((d << 1) & !d) | m) & keep;
             if stop != 0 {
-                let i = stop.trailing_zeros() as i32;
-                let c = p0 + i;
+                let i = stop.trailing_zeros();
+                let c = p + (b * 8 + i as usize - q) as i32;
                 if let Some(g) = goal
                     && p < g
                     && g <= c
@@ -78,21 +116,31 @@ impl Lines {
                 }
                 return if (m >> i) & 1 == 1 { None } else { Some(c) };
             }
-            p0 += 63;
+            b += 7;
+            keep = u64::MAX << 8;
         }
     }
 
-    /// As [`Lines::scan_forward`], toward smaller positions.
-    #[inline]
+    /// As [`Lines::scan_forward`], toward smaller positions (windows end at p's byte and
+    /// move back by 7 bytes).
+    #[inline(always)]
     fn scan_backward(&self, l: i32, p: i32, goal: Option<i32>) -> Option<i32> {
-        let mut p1 = p;
+        self.scan_backward_at(self.bit_of(l, p), p, goal)
+    }
+
+    /// [`Lines::scan_backward`] from position `p` at bit `q` ([`Lines::bit_of`]).
+    #[inline(always)]
+    fn scan_backward_at(&self, q: usize, p: i32, goal: Option<i32>) -> Option<i32> {
+        let stride = self.stride;
+        let mut b = (q >> 3) - 7;
+        // The first window: bits from p (bit 56 + q & 7) on are not candidates.
+        let mut keep = (1u64 << (56 + (q & 7))) - 1;
         loop {
-            let base = p1 - 63;
-            let (u, m, d) = (self.window(l - 1, base), self.window(l, base), self.window(l + 1, base));
-            let stop = (((u >> 1) & !u) | ((d >> 1) & !d) | m) & !(1 << 63);
+            let (u, m, d) = (self.word_at(b - stride), self.word_at(b), self.word_at(b + stride));
+            let stop = (((u >> 1) & !u) | ((d >> 1) & !d) | m) & keep;
             if stop != 0 {
-                let i = 63 - stop.leading_zeros() as i32;
-                let c = base + i;
+                let i = 63 - stop.leading_zeros();
+                let c = p - (q - (b * 8 + i as usize)) as i32;
                 if let Some(g) = goal
                     && c <= g
                     && g < p
@@ -101,7 +149,8 @@ impl Lines {
                 }
                 return if (m >> i) & 1 == 1 { None } else { Some(c) };
             }
-            p1 -= 63;
+            b -= 7;
+            keep = (1u64 << 56) - 1;
         }
     }
 
@@ -110,18 +159,19 @@ impl Lines {
     fn all_free(&self, l: i32, a: i32, b: i32) -> bool {
         let mut p0 = a;
         while p0 <= b {
-            let n = (b - p0 + 1).min(64);
-            let mask = if n == 64 { u64::MAX } else { (1u64 << n) - 1 };
-            if self.window(l, p0) & mask != 0 {
+            let q = self.bit_of(l, p0);
+            let n = (b - p0 + 1).min(56);
+            let bits = self.word_at(q >> 3) >> (q & 7);
+            if bits & ((1u64 << n) - 1) != 0 {
                 return false;
             }
-            p0 += 64;
+            p0 += 56;
         }
         true
     }
 
     fn heap_bytes(&self) -> usize {
-        self.words.len() * 8
+        self.bytes.len()
     }
 }
 
@@ -184,17 +234,77 @@ impl JpsBlockMap {
 
 impl JpsBlockMap {
     /// The straight jump from `(x, y)` in the axis direction `(dx, dy)`: the first jump
-    /// point, or `goal` when it lies on the ray before it; `None` at an obstacle. Shared
-    /// with the pruned search ([`crate::jps2()`]).
+    /// point, or `goal` when it lies on the ray before it; `None` at an obstacle.
     #[inline(always)]
     pub(crate) fn straight(&self, x: i32, y: i32, dx: i32, dy: i32, goal: (i32, i32)) -> Option<(i32, i32)> {
+        self.straight_to(x, y, dx, dy, Some(goal))
+    }
+
+    /// [`JpsBlockMap::straight`] with the goal optional: without one the scan stops only
+    /// at jump points and obstacles (the pruned search, [`crate::jps2()`], finds the goal
+    /// by its own test).
+    #[inline(always)]
+    pub(crate) fn straight_to(&self, x: i32, y: i32, dx: i32, dy: i32, goal: Option<(i32, i32)>) -> Option<(i32, i32)> {
         let (lines, l, p, g, dir) = if dy == 0 {
-            (&self.rows, y, x, (goal.1 == y).then_some(goal.0), dx)
+            (&self.rows, y, x, goal.and_then(|g| (g.1 == y).then_some(g.0)), dx)
         } else {
-            (&self.cols, x, y, (goal.0 == x).then_some(goal.1), dy)
+            (&self.cols, x, y, goal.and_then(|g| (g.0 == x).then_some(g.1)), dy)
         };
         let c = if dir > 0 { lines.scan_forward(l, p, g)? } else { lines.scan_backward(l, p, g)? };
         Some(if dy == 0 { (c, y) } else { (x, c) })
+    }
+
+    /// Whether `(x, y)` is free, for `−1 ≤ x ≤ width` and `−1 ≤ y ≤ height` (the pad
+    /// around the grid reads blocked, so callers need no bounds tests).
+    #[inline(always)]
+    pub(crate) fn free(&self, x: i32, y: i32) -> bool {
+        !self.rows.blocked(y, x)
+    }
+
+    /// Walks the diagonal `(DX, DY)` from the free cell `(x, y)` while the step is legal (no
+    /// corner cutting) and calls `found` with the jump point of every straight scan, along
+    /// `(DX, 0)` and `(0, DY)`, from each diagonal cell reached. The cell's bit in the rows
+    /// and in the columns moves by a fixed step per diagonal step, so the occupancy tests
+    /// and the scans start from it without recomputing an index.
+    #[inline(always)]
+    pub(crate) fn diagonal_scans<const DX: i32, const DY: i32>(
+        &self,
+        mut x: i32,
+        mut y: i32,
+        found: &mut impl FnMut(i32, i32),
+    ) {
+        let (rows, cols) = (&self.rows, &self.cols);
+        let (row_bits, col_bits) = ((rows.stride * 8) as isize, (cols.stride * 8) as isize);
+        let (side_r, step_r) = (DY as isize * row_bits, DY as isize * row_bits + DX as isize);
+        let step_c = DX as isize * col_bits + DY as isize;
+        let (mut qr, mut qc) = (rows.bit_of(y, x), cols.bit_of(x, y));
+        loop {
+            let ahead = qr.wrapping_add_signed(DX as isize);
+            if rows.blocked_at(ahead)
+                || rows.blocked_at(qr.wrapping_add_signed(side_r))
+                || rows.blocked_at(qr.wrapping_add_signed(step_r))
+            {
+                return;
+            }
+            (x, y) = (x + DX, y + DY);
+            qr = qr.wrapping_add_signed(step_r);
+            qc = qc.wrapping_add_signed(step_c);
+            let along_x = if 0 < DX { rows.scan_forward_at(qr, x, None) } else { rows.scan_backward_at(qr, x, None) };
+            if let Some(c) = along_x {
+                found(c, y);
+            }
+            let along_y = if 0 < DY { cols.scan_forward_at(qc, y, None) } else { cols.scan_backward_at(qc, y, None) };
+            if let Some(c) = along_y {
+                found(x, c);
+            }
+        }
+    }
+
+    /// Whether the diagonal step from the free cell `(x, y)` by `(dx, dy)` is legal (target
+    /// and both orthogonal neighbours free), on the padded rows.
+    #[inline(always)]
+    pub(crate) fn diagonal_ok(&self, x: i32, y: i32, dx: i32, dy: i32) -> bool {
+        self.free(x + dx, y) && self.free(x, y + dy) && self.free(x + dx, y + dy)
     }
 }
 
