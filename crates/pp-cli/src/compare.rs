@@ -46,6 +46,9 @@ pub struct Comparison {
     pub scenario: String,
     /// The space's kind ([`Space::kind`]).
     pub space: &'static str,
+    /// Whether the space is a car in a continuous `[world]` (its paths are in the world's
+    /// units, metres, rather than in cells of a map).
+    pub car_in_world: bool,
     /// Planners in the order run.
     pub planners: Vec<String>,
     /// The optimal cost per query, from an optimal planner (`None` if none applies).
@@ -180,6 +183,7 @@ pub fn compare(
     Ok(Comparison {
         scenario: scenario.name.clone(),
         space: scenario.space.kind(),
+        car_in_world: matches!(&scenario.space, Space::Car(car) if matches!(car.world, pp_facade::CarWorld::World(_))),
         planners: names,
         optimal,
         repeat,
@@ -220,6 +224,19 @@ impl Comparison {
                 path_rad = path;
                 length_rad = solved.then_some(r.path_length);
             }
+            // Car paths are poses `[x, y, θ]` along curves; their length is the curve's, not
+            // the polyline's through (x, y, θ). On a map with a frame the points are also given
+            // in metres.
+            "car" if self.car_in_world => {
+                path_m = path;
+                length_m = solved.then_some(r.path_length);
+            }
+            "car" => {
+                length_cells = solved.then_some(r.path_length);
+                path_cells = path;
+                path_m = r.path_m.as_ref().map(|p| p.iter().map(|xy| xy.to_vec()).collect());
+                length_m = if solved { r.length_m } else { None };
+            }
             _ => {
                 length_cells = solved.then(|| polyline_length(&r.path));
                 path_cells = path;
@@ -257,6 +274,7 @@ impl Comparison {
             length_cells,
             length_m,
             length_rad,
+            cusps: stat("cusps").filter(|_| solved),
             outcome: reactive.then(|| {
                 r.stats
                     .keys()
@@ -377,8 +395,75 @@ pub fn to_markdown(records: &[Record]) -> String {
     s
 }
 
-/// Whether the space is drawn with animations (2D grids and continuous 2D worlds).
+/// Whether the space's runs also get a side-by-side animation of their expansions (2D grids
+/// and continuous 2D worlds). Every space gets an animation per run (`images`).
 #[must_use]
 pub fn animated(space: &Space) -> bool {
     matches!(space, Space::Grid(_) | Space::Continuous(_))
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// Cusps counted from the poses alone: the sign of the motion along the heading
+    /// (forward or reverse) between consecutive poses, and its changes.
+    fn cusps_of_poses(path: &[Vec<f64>]) -> usize {
+        let gears: Vec<bool> = path
+            .windows(2)
+            .filter_map(|w| {
+                let along = (w[1][0] - w[0][0]) * w[0][2].cos() + (w[1][1] - w[0][1]) * w[0][2].sin();
+                (1e-9 < along.abs()).then_some(0.0 < along)
+            })
+            .collect();
+        gears.windows(2).filter(|g| g[0] != g[1]).count()
+    }
+
+    #[test]
+    fn car_runs_carry_cusps_in_records_and_tables_and_other_spaces_do_not() {
+        // A bay beside the start: a Reeds–Shepp car must back in or drive in and turn.
+        let text = "[map]\nascii_inline = \"\"\"\n..................\n..................\n..................\n..................\n..................\n..................\n..................\n..................\n\"\"\"\n[robot]\nfootprint = [2.0, 1.0, 0.5]\nmin_turning_radius = 2.0\nreverse = true\n[[query]]\nstart = [4.5, 4.0, 0.0]\ngoal = [6.5, 4.0, 0.0]\n[[query]]\nstart = [4.5, 4.0, 0.0]\ngoal = [4.5, 4.0, 3.14159]\n";
+        let scenario = Scenario::parse(text, std::path::Path::new("bay.toml")).unwrap();
+        let names = vec!["hybrid-astar".to_owned(), "rrt-connect".to_owned()];
+        let c = compare(&scenario, &names, &RunOptions::default(), 1, |_, _| {}).unwrap();
+        let records = c.records();
+        let runs: Vec<&Record> = records.iter().filter(|r| r.kind == Kind::Run).collect();
+        assert_eq!(runs.len(), 4);
+        for r in &runs {
+            assert_eq!(r.space, "car");
+            let path = r.path_cells.as_ref().expect("solved on an open map");
+            assert_eq!(r.cusps, Some(cusps_of_poses(path) as f64), "{} query {:?}", r.algorithm, r.query);
+            // The length is the curve's, at least the straight distance between the poses.
+            let (a, b) = (&path[0], &path[path.len() - 1]);
+            assert!((b[0] - a[0]).hypot(b[1] - a[1]) - 1e-9 <= r.length_cells.unwrap());
+        }
+        // Turning on the spot needs a manoeuvre with at least one cusp.
+        let hybrid_turn = runs.iter().find(|r| r.algorithm == "hybrid-astar" && r.query == Some(1)).unwrap();
+        assert!(1.0 <= hybrid_turn.cusps.unwrap());
+        let table = crate::record::to_table(&records).unwrap();
+        let header = table.lines().nth(1).unwrap();
+        assert!(header.split_whitespace().any(|h| h == "cusps"), "{table}");
+        let summaries: Vec<&Record> = records.iter().filter(|r| r.kind == Kind::Summary).collect();
+        assert!(summaries.iter().all(|s| s.cusps.is_some()));
+        // A car in a continuous world: lengths and paths in metres, not cells.
+        let world = "[world]\nbounds = [0, 0, 20, 10]\n[robot]\nfootprint = [2.0, 1.0]\nmin_turning_radius = 2.0\n[[query]]\nstart = [3, 5, 0]\ngoal = [15, 5, 0]\n";
+        let w = Scenario::parse(world, "w.toml".as_ref()).unwrap();
+        let w = compare(&w, &["rrt-connect".to_owned()], &RunOptions::default(), 1, |_, _| {}).unwrap().records();
+        assert!(w[0].length_m.is_some_and(|l| 12.0 - 1e-9 <= l) && w[0].length_cells.is_none(), "{:?}", w[0]);
+        assert!(w[0].path_m.is_some() && w[0].path_cells.is_none() && w[0].cusps == Some(0.0));
+        // A grid scenario has no cusps: null in jsonl, empty in CSV, no column.
+        let grid = Scenario::parse(
+            "[map]\nascii_inline = \"...\"\n[[query]]\nstart = [0, 0]\ngoal = [2, 0]\n",
+            "g.toml".as_ref(),
+        )
+        .unwrap();
+        let g = compare(&grid, &["astar".to_owned()], &RunOptions::default(), 1, |_, _| {}).unwrap().records();
+        let v: serde_json::Value =
+            serde_json::from_str(crate::record::to_jsonl(&g).unwrap().lines().next().unwrap()).unwrap();
+        assert!(v["cusps"].is_null());
+        assert!(!crate::record::to_table(&g).unwrap().contains("cusps"));
+        let csv = crate::record::to_csv(&g).unwrap();
+        let col = crate::record::FIELDS.iter().position(|f| *f == "cusps").unwrap();
+        assert_eq!(csv.lines().nth(1).unwrap().split(',').nth(col), Some(""));
+    }
 }

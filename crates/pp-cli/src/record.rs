@@ -124,6 +124,10 @@ pub struct Record {
     /// Planar arms: the path's length in joint space, radians.
     #[serde(serialize_with = "opt_number")]
     pub length_rad: Option<f64>,
+    /// Car-like robots: changes of direction (forward to reverse or back) along the path;
+    /// `None` for other spaces and when unsolved.
+    #[serde(serialize_with = "opt_number")]
+    pub cusps: Option<f64>,
     /// Reactive planners: `reached`, `stuck` or `step-limit`.
     pub outcome: Option<String>,
     /// Reactive planners: where the robot got stuck.
@@ -186,6 +190,7 @@ impl Default for Record {
             length_cells: None,
             length_m: None,
             length_rad: None,
+            cusps: None,
             outcome: None,
             stuck_at: None,
             min_clearance: None,
@@ -197,7 +202,7 @@ impl Default for Record {
 }
 
 /// Every field of [`Record`], in order: the jsonl keys and the CSV header.
-pub const FIELDS: [&str; 30] = [
+pub const FIELDS: [&str; 31] = [
     "kind",
     "statistic",
     "scenario",
@@ -222,6 +227,7 @@ pub const FIELDS: [&str; 30] = [
     "length_cells",
     "length_m",
     "length_rad",
+    "cusps",
     "outcome",
     "stuck_at",
     "min_clearance",
@@ -374,7 +380,7 @@ pub fn csv_line(record: &Record) -> Result<String, serde_json::Error> {
 }
 
 /// The columns of a table: always shown, or shown when some row has a value.
-const RUN_COLUMNS: [(&str, bool); 14] = [
+const RUN_COLUMNS: [(&str, bool); 15] = [
     ("algorithm", true),
     ("run", false),
     ("seed", false),
@@ -386,6 +392,7 @@ const RUN_COLUMNS: [(&str, bool); 14] = [
     ("length_cells", false),
     ("length_m", false),
     ("length_rad", false),
+    ("cusps", false),
     ("ratio_to_optimal", false),
     ("outcome", false),
     ("min_clearance", false),
@@ -630,6 +637,7 @@ pub fn summaries(runs: &[Record], query: Option<usize>) -> Vec<Record> {
                 length_cells: some(|r| r.length_cells),
                 length_m: some(|r| r.length_m),
                 length_rad: some(|r| r.length_rad),
+                cusps: some(|r| r.cusps),
                 outcome: None,
                 stuck_at: None,
                 min_clearance: some(|r| r.min_clearance),
