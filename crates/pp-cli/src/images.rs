@@ -1,9 +1,11 @@
 //! Pictures, animations and the HTML index of a comparison (`pp compare --out DIR`,
 //! `pp plan --out DIR`, `cargo xtask compare`), drawn with pp-viz: an SVG per query,
-//! planner and view (3D spaces: a top and a side projection), an animated GIF per query and
-//! planner and a side-by-side animation per query in 2D, convergence plots of the optimising
-//! sampling planners, and an `index.html` with the tables. Pictures show run 0 of each
-//! planner (the recorded one).
+//! planner and view (3D spaces: a top and a side projection; arms and cars: the body drawn at
+//! poses along the path), an animated GIF per query and planner (expansions, trees or robots
+//! in 2D; the arm or the car moving along its path; the path growing in a 3D space's top
+//! projection) and a side-by-side animation per query in 2D, convergence plots of the
+//! optimising sampling planners, and an `index.html` with the tables. Pictures show run 0 of
+//! each planner (the recorded one).
 
 use std::path::Path;
 use std::sync::Mutex;
@@ -12,7 +14,7 @@ use std::sync::atomic::{AtomicUsize, Ordering};
 use anyhow::Context as _;
 use pp_facade::geometry::{Obstacle2, Obstacle3};
 use pp_facade::grid::Cell3;
-use pp_facade::{PathFrame, Report, Scenario, Space};
+use pp_facade::{CarWorld, PathFrame, Report, Scenario, Space};
 use pp_viz::{
     Arrow, ContinuousScene, GifOptions, GridScene, Image, Obstacle, Overlay, Page, PlotOptions, Scene, Section, Series,
     Spread, SvgOptions, Table, TrajectoryStep,
@@ -94,6 +96,26 @@ fn views(scenario: &Scenario) -> anyhow::Result<Vec<View>> {
             }
             vec![View { suffix: "", scene: continuous_scene((x0, y0), (x1, y1), obstacles), project: identity() }]
         }
+        Space::Car(car) => match &car.world {
+            // Car poses are points of the plane in cell units (cell (x, y) covers
+            // [x, x+1] × [y, y+1]), drawn on the map as read.
+            CarWorld::Grid(grid) => {
+                let blocked = (0..grid.n_cells()).map(|i| grid.is_blocked_index(i)).collect();
+                let mut scene = GridScene::new(grid.width(), grid.height(), blocked)?;
+                if let Some(frame) = &car.frame {
+                    scene = scene.with_metres_per_cell(frame.resolution)?;
+                }
+                vec![View { suffix: "", scene: scene.into(), project: identity() }]
+            }
+            CarWorld::World(w) => {
+                let [x0, y0, x1, y1] = w.bounds();
+                vec![View {
+                    suffix: "",
+                    scene: continuous_scene((x0, y0), (x1, y1), world2_obstacles(w)),
+                    project: identity(),
+                }]
+            }
+        },
         Space::Arm(a) => {
             let [x0, y0, x1, y1] = a.world.bounds();
             vec![View {
@@ -175,6 +197,7 @@ fn endpoints(scenario: &Scenario, query: usize) -> (Option<Vec<f64>>, Option<Vec
             let tip = |q: &[f64]| a.arm.forward_kinematics(q).last().map(|p| p.to_vec());
             (tip(&a.queries[query].start), tip(&a.queries[query].goal))
         }
+        Space::Car(c) => (Some(c.queries[query].start[..2].to_vec()), Some(c.queries[query].goal[..2].to_vec())),
         _ => (None, None),
     }
 }
@@ -205,6 +228,43 @@ fn along(path: &[Vec<f64>], n: usize) -> Vec<Vec<f64>> {
         out.push(a.iter().zip(b).map(|(x, y)| x + (y - x) * t).collect());
     }
     out
+}
+
+/// Most footprints drawn along a car's path (start and goal included).
+const MAX_CAR_POSES: usize = 60;
+
+/// The poses of a car's path at which its footprint is drawn: the start, then the first pose
+/// at least `spacing` of arc length (in the plane) after the last one drawn, every cusp
+/// (where the car stops to change direction), and the goal; the spacing is the footprint's
+/// length, widened so that at most [`MAX_CAR_POSES`] are drawn.
+fn car_poses(path: &[Vec<f64>], length: f64) -> Vec<[f64; 3]> {
+    let pose = |p: &Vec<f64>| [p[0], p[1], p[2]];
+    let (Some(first), Some(last)) = (path.first(), path.last()) else { return Vec::new() };
+    let step = |a: &Vec<f64>, b: &Vec<f64>| (b[0] - a[0]).hypot(b[1] - a[1]);
+    let total: f64 = path.windows(2).map(|w| step(&w[0], &w[1])).sum();
+    let spacing = length.max(total / (MAX_CAR_POSES - 2) as f64);
+    // The sign of the motion along the heading, forward or reverse.
+    let gear = |a: &Vec<f64>, b: &Vec<f64>| (b[0] - a[0]) * a[2].cos() + (b[1] - a[1]) * a[2].sin() >= 0.0;
+    let mut out = vec![pose(first)];
+    let mut since = 0.0;
+    for i in 1..path.len().saturating_sub(1) {
+        since += step(&path[i - 1], &path[i]);
+        let cusp = gear(&path[i - 1], &path[i]) != gear(&path[i], &path[i + 1]);
+        if spacing <= since || (cusp && 0.0 < since) {
+            out.push(pose(&path[i]));
+            since = 0.0;
+        }
+    }
+    if 1 < path.len() {
+        out.push(pose(last));
+    }
+    out
+}
+
+/// The footprint's outline at a pose, a closed polyline (the first corner repeated).
+fn footprint_outline(footprint: &pp_facade::geometry::footprint::Footprint, p: [f64; 3]) -> Vec<pp_viz::Point> {
+    let corners = footprint.corners(pp_facade::geometry::Pose2::new(p[0], p[1], p[2]), 0.0);
+    corners.iter().chain(&corners[..1]).map(|c| (c[0], c[1])).collect()
 }
 
 fn overlay(report: &Report, scenario: &Scenario, view: &View) -> Overlay {
@@ -238,6 +298,22 @@ fn overlay(report: &Report, scenario: &Scenario, view: &View) -> Overlay {
     }
     let points: Vec<(f64, f64)> = report.path.iter().map(|p| point(p)).collect();
     let e = &report.exploration;
+    if let Space::Car(car) = &scenario.space {
+        // The footprint at poses along the path (at the start only when unsolved), over the
+        // tree of a sampling planner or the cells Hybrid A* expanded.
+        let q = &car.queries[report.query];
+        let poses = if report.solved { car_poses(&report.path, car.footprint.length()) } else { vec![q.start] };
+        return Overlay {
+            title,
+            explored: if matches!(car.world, CarWorld::Grid(_)) { e.expanded.clone() } else { Vec::new() },
+            path: points,
+            poses: poses.into_iter().map(|p| footprint_outline(&car.footprint, p)).collect(),
+            tree_edges: e.tree.iter().map(|(a, b)| ((a[0], a[1]), (b[0], b[1]))).collect(),
+            start,
+            goal,
+            ..Overlay::default()
+        };
+    }
     // Reactive runs are trajectories; a chase draws the robot's path and the target's.
     let trajectory = match family {
         "reactive" => points.clone(),
@@ -258,9 +334,34 @@ fn overlay(report: &Report, scenario: &Scenario, view: &View) -> Overlay {
     }
 }
 
+/// Whether a view of the scenario is animated: every view of a planar space, the top
+/// projection of a 3D one.
+fn animated_view(space: &Space, view: &View) -> bool {
+    match space {
+        Space::Sphere(_) | Space::Voxel(_) => view.suffix == "_top",
+        _ => true,
+    }
+}
+
+/// The caption of a run's animation.
+fn animation_caption(space: &Space, algorithm: &str) -> String {
+    match space {
+        Space::Arm(_) => format!("{algorithm}: the arm moving along its path"),
+        Space::Car(_) => format!("{algorithm}: the car driving its path"),
+        Space::Sphere(_) | Space::Voxel(_) => format!("{algorithm}: the path growing (top view)"),
+        _ => format!("{algorithm} exploring"),
+    }
+}
+
 /// The animation of one run: expansions for graph search, the tree for sampling planners,
-/// the robot moving for reactive ones.
-fn animation(scene: &Scene, o: &Overlay, opts: &GifOptions) -> pp_viz::Result<Vec<u8>> {
+/// the robot moving for reactive ones, the body moving along the path for arms and cars
+/// (the tree when a car found none), the path growing in a 3D space's top projection.
+fn animation(space: &Space, scene: &Scene, o: &Overlay, opts: &GifOptions) -> pp_viz::Result<Vec<u8>> {
+    match space {
+        Space::Arm(_) | Space::Car(_) if 1 < o.poses.len() => return pp_viz::pose_gif(scene, o, opts),
+        Space::Sphere(_) | Space::Voxel(_) => return pp_viz::path_gif(scene, o, opts),
+        _ => {}
+    }
     match scene {
         Scene::Grid(g) if !o.explored.is_empty() => pp_viz::exploration_gif(g, o, opts),
         _ if !o.trajectory.is_empty() => {
@@ -291,8 +392,7 @@ fn animation(scene: &Scene, o: &Overlay, opts: &GifOptions) -> pp_viz::Result<Ve
 /// When a file cannot be written or a renderer rejects its input.
 pub fn write_images(scenario: &Scenario, c: &Comparison, out: &Path) -> anyhow::Result<()> {
     let views = views(scenario)?;
-    // Animations where they mean something: expansions on 2D grids, trees and robots in the
-    // plane. 3D spaces and arms get their pictures only.
+    // Side-by-side expansions where they mean something: 2D grids.
     let animate = matches!(scenario.space, Space::Grid(_) | Space::Continuous(_));
     let svg_opts = SvgOptions::default();
     let gif_opts = GifOptions { max_side_px: 500, frames: 40, ..GifOptions::default() };
@@ -311,9 +411,9 @@ pub fn write_images(scenario: &Scenario, c: &Comparison, out: &Path) -> anyhow::
                         let o = overlay(r, scenario, view);
                         let base = out.join(format!("{}{}", stem(r.query, &r.algorithm), view.suffix));
                         let mut result = pp_viz::write_svg(&base.with_extension("svg"), &view.scene, &o, &svg_opts);
-                        if animate {
+                        if animated_view(&scenario.space, view) {
                             result = result
-                                .and_then(|()| animation(&view.scene, &o, &gif_opts))
+                                .and_then(|()| animation(&scenario.space, &view.scene, &o, &gif_opts))
                                 .and_then(|gif| pp_viz::save_bytes(&base.with_extension("gif"), &gif));
                         }
                         if let Err(e) = result {
@@ -389,9 +489,9 @@ pub fn write_images(scenario: &Scenario, c: &Comparison, out: &Path) -> anyhow::
                 let caption = format!("{}{}", row.report.algorithm, view.suffix.replace('_', " — "));
                 images.push(Image { file: format!("{st}{}.svg", view.suffix), caption });
             }
-            if animate {
-                images
-                    .push(Image { file: format!("{st}.gif"), caption: format!("{} exploring", row.report.algorithm) });
+            for view in views.iter().filter(|v| animated_view(&scenario.space, v)) {
+                let caption = animation_caption(&scenario.space, &row.report.algorithm);
+                images.push(Image { file: format!("{st}{}.gif", view.suffix), caption });
             }
         }
         let mut tables = vec![table(runs, false)];
@@ -465,8 +565,22 @@ mod tests {
         std::fs::remove_dir_all(&out).unwrap();
     }
 
+    /// Frames of a GIF file, after checking its header.
+    fn gif_frames(file: &Path) -> usize {
+        let bytes = std::fs::read(file).unwrap();
+        assert_eq!(&bytes[..6], b"GIF89a", "{}", file.display());
+        let mut decoder = gif::DecodeOptions::new().read_info(&bytes[..]).unwrap();
+        assert!(0 < decoder.width() && 0 < decoder.height());
+        let mut frames = 0;
+        while decoder.read_next_frame().unwrap().is_some() {
+            frames += 1;
+        }
+        frames
+    }
+
     /// `compare` with pictures on a 3D world, a voxel map and an arm: top and side SVGs for
-    /// the 3D spaces, the arm drawn at poses, no animations, every linked file written.
+    /// the 3D spaces, the arm drawn at poses, an animation per run (the path growing in the
+    /// top view, the arm moving), every linked file written.
     #[test]
     fn pictures_of_3d_worlds_voxel_maps_and_arms() {
         let root = Path::new(env!("CARGO_MANIFEST_DIR")).join("../../fixtures/scenarios");
@@ -486,8 +600,15 @@ mod tests {
             let html = std::fs::read_to_string(out.join("index.html")).unwrap();
             let linked: Vec<&str> = html.split("src=\"").skip(1).map(|p| &p[..p.find('"').unwrap()]).collect();
             assert!(linked.iter().all(|f| out.join(f).exists()), "{file}: {linked:?}");
-            assert!(linked.iter().all(|f| !f.ends_with(".gif")), "{file}: no animations");
             for r in &c.rows {
+                // One animation per run: the top view of a 3D space, the arm's only view.
+                let gif = format!("{}{}.gif", stem(r.report.query, &r.report.algorithm), suffixes[0]);
+                assert!(linked.contains(&gif.as_str()), "{file}: {gif} not linked");
+                assert!(2 <= gif_frames(&out.join(&gif)), "{file}: {gif} is not animated");
+                if let Some(side) = suffixes.get(1) {
+                    let name = format!("{}{side}.gif", stem(r.report.query, &r.report.algorithm));
+                    assert!(!out.join(name).exists(), "{file}: the side view is not animated");
+                }
                 for suffix in suffixes {
                     let name = format!("{}{suffix}.svg", stem(r.report.query, &r.report.algorithm));
                     assert!(linked.contains(&name.as_str()), "{file}: {name} not linked");
@@ -505,6 +626,97 @@ mod tests {
                         assert!(poses.is_none());
                     }
                 }
+            }
+            std::fs::remove_dir_all(&out).unwrap();
+        }
+    }
+
+    /// The vertices of a `points` attribute.
+    fn vertices(node: roxmltree::Node<'_, '_>) -> Vec<(f64, f64)> {
+        node.attribute("points")
+            .unwrap()
+            .split(' ')
+            .map(|p| {
+                let (x, y) = p.split_once(',').unwrap();
+                (x.parse().unwrap(), y.parse().unwrap())
+            })
+            .collect()
+    }
+
+    /// The corners of a `length × width` rectangle whose reference point, `rear` in front of
+    /// its rear edge on the centre line, is at `pose`: computed here from the definition, not
+    /// with the footprint's own code.
+    fn rectangle(length: f64, width: f64, rear: f64, pose: [f64; 3]) -> Vec<(f64, f64)> {
+        let (s, c) = pose[2].sin_cos();
+        [(-rear, -0.5 * width), (length - rear, -0.5 * width), (length - rear, 0.5 * width), (-rear, 0.5 * width)]
+            .iter()
+            .map(|&(a, b)| (pose[0] + a * c - b * s, pose[1] + a * s + b * c))
+            .collect()
+    }
+
+    /// Car runs (on a grid map and in a world, Hybrid A* and sampling planners): the map, the
+    /// path, the footprint at poses from the start pose to the goal pose (checked vertex by
+    /// vertex in the SVG), the tree where recorded, and the car driving in the GIF.
+    #[test]
+    fn car_pictures_draw_the_footprint_at_the_start_and_goal_poses() {
+        let grid = "[map]\nascii_inline = \"\"\"\n....................\n....................\n....................\n........####........\n........####........\n....................\n....................\n....................\n\"\"\"\n[robot]\nfootprint = [2.0, 1.2, 0.5]\nmin_turning_radius = 2.0\nreverse = true\n[[query]]\nstart = [3.5, 4.0, 0.0]\ngoal = [16.5, 4.0, 3.14159]\n";
+        let world = "[world]\nbounds = [0, 0, 20, 10]\nrects = [[8, 3, 12, 7]]\n[robot]\nfootprint = [2.0, 1.0]\nmin_turning_radius = 1.5\n[[query]]\nstart = [3, 5, 1.5707963]\ngoal = [16, 5, -1.5707963]\n";
+        for (name, text, planners) in [
+            ("grid", grid, &["hybrid-astar", "rrt-connect", "rrt-star"][..]),
+            ("world", world, &["rrt", "rrt-connect"][..]),
+        ] {
+            let scenario = Scenario::parse(text, Path::new(&format!("car_{name}.toml"))).unwrap();
+            let Space::Car(car) = &scenario.space else { panic!("a car scenario") };
+            let names: Vec<String> = planners.iter().map(|n| (*n).to_owned()).collect();
+            let options = RunOptions { record: true, ..RunOptions::default() };
+            let c = crate::compare::compare(&scenario, &names, &options, 1, |_, _| {}).unwrap();
+            let out = std::env::temp_dir().join(format!("pp-compare-car-{}-{name}", std::process::id()));
+            std::fs::create_dir_all(&out).unwrap();
+            write_images(&scenario, &c, &out).unwrap();
+            let html = std::fs::read_to_string(out.join("index.html")).unwrap();
+            let linked: Vec<&str> = html.split("src=\"").skip(1).map(|p| &p[..p.find('"').unwrap()]).collect();
+            assert!(linked.iter().all(|f| out.join(f).exists()), "{name}: {linked:?}");
+            let fp = &car.footprint;
+            let q = car.queries[0];
+            for r in &c.rows {
+                assert!(r.report.solved, "{name}: {} solves the open query", r.report.algorithm);
+                let st = stem(0, &r.report.algorithm);
+                assert!(
+                    linked.contains(&format!("{st}.svg").as_str()) && linked.contains(&format!("{st}.gif").as_str())
+                );
+                let svg = std::fs::read_to_string(out.join(format!("{st}.svg"))).unwrap();
+                let doc = roxmltree::Document::parse(&svg).unwrap();
+                assert!(doc.descendants().any(|n| n.attribute("id") == Some("walls")), "the map is drawn");
+                let path = doc.descendants().find(|n| n.attribute("id") == Some("path")).expect("the path is drawn");
+                assert!(10 <= vertices(path).len());
+                let poses: Vec<Vec<(f64, f64)>> = doc
+                    .descendants()
+                    .find(|n| n.attribute("id") == Some("poses"))
+                    .expect("footprints are drawn")
+                    .children()
+                    .filter(|n| n.has_tag_name("polyline"))
+                    .map(vertices)
+                    .collect();
+                assert!(3 <= poses.len() && poses.len() <= MAX_CAR_POSES, "{} poses", poses.len());
+                for (pose, want) in [(&poses[0], q.start), (&poses[poses.len() - 1], q.goal)] {
+                    let corners = rectangle(fp.length(), fp.width(), fp.rear_offset(), want);
+                    assert_eq!(pose.len(), 5, "a closed rectangle");
+                    assert_eq!(pose[0], pose[4]);
+                    for (got, want) in pose.iter().zip(&corners) {
+                        // The SVG writes 3 decimals; the path ends at the goal within 1e-9.
+                        assert!((got.0 - want.0).abs() < 2e-3 && (got.1 - want.1).abs() < 2e-3, "{got:?} {want:?}");
+                    }
+                }
+                // Every drawn footprint is a length × width rectangle.
+                for pose in &poses {
+                    let side = |a: (f64, f64), b: (f64, f64)| (b.0 - a.0).hypot(b.1 - a.1);
+                    assert!((side(pose[0], pose[1]) - fp.length()).abs() < 5e-3);
+                    assert!((side(pose[1], pose[2]) - fp.width()).abs() < 5e-3);
+                }
+                if r.report.algorithm != "hybrid-astar" {
+                    assert!(doc.descendants().any(|n| n.attribute("id") == Some("tree")), "the tree is drawn");
+                }
+                assert!(2 <= gif_frames(&out.join(format!("{st}.gif"))));
             }
             std::fs::remove_dir_all(&out).unwrap();
         }

@@ -416,6 +416,151 @@ pub fn tree_gif(scene: &Scene, overlay: &Overlay, opts: &GifOptions) -> Result<V
     encode_gif(scene, &frames, &opts)
 }
 
+/// Frames of a path being drawn from start to goal: frame `i` of `n` (at most `opts.frames`,
+/// at most one per path vertex) shows the path up to its `i / n`-th vertex over the tree
+/// edges, if any, and the markers; a final frame shows the whole path, held for
+/// `final_delay_cs`. For runs whose exploration is not drawn (3D projections): the path
+/// growing. Returns `min(frames, vertices) + 1` frames (2 for a path of one vertex or none).
+///
+/// # Errors
+/// Invalid scene, overlay or options.
+///
+/// # Examples
+/// ```
+/// use pp_viz::{ContinuousScene, GifOptions, Overlay, path_frames};
+/// let scene = ContinuousScene { min: (0.0, 0.0), max: (4.0, 4.0), obstacles: vec![], y_up: true };
+/// let overlay = Overlay { path: (0..10).map(|i| (0.4 * i as f64, 1.0)).collect(), ..Overlay::default() };
+/// let frames = path_frames(&scene.into(), &overlay, &GifOptions { frames: 4, ..GifOptions::default() }).unwrap();
+/// assert_eq!(frames.len(), 4 + 1);
+/// ```
+pub fn path_frames(scene: &Scene, overlay: &Overlay, opts: &GifOptions) -> Result<Vec<Frame>> {
+    opts.validate()?;
+    scene.validate()?;
+    overlay.validate(scene)?;
+    let scale = scene_scale(scene, opts);
+    let (radius, width) = marker_px(scale);
+    let n = overlay.path.len();
+    let steps = n.min(opts.frames as usize).max(1);
+    let mut frames = Vec::with_capacity(steps + 1);
+    for k in 1..=steps {
+        let mut ops = Vec::new();
+        if !overlay.tree_edges.is_empty() {
+            ops.push(DrawOp::Segments { segments: overlay.tree_edges.clone(), ink: Ink::Tree });
+        }
+        let upto = (k * n).div_ceil(steps);
+        if 0 < upto {
+            ops.push(DrawOp::Polyline { points: overlay.path[..upto].to_vec(), width_px: width, ink: Ink::Path });
+        }
+        markers(&mut ops, overlay, radius);
+        frames.push(Frame { reset: true, ops, delay_cs: opts.delay_cs });
+    }
+    let mut ops = Vec::new();
+    if !overlay.tree_edges.is_empty() {
+        ops.push(DrawOp::Segments { segments: overlay.tree_edges.clone(), ink: Ink::Tree });
+    }
+    let mut last = final_frame(overlay, scale, opts, ops);
+    last.reset = true;
+    frames.push(last);
+    Ok(frames)
+}
+
+/// Path-growing animation of one run: [`path_frames`] then [`encode_gif`], with the
+/// overlay's title as the panel title (unless `opts.titles` is set).
+///
+/// # Errors
+/// As the two functions.
+///
+/// # Examples
+/// ```
+/// use pp_viz::{ContinuousScene, GifOptions, Overlay, path_gif};
+/// let scene = ContinuousScene { min: (0.0, 0.0), max: (4.0, 2.0), obstacles: vec![], y_up: true };
+/// let overlay = Overlay { path: vec![(0.5, 0.5), (1.5, 1.0), (3.5, 1.5)], ..Overlay::default() };
+/// let bytes = path_gif(&scene.into(), &overlay, &GifOptions { max_side_px: 200, ..GifOptions::default() }).unwrap();
+/// assert_eq!(&bytes[..6], b"GIF89a");
+/// ```
+pub fn path_gif(scene: &Scene, overlay: &Overlay, opts: &GifOptions) -> Result<Vec<u8>> {
+    let frames = path_frames(scene, overlay, opts)?;
+    let opts = with_titles(opts, [overlay]);
+    encode_gif(scene, &frames, &opts)
+}
+
+/// Frames of a robot's body moving along its path (a planar arm, a car's footprint): frame
+/// `k` redraws the base, the tree edges and the path, the bodies of the poses before it
+/// faintly (as [`Ink::Trajectory`], every pose shown so far) and pose `k` as [`Ink::Robot`],
+/// and the markers. `overlay.poses` are the bodies in order (each a polyline); more than
+/// `opts.frames` are subsampled evenly, the first and the last always kept; the last frame
+/// is held for `final_delay_cs`. Returns `min(poses, frames)` frames.
+///
+/// # Errors
+/// Invalid scene, overlay or options; no poses.
+///
+/// # Examples
+/// ```
+/// use pp_viz::{ContinuousScene, GifOptions, Overlay, pose_frames};
+/// let scene = ContinuousScene { min: (-2.0, -2.0), max: (2.0, 2.0), obstacles: vec![], y_up: true };
+/// let arm = |a: f64| vec![(0.0, 0.0), (a.cos(), a.sin())];
+/// let overlay = Overlay { poses: (0..30).map(|i| arm(0.1 * f64::from(i))).collect(), ..Overlay::default() };
+/// let frames = pose_frames(&scene.into(), &overlay, &GifOptions { frames: 10, ..GifOptions::default() }).unwrap();
+/// assert_eq!(frames.len(), 10);
+/// assert!(frames.iter().all(|f| f.reset));
+/// ```
+pub fn pose_frames(scene: &Scene, overlay: &Overlay, opts: &GifOptions) -> Result<Vec<Frame>> {
+    opts.validate()?;
+    scene.validate()?;
+    overlay.validate(scene)?;
+    let n = overlay.poses.len();
+    if n == 0 {
+        return Err(VizError::InvalidInput { what: "Overlay::poses", detail: "no poses to animate".into() });
+    }
+    let scale = scene_scale(scene, opts);
+    let (radius, width) = marker_px(scale);
+    let n_frames = n.min(opts.frames as usize);
+    let picks: Vec<usize> =
+        if n_frames <= 1 { vec![n - 1] } else { (0..n_frames).map(|i| i * (n - 1) / (n_frames - 1)).collect() };
+    let mut frames = Vec::with_capacity(picks.len());
+    for (k, &i) in picks.iter().enumerate() {
+        let mut ops = Vec::new();
+        if !overlay.tree_edges.is_empty() {
+            ops.push(DrawOp::Segments { segments: overlay.tree_edges.clone(), ink: Ink::Tree });
+        }
+        if !overlay.path.is_empty() {
+            ops.push(DrawOp::Polyline { points: overlay.path.clone(), width_px: width, ink: Ink::Path });
+        }
+        for &j in &picks[..k] {
+            ops.push(DrawOp::Polyline { points: overlay.poses[j].clone(), width_px: 1, ink: Ink::Trajectory });
+        }
+        ops.push(DrawOp::Polyline { points: overlay.poses[i].clone(), width_px: width, ink: Ink::Robot });
+        markers(&mut ops, overlay, radius);
+        let delay_cs = if k + 1 == picks.len() { opts.final_delay_cs } else { opts.delay_cs };
+        frames.push(Frame { reset: true, ops, delay_cs });
+    }
+    Ok(frames)
+}
+
+/// The robot moving along its path: [`pose_frames`] then [`encode_gif`], with the overlay's
+/// title as the panel title (unless `opts.titles` is set).
+///
+/// # Errors
+/// As the two functions.
+///
+/// # Examples
+/// ```
+/// use pp_viz::{ContinuousScene, GifOptions, Overlay, pose_gif};
+/// let scene = ContinuousScene { min: (0.0, 0.0), max: (4.0, 2.0), obstacles: vec![], y_up: true };
+/// let square = |x: f64| vec![(x, 0.5), (x + 1.0, 0.5), (x + 1.0, 1.5), (x, 1.5), (x, 0.5)];
+/// let overlay = Overlay { poses: vec![square(0.0), square(1.0), square(2.5)], ..Overlay::default() };
+/// let bytes = pose_gif(&scene.into(), &overlay, &GifOptions { max_side_px: 200, ..GifOptions::default() }).unwrap();
+/// let mut decoder = gif::DecodeOptions::new().read_info(&bytes[..]).unwrap();
+/// let mut n = 0;
+/// while decoder.read_next_frame().unwrap().is_some() { n += 1; }
+/// assert_eq!(n, 3);
+/// ```
+pub fn pose_gif(scene: &Scene, overlay: &Overlay, opts: &GifOptions) -> Result<Vec<u8>> {
+    let frames = pose_frames(scene, overlay, opts)?;
+    let opts = with_titles(opts, [overlay]);
+    encode_gif(scene, &frames, &opts)
+}
+
 /// One step of a robot run (dynamic replanning or a reactive controller).
 ///
 /// # Examples

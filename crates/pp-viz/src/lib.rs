@@ -83,8 +83,8 @@ pub mod svg;
 
 pub use crate::gif::{
     DrawOp, Frame, GifOptions, Ink, TrajectoryStep, chunk_size, encode_gif, encode_gif_side_by_side,
-    exploration_frames, exploration_gif, exploration_gif_side_by_side, render_png, trajectory_frames, tree_frames,
-    tree_gif, write_png,
+    exploration_frames, exploration_gif, exploration_gif_side_by_side, path_frames, path_gif, pose_frames, pose_gif,
+    render_png, trajectory_frames, tree_frames, tree_gif, write_png,
 };
 pub use error::{Result, VizError};
 pub use html::{Image, Link, Page, Section, Table, linked_files, render_html, write_index};

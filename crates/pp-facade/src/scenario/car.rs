@@ -26,6 +26,7 @@ use std::path::PathBuf;
 use pp_geometry::World2;
 use pp_geometry::footprint::{DEFAULT_SWEEP_MARGIN, Footprint};
 use pp_graph_search::hybrid_astar::GridOccupancy;
+use pp_grid::ros::RosMapInfo;
 use pp_grid::{Grid2, GridLimits};
 
 use super::{Ctx, MapSpec, RobotSpec, WorldSpec};
@@ -77,6 +78,9 @@ pub struct CarScenario {
     pub sweep_margin: f64,
     /// The queries, validated (finite, the footprint free at both poses).
     pub queries: Vec<CarQuery>,
+    /// The map's world frame (a ROS map, or `resolution` and `origin` in `[map]`), when it
+    /// has one; `None` in a `[world]`. Everything above stays in cells.
+    pub frame: Option<RosMapInfo>,
 }
 
 impl CarScenario {
@@ -224,6 +228,7 @@ pub(super) fn load(
         reverse: r.reverse.unwrap_or(false),
         sweep_margin,
         queries: Vec::new(),
+        frame: None,
     };
     for (qi, q) in ctx.spec.queries.iter().enumerate() {
         if q.goal_tolerance.is_some() {
