@@ -138,3 +138,52 @@ fn bad_car_scenarios_are_errors_naming_the_line() {
     let e = pp_facade::run(&s, 0, "rrt-star", &RunOptions::default()).unwrap_err().to_string();
     assert!(e.contains("shortcut"), "{e}");
 }
+
+/// A car scenario in metres (`frame = "world"` on a ROS map): poses, footprint, radius and
+/// margin converted to cells by the map's frame, and the reports in metres beside cells.
+#[test]
+fn a_car_scenario_in_metres_on_a_ros_map() {
+    let s = Scenario::load(&fixture("scenarios/car_room_world.toml")).unwrap();
+    let Space::Car(car) = &s.space else { panic!("a car scenario") };
+    let CarWorld::Grid(grid) = &car.world else { panic!("on a grid") };
+    let frame = car.frame.as_ref().expect("the ROS map's frame");
+    assert_eq!((frame.resolution, frame.origin), (0.05, [-1.5, 0.5, 0.0]));
+    // Metres to cells: 0.2 × 0.12 m with the axle 0.05 m from the rear, radius 0.25 m.
+    let cells = |v: f64, want: f64| assert!((v - want).abs() < 1e-9, "{v} != {want}");
+    cells(car.footprint.length(), 4.0);
+    cells(car.footprint.width(), 2.4);
+    cells(car.footprint.rear_offset(), 1.0);
+    cells(car.min_turning_radius, 5.0);
+    cells(car.sweep_margin, 0.1);
+    // The start is the centre of cell (10, 10) heading down the rows (world −π/2 with y up
+    // is +π/2 with y down); the goal is cell (30, 15) heading up the rows.
+    let q = car.queries[0];
+    for (got, want) in
+        [(q.start, [10.5, 10.5, std::f64::consts::FRAC_PI_2]), (q.goal, [30.5, 15.5, -std::f64::consts::FRAC_PI_2])]
+    {
+        assert!(got.iter().zip(want).all(|(a, b)| (a - b).abs() < 1e-6), "{got:?} != {want:?}");
+    }
+    let start_m = car.pose_to_world(q.start).unwrap();
+    assert!(
+        (start_m[0] + 0.975).abs() < 1e-9 && (start_m[1] - 1.975).abs() < 1e-9 && (start_m[2] + 1.5707963).abs() < 1e-9
+    );
+    let fp = [car.footprint.length(), car.footprint.width(), car.footprint.rear_offset()];
+    for name in ["hybrid-astar", "rrt-connect"] {
+        let r = pp_facade::run(&s, 0, name, &RunOptions::default()).unwrap();
+        assert!(r.solved, "{name}");
+        assert!(r.path.iter().all(|p| free_on_grid(grid, fp, p)), "{name}: a pose collides");
+        // Through the gap at the bottom of the wall: below row 31 at some pose.
+        assert!(r.path.iter().any(|p| 31.0 < p[1]), "{name}: not through the gap");
+        let length_m = r.length_m.expect("metres on a map with a frame");
+        assert!((length_m - 0.05 * r.path_length).abs() < 1e-9, "{name}");
+        let path_m = r.path_m.as_ref().expect("the path in metres");
+        assert_eq!(path_m.len(), r.path.len());
+        let (first, last) = (path_m[0], path_m[path_m.len() - 1]);
+        assert!((first[0] + 0.975).abs() < 1e-9 && (first[1] - 1.975).abs() < 1e-9, "{name}: {first:?}");
+        assert!((last[0] - 0.025).abs() < 1e-9 && (last[1] - 1.725).abs() < 1e-9, "{name}: {last:?}");
+    }
+    // frame = "world" on a map without a resolution is an error naming the key.
+    let text = "[map]\nascii_inline = \"..........\\n..........\\n\"\nframe = \"world\"\n[robot]\nfootprint = [1.0, 0.5]\nmin_turning_radius = 1.0\n[[query]]\nstart = [2, 1, 0]\ngoal = [8, 1, 0]\n";
+    let e = Scenario::parse(text, Path::new("nores.toml")).unwrap_err().to_string();
+    assert!(e.starts_with("nores.toml:3:") && e.contains("resolution"), "{e}");
+}

@@ -24,7 +24,7 @@ use crate::{CarScenario, CarWorld, Exploration, FacadeError, PathFrame, Report, 
 pub const POSE_SPACING: f64 = 0.25;
 
 const HYBRID_PARAMS: &[ParamDoc] = &[
-    ParamDoc { key: "theta_bins", default: "72", doc: "heading bins of the (x, y, θ) grid, 4..=1024" },
+    ParamDoc { key: "theta_bins", default: "36", doc: "heading bins of the (x, y, θ) grid, 4..=1024" },
     ParamDoc {
         key: "primitive_length",
         default: "0: the shortest length ≥ the cell diagonal on which an arc turns whole bins",
@@ -70,9 +70,36 @@ pub(super) fn run(
 ) -> Result<Report, FacadeError> {
     let Space::Car(car) = &scenario.space else { return Err(super::not_applicable(info.name, &scenario.space)) };
     let q = car.queries.get(query).ok_or_else(|| query_error(scenario, query))?;
-    if info.name == "hybrid-astar" {
-        return hybrid(info, scenario, car, q, params);
+    let mut report = if info.name == "hybrid-astar" {
+        hybrid(info, scenario, car, q, params)?
+    } else {
+        curves(info, car, q, params, options)?
+    };
+    // On a map with a world frame: the positions and the length in metres too.
+    if let Some(frame) = &car.frame {
+        report.length_m = report.solved.then_some(report.path_length * frame.resolution);
+        report.path_m = Some(
+            report
+                .path
+                .iter()
+                .map(|p| {
+                    let (x, y) = frame.point_to_world(p[0], p[1]);
+                    [x, y]
+                })
+                .collect(),
+        );
     }
+    Ok(report)
+}
+
+/// The sampling planners on a car scenario's query.
+fn curves(
+    info: &PlannerInfo,
+    car: &CarScenario,
+    q: &crate::CarQuery,
+    params: &Params<'_>,
+    options: &crate::RunOptions,
+) -> Result<Report, FacadeError> {
     for key in ["shortcut", "resolution"] {
         params.refuse(key, "car paths are curves between the planner's states; it applies to other spaces")?;
     }

@@ -5,6 +5,8 @@
 //! ```toml
 //! [map]                              # or a [world] with four bounds and obstacles
 //! ascii_inline = "..."               # movingai, ascii, ascii_inline or ros; positions in cells
+//! # resolution = 0.05                # metres per cell (ROS maps: from their YAML), origin = [x, y, yaw]
+//! # frame = "world"                  # poses, footprint and radius in metres
 //! [robot]
 //! footprint = [2.0, 1.2]             # [length, width] or [length, width, rear_offset]
 //! min_turning_radius = 2.5           # of the reference point (the rear axle), > 0
@@ -17,8 +19,18 @@
 //!
 //! On a grid, cell `(x, y)` covers `[x, x+1] × [y, y+1]` (cell units, `y` growing down the
 //! rows of the file; headings counter-clockwise in those coordinates) and every cell outside
-//! the map is blocked. The reference point sits on the long centre line, `rear_offset` in front
-//! of the rear edge (default a quarter of the length). A query pose is refused when the
+//! the map is blocked.
+//!
+//! A map with a world frame (a ROS map, or `resolution` and `origin` in `[map]`, as for grid
+//! scenarios) reports lengths and paths in metres beside cells. With `frame = "world"` the
+//! scenario is in metres: query poses `[x, y, θ]` in map_server's frame (x right, y up from
+//! `origin`, θ counter-clockwise; [`CarScenario::pose_to_world`] converts back), and
+//! `footprint`, `min_turning_radius` and `sweep_margin` in metres (divided by the resolution;
+//! the default margin stays 0.05 cells). Planner parameters (`primitive_length`, `step`) stay
+//! in cells.
+//!
+//! The reference point sits on the long centre line, `rear_offset` in front of the rear edge
+//! (default a quarter of the length). A query pose is refused when the
 //! footprint there touches an obstacle or leaves the map.
 
 use std::path::PathBuf;
@@ -29,7 +41,7 @@ use pp_graph_search::hybrid_astar::GridOccupancy;
 use pp_grid::ros::RosMapInfo;
 use pp_grid::{Grid2, GridLimits};
 
-use super::{Ctx, MapSpec, RobotSpec, WorldSpec};
+use super::{Ctx, Frame, MapSpec, RobotSpec, WorldSpec};
 use crate::FacadeError;
 use crate::locate::Step;
 
@@ -93,6 +105,27 @@ impl CarScenario {
         }
     }
 
+    /// The world pose `[x, y, θ]` (metres in map_server's frame: x right, y up from the
+    /// origin, θ counter-clockwise) of a pose of the grid's plane (cells, the planners'
+    /// poses); `None` without a world frame.
+    ///
+    /// ```
+    /// let text = "[map]\nascii_inline = \"........\\n........\\n........\\n........\"\nresolution = 0.5\norigin = [-1.0, 2.0, 0.0]\nframe = \"world\"\n[robot]\nfootprint = [1.0, 0.5]\nmin_turning_radius = 1.0\n[[query]]\nstart = [0.25, 3.0, 0.0]\ngoal = [2.0, 3.0, 1.0]\n";
+    /// let s = pp_facade::Scenario::parse(text, "m.toml".as_ref()).unwrap();
+    /// let pp_facade::Space::Car(car) = &s.space else { panic!("a car") };
+    /// // The start in cells: 1.25 m right of the origin is 2.5 cells, 1 m up is row 4 − 2.
+    /// assert_eq!(car.queries[0].start, [2.5, 2.0, 0.0]);
+    /// let goal = car.pose_to_world(car.queries[0].goal).unwrap();
+    /// assert!((goal[0] - 2.0).abs() < 1e-12 && (goal[1] - 3.0).abs() < 1e-12 && (goal[2] - 1.0).abs() < 1e-12);
+    /// assert_eq!(car.footprint.length(), 2.0); // 1 m in cells of 0.5 m
+    /// ```
+    #[must_use]
+    pub fn pose_to_world(&self, pose: [f64; 3]) -> Option<[f64; 3]> {
+        let info = self.frame.as_ref()?;
+        let (x, y) = info.point_to_world(pose[0], pose[1]);
+        Some([x, y, info.origin[2] - pose[2]])
+    }
+
     /// Whether the footprint at `pose` is free, with `margin` (0: touching only collides).
     #[must_use]
     pub fn pose_free(&self, pose: [f64; 3], margin: f64) -> bool {
@@ -104,7 +137,17 @@ impl CarScenario {
     }
 }
 
-fn read_grid(map: &MapSpec, ctx: &Ctx<'_>) -> Result<Grid2, FacadeError> {
+/// The pose `[u, v, φ]` of the grid's plane (cell units, `v` down the rows, φ counter-clockwise
+/// in those coordinates) of a world pose `[x, y, θ]` (metres, map_server's frame: y up,
+/// θ counter-clockwise): the inverse of [`RosMapInfo::point_to_world`], and φ = yaw − θ.
+fn pose_from_world(info: &RosMapInfo, pose: [f64; 3]) -> [f64; 3] {
+    let (dx, dy) = (pose[0] - info.origin[0], pose[1] - info.origin[1]);
+    let (s, c) = info.origin[2].sin_cos();
+    let (lx, ly) = (c * dx + s * dy, -s * dx + c * dy);
+    [lx / info.resolution, f64::from(info.height) - ly / info.resolution, info.origin[2] - pose[2]]
+}
+
+fn read_grid(map: &MapSpec, ctx: &Ctx<'_>) -> Result<(Grid2, Option<RosMapInfo>), FacadeError> {
     let line = ctx.at.line(&[Step::Key("map")]);
     let sources = [&map.movingai, &map.ascii, &map.ros].iter().filter(|s| s.is_some()).count()
         + usize::from(map.ascii_inline.is_some());
@@ -119,15 +162,19 @@ fn read_grid(map: &MapSpec, ctx: &Ctx<'_>) -> Result<Grid2, FacadeError> {
         &[
             ("movement", map.movement.is_some()),
             ("image", map.image.is_some()),
-            ("resolution", map.resolution.is_some()),
-            ("origin", map.origin.is_some()),
-            ("frame", map.frame.is_some()),
             ("inflation_radius", map.inflation_radius.is_some()),
             ("cost_scaling_factor", map.cost_scaling_factor.is_some()),
         ],
-        "car scenarios drive curves in cell units on the map as read (the footprint replaces inflation)",
+        "car scenarios drive curves on the map as read (the footprint replaces inflation)",
     )?;
-    Ok(if let Some(f) = &map.movingai {
+    if map.ros.is_some() {
+        ctx.refuse(
+            "map",
+            &[("resolution", map.resolution.is_some()), ("origin", map.origin.is_some())],
+            "a ROS map takes its resolution and origin from its YAML file",
+        )?;
+    }
+    let grid = if let Some(f) = &map.movingai {
         pp_grid::movingai::read_map(&ctx.dir.join(f))?
     } else if let Some(f) = &map.ascii {
         let file = ctx.dir.join(f);
@@ -137,8 +184,11 @@ fn read_grid(map: &MapSpec, ctx: &Ctx<'_>) -> Result<Grid2, FacadeError> {
         Grid2::from_ascii_named(inline, &format!("{} [map] ascii_inline", ctx.path.display()), GridLimits::DEFAULT)?
     } else {
         let f = map.ros.as_ref().map_or_else(PathBuf::new, |f| ctx.dir.join(f));
-        pp_grid::ros::read_ros_map(&f)?.0
-    })
+        let (grid, info) = pp_grid::ros::read_ros_map(&f)?;
+        return Ok((grid, Some(info)));
+    };
+    let frame = super::grid::frame_from_keys(map, ctx, grid.width(), grid.height())?;
+    Ok((grid, frame))
 }
 
 /// Whether the robot table has a car's keys (then the scenario is a car scenario, and a
@@ -187,8 +237,7 @@ pub(super) fn load(
             ));
         }
     };
-    let footprint =
-        Footprint::new(length, width, rear).map_err(|e| ctx.error(fp_line, format!("footprint {fp:?}: {e}")))?;
+    Footprint::new(length, width, rear).map_err(|e| ctx.error(fp_line, format!("footprint {fp:?}: {e}")))?;
     let radius_line = ctx.at.key("robot", "min_turning_radius");
     let Some(min_turning_radius) = r.min_turning_radius else {
         return Err(ctx.error(fp_line, "a car robot needs `min_turning_radius` (> 0) beside its footprint".into()));
@@ -196,15 +245,23 @@ pub(super) fn load(
     if !(min_turning_radius.is_finite() && min_turning_radius > 0.0) {
         return Err(ctx.error(radius_line, format!("min_turning_radius {min_turning_radius} must be finite and > 0")));
     }
-    let sweep_margin = r.sweep_margin.unwrap_or(DEFAULT_SWEEP_MARGIN);
-    if !(sweep_margin.is_finite() && sweep_margin > 0.0) {
-        return Err(ctx.error(
-            ctx.at.key("robot", "sweep_margin"),
-            format!("sweep_margin {sweep_margin} must be finite and > 0"),
-        ));
-    }
-    let car_world = match (map, world) {
-        (Some(map), None) => CarWorld::Grid(read_grid(map, ctx)?),
+    let (car_world, frame, unit) = match (map, world) {
+        (Some(map), None) => {
+            let (grid, frame) = read_grid(map, ctx)?;
+            let in_metres = map.frame.unwrap_or_default() == Frame::World;
+            let unit = match (in_metres, &frame) {
+                (false, _) => None,
+                (true, Some(info)) => Some(info.resolution),
+                (true, None) => {
+                    return Err(ctx.error(
+                        ctx.at.key("map", "frame"),
+                        "frame = \"world\" needs a map with a resolution: a ROS map, or `resolution` (and `origin`) in [map]"
+                            .into(),
+                    ));
+                }
+            };
+            (CarWorld::Grid(grid), frame, unit)
+        }
         (None, Some(w)) => {
             let Ok(bounds) = <[f64; 4]>::try_from(&w.bounds[..]) else {
                 return Err(ctx.error(
@@ -217,10 +274,23 @@ pub(super) fn load(
                 &[("boxes", !w.boxes.is_empty()), ("spheres", !w.spheres.is_empty()), ("moving", !w.moving.is_empty())],
                 "car scenarios are static and planar",
             )?;
-            CarWorld::World(super::world::world2(w, bounds, ctx)?)
+            (CarWorld::World(super::world::world2(w, bounds, ctx)?), None, None)
         }
         _ => return Err(ctx.error(0, "a car scenario needs exactly one of [map] and [world]".into())),
     };
+    // With frame = "world" the robot is in metres: the planners work in cells.
+    let cells = |v: f64| unit.map_or(v, |res| v / res);
+    let footprint = Footprint::new(cells(length), cells(width), cells(rear))
+        .map_err(|e| ctx.error(fp_line, format!("footprint {fp:?}: {e}")))?;
+    // Given in the scenario's unit; the default is in cells.
+    let sweep_margin = r.sweep_margin.map_or(DEFAULT_SWEEP_MARGIN, cells);
+    if !(sweep_margin.is_finite() && sweep_margin > 0.0) {
+        return Err(ctx.error(
+            ctx.at.key("robot", "sweep_margin"),
+            format!("sweep_margin {sweep_margin} must be finite and > 0"),
+        ));
+    }
+    let min_turning_radius = cells(min_turning_radius);
     let mut scenario = CarScenario {
         world: car_world,
         footprint,
@@ -228,7 +298,7 @@ pub(super) fn load(
         reverse: r.reverse.unwrap_or(false),
         sweep_margin,
         queries: Vec::new(),
-        frame: None,
+        frame,
     };
     for (qi, q) in ctx.spec.queries.iter().enumerate() {
         if q.goal_tolerance.is_some() {
@@ -245,11 +315,17 @@ pub(super) fn load(
             if !p.iter().all(|c| c.is_finite()) {
                 return Err(ctx.error(line, format!("query {qi}: {what} {v:?} is not finite")));
             }
+            let p = match (unit, &scenario.frame) {
+                (Some(_), Some(info)) => pose_from_world(info, p),
+                _ => p,
+            };
             if !scenario.pose_free(p, sweep_margin) {
                 return Err(ctx.error(
                     line,
                     format!(
-                        "query {qi}: the footprint at {what} {v:?} touches an obstacle, comes within the sweep margin {sweep_margin} of one, or leaves the map"
+                        "query {qi}: the footprint at {what} {v:?}{} touches an obstacle, comes within the sweep margin {} of one, or leaves the map",
+                        if unit.is_some() { format!(" m (cell-plane pose {p:.3?})") } else { String::new() },
+                        unit.map_or(sweep_margin, |res| sweep_margin * res),
                     ),
                 ));
             }

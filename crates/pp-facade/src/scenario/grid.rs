@@ -50,7 +50,12 @@ pub(super) fn load(map: &MapSpec, ctx: &Ctx<'_>) -> Result<Space, FacadeError> {
 }
 
 /// The `resolution` and `origin` keys as a world frame for a map of `width × height`.
-fn frame_from_keys(map: &MapSpec, ctx: &Ctx<'_>, width: u32, height: u32) -> Result<Option<RosMapInfo>, FacadeError> {
+pub(super) fn frame_from_keys(
+    map: &MapSpec,
+    ctx: &Ctx<'_>,
+    width: u32,
+    height: u32,
+) -> Result<Option<RosMapInfo>, FacadeError> {
     let Some(resolution) = map.resolution else {
         if map.origin.is_some() {
             return Err(ctx.error(ctx.at.key("map", "origin"), "`origin` needs `resolution` (metres per cell)".into()));
