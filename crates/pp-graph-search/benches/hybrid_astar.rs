@@ -48,7 +48,24 @@ fn main() {
     let grid = pp_grid::movingai::read_map(&root.join("city250.map")).expect("fixtures/city250.map");
     let toml = std::fs::read_to_string(root.join("city250.toml")).expect("fixtures/city250.toml");
     let footprint = Footprint::new(2.0, 1.2, 0.5).expect("valid footprint");
-    let config = HybridAstarConfig { footprint, min_turning_radius: 2.5, ..HybridAstarConfig::default() };
+    // Variants for measuring: PP_HYBRID_THETA_BINS, PP_HYBRID_MAX_EXPANSIONS, PP_HYBRID_ANALYTIC_RATIO
+    // override the defaults.
+    let d = HybridAstarConfig::default();
+    let env = |name: &str| std::env::var(name).ok();
+    let config = HybridAstarConfig {
+        footprint,
+        min_turning_radius: 2.5,
+        theta_bins: env("PP_HYBRID_THETA_BINS").map_or(d.theta_bins, |v| v.parse().expect("PP_HYBRID_THETA_BINS")),
+        max_expansions: env("PP_HYBRID_MAX_EXPANSIONS")
+            .map_or(d.max_expansions, |v| v.parse().expect("PP_HYBRID_MAX_EXPANSIONS")),
+        analytic_ratio: env("PP_HYBRID_ANALYTIC_RATIO")
+            .map_or(d.analytic_ratio, |v| v.parse().expect("PP_HYBRID_ANALYTIC_RATIO")),
+        ..d
+    };
+    println!(
+        "theta_bins {}, max_expansions {}, analytic_ratio {}\n",
+        config.theta_bins, config.max_expansions, config.analytic_ratio
+    );
     let occ = GridOccupancy::new(&grid, 1.0);
     // The nearest cell centre (Chebyshev rings up to 12 cells) and the first heading at which
     // the footprint fits: delivery cells sit next to buildings and on the map's edge.

@@ -24,7 +24,7 @@ use crate::{CarScenario, CarWorld, Exploration, FacadeError, PathFrame, Report, 
 pub const POSE_SPACING: f64 = 0.25;
 
 const HYBRID_PARAMS: &[ParamDoc] = &[
-    ParamDoc { key: "theta_bins", default: "36", doc: "heading bins of the (x, y, θ) grid, 4..=1024" },
+    ParamDoc { key: "theta_bins", default: "72", doc: "heading bins of the (x, y, θ) grid, 4..=1024" },
     ParamDoc {
         key: "primitive_length",
         default: "0: the shortest length ≥ the cell diagonal on which an arc turns whole bins",
