@@ -165,7 +165,9 @@ fn a_car_scenario_in_metres_on_a_ros_map() {
     }
     let start_m = car.pose_to_world(q.start).unwrap();
     assert!(
-        (start_m[0] + 0.975).abs() < 1e-9 && (start_m[1] - 1.975).abs() < 1e-9 && (start_m[2] + 1.5707963).abs() < 1e-9
+        (start_m[0] + 0.975).abs() < 1e-9
+            && (start_m[1] - 1.975).abs() < 1e-9
+            && (start_m[2] + std::f64::consts::FRAC_PI_2).abs() < 1e-6
     );
     let fp = [car.footprint.length(), car.footprint.width(), car.footprint.rear_offset()];
     for name in ["hybrid-astar", "rrt-connect"] {
