@@ -160,7 +160,7 @@ pub struct HybridAstarConfig {
     /// Whether to use the 2D Dijkstra heuristic with obstacles (else only the curve length).
     /// Default true.
     pub obstacle_heuristic: bool,
-    /// Search stops with no path after this many expansions, `≥ 1`. Default 200 000.
+    /// Search stops with no path after this many expansions, `≥ 1`. Default 1 000 000 (Nav2 Smac's `max_iterations`).
     pub max_expansions: usize,
 }
 
@@ -181,7 +181,7 @@ impl Default for HybridAstarConfig {
             analytic_expansion: true,
             analytic_ratio: 3.5,
             obstacle_heuristic: true,
-            max_expansions: 200_000,
+            max_expansions: 1_000_000,
         }
     }
 }

@@ -36,7 +36,7 @@ const HYBRID_PARAMS: &[ParamDoc] = &[
     ParamDoc { key: "analytic_expansion", default: "true", doc: "try Dubins / Reeds–Shepp shots to the goal" },
     ParamDoc { key: "analytic_ratio", default: "3.5", doc: "shots every ⌊h / (ratio · cell)⌋ expansions, > 0" },
     ParamDoc { key: "obstacle_heuristic", default: "true", doc: "use the 2D grid-distance heuristic" },
-    ParamDoc { key: "max_expansions", default: "200000", doc: "expansion budget" },
+    ParamDoc { key: "max_expansions", default: "1000000", doc: "expansion budget" },
 ];
 
 /// Hybrid A*, on car scenarios only.
