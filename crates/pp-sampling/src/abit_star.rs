@@ -36,6 +36,8 @@ pub struct AbitStarConfig {
     /// by more than the factor ε_trunc = 1 + η_trunc / q. Default: 5 (OMPL's
     /// `truncation_scaling_parameter`).
     pub truncation_scaling: f64,
+    /// Radius (≥ 0) of the goal region, as [`BitStarConfig::goal_tolerance`]. Default: 0.
+    pub goal_tolerance: f64,
     /// Return as soon as a first solution exists. Default: false.
     pub stop_at_first_solution: bool,
     /// Copy the tree's edges into [`SamplingResult::tree_edges`]. Default: false.
@@ -53,6 +55,7 @@ impl Default for AbitStarConfig {
             initial_inflation: 1e6,
             inflation_scaling: 10.0,
             truncation_scaling: 5.0,
+            goal_tolerance: 0.0,
             stop_at_first_solution: false,
             record_tree: false,
         }
@@ -90,6 +93,7 @@ impl AbitStarConfig {
             termination: self.termination.clone(),
             rewire_factor: self.rewire_factor,
             neighbourhood: self.neighbourhood,
+            goal_tolerance: self.goal_tolerance,
             stop_at_first_solution: self.stop_at_first_solution,
             record_tree: self.record_tree,
         }

@@ -7,8 +7,8 @@ use crate::nn::NearIndex;
 use crate::rrt_star::{Neighbourhood, rrt_star_radius};
 use crate::tree::{CostTree, NO_PARENT};
 use crate::{
-    Budget, Checker, Path, SamplingError, SamplingResult, SamplingStats, StateSpace, Termination, certify, record_cost,
-    validate_positive, validate_problem,
+    Budget, Checker, Path, SamplingError, SamplingResult, SamplingStats, StateSpace, Termination, certify_ending,
+    record_cost, validate_positive, validate_problem,
 };
 use rand::SeedableRng;
 use rand_chacha::ChaCha8Rng;
@@ -33,6 +33,10 @@ pub struct BitStarConfig {
     /// random geometric graph over the q vertices and samples. Default:
     /// [`Neighbourhood::KNearest`] (OMPL's).
     pub neighbourhood: Neighbourhood,
+    /// Radius (≥ 0) of the goal region, the ball of states within this Euclidean distance of
+    /// the goal (OMPL's `GoalRegion` with this threshold): the path ends at the first state
+    /// inside it and its cost is the cost to that state. Default: 0 (the goal state itself).
+    pub goal_tolerance: f64,
     /// Return as soon as a first solution exists. Default: false.
     pub stop_at_first_solution: bool,
     /// Copy the tree's edges into [`SamplingResult::tree_edges`]. Default: false.
@@ -47,6 +51,7 @@ impl Default for BitStarConfig {
             termination: Termination::default_anytime(),
             rewire_factor: 1.1,
             neighbourhood: Neighbourhood::KNearest,
+            goal_tolerance: 0.0,
             stop_at_first_solution: false,
             record_tree: false,
         }
@@ -114,6 +119,8 @@ pub(crate) struct View<'a, const D: usize> {
     pub(crate) parent: &'a [u32],
     pub(crate) h_hat: &'a [f64],
     pub(crate) c_best: f64,
+    /// The goal-region vertex that ends the best path (meaningless while `c_best` is ∞).
+    pub(crate) best: u32,
 }
 
 pub(crate) type Hook<'h, const D: usize> = &'h mut dyn FnMut(&Event, &View<'_, D>);
@@ -146,7 +153,14 @@ pub(crate) type Hook<'h, const D: usize> = &'h mut dyn FnMut(&Event, &View<'_, D
 ///   neighbourhood is recomputed for q = vertices + samples (k-nearest, OMPL's default, or
 ///   the RRT* radius with the informed set's measure).
 ///
-/// Differences from the paper: the goal is a single state (reached exactly); the k nearest are
+/// **Goal region**: with `goal_tolerance` r > 0 the goal is the ball of radius r about `goal`
+/// (OMPL's `GoalRegion` semantics): ĥ(x) = max(0, ‖x − goal‖ − r), every state in the ball
+/// (samples that land in it, the goal itself, and the point of the straight line from the
+/// start on its boundary) is a goal state, the solution is the cheapest goal-region vertex and
+/// the path ends there. Samples come from the ellipsoid of transverse diameter c_best + r (a
+/// superset of the informed set), and those with f̂ ≥ c_best are rejected.
+///
+/// Differences from the paper: the k nearest are
 /// taken over vertices and samples together (OMPL takes k of each); no edge blacklist (an edge
 /// found in collision can be checked again in a later batch if its vertex's cost falls).
 ///
@@ -204,6 +218,8 @@ pub(crate) fn batch_search<const D: usize, S: StateSpace<D> + ?Sized>(
     }
     validate_positive("rewire_factor", config.rewire_factor)?;
     config.termination.validate()?;
+    crate::validate_tolerance(config.goal_tolerance)?;
+    let tol = config.goal_tolerance;
     let (lo, hi) = validate_problem(space, &start, &goal)?;
     let budget = Budget::new(&config.termination);
     let mut rng = ChaCha8Rng::seed_from_u64(seed);
@@ -216,7 +232,7 @@ pub(crate) fn batch_search<const D: usize, S: StateSpace<D> + ?Sized>(
 
     // One arena for vertices and samples: a sample is a point with no parent and infinite cost
     // (the start, id 0, is the root; the goal, id 1, is a sample until it is reached).
-    let mut g = Graph::new(start, goal);
+    let mut g = Graph::new(start, goal, tol);
     let mut vertex_queue: BinaryHeap<Reverse<(Key, u32)>> = BinaryHeap::new();
     let mut edge_queue: BinaryHeap<Reverse<(Key, u32, u32)>> = BinaryHeap::new();
     let mut index = NearIndex::new();
@@ -234,13 +250,31 @@ pub(crate) fn batch_search<const D: usize, S: StateSpace<D> + ?Sized>(
     let mut search_done = true;
     let mut final_search_done = true;
 
-    // Any path costs at least the straight distance; the straight motion is tried first and,
-    // once the solution costs that lower bound, the search stops.
-    let lower_bound = space.distance(&start, &goal);
-    if start == goal {
-        g.tree.reparent(GOAL, 0, 0.0);
-    } else if check.motion(&start, &goal) {
-        g.tree.reparent(GOAL, 0, lower_bound);
+    // Any path costs at least the straight distance to the goal region; the straight motion to
+    // the region's nearest state is tried first and, once the solution costs that lower bound,
+    // the search stops.
+    let d_goal = crate::euclidean(&start, &goal);
+    let lower_bound = (space.distance(&start, &goal) - tol).max(0.0);
+    if d_goal <= tol {
+        g.best = 0; // the start lies in the goal region
+    } else {
+        let entry = if tol == 0.0 {
+            GOAL
+        } else {
+            // The state of the segment on the region's boundary, moved inwards by rounding errors.
+            let mut t = tol / d_goal;
+            let mut p: [f64; D] = std::array::from_fn(|i| goal[i] + (start[i] - goal[i]) * t);
+            while crate::euclidean(&p, &goal) > tol {
+                t *= 1.0 - 1e-12;
+                p = std::array::from_fn(|i| goal[i] + (start[i] - goal[i]) * t);
+            }
+            g.push_sample(p, 1)
+        };
+        if check.motion(&start, &g.tree.pos[entry as usize]) {
+            let c = space.distance(&start, &g.tree.pos[entry as usize]);
+            g.tree.reparent(entry, 0, c);
+            g.best = entry;
+        }
     }
     macro_rules! emit {
         ($e:expr) => {
@@ -250,19 +284,20 @@ pub(crate) fn batch_search<const D: usize, S: StateSpace<D> + ?Sized>(
                     cost: &g.tree.cost,
                     parent: &g.tree.parent,
                     h_hat: &g.h_hat,
-                    c_best: g.tree.cost[GOAL as usize],
+                    c_best: g.tree.cost[g.best as usize],
+                    best: g.best,
                 };
                 h(&$e, &view);
             }
         };
     }
     loop {
-        let c_best = g.tree.cost[GOAL as usize];
+        let c_best = g.tree.cost[g.best as usize];
         if c_best != recorded_goal_cost {
             record_cost(&mut stats, &budget, it, c_best);
             recorded_goal_cost = c_best;
         }
-        let optimal = c_best <= lower_bound;
+        let optimal = c_best <= lower_bound * (1.0 + 1e-12);
         if optimal
             || budget.cost_reached(c_best)
             || (config.stop_at_first_solution && c_best.is_finite())
@@ -285,7 +320,7 @@ pub(crate) fn batch_search<const D: usize, S: StateSpace<D> + ?Sized>(
                 }
                 batch += 1;
                 if c_best.is_finite() {
-                    stats.pruned_vertices += g.prune(&sampler, c_best, batch) as u64;
+                    stats.pruned_vertices += g.prune(c_best, batch) as u64;
                 }
                 g.add_samples(&sampler, &mut rng, &mut check, c_best, config.batch_size, batch);
                 index = NearIndex::new();
@@ -293,7 +328,7 @@ pub(crate) fn batch_search<const D: usize, S: StateSpace<D> + ?Sized>(
                     index.add(p, v as u32);
                 }
                 let q = index.len();
-                let measure = sampler.measure(c_best).min(free_measure);
+                let measure = sampler.measure(c_best + tol).min(free_measure);
                 radius = rrt_star_radius(q, D, measure, config.rewire_factor, f64::INFINITY);
                 k_near = ((k_rgg * (q as f64).ln()).ceil() as usize).max(1);
                 inflation = schedule.initial_inflation;
@@ -322,7 +357,7 @@ pub(crate) fn batch_search<const D: usize, S: StateSpace<D> + ?Sized>(
             if gv + g.h_hat[vi] != vk.0 {
                 continue; // out of date: the vertex was queued again with its new cost
             }
-            let g_goal = g.tree.cost[GOAL as usize];
+            let g_goal = g.tree.cost[g.best as usize];
             if truncation * (gv + g.h_hat[vi]) >= g_goal {
                 continue;
             }
@@ -380,7 +415,7 @@ pub(crate) fn batch_search<const D: usize, S: StateSpace<D> + ?Sized>(
         }
         it += 1;
         emit!(Event::Pop(v, x));
-        let g_goal = g.tree.cost[GOAL as usize];
+        let g_goal = g.tree.cost[g.best as usize];
         if truncation * (gv + d + g.h_hat[xi]) >= g_goal {
             // Nothing left in this search can improve the solution (enough of it, for ε_trunc > 1).
             search_done = true;
@@ -403,18 +438,25 @@ pub(crate) fn batch_search<const D: usize, S: StateSpace<D> + ?Sized>(
         for &w in &subtree {
             let wi = w as usize;
             vertex_queue.push(Reverse((Key(g.tree.cost[wi] + g.h_hat[wi]), w)));
+            // A goal-region state (ĥ = 0) that became cheaper than the best one ends the path.
+            if g.h_hat[wi] == 0.0 && g.tree.cost[wi] < g.tree.cost[g.best as usize] {
+                g.best = w;
+            }
         }
     }
 
-    let path = g.tree.cost[GOAL as usize].is_finite().then(|| {
-        let mut states = g.tree.path_to(GOAL);
-        if start == goal {
-            states.truncate(1);
-        }
-        Path::from_states(space, states)
-    });
+    let path = g.tree.cost[g.best as usize].is_finite().then(|| Path::from_states(space, g.tree.path_to(g.best)));
     if let Some(p) = &path {
-        certify(name, &mut check, p, &start, &goal)?;
+        let ends_in_region = |s: &[f64; D]| crate::euclidean(s, &goal) <= tol;
+        certify_ending(name, &mut check, p, &start, "the path does not end in the goal region", ends_in_region)?;
+        let tree_cost = g.tree.cost[g.best as usize];
+        if (tree_cost - p.cost).abs() > 1e-9 * (1.0 + p.cost) {
+            return Err(SamplingError::UncertifiedPath {
+                planner: name,
+                index: 0,
+                reason: "the tree's cost differs from the path's edge costs",
+            });
+        }
     }
     stats.final_cost = path.as_ref().map(|p| p.cost);
     stats.iterations = it;
@@ -438,14 +480,19 @@ struct Graph<const D: usize> {
     full_batch: Vec<u64>,
     /// The search (counted over batches and ABIT*'s final searches) of the last expansion.
     expanded_search: Vec<u64>,
+    /// The goal and the radius of the goal region.
+    goal: [f64; D],
+    tol: f64,
+    /// The cheapest vertex in the goal region (the goal, id 1, with cost ∞ while none is).
+    best: u32,
 }
 
 impl<const D: usize> Graph<D> {
-    fn new(start: [f64; D], goal: [f64; D]) -> Self {
+    fn new(start: [f64; D], goal: [f64; D], tol: f64) -> Self {
         let mut tree = CostTree::new();
         tree.push(start, NO_PARENT, 0.0);
         tree.push(goal, NO_PARENT, f64::INFINITY);
-        let h = crate::euclidean(&start, &goal);
+        let h = (crate::euclidean(&start, &goal) - tol).max(0.0);
         Self {
             tree,
             h_hat: vec![h, 0.0],
@@ -453,20 +500,35 @@ impl<const D: usize> Graph<D> {
             expanded_cost: vec![f64::INFINITY; 2],
             full_batch: vec![0; 2],
             expanded_search: vec![0; 2],
+            goal,
+            tol,
+            best: GOAL,
         }
+    }
+
+    /// ĥ(x): the distance from `x` to the goal region (0 inside it), a lower bound on the cost
+    /// of reaching the region from `x`.
+    fn h(&self, x: &[f64; D]) -> f64 {
+        (crate::euclidean(x, &self.goal) - self.tol).max(0.0)
     }
 
     fn in_tree(&self, v: u32) -> bool {
         v == 0 || self.tree.parent[v as usize] != NO_PARENT
     }
 
-    fn push_sample(&mut self, x: [f64; D], goal: &[f64; D], batch: u64) {
-        self.tree.push(x, NO_PARENT, f64::INFINITY);
-        self.h_hat.push(crate::euclidean(&x, goal));
+    fn push_sample(&mut self, x: [f64; D], batch: u64) -> u32 {
+        let id = self.tree.push(x, NO_PARENT, f64::INFINITY);
+        self.h_hat.push(self.h(&x));
         self.arrived.push(batch);
         self.expanded_cost.push(f64::INFINITY);
         self.full_batch.push(0);
         self.expanded_search.push(0);
+        id
+    }
+
+    /// f̂(x) = ‖x − start‖ + ĥ(x), a lower bound on the cost of a solution through `x`.
+    fn f_hat(&self, i: usize) -> f64 {
+        crate::euclidean(&self.tree.pos[0], &self.tree.pos[i]) + self.h_hat[i]
     }
 
     fn add_samples<S: StateSpace<D> + ?Sized>(
@@ -478,16 +540,20 @@ impl<const D: usize> Graph<D> {
         batch_size: usize,
         batch: u64,
     ) {
-        let goal = self.tree.pos[GOAL as usize];
         let mut added = 0;
         let mut attempts = 0;
         while added < batch_size && attempts < 100 * batch_size {
             attempts += 1;
-            let Some(x) = sampler.sample(rng, c_best) else { continue };
+            // The informed set {‖x − s‖ + ĥ(x) < c} lies in the ellipsoid of foci start and goal
+            // and transverse diameter c + tolerance: sample that, keep what is informed.
+            let Some(x) = sampler.sample(rng, c_best + self.tol) else { continue };
+            if c_best.is_finite() && crate::euclidean(&self.tree.pos[0], &x) + self.h(&x) >= c_best {
+                continue;
+            }
             if !check.state(&x) {
                 continue;
             }
-            self.push_sample(x, &goal, batch);
+            self.push_sample(x, batch);
             added += 1;
         }
     }
@@ -495,16 +561,15 @@ impl<const D: usize> Graph<D> {
     /// Frees samples and vertices that cannot lie on a better path than `c_best`, disconnects
     /// vertices with `g + ĥ > c_best` and returns their descendants that could still help to
     /// the samples (as arrivals of `batch`). Returns the number of points freed.
-    fn prune(&mut self, sampler: &InformedSampler<D>, c_best: f64, batch: u64) -> usize {
+    fn prune(&mut self, c_best: f64, batch: u64) -> usize {
         let n = self.tree.len();
         let mut on_best = vec![false; n];
-        let mut v = GOAL;
+        let mut v = self.best;
         while v != NO_PARENT {
             on_best[v as usize] = true;
             v = self.tree.parent[v as usize];
         }
-        let useful: Vec<bool> =
-            (0..n).map(|i| i < 2 || on_best[i] || sampler.f_hat(&self.tree.pos[i]) < c_best).collect();
+        let useful: Vec<bool> = (0..n).map(|i| i < 2 || on_best[i] || self.f_hat(i) < c_best).collect();
         // Disconnect: vertices that cannot be useful, or whose branch is too costly.
         let mut stack = vec![0u32];
         let mut order = Vec::with_capacity(n);
@@ -533,6 +598,7 @@ impl<const D: usize> Graph<D> {
             }
         }
         let map = self.tree.retain(&useful);
+        self.best = map[self.best as usize];
         let mut w = 0;
         for (i, &m) in map.iter().enumerate() {
             if m != NO_PARENT {
@@ -579,8 +645,10 @@ mod tests {
     fn no_search_ends_while_a_queued_edge_could_improve_the_solution() {
         // The test keeps its own set of queued edges (brute force: every push adds, every pop
         // removes) and, at each search end, recomputes every key from the current costs.
-        for neighbourhood in [Neighbourhood::KNearest, Neighbourhood::Radius] {
-            for seed in 0..4 {
+        for (neighbourhood, tol) in
+            [(Neighbourhood::KNearest, 0.0), (Neighbourhood::Radius, 0.0), (Neighbourhood::KNearest, 0.6)]
+        {
+            for seed in 0..3 {
                 let mut queued: HashSet<(u32, u32)> = HashSet::new();
                 // The cost each vertex had when it was last expanded in this search.
                 let mut expanded: std::collections::HashMap<u32, f64> = Default::default();
@@ -605,6 +673,14 @@ mod tests {
                         if view.c_best.is_finite() {
                             ends_with_solution += 1;
                         }
+                        // The solution is the cheapest vertex in the goal region (brute force).
+                        let goal = [9.0, 2.0];
+                        let cheapest = (0..view.pos.len())
+                            .filter(|&i| crate::euclidean(&view.pos[i], &goal) <= tol)
+                            .map(|i| view.cost[i])
+                            .fold(f64::INFINITY, f64::min);
+                        assert_eq!(cheapest, view.c_best, "seed {seed} tolerance {tol}");
+                        assert_eq!(view.cost[view.best as usize], view.c_best);
                         for &(v, x) in &queued {
                             let (vi, xi) = (v as usize, x as usize);
                             let g = view.cost[vi] + crate::euclidean(&view.pos[vi], &view.pos[xi]);
@@ -634,6 +710,7 @@ mod tests {
                     max_batches: 15,
                     termination: Termination::iterations(100_000),
                     neighbourhood,
+                    goal_tolerance: tol,
                     ..Default::default()
                 };
                 let r = batch_search(
@@ -657,6 +734,60 @@ mod tests {
     }
 
     #[test]
+    fn a_goal_region_ends_the_path_inside_it_at_a_consistent_cost() {
+        let (start, goal) = ([1.0, 1.0], [9.0, 2.0]);
+        for (tol, seed) in [(0.5, 0), (1.5, 1), (0.05, 2)] {
+            for abit in [false, true] {
+                let config = BitStarConfig {
+                    max_batches: 8,
+                    termination: Termination::iterations(50_000),
+                    goal_tolerance: tol,
+                    ..Default::default()
+                };
+                let schedule =
+                    if abit { crate::AbitStarConfig::default().schedule().unwrap() } else { Schedule::BIT_STAR };
+                let r = batch_search("bit-star", &world(), start, goal, &config, schedule, seed, None).unwrap();
+                let p = r.path.expect("solvable");
+                let end = *p.states.last().unwrap();
+                assert!(crate::euclidean(&end, &goal) <= tol, "tolerance {tol}: ends at {end:?}");
+                // Only the last state lies in the region (a path through it would stop there).
+                assert!(p.states[..p.states.len() - 1].iter().all(|s| crate::euclidean(s, &goal) > tol));
+                let summed: f64 = p.states.windows(2).map(|w| crate::euclidean(&w[0], &w[1])).sum();
+                assert!((summed - p.cost).abs() < 1e-9, "{summed} vs {}", p.cost);
+                assert_eq!(r.stats.final_cost, Some(p.cost));
+                // The tree's cost-to-come of the end (the history) is the path's summed cost.
+                let last = r.stats.cost_history.last().unwrap().cost;
+                assert!((last - p.cost).abs() < 1e-9, "{last} vs {}", p.cost);
+                assert!(p.states.windows(2).all(|w| world().motion_valid(&w[0], &w[1])));
+                // Not below the distance to the region.
+                assert!(p.cost >= crate::euclidean(&start, &goal) - tol - 1e-9);
+            }
+        }
+        // In free space the straight motion to the region's nearest state is optimal.
+        let r =
+            bit_star(&world(), [1.0, 9.0], [1.0, 5.0], &BitStarConfig { goal_tolerance: 1.0, ..Default::default() }, 0)
+                .unwrap();
+        let p = r.path.unwrap();
+        assert_eq!(p.states.len(), 2);
+        assert!((p.cost - 3.0).abs() < 1e-12 && (p.states[1][1] - 6.0).abs() < 1e-12, "{p:?}");
+        // A start inside the region is a solution of cost 0.
+        let r =
+            bit_star(&world(), [1.0, 5.5], [1.0, 5.0], &BitStarConfig { goal_tolerance: 1.0, ..Default::default() }, 0)
+                .unwrap();
+        assert_eq!(r.path.map(|p| (p.states, p.cost)), Some((vec![[1.0, 5.5]], 0.0)));
+        assert!(
+            bit_star(
+                &world(),
+                [1.0, 9.0],
+                [1.0, 5.0],
+                &BitStarConfig { goal_tolerance: -1.0, ..Default::default() },
+                0
+            )
+            .is_err()
+        );
+    }
+
+    #[test]
     fn pruning_frees_points_and_keeps_the_solution() {
         let config = BitStarConfig {
             batch_size: 60,
@@ -671,7 +802,7 @@ mod tests {
                 let s = view.pos[0];
                 let gl = view.pos[GOAL as usize];
                 let mut on_best = vec![false; view.pos.len()];
-                let mut v = GOAL;
+                let mut v = view.best;
                 while v != NO_PARENT {
                     on_best[v as usize] = true;
                     v = view.parent[v as usize];

@@ -364,13 +364,25 @@ pub(crate) fn certify<const D: usize, S: StateSpace<D> + ?Sized>(
     start: &[f64; D],
     goal: &[f64; D],
 ) -> Result<(), SamplingError> {
+    certify_ending(planner, check, path, start, "the path does not end at the goal", |s| s == goal)
+}
+
+/// [`certify`] with the end tested by `ends_ok` (a goal region) instead of equality with a goal.
+pub(crate) fn certify_ending<const D: usize, S: StateSpace<D> + ?Sized>(
+    planner: &'static str,
+    check: &mut Checker<'_, S>,
+    path: &Path<D>,
+    start: &[f64; D],
+    bad_end: &'static str,
+    ends_ok: impl Fn(&[f64; D]) -> bool,
+) -> Result<(), SamplingError> {
     let (lo, hi) = check.space.bounds();
     let fail = |index: usize, reason: &'static str| SamplingError::UncertifiedPath { planner, index, reason };
     if path.states.first() != Some(start) {
         return Err(fail(0, "the path does not start at the start"));
     }
-    if path.states.last() != Some(goal) {
-        return Err(fail(path.states.len().saturating_sub(1), "the path does not end at the goal"));
+    if !path.states.last().is_some_and(&ends_ok) {
+        return Err(fail(path.states.len().saturating_sub(1), bad_end));
     }
     for (k, s) in path.states.iter().enumerate() {
         if (0..D).any(|i| !(s[i] >= lo[i] && s[i] <= hi[i])) {

@@ -92,8 +92,23 @@ const STAR_PARAMS: &[ParamDoc] = &[
     SHORTCUT,
     RESOLUTION,
 ];
-const BIT_PARAMS: &[ParamDoc] =
-    &[BATCH, BATCHES, MAX_ITERATIONS, MAX_TIME_MS, COST_THRESHOLD, STOP_AT_FIRST, REWIRE, SHORTCUT, RESOLUTION];
+const GOAL_REGION: ParamDoc = ParamDoc {
+    key: "goal_tolerance",
+    default: "0: the goal state (the query's goal_tolerance is not used)",
+    doc: "radius of the goal region (OMPL's GoalRegion): the path ends at the first state within it, world units",
+};
+const BIT_PARAMS: &[ParamDoc] = &[
+    BATCH,
+    BATCHES,
+    GOAL_REGION,
+    MAX_ITERATIONS,
+    MAX_TIME_MS,
+    COST_THRESHOLD,
+    STOP_AT_FIRST,
+    REWIRE,
+    SHORTCUT,
+    RESOLUTION,
+];
 
 pub(super) fn planners() -> Vec<PlannerInfo> {
     let p = |name, params| PlannerInfo {
@@ -273,10 +288,8 @@ fn run_in<const D: usize, S: StateSpace<D>>(
     seed: u64,
 ) -> Result<Report, FacadeError> {
     let step = optional_positive(params, "step")?;
-    let goal_tolerance = match optional_positive(params, "goal_tolerance")? {
-        Some(t) => Some(t),
-        None => query.goal_tolerance,
-    };
+    let explicit_tolerance = optional_positive(params, "goal_tolerance")?;
+    let goal_tolerance = explicit_tolerance.or(query.goal_tolerance);
     let record_tree = query.record_tree;
     let (s, g) = (query.start, query.goal);
     let t = Instant::now();
@@ -321,6 +334,7 @@ fn run_in<const D: usize, S: StateSpace<D>>(
             let d = AbitStarConfig::default();
             let c = AbitStarConfig {
                 batch_size: batch_size(params, d.batch_size)?,
+                goal_tolerance: explicit_tolerance.unwrap_or(d.goal_tolerance),
                 max_batches: params.uint("max_batches", d.max_batches)?,
                 termination: termination(params, d.termination.clone())?,
                 rewire_factor: params.float("rewire_factor", d.rewire_factor)?,
@@ -334,6 +348,7 @@ fn run_in<const D: usize, S: StateSpace<D>>(
             let d = BitStarConfig::default();
             let c = BitStarConfig {
                 batch_size: batch_size(params, d.batch_size)?,
+                goal_tolerance: explicit_tolerance.unwrap_or(d.goal_tolerance),
                 max_batches: params.uint("max_batches", d.max_batches)?,
                 termination: termination(params, d.termination.clone())?,
                 rewire_factor: params.float("rewire_factor", d.rewire_factor)?,
