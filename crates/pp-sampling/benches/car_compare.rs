@@ -1,8 +1,9 @@
-//! pp-sampling's car RRT* beside OMPL's RRT* and BIT* on Dubins and Reeds–Shepp spaces
+//! pp-sampling's car RRT* and BIT* beside OMPL's RRT* and BIT* on Dubins and Reeds–Shepp spaces
 //! (`benches/ompl/car_compare.cpp`, the peer; `benches/ompl/README.md`).
 //!
 //! `cargo bench -p pp-sampling --bench car_compare` runs `car_rrt_star` with its defaults (step
-//! 0.2 × the diagonal of the (x, y) bounds, goal bias 0.05, rewire factor 1.1) for 1 s on each
+//! 0.2 × the diagonal of the (x, y) bounds, goal bias 0.05, rewire factor 1.1) and
+//! `car_bit_star` with its defaults (batches of 100, k-nearest, rewire factor 1.1) for 1 s on each
 //! problem and curve kind over `PP_BENCH_SEEDS` seeds (default 10), and prints one row per
 //! problem: solved runs, median time to the first solution and median cost after 1 s. It
 //! writes the problems to `PP_CAR_FIXTURES_OUT` (default `/tmp/pp_car_fixtures.txt`) for the
@@ -100,7 +101,7 @@ fn main() {
     }
     let path = std::env::var("PP_CAR_FIXTURES_OUT").unwrap_or_else(|_| "/tmp/pp_car_fixtures.txt".into());
     dump(&ps, &path);
-    println!("pp-sampling car_rrt_star, defaults, {seeds} seeds, {budget:?} per run");
+    println!("pp-sampling car_rrt_star and car_bit_star, defaults, {seeds} seeds, {budget:?} per run");
     println!("| problem | space | planner | solved | median first solution (ms) | median cost after the budget |");
     println!("|---|---|---|---|---|---|");
     for p in &ps {
@@ -108,20 +109,28 @@ fn main() {
         let fp = Footprint::new(p.footprint[0], p.footprint[1], p.footprint[2]).unwrap();
         for (kind, label) in [(CurveKind::Dubins, "Dubins"), (CurveKind::ReedsShepp, "ReedsShepp")] {
             let space = CarSpace::new(&w, p.bounds, fp, p.radius, kind).unwrap();
-            let (mut first, mut cost, mut solved) = (Vec::new(), Vec::new(), 0);
-            for seed in 0..seeds {
-                let config = CarRrtStarConfig { termination: Termination::time(budget), ..Default::default() };
-                let r = car_rrt_star(&space, p.start, p.goal, &config, seed).unwrap();
-                if let Some(path) = &r.path {
-                    let curves = car_path_curves(&space, path).unwrap();
-                    let total: f64 = curves.iter().map(|c| c.length()).sum();
-                    assert!((total - path.cost).abs() < 1e-9 * (1.0 + total));
-                    solved += 1;
-                    first.push(r.stats.first_solution_us.unwrap_or(0) as f64 / 1e3);
-                    cost.push(path.cost);
+            for planner in ["RRT*", "BIT*"] {
+                let (mut first, mut cost, mut solved) = (Vec::new(), Vec::new(), 0);
+                for seed in 0..seeds {
+                    let r = if planner == "RRT*" {
+                        let config = CarRrtStarConfig { termination: Termination::time(budget), ..Default::default() };
+                        car_rrt_star(&space, p.start, p.goal, &config, seed).unwrap()
+                    } else {
+                        let config = BitStarConfig { termination: Termination::time(budget), ..Default::default() };
+                        car_bit_star(&space, p.start, p.goal, &config, seed).unwrap()
+                    };
+                    if let Some(path) = &r.path {
+                        let curves = car_path_curves(&space, path).unwrap();
+                        let total: f64 = curves.iter().map(|c| c.length()).sum();
+                        assert!((total - path.cost).abs() < 1e-9 * (1.0 + total));
+                        solved += 1;
+                        first.push(r.stats.first_solution_us.unwrap_or(0) as f64 / 1e3);
+                        cost.push(path.cost);
+                    }
                 }
+                let (f, c) = (median(first), median(cost));
+                println!("| {} | {label} | {planner} | {solved}/{seeds} | {f:.1} | {c:.3} |", p.name);
             }
-            println!("| {} | {label} | RRT* | {solved}/{seeds} | {:.1} | {:.3} |", p.name, median(first), median(cost));
         }
     }
 }

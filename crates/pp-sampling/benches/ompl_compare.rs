@@ -10,12 +10,17 @@
 //! which prints the same rows for OMPL's planners. Every returned path passed the planner's own
 //! final re-check; the bench also re-checks it with the space. `cargo test --benches` runs one
 //! seed of one problem with 20 ms budgets as a smoke test.
+//!
+//! `PP_BENCH_ONLY=name,...` and `PP_BENCH_PLANNERS=rrt-star,...` restrict the problems and
+//! planners. On the 2D worlds the last column is the median final cost over the exact optimum
+//! of pp's visibility graph (obstacles grown by the disc, circles as 256-gons, so the reference
+//! is within 0.01% above the true optimum).
 
 #[path = "../tests/common/mod.rs"]
 mod common;
 
 use common::arm::{GOAL, RESOLUTION, START, seed_scene};
-use pp_geometry::{JointLimits, Obstacle2, PlanarArm, World2, World3};
+use pp_geometry::{JointLimits, Obstacle2, PlanarArm, VisibilityConfig, VisibilityGraph, World2, World3};
 use pp_sampling::*;
 use rand::{RngExt, SeedableRng};
 use rand_chacha::ChaCha8Rng;
@@ -128,6 +133,34 @@ fn cost_at(r: &SamplingStats, us: u64) -> f64 {
     r.cost_history.iter().take_while(|p| p.time_us <= us).last().map_or(f64::INFINITY, |p| p.cost)
 }
 
+/// Whether the comma-separated list in the environment variable `var` (absent: everything)
+/// names `name`.
+fn selected(var: &str, name: &str) -> bool {
+    std::env::var(var).map_or(true, |list| list.split(',').any(|x| x == name))
+}
+
+/// The shortest start-goal distance in pp's visibility graph of the world grown by `radius`
+/// (O(n²) Dijkstra).
+fn visibility_optimum(world: &World2, radius: f64, start: [f64; 2], goal: [f64; 2]) -> f64 {
+    let config = VisibilityConfig { circle_segments: 256, ..VisibilityConfig::default() };
+    let mut g = VisibilityGraph::from_world(world, radius, &config).unwrap();
+    let s = g.insert_point(start);
+    let t = g.insert_point(goal);
+    let n = g.n_nodes();
+    let mut dist = vec![f64::INFINITY; n];
+    let mut done = vec![false; n];
+    dist[s] = 0.0;
+    while let Some(u) = (0..n).filter(|&i| !done[i] && dist[i].is_finite()).min_by(|&a, &b| dist[a].total_cmp(&dist[b]))
+    {
+        done[u] = true;
+        for &(v, w) in g.neighbors(u) {
+            dist[v] = dist[v].min(dist[u] + w);
+        }
+    }
+    dist[t]
+}
+
+#[allow(clippy::too_many_arguments)]
 fn row<const D: usize, S: StateSpace<D>>(
     problem: &str,
     space: &S,
@@ -135,8 +168,12 @@ fn row<const D: usize, S: StateSpace<D>>(
     g: [f64; D],
     seeds: u64,
     (budget, first_budget): (Duration, Duration),
+    optimum: Option<f64>,
 ) {
-    for planner in PLANNERS.iter().filter(|p| **p != "-") {
+    if !selected("PP_BENCH_ONLY", problem) {
+        return;
+    }
+    for planner in PLANNERS.iter().filter(|p| **p != "-" && selected("PP_BENCH_PLANNERS", p)) {
         let runs: Vec<SamplingResult<D>> =
             (0..seeds).map(|seed| run(planner, space, s, g, seed, budget, first_budget)).collect();
         for r in &runs {
@@ -155,7 +192,11 @@ fn row<const D: usize, S: StateSpace<D>>(
                 median(runs.iter().map(|r| r.stats.final_cost.unwrap_or(f64::INFINITY)).collect()),
             )
         };
-        println!("| {problem} | {planner} | {solved}/{seeds} | {:.1} | {c_short:.3} | {c_long:.3} |", first / 1000.0);
+        let ratio = optimum.map_or(String::from("-"), |o| format!("{:.4}", c_long / o));
+        println!(
+            "| {problem} | {planner} | {solved}/{seeds} | {:.1} | {c_short:.3} | {c_long:.3} | {ratio} |",
+            first / 1000.0
+        );
     }
 }
 
@@ -223,23 +264,25 @@ fn main() {
         budgets.0
     );
     println!(
-        "| problem | planner | solved | median first solution (ms) | median cost at 0.1 budget | median final cost |"
+        "| problem | planner | solved | median first solution (ms) | median cost at 0.1 budget | median final cost | final / visibility optimum |"
     );
-    println!("|---|---|---|---|---|---|");
+    println!("|---|---|---|---|---|---|---|");
     for f in &p2 {
         let space = DiscSpace::new(&f.world, f.radius).unwrap();
-        row(&f.name, &space, f.start, f.goal, seeds, budgets);
+        let optimum =
+            selected("PP_BENCH_ONLY", &f.name).then(|| visibility_optimum(&f.world, f.radius, f.start, f.goal));
+        row(&f.name, &space, f.start, f.goal, seeds, budgets, optimum);
     }
     if !full {
         return;
     }
     let space = SphereSpace::new(&w3, 0.5).unwrap();
-    row("wall_hole_3d", &space, HOLE_START, HOLE_GOAL, seeds, budgets);
+    row("wall_hole_3d", &space, HOLE_START, HOLE_GOAL, seeds, budgets, None);
     let a = seed_scene();
     let arm =
         PlanarArm::new(a.base, &a.links, JointLimits::All([a.limits.0, a.limits.1]), a.link_radius, false).unwrap();
     let world =
         a.rects.iter().fold(World2::builder([-6.0, -6.0, 6.0, 6.0]), |b, (lo, hi)| b.rect(*lo, *hi)).build().unwrap();
     let space = ArmSpace::<5>::with_resolution(&arm, &world, RESOLUTION).unwrap(); // as the OMPL peer checks it
-    row("arm5", &space, START, GOAL, seeds, budgets);
+    row("arm5", &space, START, GOAL, seeds, budgets, None);
 }

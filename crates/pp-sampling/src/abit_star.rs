@@ -26,6 +26,9 @@ pub struct AbitStarConfig {
     pub rewire_factor: f64,
     /// k-nearest or radius neighbourhoods. Default: [`Neighbourhood::KNearest`].
     pub neighbourhood: Neighbourhood,
+    /// k nearest of samples and vertices pooled, as [`BitStarConfig::k_nearest_pooled`].
+    /// Default: true.
+    pub k_nearest_pooled: bool,
     /// ε_infl of the first search on every batch, finite and ≥ 1. Default: 10⁶ (OMPL's
     /// `initial_inflation_factor`: a nearly greedy search for a first or better path).
     pub initial_inflation: f64,
@@ -52,6 +55,7 @@ impl Default for AbitStarConfig {
             termination: Termination::default_anytime(),
             rewire_factor: 1.1,
             neighbourhood: Neighbourhood::KNearest,
+            k_nearest_pooled: true,
             initial_inflation: 1e6,
             inflation_scaling: 10.0,
             truncation_scaling: 5.0,
@@ -93,6 +97,7 @@ impl AbitStarConfig {
             termination: self.termination.clone(),
             rewire_factor: self.rewire_factor,
             neighbourhood: self.neighbourhood,
+            k_nearest_pooled: self.k_nearest_pooled,
             goal_tolerance: self.goal_tolerance,
             stop_at_first_solution: self.stop_at_first_solution,
             record_tree: self.record_tree,

@@ -33,6 +33,15 @@ pub struct BitStarConfig {
     /// random geometric graph over the q vertices and samples. Default:
     /// [`Neighbourhood::KNearest`] (OMPL's).
     pub neighbourhood: Neighbourhood,
+    /// With [`Neighbourhood::KNearest`]: `false` takes the k nearest samples and, separately,
+    /// the k nearest vertices (Gammell et al. 2020, Alg. 2, and OMPL's BITstar up to 1.3:
+    /// `nearestSamples` and `nearestVertices`, k each, k computed from q = vertices + samples);
+    /// `true` takes the k nearest of both pooled (OMPL's BITstar since 1.4, one
+    /// nearest-neighbour structure for samples and vertices, what the Debian peer 1.5.2 runs).
+    /// Default: true. The separate form queues about twice the edges per expansion: in the
+    /// 100 × 100 maze of `tests/defaults.rs` it found no path in 6000 edges where the pooled
+    /// form does.
+    pub k_nearest_pooled: bool,
     /// Radius (≥ 0) of the goal region, the ball of states within this Euclidean distance of
     /// the goal (OMPL's `GoalRegion` with this threshold): the path ends at the first state
     /// inside it and its cost is the cost to that state. Default: 0 (the goal state itself).
@@ -51,6 +60,7 @@ impl Default for BitStarConfig {
             termination: Termination::default_anytime(),
             rewire_factor: 1.1,
             neighbourhood: Neighbourhood::KNearest,
+            k_nearest_pooled: true,
             goal_tolerance: 0.0,
             stop_at_first_solution: false,
             record_tree: false,
@@ -160,8 +170,9 @@ pub(crate) type Hook<'h, const D: usize> = &'h mut dyn FnMut(&Event, &View<'_, D
 /// the path ends there. Samples come from the ellipsoid of transverse diameter c_best + r (a
 /// superset of the informed set), and those with f̂ ≥ c_best are rejected.
 ///
-/// Differences from the paper: the k nearest are
-/// taken over vertices and samples together (OMPL takes k of each); no edge blacklist (an edge
+/// Differences from the paper: by default the k nearest are taken over vertices and samples
+/// together, as OMPL's BITstar since 1.4 (`k_nearest_pooled = false` takes k of each, as the
+/// paper and OMPL up to 1.3); no edge blacklist (an edge
 /// found in collision can be checked again in a later batch if its vertex's cost falls).
 ///
 /// # Input contract
@@ -201,11 +212,204 @@ pub fn bit_star<const D: usize, S: StateSpace<D> + ?Sized>(
     batch_search("bit-star", space, start, goal, config, Schedule::BIT_STAR, seed, None)
 }
 
-/// The BIT* / ABIT* search; `schedule` sets the inflation and truncation.
+/// What the batch search needs of a space: the straight-line spaces ([`StateSpace`], here) and
+/// the curve spaces of cars ([`car_bit_star`](crate::car_bit_star())) implement it.
+pub(crate) trait BatchSpace<const D: usize> {
+    /// A nearest-neighbour index over points of the search's arena (ids into `pos`).
+    type Index;
+    fn new_index(&self) -> Self::Index;
+    fn index_add(&self, index: &mut Self::Index, p: &[f64; D], id: u32);
+    /// The `k` points `x` of `index` with `keep(x)` and the least `ĉ(q, x)`, with that value,
+    /// in increasing order; `out` is cleared first.
+    #[allow(clippy::too_many_arguments)]
+    fn nearest_k(
+        &self,
+        index: &mut Self::Index,
+        pos: &[[f64; D]],
+        q: &[f64; D],
+        k: usize,
+        keep: &dyn Fn(u32) -> bool,
+        out: &mut Vec<(u32, f64)>,
+    );
+    /// Every point `x` of `index` with `keep(x)` and `ĉ(q, x) ≤ r`, with that value, appended
+    /// to `out`.
+    #[allow(clippy::too_many_arguments)]
+    fn within(
+        &self,
+        index: &mut Self::Index,
+        pos: &[[f64; D]],
+        q: &[f64; D],
+        r: f64,
+        keep: &dyn Fn(u32) -> bool,
+        out: &mut Vec<(u32, f64)>,
+    );
+    fn is_valid(&self, s: &[f64; D]) -> bool;
+    fn motion_valid(&self, a: &[f64; D], b: &[f64; D]) -> bool;
+    /// The cost of the motion from `a` to `b`.
+    fn cost(&self, a: &[f64; D], b: &[f64; D]) -> f64;
+    /// ĉ(a, b), a lower bound of `cost(a, b)` that holds around obstacles too (also ĝ and ĥ).
+    fn cost_lower(&self, a: &[f64; D], b: &[f64; D]) -> f64;
+    /// A sample of the bounds in a superset of the informed set of cost `c` (the whole bounds
+    /// for c = ∞); `None` when rejection sampling gave up.
+    fn sample(&self, rng: &mut ChaCha8Rng, c: f64) -> Option<[f64; D]>;
+    /// The measure of the set [`sample`](BatchSpace::sample) draws from for cost `c`.
+    fn sampled_measure(&self, c: f64) -> f64;
+    /// The state of the goal region of radius `tol` that the straight shot from the start
+    /// aims at (the goal itself for `tol = 0`), inside the region.
+    fn region_entry(&self, start: &[f64; D], goal: &[f64; D], tol: f64) -> [f64; D];
+    /// Whether `s` lies in the goal region.
+    fn in_region(&self, s: &[f64; D], goal: &[f64; D], tol: f64) -> bool {
+        self.cost_lower(s, goal) <= tol
+    }
+    /// The path through `states`, with its cost, re-checked (every state and motion, the ends).
+    #[allow(clippy::too_many_arguments)]
+    fn finish(
+        &self,
+        name: &'static str,
+        checks: &mut u64,
+        states: Vec<[f64; D]>,
+        start: &[f64; D],
+        goal: &[f64; D],
+        tol: f64,
+    ) -> Result<Path<D>, SamplingError>;
+}
+
+/// A straight-line space with its informed sampler.
+struct Straight<'s, const D: usize, S: ?Sized> {
+    space: &'s S,
+    sampler: InformedSampler<D>,
+    free_measure: f64,
+}
+
+/// A k-d tree and a scratch buffer for filtered queries.
+pub(crate) struct StraightIndex<const D: usize> {
+    index: NearIndex<D>,
+    buf: Vec<(u32, f64)>,
+}
+
+impl<const D: usize, S: StateSpace<D> + ?Sized> BatchSpace<D> for Straight<'_, D, S> {
+    type Index = StraightIndex<D>;
+    fn new_index(&self) -> Self::Index {
+        StraightIndex { index: NearIndex::new(), buf: Vec::new() }
+    }
+    fn index_add(&self, index: &mut Self::Index, p: &[f64; D], id: u32) {
+        index.index.add(p, id);
+    }
+    fn nearest_k(
+        &self,
+        index: &mut Self::Index,
+        _pos: &[[f64; D]],
+        q: &[f64; D],
+        k: usize,
+        keep: &dyn Fn(u32) -> bool,
+        out: &mut Vec<(u32, f64)>,
+    ) {
+        out.clear();
+        let n = index.index.len();
+        let mut asked = k + 1;
+        while k > 0 {
+            let asked_now = asked.min(n);
+            index.index.nearest_k(q, asked_now, &mut index.buf);
+            out.clear();
+            out.extend(index.buf.iter().filter(|x| keep(x.0)).map(|&(x, d2)| (x, d2.sqrt())));
+            if out.len() >= k || asked_now >= n {
+                out.truncate(k);
+                return;
+            }
+            asked = asked.saturating_mul(4);
+        }
+    }
+    fn within(
+        &self,
+        index: &mut Self::Index,
+        _pos: &[[f64; D]],
+        q: &[f64; D],
+        r: f64,
+        keep: &dyn Fn(u32) -> bool,
+        out: &mut Vec<(u32, f64)>,
+    ) {
+        index.index.within(q, r, |x, d2| {
+            if keep(x) {
+                out.push((x, d2.sqrt()));
+            }
+        });
+    }
+    fn is_valid(&self, s: &[f64; D]) -> bool {
+        self.space.is_valid(s)
+    }
+    fn motion_valid(&self, a: &[f64; D], b: &[f64; D]) -> bool {
+        self.space.motion_valid(a, b)
+    }
+    fn cost(&self, a: &[f64; D], b: &[f64; D]) -> f64 {
+        self.space.distance(a, b)
+    }
+    fn cost_lower(&self, a: &[f64; D], b: &[f64; D]) -> f64 {
+        crate::euclidean(a, b)
+    }
+    fn sample(&self, rng: &mut ChaCha8Rng, c: f64) -> Option<[f64; D]> {
+        self.sampler.sample(rng, c)
+    }
+    fn sampled_measure(&self, c: f64) -> f64 {
+        self.sampler.measure(c).min(self.free_measure)
+    }
+    fn region_entry(&self, start: &[f64; D], goal: &[f64; D], tol: f64) -> [f64; D] {
+        let d = crate::euclidean(start, goal);
+        if tol == 0.0 || d == 0.0 {
+            return *goal;
+        }
+        // The state of the segment on the region's boundary, moved inwards by rounding errors.
+        let mut t = (tol / d).min(1.0);
+        let mut p: [f64; D] = std::array::from_fn(|i| goal[i] + (start[i] - goal[i]) * t);
+        while crate::euclidean(&p, goal) > tol {
+            t *= 1.0 - 1e-12;
+            p = std::array::from_fn(|i| goal[i] + (start[i] - goal[i]) * t);
+        }
+        p
+    }
+    fn finish(
+        &self,
+        name: &'static str,
+        checks: &mut u64,
+        states: Vec<[f64; D]>,
+        start: &[f64; D],
+        goal: &[f64; D],
+        tol: f64,
+    ) -> Result<Path<D>, SamplingError> {
+        let path = Path::from_states(self.space, states);
+        let mut check = Checker::new(self.space);
+        let ends_in_region = |s: &[f64; D]| crate::euclidean(s, goal) <= tol;
+        let r =
+            certify_ending(name, &mut check, &path, start, "the path does not end in the goal region", ends_in_region);
+        *checks += check.checks;
+        r.map(|()| path)
+    }
+}
+
+/// The BIT* / ABIT* search in a straight-line space; `schedule` sets the inflation and
+/// truncation.
 #[allow(clippy::too_many_arguments)]
 pub(crate) fn batch_search<const D: usize, S: StateSpace<D> + ?Sized>(
     name: &'static str,
     space: &S,
+    start: [f64; D],
+    goal: [f64; D],
+    config: &BitStarConfig,
+    schedule: Schedule,
+    seed: u64,
+    hook: Option<Hook<'_, D>>,
+) -> Result<SamplingResult<D>, SamplingError> {
+    let (lo, hi) = validate_problem(space, &start, &goal)?;
+    let sp = Straight { space, sampler: InformedSampler::new(start, goal, lo, hi), free_measure: space.free_measure() };
+    batch_core(name, &sp, D, start, goal, config, schedule, seed, hook)
+}
+
+/// The BIT* / ABIT* search of a [`BatchSpace`] of dimension `dim` (for the RGG constants);
+/// start and goal are validated by the caller.
+#[allow(clippy::too_many_arguments)]
+pub(crate) fn batch_core<const D: usize, P: BatchSpace<D>>(
+    name: &'static str,
+    sp: &P,
+    dim: usize,
     start: [f64; D],
     goal: [f64; D],
     config: &BitStarConfig,
@@ -220,23 +424,24 @@ pub(crate) fn batch_search<const D: usize, S: StateSpace<D> + ?Sized>(
     config.termination.validate()?;
     crate::validate_tolerance(config.goal_tolerance)?;
     let tol = config.goal_tolerance;
-    let (lo, hi) = validate_problem(space, &start, &goal)?;
     let budget = Budget::new(&config.termination);
     let mut rng = ChaCha8Rng::seed_from_u64(seed);
-    let mut check = Checker::new(space);
+    let mut checks = 0u64;
     let mut stats = SamplingStats::default();
-    let sampler = InformedSampler::new(start, goal, lo, hi);
-    let free_measure = space.free_measure();
-    let dim = D.max(1) as f64;
-    let k_rgg = config.rewire_factor * std::f64::consts::E * (1.0 + 1.0 / dim);
+    let k_rgg = config.rewire_factor * std::f64::consts::E * (1.0 + 1.0 / dim.max(1) as f64);
 
     // One arena for vertices and samples: a sample is a point with no parent and infinite cost
     // (the start, id 0, is the root; the goal, id 1, is a sample until it is reached).
-    let mut g = Graph::new(start, goal, tol);
+    let mut g = Graph::new(start, goal, tol, (sp.cost_lower(&start, &goal) - tol).max(0.0));
     let mut vertex_queue: BinaryHeap<Reverse<(Key, u32)>> = BinaryHeap::new();
-    let mut edge_queue: BinaryHeap<Reverse<(Key, u32, u32)>> = BinaryHeap::new();
-    let mut index = NearIndex::new();
+    // (key, v, x, ĉ(v, x)): ĉ is kept for the stale-entry test.
+    let mut edge_queue: BinaryHeap<Reverse<(Key, u32, u32, Key)>> = BinaryHeap::new();
+    // Vertices (in the tree) and samples, each in its own index, rebuilt at every batch; a
+    // sample that joins the tree is added to the vertex index and skipped in the other.
+    let mut vertex_index = sp.new_index();
+    let mut sample_index = sp.new_index();
     let mut near: Vec<(u32, f64)> = Vec::new();
+    let mut near_vertices: Vec<(u32, f64)> = Vec::new();
     let mut subtree: Vec<u32> = Vec::new();
     let mut radius = f64::INFINITY;
     let mut k_near = 1usize;
@@ -253,26 +458,21 @@ pub(crate) fn batch_search<const D: usize, S: StateSpace<D> + ?Sized>(
     // Any path costs at least the straight distance to the goal region; the straight motion to
     // the region's nearest state is tried first and, once the solution costs that lower bound,
     // the search stops.
-    let d_goal = crate::euclidean(&start, &goal);
-    let lower_bound = (space.distance(&start, &goal) - tol).max(0.0);
-    if d_goal <= tol {
+    let lower_bound = g.h_hat[0];
+    if start == goal || sp.in_region(&start, &goal, tol) {
         g.best = 0; // the start lies in the goal region
     } else {
         let entry = if tol == 0.0 {
             GOAL
         } else {
-            // The state of the segment on the region's boundary, moved inwards by rounding errors.
-            let mut t = tol / d_goal;
-            let mut p: [f64; D] = std::array::from_fn(|i| goal[i] + (start[i] - goal[i]) * t);
-            while crate::euclidean(&p, &goal) > tol {
-                t *= 1.0 - 1e-12;
-                p = std::array::from_fn(|i| goal[i] + (start[i] - goal[i]) * t);
-            }
-            g.push_sample(p, 1)
+            let p = sp.region_entry(&start, &goal, tol);
+            let h = (sp.cost_lower(&p, &goal) - tol).max(0.0);
+            g.push_sample(p, h, 1)
         };
-        if check.motion(&start, &g.tree.pos[entry as usize]) {
-            let c = space.distance(&start, &g.tree.pos[entry as usize]);
-            g.tree.reparent(entry, 0, c);
+        let p = g.tree.pos[entry as usize];
+        checks += 1;
+        if sp.motion_valid(&start, &p) {
+            g.tree.reparent(entry, 0, sp.cost(&start, &p));
             g.best = entry;
         }
     }
@@ -312,7 +512,7 @@ pub(crate) fn batch_search<const D: usize, S: StateSpace<D> + ?Sized>(
             if schedule.final_search && !final_search_done && c_best.is_finite() && !uninflated {
                 // ABIT*: exhaust this batch's graph with a less inflated, still truncated search.
                 final_search_done = true;
-                let q = index.len().max(1) as f64;
+                let q = g.tree.len().max(1) as f64;
                 inflation = 1.0 + schedule.inflation_scaling / q;
             } else {
                 if batch >= config.max_batches {
@@ -320,16 +520,18 @@ pub(crate) fn batch_search<const D: usize, S: StateSpace<D> + ?Sized>(
                 }
                 batch += 1;
                 if c_best.is_finite() {
-                    stats.pruned_vertices += g.prune(c_best, batch) as u64;
+                    stats.pruned_vertices += g.prune(sp, c_best, batch) as u64;
                 }
-                g.add_samples(&sampler, &mut rng, &mut check, c_best, config.batch_size, batch);
-                index = NearIndex::new();
+                g.add_samples(sp, &mut rng, &mut checks, c_best, config.batch_size, batch);
+                vertex_index = sp.new_index();
+                sample_index = sp.new_index();
                 for (v, p) in g.tree.pos.iter().enumerate() {
-                    index.add(p, v as u32);
+                    let ix = if g.in_tree(v as u32) { &mut vertex_index } else { &mut sample_index };
+                    sp.index_add(ix, p, v as u32);
                 }
-                let q = index.len();
-                let measure = sampler.measure(c_best + tol).min(free_measure);
-                radius = rrt_star_radius(q, D, measure, config.rewire_factor, f64::INFINITY);
+                let q = g.tree.len();
+                let measure = sp.sampled_measure(c_best + tol);
+                radius = rrt_star_radius(q, dim, measure, config.rewire_factor, f64::INFINITY);
                 k_near = ((k_rgg * (q as f64).ln()).ceil() as usize).max(1);
                 inflation = schedule.initial_inflation;
                 truncation = 1.0 + schedule.truncation_scaling / q.max(1) as f64;
@@ -373,42 +575,48 @@ pub(crate) fn batch_search<const D: usize, S: StateSpace<D> + ?Sized>(
             emit!(Event::Expand(v));
             let pv = g.tree.pos[vi];
             near.clear();
-            match config.neighbourhood {
-                Neighbourhood::KNearest => {
-                    index.nearest_k(&pv, k_near + 1, &mut near);
-                    near.retain(|n| n.0 != v);
-                    near.truncate(k_near);
-                }
-                Neighbourhood::Radius => index.within(&pv, radius, |x, d2| {
-                    if x != v {
-                        near.push((x, d2));
+            {
+                let is_sample = |x: u32| x != v && !g.in_tree(x);
+                let other = |x: u32| x != v;
+                let pos = &g.tree.pos;
+                match config.neighbourhood {
+                    Neighbourhood::KNearest => {
+                        sp.nearest_k(&mut sample_index, pos, &pv, k_near, &is_sample, &mut near);
+                        sp.nearest_k(&mut vertex_index, pos, &pv, k_near, &other, &mut near_vertices);
+                        near.append(&mut near_vertices);
+                        if config.k_nearest_pooled {
+                            near.sort_unstable_by(|a, b| a.1.total_cmp(&b.1).then(a.0.cmp(&b.0)));
+                            near.truncate(k_near);
+                        }
                     }
-                }),
+                    Neighbourhood::Radius => {
+                        sp.within(&mut sample_index, pos, &pv, radius, &is_sample, &mut near);
+                        sp.within(&mut vertex_index, pos, &pv, radius, &other, &mut near);
+                    }
+                }
             }
-            for &(x, _) in &near {
+            for &(x, d) in &near {
                 let xi = x as usize;
                 if !full && g.arrived[xi] != batch {
                     continue; // an old vertex queues edges to new samples only
                 }
-                // The same expression as when the edge is popped (stale-entry test).
-                let d = crate::euclidean(&pv, &g.tree.pos[xi]);
+                // `d` = ĉ(v, x) is queued with the edge for the stale-entry test.
                 if gv + d + g.h_hat[xi] >= g_goal || gv + d >= g.tree.cost[xi] {
                     continue;
                 }
                 if g.in_tree(x) && (g.tree.parent[xi] == v || g.tree.parent[vi] == x) {
                     continue;
                 }
-                edge_queue.push(Reverse((Key(gv + d + inflation * g.h_hat[xi]), v, x)));
+                edge_queue.push(Reverse((Key(gv + d + inflation * g.h_hat[xi]), v, x, Key(d))));
                 emit!(Event::Push(v, x));
             }
         }
-        let Some(Reverse((ek, v, x))) = edge_queue.pop() else {
+        let Some(Reverse((ek, v, x, Key(d)))) = edge_queue.pop() else {
             search_done = true;
             emit!(Event::SearchEnd);
             continue;
         };
         let (vi, xi) = (v as usize, x as usize);
-        let d = crate::euclidean(&g.tree.pos[vi], &g.tree.pos[xi]);
         let gv = g.tree.cost[vi];
         if gv + d + inflation * g.h_hat[xi] != ek.0 {
             continue; // out of date: v was queued again with its new cost
@@ -425,12 +633,16 @@ pub(crate) fn batch_search<const D: usize, S: StateSpace<D> + ?Sized>(
         if gv + d >= g.tree.cost[xi] {
             continue;
         }
-        let c = gv + space.distance(&g.tree.pos[vi], &g.tree.pos[xi]);
+        let c = gv + sp.cost(&g.tree.pos[vi], &g.tree.pos[xi]);
         if c + g.h_hat[xi] >= g_goal || c >= g.tree.cost[xi] {
             continue;
         }
-        if !check.motion(&g.tree.pos[vi], &g.tree.pos[xi]) {
+        checks += 1;
+        if !sp.motion_valid(&g.tree.pos[vi], &g.tree.pos[xi]) {
             continue;
+        }
+        if !g.in_tree(x) {
+            sp.index_add(&mut vertex_index, &g.tree.pos[xi], x);
         }
         g.tree.reparent(x, v, c);
         // The new or cheaper subtree goes back to the vertex queue with its new keys.
@@ -445,10 +657,11 @@ pub(crate) fn batch_search<const D: usize, S: StateSpace<D> + ?Sized>(
         }
     }
 
-    let path = g.tree.cost[g.best as usize].is_finite().then(|| Path::from_states(space, g.tree.path_to(g.best)));
+    let path = match g.tree.cost[g.best as usize].is_finite() {
+        true => Some(sp.finish(name, &mut checks, g.tree.path_to(g.best), &start, &goal, tol)?),
+        false => None,
+    };
     if let Some(p) = &path {
-        let ends_in_region = |s: &[f64; D]| crate::euclidean(s, &goal) <= tol;
-        certify_ending(name, &mut check, p, &start, "the path does not end in the goal region", ends_in_region)?;
         let tree_cost = g.tree.cost[g.best as usize];
         if (tree_cost - p.cost).abs() > 1e-9 * (1.0 + p.cost) {
             return Err(SamplingError::UncertifiedPath {
@@ -461,7 +674,7 @@ pub(crate) fn batch_search<const D: usize, S: StateSpace<D> + ?Sized>(
     stats.final_cost = path.as_ref().map(|p| p.cost);
     stats.iterations = it;
     stats.tree_size = (0..g.tree.len() as u32).filter(|&v| g.in_tree(v)).count();
-    stats.collision_checks = check.checks;
+    stats.collision_checks = checks;
     stats.time_us = budget.elapsed_us();
     let tree_edges = if config.record_tree { g.tree.edges() } else { Vec::new() };
     Ok(SamplingResult { path, stats, tree_edges })
@@ -488,11 +701,12 @@ struct Graph<const D: usize> {
 }
 
 impl<const D: usize> Graph<D> {
-    fn new(start: [f64; D], goal: [f64; D], tol: f64) -> Self {
+    /// The arena of the start (ĥ = `h_start`) and the goal.
+    fn new(start: [f64; D], goal: [f64; D], tol: f64, h_start: f64) -> Self {
         let mut tree = CostTree::new();
         tree.push(start, NO_PARENT, 0.0);
         tree.push(goal, NO_PARENT, f64::INFINITY);
-        let h = (crate::euclidean(&start, &goal) - tol).max(0.0);
+        let h = h_start;
         Self {
             tree,
             h_hat: vec![h, 0.0],
@@ -506,19 +720,19 @@ impl<const D: usize> Graph<D> {
         }
     }
 
-    /// ĥ(x): the distance from `x` to the goal region (0 inside it), a lower bound on the cost
-    /// of reaching the region from `x`.
-    fn h(&self, x: &[f64; D]) -> f64 {
-        (crate::euclidean(x, &self.goal) - self.tol).max(0.0)
+    /// ĥ(x): the lower bound of the cost from `x` to the goal less the region's radius (0
+    /// inside it), a lower bound on the cost of reaching the region from `x`.
+    fn h<P: BatchSpace<D>>(&self, sp: &P, x: &[f64; D]) -> f64 {
+        (sp.cost_lower(x, &self.goal) - self.tol).max(0.0)
     }
 
     fn in_tree(&self, v: u32) -> bool {
         v == 0 || self.tree.parent[v as usize] != NO_PARENT
     }
 
-    fn push_sample(&mut self, x: [f64; D], batch: u64) -> u32 {
+    fn push_sample(&mut self, x: [f64; D], h: f64, batch: u64) -> u32 {
         let id = self.tree.push(x, NO_PARENT, f64::INFINITY);
-        self.h_hat.push(self.h(&x));
+        self.h_hat.push(h);
         self.arrived.push(batch);
         self.expanded_cost.push(f64::INFINITY);
         self.full_batch.push(0);
@@ -526,16 +740,16 @@ impl<const D: usize> Graph<D> {
         id
     }
 
-    /// f̂(x) = ‖x − start‖ + ĥ(x), a lower bound on the cost of a solution through `x`.
-    fn f_hat(&self, i: usize) -> f64 {
-        crate::euclidean(&self.tree.pos[0], &self.tree.pos[i]) + self.h_hat[i]
+    /// f̂(x) = ĝ(x) + ĥ(x), a lower bound on the cost of a solution through `x`.
+    fn f_hat<P: BatchSpace<D>>(&self, sp: &P, i: usize) -> f64 {
+        sp.cost_lower(&self.tree.pos[0], &self.tree.pos[i]) + self.h_hat[i]
     }
 
-    fn add_samples<S: StateSpace<D> + ?Sized>(
+    fn add_samples<P: BatchSpace<D>>(
         &mut self,
-        sampler: &InformedSampler<D>,
+        sp: &P,
         rng: &mut ChaCha8Rng,
-        check: &mut Checker<'_, S>,
+        checks: &mut u64,
         c_best: f64,
         batch_size: usize,
         batch: u64,
@@ -546,14 +760,16 @@ impl<const D: usize> Graph<D> {
             attempts += 1;
             // The informed set {‖x − s‖ + ĥ(x) < c} lies in the ellipsoid of foci start and goal
             // and transverse diameter c + tolerance: sample that, keep what is informed.
-            let Some(x) = sampler.sample(rng, c_best + self.tol) else { continue };
-            if c_best.is_finite() && crate::euclidean(&self.tree.pos[0], &x) + self.h(&x) >= c_best {
+            let Some(x) = sp.sample(rng, c_best + self.tol) else { continue };
+            let h = self.h(sp, &x);
+            if c_best.is_finite() && sp.cost_lower(&self.tree.pos[0], &x) + h >= c_best {
                 continue;
             }
-            if !check.state(&x) {
+            *checks += 1;
+            if !sp.is_valid(&x) {
                 continue;
             }
-            self.push_sample(x, batch);
+            self.push_sample(x, h, batch);
             added += 1;
         }
     }
@@ -561,7 +777,7 @@ impl<const D: usize> Graph<D> {
     /// Frees samples and vertices that cannot lie on a better path than `c_best`, disconnects
     /// vertices with `g + ĥ > c_best` and returns their descendants that could still help to
     /// the samples (as arrivals of `batch`). Returns the number of points freed.
-    fn prune(&mut self, c_best: f64, batch: u64) -> usize {
+    fn prune<P: BatchSpace<D>>(&mut self, sp: &P, c_best: f64, batch: u64) -> usize {
         let n = self.tree.len();
         let mut on_best = vec![false; n];
         let mut v = self.best;
@@ -569,7 +785,7 @@ impl<const D: usize> Graph<D> {
             on_best[v as usize] = true;
             v = self.tree.parent[v as usize];
         }
-        let useful: Vec<bool> = (0..n).map(|i| i < 2 || on_best[i] || self.f_hat(i) < c_best).collect();
+        let useful: Vec<bool> = (0..n).map(|i| i < 2 || on_best[i] || self.f_hat(sp, i) < c_best).collect();
         // Disconnect: vertices that cannot be useful, or whose branch is too costly.
         let mut stack = vec![0u32];
         let mut order = Vec::with_capacity(n);
@@ -645,9 +861,12 @@ mod tests {
     fn no_search_ends_while_a_queued_edge_could_improve_the_solution() {
         // The test keeps its own set of queued edges (brute force: every push adds, every pop
         // removes) and, at each search end, recomputes every key from the current costs.
-        for (neighbourhood, tol) in
-            [(Neighbourhood::KNearest, 0.0), (Neighbourhood::Radius, 0.0), (Neighbourhood::KNearest, 0.6)]
-        {
+        for (neighbourhood, tol, k_nearest_pooled) in [
+            (Neighbourhood::KNearest, 0.0, true),
+            (Neighbourhood::KNearest, 0.0, false),
+            (Neighbourhood::Radius, 0.0, true),
+            (Neighbourhood::KNearest, 0.6, true),
+        ] {
             for seed in 0..3 {
                 let mut queued: HashSet<(u32, u32)> = HashSet::new();
                 // The cost each vertex had when it was last expanded in this search.
@@ -710,6 +929,7 @@ mod tests {
                     max_batches: 15,
                     termination: Termination::iterations(100_000),
                     neighbourhood,
+                    k_nearest_pooled,
                     goal_tolerance: tol,
                     ..Default::default()
                 };
@@ -785,6 +1005,42 @@ mod tests {
             )
             .is_err()
         );
+    }
+
+    #[test]
+    fn filtered_k_nearest_matches_brute_force() {
+        // The queries behind "k nearest samples and k nearest vertices": k nearest of the
+        // points a filter keeps, with growing requests when the filter drops many.
+        let space = world();
+        let sp = Straight {
+            space: &space,
+            sampler: InformedSampler::new([1.0, 1.0], [9.0, 2.0], [0.0; 2], [10.0; 2]),
+            free_measure: 100.0,
+        };
+        let mut rng = ChaCha8Rng::seed_from_u64(5);
+        let pos: Vec<[f64; 2]> = (0..500).map(|_| sp.sample(&mut rng, f64::INFINITY).unwrap()).collect();
+        let mut index = sp.new_index();
+        for (i, p) in pos.iter().enumerate() {
+            sp.index_add(&mut index, p, i as u32);
+        }
+        let mut out = Vec::new();
+        for (qi, q) in pos.iter().take(20).enumerate() {
+            for (k, m) in [(1, 2), (7, 3), (12, 50), (600, 1)] {
+                let keep = |x: u32| x % m == 0 && x != qi as u32;
+                sp.nearest_k(&mut index, &pos, q, k, &keep, &mut out);
+                let mut all: Vec<(u32, f64)> = (0..pos.len() as u32)
+                    .filter(|&x| keep(x))
+                    .map(|x| (x, crate::euclidean(q, &pos[x as usize])))
+                    .collect();
+                all.sort_unstable_by(|a, b| a.1.total_cmp(&b.1));
+                all.truncate(k);
+                let got: Vec<f64> = out.iter().map(|o| o.1).collect();
+                let want: Vec<f64> = all.iter().map(|o| o.1).collect();
+                assert_eq!(got.len(), want.len(), "query {qi}, k {k}, every {m}th");
+                assert!(got.iter().zip(&want).all(|(a, b)| (a - b).abs() < 1e-12), "query {qi}, k {k}, every {m}th");
+                assert!(out.iter().all(|o| keep(o.0)));
+            }
+        }
     }
 
     #[test]

@@ -361,6 +361,53 @@ impl CurveIndex {
         }
     }
 
+    /// The `k` vertices `x` with `keep(x)` nearest to `q` under the curve metric (driving as
+    /// `toward` says), with their exact distances, in increasing order (ties by id); `out` is
+    /// cleared first. The Euclidean `(x, y)` distance bounds the curve's from below, so the
+    /// answer is exact once the k-th exact distance is no larger than the farthest candidate's
+    /// Euclidean distance.
+    #[allow(clippy::too_many_arguments)]
+    pub(crate) fn nearest_k_where<S: CurveSpace + ?Sized>(
+        &mut self,
+        space: &S,
+        pos: &[[f64; 3]],
+        q: &[f64; 3],
+        k: usize,
+        toward: Toward,
+        keep: &dyn Fn(u32) -> bool,
+        out: &mut Vec<(u32, f64)>,
+    ) {
+        out.clear();
+        let n = self.index.len();
+        if k == 0 || n == 0 {
+            return;
+        }
+        let mut asked = (2 * k).max(8);
+        loop {
+            let asked_now = asked.min(n);
+            let mut buf = std::mem::take(&mut self.buf);
+            self.index.nearest_k(&[q[0], q[1]], asked_now, &mut buf);
+            out.clear();
+            let mut farthest = 0.0f64;
+            for &(id, d2) in &buf {
+                farthest = farthest.max(d2.sqrt());
+                if keep(id) {
+                    let d = self.exact(space, &pos[id as usize], q, toward);
+                    if d.is_finite() {
+                        out.push((id, d));
+                    }
+                }
+            }
+            self.buf = buf;
+            out.sort_unstable_by(|a, b| a.1.total_cmp(&b.1).then(a.0.cmp(&b.0)));
+            if asked_now >= n || (out.len() >= k && out[k - 1].1 <= farthest) {
+                out.truncate(k);
+                return;
+            }
+            asked = asked.saturating_mul(4);
+        }
+    }
+
     /// Every vertex within curve distance `radius` of `q` (driving as `toward` says), with
     /// its exact distance, appended to `out` (cleared first).
     pub(crate) fn within<S: CurveSpace + ?Sized>(
@@ -536,6 +583,14 @@ mod tests {
                     got.sort_unstable();
                     let want: Vec<u32> = (0..pos.len() as u32).filter(|&i| d(&pos[i as usize]) <= r).collect();
                     assert_eq!(got, want, "{kind:?} {toward:?} r {r}");
+                    // k nearest of the odd ids, against a sort of all exact distances.
+                    let k = 1 + (r * 3.0) as usize;
+                    idx.nearest_k_where(&space, &pos, &q, k, toward, &|i| i % 2 == 1, &mut out);
+                    let mut all: Vec<(u32, f64)> =
+                        (0..pos.len() as u32).filter(|i| i % 2 == 1).map(|i| (i, d(&pos[i as usize]))).collect();
+                    all.sort_unstable_by(|a, b| a.1.total_cmp(&b.1).then(a.0.cmp(&b.0)));
+                    all.truncate(k);
+                    assert_eq!(out, all, "{kind:?} {toward:?} k {k}");
                 }
             }
         }

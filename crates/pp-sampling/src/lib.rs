@@ -1,7 +1,8 @@
 //! Sampling-based motion planners over a generic state space of const dimension `D`:
 //! [`rrt()`], [`rrt_star()`], [`rrt_connect()`], [`informed_rrt_star()`], [`bit_star()`] and
 //! [`abit_star()`]; for car-like robots on Dubins and Reeds–Shepp curves, [`car_rrt()`],
-//! [`car_rrt_star()`] and [`car_rrt_connect()`] over a [`CurveSpace`] such as [`CarSpace`].
+//! [`car_rrt_star()`], [`car_rrt_connect()`] and [`car_bit_star()`] over a [`CurveSpace`] such
+//! as [`CarSpace`].
 //!
 //! Every planner is a function `planner(space, start, goal, &config, seed)` that returns a
 //! [`SamplingResult`]: the path (or `None` when the budget ran out), a [`SamplingStats`] with public
@@ -73,6 +74,7 @@ mod abit_star;
 mod arm;
 mod bit_star;
 mod car;
+mod car_bit_star;
 mod car_rrt;
 mod car_rrt_connect;
 mod car_rrt_star;
@@ -94,6 +96,7 @@ pub use abit_star::{AbitStarConfig, abit_star};
 pub use arm::{ArmMotionCheck, ArmSpace};
 pub use bit_star::{BitStarConfig, bit_star};
 pub use car::{CarSpace, CurveKind, CurveSpace, car_default_step, car_path_curves};
+pub use car_bit_star::car_bit_star;
 pub use car_rrt::{CarRrtConfig, car_rrt};
 pub use car_rrt_connect::{CarRrtConnectConfig, car_rrt_connect};
 pub use car_rrt_star::{CarRrtStarConfig, car_rrt_star};

@@ -240,3 +240,25 @@ fn bad_input_is_a_typed_error() {
     let bad = CarRrtConnectConfig { step: Some(-1.0), ..Default::default() };
     assert!(matches!(car_rrt_connect(&space, START, GOAL, &bad, 0), Err(SamplingError::InvalidStep(_))));
 }
+
+#[test]
+fn bit_star_solves_the_slalom_on_both_curve_spaces_with_exact_lengths() {
+    let world = world();
+    for kind in [CurveKind::Dubins, CurveKind::ReedsShepp] {
+        let space = space(&world, kind);
+        for seed in 0..2 {
+            let config = BitStarConfig { termination: Termination::iterations(4000), ..Default::default() };
+            let r = car_bit_star(&space, START, GOAL, &config, seed).unwrap();
+            let path = r.path.expect("bit* solves the slalom");
+            check_path(&space, &path, START, GOAL, kind == CurveKind::Dubins);
+            assert_eq!(r.stats.final_cost, Some(path.cost));
+            let h = &r.stats.cost_history;
+            assert!(h.windows(2).all(|w| w[1].cost < w[0].cost && w[1].iteration >= w[0].iteration));
+            // Never below the obstacle-free curve length.
+            assert!(path.cost >= space.distance(&START, &GOAL) - 1e-9);
+        }
+    }
+    let space = space(&world, CurveKind::Dubins);
+    let bad = BitStarConfig { goal_tolerance: 0.5, ..Default::default() };
+    assert!(car_bit_star(&space, START, GOAL, &bad, 0).is_err());
+}

@@ -1,4 +1,4 @@
-//! Car scenarios: Hybrid A* (pp-graph-search) on grid maps, and RRT, RRT*, RRT-Connect
+//! Car scenarios: Hybrid A* (pp-graph-search) on grid maps, and RRT, RRT*, RRT-Connect, BIT*
 //! (pp-sampling's car planners on Dubins or Reeds–Shepp curves) on grids and worlds.
 //!
 //! A car report's path is the curve sampled as poses `[x, y, θ]` at most [`POSE_SPACING`] apart
@@ -194,6 +194,19 @@ fn sample<S: CurveSpace>(
             let d = CarRrtConnectConfig::default();
             let termination = super::sampling::termination(params, d.termination.clone())?;
             car_rrt_connect(space, s, g, &CarRrtConnectConfig { step, termination, record_tree, ..d }, seed)?
+        }
+        "bit-star" => {
+            let d = pp_sampling::BitStarConfig::default();
+            let c = pp_sampling::BitStarConfig {
+                batch_size: super::sampling::batch_size(params, d.batch_size)?,
+                max_batches: params.uint("max_batches", d.max_batches)?,
+                rewire_factor: params.float("rewire_factor", d.rewire_factor)?,
+                termination: super::sampling::termination(params, d.termination.clone())?,
+                stop_at_first_solution: params.boolean("stop_at_first_solution", d.stop_at_first_solution)?,
+                record_tree,
+                ..d
+            };
+            pp_sampling::car_bit_star(space, s, g, &c, seed)?
         }
         _ => {
             let d = CarRrtStarConfig::default();

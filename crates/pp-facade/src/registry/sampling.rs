@@ -115,7 +115,7 @@ pub(super) fn planners() -> Vec<PlannerInfo> {
         name,
         family: "sampling",
         optimal: false,
-        applies_to: if matches!(name, "rrt" | "rrt-star" | "rrt-connect") { CAR_SPACES } else { SPACES },
+        applies_to: if matches!(name, "rrt" | "rrt-star" | "rrt-connect" | "bit-star") { CAR_SPACES } else { SPACES },
         params,
         unit_grid_only: false,
     };
@@ -178,7 +178,7 @@ pub(super) fn optional_positive(params: &Params<'_>, key: &str) -> Result<Option
 }
 
 /// The BIT* / ABIT* batch size: at least one sample.
-fn batch_size(params: &Params<'_>, default: usize) -> Result<usize, FacadeError> {
+pub(super) fn batch_size(params: &Params<'_>, default: usize) -> Result<usize, FacadeError> {
     let batch = params.uint("batch_size", default as u64)?;
     if batch == 0 {
         return Err(params.error("batch_size", "expected at least 1 sample per batch, found 0".into()));
