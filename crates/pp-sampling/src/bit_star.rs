@@ -305,9 +305,12 @@ impl<const D: usize, S: StateSpace<D> + ?Sized> BatchSpace<D> for Straight<'_, D
         out: &mut Vec<(u32, f64)>,
     ) {
         out.clear();
+        if k == 0 {
+            return;
+        }
         let n = index.index.len();
         let mut asked = k + 1;
-        while k > 0 {
+        loop {
             let asked_now = asked.min(n);
             index.index.nearest_k(q, asked_now, &mut index.buf);
             out.clear();
@@ -1026,7 +1029,7 @@ mod tests {
         let mut out = Vec::new();
         for (qi, q) in pos.iter().take(20).enumerate() {
             for (k, m) in [(1, 2), (7, 3), (12, 50), (600, 1)] {
-                let keep = |x: u32| x % m == 0 && x != qi as u32;
+                let keep = |x: u32| x.is_multiple_of(m) && x != qi as u32;
                 sp.nearest_k(&mut index, &pos, q, k, &keep, &mut out);
                 let mut all: Vec<(u32, f64)> = (0..pos.len() as u32)
                     .filter(|&x| keep(x))

@@ -47,12 +47,38 @@ impl<const D: usize> Half<D> {
     }
 
     fn push(&mut self, p: [f64; D], parent: u32) -> u32 {
-        let id = self.pos.len() as u32;
-        self.pos.push(p);
-        self.parent.push(parent);
+        let id = self.push_unindexed(p, parent);
         self.index.add(&p, id);
         id
     }
+
+    /// Adds a vertex without indexing it (see [`index_from`](Half::index_from)).
+    fn push_unindexed(&mut self, p: [f64; D], parent: u32) -> u32 {
+        let id = self.pos.len() as u32;
+        self.pos.push(p);
+        self.parent.push(parent);
+        id
+    }
+
+    /// Indexes the vertices from `first` on in [`balanced_order`]. A CONNECT chain is a line of
+    /// up to extent / step vertices; added in their order, a k-d tree splits ever deeper at one
+    /// end and kiddo rebuilds it whole again and again (issue 17: quadratic; with bounds ±10⁴
+    /// and a step of 1, 100 000 iterations took 20× longer than with the default step).
+    fn index_from(&mut self, first: usize) {
+        for j in balanced_order(self.pos.len() - first) {
+            let id = first + j;
+            self.index.add(&self.pos[id], id as u32);
+        }
+    }
+}
+
+/// The indices `0..n` in bit-reversed order (0, n/2, n/4, 3n/4, … for a power of two): every
+/// prefix is spread evenly over the range, so points of a line inserted in this order split a
+/// k-d tree evenly.
+pub(crate) fn balanced_order(n: usize) -> impl Iterator<Item = usize> {
+    let m = n.next_power_of_two();
+    let bits = m.trailing_zeros();
+    (0..m).map(move |i| if bits == 0 { 0 } else { i.reverse_bits() >> (usize::BITS - bits) }).filter(move |&j| j < n)
 }
 
 /// Plans a path from `start` to `goal` with RRT-Connect: two trees, rooted at start and goal,
@@ -134,6 +160,8 @@ pub fn rrt_connect<const D: usize, S: StateSpace<D> + ?Sized>(
                 let new_a = ta.push(new, near);
                 // CONNECT tree b towards the new vertex.
                 if let Some((mut cur, e2)) = tb.index.nearest(&new) {
+                    // The chain is indexed once it ends (the loop makes no queries).
+                    let chain_start = tb.pos.len();
                     let mut dist = e2.sqrt();
                     loop {
                         let from = tb.pos[cur as usize];
@@ -146,9 +174,10 @@ pub fn rrt_connect<const D: usize, S: StateSpace<D> + ?Sized>(
                         if n_vertices >= max_vertices || !budget.allows(it - 1) || !check.motion(&from, &next) {
                             break;
                         }
-                        cur = tb.push(next, cur);
+                        cur = tb.push_unindexed(next, cur);
                         dist = if next == new { 0.0 } else { crate::euclidean(&next, &new) };
                     }
+                    tb.index_from(chain_start);
                 }
             }
         }
@@ -180,4 +209,34 @@ pub fn rrt_connect<const D: usize, S: StateSpace<D> + ?Sized>(
         Vec::new()
     };
     Ok(SamplingResult { path, stats, tree_edges })
+}
+
+#[cfg(test)]
+mod tests {
+    use super::balanced_order;
+
+    #[test]
+    fn balanced_order_is_a_permutation_whose_prefixes_spread_evenly() {
+        for n in [0, 1, 2, 3, 7, 8, 100, 1000, 4096] {
+            let order: Vec<usize> = balanced_order(n).collect();
+            let mut sorted = order.clone();
+            sorted.sort_unstable();
+            assert_eq!(sorted, (0..n).collect::<Vec<_>>(), "n = {n}");
+            // For a power of two, the first 2^k indices fall one in each of the 2^k equal
+            // parts of the range.
+            if !n.is_power_of_two() {
+                continue;
+            }
+            let m = n;
+            for k in 0..m.trailing_zeros() {
+                let parts = 1usize << k;
+                let mut hit = vec![false; parts];
+                for &j in order.iter().take(parts) {
+                    let part = j * parts / m;
+                    assert!(!hit[part], "n = {n}: two of the first {parts} in part {part}");
+                    hit[part] = true;
+                }
+            }
+        }
+    }
 }
