@@ -219,6 +219,7 @@ pub(crate) trait BatchSpace<const D: usize> {
     type Index;
     fn new_index(&self) -> Self::Index;
     fn index_add(&self, index: &mut Self::Index, p: &[f64; D], id: u32);
+    fn index_remove(&self, index: &mut Self::Index, p: &[f64; D], id: u32);
     /// The `k` points `x` of `index` with `keep(x)` and the least `ĉ(q, x)`, with that value,
     /// in increasing order; `out` is cleared first.
     #[allow(clippy::too_many_arguments)]
@@ -294,6 +295,9 @@ impl<const D: usize, S: StateSpace<D> + ?Sized> BatchSpace<D> for Straight<'_, D
     }
     fn index_add(&self, index: &mut Self::Index, p: &[f64; D], id: u32) {
         index.index.add(p, id);
+    }
+    fn index_remove(&self, index: &mut Self::Index, p: &[f64; D], id: u32) {
+        index.index.remove(p, id);
     }
     fn nearest_k(
         &self,
@@ -440,7 +444,7 @@ pub(crate) fn batch_core<const D: usize, P: BatchSpace<D>>(
     // (key, v, x, ĉ(v, x)): ĉ is kept for the stale-entry test.
     let mut edge_queue: BinaryHeap<Reverse<(Key, u32, u32, Key)>> = BinaryHeap::new();
     // Vertices (in the tree) and samples, each in its own index, rebuilt at every batch; a
-    // sample that joins the tree is added to the vertex index and skipped in the other.
+    // sample that joins the tree moves from the sample index to the vertex index.
     let mut vertex_index = sp.new_index();
     let mut sample_index = sp.new_index();
     let mut near: Vec<(u32, f64)> = Vec::new();
@@ -645,6 +649,9 @@ pub(crate) fn batch_core<const D: usize, P: BatchSpace<D>>(
             continue;
         }
         if !g.in_tree(x) {
+            // The sample becomes a vertex: it moves from one index to the other (left in the
+            // sample index, it would make every later query there ask for more points).
+            sp.index_remove(&mut sample_index, &g.tree.pos[xi], x);
             sp.index_add(&mut vertex_index, &g.tree.pos[xi], x);
         }
         g.tree.reparent(x, v, c);

@@ -314,6 +314,11 @@ impl CurveIndex {
         self.index.add(&[s[0], s[1]], id);
     }
 
+    /// Removes the vertex `id` at `s` (a no-op when absent).
+    pub(crate) fn remove(&mut self, s: &[f64; 3], id: u32) {
+        self.index.remove(&[s[0], s[1]], id);
+    }
+
     fn exact<S: CurveSpace + ?Sized>(&mut self, space: &S, v: &[f64; 3], q: &[f64; 3], toward: Toward) -> f64 {
         self.evaluations += 1;
         match toward {

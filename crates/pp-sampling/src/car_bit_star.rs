@@ -27,6 +27,9 @@ impl<S: CurveSpace + ?Sized> BatchSpace<3> for Curves<'_, S> {
     fn index_add(&self, index: &mut CurveIndex, p: &[f64; 3], id: u32) {
         index.add(p, id);
     }
+    fn index_remove(&self, index: &mut CurveIndex, p: &[f64; 3], id: u32) {
+        index.remove(p, id);
+    }
     fn nearest_k(
         &self,
         index: &mut CurveIndex,

@@ -45,6 +45,18 @@ impl<const D: usize> NearIndex<D> {
     }
 
     /// Number of points stored.
+    /// Removes the point `p` with id `id` (a no-op when absent).
+    pub(crate) fn remove(&mut self, p: &[f64; D], id: u32) {
+        let before = self.tree.size();
+        self.tree.remove(p, id);
+        if self.tree.size() < before {
+            self.len -= before - self.tree.size();
+        } else if let Some(i) = self.overflow.iter().position(|o| o.0 == id) {
+            self.overflow.swap_remove(i);
+            self.len -= 1;
+        }
+    }
+
     pub(crate) fn len(&self) -> usize {
         self.len
     }
@@ -142,6 +154,36 @@ mod tests {
             }
         }
         assert_eq!(idx.len(), 900);
+    }
+
+    #[test]
+    fn removed_points_are_never_returned() {
+        // A lattice (some points in the overflow list) with every third point removed.
+        let mut idx = NearIndex::<2>::new();
+        let mut pts = Vec::new();
+        for x in 0..30 {
+            for y in 0..30 {
+                let p = [x as f64, y as f64];
+                idx.add(&p, pts.len() as u32);
+                pts.push(p);
+            }
+        }
+        for i in (0..pts.len()).step_by(3) {
+            idx.remove(&pts[i], i as u32);
+        }
+        idx.remove(&[0.5, 0.5], 7); // absent: no change
+        assert_eq!(idx.len(), 600);
+        let mut out = Vec::new();
+        for q in [[3.3, 2.9], [29.0, 0.0], [14.5, 14.5]] {
+            idx.nearest_k(&q, 12, &mut out);
+            assert!(out.iter().all(|o| o.0 % 3 != 0), "{out:?}");
+            let mut want: Vec<f64> =
+                (0..pts.len()).filter(|i| i % 3 != 0).map(|i| crate::space::squared_euclidean(&pts[i], &q)).collect();
+            want.sort_by(f64::total_cmp);
+            assert!(out.iter().zip(&want).all(|(o, w)| (o.1 - w).abs() < 1e-12));
+            let (id, _) = idx.nearest(&q).unwrap();
+            assert!(id % 3 != 0);
+        }
     }
 
     #[test]
