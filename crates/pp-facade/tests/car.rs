@@ -88,7 +88,7 @@ fn hybrid_astar_and_car_sampling_planners_run_on_the_yard() {
     assert_eq!((city.space.kind(), city.space.n_queries()), ("car", 3));
     // A planner of another space does not apply.
     assert!(pp_facade::run(&s, 0, "astar", &RunOptions::default()).is_err());
-    assert!(pp_facade::run(&s, 0, "bit-star", &RunOptions::default()).is_err());
+    assert!(pp_facade::run(&s, 0, "abit-star", &RunOptions::default()).is_err()); // bit-star has a car form
 }
 
 #[test]
