@@ -26,6 +26,9 @@ pub struct AbitStarConfig {
     pub rewire_factor: f64,
     /// k-nearest or radius neighbourhoods. Default: [`Neighbourhood::KNearest`].
     pub neighbourhood: Neighbourhood,
+    /// k nearest of samples and vertices pooled, as [`BitStarConfig::k_nearest_pooled`].
+    /// Default: true.
+    pub k_nearest_pooled: bool,
     /// ε_infl of the first search on every batch, finite and ≥ 1. Default: 10⁶ (OMPL's
     /// `initial_inflation_factor`: a nearly greedy search for a first or better path).
     pub initial_inflation: f64,
@@ -36,6 +39,8 @@ pub struct AbitStarConfig {
     /// by more than the factor ε_trunc = 1 + η_trunc / q. Default: 5 (OMPL's
     /// `truncation_scaling_parameter`).
     pub truncation_scaling: f64,
+    /// Radius (≥ 0) of the goal region, as [`BitStarConfig::goal_tolerance`]. Default: 0.
+    pub goal_tolerance: f64,
     /// Return as soon as a first solution exists. Default: false.
     pub stop_at_first_solution: bool,
     /// Copy the tree's edges into [`SamplingResult::tree_edges`]. Default: false.
@@ -50,9 +55,11 @@ impl Default for AbitStarConfig {
             termination: Termination::default_anytime(),
             rewire_factor: 1.1,
             neighbourhood: Neighbourhood::KNearest,
+            k_nearest_pooled: true,
             initial_inflation: 1e6,
             inflation_scaling: 10.0,
             truncation_scaling: 5.0,
+            goal_tolerance: 0.0,
             stop_at_first_solution: false,
             record_tree: false,
         }
@@ -90,6 +97,8 @@ impl AbitStarConfig {
             termination: self.termination.clone(),
             rewire_factor: self.rewire_factor,
             neighbourhood: self.neighbourhood,
+            k_nearest_pooled: self.k_nearest_pooled,
+            goal_tolerance: self.goal_tolerance,
             stop_at_first_solution: self.stop_at_first_solution,
             record_tree: self.record_tree,
         }

@@ -1,7 +1,8 @@
 //! Sampling-based motion planners over a generic state space of const dimension `D`:
 //! [`rrt()`], [`rrt_star()`], [`rrt_connect()`], [`informed_rrt_star()`], [`bit_star()`] and
 //! [`abit_star()`]; for car-like robots on Dubins and Reeds–Shepp curves, [`car_rrt()`],
-//! [`car_rrt_star()`] and [`car_rrt_connect()`] over a [`CurveSpace`] such as [`CarSpace`].
+//! [`car_rrt_star()`], [`car_rrt_connect()`] and [`car_bit_star()`] over a [`CurveSpace`] such
+//! as [`CarSpace`].
 //!
 //! Every planner is a function `planner(space, start, goal, &config, seed)` that returns a
 //! [`SamplingResult`]: the path (or `None` when the budget ran out), a [`SamplingStats`] with public
@@ -73,6 +74,7 @@ mod abit_star;
 mod arm;
 mod bit_star;
 mod car;
+mod car_bit_star;
 mod car_rrt;
 mod car_rrt_connect;
 mod car_rrt_star;
@@ -94,6 +96,7 @@ pub use abit_star::{AbitStarConfig, abit_star};
 pub use arm::{ArmMotionCheck, ArmSpace};
 pub use bit_star::{BitStarConfig, bit_star};
 pub use car::{CarSpace, CurveKind, CurveSpace, car_default_step, car_path_curves};
+pub use car_bit_star::car_bit_star;
 pub use car_rrt::{CarRrtConfig, car_rrt};
 pub use car_rrt_connect::{CarRrtConnectConfig, car_rrt_connect};
 pub use car_rrt_star::{CarRrtStarConfig, car_rrt_star};
@@ -364,13 +367,25 @@ pub(crate) fn certify<const D: usize, S: StateSpace<D> + ?Sized>(
     start: &[f64; D],
     goal: &[f64; D],
 ) -> Result<(), SamplingError> {
+    certify_ending(planner, check, path, start, "the path does not end at the goal", |s| s == goal)
+}
+
+/// [`certify`] with the end tested by `ends_ok` (a goal region) instead of equality with a goal.
+pub(crate) fn certify_ending<const D: usize, S: StateSpace<D> + ?Sized>(
+    planner: &'static str,
+    check: &mut Checker<'_, S>,
+    path: &Path<D>,
+    start: &[f64; D],
+    bad_end: &'static str,
+    ends_ok: impl Fn(&[f64; D]) -> bool,
+) -> Result<(), SamplingError> {
     let (lo, hi) = check.space.bounds();
     let fail = |index: usize, reason: &'static str| SamplingError::UncertifiedPath { planner, index, reason };
     if path.states.first() != Some(start) {
         return Err(fail(0, "the path does not start at the start"));
     }
-    if path.states.last() != Some(goal) {
-        return Err(fail(path.states.len().saturating_sub(1), "the path does not end at the goal"));
+    if !path.states.last().is_some_and(&ends_ok) {
+        return Err(fail(path.states.len().saturating_sub(1), bad_end));
     }
     for (k, s) in path.states.iter().enumerate() {
         if (0..D).any(|i| !(s[i] >= lo[i] && s[i] <= hi[i])) {

@@ -92,15 +92,30 @@ const STAR_PARAMS: &[ParamDoc] = &[
     SHORTCUT,
     RESOLUTION,
 ];
-const BIT_PARAMS: &[ParamDoc] =
-    &[BATCH, BATCHES, MAX_ITERATIONS, MAX_TIME_MS, COST_THRESHOLD, STOP_AT_FIRST, REWIRE, SHORTCUT, RESOLUTION];
+const GOAL_REGION: ParamDoc = ParamDoc {
+    key: "goal_tolerance",
+    default: "0: the goal state (the query's goal_tolerance is not used)",
+    doc: "radius of the goal region (OMPL's GoalRegion): the path ends at the first state within it, world units",
+};
+const BIT_PARAMS: &[ParamDoc] = &[
+    BATCH,
+    BATCHES,
+    GOAL_REGION,
+    MAX_ITERATIONS,
+    MAX_TIME_MS,
+    COST_THRESHOLD,
+    STOP_AT_FIRST,
+    REWIRE,
+    SHORTCUT,
+    RESOLUTION,
+];
 
 pub(super) fn planners() -> Vec<PlannerInfo> {
     let p = |name, params| PlannerInfo {
         name,
         family: "sampling",
         optimal: false,
-        applies_to: if matches!(name, "rrt" | "rrt-star" | "rrt-connect") { CAR_SPACES } else { SPACES },
+        applies_to: if matches!(name, "rrt" | "rrt-star" | "rrt-connect" | "bit-star") { CAR_SPACES } else { SPACES },
         params,
         unit_grid_only: false,
     };
@@ -163,7 +178,7 @@ pub(super) fn optional_positive(params: &Params<'_>, key: &str) -> Result<Option
 }
 
 /// The BIT* / ABIT* batch size: at least one sample.
-fn batch_size(params: &Params<'_>, default: usize) -> Result<usize, FacadeError> {
+pub(super) fn batch_size(params: &Params<'_>, default: usize) -> Result<usize, FacadeError> {
     let batch = params.uint("batch_size", default as u64)?;
     if batch == 0 {
         return Err(params.error("batch_size", "expected at least 1 sample per batch, found 0".into()));
@@ -273,10 +288,8 @@ fn run_in<const D: usize, S: StateSpace<D>>(
     seed: u64,
 ) -> Result<Report, FacadeError> {
     let step = optional_positive(params, "step")?;
-    let goal_tolerance = match optional_positive(params, "goal_tolerance")? {
-        Some(t) => Some(t),
-        None => query.goal_tolerance,
-    };
+    let explicit_tolerance = optional_positive(params, "goal_tolerance")?;
+    let goal_tolerance = explicit_tolerance.or(query.goal_tolerance);
     let record_tree = query.record_tree;
     let (s, g) = (query.start, query.goal);
     let t = Instant::now();
@@ -321,6 +334,7 @@ fn run_in<const D: usize, S: StateSpace<D>>(
             let d = AbitStarConfig::default();
             let c = AbitStarConfig {
                 batch_size: batch_size(params, d.batch_size)?,
+                goal_tolerance: explicit_tolerance.unwrap_or(d.goal_tolerance),
                 max_batches: params.uint("max_batches", d.max_batches)?,
                 termination: termination(params, d.termination.clone())?,
                 rewire_factor: params.float("rewire_factor", d.rewire_factor)?,
@@ -334,6 +348,7 @@ fn run_in<const D: usize, S: StateSpace<D>>(
             let d = BitStarConfig::default();
             let c = BitStarConfig {
                 batch_size: batch_size(params, d.batch_size)?,
+                goal_tolerance: explicit_tolerance.unwrap_or(d.goal_tolerance),
                 max_batches: params.uint("max_batches", d.max_batches)?,
                 termination: termination(params, d.termination.clone())?,
                 rewire_factor: params.float("rewire_factor", d.rewire_factor)?,
