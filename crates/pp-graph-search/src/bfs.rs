@@ -12,6 +12,9 @@ use crate::{Goal, Graph, Path, SearchState, SearchStats, Trace};
 /// # Complexity
 /// O(V + E) time; O(V) state in `state`.
 ///
+/// No path (`None`) from a start that fails [`Graph::is_valid_node`], such as a blocked
+/// cell of a [`crate::GridGraph2`].
+///
 /// # Panics
 /// If `start >= graph.n_nodes()` or the graph yields an index out of range.
 ///
@@ -28,6 +31,10 @@ use crate::{Goal, Graph, Path, SearchState, SearchStats, Trace};
 /// let (path, stats) = bfs(&g, 0, &grid.index(Cell2::new(2, 0)), &mut SearchState::new(), &mut NoTrace);
 /// assert_eq!(path.unwrap().nodes.len(), 7);
 /// assert_eq!(stats.path_nodes, 7);
+/// // From inside the wall: no path (issue 17).
+/// let wall = grid.index(Cell2::new(1, 0));
+/// assert!(bfs(&g, wall, &grid.index(Cell2::new(2, 0)), &mut SearchState::new(), &mut NoTrace).0.is_none());
+/// assert!(bfs(&g, wall, &wall, &mut SearchState::new(), &mut NoTrace).0.is_none());
 /// ```
 pub fn bfs<G, Q, T>(
     graph: &G,
@@ -43,6 +50,12 @@ where
 {
     let n = graph.n_nodes();
     assert!(start < n, "start node {start} is out of range for a graph of {n} nodes");
+    // A blocked start (a grid cell that is not free) has no path, even to itself: its
+    // successors are its free neighbours, so the search would walk out of the wall.
+    if !graph.is_valid_node(start) {
+        state.begin(n);
+        return (None, SearchStats::default());
+    }
     state.begin(n);
     let mut stats = SearchStats { generated: 1, ..SearchStats::default() };
     let mut fifo = std::mem::take(&mut state.fifo);

@@ -19,6 +19,9 @@ use crate::{NodeHeuristic, Path, ReverseGraph, SearchState, SearchStats, Trace};
 /// (`h(v) ≤ c(u, v) + h(u)`); both finite and ≥ 0. With several goals the backward search
 /// starts from all of them (a virtual super-goal).
 ///
+/// No path (`None`) from a start that fails [`crate::Graph::is_valid_node`] (a blocked grid
+/// cell); goals that fail it are never reached.
+///
 /// Memory: uses a second direction inside `state` (allocated on first use).
 ///
 /// # Complexity
@@ -46,6 +49,11 @@ use crate::{NodeHeuristic, Path, ReverseGraph, SearchState, SearchStats, Trace};
 /// assert_eq!(path.cost, 6.0); // around the wall, no corner cutting
 /// assert_eq!(path.nodes.first(), Some(&grid.index(start)));
 /// assert_eq!(path.nodes.last(), Some(&grid.index(goal)));
+/// // From inside the wall, or to it: no path (issue 17).
+/// let wall = grid.index(Cell2::new(2, 1));
+/// let search = |s, t| bidirectional_astar(&g, s, &[t], &to_goal, &to_start, &mut SearchState::new(), &mut NoTrace).0;
+/// assert!(search(wall, grid.index(goal)).is_none() && search(wall, wall).is_none());
+/// assert!(search(grid.index(start), wall).is_none());
 /// ```
 pub fn bidirectional_astar<G, HF, HB, T>(
     graph: &G,
@@ -70,13 +78,21 @@ where
     bwd.begin(n);
     let mut stats = SearchStats::default();
     let mut best = Meeting { cost: f64::INFINITY, node: usize::MAX };
+    for &t in goals {
+        assert!(t < n, "goal node {t} is out of range for a graph of {n} nodes");
+    }
+    // A blocked start has no path, even to itself, and a blocked goal is never reached:
+    // their neighbours are free, so either search would walk out of the wall.
+    if !graph.is_valid_node(start) {
+        *fwd.backward_mut() = bwd;
+        return (None, stats);
+    }
 
     fwd.set(start, 0.0, None);
     fwd.push(start, to_goal.estimate(start), 0.0);
     stats.generated += 1;
     trace.generated(start);
-    for &t in goals {
-        assert!(t < n, "goal node {t} is out of range for a graph of {n} nodes");
+    for &t in goals.iter().filter(|&&t| graph.is_valid_node(t)) {
         if !bwd.is_reached(t) {
             bwd.set(t, 0.0, None);
             bwd.push(t, to_start.estimate(t), 0.0);

@@ -13,6 +13,9 @@ use crate::{Goal, Graph, Path, SearchState, SearchStats, Trace};
 /// # Complexity
 /// O(V + E) time; O(V) state plus a stack of at most E + 1 entries (16 bytes each).
 ///
+/// No path (`None`) from a start that fails [`Graph::is_valid_node`], such as a blocked
+/// cell of a [`crate::GridGraph2`].
+///
 /// # Panics
 /// If `start >= graph.n_nodes()` or the graph yields an index out of range.
 ///
@@ -42,6 +45,11 @@ where
     let n = graph.n_nodes();
     assert!(start < n, "start node {start} is out of range for a graph of {n} nodes");
     state.begin(n);
+    // A blocked start (a grid cell that is not free) has no path, even to itself: its
+    // successors are its free neighbours, so the search would walk out of the wall.
+    if !graph.is_valid_node(start) {
+        return (None, SearchStats::default());
+    }
     let mut stats = SearchStats { generated: 1, ..SearchStats::default() };
     let mut stack = std::mem::take(&mut state.stack);
     stack.push((start as u32, NO_PARENT, 0.0));
