@@ -557,7 +557,7 @@ fn malformed_scenarios_name_file_and_line() {
     bad.insert("rrt-star".to_owned(), toml::toml! { max_time_ms = nan });
     let wall_gap = load(&fixture("wall_gap.toml")).unwrap();
     let e = plan(&wall_gap, &names(&["rrt-star"]), 0, 1, &bad).unwrap_err().to_string();
-    assert!(e.contains("(run options): parameter `rrt-star.max_time_ms`"), "{e}");
+    assert!(e.contains(": --param rrt-star.max_time_ms: "), "{e}");
     let mut typo = BTreeMap::new();
     typo.insert("rrt-conect".to_owned(), toml::toml! { step = 1.0 });
     let e = plan(&wall_gap, &names(&["rrt"]), 0, 1, &typo).unwrap_err().to_string();

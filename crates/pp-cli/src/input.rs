@@ -234,8 +234,7 @@ fn has_overrides(input: &Input) -> bool {
 /// replace the queries, `--radius` the robot's radius, the map flags the `[map]` keys.
 fn scenario_with_flags(input: &Input) -> anyhow::Result<Scenario> {
     let path = &input.file;
-    let text =
-        std::fs::read_to_string(path).with_context(|| format!("{}: cannot read the scenario", path.display()))?;
+    let text = Scenario::read_text(path)?;
     // Parse errors are the facade's, with their line.
     let mut table: toml::Table = match toml::from_str(&text) {
         Ok(t) => t,

@@ -42,7 +42,7 @@ pub enum FacadeError {
         known: String,
     },
     /// A planner parameter has the wrong name, type or value.
-    #[error("{}{}parameter `{planner}.{key}`: {message}", file.display(), if *line == 0 { " (run options): ".to_owned() } else { format!(":{line}: ") })]
+    #[error("{}{}: {message}", file.display(), if *line == 0 { format!(": --param {planner}.{key}") } else { format!(":{line}: parameter `{planner}.{key}`") })]
     Parameter {
         /// The scenario file.
         file: PathBuf,
@@ -57,11 +57,12 @@ pub enum FacadeError {
         message: String,
     },
     /// A planner rejected its input or parameters (for example a step of zero).
-    #[error("{}:{line}: {algorithm}: {message}", file.display())]
+    #[error("{}{}: {algorithm}: {message}", file.display(), if *line == 0 { String::new() } else { format!(":{line}") })]
     Planner {
         /// The scenario file.
         file: PathBuf,
-        /// 1-based line of the planner's `[params.NAME]` table (0 when there is none).
+        /// 1-based line of the planner's `[params.NAME]` table (0 when there is none: the
+        /// message then names the `--param`s of the run options).
         line: usize,
         /// The planner.
         algorithm: String,

@@ -41,7 +41,7 @@ mod scenario;
 
 pub use error::FacadeError;
 pub use registry::ARM_RESOLUTION;
-pub use registry::{ParamDoc, PlannerInfo, RunOptions, SpaceKind, planner, planners, run};
+pub use registry::{ParamDoc, PlannerInfo, RunOptions, SpaceKind, check_params, planner, planners, run};
 pub use report::{Exploration, PathFrame, Report};
 pub use scenario::{
     ArmQuery, ArmScenario, CarQuery, CarScenario, CarWorld, ContinuousQuery, ContinuousScenario, Frame, GridScenario,

@@ -44,7 +44,7 @@ use std::path::{Path, PathBuf};
 
 use pp_geometry::{PlanarArm, World2, World3};
 use pp_grid::ros::RosMapInfo;
-use pp_grid::{Cell2, Cell3, Grid2, Grid3, Movement2, Movement3};
+use pp_grid::{Cell2, Cell3, Grid2, Grid3, GridLimits, Movement2, Movement3};
 use pp_reactive::MovingCircle;
 use serde::Deserialize;
 
@@ -486,6 +486,34 @@ impl Ctx<'_> {
         self.error(0, "expected at least one [[query]] with start and goal".into())
     }
 
+    /// Refuses the planar arm's `[robot]` keys (`links` among them when `with_links`): they
+    /// describe a robot this scenario does not plan for.
+    pub(crate) fn refuse_arm(&self, with_links: bool, why: &str) -> Result<(), FacadeError> {
+        let r = &self.spec.robot;
+        self.refuse(
+            "robot",
+            &[
+                ("links", with_links && r.links.is_some()),
+                ("base", r.base.is_some()),
+                ("joint_limits", r.joint_limits.is_some()),
+                ("link_radius", r.link_radius.is_some()),
+                ("self_collision", r.self_collision.is_some()),
+            ],
+            why,
+        )
+    }
+
+    /// Refuses a `[target]` table: only 2D grid scenarios (chases) have a moving target.
+    pub(crate) fn refuse_target(&self, kind: &str) -> Result<(), FacadeError> {
+        match &self.spec.target {
+            Some(_) => Err(self.error(
+                self.at.line(&[crate::locate::Step::Key("target")]),
+                format!("[target]: a moving target is chased on 2D grid maps, not in {kind}"),
+            )),
+            None => Ok(()),
+        }
+    }
+
     /// Refuses the keys of another kind of scenario that are present, naming the first.
     pub(crate) fn refuse(&self, table: &str, keys: &[(&str, bool)], why: &str) -> Result<(), FacadeError> {
         match keys.iter().find(|(_, present)| *present) {
@@ -511,12 +539,28 @@ impl Scenario {
     /// assert_eq!(g.queries.len(), 10);
     /// ```
     pub fn load(path: &Path) -> Result<Scenario, FacadeError> {
-        let text = std::fs::read_to_string(path).map_err(|e| FacadeError::Scenario {
-            file: path.to_owned(),
-            line: 0,
-            message: format!("cannot read the scenario: {e}"),
-        })?;
+        let text = Self::read_text(path)?;
         Self::parse(&text, path)
+    }
+
+    /// Reads a scenario file's text: a regular file or a pipe (a device such as `/dev/zero`
+    /// never ends), of at most [`GridLimits::DEFAULT`]'s `max_file_bytes`, in UTF-8.
+    ///
+    /// # Errors
+    /// [`FacadeError::Scenario`] naming the file (line 0) when it cannot be read, is a folder
+    /// or a device, is longer than the limit, or is not UTF-8 (then the line of the first bad
+    /// byte).
+    ///
+    /// ```
+    /// let e = pp_facade::Scenario::read_text(std::path::Path::new("/dev/zero")).unwrap_err();
+    /// assert!(e.to_string().starts_with("/dev/zero:0: cannot read the scenario"), "{e}");
+    /// ```
+    pub fn read_text(path: &Path) -> Result<String, FacadeError> {
+        read_capped(path, GridLimits::DEFAULT.max_file_bytes).map_err(|(line, why)| FacadeError::Scenario {
+            file: path.to_owned(),
+            line,
+            message: format!("cannot read the scenario: {why}"),
+        })
     }
 
     /// A grid scenario built in memory (for generated maps): no inflation, no parameters.
@@ -664,4 +708,32 @@ impl Scenario {
         };
         Ok(Scenario { name, file: path.to_owned(), space, params: spec.params.clone(), spec, text: text.to_owned() })
     }
+}
+
+/// Reads at most `cap` bytes of UTF-8 text from a regular file or a pipe; the error is the
+/// line (0, or that of the first byte that is not UTF-8) and why.
+fn read_capped(path: &Path, cap: u64) -> Result<String, (usize, String)> {
+    use std::io::Read as _;
+    let file = std::fs::File::open(path).map_err(|e| (0, e.to_string()))?;
+    let kind = file.metadata().map_err(|e| (0, e.to_string()))?.file_type();
+    if kind.is_dir() {
+        return Err((0, "it is a folder, expected a file".into()));
+    }
+    #[cfg(unix)]
+    {
+        use std::os::unix::fs::FileTypeExt as _;
+        if kind.is_char_device() || kind.is_block_device() || kind.is_socket() {
+            return Err((0, "it is a device or socket, expected a regular file".into()));
+        }
+    }
+    let mut bytes = Vec::new();
+    // One byte past the cap tells a file that is too long from one that fits.
+    file.take(cap.saturating_add(1)).read_to_end(&mut bytes).map_err(|e| (0, e.to_string()))?;
+    if cap < bytes.len() as u64 {
+        return Err((0, format!("it is longer than {cap} bytes (GridLimits::max_file_bytes)")));
+    }
+    String::from_utf8(bytes).map_err(|e| {
+        let valid = &e.as_bytes()[..e.utf8_error().valid_up_to()];
+        (line_of(&String::from_utf8_lossy(valid), valid.len()), "expected UTF-8 text, found an invalid byte".into())
+    })
 }

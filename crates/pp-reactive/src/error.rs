@@ -39,6 +39,17 @@ pub enum ReactiveError {
         /// `NaN` when the point is outside the bounds.
         clearance: f64,
     },
+    /// A navigation function would be computed over more cells than its
+    /// `NavigationConfig::max_cells` (a world too large for its resolution, or a grid too large).
+    #[error(
+        "the navigation function would cover {cells} cells, more than max_cells = {limit} (NavigationConfig::max_cells): coarsen the resolution or raise the limit"
+    )]
+    TooManyCells {
+        /// Cells the lattice or grid has.
+        cells: u64,
+        /// The limit.
+        limit: u64,
+    },
     /// A global path for the local planner has no waypoint.
     #[error("the global path has no waypoint")]
     EmptyPath,

@@ -59,7 +59,7 @@ pub use force_field::{ForceField, ForceSample, force_field, force_field_grid};
 pub use moving::{
     FollowConfig, MovingCircle, MovingConfig, ReplanRun, follow_path, follow_with_replanning, potential_field_moving,
 };
-pub use navigation_function::{NavigationConfig, navigation_function, navigation_function_grid};
+pub use navigation_function::{MAX_FIELD_CELLS, NavigationConfig, navigation_function, navigation_function_grid};
 pub use potential_field::{PotentialFieldConfig, potential_field, potential_field_grid};
 
 use glam::DVec2;

@@ -59,12 +59,29 @@ pub struct NavigationConfig {
     /// Movement on a [`Grid2`] (unused on a World2, whose edges are checked exactly).
     /// Default: [`Movement2::EIGHT`] (no corner cutting).
     pub movement: Movement2,
+    /// Largest number of cells the field is computed over: the World2 lattice (its bounds
+    /// divided by `resolution`, checked before anything is allocated) or the [`Grid2`]. The
+    /// work is about one clearance query and one heap operation per cell, so this bounds the
+    /// run's time and memory whatever the world's size. Default: [`MAX_FIELD_CELLS`].
+    pub max_cells: u64,
 }
+
+/// The default [`NavigationConfig::max_cells`]: 2²² = 4 194 304 cells (a 2048 × 2048 lattice;
+/// every Moving AI 2D map fits), about a second of work and 100 MiB.
+pub const MAX_FIELD_CELLS: u64 = 1 << 22;
 
 impl Default for NavigationConfig {
     fn default() -> Self {
-        NavigationConfig { resolution: 0.5, movement: Movement2::EIGHT }
+        NavigationConfig { resolution: 0.5, movement: Movement2::EIGHT, max_cells: MAX_FIELD_CELLS }
     }
+}
+
+/// Refuses a field of more than `config.max_cells` cells.
+fn check_cells(cells: u64, config: &NavigationConfig) -> Result<(), ReactiveError> {
+    if config.max_cells < cells {
+        return Err(ReactiveError::TooManyCells { cells, limit: config.max_cells });
+    }
+    Ok(())
 }
 
 /// The navigation function on a [`World2`] for a disc robot of radius `radius` (world units,
@@ -76,8 +93,9 @@ impl Default for NavigationConfig {
 /// # Errors
 /// [`ReactiveError::InvalidParameter`] for a non-positive resolution or a negative radius;
 /// [`ReactiveError::NonFinite`], [`ReactiveError::InCollision`] as
-/// [`potential_field()`](crate::potential_field()); [`ReactiveError::Grid`] when the lattice
-/// would exceed [`GridLimits::DEFAULT`].
+/// [`potential_field()`](crate::potential_field()); [`ReactiveError::TooManyCells`] when the
+/// lattice would exceed [`NavigationConfig::max_cells`] (and [`ReactiveError::Grid`] past
+/// [`GridLimits::DEFAULT`]).
 ///
 /// # Examples
 /// ```
@@ -90,6 +108,10 @@ impl Default for NavigationConfig {
 /// assert_eq!(*run.trajectory.last().unwrap(), [15.0, 5.0]);
 /// assert!(run.trajectory.iter().any(|p| p[1] > 15.5)); // went over the wall
 /// assert!(run.min_clearance > 0.0);
+/// // A world of 5700 × 5700 lattice cells is refused before anything is allocated.
+/// let huge = World2::builder([0.0, 0.0, 2850.0, 2850.0]).build().unwrap();
+/// let e = navigation_function(&huge, [1.0, 1.0], [2800.0, 2800.0], 0.0, &NavigationConfig::default());
+/// assert!(matches!(e, Err(pp_reactive::ReactiveError::TooManyCells { cells: 32_490_000, .. })), "{e:?}");
 /// ```
 pub fn navigation_function(
     world: &World2,
@@ -102,7 +124,7 @@ pub fn navigation_function(
     let scene = Scene { world, moving: &[], radius };
     let (mut trace, goal) = scene.begin(start, goal)?;
     let start = trace.position();
-    let lattice = Lattice::new(world, radius, config.resolution)?;
+    let lattice = Lattice::new(world, radius, config)?;
     let seeds = lattice.connections(goal);
     let field = wavefront(lattice.raster.n_cells(), &seeds, |i, out| lattice.neighbours(i, out));
     // Enter the field from the start: the connected lattice point (or the goal itself, when it
@@ -170,6 +192,7 @@ pub fn navigation_function_grid(
     radius: f64,
     config: &NavigationConfig,
 ) -> Result<ReactiveRun, ReactiveError> {
+    check_cells(grid.n_cells() as u64, config)?;
     let robot = GridRobot::new(grid, radius)?;
     let g = robot.endpoint("goal", goal)?;
     let (mut trace, s) = robot.begin(start)?;
@@ -269,11 +292,13 @@ struct Lattice<'a> {
 }
 
 impl<'a> Lattice<'a> {
-    fn new(world: &'a World2, radius: f64, resolution: f64) -> Result<Self, ReactiveError> {
+    fn new(world: &'a World2, radius: f64, config: &NavigationConfig) -> Result<Self, ReactiveError> {
+        let resolution = config.resolution;
         let b = world.bounds();
-        // `as u64` saturates; the limit check refuses absurd sizes before anything is allocated.
+        // `as u64` saturates; the limit checks refuse absurd sizes before anything is allocated.
         let nx = ((b[2] - b[0]) / resolution).ceil().max(1.0) as u64;
         let ny = ((b[3] - b[1]) / resolution).ceil().max(1.0) as u64;
+        check_cells(nx.saturating_mul(ny), config)?;
         GridLimits::DEFAULT.check(&[nx, ny])?;
         let raster = Grid2::new(nx as u32, ny as u32)?;
         let origin = DVec2::new(b[0], b[1]);

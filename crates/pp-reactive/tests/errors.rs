@@ -148,3 +148,26 @@ fn too_fine_a_resolution_is_refused_before_allocating() {
     let r = navigation_function(&w, [1.0, 1.0], [9.0, 9.0], 0.5, &nav);
     assert!(matches!(r, Err(ReactiveError::Grid(GridError::TooLarge { .. }))), "{r:?}");
 }
+
+#[test]
+fn a_field_past_max_cells_is_refused_before_allocating_on_worlds_and_grids() {
+    // Issue 17: a 150-byte scenario declaring a 2850 × 2850 world made a 5700 × 5700 lattice.
+    let huge = World2::builder([0.0, 0.0, 2850.0, 2850.0]).build().unwrap();
+    let r = navigation_function(&huge, [1.0, 1.0], [2800.0, 2800.0], 0.0, &NavigationConfig::default());
+    assert_eq!(r, Err(ReactiveError::TooManyCells { cells: 5700 * 5700, limit: pp_reactive::MAX_FIELD_CELLS }));
+    let small = NavigationConfig { max_cells: 399, ..NavigationConfig::default() };
+    let w = world();
+    assert!(matches!(
+        navigation_function(&w, [1.0, 1.0], [9.0, 9.0], 0.5, &small),
+        Err(ReactiveError::TooManyCells { cells: 400, limit: 399 })
+    ));
+    let grid = pp_grid::Grid2::new(20, 20).unwrap();
+    let (s, g) = (pp_grid::Cell2::new(0, 0), pp_grid::Cell2::new(19, 19));
+    assert!(matches!(
+        pp_reactive::navigation_function_grid(&grid, s, g, 0.0, &small),
+        Err(ReactiveError::TooManyCells { cells: 400, limit: 399 })
+    ));
+    let enough = NavigationConfig { max_cells: 400, ..NavigationConfig::default() };
+    assert!(pp_reactive::navigation_function_grid(&grid, s, g, 0.0, &enough).unwrap().outcome.is_reached());
+    assert!(navigation_function(&w, [1.0, 1.0], [9.0, 9.0], 0.5, &enough).unwrap().outcome.is_reached());
+}

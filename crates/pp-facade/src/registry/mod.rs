@@ -287,12 +287,22 @@ impl Params<'_> {
     }
 
     /// A planner crate's error about this planner's input, naming its `[params.NAME]` line
-    /// and the keys the run options set.
+    /// and the parameters the run options (`--param`) set.
     fn planner_error(&self, e: &FacadeError) -> FacadeError {
         let mut message = e.to_string();
         if !self.from_options.is_empty() {
-            let keys: Vec<&str> = self.from_options.iter().map(String::as_str).collect();
-            message = format!("{message} (set in the run options: {})", keys.join(", "));
+            let given: Vec<String> = self
+                .from_options
+                .iter()
+                .map(|k| {
+                    format!(
+                        "--param {}.{k}={}",
+                        self.planner,
+                        self.table.get(k).map_or_else(String::new, ToString::to_string)
+                    )
+                })
+                .collect();
+            message = format!("{message} (given as {})", given.join(", "));
         }
         FacadeError::Planner {
             file: self.scenario.file.clone(),
@@ -374,6 +384,127 @@ fn merged_params<'a>(
         ));
     }
     Ok(params)
+}
+
+/// Checks every planner parameter a run could use, before any planner runs: the scenario
+/// file's `[params.NAME]` tables and [`RunOptions::params`] (the command line's `--param`),
+/// for every planner named there, whether or not it is among those to be run. Each named
+/// planner must exist and apply to the scenario, each key must be one it accepts, and each
+/// value must pass the planner's own checks: the planner is run with the parameters on a
+/// probe of the scenario's kind whose query is trivial (a three-cell grid, a unit world, or
+/// the scenario's own robot asked to stay at its first start), so the values are validated
+/// by exactly the code that will use them, at a cost independent of the scenario's size.
+///
+/// Values whose validity depends on the scenario itself (a step relative to its bounds) are
+/// still checked again when the planner runs on it.
+///
+/// # Errors
+/// [`FacadeError::UnknownAlgorithm`], [`FacadeError::NotApplicable`],
+/// [`FacadeError::Parameter`] or [`FacadeError::Planner`], naming the file and line of the
+/// key (line 0 and the `--param` when it came from the run options).
+///
+/// ```
+/// let text = "[map]\nascii_inline = \"...\"\n[[query]]\nstart = [0, 0]\ngoal = [2, 0]\n[params.rrt]\nstep = -1\n";
+/// let s = pp_facade::Scenario::parse(text, "p.toml".as_ref()).unwrap();
+/// let e = pp_facade::check_params(&s, &Default::default()).unwrap_err().to_string();
+/// assert!(e.starts_with("p.toml:7:") && e.contains("step"), "{e}");
+/// let ok = pp_facade::Scenario::parse(&text.replace("-1", "0.5"), "p.toml".as_ref()).unwrap();
+/// assert!(pp_facade::check_params(&ok, &Default::default()).is_ok());
+/// let mut flags = pp_facade::RunOptions::default();
+/// flags.params.entry("weighted-astar".into()).or_default().insert("weight".into(), toml::Value::Float(0.5));
+/// let e = pp_facade::check_params(&ok, &flags).unwrap_err().to_string();
+/// assert!(e.contains("--param weighted-astar.weight=0.5"), "{e}");
+/// ```
+pub fn check_params(scenario: &Scenario, options: &RunOptions) -> Result<(), FacadeError> {
+    let names: BTreeSet<&str> = scenario.params.keys().chain(options.params.keys()).map(String::as_str).collect();
+    let probe = probe_of(scenario)?;
+    for name in names {
+        let info = planner(name).map_err(|e| match options.params.contains_key(name) {
+            true => FacadeError::Parameter {
+                file: scenario.file.clone(),
+                line: 0,
+                planner: name.to_owned(),
+                key: options.params[name].keys().next().cloned().unwrap_or_default(),
+                message: e.to_string(),
+            },
+            false => e,
+        })?;
+        let params = merged_params(&info, scenario, options)?;
+        if !info.applies(&scenario.space) {
+            let key = params.table.keys().next().cloned().unwrap_or_default();
+            return Err(params.error(&key, not_applicable(name, &scenario.space).to_string()));
+        }
+        if params.table.is_empty() {
+            continue;
+        }
+        let quiet = RunOptions { record: false, ..options.clone() };
+        run(&probe, 0, name, &quiet)?;
+    }
+    Ok(())
+}
+
+/// The probe of [`check_params`]: the scenario's file, text and parameters over a space of
+/// its kind with one trivial query.
+fn probe_of(scenario: &Scenario) -> Result<Scenario, FacadeError> {
+    let space = match &scenario.space {
+        Space::Grid(g) => {
+            let mut grid = pp_grid::Grid2::new(3, 1)?;
+            if g.grid.has_costs() {
+                grid.set_cost(Cell2::new(1, 0), 2)?;
+            }
+            let target = g.target.as_ref().map(|t| crate::TargetSpec {
+                trajectory: Some(vec![[2, 0]]),
+                random_steps: None,
+                period: t.period,
+            });
+            Space::Grid(GridScenario {
+                raw_grid: grid.clone(),
+                grid,
+                movement: g.movement,
+                queries: vec![(Cell2::new(0, 0), Cell2::new(2, 0))],
+                target,
+                frame: None,
+                unknown: None,
+            })
+        }
+        Space::Voxel(v) => Space::Voxel(crate::VoxelScenario {
+            grid: pp_grid::Grid3::new(3, 1, 1)?,
+            movement: v.movement,
+            queries: vec![(pp_grid::Cell3::new(0, 0, 0), pp_grid::Cell3::new(2, 0, 0))],
+        }),
+        Space::Continuous(c) => Space::Continuous(crate::ContinuousScenario {
+            world: World2::builder([0.0, 0.0, 4.0, 1.0]).build()?,
+            radius: 0.0,
+            moving: Vec::new(),
+            queries: vec![crate::ContinuousQuery {
+                start: [0.5, 0.5],
+                goal: [3.5, 0.5],
+                goal_tolerance: c.queries.first().and_then(|q| q.goal_tolerance),
+            }],
+        }),
+        Space::Sphere(_) => Space::Sphere(crate::SphereScenario {
+            world: pp_geometry::World3::builder([0.0, 0.0, 0.0, 4.0, 1.0, 1.0]).build()?,
+            radius: 0.0,
+            queries: vec![crate::ContinuousQuery { start: [0.5; 3], goal: [3.5, 0.5, 0.5], goal_tolerance: None }],
+        }),
+        Space::Arm(a) => {
+            let mut a = a.clone();
+            a.queries.truncate(1);
+            for q in &mut a.queries {
+                q.goal = q.start.clone();
+            }
+            Space::Arm(a)
+        }
+        Space::Car(c) => {
+            let mut c = c.clone();
+            c.queries.truncate(1);
+            for q in &mut c.queries {
+                q.goal = q.start;
+            }
+            Space::Car(c)
+        }
+    };
+    Ok(Scenario { space, ..scenario.clone() })
 }
 
 /// A 2D problem in continuous space: a world, a disc robot, one query. Grid scenarios

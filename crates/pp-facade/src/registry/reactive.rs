@@ -36,8 +36,14 @@ const ESCAPE_PARAMS: &[ParamDoc] = &[
     FIELD_PARAMS[5],
     ParamDoc { key: "max_escapes", default: "20", doc: "random walks tried when stuck" },
 ];
-const NAV_PARAMS: &[ParamDoc] =
-    &[ParamDoc { key: "resolution", default: "0.5", doc: "cell side of the wavefront raster of a continuous world" }];
+const NAV_PARAMS: &[ParamDoc] = &[
+    ParamDoc { key: "resolution", default: "0.5", doc: "cell side of the wavefront raster of a continuous world" },
+    ParamDoc {
+        key: "max_cells",
+        default: "4194304 (MAX_FIELD_CELLS)",
+        doc: "largest raster (continuous worlds) or grid the field is computed over, cells",
+    },
+];
 
 pub(super) fn planners() -> Vec<PlannerInfo> {
     let p = |name, params| PlannerInfo {
@@ -68,6 +74,12 @@ fn field_config(params: &Params<'_>) -> Result<PotentialFieldConfig, FacadeError
     })
 }
 
+/// The navigation function's `max_cells` (the resolution is read where it applies).
+fn nav_config(params: &Params<'_>) -> Result<NavigationConfig, FacadeError> {
+    let d = NavigationConfig::default();
+    Ok(NavigationConfig { max_cells: params.uint("max_cells", d.max_cells)?, ..d })
+}
+
 pub(super) fn run(
     info: &PlannerInfo,
     scenario: &Scenario,
@@ -90,7 +102,10 @@ pub(super) fn run(
                     };
                     potential_field_escape_grid(&g.grid, s, goal, 0.0, &c, options.seed)?
                 }
-                _ => navigation_function_grid(&g.grid, s, goal, 0.0, &NavigationConfig::default())?,
+                _ => {
+                    params.refuse("resolution", "a grid's field is computed on its own cells")?;
+                    navigation_function_grid(&g.grid, s, goal, 0.0, &nav_config(params)?)?
+                }
             };
             (run, PathFrame::Cells, Vec::<([f64; 2], [f64; 2])>::new())
         }
@@ -114,7 +129,10 @@ pub(super) fn run(
                 }
                 _ => {
                     let d = NavigationConfig::default();
-                    let n = NavigationConfig { resolution: params.float("resolution", d.resolution)?, ..d };
+                    let n = NavigationConfig {
+                        resolution: params.float("resolution", d.resolution)?,
+                        ..nav_config(params)?
+                    };
                     navigation_function(&p.world, p.start, p.goal, p.radius, &n)?
                 }
             };

@@ -25,6 +25,7 @@ pub(super) fn load(world: &WorldSpec, ctx: &Ctx<'_>) -> Result<ArmScenario, Faca
         &[("moving", !world.moving.is_empty())],
         "moving obstacles are only used by the reactive planners in 2D disc-robot scenarios",
     )?;
+    ctx.refuse_target("an arm's joint space")?;
     let r = &ctx.spec.robot;
     if r.radius != 0.0 {
         return Err(ctx.error(

@@ -17,6 +17,7 @@
 
 use std::path::PathBuf;
 
+use pp_graph_search::dynamic::{MAX_TRAJECTORY_STEPS, validate_trajectory};
 use pp_grid::inflate::CostGradient;
 use pp_grid::ros::{MAX_ORIGIN, MAX_RESOLUTION, MIN_RESOLUTION, RosMapInfo, RosMapYaml, RosReadOptions};
 use pp_grid::{Cell2, Cell3, Grid2, GridLimits, Movement2, Movement3};
@@ -60,7 +61,7 @@ fn frame_from_keys(map: &MapSpec, ctx: &Ctx<'_>, width: u32, height: u32) -> Res
     if !(MIN_RESOLUTION..=MAX_RESOLUTION).contains(&resolution) {
         return Err(ctx.error(
             ctx.at.key("map", "resolution"),
-            format!("resolution {resolution} must be metres per cell in [{MIN_RESOLUTION:e}, {MAX_RESOLUTION:e}]"),
+            format!("resolution {resolution:?} must be metres per cell in [{MIN_RESOLUTION:e}, {MAX_RESOLUTION:e}]"),
         ));
     }
     let origin = match map.origin.as_deref() {
@@ -84,6 +85,7 @@ fn frame_from_keys(map: &MapSpec, ctx: &Ctx<'_>, width: u32, height: u32) -> Res
 }
 
 fn load_2d(map: &MapSpec, ctx: &Ctx<'_>) -> Result<GridScenario, FacadeError> {
+    ctx.refuse_arm(true, "a planar arm moves in a [world], not on a grid map")?;
     let image_keys = map.ros.is_some() || map.image.is_some();
     if !image_keys {
         ctx.refuse(
@@ -99,9 +101,8 @@ fn load_2d(map: &MapSpec, ctx: &Ctx<'_>) -> Result<GridScenario, FacadeError> {
     let raw_grid = if let Some(f) = &map.movingai {
         pp_grid::movingai::read_map(&ctx.dir.join(f))?
     } else if let Some(f) = &map.ascii {
-        let file = ctx.dir.join(f);
-        let text = std::fs::read_to_string(&file).map_err(|e| pp_grid::GridError::io(&file, &e))?;
-        Grid2::from_ascii_named(&text, &file.to_string_lossy(), GridLimits::DEFAULT)?
+        // Capped: a device such as /dev/zero, or a huge file, is refused before it is read.
+        Grid2::read_ascii(&ctx.dir.join(f), GridLimits::DEFAULT)?
     } else if let Some(inline) = &map.ascii_inline {
         Grid2::from_ascii_named(inline, &format!("{} [map] ascii_inline", ctx.path.display()), GridLimits::DEFAULT)?
     } else if let Some(f) = &map.image {
@@ -243,7 +244,27 @@ fn load_2d(map: &MapSpec, ctx: &Ctx<'_>) -> Result<GridScenario, FacadeError> {
         if t.period == Some(0) {
             return Err(ctx.error(ctx.at.key("target", "period"), "[target] period must be at least 1".into()));
         }
+        if let Some(n) = t.random_steps.filter(|n| !(1..=MAX_TRAJECTORY_STEPS).contains(n)) {
+            return Err(ctx.error(
+                ctx.at.key("target", "random_steps"),
+                format!(
+                    "[target] random_steps = {n}: expected 1..={MAX_TRAJECTORY_STEPS} moves (MAX_TRAJECTORY_STEPS)"
+                ),
+            ));
+        }
         if let Some(traj) = &t.trajectory {
+            let line = ctx.at.key("target", "trajectory");
+            if MAX_TRAJECTORY_STEPS < traj.len().saturating_sub(1) {
+                return Err(ctx.error(
+                    line,
+                    format!(
+                        "[target] trajectory of {} cells: expected at most {MAX_TRAJECTORY_STEPS} moves (MAX_TRAJECTORY_STEPS)",
+                        traj.len()
+                    ),
+                ));
+            }
+            validate_trajectory(&grid, movement, traj)
+                .map_err(|e| ctx.error(line, format!("[target] trajectory: {e}")))?;
             for (qi, &(_, goal)) in queries.iter().enumerate() {
                 if traj.first() != Some(&[i64::from(goal.x), i64::from(goal.y)]) {
                     return Err(ctx.error(
@@ -302,10 +323,8 @@ fn load_voxel(file: &std::path::Path, map: &MapSpec, ctx: &Ctx<'_>) -> Result<Vo
             format!("robot radius {}: voxel maps are planned for a robot of one voxel (radius 0)", r.radius),
         ));
     }
-    ctx.refuse("robot", &[("links", r.links.is_some())], "a planar arm moves in a [world], not on a voxel map")?;
-    if ctx.spec.target.is_some() {
-        return Err(ctx.error(ctx.at.line(&[Step::Key("target")]), "[target]: chases run on 2D maps".into()));
-    }
+    ctx.refuse_arm(true, "a planar arm moves in a [world], not on a voxel map")?;
+    ctx.refuse_target("a voxel map")?;
     let mut queries = Vec::with_capacity(ctx.spec.queries.len());
     for (qi, q) in ctx.spec.queries.iter().enumerate() {
         let cell = |what: &'static str, v: &[f64]| -> Result<Cell3, FacadeError> {

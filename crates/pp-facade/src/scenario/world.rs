@@ -35,17 +35,8 @@ pub(super) fn load_disc(world: &WorldSpec, ctx: &Ctx<'_>) -> Result<ContinuousSc
             format!("bounds {:?}: expected [xmin, ymin, xmax, ymax]", world.bounds),
         ));
     };
-    let r = &ctx.spec.robot;
-    ctx.refuse(
-        "robot",
-        &[
-            ("base", r.base.is_some()),
-            ("joint_limits", r.joint_limits.is_some()),
-            ("link_radius", r.link_radius.is_some()),
-            ("self_collision", r.self_collision.is_some()),
-        ],
-        "describes a planar arm; give `links` too",
-    )?;
+    ctx.refuse_arm(false, "describes a planar arm; give `links` too")?;
+    ctx.refuse_target("a continuous world")?;
     let built = world2(world, bounds, ctx)?;
     let radius = ctx.radius()?;
     let mut moving = Vec::with_capacity(world.moving.len());
@@ -116,17 +107,8 @@ pub(super) fn load_sphere(world: &WorldSpec, ctx: &Ctx<'_>) -> Result<SphereScen
         &[("moving", !world.moving.is_empty())],
         "moving obstacles are only used by the reactive planners in 2D disc-robot scenarios",
     )?;
-    let r = &ctx.spec.robot;
-    ctx.refuse(
-        "robot",
-        &[
-            ("base", r.base.is_some()),
-            ("joint_limits", r.joint_limits.is_some()),
-            ("link_radius", r.link_radius.is_some()),
-            ("self_collision", r.self_collision.is_some()),
-        ],
-        "describes a planar arm; give `links` (and a 2D world) too",
-    )?;
+    ctx.refuse_arm(false, "describes a planar arm; give `links` (and a 2D world) too")?;
+    ctx.refuse_target("a 3D world")?;
     let radius = ctx.radius()?;
     let mut b = World3::builder(bounds);
     for x in &world.boxes {
