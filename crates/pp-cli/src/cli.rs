@@ -19,9 +19,9 @@ use anyhow::Context as _;
 use clap::{Parser, Subcommand};
 use pp_facade::{RunOptions, Scenario};
 
-use crate::compare::{Comparison, compare, parse_params};
+use crate::compare::{Comparison, compare_streaming, parse_params};
 use crate::input::{Input, default_algorithm, load};
-use crate::record::{Format, render};
+use crate::record::{Format, RecordStream, render};
 
 /// The `pp` command.
 #[derive(Debug, Parser)]
@@ -177,14 +177,80 @@ pub fn planners_text(format: PlannersFormat) -> anyhow::Result<String> {
     Ok(s)
 }
 
-/// Runs the comparison of `plan` or `compare` and writes the output folder.
-fn run_comparison(scenario: &Scenario, algorithms: &[String], args: &RunArgs) -> anyhow::Result<Comparison> {
+/// Runs the comparison of `plan` or `compare` and writes the output folder. In `jsonl` and
+/// `csv` the records go to `out` as they are produced, a flushed line each (a stopped run
+/// keeps what it printed); the other formats are written once every run is done.
+fn run_comparison(
+    scenario: &Scenario,
+    algorithms: &[String],
+    args: &RunArgs,
+    out: &mut dyn std::io::Write,
+) -> anyhow::Result<Comparison> {
     let options = RunOptions { seed: args.seed, record: args.out.is_some(), params: parse_params(&args.params)? };
-    let c = compare(scenario, algorithms, &options, args.repeat, |_, _| {})?;
-    if let Some(out) = &args.out {
-        write_outputs(scenario, &c, out, true)?;
+    let mut out = Closable::new(out);
+    let c = if matches!(args.format, Format::Jsonl | Format::Csv) {
+        let mut stream = RecordStream::new(&mut out, args.format).context("jsonl and csv are streamed")?;
+        let c = compare_streaming(
+            scenario,
+            algorithms,
+            &options,
+            args.repeat,
+            |_, _| {},
+            |record| Ok(stream.write(record)?),
+        )?;
+        stream.finish()?;
+        c
+    } else {
+        let c = compare_streaming(scenario, algorithms, &options, args.repeat, |_, _| {}, |_| Ok(()))?;
+        out.write_all(render(&c.records(), args.format)?.as_bytes())?;
+        out.flush()?;
+        c
+    };
+    if let Some(dir) = &args.out {
+        write_outputs(scenario, &c, dir, true)?;
     }
     Ok(c)
+}
+
+/// A writer that turns a closed pipe (`pp ... | head`) into silence: the run goes on to its
+/// exit status, and nothing more is written.
+struct Closable<'a> {
+    out: &'a mut dyn std::io::Write,
+    closed: bool,
+}
+
+impl<'a> Closable<'a> {
+    fn new(out: &'a mut dyn std::io::Write) -> Self {
+        Closable { out, closed: false }
+    }
+
+    fn guard(&mut self, r: std::io::Result<()>) -> std::io::Result<()> {
+        match r {
+            Err(e) if e.kind() == std::io::ErrorKind::BrokenPipe => {
+                self.closed = true;
+                Ok(())
+            }
+            other => other,
+        }
+    }
+}
+
+impl std::io::Write for Closable<'_> {
+    fn write(&mut self, buf: &[u8]) -> std::io::Result<usize> {
+        if self.closed {
+            return Ok(buf.len());
+        }
+        let r = self.out.write_all(buf);
+        self.guard(r).map(|()| buf.len())
+    }
+
+    fn flush(&mut self) -> std::io::Result<()> {
+        if self.closed {
+            return Ok(());
+        }
+        let r = self.out.flush();
+        self.guard(r)
+    }
 }
 
 /// Writes `report.md`, `report.csv`, `report.json` (an array of the records) and, when
@@ -217,36 +283,65 @@ pub fn write_outputs(scenario: &Scenario, c: &Comparison, out: &Path, images: bo
     Ok(())
 }
 
-/// What a command printed and its exit status.
-struct Outcome {
-    text: String,
-    code: u8,
-}
-
-fn execute(cli: &Cli) -> anyhow::Result<Outcome> {
+/// Runs a command, writing its standard output to `out`; returns the exit status.
+fn execute(cli: &Cli, out: &mut dyn std::io::Write) -> anyhow::Result<u8> {
     match &cli.command {
         Command::Plan(a) => {
             let scenario = load(&a.input)?;
             let algorithms =
                 if a.algorithms.is_empty() { vec![default_algorithm(&scenario)] } else { a.algorithms.clone() };
-            let c = run_comparison(&scenario, &algorithms, &a.run)?;
-            Ok(Outcome { text: render(&c.records(), a.run.format)?, code: u8::from(c.some_run_unsolved()) })
+            let c = run_comparison(&scenario, &algorithms, &a.run, out)?;
+            Ok(u8::from(c.some_run_unsolved()))
         }
         Command::Compare(a) => {
             let started = Instant::now();
             let scenario = load(&a.input)?;
-            let c = run_comparison(&scenario, &a.algorithms, &a.run)?;
-            if let Some(out) = &a.run.out {
+            let c = run_comparison(&scenario, &a.algorithms, &a.run, out)?;
+            if let Some(dir) = &a.run.out {
                 eprintln!(
                     "{} runs in {:.1} s; reports and pictures in {}",
                     c.rows.len(),
                     started.elapsed().as_secs_f64(),
-                    out.display()
+                    dir.display()
                 );
             }
-            Ok(Outcome { text: render(&c.records(), a.run.format)?, code: u8::from(c.some_query_unsolved_by_all()) })
+            Ok(u8::from(c.some_query_unsolved_by_all()))
         }
-        Command::Planners(a) => Ok(Outcome { text: planners_text(a.format)?, code: 0 }),
+        Command::Planners(a) => {
+            Closable::new(out).write_all(planners_text(a.format)?.as_bytes())?;
+            Ok(0)
+        }
+    }
+}
+
+/// Runs `pp` on arguments with its standard output going to `out` (each `jsonl` or `csv`
+/// record written and flushed as it is produced); returns the exit status. Errors go to
+/// stderr (status 2); a usage error is status 2 with clap's message written to `out`.
+///
+/// ```
+/// let map = concat!(env!("CARGO_MANIFEST_DIR"), "/../../fixtures/scenarios/maze.txt");
+/// let mut out = Vec::new();
+/// let code = pp_cli::cli::run_to_writer(["pp", "plan", map, "--from", "0,0", "--to", "19,10", "--format", "jsonl"], &mut out);
+/// assert_eq!((code, String::from_utf8(out).unwrap().lines().count()), (0, 1));
+/// ```
+pub fn run_to_writer<I, T>(args: I, out: &mut dyn std::io::Write) -> u8
+where
+    I: IntoIterator<Item = T>,
+    T: Into<std::ffi::OsString> + Clone,
+{
+    let cli = match Cli::try_parse_from(args) {
+        Ok(cli) => cli,
+        Err(e) => {
+            let _ = out.write_all(e.to_string().as_bytes());
+            return if e.use_stderr() { 2 } else { 0 };
+        }
+    };
+    match execute(&cli, out) {
+        Ok(code) => code,
+        Err(e) => {
+            eprintln!("error: {e:#}");
+            2
+        }
     }
 }
 
@@ -264,37 +359,21 @@ where
     I: IntoIterator<Item = T>,
     T: Into<std::ffi::OsString> + Clone,
 {
-    let cli = match Cli::try_parse_from(args) {
-        Ok(cli) => cli,
-        Err(e) => return (if e.use_stderr() { 2 } else { 0 }, e.to_string()),
-    };
-    match execute(&cli) {
-        Ok(o) => (o.code, o.text),
-        Err(e) => {
-            eprintln!("error: {e:#}");
-            (2, String::new())
-        }
-    }
+    let mut out = Vec::new();
+    let code = run_to_writer(args, &mut out);
+    (code, String::from_utf8_lossy(&out).into_owned())
 }
 
-/// The `pp` binary: parses the process's arguments, prints, returns the exit status.
+/// The `pp` binary: parses the process's arguments, prints (records of `jsonl` and `csv` as
+/// they are produced), returns the exit status.
 #[must_use]
 pub fn main() -> std::process::ExitCode {
     let cli = Cli::parse();
-    let outcome = match execute(&cli) {
-        Ok(o) => o,
+    let mut stdout = std::io::stdout().lock();
+    match execute(&cli, &mut stdout) {
+        Ok(code) => std::process::ExitCode::from(code),
         Err(e) => {
             eprintln!("error: {e:#}");
-            return std::process::ExitCode::from(2);
-        }
-    };
-    let mut stdout = std::io::stdout().lock();
-    // A closed pipe (`pp ... | head`) is not an error of the planner.
-    match stdout.write_all(outcome.text.as_bytes()).and_then(|()| stdout.flush()) {
-        Ok(()) => std::process::ExitCode::from(outcome.code),
-        Err(e) if e.kind() == std::io::ErrorKind::BrokenPipe => std::process::ExitCode::from(outcome.code),
-        Err(e) => {
-            eprintln!("error: writing the output: {e}");
             std::process::ExitCode::from(2)
         }
     }

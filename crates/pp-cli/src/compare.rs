@@ -3,8 +3,10 @@
 //! `cargo xtask plan` all do.
 //!
 //! Run `r` of a planner on a query uses seed `seed + r`. The reference optimum of a query
-//! is the cost the first optimal planner that applies finds (from its own run when it was
-//! among those run, else from a separate unrecorded run); it gives `ratio_to_optimal`.
+//! is the cost the first optimal planner that applies finds (from its first run when it is
+//! the first planner run, else from a separate unrecorded run before the query's runs, so
+//! that every record can be printed as it is produced); it gives `ratio_to_optimal`, for the
+//! runs whose cost is in the optimum's measure ([`in_grid_cost_measure`]).
 //!
 //! ```
 //! use std::path::Path;
@@ -128,7 +130,38 @@ pub fn compare(
     planner_names: &[String],
     options: &RunOptions,
     repeat: u64,
+    progress: impl FnMut(usize, usize),
+) -> anyhow::Result<Comparison> {
+    compare_streaming(scenario, planner_names, options, repeat, progress, |_| Ok(()))
+}
+
+/// [`compare`], handing each record to `sink` as soon as it is known, in the order of
+/// [`Comparison::records`]: each run's record right after the run, a query's summaries after
+/// its last run, the scenario's summaries at the end. So that a run's `ratio_to_optimal` is
+/// known when it is printed, the query's optimum is computed before its first run (by a
+/// separate unrecorded run of the reference planner, unless that planner runs first).
+///
+/// # Errors
+/// As [`compare`], and `sink`'s errors (which stop the comparison).
+///
+/// ```
+/// let text = "[map]\nascii_inline = \"...\"\n[[query]]\nstart = [0, 0]\ngoal = [2, 0]\n";
+/// let s = pp_facade::Scenario::parse(text, "t.toml".as_ref()).unwrap();
+/// let (mut seen, names) = (Vec::new(), ["bfs".to_owned(), "dijkstra".to_owned()]);
+/// let c = pp_cli::compare::compare_streaming(&s, &names, &Default::default(), 2, |_, _| {}, |r| {
+///     seen.push(r.clone());
+///     Ok(())
+/// }).unwrap();
+/// assert_eq!(seen, c.records());
+/// assert_eq!(seen[0].ratio_to_optimal, Some(1.0)); // bfs runs first, the optimum is known
+/// ```
+pub fn compare_streaming(
+    scenario: &Scenario,
+    planner_names: &[String],
+    options: &RunOptions,
+    repeat: u64,
     mut progress: impl FnMut(usize, usize),
+    mut sink: impl FnMut(&Record) -> anyhow::Result<()>,
 ) -> anyhow::Result<Comparison> {
     if repeat == 0 {
         anyhow::bail!("--repeat must be at least 1");
@@ -139,52 +172,124 @@ pub fn compare(
     for name in options.params.keys() {
         pp_facade::planner(name).map_err(|e| anyhow::anyhow!("--param {name}.*: {e}"))?;
     }
+    // Every parameter given, for the planners run or not, before anything runs.
+    pp_facade::check_params(scenario, options)?;
     let names = self::planner_names(scenario, planner_names)?;
     let all = pp_facade::planners();
     let reference = all.iter().find(|p| p.optimal && p.applies(&scenario.space)).map(|p| p.name);
+    let reference_first = reference.is_some() && names.first().map(String::as_str) == reference;
     let nq = scenario.space.n_queries();
     let total = nq * names.len() * repeat as usize;
-    let mut rows = Vec::with_capacity(total);
-    let mut optimal = Vec::with_capacity(nq);
+    let mut c = Comparison {
+        scenario: scenario.name.clone(),
+        space: scenario.space.kind(),
+        planners: names.clone(),
+        optimal: Vec::with_capacity(nq),
+        repeat,
+        rows: Vec::with_capacity(total),
+    };
+    let mut run_records = Vec::with_capacity(total);
     for q in 0..nq {
-        let first = rows.len();
+        let first = c.rows.len();
+        // On a grid with cell costs only a path of grid moves priced by those costs is in the
+        // optimum's measure; a geometric length is never taken as the optimum.
+        let optimum = |report: &pp_facade::Report| {
+            (report.solved && in_grid_cost_measure(scenario, report)).then_some(report.path_length)
+        };
+        let opt = match reference {
+            Some(r) if !reference_first => {
+                let quiet = RunOptions { record: false, ..options.clone() };
+                optimum(&pp_facade::run(scenario, q, r, &quiet)?)
+            }
+            _ => None,
+        };
+        c.optimal.push(opt);
         for name in &names {
             for run in 0..repeat {
                 let seed = options.seed + run;
                 let opts = RunOptions { seed, record: options.record && run == 0, params: options.params.clone() };
                 let report = pp_facade::run(scenario, q, name, &opts)?;
-                rows.push(Row { report, run, seed, ratio_to_optimal: None });
-                progress(rows.len(), total);
+                if reference_first && c.rows.len() == first {
+                    c.optimal[q] = optimum(&report);
+                }
+                let ratio_to_optimal = ratio(scenario, &report, c.optimal[q]);
+                let row = Row { report, run, seed, ratio_to_optimal };
+                let record = c.record(&row);
+                sink(&record)?;
+                run_records.push(record);
+                c.rows.push(row);
+                progress(c.rows.len(), total);
             }
         }
-        let opt = match reference {
-            Some(r) => match rows[first..].iter().find(|row| row.report.algorithm == r) {
-                Some(row) => row.report.solved.then_some(row.report.path_length),
-                None => {
-                    let quiet = RunOptions { record: false, ..options.clone() };
-                    let rep = pp_facade::run(scenario, q, r, &quiet)?;
-                    rep.solved.then_some(rep.path_length)
-                }
-            },
-            None => None,
-        };
-        optimal.push(opt);
-        for row in &mut rows[first..] {
-            row.ratio_to_optimal = match (row.report.solved, opt) {
-                (true, Some(o)) if 0.0 < o => Some(row.report.path_length / o),
-                (true, Some(_)) => Some(1.0),
-                _ => None,
-            };
+        for record in c.query_summaries(&run_records[first..], q) {
+            sink(&record)?;
         }
     }
-    Ok(Comparison {
-        scenario: scenario.name.clone(),
-        space: scenario.space.kind(),
-        planners: names,
-        optimal,
-        repeat,
-        rows,
-    })
+    for record in c.scenario_summaries(&run_records) {
+        sink(&record)?;
+    }
+    Ok(c)
+}
+
+/// A run's cost divided by the query's optimum: `None` when unsolved, when no optimum is
+/// known or when the cost is not in the optimum's measure; 1 when both are 0.
+fn ratio(scenario: &Scenario, report: &pp_facade::Report, opt: Option<f64>) -> Option<f64> {
+    if !in_grid_cost_measure(scenario, report) {
+        return None;
+    }
+    match (report.solved, opt) {
+        (true, Some(o)) if 0.0 < o => Some(report.path_length / o),
+        (true, Some(_)) => Some(1.0),
+        _ => None,
+    }
+}
+
+/// Whether a solved report's cost is in the measure of the query's optimum: always, except on
+/// a 2D grid with cell costs, where the path must be a chain of grid moves (cells one king's
+/// move apart) whose reported cost is the grid's price of those moves (each move's length
+/// times the cost of the cell it enters), recomputed here.
+///
+/// ```
+/// let text = "[map]\nascii_inline = \".9.\"\n[[query]]\nstart = [0, 0]\ngoal = [2, 0]\n";
+/// let s = pp_facade::Scenario::parse(text, "c.toml".as_ref()).unwrap();
+/// let c = pp_cli::compare::compare(&s, &["dijkstra".to_owned(), "rrt-connect".to_owned()], &Default::default(), 1, |_, _| {}).unwrap();
+/// assert_eq!(c.rows[0].ratio_to_optimal, Some(1.0));
+/// assert!(pp_cli::compare::in_grid_cost_measure(&s, &c.rows[0].report));
+/// // RRT-Connect's length of 2 cells is no cost on this map: no ratio to the optimum of 10.
+/// assert_eq!((c.rows[1].report.solved, c.rows[1].ratio_to_optimal), (true, None));
+/// ```
+#[must_use]
+pub fn in_grid_cost_measure(scenario: &Scenario, report: &pp_facade::Report) -> bool {
+    let Space::Grid(g) = &scenario.space else { return true };
+    if !g.grid.has_costs() || !report.solved {
+        return true;
+    }
+    if report.frame != pp_facade::PathFrame::Cells {
+        return false;
+    }
+    let mut cost = 0.0;
+    for w in report.path.windows(2) {
+        let (Some(a), Some(b)) = (cell_of(&w[0]), cell_of(&w[1])) else { return false };
+        let (dx, dy) = ((b.0 - a.0).abs(), (b.1 - a.1).abs());
+        let Some(entered) = g.grid.cell_at(b.0, b.1) else { return false };
+        let length = match (dx, dy) {
+            (1, 0) | (0, 1) => 1.0,
+            (1, 1) => std::f64::consts::SQRT_2,
+            _ => return false,
+        };
+        cost += length * f64::from(g.grid.cost(entered));
+    }
+    (cost - report.path_length).abs() <= 1e-9 * cost.max(1.0)
+}
+
+/// A path point as integer cell coordinates, if it is one.
+fn cell_of(p: &[f64]) -> Option<(i64, i64)> {
+    match *p {
+        [x, y] if x.fract() == 0.0 && y.fract() == 0.0 && x.abs() < 2f64.powi(53) && y.abs() < 2f64.powi(53) => {
+            Some((x as i64, y as i64))
+        }
+        _ => None,
+    }
 }
 
 /// The Euclidean length of a polyline of any dimension.
@@ -291,19 +396,32 @@ impl Comparison {
     pub fn records(&self) -> Vec<Record> {
         let runs: Vec<Record> = self.rows.iter().map(|row| self.record(row)).collect();
         let mut out = Vec::new();
-        let n_queries = self.optimal.len();
-        for q in 0..n_queries {
-            let of_query: Vec<&Record> = runs.iter().filter(|r| r.query == Some(q)).collect();
-            out.extend(of_query.iter().map(|r| (*r).clone()));
-            if 1 < self.repeat {
-                for name in &self.planners {
-                    let group: Vec<Record> =
-                        of_query.iter().filter(|r| &r.algorithm == name).map(|r| (*r).clone()).collect();
-                    out.extend(crate::record::summaries(&group, Some(q)));
-                }
+        for q in 0..self.optimal.len() {
+            let of_query: Vec<Record> = runs.iter().filter(|r| r.query == Some(q)).cloned().collect();
+            let summaries = self.query_summaries(&of_query, q);
+            out.extend(of_query);
+            out.extend(summaries);
+        }
+        out.extend(self.scenario_summaries(&runs));
+        out
+    }
+
+    /// The summaries of one query's run records (per planner, when `repeat` > 1).
+    fn query_summaries(&self, of_query: &[Record], q: usize) -> Vec<Record> {
+        let mut out = Vec::new();
+        if 1 < self.repeat {
+            for name in &self.planners {
+                let group: Vec<Record> = of_query.iter().filter(|r| &r.algorithm == name).cloned().collect();
+                out.extend(crate::record::summaries(&group, Some(q)));
             }
         }
-        if 1 < n_queries * self.repeat as usize {
+        out
+    }
+
+    /// The summaries over the scenario (per planner, when it has more than one run row).
+    fn scenario_summaries(&self, runs: &[Record]) -> Vec<Record> {
+        let mut out = Vec::new();
+        if 1 < self.optimal.len() * self.repeat as usize {
             for name in &self.planners {
                 let group: Vec<Record> = runs.iter().filter(|r| &r.algorithm == name).cloned().collect();
                 out.extend(crate::record::summaries(&group, None));

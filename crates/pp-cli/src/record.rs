@@ -24,7 +24,10 @@ use std::fmt::Write as _;
 use serde::{Deserialize, Serialize};
 
 mod ompl;
+mod stream;
+
 pub use ompl::to_ompl_log;
+pub use stream::RecordStream;
 
 /// What a record is.
 #[derive(Debug, Clone, Copy, Default, PartialEq, Eq, Serialize, Deserialize)]
