@@ -8,7 +8,7 @@
 use std::path::{Path, PathBuf};
 use std::time::Instant;
 
-use pp_cli::compare::compare;
+use pp_cli::compare::compare_streaming;
 use pp_facade::{RunOptions, Scenario};
 
 pub use pp_cli::compare::parse_params;
@@ -78,25 +78,46 @@ pub fn run(args: &Args) -> anyhow::Result<std::process::ExitCode> {
     );
     bar.set_message("compare");
     let mut shown = false;
-    let comparison = compare(&scenario, &args.algorithms, &options, args.repeat, |done, total| {
-        bar.set_length(total as u64);
-        bar.set_position(done as u64);
-        // Only for runs longer than a second, and only on a terminal.
-        if !shown && 1.0 < started.elapsed().as_secs_f64() && std::io::IsTerminal::is_terminal(&std::io::stderr()) {
-            bar.set_draw_target(indicatif::ProgressDrawTarget::stderr());
-            shown = true;
-        }
-    })?;
+    // jsonl and csv: each record printed (a flushed line) as soon as its run is done.
+    let streamed = match args.format {
+        Format::Csv => Some(pp_cli::record::Format::Csv),
+        Format::Jsonl => Some(pp_cli::record::Format::Jsonl),
+        Format::Table | Format::Md => None,
+    };
+    let mut stdout = std::io::stdout().lock();
+    let mut stream = streamed.and_then(|f| pp_cli::record::RecordStream::new(&mut stdout, f));
+    let comparison = compare_streaming(
+        &scenario,
+        &args.algorithms,
+        &options,
+        args.repeat,
+        |done, total| {
+            bar.set_length(total as u64);
+            bar.set_position(done as u64);
+            // Only for runs longer than a second, and only on a terminal.
+            if !shown && 1.0 < started.elapsed().as_secs_f64() && std::io::IsTerminal::is_terminal(&std::io::stderr()) {
+                bar.set_draw_target(indicatif::ProgressDrawTarget::stderr());
+                shown = true;
+            }
+        },
+        |record| match &mut stream {
+            Some(s) => Ok(s.write(record)?),
+            None => Ok(()),
+        },
+    )?;
     bar.finish_and_clear();
+    if let Some(s) = &mut stream {
+        s.finish()?;
+    }
+    drop(stream);
     pp_cli::cli::write_outputs(&scenario, &comparison, &args.out, !args.no_images)?;
     let records = comparison.records();
     let text = match args.format {
         Format::Table => pp_cli::record::to_table(&records)?,
         Format::Md => pp_cli::compare::to_markdown(&records),
-        Format::Csv => pp_cli::record::to_csv(&records)?,
-        Format::Jsonl => pp_cli::record::to_jsonl(&records)?,
+        Format::Csv | Format::Jsonl => String::new(),
     };
-    print!("{text}");
+    std::io::Write::write_all(&mut stdout, text.as_bytes())?;
     eprintln!(
         "{} runs in {:.1} s; reports{} in {}",
         comparison.rows.len(),
@@ -119,7 +140,7 @@ pub fn run(args: &Args) -> anyhow::Result<std::process::ExitCode> {
 #[cfg(test)]
 mod tests {
     use super::*;
-    use pp_cli::compare::{Comparison, Row};
+    use pp_cli::compare::{Comparison, Row, compare};
     use std::fmt::Write as _;
 
     fn fmt_ratio(r: Option<f64>) -> String {
