@@ -11,14 +11,17 @@
 //!         times the entered cell's multiplier; k ≤ 32 such that every finite g < 2⁶⁰
 //! h       octile (Manhattan for 4-connected) in the same fixed point, unscaled (costs may
 //!         change, every multiplier is ≥ 1): consistent and symmetric, exactly
-//! state   32 bytes per cell: g, rhs and the node's queued key (k1 = u64::MAX: not queued)
-//! queue   one 4-ary heap with lazy deletion for the under- and overconsistent nodes of
-//!         the generic planners' two queues, merged into one order that pops what they pop:
+//! state   20 bytes per cell: g and rhs (16), the node's slot in the queue (4)
+//! queue   one indexed 4-ary heap (`indexed_heap`) with decrease- and increase-key for the
+//!         under- and overconsistent nodes of the generic planners' two queues, merged
+//!         into one order that pops what they pop:
 //!           (k1, kind, k2', node) ascending, kind 0 = under (k2' = g), 1 = over
-//!           (k2' = 2⁶² − 1 − rhs: larger rhs first); an entry is live while it equals
-//!           the node's stored key
+//!           (k2' = 2⁶² − 1 − rhs: larger rhs first); a node is queued once, with its key
+//!         (lazy deletion carried many stale entries: its pops were 40% of the time)
 //! first   the first search is an A* on Dial's bucket queue (the grid fast path's), ties
-//!         toward larger g, then smaller cell index: the generic first search's order
+//!         toward larger g, then smaller cell index: the generic first search's order; its
+//!         open nodes are queued (all at once, Floyd's heap construction) only when the
+//!         search is next repaired, so LPA* restarted at the robot's cell never queues them
 //! km      D* Lite's key modifier in the same fixed point; past 2⁶¹ every queued key is
 //!         recomputed with km = 0 (exact keys instead of lower bounds: the same expansions)
 //! ```
@@ -36,6 +39,7 @@
 //! breaks some `k1`/`k2` ties differently there: the expansions may differ by such ties,
 //! the path costs agree.
 
+use super::indexed_heap::{Entry, IndexedHeap};
 use super::{CellChange, DynamicError, IncrementalTotals};
 use crate::bucket_queue::BucketQueue;
 use crate::{Path, SearchError, SearchStats};
@@ -43,8 +47,6 @@ use pp_grid::{Cell2, Connectivity2, Grid2, GridError, Movement2};
 
 /// An infinite (unknown or unreachable) g or rhs.
 const INF: u64 = u64::MAX;
-/// A node's stored `k1` when it is not queued.
-const NOT_QUEUED: u64 = u64::MAX;
 /// The kind bit of an overconsistent node's `k2`.
 const OVER: u64 = 1 << 62;
 /// Every finite g (and h) is below `2^G_BITS`.
@@ -66,103 +68,6 @@ struct Node {
 }
 
 const FRESH: Node = Node { g: INF, rhs: INF };
-
-/// A cell's queued key, `k1 = NOT_QUEUED` when not queued.
-#[derive(Debug, Clone, Copy)]
-struct Queued {
-    k1: u64,
-    k2: u64,
-}
-
-const UNQUEUED: Queued = Queued { k1: NOT_QUEUED, k2: 0 };
-
-/// A heap entry, ordered `(k1, k2, node)` (the keys compared as one `u128`).
-#[derive(Debug, Clone, Copy, PartialEq, Eq)]
-struct Entry {
-    k1: u64,
-    k2: u64,
-    node: u32,
-}
-
-impl Entry {
-    #[inline(always)]
-    fn key(&self) -> u128 {
-        u128::from(self.k1) << 64 | u128::from(self.k2)
-    }
-}
-
-impl PartialOrd for Entry {
-    fn partial_cmp(&self, other: &Self) -> Option<std::cmp::Ordering> {
-        Some(self.cmp(other))
-    }
-}
-
-impl Ord for Entry {
-    #[inline(always)]
-    fn cmp(&self, other: &Self) -> std::cmp::Ordering {
-        (self.key(), self.node).cmp(&(other.key(), other.node))
-    }
-}
-
-/// A 4-ary min-heap of entries: half the depth of a binary heap, the four children of a
-/// node in one or two cache lines.
-#[derive(Debug, Clone, Default)]
-struct QuadHeap {
-    v: Vec<Entry>,
-}
-
-impl QuadHeap {
-    #[inline]
-    fn push(&mut self, e: Entry) {
-        let mut i = self.v.len();
-        self.v.push(e);
-        while 0 < i {
-            let parent = (i - 1) / 4;
-            if self.v[parent] <= e {
-                break;
-            }
-            self.v[i] = self.v[parent];
-            i = parent;
-        }
-        self.v[i] = e;
-    }
-
-    #[inline]
-    fn peek(&self) -> Option<&Entry> {
-        self.v.first()
-    }
-
-    #[inline]
-    fn pop(&mut self) -> Option<Entry> {
-        let last = self.v.pop()?;
-        let Some(&top) = self.v.first() else { return Some(last) };
-        let n = self.v.len();
-        let mut i = 0;
-        loop {
-            let first = 4 * i + 1;
-            if n <= first {
-                break;
-            }
-            let mut least = first;
-            for c in first + 1..(first + 4).min(n) {
-                if self.v[c] < self.v[least] {
-                    least = c;
-                }
-            }
-            if last <= self.v[least] {
-                break;
-            }
-            self.v[i] = self.v[least];
-            i = least;
-        }
-        self.v[i] = last;
-        Some(top)
-    }
-
-    fn clear(&mut self) {
-        self.v.clear();
-    }
-}
 
 /// LPA* (`FORWARD`) or D* Lite (backward) on a prepared 2D grid.
 #[derive(Debug, Clone)]
@@ -188,11 +93,12 @@ pub(crate) struct Engine<const FORWARD: bool> {
     /// `⌈2⁶⁴ / stride⌉`: row of a padded index by a multiply.
     row_magic: u64,
     nodes: Vec<Node>,
-    keys: Vec<Queued>,
-    heap: QuadHeap,
-    /// Queued nodes now, and the most since the last `compute_path` began.
-    queued: usize,
+    /// The queued nodes with their keys.
+    heap: IndexedHeap,
+    /// The most queued nodes since the last `compute_path` began.
     max_queued: usize,
+    /// The first search's open nodes are still to be queued (see `hand_over`).
+    pending: bool,
     /// The node with rhs = 0: the goal backward, the start forward.
     pub(crate) root: usize,
     /// Where the loop stops and h is measured from: the start backward, the goal forward.
@@ -267,10 +173,9 @@ impl<const FORWARD: bool> Engine<FORWARD> {
             max_cost,
             row_magic: u64::MAX / stride as u64 + 1,
             nodes: vec![FRESH; n],
-            keys: vec![UNQUEUED; n],
-            heap: QuadHeap::default(),
-            queued: 0,
+            heap: IndexedHeap::new(n),
             max_queued: 0,
+            pending: false,
             root: 0,
             target: 0,
             target_xy: (0, 0),
@@ -288,8 +193,24 @@ impl<const FORWARD: bool> Engine<FORWARD> {
             touched: Vec::new(),
             marked: if FORWARD { vec![false; n] } else { Vec::new() },
         };
-        for p in 0..n {
-            e.free[p] = e.free_bits(p);
+        // Row by row (three rows in view): the free-neighbour bits of every free cell.
+        for y in 1..=height {
+            let row = |dy: usize| &e.cells[(y + dy - 1) * stride..(y + dy) * stride];
+            let (up, mid, down) = (row(0), row(1), row(2));
+            let out = &mut e.free[y * stride..(y + 1) * stride];
+            for x in 1..=width {
+                // Bits in move order: R, L, D, U, DR, DL, UR, UL (`MOVE_DX`, `MOVE_DY`).
+                let f = |row: &[u8], dx: usize| u8::from(row[x + dx - 1] != 0);
+                let bits = f(mid, 2)
+                    | f(mid, 0) << 1
+                    | f(down, 1) << 2
+                    | f(up, 1) << 3
+                    | f(down, 2) << 4
+                    | f(down, 0) << 5
+                    | f(up, 2) << 6
+                    | f(up, 0) << 7;
+                out[x] = if mid[x] == 0 { 0 } else { bits };
+            }
         }
         // The start is checked first, as the generic planners do.
         if FORWARD {
@@ -441,54 +362,47 @@ impl<const FORWARD: bool> Engine<FORWARD> {
         let n = self.nodes[u];
         if n.g != n.rhs {
             let (k1, k2) = self.key(u);
-            let q = self.keys[u];
-            if q.k1 == NOT_QUEUED {
-                self.queued += 1;
-                self.generated += 1;
-                self.max_queued = self.max_queued.max(self.queued);
-            } else if (q.k1, q.k2) == (k1, k2) {
-                return;
+            match self.heap.key(u) {
+                None => {
+                    self.generated += 1;
+                    self.max_queued = self.max_queued.max(self.heap.len() + 1);
+                }
+                Some(k) if k == (k1, k2) => return,
+                Some(_) => {}
             }
-            self.keys[u] = Queued { k1, k2 };
-            self.heap.push(Entry { k1, k2, node: u as u32 });
+            self.heap.set(u, k1, k2);
         } else {
-            self.dequeue(u);
+            self.heap.remove(u);
         }
     }
 
-    #[inline]
+    #[inline(always)]
     fn dequeue(&mut self, u: usize) {
-        if self.keys[u].k1 != NOT_QUEUED {
-            self.keys[u].k1 = NOT_QUEUED;
-            self.queued -= 1;
-        }
+        self.heap.remove(u);
     }
 
-    /// The live entry of least key.
-    #[inline]
-    fn top(&mut self) -> Option<Entry> {
-        while let Some(&e) = self.heap.peek() {
-            let q = &self.keys[e.node as usize];
-            if q.k1 == e.k1 && q.k2 == e.k2 {
-                return Some(e);
-            }
-            self.heap.pop();
-        }
-        None
+    /// The queued entry of least key.
+    #[inline(always)]
+    fn top(&self) -> Option<Entry> {
+        self.heap.top()
     }
 
     /// Forgets the search: every g and rhs ∞ but the root's rhs, 0.
     fn reset(&mut self) {
+        if std::mem::take(&mut self.pending) && FORWARD {
+            // The open nodes were never queued: forget their values too.
+            for i in 0..self.open_list.len() {
+                self.mark(self.open_list[i]);
+            }
+        }
         if FORWARD {
             for &s in &self.touched {
                 self.nodes[s] = FRESH;
-                self.keys[s] = UNQUEUED;
                 self.marked[s] = false;
             }
             self.touched.clear();
         }
         self.heap.clear();
-        self.queued = 0;
         self.km = 0;
         self.last = self.target;
         self.searched = false;
@@ -527,19 +441,9 @@ impl<const FORWARD: bool> Engine<FORWARD> {
     /// Recomputes every queued key with km = 0.
     fn rekey(&mut self) {
         self.km = 0;
-        let mut entries = std::mem::take(&mut self.heap.v);
-        entries.retain(|e| {
-            let q = &self.keys[e.node as usize];
-            q.k1 == e.k1 && q.k2 == e.k2
-        });
-        for e in &mut entries {
-            let (k1, k2) = self.key(e.node as usize);
-            (e.k1, e.k2) = (k1, k2);
-            self.keys[e.node as usize] = Queued { k1, k2 };
-        }
-        for &e in &entries {
-            self.heap.push(e);
-        }
+        let mut heap = std::mem::take(&mut self.heap);
+        heap.rekey(|u| self.key(u));
+        self.heap = heap;
     }
 
     /// Applies checked changes and updates the nodes whose lookahead edges changed.
@@ -550,6 +454,7 @@ impl<const FORWARD: bool> Engine<FORWARD> {
                 return Err(GridError::BadCost { cost: 0.0 }.into());
             }
         }
+        self.hand_over();
         let mut probe = std::mem::take(&mut self.probe);
         probe.clear();
         for &(c, _) in changes {
@@ -639,8 +544,9 @@ impl<const FORWARD: bool> Engine<FORWARD> {
     /// Repairs the search and returns the path (root to target forward, target to root
     /// backward: start to goal either way) with this call's stats.
     pub(crate) fn compute_path(&mut self) -> (Option<Path>, SearchStats) {
+        self.hand_over();
         self.sync_target();
-        self.max_queued = self.queued;
+        self.max_queued = self.heap.len();
         let mut stats = SearchStats::default();
         self.generated = 0;
         if self.searched {
@@ -673,8 +579,7 @@ impl<const FORWARD: bool> Engine<FORWARD> {
             let u = e.node as usize;
             let k_new = self.key(u);
             if (e.k1, e.k2) < k_new {
-                self.keys[u] = Queued { k1: k_new.0, k2: k_new.1 };
-                self.heap.push(Entry { k1: k_new.0, k2: k_new.1, node: e.node });
+                self.heap.set(u, k_new.0, k_new.1);
                 continue;
             }
             stats.expanded += 1;
@@ -775,15 +680,31 @@ impl<const FORWARD: bool> Engine<FORWARD> {
                 break;
             }
         }
-        // The hand-over is no new generation (update_vertex would count each open node).
-        let counted = self.generated + generated;
-        for &s in &open_list {
-            // update_vertex marks s (forward) and queues it when it is still open.
-            self.update_vertex(s);
-        }
-        self.generated = counted;
+        // The open nodes are queued when the search is next repaired (`hand_over`): LPA*
+        // restarted at the robot's next cell never needs them.
+        self.pending = true;
         self.open_list = open_list;
+        self.generated += generated;
         stats.max_open = max_open;
+    }
+
+    /// Queues the first search's open nodes (every generated node not expanded), all at
+    /// once by Floyd's heap construction. The hand-over is no new generation.
+    fn hand_over(&mut self) {
+        if !std::mem::take(&mut self.pending) {
+            return;
+        }
+        let open_list = std::mem::take(&mut self.open_list);
+        for &s in &open_list {
+            self.mark(s);
+            let n = self.nodes[s];
+            if n.g != n.rhs {
+                let (k1, k2) = self.key(s);
+                self.heap.push_unordered(s, k1, k2);
+            }
+        }
+        self.heap.heapify();
+        self.open_list = open_list;
     }
 
     /// The path read off g (start to goal), its cost summed in `f64` along it as the

@@ -40,6 +40,7 @@ pub mod dstar_lite;
 pub mod grid_dstar_lite;
 mod grid_incremental;
 pub mod grid_lpa_star;
+mod indexed_heap;
 pub mod lpa_star;
 pub mod moving_target;
 pub mod simulate;
