@@ -262,9 +262,9 @@ mod tests {
                     }
                     Op::Bulk(items) => {
                         for (n, a, b) in items {
-                            if !want.contains_key(&n) {
+                            if let std::collections::btree_map::Entry::Vacant(v) = want.entry(n) {
                                 h.push_unordered(n, a, b);
-                                want.insert(n, (a, b));
+                                v.insert((a, b));
                             }
                         }
                         h.heapify();
