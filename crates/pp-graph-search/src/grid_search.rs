@@ -120,6 +120,10 @@ pub fn search_grid2<T: Trace>(
 /// Runs `algorithm` on a 3D voxel grid from `start` to the first of `goals` reached.
 ///
 /// As [`search_grid2`]; path nodes are voxel indices (see [`GridGraph3::path_cells`]).
+/// `dijkstra`, and `astar` with the movement model's default heuristic, to one goal run on
+/// the voxel fast path ([`crate::voxel_astar()`], [`crate::voxel_dijkstra()`]: exact
+/// fixed-point costs, a bucket queue, a padded byte map cached per thread for the last grid
+/// and movement seen); the others on the generic searches over a [`GridGraph3`].
 ///
 /// # Errors
 /// [`SearchError::Grid`], [`SearchError::NoGoal`], [`SearchError::BadParameter`];
@@ -152,6 +156,18 @@ pub fn search_grid3<T: Trace>(
             expected: Algorithm::ALL.map(Algorithm::name).join(", "),
         });
     }
+    // The voxel fast path (exact fixed-point costs, a bucket queue, a padded byte map cached
+    // per thread): A* with the default heuristic of the movement model, and Dijkstra, to one
+    // goal. It checks start and goal itself (same errors, same order).
+    let kind = params.heuristic.resolve3(movement);
+    if let [goal] = goals
+        && (algorithm == Algorithm::Dijkstra
+            || (algorithm == Algorithm::Astar && kind == HeuristicKind::Auto.resolve3(movement)))
+    {
+        let fast = state.voxel.get_or_insert_with(Box::default);
+        let heuristic = algorithm == Algorithm::Astar;
+        return crate::voxel_astar::search_cached(grid, movement, start, *goal, heuristic, fast, trace);
+    }
     let graph = GridGraph3::new(grid, movement);
     let start_node = graph.free_node("start", start)?;
     let mut goal_nodes = std::mem::take(&mut state.goal_scratch);
@@ -165,7 +181,6 @@ pub fn search_grid3<T: Trace>(
             }
         }
     }
-    let kind = params.heuristic.resolve3(movement);
     let result = run(&graph, start, start_node, goals, &goal_nodes, algorithm, kind, params.weight, state, trace);
     state.goal_scratch = goal_nodes;
     result

@@ -85,6 +85,8 @@ mod bucket_queue;
 pub mod grid_astar;
 pub mod jps;
 pub use grid_astar::{GridAstarMap, GridSearchState, grid_astar, grid_dijkstra};
+pub mod voxel_astar;
+pub use voxel_astar::{VoxelAstarMap, VoxelSearchState, voxel_astar, voxel_dijkstra};
 pub mod jps_block;
 pub mod jps_plus;
 pub use jps::jps;

@@ -136,6 +136,8 @@ pub struct SearchState {
     pub(crate) backward: Option<Box<SearchState>>,
     /// The state of the grid fast path ([`crate::grid_astar()`]), allocated on first use.
     pub(crate) grid: Option<Box<crate::GridSearchState>>,
+    /// The state of the voxel fast path ([`crate::voxel_astar()`]), allocated on first use.
+    pub(crate) voxel: Option<Box<crate::VoxelSearchState>>,
     pub(crate) goal_scratch: Vec<usize>,
 }
 
@@ -153,6 +155,7 @@ impl Default for SearchState {
             stack: Vec::new(),
             backward: None,
             grid: None,
+            voxel: None,
             goal_scratch: Vec::new(),
         }
     }
@@ -459,6 +462,7 @@ impl SearchState {
             + self.stack.capacity() * 16
             + self.backward.as_ref().map_or(0, |b| b.heap_bytes())
             + self.grid.as_ref().map_or(0, |g| g.heap_bytes())
+            + self.voxel.as_ref().map_or(0, |g| g.heap_bytes())
     }
 
     /// The state of the backward direction (allocated on first use).
