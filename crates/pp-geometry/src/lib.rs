@@ -4,7 +4,8 @@
 //! # Contents
 //! - [`World2`] (rects, circles, convex and concave [`Polygon`]s; disc robot: `point_valid`,
 //!   `segment_valid`, `clearance`) and [`World3`] (boxes, spheres; sphere robot), each with a
-//!   parry BVH broad phase and a collision-check counter.
+//!   parry BVH broad phase and a collision-check counter. [`VoxelWorld`]: the occupied unit
+//!   cubes of a voxel map, with exact point and sphere-swept segment tests.
 //! - [`PlanarArm`]: forward kinematics, capsule links, self-collision; joint-space motion
 //!   certified free by clearance bounds and bisection ([`certified_motion`]:
 //!   [`PlanarArm::motion_certified`], Schwarzer, Saha and Latombe 2005) or, as an explicit
@@ -50,6 +51,7 @@ pub mod reeds_shepp;
 pub mod se2;
 pub mod shortcut;
 pub mod visibility;
+pub mod voxel_world;
 pub mod world2;
 pub mod world3;
 
@@ -69,5 +71,6 @@ pub use shortcut::{
     smooth_corners,
 };
 pub use visibility::{VisibilityConfig, VisibilityGraph};
+pub use voxel_world::VoxelWorld;
 pub use world2::{Clearance, Obstacle2, World2, World2Builder};
 pub use world3::{Clearance3, Obstacle3, World3, World3Builder};
