@@ -289,6 +289,27 @@ pub struct VoxelScenario {
     pub movement: Movement3,
     /// The queries, validated against the map.
     pub queries: Vec<(Cell3, Cell3)>,
+    /// The radius of the sphere the sampling planners move, voxels (`[robot] radius`, in
+    /// `[0, 0.5)` so that the robot fits one voxel as on the grid; default 0, a point).
+    pub radius: f64,
+}
+
+impl VoxelScenario {
+    /// The occupied voxels as unit cubes, for the sampling planners' exact motion checks.
+    ///
+    /// # Errors
+    /// [`FacadeError::Geometry`] when the map is beyond [`pp_geometry::voxel_world::MAX_VOXELS`].
+    ///
+    /// ```
+    /// let s = pp_facade::Scenario::load(std::path::Path::new(concat!(env!("CARGO_MANIFEST_DIR"), "/../../fixtures/scenarios/voxel.toml"))).unwrap();
+    /// let pp_facade::Space::Voxel(v) = &s.space else { panic!("a voxel scenario") };
+    /// let world = v.world().unwrap();
+    /// assert_eq!((world.dims(), world.n_occupied()), (v.grid.dims(), v.grid.n_blocked()));
+    /// ```
+    pub fn world(&self) -> Result<pp_geometry::VoxelWorld, FacadeError> {
+        let grid = &self.grid;
+        Ok(pp_geometry::VoxelWorld::new(grid.dims(), |x, y, z| grid.is_blocked(Cell3::new(x, y, z)))?)
+    }
 }
 
 /// One query of a continuous scenario of dimension `D` (points in the plane by default).

@@ -188,7 +188,9 @@ fn voxel_scenario_plans_through_the_hole() {
         })
         .collect();
     let names: Vec<_> = pp_facade::planners().into_iter().filter(|p| p.applies(&s.space)).map(|p| p.name).collect();
-    assert!(names.contains(&"astar") && !names.contains(&"jps") && !names.contains(&"rrt"), "{names:?}");
+    assert!(names.contains(&"astar") && !names.contains(&"jps") && names.contains(&"rrt"), "{names:?}");
+    // The grid planners; the sampling planners move a point among the voxels (voxel_sampling.rs).
+    let names: Vec<_> = names.into_iter().filter(|n| pp_facade::planner(n).unwrap().family != "sampling").collect();
     for q in 0..2 {
         let reference = pp_facade::run(&s, q, "dijkstra", &RunOptions::default()).unwrap();
         for name in &names {

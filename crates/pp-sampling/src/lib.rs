@@ -10,7 +10,8 @@
 //! every machine. Nearest and radius queries use kiddo k-d trees.
 //!
 //! State spaces on pp-geometry: [`DiscSpace`] (disc robot in a `World2`, D = 2),
-//! [`SphereSpace`] (sphere robot in a `World3`, D = 3) and [`ArmSpace`] (joint space of a
+//! [`SphereSpace`] (sphere robot in a `World3`, D = 3), [`VoxelSpace`] (sphere or point
+//! robot among the occupied voxels of a `VoxelWorld`, D = 3) and [`ArmSpace`] (joint space of a
 //! planar N-link arm, D = N); [`shortcut`] shortens a path re-checking every new edge.
 //!
 //! Every planner takes a [`Termination`] (iteration cap, time budget, cost threshold, cancel
@@ -89,6 +90,7 @@ mod space;
 mod sphere3;
 mod termination;
 mod tree;
+mod voxel3;
 
 pub use abit_star::{AbitStarConfig, abit_star};
 pub use arm::{ArmMotionCheck, ArmSpace};
@@ -108,6 +110,7 @@ pub use shortcut::shortcut;
 pub use space::{StateSpace, euclidean};
 pub use sphere3::SphereSpace;
 pub use termination::{StopCallback, Termination};
+pub use voxel3::VoxelSpace;
 
 pub(crate) use termination::Budget;
 

@@ -8,16 +8,18 @@ use std::time::{Duration, Instant};
 use pp_geometry::ShortcutConfig;
 use pp_sampling::{
     AbitStarConfig, ArmSpace, BitStarConfig, DiscSpace, RrtConfig, RrtConnectConfig, RrtStarConfig, SamplingResult,
-    SphereSpace, StateSpace, Termination, abit_star, bit_star, informed_rrt_star, rrt, rrt_connect, rrt_star, shortcut,
+    SphereSpace, StateSpace, Termination, VoxelSpace, abit_star, bit_star, informed_rrt_star, rrt, rrt_connect,
+    rrt_star, shortcut,
 };
 
 use super::{ParamDoc, Params, PlannerInfo, SpaceKind, plane_problem, query_error};
 use crate::{ArmScenario, Exploration, FacadeError, PathFrame, Report, Scenario, Space};
 
-const SPACES: &[SpaceKind] = &[SpaceKind::Continuous, SpaceKind::Grid, SpaceKind::Sphere, SpaceKind::Arm];
+const SPACES: &[SpaceKind] =
+    &[SpaceKind::Continuous, SpaceKind::Grid, SpaceKind::Sphere, SpaceKind::Arm, SpaceKind::Voxel];
 /// RRT, RRT* and RRT-Connect also drive cars (`registry/car.rs`).
 const CAR_SPACES: &[SpaceKind] =
-    &[SpaceKind::Continuous, SpaceKind::Grid, SpaceKind::Sphere, SpaceKind::Arm, SpaceKind::Car];
+    &[SpaceKind::Continuous, SpaceKind::Grid, SpaceKind::Sphere, SpaceKind::Arm, SpaceKind::Car, SpaceKind::Voxel];
 
 /// The joint-space resolution of the seeds' arm checks, radians (π/100). Arm motions are
 /// certified by default (clearance bounds, no sampling); the parameter `resolution` switches a
@@ -200,6 +202,16 @@ pub(super) fn run(
         Space::Arm(a) => {
             let q = a.queries.get(query).ok_or_else(|| query_error(scenario, query))?;
             arm_dispatch(info.name, a, q, params, seed)
+        }
+        Space::Voxel(v) => {
+            params.refuse("resolution", "it sets the joint-space resolution of arms")?;
+            let &(s, g) = v.queries.get(query).ok_or_else(|| query_error(scenario, query))?;
+            let world = v.world()?;
+            let space = VoxelSpace::new(&world, v.radius)?;
+            // Voxel centres, in voxel units: path lengths compare with the grid planners' costs.
+            let centre = |c: pp_grid::Cell3| [c.x, c.y, c.z].map(|k| f64::from(k) + 0.5);
+            let query = Query { start: centre(s), goal: centre(g), goal_tolerance: None, record_tree: false };
+            run_in(info.name, &space, &query, params, seed)
         }
         _ => {
             params.refuse("resolution", "it sets the joint-space resolution of arms")?;

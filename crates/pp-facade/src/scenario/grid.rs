@@ -296,10 +296,12 @@ fn load_voxel(file: &std::path::Path, map: &MapSpec, ctx: &Ctx<'_>) -> Result<Vo
         }
     };
     let r = &ctx.spec.robot;
-    if r.radius != 0.0 {
+    // The grid planners move a robot of one voxel; the sampling planners a sphere that fits it.
+    let radius = ctx.radius()?;
+    if 0.5 <= radius {
         return Err(ctx.error(
             ctx.at.key("robot", "radius"),
-            format!("robot radius {}: voxel maps are planned for a robot of one voxel (radius 0)", r.radius),
+            format!("robot radius {radius}: a robot on a voxel map fits one voxel (radius below 0.5 voxels)"),
         ));
     }
     ctx.refuse("robot", &[("links", r.links.is_some())], "a planar arm moves in a [world], not on a voxel map")?;
@@ -321,5 +323,5 @@ fn load_voxel(file: &std::path::Path, map: &MapSpec, ctx: &Ctx<'_>) -> Result<Vo
     if queries.is_empty() {
         return Err(ctx.no_queries());
     }
-    Ok(VoxelScenario { grid, movement, queries })
+    Ok(VoxelScenario { grid, movement, queries, radius })
 }
