@@ -147,7 +147,7 @@ impl VoxelWorld {
     /// ```
     #[must_use]
     pub fn segment_valid(&self, a: [f64; 3], b: [f64; 3], r: f64) -> bool {
-        if !(r >= 0.0 && r.is_finite()) || !self.inside(a, r) || !self.inside(b, r) {
+        if !(r >= 0.0 && r.is_finite() && self.inside(a, r) && self.inside(b, r)) {
             return false;
         }
         let len = (0..3).map(|i| (b[i] - a[i]).powi(2)).sum::<f64>().sqrt();

@@ -697,12 +697,12 @@ mod tests {
     /// offset (2^order − 1 of them, the target included).
     #[test]
     fn bounding_boxes_hold_the_sub_offsets() {
-        for n in 0..27 {
+        for (n, &mask) in BOX.iter().enumerate() {
             if n == CENTRE {
                 continue;
             }
-            assert_eq!(BOX[n].count_ones(), (1 << order(n)) - 1, "block index {n}");
-            assert!(BOX[n] & 1 << n != 0);
+            assert_eq!(mask.count_ones(), (1 << order(n)) - 1, "block index {n}");
+            assert!(mask & 1 << n != 0);
         }
     }
 
