@@ -187,7 +187,7 @@ fn world_frame_errors_name_file_line_and_value() {
     );
     assert_eq!(
         err("[map]\nascii_inline = \"...\"\nresolution = 0.0\n[[query]]\nstart = [0, 0]\ngoal = [1, 0]\n"),
-        format!("{f}:3: resolution 0 must be metres per cell in [1e-6, 1e6]")
+        format!("{f}:3: resolution 0.0 must be metres per cell in [1e-6, 1e6]")
     );
     assert_eq!(
         err(

@@ -127,8 +127,9 @@ impl VoxelWorld {
     ///
     /// ```
     /// let w = pp_geometry::VoxelWorld::new([3, 1, 1], |x, _, _| x == 2).unwrap();
-    /// assert!(w.point_valid([1.4, 0.5, 0.5], 0.5));
-    /// assert!(!w.point_valid([1.5, 0.5, 0.5], 0.5)); // touches the occupied voxel
+    /// assert!(w.point_valid([1.5, 0.5, 0.5], 0.4));
+    /// assert!(!w.point_valid([1.7, 0.5, 0.5], 0.4)); // within 0.4 of the occupied voxel
+    /// assert!(!w.point_valid([1.5, 0.5, 0.5], 0.5)); // touches the map's sides y = 0 and y = 1
     /// ```
     #[must_use]
     pub fn point_valid(&self, p: [f64; 3], r: f64) -> bool {

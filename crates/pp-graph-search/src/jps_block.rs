@@ -178,15 +178,17 @@ impl Lines {
 /// The preprocessed grid of block JPS: the occupancy bits row by row and column by column,
 /// padded so that 64-cell scans need no bounds checks.
 ///
-/// Building it is O(cells) (a bit transpose); memory is about 2 bits per cell plus a copy of
-/// the grid (1 bit per cell). Build it once per map and reuse it for every query.
+/// Building it is O(cells) (a bit transpose); memory is 2 bits per cell, plus 24 pad bytes
+/// per line and one pad line at each end of both directions (so scans need no bounds tests),
+/// plus a copy of the grid. Build it once per map and reuse it for every query.
 ///
 /// ```
 /// use pp_graph_search::JpsBlockMap;
 /// use pp_grid::Grid2;
 /// let map = JpsBlockMap::new(&Grid2::new(100, 50).unwrap()).unwrap();
 /// assert_eq!(map.grid().width(), 100);
-/// assert!(map.heap_bytes() < 100 * 50); // under a byte per cell
+/// // 52 row lines of 8 + 13 + 16 bytes, 102 column lines of 8 + 7 + 16 bytes.
+/// assert_eq!(map.heap_bytes() - map.grid().heap_bytes(), 52 * 37 + 102 * 31);
 /// ```
 #[derive(Debug, Clone, PartialEq, Eq)]
 pub struct JpsBlockMap {

@@ -146,7 +146,11 @@ fn too_fine_a_resolution_is_refused_before_allocating() {
     let w = world();
     let nav = NavigationConfig { resolution: 1e-6, ..NavigationConfig::default() };
     let r = navigation_function(&w, [1.0, 1.0], [9.0, 9.0], 0.5, &nav);
-    assert!(matches!(r, Err(ReactiveError::Grid(GridError::TooLarge { .. }))), "{r:?}");
+    // 10^14 cells against the default `max_cells` limit, before anything is allocated.
+    assert!(
+        matches!(r, Err(ReactiveError::TooManyCells { cells: 100_000_000_000_000, limit }) if limit == NavigationConfig::default().max_cells),
+        "{r:?}"
+    );
 }
 
 #[test]

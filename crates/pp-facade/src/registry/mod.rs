@@ -471,6 +471,7 @@ fn probe_of(scenario: &Scenario) -> Result<Scenario, FacadeError> {
             grid: pp_grid::Grid3::new(3, 1, 1)?,
             movement: v.movement,
             queries: vec![(pp_grid::Cell3::new(0, 0, 0), pp_grid::Cell3::new(2, 0, 0))],
+            radius: v.radius,
         }),
         Space::Continuous(c) => Space::Continuous(crate::ContinuousScenario {
             world: World2::builder([0.0, 0.0, 4.0, 1.0]).build()?,

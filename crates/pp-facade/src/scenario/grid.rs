@@ -321,7 +321,6 @@ fn load_voxel(file: &std::path::Path, map: &MapSpec, ctx: &Ctx<'_>) -> Result<Vo
             ));
         }
     };
-    let r = &ctx.spec.robot;
     // The grid planners move a robot of one voxel; the sampling planners a sphere that fits it.
     let radius = ctx.radius()?;
     if 0.5 <= radius {
