@@ -109,7 +109,6 @@ pub fn run(args: &Args) -> anyhow::Result<std::process::ExitCode> {
     if let Some(s) = &mut stream {
         s.finish()?;
     }
-    drop(stream);
     pp_cli::cli::write_outputs(&scenario, &comparison, &args.out, !args.no_images)?;
     let records = comparison.records();
     let text = match args.format {
