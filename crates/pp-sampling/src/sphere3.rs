@@ -31,10 +31,7 @@ impl<'w> SphereSpace<'w> {
     /// # Errors
     /// [`SamplingError::InvalidParameter`] if `radius` is negative or not finite.
     pub fn new(world: &'w World3, radius: f64) -> Result<Self, SamplingError> {
-        if !(radius.is_finite() && radius >= 0.0) {
-            return Err(SamplingError::InvalidParameter { name: "radius", value: radius, expected: "finite and >= 0" });
-        }
-        Ok(Self { world, radius })
+        Ok(Self { world, radius: checked_radius(radius)? })
     }
 
     /// The world.
@@ -60,5 +57,15 @@ impl StateSpace<3> for SphereSpace<'_> {
 
     fn motion_valid(&self, a: &[f64; 3], b: &[f64; 3]) -> bool {
         self.world.segment_valid(*a, *b, self.radius)
+    }
+}
+
+/// `radius` if it is a valid sphere radius (finite and ≥ 0): the one check of the sphere
+/// spaces ([`SphereSpace`], [`crate::VoxelSpace`]).
+pub(crate) fn checked_radius(radius: f64) -> Result<f64, SamplingError> {
+    if radius.is_finite() && radius >= 0.0 {
+        Ok(radius)
+    } else {
+        Err(SamplingError::InvalidParameter { name: "radius", value: radius, expected: "finite and >= 0" })
     }
 }

@@ -1,6 +1,7 @@
 //! A sphere (or point) robot in a `pp_geometry::VoxelWorld`: a voxel map for the sampling
 //! planners (D = 3).
 
+use crate::sphere3::checked_radius;
 use crate::{SamplingError, StateSpace};
 use pp_geometry::VoxelWorld;
 
@@ -35,10 +36,7 @@ impl<'w> VoxelSpace<'w> {
     /// # Errors
     /// [`SamplingError::InvalidParameter`] if `radius` is negative or not finite.
     pub fn new(world: &'w VoxelWorld, radius: f64) -> Result<Self, SamplingError> {
-        if !(radius.is_finite() && radius >= 0.0) {
-            return Err(SamplingError::InvalidParameter { name: "radius", value: radius, expected: "finite and >= 0" });
-        }
-        Ok(Self { world, radius })
+        Ok(Self { world, radius: checked_radius(radius)? })
     }
 
     /// The world.
