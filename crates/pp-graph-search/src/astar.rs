@@ -1,7 +1,7 @@
 //! A*.
 
 use crate::best_first::{Priority, best_first};
-use crate::{Goal, Graph, NodeHeuristic, Path, SearchState, SearchStats, Trace};
+use crate::{Goal, Graph, NodeHeuristic, NodePath, SearchState, SearchStats, Trace};
 
 struct GPlusH<'h, H: ?Sized>(&'h H);
 
@@ -62,7 +62,7 @@ pub fn astar<G, Q, H, T>(
     heuristic: &H,
     state: &mut SearchState,
     trace: &mut T,
-) -> (Option<Path>, SearchStats)
+) -> (Option<NodePath>, SearchStats)
 where
     G: Graph + ?Sized,
     Q: Goal + ?Sized,

@@ -1,7 +1,7 @@
 //! The best-first search loop shared by Dijkstra, A*, weighted A* and greedy best-first:
 //! they differ only in the priority `f(node, g)`.
 
-use crate::{Goal, Graph, Path, SearchState, SearchStats, Trace};
+use crate::{Goal, Graph, NodePath, SearchState, SearchStats, Trace};
 
 /// The priority of a node reached with cost `g`.
 pub(crate) trait Priority {
@@ -23,7 +23,7 @@ pub(crate) fn best_first<G, Q, P, T>(
     priority: &P,
     state: &mut SearchState,
     trace: &mut T,
-) -> (Option<Path>, SearchStats)
+) -> (Option<NodePath>, SearchStats)
 where
     G: Graph + ?Sized,
     Q: Goal + ?Sized,
@@ -51,7 +51,7 @@ where
             let nodes = state.path_to(u);
             stats.path_nodes = nodes.len();
             stats.max_open = state.max_open();
-            return (Some(Path { nodes, cost: state.g(u) }), stats);
+            return (Some(NodePath { nodes, cost: state.g(u) }), stats);
         }
         let gu = state.g(u);
         let mut generated = 0;

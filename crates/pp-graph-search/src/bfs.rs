@@ -1,6 +1,6 @@
 //! Breadth-first search.
 
-use crate::{Goal, Graph, Path, SearchState, SearchStats, Trace};
+use crate::{Goal, Graph, NodePath, SearchState, SearchStats, Trace};
 
 /// Breadth-first search (Moore 1959): a path from `start` to a goal with the fewest edges,
 /// ignoring edge costs. Nodes are expanded in FIFO order; the search stops when a goal is
@@ -42,7 +42,7 @@ pub fn bfs<G, Q, T>(
     goal: &Q,
     state: &mut SearchState,
     trace: &mut T,
-) -> (Option<Path>, SearchStats)
+) -> (Option<NodePath>, SearchStats)
 where
     G: Graph + ?Sized,
     Q: Goal + ?Sized,
@@ -86,7 +86,7 @@ where
     }
     state.fifo = fifo;
     stats.max_open = state.max_open();
-    let path = found.map(|u| Path { nodes: state.path_to(u), cost: state.g(u) });
-    stats.path_nodes = path.as_ref().map_or(0, Path::len);
+    let path = found.map(|u| NodePath { nodes: state.path_to(u), cost: state.g(u) });
+    stats.path_nodes = path.as_ref().map_or(0, NodePath::len);
     (path, stats)
 }

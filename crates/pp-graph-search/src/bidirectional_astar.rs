@@ -1,6 +1,6 @@
 //! Bidirectional A*.
 
-use crate::{NodeHeuristic, Path, ReverseGraph, SearchState, SearchStats, Trace};
+use crate::{NodeHeuristic, NodePath, ReverseGraph, SearchState, SearchStats, Trace};
 
 /// Bidirectional A* (Pohl 1971, front-to-end): two A* searches, forward from `start` with
 /// `to_goal` and backward from every goal (over [`ReverseGraph`] edges) with `to_start`,
@@ -63,7 +63,7 @@ pub fn bidirectional_astar<G, HF, HB, T>(
     to_start: &HB,
     state: &mut SearchState,
     trace: &mut T,
-) -> (Option<Path>, SearchStats)
+) -> (Option<NodePath>, SearchStats)
 where
     G: ReverseGraph + ?Sized,
     HF: NodeHeuristic + ?Sized,
@@ -122,7 +122,7 @@ where
     stats.max_open = max_open;
 
     let path = best.cost.is_finite().then(|| best.path(fwd.path_to(best.node), |v| bwd.parent(v)));
-    stats.path_nodes = path.as_ref().map_or(0, Path::len);
+    stats.path_nodes = path.as_ref().map_or(0, NodePath::len);
     *fwd.backward_mut() = bwd;
     (path, stats)
 }
@@ -139,13 +139,17 @@ pub(crate) struct Meeting {
 impl Meeting {
     /// The path through the meeting node: `to_meeting` (start … meeting node, from the forward
     /// half), then the backward half's parents up to the goal.
-    pub(crate) fn path(&self, mut to_meeting: Vec<usize>, backward_parent: impl Fn(usize) -> Option<usize>) -> Path {
+    pub(crate) fn path(
+        &self,
+        mut to_meeting: Vec<usize>,
+        backward_parent: impl Fn(usize) -> Option<usize>,
+    ) -> NodePath {
         let mut at = self.node;
         while let Some(next) = backward_parent(at) {
             to_meeting.push(next);
             at = next;
         }
-        Path { nodes: to_meeting, cost: self.cost }
+        NodePath { nodes: to_meeting, cost: self.cost }
     }
 }
 

@@ -1,6 +1,6 @@
 //! Depth-first search.
 
-use crate::{Goal, Graph, Path, SearchState, SearchStats, Trace};
+use crate::{Goal, Graph, NodePath, SearchState, SearchStats, Trace};
 
 /// Depth-first search (Tarjan 1972, iterative form): some path from `start` to a goal,
 /// found by always expanding the most recently generated node (the last successor a node
@@ -35,7 +35,7 @@ pub fn dfs<G, Q, T>(
     goal: &Q,
     state: &mut SearchState,
     trace: &mut T,
-) -> (Option<Path>, SearchStats)
+) -> (Option<NodePath>, SearchStats)
 where
     G: Graph + ?Sized,
     Q: Goal + ?Sized,
@@ -81,7 +81,7 @@ where
     stack.clear();
     state.stack = stack;
     stats.max_open = max_stack;
-    let path = found.map(|u| Path { nodes: state.path_to(u), cost: state.g(u) });
-    stats.path_nodes = path.as_ref().map_or(0, Path::len);
+    let path = found.map(|u| NodePath { nodes: state.path_to(u), cost: state.g(u) });
+    stats.path_nodes = path.as_ref().map_or(0, NodePath::len);
     (path, stats)
 }

@@ -1,7 +1,7 @@
 //! Dijkstra's algorithm.
 
 use crate::best_first::{Priority, best_first};
-use crate::{Goal, Graph, Path, SearchState, SearchStats, Trace};
+use crate::{Goal, Graph, NodePath, SearchState, SearchStats, Trace};
 
 struct ByCost;
 
@@ -43,7 +43,7 @@ pub fn dijkstra<G, Q, T>(
     goal: &Q,
     state: &mut SearchState,
     trace: &mut T,
-) -> (Option<Path>, SearchStats)
+) -> (Option<NodePath>, SearchStats)
 where
     G: Graph + ?Sized,
     Q: Goal + ?Sized,

@@ -1,7 +1,7 @@
 //! Greedy best-first search.
 
 use crate::best_first::{Priority, best_first};
-use crate::{Goal, Graph, NodeHeuristic, Path, SearchState, SearchStats, Trace};
+use crate::{Goal, Graph, NodeHeuristic, NodePath, SearchState, SearchStats, Trace};
 
 struct HOnly<'h, H: ?Sized>(&'h H);
 
@@ -43,7 +43,7 @@ pub fn greedy<G, Q, H, T>(
     heuristic: &H,
     state: &mut SearchState,
     trace: &mut T,
-) -> (Option<Path>, SearchStats)
+) -> (Option<NodePath>, SearchStats)
 where
     G: Graph + ?Sized,
     Q: Goal + ?Sized,

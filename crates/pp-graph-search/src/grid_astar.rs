@@ -18,7 +18,7 @@
 //!        O(1) reset
 //! ```
 //! Costs are the same as [`crate::GridGraph2`]'s (`|step| · multiplier`), and the returned
-//! [`Path::cost`] is summed in `f64` along the path exactly as the generic searches sum it, so
+//! [`NodePath::cost`] is summed in `f64` along the path exactly as the generic searches sum it, so
 //! results agree with [`crate::astar()`] on a [`crate::GridGraph2`] (the proptests check it).
 //! Fixed point orders two path costs correctly unless they differ by less than about
 //! `steps · 2^-k`. `k` is the largest (up to 32) for which no g can reach 2⁵⁰, the room a
@@ -27,7 +27,7 @@
 //! are ordered right unless they differ by less than steps / 2²⁸ of a step).
 
 use crate::bucket_queue::BucketQueue;
-use crate::{Path, SearchError, SearchStats, Trace};
+use crate::{NodePath, SearchError, SearchStats, Trace};
 use pp_grid::{Cell2, Connectivity2, Grid2, GridError, Movement2};
 use std::cell::RefCell;
 use std::rc::Rc;
@@ -432,7 +432,7 @@ pub fn grid_astar<T: Trace>(
     goal: Cell2,
     state: &mut GridSearchState,
     trace: &mut T,
-) -> Result<(Option<Path>, SearchStats), SearchError> {
+) -> Result<(Option<NodePath>, SearchStats), SearchError> {
     search::<true, T>(map, start, goal, state, trace)
 }
 
@@ -458,7 +458,7 @@ pub fn grid_dijkstra<T: Trace>(
     goal: Cell2,
     state: &mut GridSearchState,
     trace: &mut T,
-) -> Result<(Option<Path>, SearchStats), SearchError> {
+) -> Result<(Option<NodePath>, SearchStats), SearchError> {
     search::<false, T>(map, start, goal, state, trace)
 }
 
@@ -478,7 +478,7 @@ pub(crate) fn search_cached<T: Trace>(
     heuristic: bool,
     state: &mut GridSearchState,
     trace: &mut T,
-) -> Result<(Option<Path>, SearchStats), SearchError> {
+) -> Result<(Option<NodePath>, SearchStats), SearchError> {
     let map =
         crate::jps::cached(&MAP, |m| m.movement == movement && &m.grid == grid, || GridAstarMap::new(grid, movement))?;
     if heuristic { grid_astar(&map, start, goal, state, trace) } else { grid_dijkstra(&map, start, goal, state, trace) }
@@ -490,7 +490,7 @@ fn search<const HEURISTIC: bool, T: Trace>(
     goal: Cell2,
     state: &mut GridSearchState,
     trace: &mut T,
-) -> Result<(Option<Path>, SearchStats), SearchError> {
+) -> Result<(Option<NodePath>, SearchStats), SearchError> {
     let s = map.node("start", start)?;
     let t = map.node("goal", goal)?;
     let eight = map.movement.connectivity == Connectivity2::Eight;
@@ -517,7 +517,7 @@ fn run<const HEURISTIC: bool, const MOVES: u8, const COSTS: bool, T: Trace>(
     t: usize,
     state: &mut GridSearchState,
     trace: &mut T,
-) -> (Option<Path>, SearchStats) {
+) -> (Option<NodePath>, SearchStats) {
     let n = map.cells.len();
     let cells = &map.cells[..n];
     let neighbours = &map.neighbours[..n];
@@ -626,7 +626,7 @@ fn run<const HEURISTIC: bool, const MOVES: u8, const COSTS: bool, T: Trace>(
     let nodes: Vec<usize> = padded.iter().map(|&p| map.grid_index(p)).collect();
     stats.path_nodes = nodes.len();
     stats.max_open = max_open;
-    (Some(Path { nodes, cost }), stats)
+    (Some(NodePath { nodes, cost }), stats)
 }
 
 #[cfg(test)]

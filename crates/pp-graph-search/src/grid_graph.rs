@@ -6,7 +6,7 @@
 //! With per-cell costs the graph is directed (`cost(u → v) ≠ cost(v → u)`), so
 //! [`ReverseGraph::for_each_predecessor`] charges the node's own multiplier.
 
-use crate::{Graph, Heuristic, Path, ReverseGraph, SearchError};
+use crate::{Graph, Heuristic, NodePath, ReverseGraph, SearchError};
 use pp_grid::{Cell2, Cell3, Grid2, Grid3, Movement2, Movement3};
 
 /// What heuristics need from a grid graph: node ↔ cell and metric distances.
@@ -118,15 +118,15 @@ impl<'a> GridGraph2<'a> {
     /// The cells of a path's nodes.
     ///
     /// ```
-    /// use pp_graph_search::{GridGraph2, Path};
+    /// use pp_graph_search::{GridGraph2, NodePath};
     /// use pp_grid::{Cell2, Grid2, Movement2};
     /// let grid = Grid2::new(3, 3).unwrap();
     /// let g = GridGraph2::new(&grid, Movement2::EIGHT);
-    /// let p = Path { nodes: vec![0, 4], cost: 2f64.sqrt() };
+    /// let p = NodePath { nodes: vec![0, 4], cost: 2f64.sqrt() };
     /// assert_eq!(g.path_cells(&p), vec![Cell2::new(0, 0), Cell2::new(1, 1)]);
     /// ```
     #[must_use]
-    pub fn path_cells(&self, path: &Path) -> Vec<Cell2> {
+    pub fn path_cells(&self, path: &NodePath) -> Vec<Cell2> {
         path.nodes.iter().map(|&n| self.grid.cell(n)).collect()
     }
 }
@@ -310,15 +310,15 @@ impl<'a> GridGraph3<'a> {
     /// The voxels of a path's nodes.
     ///
     /// ```
-    /// use pp_graph_search::{GridGraph3, Path};
+    /// use pp_graph_search::{GridGraph3, NodePath};
     /// use pp_grid::{Cell3, Grid3, Movement3};
     /// let grid = Grid3::new(2, 2, 2).unwrap();
     /// let g = GridGraph3::new(&grid, Movement3::TWENTY_SIX);
-    /// let p = Path { nodes: vec![0, 7], cost: 3f64.sqrt() };
+    /// let p = NodePath { nodes: vec![0, 7], cost: 3f64.sqrt() };
     /// assert_eq!(g.path_cells(&p), vec![Cell3::new(0, 0, 0), Cell3::new(1, 1, 1)]);
     /// ```
     #[must_use]
-    pub fn path_cells(&self, path: &Path) -> Vec<Cell3> {
+    pub fn path_cells(&self, path: &NodePath) -> Vec<Cell3> {
         path.nodes.iter().map(|&n| self.grid.cell(n)).collect()
     }
 }

@@ -2,7 +2,7 @@
 
 use crate::{
     Algorithm, Chebyshev, Euclidean, GridCoords, GridGraph2, GridGraph3, GridHeuristic, Heuristic, HeuristicKind,
-    Manhattan, Octile, Path, ReverseGraph, SearchError, SearchState, SearchStats, Trace, Weight, Zero,
+    Manhattan, NodePath, Octile, ReverseGraph, SearchError, SearchState, SearchStats, Trace, Weight, Zero,
 };
 use pp_grid::{Cell2, Cell3, Grid2, Grid3, Movement2, Movement3};
 
@@ -82,7 +82,7 @@ pub fn search_grid2<T: Trace>(
     params: &GridSearchParams,
     state: &mut SearchState,
     trace: &mut T,
-) -> Result<(Option<Path>, SearchStats), SearchError> {
+) -> Result<(Option<NodePath>, SearchStats), SearchError> {
     let kind = params.heuristic.resolve2(movement);
     // The grid fast path (exact fixed-point costs, a bucket queue, a padded byte map cached per
     // thread): A* with the default heuristic of the movement model, and Dijkstra, to one goal.
@@ -148,7 +148,7 @@ pub fn search_grid3<T: Trace>(
     params: &GridSearchParams,
     state: &mut SearchState,
     trace: &mut T,
-) -> Result<(Option<Path>, SearchStats), SearchError> {
+) -> Result<(Option<NodePath>, SearchStats), SearchError> {
     if algorithm.needs_unit_grid2() {
         return Err(SearchError::UnknownName {
             what: "algorithm for 3D grids",
@@ -198,7 +198,7 @@ fn run<G: GridCoords + ReverseGraph, T: Trace>(
     weight: f64,
     state: &mut SearchState,
     trace: &mut T,
-) -> Result<(Option<Path>, SearchStats), SearchError> {
+) -> Result<(Option<NodePath>, SearchStats), SearchError> {
     if goal_nodes.is_empty() {
         return Err(SearchError::NoGoal);
     }
@@ -229,7 +229,7 @@ impl<G: GridCoords + ReverseGraph> Query<'_, G> {
         metric: H,
         state: &mut SearchState,
         trace: &mut T,
-    ) -> (Option<Path>, SearchStats) {
+    ) -> (Option<NodePath>, SearchStats) {
         if let [goal] = self.goal_nodes {
             self.run_goal(metric, goal, state, trace)
         } else {
@@ -243,7 +243,7 @@ impl<G: GridCoords + ReverseGraph> Query<'_, G> {
         goal: &Q,
         state: &mut SearchState,
         trace: &mut T,
-    ) -> (Option<Path>, SearchStats) {
+    ) -> (Option<NodePath>, SearchStats) {
         let (g, s) = (self.graph, self.start_node);
         let h = GridHeuristic::new(g, metric, self.goals);
         match self.algorithm {

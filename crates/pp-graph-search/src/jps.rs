@@ -24,7 +24,7 @@
 //! octile length, so the octile heuristic stays consistent and closed nodes are never
 //! reopened; the returned path is expanded back into every cell it crosses.
 
-use crate::{Algorithm, JpsBlockMap, JpsPlusMap, Path, SearchError, SearchState, SearchStats, Trace};
+use crate::{Algorithm, JpsBlockMap, JpsPlusMap, NodePath, SearchError, SearchState, SearchStats, Trace};
 use pp_grid::{Cell2, Grid2, Movement2};
 use std::cell::RefCell;
 use std::f64::consts::SQRT_2;
@@ -247,7 +247,7 @@ pub(crate) fn search<J: Jumper, T: Trace>(
     goal: Cell2,
     state: &mut SearchState,
     trace: &mut T,
-) -> (Option<Path>, SearchStats) {
+) -> (Option<NodePath>, SearchStats) {
     let grid = jumper.grid();
     let occ = Occupancy::new(grid);
     let w = grid.width() as usize;
@@ -298,7 +298,7 @@ pub(crate) fn search<J: Jumper, T: Trace>(
     }
     let nodes = expand_segments(&state.path_to(t), w);
     stats.path_nodes = nodes.len();
-    (Some(Path { nodes, cost: state.g(t) }), stats)
+    (Some(NodePath { nodes, cost: state.g(t) }), stats)
 }
 
 /// Expands a chain of cell indices into every cell in between (row-major indices, grid
@@ -330,8 +330,8 @@ pub(crate) fn expand_segments(corners: &[usize], width: usize) -> Vec<usize> {
 /// diagonal √2, a diagonal needs both orthogonal neighbours free) while expanding far fewer
 /// nodes: symmetric paths are pruned and straight runs are scanned without touching the
 /// open list. The pruning and forced-neighbour rules are the no-corner-cutting variant
-/// (module docs). The result uses the crate's types: [`Path::nodes`] is every cell of the
-/// path as a row-major index (`grid.index(cell)`), start first; [`Path::cost`] its exact
+/// (module docs). The result uses the crate's types: [`NodePath::nodes`] is every cell of the
+/// path as a row-major index (`grid.index(cell)`), start first; [`NodePath::cost`] its exact
 /// length; [`SearchStats::expanded`] counts jump points expanded (and the trace sees jump
 /// points only).
 ///
@@ -369,7 +369,7 @@ pub fn jps<T: Trace>(
     goal: Cell2,
     state: &mut SearchState,
     trace: &mut T,
-) -> Result<(Option<Path>, SearchStats), SearchError> {
+) -> Result<(Option<NodePath>, SearchStats), SearchError> {
     check_grid(grid)?;
     let start = grid.check_free("start", i64::from(start.x), i64::from(start.y))?;
     let goal = grid.check_free("goal", i64::from(goal.x), i64::from(goal.y))?;
@@ -411,7 +411,7 @@ pub(crate) fn search_unit_grid2<T: Trace>(
     algorithm: Algorithm,
     state: &mut SearchState,
     trace: &mut T,
-) -> Result<(Option<Path>, SearchStats), SearchError> {
+) -> Result<(Option<NodePath>, SearchStats), SearchError> {
     if movement != Movement2::EIGHT {
         return Err(SearchError::UnknownName {
             what: "movement model",

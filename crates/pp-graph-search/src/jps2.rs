@@ -28,7 +28,7 @@
 //! price of scanning a diagonal past the first turning cell in one expansion.
 
 use crate::jps::{DIRS, check_grid, dir_index, expand_segments, octile, successor_dirs_with};
-use crate::{JpsBlockMap, Path, SearchError, SearchState, SearchStats, Trace};
+use crate::{JpsBlockMap, NodePath, SearchError, SearchState, SearchStats, Trace};
 use pp_grid::{Cell2, Grid2};
 
 /// How a pruned JPS variant scans; the search loop is [`search_pruned`].
@@ -84,7 +84,7 @@ pub(crate) fn search_pruned<J: PrunedJumper, T: Trace>(
     goal: Cell2,
     state: &mut SearchState,
     trace: &mut T,
-) -> (Option<Path>, SearchStats) {
+) -> (Option<NodePath>, SearchStats) {
     let grid = jumper.grid();
     let w = grid.width() as usize;
     state.begin(grid.n_cells());
@@ -143,7 +143,7 @@ pub(crate) fn search_pruned<J: PrunedJumper, T: Trace>(
     }
     let nodes = expand_segments(&state.path_to(t), w);
     stats.path_nodes = nodes.len();
-    (Some(Path { nodes, cost: state.g(t) }), stats)
+    (Some(NodePath { nodes, cost: state.g(t) }), stats)
 }
 
 /// The online jumper: straight runs by the 64-cell scans of a [`JpsBlockMap`], diagonals
@@ -197,7 +197,7 @@ impl PrunedJumper for BlockPruned<'_> {
 /// points never enter the open list (module docs).
 ///
 /// Same contract as [`crate::jps()`]: an optimal 8-connected path without corner cutting,
-/// [`Path::nodes`] every cell of it (row-major indices, start first), [`Path::cost`] its
+/// [`NodePath::nodes`] every cell of it (row-major indices, start first), [`NodePath::cost`] its
 /// exact length; [`SearchStats::expanded`] counts the nodes expanded, which are the start,
 /// straight jump points and the goal (about half of plain JPS's count on game maps).
 ///
@@ -236,7 +236,7 @@ pub fn jps2<T: Trace>(
     goal: Cell2,
     state: &mut SearchState,
     trace: &mut T,
-) -> Result<(Option<Path>, SearchStats), SearchError> {
+) -> Result<(Option<NodePath>, SearchStats), SearchError> {
     let grid = map.grid();
     check_grid(grid)?;
     let start = grid.check_free("start", i64::from(start.x), i64::from(start.y))?;

@@ -18,7 +18,7 @@
 
 use crate::jps::{Occupancy, check_grid, dir_index};
 use crate::jps2::{PrunedJumper, search_pruned};
-use crate::{JpsPlusMap, Path, SearchError, SearchState, SearchStats, Trace};
+use crate::{JpsPlusMap, NodePath, SearchError, SearchState, SearchStats, Trace};
 use pp_grid::{Cell2, Grid2};
 
 struct PlusPruned<'a> {
@@ -100,8 +100,8 @@ impl PlusPruned<'_> {
 /// jumps are O(1) and diagonals hop between turning cells (module docs).
 ///
 /// Same contract and results as [`crate::jps2()`] (same expansions): an optimal 8-connected
-/// path without corner cutting, [`Path::nodes`] every cell of it (row-major indices),
-/// [`Path::cost`] its exact length, [`SearchStats::expanded`] the nodes expanded.
+/// path without corner cutting, [`NodePath::nodes`] every cell of it (row-major indices),
+/// [`NodePath::cost`] its exact length, [`SearchStats::expanded`] the nodes expanded.
 ///
 /// # Complexity
 /// O(V log V) for V straight jump points; a diagonal costs O(1) per turning cell on it;
@@ -134,7 +134,7 @@ pub fn jps2_plus<T: Trace>(
     goal: Cell2,
     state: &mut SearchState,
     trace: &mut T,
-) -> Result<(Option<Path>, SearchStats), SearchError> {
+) -> Result<(Option<NodePath>, SearchStats), SearchError> {
     let grid = map.grid();
     check_grid(grid)?;
     let start = grid.check_free("start", i64::from(start.x), i64::from(start.y))?;

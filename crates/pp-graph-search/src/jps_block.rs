@@ -17,7 +17,7 @@
 //! straight scans at every cell, as in the paper.
 
 use crate::jps::{Jumper, Occupancy, check_grid, jump_with, search};
-use crate::{Path, SearchError, SearchState, SearchStats, Trace};
+use crate::{NodePath, SearchError, SearchState, SearchStats, Trace};
 use pp_grid::{Cell2, Grid2};
 
 /// Padded bit lines: the rows of a grid, or its columns, one bit per cell (1 = blocked),
@@ -346,7 +346,7 @@ impl Jumper for BlockJumper<'_> {
 /// transposed copy of the grid, prepared in a [`JpsBlockMap`]).
 ///
 /// Same contract and results as [`crate::jps()`]: an optimal 8-connected path without corner
-/// cutting, [`Path::nodes`] every cell of it (row-major indices), [`Path::cost`] its exact
+/// cutting, [`NodePath::nodes`] every cell of it (row-major indices), [`NodePath::cost`] its exact
 /// length, [`SearchStats::expanded`] the jump points expanded. Expands the same jump points
 /// as [`crate::jps()`]; only the scanning is faster.
 ///
@@ -382,7 +382,7 @@ pub fn jps_block<T: Trace>(
     goal: Cell2,
     state: &mut SearchState,
     trace: &mut T,
-) -> Result<(Option<Path>, SearchStats), SearchError> {
+) -> Result<(Option<NodePath>, SearchStats), SearchError> {
     let grid = &map.grid;
     let start = grid.check_free("start", i64::from(start.x), i64::from(start.y))?;
     let goal = grid.check_free("goal", i64::from(goal.x), i64::from(goal.y))?;

@@ -26,7 +26,7 @@
 //! include the rest of that segment.
 
 use crate::jps::{DIRS, Jumper, Occupancy, check_grid, dir_index, search};
-use crate::{Path, SearchError, SearchState, SearchStats, Trace};
+use crate::{NodePath, SearchError, SearchState, SearchStats, Trace};
 use pp_grid::{Cell2, Grid2};
 
 /// The preprocessed grid of JPS+: eight jump distances per cell.
@@ -186,7 +186,7 @@ impl Jumper for PlusJumper<'_> {
 /// jump costs O(1) instead of a scan.
 ///
 /// Same contract and results as [`crate::jps()`]: an optimal 8-connected path without corner
-/// cutting, [`Path::nodes`] every cell of it (row-major indices), [`Path::cost`] its exact
+/// cutting, [`NodePath::nodes`] every cell of it (row-major indices), [`NodePath::cost`] its exact
 /// length, [`SearchStats::expanded`] the jump points expanded (which may include the
 /// goal-aligned points of the module docs, so it can exceed plain JPS's count by a few).
 ///
@@ -220,7 +220,7 @@ pub fn jps_plus<T: Trace>(
     goal: Cell2,
     state: &mut SearchState,
     trace: &mut T,
-) -> Result<(Option<Path>, SearchStats), SearchError> {
+) -> Result<(Option<NodePath>, SearchStats), SearchError> {
     let grid = &map.grid;
     let start = grid.check_free("start", i64::from(start.x), i64::from(start.y))?;
     let goal = grid.check_free("goal", i64::from(goal.x), i64::from(goal.y))?;

@@ -15,16 +15,16 @@
 //! the tests measure it).
 
 use crate::theta_star::{centre_distance, check_query, finish, sight};
-use crate::{Path, SearchError, SearchState, SearchStats, Trace};
+use crate::{NodePath, SearchError, SearchState, SearchStats, Trace};
 use pp_grid::{Cell2, Grid2, Movement2};
 
-/// Lazy Theta* (Nash, Koenig and Tovey, "Lazy Theta*: Any-Angle Path Planning and Path
+/// Lazy Theta* (Nash, Koenig and Tovey, "Lazy Theta*: Any-Angle Path Planning and NodePath
 /// Length Analysis in 3D", AAAI 2010), on a 2D grid: a short any-angle path from `start` to
 /// `goal` with one line-of-sight test per expanded node.
 ///
-/// Computes: [`Path::nodes`] = the corner cells (row-major indices), start first and goal
+/// Computes: [`NodePath::nodes`] = the corner cells (row-major indices), start first and goal
 /// last, every consecutive pair in line of sight ([`pp_grid::los::line_of_sight`], checked
-/// before a node is expanded); [`Path::cost`] = the Euclidean length of that polyline in
+/// before a node is expanded); [`NodePath::cost`] = the Euclidean length of that polyline in
 /// cell widths. Usually as short as [`crate::theta_star()`]'s path; neither is guaranteed
 /// shortest among any-angle paths.
 ///
@@ -64,7 +64,7 @@ pub fn lazy_theta_star<T: Trace>(
     goal: Cell2,
     state: &mut SearchState,
     trace: &mut T,
-) -> Result<(Option<Path>, SearchStats), SearchError> {
+) -> Result<(Option<NodePath>, SearchStats), SearchError> {
     let (start, goal) = check_query(grid, start, goal)?;
     let w = grid.width() as usize;
     let (s, t) = (grid.index(start), grid.index(goal));

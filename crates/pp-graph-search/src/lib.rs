@@ -73,7 +73,7 @@ pub use hybrid_astar::{
     HybridAstar, HybridAstarConfig, HybridAstarError, HybridAstarPath, HybridAstarStats, hybrid_astar,
 };
 pub use nbs::{NbsState, nbs};
-pub use path::Path;
+pub use path::NodePath;
 pub use pp_grid::{Cell2, Cell3, Grid2, Grid3, GridError, Movement2, Movement3};
 pub use state::SearchState;
 pub use stats::SearchStats;

@@ -1,7 +1,7 @@
 //! NBS: near-optimal bidirectional search (Chen, Holte, Zilles and Sturtevant, IJCAI 2017).
 
 use crate::bidirectional_astar::{Backward, Direction, Forward, Meeting};
-use crate::{NodeHeuristic, Path, ReverseGraph, SearchStats, Trace};
+use crate::{NodeHeuristic, NodePath, ReverseGraph, SearchStats, Trace};
 use std::cmp::Reverse;
 use std::collections::BinaryHeap;
 
@@ -88,7 +88,7 @@ pub fn nbs<G, HF, HB, T>(
     to_start: &HB,
     state: &mut NbsState,
     trace: &mut T,
-) -> (Option<Path>, SearchStats)
+) -> (Option<NodePath>, SearchStats)
 where
     G: ReverseGraph + ?Sized,
     HF: NodeHeuristic + ?Sized,
@@ -181,7 +181,7 @@ where
     stats.max_open = max_open;
 
     let path = best.cost.is_finite().then(|| best.path(fwd.path_to(best.node), |v| bwd.parent_of(v)));
-    stats.path_nodes = path.as_ref().map_or(0, Path::len);
+    stats.path_nodes = path.as_ref().map_or(0, NodePath::len);
     (path, stats)
 }
 
@@ -488,7 +488,7 @@ pub(crate) fn search_cached<G, HF, HB, T>(
     to_goal: &HF,
     to_start: &HB,
     trace: &mut T,
-) -> (Option<Path>, SearchStats)
+) -> (Option<NodePath>, SearchStats)
 where
     G: ReverseGraph + ?Sized,
     HF: NodeHeuristic + ?Sized,

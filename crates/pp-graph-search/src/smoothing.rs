@@ -12,13 +12,13 @@
 
 use crate::jps::check_grid;
 use crate::theta_star::{polyline_length, sight};
-use crate::{Path, SearchError};
+use crate::{NodePath, SearchError};
 use pp_grid::Grid2;
 
 /// Shortens a path on `grid` by line of sight: drops every node that the previous kept
 /// node can see past ([`pp_grid::los::line_of_sight`], the supercover rule).
 ///
-/// Computes a [`Path`] whose nodes are a subsequence of `path.nodes` (first and last kept)
+/// Computes a [`NodePath`] whose nodes are a subsequence of `path.nodes` (first and last kept)
 /// and whose cost is the Euclidean length of the polyline through their cell centres. When
 /// every consecutive pair of the input is in line of sight (true of every 8-connected grid
 /// path without corner cutting), every consecutive pair of the output is too, and the
@@ -54,7 +54,7 @@ use pp_grid::Grid2;
 /// assert!((smooth.cost - 53f64.sqrt()).abs() < 1e-12);
 /// assert!(smooth.cost < path.cost);
 /// ```
-pub fn smooth_path(grid: &Grid2, path: &Path) -> Result<Path, SearchError> {
+pub fn smooth_path(grid: &Grid2, path: &NodePath) -> Result<NodePath, SearchError> {
     check_grid(grid)?;
     let n_cells = grid.n_cells();
     if let Some(&node) = path.nodes.iter().find(|&&n| n_cells <= n) {
@@ -74,5 +74,5 @@ pub fn smooth_path(grid: &Grid2, path: &Path) -> Result<Path, SearchError> {
         out.push(last);
     }
     let cost = polyline_length(grid.width() as usize, &out);
-    Ok(Path { nodes: out, cost })
+    Ok(NodePath { nodes: out, cost })
 }

@@ -18,7 +18,7 @@
 //! 8-connected grid cost.
 
 use crate::jps::check_grid;
-use crate::{Path, SearchError, SearchState, SearchStats, Trace};
+use crate::{NodePath, SearchError, SearchState, SearchStats, Trace};
 use pp_grid::los::line_of_sight;
 use pp_grid::{Cell2, Grid2, Movement2};
 
@@ -53,9 +53,9 @@ pub(crate) fn sight(grid: &Grid2, a: usize, b: usize) -> bool {
 /// AAAI 2007): a short any-angle path from `start` to `goal` whose segments join cell centres
 /// in line of sight.
 ///
-/// Computes: [`Path::nodes`] = the corner cells (row-major indices), start first and goal
+/// Computes: [`NodePath::nodes`] = the corner cells (row-major indices), start first and goal
 /// last, every consecutive pair in line of sight ([`pp_grid::los::line_of_sight`]);
-/// [`Path::cost`] = the Euclidean length of that polyline in cell widths. The cost is at most
+/// [`NodePath::cost`] = the Euclidean length of that polyline in cell widths. The cost is at most
 /// the optimal 8-connected grid cost (module docs) and usually a few percent below it; it is
 /// not guaranteed to be the shortest any-angle path.
 ///
@@ -90,7 +90,7 @@ pub fn theta_star<T: Trace>(
     goal: Cell2,
     state: &mut SearchState,
     trace: &mut T,
-) -> Result<(Option<Path>, SearchStats), SearchError> {
+) -> Result<(Option<NodePath>, SearchStats), SearchError> {
     let (start, goal) = check_query(grid, start, goal)?;
     let w = grid.width() as usize;
     let (s, t) = (grid.index(start), grid.index(goal));
@@ -140,8 +140,8 @@ pub fn theta_star<T: Trace>(
 }
 
 /// The path to `t` from the parent chain, with its polyline length.
-pub(crate) fn finish(state: &SearchState, t: usize, width: usize, stats: &mut SearchStats) -> Path {
+pub(crate) fn finish(state: &SearchState, t: usize, width: usize, stats: &mut SearchStats) -> NodePath {
     let nodes = state.path_to(t);
     stats.path_nodes = nodes.len();
-    Path { cost: polyline_length(width, &nodes), nodes }
+    NodePath { cost: polyline_length(width, &nodes), nodes }
 }

@@ -19,7 +19,7 @@
 //!        O(1) reset
 //! ```
 //! Costs are those of [`crate::GridGraph3`] (`|step| · multiplier` of the voxel entered), and
-//! the returned [`Path::cost`] is summed in `f64` along the path as the generic searches sum
+//! the returned [`NodePath::cost`] is summed in `f64` along the path as the generic searches sum
 //! it, so costs agree with [`crate::dijkstra()`] on a [`crate::GridGraph3`] (the proptests in
 //! `tests/voxel_astar.rs` check it). `k` is the largest (up to 32) for which no g can reach
 //! 2⁴⁹, the room a voxel's word has: `k = min(32, 49 − bits(2 · voxels · max multiplier))`, so
@@ -27,7 +27,7 @@
 //! differ by less than steps / 2²⁶ of a step).
 
 use crate::bucket_queue::BucketQueue;
-use crate::{Path, SearchError, SearchStats, Trace};
+use crate::{NodePath, SearchError, SearchStats, Trace};
 use pp_grid::{Cell3, Connectivity3, Grid3, Movement3};
 use std::cell::RefCell;
 use std::rc::Rc;
@@ -441,7 +441,7 @@ pub fn voxel_astar<T: Trace>(
     goal: Cell3,
     state: &mut VoxelSearchState,
     trace: &mut T,
-) -> Result<(Option<Path>, SearchStats), SearchError> {
+) -> Result<(Option<NodePath>, SearchStats), SearchError> {
     search::<true, T>(map, start, goal, state, trace)
 }
 
@@ -467,7 +467,7 @@ pub fn voxel_dijkstra<T: Trace>(
     goal: Cell3,
     state: &mut VoxelSearchState,
     trace: &mut T,
-) -> Result<(Option<Path>, SearchStats), SearchError> {
+) -> Result<(Option<NodePath>, SearchStats), SearchError> {
     search::<false, T>(map, start, goal, state, trace)
 }
 
@@ -487,7 +487,7 @@ pub(crate) fn search_cached<T: Trace>(
     heuristic: bool,
     state: &mut VoxelSearchState,
     trace: &mut T,
-) -> Result<(Option<Path>, SearchStats), SearchError> {
+) -> Result<(Option<NodePath>, SearchStats), SearchError> {
     let map =
         crate::jps::cached(&MAP, |m| m.movement == movement && &m.grid == grid, || VoxelAstarMap::new(grid, movement))?;
     if heuristic {
@@ -503,7 +503,7 @@ fn search<const HEURISTIC: bool, T: Trace>(
     goal: Cell3,
     state: &mut VoxelSearchState,
     trace: &mut T,
-) -> Result<(Option<Path>, SearchStats), SearchError> {
+) -> Result<(Option<NodePath>, SearchStats), SearchError> {
     let s = map.node("start", start)?;
     let t = map.node("goal", goal)?;
     let costs = map.grid.has_costs();
@@ -556,7 +556,7 @@ fn run<const HEURISTIC: bool, const MOVES: u8, const CUTTING: bool, const COSTS:
     t: usize,
     state: &mut VoxelSearchState,
     trace: &mut T,
-) -> (Option<Path>, SearchStats) {
+) -> (Option<NodePath>, SearchStats) {
     let n = map.cells.len();
     let cells = &map.cells[..n];
     let (sy, sz) = (map.stride_y, map.stride_z);
@@ -685,7 +685,7 @@ fn run<const HEURISTIC: bool, const MOVES: u8, const CUTTING: bool, const COSTS:
     let nodes: Vec<usize> = padded.iter().map(|&p| map.grid_index(p)).collect();
     stats.path_nodes = nodes.len();
     stats.max_open = max_open;
-    (Some(Path { nodes, cost }), stats)
+    (Some(NodePath { nodes, cost }), stats)
 }
 
 #[cfg(test)]

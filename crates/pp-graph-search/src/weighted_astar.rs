@@ -1,7 +1,7 @@
 //! Weighted A*.
 
 use crate::best_first::{Priority, best_first};
-use crate::{Goal, Graph, NodeHeuristic, Path, SearchError, SearchState, SearchStats, Trace};
+use crate::{Goal, Graph, NodeHeuristic, NodePath, SearchError, SearchState, SearchStats, Trace};
 
 /// A heuristic weight `w ≥ 1` (finite), validated once.
 ///
@@ -88,7 +88,7 @@ pub fn weighted_astar<G, Q, H, T>(
     weight: Weight,
     state: &mut SearchState,
     trace: &mut T,
-) -> (Option<Path>, SearchStats)
+) -> (Option<NodePath>, SearchStats)
 where
     G: Graph + ?Sized,
     Q: Goal + ?Sized,

@@ -3,12 +3,12 @@
 //! of the wall through the cell's free neighbours.
 
 use pp_graph_search::{
-    GridGraph2, GridHeuristic, NoTrace, Octile, Path, SearchState, SearchStats, Weight, astar, bfs,
+    GridGraph2, GridHeuristic, NoTrace, NodePath, Octile, SearchState, SearchStats, Weight, astar, bfs,
     bidirectional_astar, dfs, dijkstra, greedy, weighted_astar,
 };
 use pp_grid::{Cell2, Grid2, Movement2};
 
-type Search = fn(&GridGraph2<'_>, usize, usize) -> (Option<Path>, SearchStats);
+type Search = fn(&GridGraph2<'_>, usize, usize) -> (Option<NodePath>, SearchStats);
 
 fn searches() -> Vec<(&'static str, Search)> {
     /// Runs `f` with the octile heuristic toward node `to`.

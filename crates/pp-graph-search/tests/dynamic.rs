@@ -5,7 +5,7 @@
 use pp_graph_search::dynamic::{
     CellChange, DStar, DStarLite, DynamicError, DynamicGraph, DynamicGrid2, DynamicGrid3, LpaStar,
 };
-use pp_graph_search::{GridGraph2, GridGraph3, GridHeuristic, NoTrace, Octile, Path, SearchState, astar, dijkstra};
+use pp_graph_search::{GridGraph2, GridGraph3, GridHeuristic, NoTrace, NodePath, Octile, SearchState, astar, dijkstra};
 use pp_grid::{Cell2, Cell3, Grid2, Grid3, GridError, Movement2, Movement3};
 use proptest::prelude::*;
 
@@ -71,7 +71,7 @@ fn scenario2() -> impl Strategy<Value = Scenario2> {
 }
 
 /// Checks that a path is contiguous under the graph's edges and its cost is their sum.
-fn check_path<G: DynamicGraph>(graph: &G, path: &Path, start: usize, goal: usize) {
+fn check_path<G: DynamicGraph>(graph: &G, path: &NodePath, start: usize, goal: usize) {
     assert_eq!(path.nodes.first(), Some(&start));
     assert_eq!(path.nodes.last(), Some(&goal));
     let sum: f64 = path.nodes.windows(2).map(|w| graph.edge_cost(w[0], w[1])).sum();
@@ -79,7 +79,7 @@ fn check_path<G: DynamicGraph>(graph: &G, path: &Path, start: usize, goal: usize
     assert!((sum - path.cost).abs() < 1e-9, "path cost {} but edges sum to {sum}", path.cost);
 }
 
-fn same_cost(what: &str, got: &Option<Path>, want: &Option<Path>) {
+fn same_cost(what: &str, got: &Option<NodePath>, want: &Option<NodePath>) {
     match (got, want) {
         (Some(a), Some(b)) => assert!((a.cost - b.cost).abs() < 1e-9, "{what}: cost {} but optimal {}", a.cost, b.cost),
         (None, None) => {}

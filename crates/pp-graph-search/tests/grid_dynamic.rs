@@ -8,7 +8,7 @@
 use pp_graph_search::dynamic::{
     CellChange, DStarLite, DynamicError, DynamicGrid2, GridDStarLite, GridLpaStar, LpaStar,
 };
-use pp_graph_search::{GridGraph2, Heuristic, Manhattan, NoTrace, Octile, Path, SearchState, dijkstra};
+use pp_graph_search::{GridGraph2, Heuristic, Manhattan, NoTrace, NodePath, Octile, SearchState, dijkstra};
 use pp_grid::{Cell2, Grid2, GridError, Movement2};
 use proptest::prelude::*;
 
@@ -71,7 +71,7 @@ fn scenario() -> impl Strategy<Value = Scenario> {
 
 /// Checks a path on `grid` independently of the planners: from `start` to `goal`, every
 /// step legal under `movement`, its cost the sum of step length times entered cost.
-fn check_path(grid: &Grid2, movement: Movement2, path: &Path, start: Cell2, goal: Cell2) {
+fn check_path(grid: &Grid2, movement: Movement2, path: &NodePath, start: Cell2, goal: Cell2) {
     assert_eq!(path.nodes.first(), Some(&grid.index(start)));
     assert_eq!(path.nodes.last(), Some(&grid.index(goal)));
     let mut sum = 0.0;
@@ -86,7 +86,7 @@ fn check_path(grid: &Grid2, movement: Movement2, path: &Path, start: Cell2, goal
     assert!((sum - path.cost).abs() < 1e-9, "path cost {} but its steps sum to {sum}", path.cost);
 }
 
-fn same_cost(what: &str, got: Option<&Path>, want: Option<f64>) {
+fn same_cost(what: &str, got: Option<&NodePath>, want: Option<f64>) {
     match (got, want) {
         (Some(a), Some(b)) => assert!((a.cost - b).abs() < 1e-9, "{what}: cost {} but optimal {b}", a.cost),
         (None, None) => {}

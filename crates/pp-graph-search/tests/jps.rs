@@ -4,11 +4,11 @@
 //! `PROPTEST_CASES` sets the number of random grids (default 64).
 
 use pp_graph_search::{GridGraph2, JpsBlockMap, JpsPlusMap, jps_block, jps_plus, jps2, jps2_plus};
-use pp_graph_search::{NoTrace, Path, RecordTrace, SearchError, SearchState, SearchStats, dijkstra, jps};
+use pp_graph_search::{NoTrace, NodePath, RecordTrace, SearchError, SearchState, SearchStats, dijkstra, jps};
 use pp_grid::{Cell2, Grid2, Movement2};
 use proptest::prelude::*;
 
-type Outcome = Result<(Option<Path>, SearchStats), SearchError>;
+type Outcome = Result<(Option<NodePath>, SearchStats), SearchError>;
 
 /// Every JPS variant on one query, by name. The preprocessed maps are built per call.
 fn all_variants(grid: &Grid2, s: Cell2, t: Cell2, state: &mut SearchState) -> Vec<(&'static str, Outcome)> {
@@ -30,7 +30,7 @@ fn dijkstra_cost(grid: &Grid2, s: Cell2, t: Cell2) -> Option<f64> {
 
 /// Checks that a path is a legal 8-connected walk without corner cutting from `s` to `t`
 /// whose step lengths add up to its reported cost; returns a message on failure.
-fn check_walk(grid: &Grid2, path: &Path, s: Cell2, t: Cell2) -> Result<(), String> {
+fn check_walk(grid: &Grid2, path: &NodePath, s: Cell2, t: Cell2) -> Result<(), String> {
     let cells: Vec<Cell2> = path.nodes.iter().map(|&n| grid.cell(n)).collect();
     if cells.first() != Some(&s) || cells.last() != Some(&t) {
         return Err(format!("endpoints {:?} .. {:?}, expected {s} .. {t}", cells.first(), cells.last()));

@@ -11,8 +11,8 @@
 
 use pp_graph_search::nbs::NbsTies;
 use pp_graph_search::{
-    Algorithm, Graph, GridGraph2, GridHeuristic, GridSearchParams, Manhattan, NbsState, NoTrace, NodeHeuristic, Octile,
-    Path, SearchState, nbs, search_grid2,
+    Algorithm, Graph, GridGraph2, GridHeuristic, GridSearchParams, Manhattan, NbsState, NoTrace, NodeHeuristic,
+    NodePath, Octile, SearchState, nbs, search_grid2,
 };
 use pp_grid::{Cell2, Connectivity2, Grid2, Movement2};
 use proptest::prelude::*;
@@ -83,7 +83,7 @@ fn distances(g: &GridGraph2, from: usize) -> Vec<f64> {
 }
 
 /// Every step legal, start and end right, cost recomputed from the cells.
-fn check_path(c: &Case, path: &Path) -> Result<(), TestCaseError> {
+fn check_path(c: &Case, path: &NodePath) -> Result<(), TestCaseError> {
     let cells: Vec<Cell2> = path.nodes.iter().map(|&n| c.grid.cell(n)).collect();
     prop_assert_eq!(cells.first(), Some(&c.start));
     prop_assert!(c.goals.contains(cells.last().unwrap()));

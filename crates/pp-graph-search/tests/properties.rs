@@ -4,7 +4,7 @@
 //! Case count: `PROPTEST_CASES` when set, else 64 (`cargo xtask proptest` runs ≥ 2000).
 
 use pp_graph_search::{
-    Algorithm, GridSearchParams, HeuristicKind, NoTrace, Path, RecordTrace, SearchState, SearchStats, search_grid2,
+    Algorithm, GridSearchParams, HeuristicKind, NoTrace, NodePath, RecordTrace, SearchState, SearchStats, search_grid2,
     search_grid3,
 };
 use pp_grid::{Cell2, Cell3, Grid2, Grid3, Movement2, Movement3};
@@ -84,7 +84,7 @@ fn check_path2(
     movement: Movement2,
     start: Cell2,
     goals: &[Cell2],
-    path: &Path,
+    path: &NodePath,
 ) -> Result<(), TestCaseError> {
     let cells: Vec<Cell2> = path.nodes.iter().map(|&n| grid.cell(n)).collect();
     prop_assert!(path.nodes.iter().all(|&n| n < grid.n_cells()));
@@ -109,7 +109,7 @@ fn run2(
     algorithm: Algorithm,
     heuristic: HeuristicKind,
     state: &mut SearchState,
-) -> (Option<Path>, SearchStats) {
+) -> (Option<NodePath>, SearchStats) {
     let params = GridSearchParams { heuristic, weight: c.weight };
     search_grid2(&c.grid, c.movement, c.start, &c.goals, algorithm, &params, state, &mut NoTrace).unwrap()
 }
@@ -273,7 +273,7 @@ fn oracle3(grid: &Grid3, movement: Movement3, start: Cell3, goals: &[Cell3]) -> 
     pathfinding::prelude::dijkstra(&start, succ, |c| goals.contains(c)).map(|(_, c)| c as f64 / SCALE)
 }
 
-fn check_path3(c: &Case3, path: &Path) -> Result<(), TestCaseError> {
+fn check_path3(c: &Case3, path: &NodePath) -> Result<(), TestCaseError> {
     let cells: Vec<Cell3> = path.nodes.iter().map(|&n| c.grid.cell(n)).collect();
     prop_assert_eq!(cells.first(), Some(&c.start));
     prop_assert!(c.goals.contains(cells.last().unwrap()));

@@ -6,7 +6,7 @@
 //! `PROPTEST_CASES` sets the number of random grids (default 64).
 
 use pp_graph_search::{
-    GridGraph2, NoTrace, Path, SearchError, SearchState, SearchStats, dijkstra, lazy_theta_star, smooth_path,
+    GridGraph2, NoTrace, NodePath, SearchError, SearchState, SearchStats, dijkstra, lazy_theta_star, smooth_path,
     theta_star,
 };
 use pp_grid::{Cell2, Grid2, Movement2};
@@ -35,7 +35,7 @@ fn sampled_clear(grid: &Grid2, a: Cell2, b: Cell2) -> bool {
     })
 }
 
-fn check_polyline(grid: &Grid2, path: &Path, s: Cell2, t: Cell2) -> Result<(), String> {
+fn check_polyline(grid: &Grid2, path: &NodePath, s: Cell2, t: Cell2) -> Result<(), String> {
     let cells: Vec<Cell2> = path.nodes.iter().map(|&n| grid.cell(n)).collect();
     if cells.first() != Some(&s) || cells.last() != Some(&t) {
         return Err(format!("endpoints {:?} .. {:?}, expected {s} .. {t}", cells.first(), cells.last()));
@@ -53,7 +53,7 @@ fn check_polyline(grid: &Grid2, path: &Path, s: Cell2, t: Cell2) -> Result<(), S
     Ok(())
 }
 
-fn grid_optimal(grid: &Grid2, s: Cell2, t: Cell2) -> Option<Path> {
+fn grid_optimal(grid: &Grid2, s: Cell2, t: Cell2) -> Option<NodePath> {
     let g = GridGraph2::new(grid, Movement2::EIGHT);
     dijkstra(&g, grid.index(s), &grid.index(t), &mut SearchState::new(), &mut NoTrace).0
 }
@@ -80,7 +80,7 @@ fn grid_and_query() -> impl Strategy<Value = (Grid2, Cell2, Cell2)> {
         })
 }
 
-type Outcome = Result<(Option<Path>, SearchStats), SearchError>;
+type Outcome = Result<(Option<NodePath>, SearchStats), SearchError>;
 
 fn any_angle(grid: &Grid2, s: Cell2, t: Cell2, state: &mut SearchState) -> [(&'static str, Outcome); 2] {
     [
@@ -187,14 +187,14 @@ fn bad_input_is_a_typed_error() {
             "{name}"
         );
     }
-    let bad = Path { nodes: vec![0, 99], cost: 1.0 };
+    let bad = NodePath { nodes: vec![0, 99], cost: 1.0 };
     assert!(matches!(smooth_path(&grid, &bad), Err(SearchError::NodeOutOfRange { node: 99, .. })));
     grid.set_cost(Cell2::new(1, 1), 2).unwrap();
     for (name, outcome) in any_angle(&grid, Cell2::new(0, 0), Cell2::new(1, 0), &mut state) {
         assert!(matches!(outcome, Err(SearchError::BadParameter { .. })), "{name}");
     }
     assert!(matches!(
-        smooth_path(&grid, &Path { nodes: vec![0, 1], cost: 1.0 }),
+        smooth_path(&grid, &NodePath { nodes: vec![0, 1], cost: 1.0 }),
         Err(SearchError::BadParameter { .. })
     ));
 }

@@ -7,7 +7,7 @@ use crate::nn::NearIndex;
 use crate::rrt_star::{Neighbourhood, rrt_star_radius};
 use crate::tree::{CostTree, NO_PARENT};
 use crate::{
-    Budget, Checker, Path, SamplingError, SamplingResult, SamplingStats, StateSpace, Termination, certify_ending,
+    Budget, Checker, SamplingError, SamplingResult, SamplingStats, StatePath, StateSpace, Termination, certify_ending,
     record_cost, validate_positive, validate_problem,
 };
 use rand::SeedableRng;
@@ -272,7 +272,7 @@ pub(crate) trait BatchSpace<const D: usize> {
         start: &[f64; D],
         goal: &[f64; D],
         tol: f64,
-    ) -> Result<Path<D>, SamplingError>;
+    ) -> Result<StatePath<D>, SamplingError>;
 }
 
 /// A straight-line space with its informed sampler.
@@ -381,8 +381,8 @@ impl<const D: usize, S: StateSpace<D> + ?Sized> BatchSpace<D> for Straight<'_, D
         start: &[f64; D],
         goal: &[f64; D],
         tol: f64,
-    ) -> Result<Path<D>, SamplingError> {
-        let path = Path::from_states(self.space, states);
+    ) -> Result<StatePath<D>, SamplingError> {
+        let path = StatePath::from_states(self.space, states);
         let mut check = Checker::new(self.space);
         let ends_in_region = |s: &[f64; D]| crate::euclidean(s, goal) <= tol;
         let r =

@@ -273,16 +273,16 @@ impl<W: FootprintSpace> CurveSpace for CarSpace<'_, W> {
 /// # Examples
 /// ```
 /// use pp_geometry::{footprint::Footprint, World2};
-/// use pp_sampling::{car_path_curves, CarSpace, CurveKind, Path};
+/// use pp_sampling::{car_path_curves, CarSpace, CurveKind, StatePath};
 /// let world = World2::builder([0.0, 0.0, 10.0, 10.0]).build().unwrap();
 /// let car = Footprint::new(2.0, 1.0, 0.5).unwrap();
 /// let space = CarSpace::new(&world, world.bounds(), car, 1.0, CurveKind::Dubins).unwrap();
-/// let path = Path { states: vec![[2.0, 2.0, 0.0], [5.0, 2.0, 0.0], [8.0, 2.0, 0.0]], cost: 6.0 };
+/// let path = StatePath { states: vec![[2.0, 2.0, 0.0], [5.0, 2.0, 0.0], [8.0, 2.0, 0.0]], cost: 6.0 };
 /// let curves = car_path_curves(&space, &path).unwrap();
 /// assert_eq!(curves.len(), 2);
 /// assert!((curves.iter().map(|c| c.length()).sum::<f64>() - path.cost).abs() < 1e-12);
 /// ```
-pub fn car_path_curves<S: CurveSpace + ?Sized>(space: &S, path: &crate::Path<3>) -> Option<Vec<CurvePath>> {
+pub fn car_path_curves<S: CurveSpace + ?Sized>(space: &S, path: &crate::StatePath<3>) -> Option<Vec<CurvePath>> {
     path.states.windows(2).map(|w| space.curve(&w[0], &w[1])).collect()
 }
 
@@ -511,7 +511,7 @@ pub(crate) fn certify_car<S: CurveSpace + ?Sized>(
     planner: &'static str,
     space: &S,
     checks: &mut u64,
-    path: &crate::Path<3>,
+    path: &crate::StatePath<3>,
     start: &[f64; 3],
     goal: &[f64; 3],
 ) -> Result<(), SamplingError> {
@@ -547,9 +547,9 @@ pub(crate) fn certify_car<S: CurveSpace + ?Sized>(
 }
 
 /// The path from its states, the cost summed from exact curve lengths in driving order.
-pub(crate) fn car_path<S: CurveSpace + ?Sized>(space: &S, states: Vec<[f64; 3]>) -> crate::Path<3> {
+pub(crate) fn car_path<S: CurveSpace + ?Sized>(space: &S, states: Vec<[f64; 3]>) -> crate::StatePath<3> {
     let cost = states.windows(2).map(|w| space.distance(&w[0], &w[1])).sum();
-    crate::Path { states, cost }
+    crate::StatePath { states, cost }
 }
 
 #[cfg(test)]

@@ -8,7 +8,7 @@ use rand_chacha::ChaCha8Rng;
 use crate::bit_star::{BatchSpace, Schedule, batch_core};
 use crate::car::{CurveIndex, CurveSpace, Toward, car_path, certify_car, validate_car_problem};
 use crate::informed::InformedSampler;
-use crate::{BitStarConfig, Path, SamplingError, SamplingResult};
+use crate::{BitStarConfig, SamplingError, SamplingResult, StatePath};
 
 /// A curve space with the informed sampler of its `(x, y)` plane.
 struct Curves<'s, S: ?Sized> {
@@ -90,7 +90,7 @@ impl<S: CurveSpace + ?Sized> BatchSpace<3> for Curves<'_, S> {
         start: &[f64; 3],
         goal: &[f64; 3],
         _tol: f64,
-    ) -> Result<Path<3>, SamplingError> {
+    ) -> Result<StatePath<3>, SamplingError> {
         let path = car_path(self.space, states);
         certify_car(name, self.space, checks, &path, start, goal)?;
         Ok(path)

@@ -122,7 +122,7 @@ use rand_chacha::ChaCha8Rng;
 
 /// A path through a state space: the states in order and the summed edge cost.
 #[derive(Debug, Clone, PartialEq)]
-pub struct Path<const D: usize> {
+pub struct StatePath<const D: usize> {
     /// The states, from start to goal. Consecutive states are joined by straight motions that
     /// passed [`StateSpace::motion_valid`].
     pub states: Vec<[f64; D]>,
@@ -130,19 +130,19 @@ pub struct Path<const D: usize> {
     pub cost: f64,
 }
 
-impl<const D: usize> Path<D> {
+impl<const D: usize> StatePath<D> {
     /// Builds a path from its states, summing `space.distance` over consecutive pairs.
     ///
     /// # Examples
     /// ```
-    /// use pp_sampling::{Path, StateSpace};
+    /// use pp_sampling::{StatePath, StateSpace};
     /// struct Open;
     /// impl StateSpace<2> for Open {
     ///     fn bounds(&self) -> ([f64; 2], [f64; 2]) { ([0.0, 0.0], [9.0, 9.0]) }
     ///     fn is_valid(&self, _s: &[f64; 2]) -> bool { true }
     ///     fn motion_valid(&self, _a: &[f64; 2], _b: &[f64; 2]) -> bool { true }
     /// }
-    /// let p = Path::from_states(&Open, vec![[0.0, 0.0], [3.0, 4.0], [3.0, 6.0]]);
+    /// let p = StatePath::from_states(&Open, vec![[0.0, 0.0], [3.0, 4.0], [3.0, 6.0]]);
     /// assert_eq!(p.cost, 7.0);
     /// ```
     pub fn from_states<S: StateSpace<D> + ?Sized>(space: &S, states: Vec<[f64; D]>) -> Self {
@@ -211,7 +211,7 @@ pub struct CostPoint {
 #[derive(Debug, Clone, PartialEq)]
 pub struct SamplingResult<const D: usize> {
     /// The path found, or `None` if the budget ran out first.
-    pub path: Option<Path<D>>,
+    pub path: Option<StatePath<D>>,
     /// Counters and the convergence history.
     pub stats: SamplingStats,
     /// Every (parent, child) edge of the final tree(s); empty unless the config's `record_tree`
@@ -366,7 +366,7 @@ impl<'a, S: ?Sized> Checker<'a, S> {
 pub(crate) fn certify<const D: usize, S: StateSpace<D> + ?Sized>(
     planner: &'static str,
     check: &mut Checker<'_, S>,
-    path: &Path<D>,
+    path: &StatePath<D>,
     start: &[f64; D],
     goal: &[f64; D],
 ) -> Result<(), SamplingError> {
@@ -377,7 +377,7 @@ pub(crate) fn certify<const D: usize, S: StateSpace<D> + ?Sized>(
 pub(crate) fn certify_ending<const D: usize, S: StateSpace<D> + ?Sized>(
     planner: &'static str,
     check: &mut Checker<'_, S>,
-    path: &Path<D>,
+    path: &StatePath<D>,
     start: &[f64; D],
     bad_end: &'static str,
     ends_ok: impl Fn(&[f64; D]) -> bool,

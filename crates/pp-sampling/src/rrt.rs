@@ -4,8 +4,8 @@
 use crate::nn::NearIndex;
 use crate::tree::{NO_PARENT, trace_to_root, tree_edges};
 use crate::{
-    Budget, Checker, Path, SamplingError, SamplingResult, SamplingStats, StateSpace, Termination, certify, record_cost,
-    resolve_step, sample_box, steer, validate_goal_bias, validate_problem, validate_tolerance,
+    Budget, Checker, SamplingError, SamplingResult, SamplingStats, StatePath, StateSpace, Termination, certify,
+    record_cost, resolve_step, sample_box, steer, validate_goal_bias, validate_problem, validate_tolerance,
 };
 use rand::{RngExt, SeedableRng};
 use rand_chacha::ChaCha8Rng;
@@ -139,7 +139,7 @@ pub fn rrt<const D: usize, S: StateSpace<D> + ?Sized>(
         }
     }
 
-    let path = goal_vertex.map(|g| Path::from_states(space, trace_to_root(&pos, &parent, g)));
+    let path = goal_vertex.map(|g| StatePath::from_states(space, trace_to_root(&pos, &parent, g)));
     if let Some(p) = &path {
         certify("rrt", &mut check, p, &start, &goal)?;
         record_cost(&mut stats, &budget, it, p.cost);

@@ -4,8 +4,8 @@
 use crate::nn::NearIndex;
 use crate::tree::{NO_PARENT, trace_to_root, tree_edges};
 use crate::{
-    Budget, Checker, Path, SamplingError, SamplingResult, SamplingStats, StateSpace, Termination, certify, record_cost,
-    resolve_step, sample_box, steer, validate_problem,
+    Budget, Checker, SamplingError, SamplingResult, SamplingStats, StatePath, StateSpace, Termination, certify,
+    record_cost, resolve_step, sample_box, steer, validate_problem,
 };
 use rand::SeedableRng;
 use rand_chacha::ChaCha8Rng;
@@ -190,7 +190,7 @@ pub fn rrt_connect<const D: usize, S: StateSpace<D> + ?Sized>(
         back.reverse();
         // Both halves contain the meeting state; keep it once.
         states.extend(back.into_iter().skip(1));
-        Path::from_states(space, states)
+        StatePath::from_states(space, states)
     });
     if let Some(p) = &path {
         certify("rrt-connect", &mut check, p, &start, &goal)?;

@@ -5,8 +5,9 @@ use crate::informed::{InformedSampler, unit_ball_volume};
 use crate::nn::NearIndex;
 use crate::tree::{CostTree, NO_PARENT};
 use crate::{
-    Budget, Checker, Path, SamplingError, SamplingResult, SamplingStats, StateSpace, Termination, certify, record_cost,
-    resolve_step, sample_box, steer, validate_goal_bias, validate_positive, validate_problem, validate_tolerance,
+    Budget, Checker, SamplingError, SamplingResult, SamplingStats, StatePath, StateSpace, Termination, certify,
+    record_cost, resolve_step, sample_box, steer, validate_goal_bias, validate_positive, validate_problem,
+    validate_tolerance,
 };
 use rand::{RngExt, SeedableRng};
 use rand_chacha::ChaCha8Rng;
@@ -388,7 +389,7 @@ pub(crate) fn rrt_star_loop<const D: usize, S: StateSpace<D> + ?Sized>(
         if states.last() != Some(&goal) {
             states.push(goal);
         }
-        Path::from_states(space, states)
+        StatePath::from_states(space, states)
     });
     if let Some(p) = &path {
         certify(name, &mut check, p, &start, &goal)?;

@@ -75,7 +75,7 @@ fn close(a: [f64; 3], b: [f64; 3], tol: f64) -> bool {
 /// Every check of the issue on one returned path; returns the dense poses checked.
 fn check_path(
     space: &CarSpace<'_, World2>,
-    path: &Path<3>,
+    path: &StatePath<3>,
     start: [f64; 3],
     goal: [f64; 3],
     forward_only: bool,

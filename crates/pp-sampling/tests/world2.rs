@@ -39,7 +39,7 @@ impl Shapes {
         rect_ok && self.circles.iter().all(|(c, cr)| (p[0] - c[0]).hypot(p[1] - c[1]) > cr + r)
     }
 
-    fn check(&self, path: &Path<2>, start: [f64; 2], goal: [f64; 2], r: f64) -> Result<(), String> {
+    fn check(&self, path: &StatePath<2>, start: [f64; 2], goal: [f64; 2], r: f64) -> Result<(), String> {
         if path.states.first() != Some(&start) || path.states.last() != Some(&goal) {
             return Err("path does not join start and goal".into());
         }

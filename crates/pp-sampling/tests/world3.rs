@@ -34,7 +34,7 @@ impl Shapes3 {
         box_ok && self.spheres.iter().all(|(c, cr)| dist(c) > cr + r)
     }
 
-    fn check(&self, path: &Path<3>, start: [f64; 3], goal: [f64; 3], r: f64) -> Result<(), String> {
+    fn check(&self, path: &StatePath<3>, start: [f64; 3], goal: [f64; 3], r: f64) -> Result<(), String> {
         if path.states.first() != Some(&start) || path.states.last() != Some(&goal) {
             return Err("path does not join start and goal".into());
         }

@@ -4,7 +4,7 @@ use super::{
     CellChange, DynamicError, DynamicGraph, IncrementalTotals, KEY_TOLERANCE, KeyQueue, apply_changes, follow,
     free_node,
 };
-use crate::{Path, SearchStats};
+use crate::{NodePath, SearchStats};
 
 /// The tag `t(X)` of a state.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
@@ -171,7 +171,7 @@ impl<G: DynamicGraph> DStar<G> {
 
     /// Processes states until the start's cost is settled and returns the backpointer path
     /// from the start to the goal (`None` when there is none), with the stats of this call.
-    pub fn compute_path(&mut self) -> (Option<Path>, SearchStats) {
+    pub fn compute_path(&mut self) -> (Option<NodePath>, SearchStats) {
         self.open.reset_max();
         self.generated = 0;
         let mut stats = SearchStats::default();
@@ -196,7 +196,7 @@ impl<G: DynamicGraph> DStar<G> {
         } else {
             None
         };
-        stats.path_nodes = path.as_ref().map_or(0, Path::len);
+        stats.path_nodes = path.as_ref().map_or(0, NodePath::len);
         self.totals.computes += 1;
         self.totals.expanded += stats.expanded;
         self.totals.generated += stats.generated;

@@ -4,7 +4,7 @@ use super::{
     CellChange, DynamicError, DynamicGraph, IncrementalTotals, Key, KeyQueue, apply_changes, first_search_key,
     first_search_node, follow, free_node, key_less, key_not_past, over_key_of, requeue, round_key,
 };
-use crate::{Path, SearchStats};
+use crate::{NodePath, SearchStats};
 
 /// D* Lite: an incremental planner that keeps a cheapest path from a moving start (the
 /// robot) to a fixed goal while edge costs change.
@@ -217,7 +217,7 @@ impl<G: DynamicGraph> DStarLite<G> {
     /// The paper's single queue instead stops only past the start's key, so it expands every
     /// node whose `k1` ties with the start's and whose `g` is smaller: in open octile areas
     /// the whole parallelogram between start and goal, at every repair that moved the start.
-    pub fn compute_path(&mut self) -> (Option<Path>, SearchStats) {
+    pub fn compute_path(&mut self) -> (Option<NodePath>, SearchStats) {
         self.sync_start();
         self.over.reset_max();
         self.under.reset_max();
@@ -241,7 +241,7 @@ impl<G: DynamicGraph> DStarLite<G> {
         } else {
             None
         };
-        stats.path_nodes = path.as_ref().map_or(0, Path::len);
+        stats.path_nodes = path.as_ref().map_or(0, NodePath::len);
         self.totals.computes += 1;
         self.totals.expanded += stats.expanded;
         self.totals.generated += stats.generated;

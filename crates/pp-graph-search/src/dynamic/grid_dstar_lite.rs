@@ -2,7 +2,7 @@
 
 use super::grid_incremental::Engine;
 use super::{CellChange, DynamicError, IncrementalTotals};
-use crate::{Path, SearchStats};
+use crate::{NodePath, SearchStats};
 use pp_grid::{Cell2, Grid2, Movement2};
 
 /// D* Lite on a [`Grid2`]: [`super::DStarLite`] on a [`super::DynamicGrid2`] (with the octile
@@ -168,7 +168,7 @@ impl GridDStarLite {
     /// Repairs the search and returns a cheapest path from the start to the goal (`None`
     /// when there is none), with the stats of this call. The first call runs a backward A*;
     /// later calls run D* Lite's repair loop (see [`super::DStarLite::compute_path`]).
-    pub fn compute_path(&mut self) -> (Option<Path>, SearchStats) {
+    pub fn compute_path(&mut self) -> (Option<NodePath>, SearchStats) {
         self.engine.compute_path()
     }
 

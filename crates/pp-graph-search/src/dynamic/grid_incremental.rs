@@ -42,7 +42,7 @@
 use super::indexed_heap::{Entry, IndexedHeap};
 use super::{CellChange, DynamicError, IncrementalTotals};
 use crate::bucket_queue::BucketQueue;
-use crate::{Path, SearchError, SearchStats};
+use crate::{NodePath, SearchError, SearchStats};
 use pp_grid::{Cell2, Connectivity2, Grid2, GridError, Movement2};
 
 /// An infinite (unknown or unreachable) g or rhs.
@@ -543,7 +543,7 @@ impl<const FORWARD: bool> Engine<FORWARD> {
 
     /// Repairs the search and returns the path (root to target forward, target to root
     /// backward: start to goal either way) with this call's stats.
-    pub(crate) fn compute_path(&mut self) -> (Option<Path>, SearchStats) {
+    pub(crate) fn compute_path(&mut self) -> (Option<NodePath>, SearchStats) {
         self.hand_over();
         self.sync_target();
         self.max_queued = self.heap.len();
@@ -558,7 +558,7 @@ impl<const FORWARD: bool> Engine<FORWARD> {
         stats.generated = self.generated;
         stats.max_open = stats.max_open.max(self.max_queued);
         let path = self.read_path();
-        stats.path_nodes = path.as_ref().map_or(0, Path::len);
+        stats.path_nodes = path.as_ref().map_or(0, NodePath::len);
         self.totals.computes += 1;
         self.totals.expanded += stats.expanded;
         self.totals.generated += stats.generated;
@@ -709,7 +709,7 @@ impl<const FORWARD: bool> Engine<FORWARD> {
 
     /// The path read off g (start to goal), its cost summed in `f64` along it as the
     /// generic planners sum it; `None` when the target is unreachable.
-    fn read_path(&self) -> Option<Path> {
+    fn read_path(&self) -> Option<NodePath> {
         let t = self.nodes[self.target];
         let reachable = if FORWARD { t.g != INF } else { t.rhs != INF };
         if !reachable && self.target != self.root {
@@ -737,7 +737,7 @@ impl<const FORWARD: bool> Engine<FORWARD> {
             nodes.reverse();
             cost = self.path_cost(&nodes);
         }
-        Some(Path { nodes, cost })
+        Some(NodePath { nodes, cost })
     }
 
     /// Step cost in `f64`, as the generic planners' graphs charge it.

@@ -2,7 +2,7 @@
 
 use super::grid_incremental::Engine;
 use super::{CellChange, DynamicError, IncrementalTotals};
-use crate::{Path, SearchStats};
+use crate::{NodePath, SearchStats};
 use pp_grid::{Cell2, Grid2, Movement2};
 
 /// LPA* on a [`Grid2`]: [`super::LpaStar`] on a [`super::DynamicGrid2`] (with the octile
@@ -145,7 +145,7 @@ impl GridLpaStar {
     /// when there is none), with the stats of this call. The first call (and the first
     /// after [`GridLpaStar::set_start`]) runs a forward A*; later calls LPA*'s repair loop
     /// (see [`super::LpaStar::compute_path`]).
-    pub fn compute_path(&mut self) -> (Option<Path>, SearchStats) {
+    pub fn compute_path(&mut self) -> (Option<NodePath>, SearchStats) {
         self.engine.compute_path()
     }
 }

@@ -4,7 +4,7 @@ use super::{
     CellChange, DynamicError, DynamicGraph, IncrementalTotals, KEY_TOLERANCE, Key, KeyQueue, apply_changes,
     first_search_key, first_search_node, follow, free_node, key_less, key_not_past, over_key_of, requeue, round_key,
 };
-use crate::{Path, SearchStats};
+use crate::{NodePath, SearchStats};
 
 /// LPA*: an incremental A* between a fixed start and a fixed goal while edge costs change.
 ///
@@ -280,7 +280,7 @@ impl<G: DynamicGraph> LpaStar<G> {
     /// chase, about 1,800 nodes twice at every hunter step). `rhs` stays one predecessor's
     /// exact cost and the lookahead minimum up to that tolerance, so the argument above
     /// holds up to rounding.
-    pub fn compute_path(&mut self) -> (Option<Path>, SearchStats) {
+    pub fn compute_path(&mut self) -> (Option<NodePath>, SearchStats) {
         self.over.reset_max();
         self.under.reset_max();
         let mut stats = SearchStats::default();
@@ -301,14 +301,14 @@ impl<G: DynamicGraph> LpaStar<G> {
             back.map(|mut nodes| {
                 nodes.reverse();
                 let cost = nodes.windows(2).map(|w| self.graph.edge_cost(w[0], w[1])).sum();
-                Path { nodes, cost }
+                NodePath { nodes, cost }
             })
         } else if self.start == self.goal {
             follow(&self.graph, self.start, self.goal, |_| None)
         } else {
             None
         };
-        stats.path_nodes = path.as_ref().map_or(0, Path::len);
+        stats.path_nodes = path.as_ref().map_or(0, NodePath::len);
         self.totals.computes += 1;
         self.totals.expanded += stats.expanded;
         self.totals.generated += stats.generated;

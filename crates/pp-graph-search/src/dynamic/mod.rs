@@ -861,7 +861,7 @@ pub(crate) fn follow<G: DynamicGraph>(
     start: usize,
     goal: usize,
     mut next: impl FnMut(usize) -> Option<usize>,
-) -> Option<crate::Path> {
+) -> Option<crate::NodePath> {
     let mut nodes = vec![start];
     let mut cost = 0.0;
     let mut at = start;
@@ -878,7 +878,7 @@ pub(crate) fn follow<G: DynamicGraph>(
         nodes.push(n);
         at = n;
     }
-    Some(crate::Path { nodes, cost })
+    Some(crate::NodePath { nodes, cost })
 }
 
 /// The node of a cell that must be in bounds and free.

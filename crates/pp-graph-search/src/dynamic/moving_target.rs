@@ -2,7 +2,7 @@
 //! repeated-A* baseline, with the chase simulation that compares them.
 
 use super::{CellChange, DynamicError, DynamicGraph, DynamicGrid2, IncrementalTotals, LpaStar};
-use crate::{GridGraph2, GridHeuristic, NoTrace, Octile, Path, SearchError, SearchState, SearchStats, astar};
+use crate::{GridGraph2, GridHeuristic, NoTrace, NodePath, Octile, SearchError, SearchState, SearchStats, astar};
 use pp_grid::{Cell2, Grid2, GridError, Movement2};
 use std::time::Instant;
 
@@ -98,7 +98,7 @@ impl<G: DynamicGraph> MovingTargetDStarLite<G> {
     }
 
     /// Repairs the search and returns a cheapest path from the hunter to the target.
-    pub fn compute_path(&mut self) -> (Option<Path>, SearchStats) {
+    pub fn compute_path(&mut self) -> (Option<NodePath>, SearchStats) {
         self.search.compute_path()
     }
 }

@@ -4,7 +4,8 @@
 
 use super::{CellChange, DStar, DStarLite, DynamicError, DynamicGrid2, GridDStarLite, GridLpaStar, LpaStar};
 use crate::{
-    GridAstarMap, GridGraph2, GridHeuristic, GridSearchState, NoTrace, Octile, Path, SearchError, SearchState, astar,
+    GridAstarMap, GridGraph2, GridHeuristic, GridSearchState, NoTrace, NodePath, Octile, SearchError, SearchState,
+    astar,
 };
 use pp_grid::{Cell2, Grid2, GridError, Movement2};
 use std::time::Instant;
@@ -321,7 +322,7 @@ impl Live {
         }
     }
 
-    fn plan(&mut self, at: Cell2) -> Result<(Option<Path>, usize), DynamicError> {
+    fn plan(&mut self, at: Cell2) -> Result<(Option<NodePath>, usize), DynamicError> {
         Ok(match self {
             Live::DStar(p) => {
                 let (path, s) = p.compute_path();
@@ -501,7 +502,7 @@ pub fn simulate(
         baseline += sh.plan(start)?.1;
     }
 
-    let cells = |p: &Option<Path>| -> Vec<Cell2> {
+    let cells = |p: &Option<NodePath>| -> Vec<Cell2> {
         p.as_ref().map_or_else(Vec::new, |p| p.nodes.iter().map(|&n| truth.cell(n)).collect())
     };
     let mut record = config.record.then(|| WalkRecord {
@@ -606,7 +607,7 @@ fn apply_to(grid: &mut Grid2, changes: &[(Cell2, CellChange)]) {
 
 /// The cost of the plan from position `index` to its end on the belief `grid` (∞ when a
 /// step is no longer legal): what [`DynamicGrid2`]'s edge costs sum to.
-fn rest_cost(grid: &Grid2, movement: Movement2, path: &Path, index: usize) -> f64 {
+fn rest_cost(grid: &Grid2, movement: Movement2, path: &NodePath, index: usize) -> f64 {
     path.nodes[index..]
         .windows(2)
         .map(|w| {

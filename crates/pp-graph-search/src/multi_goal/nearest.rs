@@ -2,7 +2,7 @@
 
 use super::{MultiGoalError, check_goals};
 use crate::{
-    GoalFn, Graph, GridGraph2, GridHeuristic, NoTrace, NodeHeuristic, Octile, Path, SearchState, SearchStats, astar,
+    GoalFn, Graph, GridGraph2, GridHeuristic, NoTrace, NodeHeuristic, NodePath, Octile, SearchState, SearchStats, astar,
 };
 use pp_grid::{Cell2, Grid2, Movement2};
 
@@ -35,7 +35,7 @@ pub fn nearest_goal<G, H>(
     goals: &[usize],
     heuristic: &H,
     state: &mut SearchState,
-) -> Result<Option<(usize, Path, SearchStats)>, MultiGoalError>
+) -> Result<Option<(usize, NodePath, SearchStats)>, MultiGoalError>
 where
     G: Graph + ?Sized,
     H: NodeHeuristic + ?Sized,
@@ -82,7 +82,7 @@ pub fn nearest_goal_grid2(
     movement: Movement2,
     start: Cell2,
     goals: &[Cell2],
-) -> Result<Option<(usize, Path, SearchStats)>, MultiGoalError> {
+) -> Result<Option<(usize, NodePath, SearchStats)>, MultiGoalError> {
     let (s, nodes) = grid_nodes(grid, start, goals)?;
     let g = GridGraph2::new(grid, movement);
     let h = GridHeuristic::new(&g, Octile, goals);

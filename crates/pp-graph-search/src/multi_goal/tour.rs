@@ -4,7 +4,7 @@
 
 use super::nearest::grid_nodes;
 use super::{MultiGoalError, check_goals};
-use crate::{GoalFn, Graph, GridGraph2, NoTrace, Path, SearchState, dijkstra};
+use crate::{GoalFn, Graph, GridGraph2, NoTrace, NodePath, SearchState, dijkstra};
 use pp_grid::{Cell2, Grid2, Movement2};
 use std::cell::Cell;
 
@@ -121,7 +121,7 @@ pub struct Tour {
     /// Goal indices (into the caller's goal list) in visiting order.
     pub order: Vec<usize>,
     /// The stitched path: start, every goal in order, and the start again when returning.
-    pub path: Path,
+    pub path: NodePath,
     /// Total cost (the sum of the legs' costs).
     pub cost: f64,
     /// Whether the order is proven optimal (Held-Karp) rather than heuristic.
@@ -473,7 +473,7 @@ pub fn delivery_round<G: Graph + ?Sized>(
         cost += leg.cost;
         at = next;
     }
-    Ok(Some(Tour { order, path: Path { nodes, cost }, cost, exact }))
+    Ok(Some(Tour { order, path: NodePath { nodes, cost }, cost, exact }))
 }
 
 /// [`delivery_round`] on a grid, with the start and goals checked (in bounds, free).

@@ -4,7 +4,7 @@
 
 pub mod arm;
 
-use pp_sampling::{Path, StateSpace};
+use pp_sampling::{StatePath, StateSpace};
 
 /// A point robot among closed axis-aligned boxes in `[lo, hi]`. Motions are checked exactly with
 /// the slab method.
@@ -58,7 +58,7 @@ impl<const D: usize> StateSpace<D> for BoxWorld<D> {
 /// Returns a description of the first problem.
 pub fn check_path<const D: usize>(
     world: &BoxWorld<D>,
-    path: &Path<D>,
+    path: &StatePath<D>,
     start: [f64; D],
     goal: [f64; D],
     spacing: f64,
