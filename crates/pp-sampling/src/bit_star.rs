@@ -443,10 +443,15 @@ pub(crate) fn batch_core<const D: usize, P: BatchSpace<D>>(
     let mut vertex_queue: BinaryHeap<Reverse<(Key, u32)>> = BinaryHeap::new();
     // (key, v, x, ĉ(v, x)): ĉ is kept for the stale-entry test.
     let mut edge_queue: BinaryHeap<Reverse<(Key, u32, u32, Key)>> = BinaryHeap::new();
-    // Vertices (in the tree) and samples, each in its own index, rebuilt at every batch; a
-    // sample that joins the tree moves from the sample index to the vertex index.
+    // The k nearest of samples and vertices pooled (the default) and the radius form query
+    // one index of every point, `index`, rebuilt at every batch (a sample that joins the tree
+    // keeps its id and its entry). The separate k-nearest form keeps samples in `index` and
+    // vertices in `vertex_index`: a sample that joins the tree moves from one to the other.
+    // One index is what the search did before the separate form existed: two queries and a
+    // merge per expansion cost it 1.8x the instructions on the maze.
+    let separate = config.neighbourhood == Neighbourhood::KNearest && !config.k_nearest_pooled;
+    let mut index = sp.new_index();
     let mut vertex_index = sp.new_index();
-    let mut sample_index = sp.new_index();
     let mut near: Vec<(u32, f64)> = Vec::new();
     let mut near_vertices: Vec<(u32, f64)> = Vec::new();
     let mut subtree: Vec<u32> = Vec::new();
@@ -530,10 +535,10 @@ pub(crate) fn batch_core<const D: usize, P: BatchSpace<D>>(
                     stats.pruned_vertices += g.prune(sp, c_best, batch) as u64;
                 }
                 g.add_samples(sp, &mut rng, &mut checks, c_best, config.batch_size, batch);
+                index = sp.new_index();
                 vertex_index = sp.new_index();
-                sample_index = sp.new_index();
                 for (v, p) in g.tree.pos.iter().enumerate() {
-                    let ix = if g.in_tree(v as u32) { &mut vertex_index } else { &mut sample_index };
+                    let ix = if separate && g.in_tree(v as u32) { &mut vertex_index } else { &mut index };
                     sp.index_add(ix, p, v as u32);
                 }
                 let q = g.tree.len();
@@ -583,23 +588,17 @@ pub(crate) fn batch_core<const D: usize, P: BatchSpace<D>>(
             let pv = g.tree.pos[vi];
             near.clear();
             {
-                let is_sample = |x: u32| x != v && !g.in_tree(x);
                 let other = |x: u32| x != v;
                 let pos = &g.tree.pos;
                 match config.neighbourhood {
-                    Neighbourhood::KNearest => {
-                        sp.nearest_k(&mut sample_index, pos, &pv, k_near, &is_sample, &mut near);
+                    Neighbourhood::KNearest if separate => {
+                        let is_sample = |x: u32| x != v && !g.in_tree(x);
+                        sp.nearest_k(&mut index, pos, &pv, k_near, &is_sample, &mut near);
                         sp.nearest_k(&mut vertex_index, pos, &pv, k_near, &other, &mut near_vertices);
                         near.append(&mut near_vertices);
-                        if config.k_nearest_pooled {
-                            near.sort_unstable_by(|a, b| a.1.total_cmp(&b.1).then(a.0.cmp(&b.0)));
-                            near.truncate(k_near);
-                        }
                     }
-                    Neighbourhood::Radius => {
-                        sp.within(&mut sample_index, pos, &pv, radius, &is_sample, &mut near);
-                        sp.within(&mut vertex_index, pos, &pv, radius, &other, &mut near);
-                    }
+                    Neighbourhood::KNearest => sp.nearest_k(&mut index, pos, &pv, k_near, &other, &mut near),
+                    Neighbourhood::Radius => sp.within(&mut index, pos, &pv, radius, &other, &mut near),
                 }
             }
             for &(x, d) in &near {
@@ -648,10 +647,10 @@ pub(crate) fn batch_core<const D: usize, P: BatchSpace<D>>(
         if !sp.motion_valid(&g.tree.pos[vi], &g.tree.pos[xi]) {
             continue;
         }
-        if !g.in_tree(x) {
+        if separate && !g.in_tree(x) {
             // The sample becomes a vertex: it moves from one index to the other (left in the
             // sample index, it would make every later query there ask for more points).
-            sp.index_remove(&mut sample_index, &g.tree.pos[xi], x);
+            sp.index_remove(&mut index, &g.tree.pos[xi], x);
             sp.index_add(&mut vertex_index, &g.tree.pos[xi], x);
         }
         g.tree.reparent(x, v, c);
