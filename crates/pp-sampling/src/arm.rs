@@ -12,8 +12,10 @@ pub enum ArmMotionCheck {
     /// ([`PlanarArm::motion_certified`]). The default, with [`CertifiedConfig::default`].
     Certified(CertifiedConfig),
     /// Discretised: poses such that no joint moves more than this many radians between two
-    /// checked poses, both ends included ([`PlanarArm::motion_at_resolution`]). A thin obstacle
-    /// can slip between two checked poses; kept as an explicit option for comparison.
+    /// checked poses, both ends included ([`PlanarArm::motion_at_resolution`]). The far end is
+    /// checked first, as OMPL's `DiscreteMotionValidator` does (a planner's new state is where
+    /// most of its motions collide), then the poses from the near end. A thin obstacle can slip
+    /// between two checked poses; kept as an explicit option for comparison.
     Resolution(f64),
 }
 
@@ -198,6 +200,11 @@ impl<const N: usize> StateSpace<N> for ArmSpace<'_, N> {
     }
 
     fn motion_valid(&self, a: &[f64; N], b: &[f64; N]) -> bool {
+        // The far end first, as OMPL's DiscreteMotionValidator: a planner's new state is where
+        // most motions collide, and one pose there saves the poses leading up to it.
+        if matches!(self.check, ArmMotionCheck::Resolution(_)) && !self.is_valid(b) {
+            return false;
+        }
         let check = match &self.check {
             ArmMotionCheck::Certified(config) => self.arm.motion_certified(self.world, a, b, config),
             ArmMotionCheck::Resolution(r) => self.arm.motion_at_resolution(self.world, a, b, *r),
