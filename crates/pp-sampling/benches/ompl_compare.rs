@@ -194,7 +194,7 @@ fn row<const D: usize, S: StateSpace<D>>(
         };
         let ratio = optimum.map_or(String::from("-"), |o| format!("{:.4}", c_long / o));
         println!(
-            "| {problem} | {planner} | {solved}/{seeds} | {:.1} | {c_short:.3} | {c_long:.3} | {ratio} |",
+            "| {problem} | {planner} | {solved}/{seeds} | {:.3} | {c_short:.3} | {c_long:.3} | {ratio} |",
             first / 1000.0
         );
     }

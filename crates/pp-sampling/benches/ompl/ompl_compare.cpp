@@ -2,9 +2,16 @@
 // Rust bench writes), OMPL's planners with their own defaults (range 0.2 x the space's maximum
 // extent, goal bias 0.05, k-nearest RRT*, BIT*/ABIT* with 100 samples per batch, ...), and exact
 // motion checks as on the Rust side: a swept disc / sphere against rectangles, circles and
-// boxes (closed-form distances; segment-to-box by golden-section on the convex distance), and
-// the arm's joint-space segment checked at poses no more than `resolution` apart in any joint,
-// as pp-geometry's PlanarArm::motion_valid. Prints the same rows as the Rust bench.
+// boxes (closed-form distances with an exact bounding-box early exit; segment-to-box by
+// golden-section on the convex distance), and the arm's joint-space segment checked at poses no
+// more than `resolution` apart in any joint, as pp-geometry's PlanarArm::motion_valid. Prints the
+// same rows as the Rust bench.
+//
+// Each run ends on `timedPlannerTerminationCondition(budget)`, the clock read at every check as
+// pp-sampling's Termination does (OMPL's `solve(double)` uses it for budgets under 1 s; for 1 s
+// and more it evaluates the clock in a second thread that the end of the run joins). The
+// environment variables PP_BENCH_ONLY=problem,... and PP_OMPL_PLANNERS=RRTConnect,... restrict
+// the rows; PP_OMPL_DETAIL=1 prints each run's time, planner-data vertices and motion checks.
 #include <ompl/config.h>
 #include <ompl/base/MotionValidator.h>
 #include <ompl/base/objectives/PathLengthOptimizationObjective.h>
@@ -28,6 +35,8 @@
 #include <sstream>
 #include <string>
 #include <vector>
+#include <cstdlib>
+#include <ompl/base/PlannerData.h>
 
 namespace ob = ompl::base;
 namespace og = ompl::geometric;
@@ -46,28 +55,40 @@ using V2 = std::array<double, 2>;
 static double dot(V2 a, V2 b) { return a[0] * b[0] + a[1] * b[1]; }
 static V2 sub(V2 a, V2 b) { return {a[0] - b[0], a[1] - b[1]}; }
 static double cross(V2 a, V2 b) { return a[0] * b[1] - a[1] * b[0]; }
-static double point_segment(V2 p, V2 a, V2 b) {
+// Squared distance from p to segment a-b.
+static double point_segment2(V2 p, V2 a, V2 b) {
   V2 ab = sub(b, a);
   double l2 = dot(ab, ab), t = l2 == 0 ? 0 : std::clamp(dot(sub(p, a), ab) / l2, 0.0, 1.0);
-  return std::hypot(p[0] - (a[0] + ab[0] * t), p[1] - (a[1] + ab[1] * t));
+  double dx = p[0] - (a[0] + ab[0] * t), dy = p[1] - (a[1] + ab[1] * t);
+  return dx * dx + dy * dy;
 }
 static bool segments_cross(V2 a, V2 b, V2 c, V2 d) {
   double d1 = cross(sub(b, a), sub(c, a)), d2 = cross(sub(b, a), sub(d, a));
   double d3 = cross(sub(d, c), sub(a, c)), d4 = cross(sub(d, c), sub(b, c));
   return d1 * d2 < 0 && d3 * d4 < 0;
 }
-// Distance from segment a-b to the closed rectangle (0 when they meet).
-static double segment_rect(V2 a, V2 b, const std::array<double, 4> &r) {
+// Whether segment a-b comes within `rad` of the closed rectangle (distance <= rad). The bounding
+// boxes are compared first: when they are more than `rad` apart on an axis, so are the segment
+// and the rectangle (an exact early exit; most pairs end there).
+static bool segment_hits_rect(V2 a, V2 b, const std::array<double, 4> &r, double rad) {
+  if (std::max(a[0], b[0]) < r[0] - rad || std::min(a[0], b[0]) > r[2] + rad ||
+      std::max(a[1], b[1]) < r[1] - rad || std::min(a[1], b[1]) > r[3] + rad)
+    return false;
   auto inside = [&](V2 p) { return p[0] >= r[0] && p[0] <= r[2] && p[1] >= r[1] && p[1] <= r[3]; };
-  if (inside(a) || inside(b)) return 0;
+  if (inside(a) || inside(b)) return true;
   V2 c[4] = {{r[0], r[1]}, {r[2], r[1]}, {r[2], r[3]}, {r[0], r[3]}};
   double best = INFINITY;
   for (int k = 0; k < 4; ++k) {
     V2 p = c[k], q = c[(k + 1) % 4];
-    if (segments_cross(a, b, p, q)) return 0;
-    best = std::min({best, point_segment(a, p, q), point_segment(b, p, q), point_segment(p, a, b)});
+    if (segments_cross(a, b, p, q)) return true;
+    best = std::min({best, point_segment2(a, p, q), point_segment2(b, p, q), point_segment2(p, a, b)});
   }
-  return best;
+  return best <= rad * rad;
+}
+// Whether the point p lies within `rad` of the closed rectangle.
+static bool point_hits_rect(V2 p, const std::array<double, 4> &r, double rad) {
+  double dx = std::max({r[0] - p[0], 0.0, p[0] - r[2]}), dy = std::max({r[1] - p[1], 0.0, p[1] - r[3]});
+  return dx * dx + dy * dy <= rad * rad;
 }
 static double point_box(const double *p, const std::array<double, 6> &b) {
   double s = 0;
@@ -92,7 +113,11 @@ static double segment_box(const double *a, const double *b, const std::array<dou
   return std::min({f(0), f(1), f1, f2});
 }
 
+// Arm poses checked (state validity and motion checks), for PP_OMPL_DETAIL.
+static unsigned long arm_poses = 0;
+
 static bool arm_pose_free(const Problem &p, const double *q) {
+  ++arm_poses;
   for (size_t i = 0; i < p.links.size(); ++i)
     if (q[i] < p.lo[0] || q[i] > p.hi[0]) return false;
   V2 prev = {p.base[0], p.base[1]};
@@ -101,7 +126,7 @@ static bool arm_pose_free(const Problem &p, const double *q) {
     angle += q[i];
     V2 next = {prev[0] + p.links[i] * std::cos(angle), prev[1] + p.links[i] * std::sin(angle)};
     for (auto &r : p.rects)
-      if (segment_rect(prev, next, r) <= p.radius) return false;
+      if (segment_hits_rect(prev, next, r, p.radius)) return false;
     prev = next;
   }
   return true;
@@ -111,9 +136,11 @@ static bool state_free(const Problem &p, const double *x) {
   if (p.dim == 2) {
     V2 c = {x[0], x[1]};
     for (auto &r : p.rects)
-      if (segment_rect(c, c, r) <= p.radius) return false;
-    for (auto &o : p.circles)
-      if (std::hypot(x[0] - o[0], x[1] - o[1]) <= o[2] + p.radius) return false;
+      if (point_hits_rect(c, r, p.radius)) return false;
+    for (auto &o : p.circles) {
+      double dx = x[0] - o[0], dy = x[1] - o[1], rr = o[2] + p.radius;
+      if (dx * dx + dy * dy <= rr * rr) return false;
+    }
     return true;
   }
   if (p.dim == 3) {
@@ -128,14 +155,24 @@ static bool motion_free(const Problem &p, const double *a, const double *b) {
   if (p.dim == 2) {
     V2 s = {a[0], a[1]}, t = {b[0], b[1]};
     for (auto &r : p.rects)
-      if (segment_rect(s, t, r) <= p.radius) return false;
-    for (auto &o : p.circles)
-      if (point_segment({o[0], o[1]}, s, t) <= o[2] + p.radius) return false;
+      if (segment_hits_rect(s, t, r, p.radius)) return false;
+    for (auto &o : p.circles) {
+      double rr = o[2] + p.radius;
+      if (std::max(s[0], t[0]) < o[0] - rr || std::min(s[0], t[0]) > o[0] + rr ||
+          std::max(s[1], t[1]) < o[1] - rr || std::min(s[1], t[1]) > o[1] + rr)
+        continue;
+      if (point_segment2({o[0], o[1]}, s, t) <= rr * rr) return false;
+    }
     return true;
   }
   if (p.dim == 3) {
-    for (auto &c : p.cuboids)
-      if (segment_box(a, b, c) <= p.radius) return false;
+    for (auto &c : p.cuboids) {
+      // Bounding boxes more than the radius apart on an axis: so are the segment and the box.
+      bool apart = false;
+      for (int i = 0; i < 3; ++i)
+        apart = apart || std::max(a[i], b[i]) < c[i] - p.radius || std::min(a[i], b[i]) > c[i + 3] + p.radius;
+      if (!apart && segment_box(a, b, c) <= p.radius) return false;
+    }
     return true;
   }
   size_t n = p.links.size();
@@ -169,6 +206,17 @@ class ExactMotion : public ob::MotionValidator {
  private:
   const Problem *p_;
 };
+
+// Whether the comma-separated list in environment variable `var` (absent: everything) names `name`.
+static bool selected(const char *var, const std::string &name) {
+  const char *list = std::getenv(var);
+  if (!list) return true;
+  std::istringstream s(list);
+  std::string item;
+  while (std::getline(s, item, ','))
+    if (item == name) return true;
+  return false;
+}
 
 static double median(std::vector<double> v) {
   if (v.empty()) return NAN;
@@ -218,8 +266,11 @@ int main(int argc, char **argv) {
   std::printf("| problem | planner | solved | median first solution (ms) | median cost at 0.1 budget | median final cost |\n");
   std::printf("|---|---|---|---|---|---|\n");
   const char *names[] = {"RRT", "RRTConnect", "RRTstar", "InformedRRTstar", "BITstar", "ABITstar"};
+  bool detail = std::getenv("PP_OMPL_DETAIL") != nullptr;
   for (auto &f : problems) {
+    if (!selected("PP_BENCH_ONLY", f.name)) continue;
     for (int p = 0; p < 6; ++p) {
+      if (!selected("PP_OMPL_PLANNERS", names[p])) continue;
       std::vector<double> first, c_short, c_long;
       int solved = 0;
       bool anytime = p >= 2;
@@ -256,6 +307,7 @@ int main(int argc, char **argv) {
         }
         ss.setPlanner(planner);
         ss.setup();
+        arm_poses = 0;
         std::vector<std::pair<double, double>> history;
         auto t0 = std::chrono::steady_clock::now();
         ss.getProblemDefinition()->setIntermediateSolutionCallback(
@@ -264,7 +316,7 @@ int main(int argc, char **argv) {
               history.push_back({us, c.value()});
             });
         t0 = std::chrono::steady_clock::now();
-        auto status = ss.solve(anytime ? budget : first_budget);
+        auto status = ss.solve(ob::timedPlannerTerminationCondition(anytime ? budget : first_budget));
         double us = std::chrono::duration<double, std::micro>(std::chrono::steady_clock::now() - t0).count();
         bool ok = status == ob::PlannerStatus::EXACT_SOLUTION;
         if (ok) {
@@ -272,6 +324,14 @@ int main(int argc, char **argv) {
           first.push_back(anytime && !history.empty() ? history.front().first : us);
         }
         double cl = ok ? ss.getSolutionPath().length() : INFINITY;
+        if (detail) {
+          ob::PlannerData pd(si);
+          planner->getPlannerData(pd);
+          auto mv = si->getMotionValidator();
+          std::printf("  %s %s seed %d: %s in %.3f ms, %u planner-data vertices, %u + %u motion checks (valid + invalid), %lu arm poses\n",
+                      f.name.c_str(), names[p], seed, ok ? "solved" : "unsolved", us / 1000, pd.numVertices(),
+                      mv->getValidMotionCount(), mv->getInvalidMotionCount(), arm_poses);
+        }
         double cs = INFINITY;
         for (auto &h : history)
           if (h.first <= budget * 1e5) cs = std::min(cs, h.second);
@@ -279,12 +339,12 @@ int main(int argc, char **argv) {
         c_long.push_back(cl);
       }
       if (anytime)
-        std::printf("| %s | %s | %d/%d | %.1f | %.3f | %.3f |\n", f.name.c_str(), names[p], solved, seeds,
+        std::printf("| %s | %s | %d/%d | %.3f | %.3f | %.3f |\n", f.name.c_str(), names[p], solved, seeds,
                     median(first) / 1000, median(c_short), median(c_long));
       else {
         std::vector<double> solved_cost;
         for (double c : c_long) if (std::isfinite(c)) solved_cost.push_back(c);
-        std::printf("| %s | %s | %d/%d | %.1f | nan | %.3f |\n", f.name.c_str(), names[p], solved, seeds,
+        std::printf("| %s | %s | %d/%d | %.3f | nan | %.3f |\n", f.name.c_str(), names[p], solved, seeds,
                     median(first) / 1000, median(solved_cost));
       }
       std::fflush(stdout);
