@@ -59,6 +59,9 @@ impl StateSpace<2> for DiscSpace<'_> {
     }
 
     fn motion_valid(&self, a: &[f64; 2], b: &[f64; 2]) -> bool {
-        self.world.segment_valid(*a, *b, self.radius)
+        // The far end first, as OMPL's motion validators: a planner's new state is where most
+        // motions collide, and a point query is cheaper than a swept one. The same verdict: a
+        // disc that collides at `b` collides on the segment.
+        self.world.point_valid(*b, self.radius) && self.world.segment_valid(*a, *b, self.radius)
     }
 }
