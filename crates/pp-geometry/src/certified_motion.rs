@@ -79,7 +79,7 @@
 //! Planners check many motions out of the same vertex (RRT-Connect's CONNECT steps each start
 //! where the previous one ended, and every tree vertex was once the far end of an accepted
 //! motion), so each thread remembers the item clearances and link directions of end poses in
-//! a direct-mapped table of 256 slots keyed by the pose's bits, for one arm (compared by
+//! a direct-mapped table keyed by the pose's bits (64 slots for a new arm, world or margin, growing to 1024 as it fills), for one arm (compared by
 //! value), one world (by an identity no other world gets) and one margin. A remembered value is used only when it is exact or a lower bound at least
 //! as large as the query's cap; a remembered collision is a collision again. Remembered values
 //! are not counted as queries.
@@ -216,6 +216,12 @@ pub(crate) fn next_world_id() -> u64 {
 /// (by identity) and one margin: planners check many motions out of the same vertex, and every
 /// tree vertex was once the far end of an accepted motion, so an end's clearances are often
 /// known. A direct-mapped table keyed by the pose's bits: a pose evicts only the one in its slot.
+///
+/// The table in use starts small for each new arm, world or margin ([`CACHE_MIN_POSES`]
+/// slots) and grows four-fold, keeping its poses, each time the poses stored since the start
+/// reach [`CACHE_GROW_AFTER`] times its size, up to [`CACHE_MAX_POSES`]: a planner's short run
+/// (a few hundred motions, the table cold in the CPU's caches) touches few lines, a long one
+/// (thousands of tree vertices) keeps most of them.
 #[derive(Debug, Default)]
 struct PoseCache {
     arm: Option<PlanarArm>,
@@ -230,9 +236,15 @@ struct PoseCache {
     /// field). A slot holds a pose of the current arm and world only if its generation is
     /// `current` (a new arm or world bumps `current` instead of clearing the table); `value`
     /// is NaN where unknown, `capped` 1 where the value is only a lower bound (the query hit
-    /// its cap), `dirs` the link directions when `has_dirs` is 1.
+    /// its cap), `dirs` the link directions when `has_dirs` is 1. Room for
+    /// [`CACHE_MAX_POSES`] slots (zeroed pages, touched only when used); the first `size` are
+    /// in use.
     data: Vec<f64>,
     current: u32,
+    /// Slots in use (a power of two, [`CACHE_MIN_POSES`] to [`CACHE_MAX_POSES`]).
+    size: usize,
+    /// Poses stored since the current arm, world and margin were set.
+    stored: usize,
 }
 
 /// The remembered clearances of one pose, in its slot.
@@ -244,22 +256,33 @@ struct CachedPose<'a> {
     has_dirs: &'a mut f64,
 }
 
-/// Slots per thread (a power of two). With 7 joints and 7 items a slot holds 296 bytes (600
-/// with 28 items), so the table stays within L2 (76 to 150 KB): a planner's short runs start
-/// with it cold, and with 1024 slots RRT-Connect's median time to a first solution on the arm
-/// bench was 10–20 % longer for a few percent fewer queries (`benches/arm_motion.rs`).
-const CACHE_POSES: usize = 256;
+/// Slots in use when a new arm, world or margin is set. With 7 joints and 7 items a slot holds
+/// 296 bytes, so 64 slots are 19 KB. A planner's run of a few hundred µs finds the table cold
+/// in the CPU's caches, and each slot it touches costs a few misses: with a fixed table of
+/// 1024 slots RRT-Connect's median time to a first solution on the arm bench was 10–20 %
+/// longer than with 256, and with 256 longer than with 64 when the caches were cold
+/// (`benches/arm_motion.rs`, `PP_ARM_FORM=rounds`).
+const CACHE_MIN_POSES: usize = 64;
 
-/// The slot of pose `q`: a multiplicative hash of its coordinates' bits.
-fn cache_index(q: &[f64]) -> usize {
+/// Most slots (a power of two, at most 1024: the index has 10 bits). Long runs (the arm
+/// bench's replay of 14 000–20 000 motions) find more of their poses in a larger table.
+const CACHE_MAX_POSES: usize = 1024;
+
+/// The table grows four-fold once the poses stored since the start reach this many times its
+/// size (so a run that stores fewer than 128 poses never leaves 64 slots).
+const CACHE_GROW_AFTER: usize = 2;
+
+/// A 10-bit hash of pose `q`'s coordinates' bits (multiplicative); the slot is its low bits,
+/// so a pose's slot in a table of `4 s` slots is its slot in a table of `s` plus a multiple
+/// of `s`.
+// Truncation to 10 bits is the point.
+#[allow(clippy::cast_possible_truncation)]
+fn cache_hash(q: &[f64]) -> usize {
     let mut h: u64 = 0x9e37_79b9_7f4a_7c15;
     for v in q {
         h = (h ^ v.to_bits()).wrapping_mul(0x0100_0000_01b3).rotate_left(29);
     }
-    // Truncation to the table size is the point.
-    #[allow(clippy::cast_possible_truncation)]
-    let i = (h.wrapping_mul(0x9e37_79b9_7f4a_7c15) >> 54) as usize;
-    i % CACHE_POSES
+    (h.wrapping_mul(0x9e37_79b9_7f4a_7c15) >> 54) as usize
 }
 
 impl PoseCache {
@@ -269,9 +292,8 @@ impl PoseCache {
         let stride = 2 + 3 * n + 2 * m;
         if self.n != n || self.m != m || self.data.is_empty() {
             (self.n, self.m) = (n, m);
-            self.data.clear();
-            // Generation 0 is never current.
-            self.data.resize(CACHE_POSES * stride, 0.0);
+            // Generation 0 is never current. Zeroed memory: pages are touched only when used.
+            self.data = vec![0.0; CACHE_MAX_POSES * stride];
             self.current = 0;
             self.arm = None;
         }
@@ -285,14 +307,19 @@ impl PoseCache {
                 }
                 self.current = 1;
             }
+            (self.size, self.stored) = (CACHE_MIN_POSES, 0);
         }
         let current = f64::from(self.current);
-        let slot = &mut self.data[cache_index(q) * stride..][..stride];
+        if self.stored >= CACHE_GROW_AFTER * self.size && self.size < CACHE_MAX_POSES {
+            self.grow(stride, current);
+        }
+        let slot = &mut self.data[(cache_hash(q) & (self.size - 1)) * stride..][..stride];
         let (head, rest) = slot.split_at_mut(2);
         let (slot_q, rest) = rest.split_at_mut(n);
         let (value, rest) = rest.split_at_mut(m);
         let (capped, dirs) = rest.split_at_mut(m);
         if head[0] != current || slot_q != q {
+            self.stored += 1;
             head[0] = current;
             head[1] = 0.0;
             slot_q.copy_from_slice(q);
@@ -301,6 +328,34 @@ impl PoseCache {
         }
         let has_dirs = &mut head[1];
         CachedPose { value, capped, dirs, has_dirs }
+    }
+
+    /// The remembered values of pose `q`, if its slot holds it (tests; changes nothing).
+    #[cfg(test)]
+    fn peek(&self, q: &[f64]) -> Option<&[f64]> {
+        let stride = 2 + 3 * self.n + 2 * self.m;
+        let slot = &self.data[(cache_hash(q) & (self.size - 1)) * stride..][..stride];
+        (slot[0] == f64::from(self.current) && &slot[2..2 + self.n] == q).then(|| &slot[2 + self.n..][..self.m])
+    }
+
+    /// Quadruples the slots in use, moving each current pose to its slot in the larger table:
+    /// that slot is its old one plus a multiple of the old size, so no two poses meet and the
+    /// slots beyond the old size hold no current pose before the move.
+    fn grow(&mut self, stride: usize, current: f64) {
+        let (old, new) = (self.size, 4 * self.size);
+        for i in 0..old {
+            let slot = &self.data[i * stride..][..stride];
+            if slot[0] != current {
+                continue;
+            }
+            let j = cache_hash(&slot[2..2 + self.n]) & (new - 1);
+            if j != i {
+                let (lo, hi) = self.data.split_at_mut(j * stride);
+                hi[..stride].copy_from_slice(&lo[i * stride..][..stride]);
+                lo[i * stride] = 0.0;
+            }
+        }
+        self.size = new;
     }
 }
 
@@ -850,6 +905,57 @@ mod tests {
             }
         }
         assert!(worst > 0.0 && worst < 1e-13, "{worst}");
+    }
+
+    /// The pose table grows from 64 to 1024 slots as poses are stored, keeping them: a found
+    /// pose always carries its own values (never another pose's), the poses of the last
+    /// stores are all found, and a new world starts small and empty again.
+    #[test]
+    fn pose_cache_grows_and_keeps_its_poses() {
+        let arm =
+            PlanarArm::new([0.0, 0.0], &[1.0, 1.0, 1.0], crate::JointLimits::All([-4.0, 4.0]), 0.05, false).unwrap();
+        let world = World2::builder([-5.0, -5.0, 5.0, 5.0]).build().unwrap();
+        let mut cache = PoseCache::default();
+        let pose = |k: usize| [k as f64 * 1e-3, 0.5, -(k as f64) * 7e-4];
+        let m = 3;
+        for k in 0..3000 {
+            let slot = cache.slot(&arm, &world, 1e-9, &pose(k), m);
+            assert!(slot.value[0].is_nan(), "pose {k} is new");
+            slot.value[0] = k as f64;
+            slot.value[2] = -(k as f64);
+        }
+        assert_eq!(cache.size, CACHE_MAX_POSES);
+        let mut found = 0;
+        for k in 0..3000 {
+            if let Some(v) = cache.peek(&pose(k)) {
+                assert_eq!((v[0], v[1].is_nan(), v[2]), (k as f64, true, -(k as f64)));
+                found += 1;
+            }
+        }
+        assert!(cache.peek(&pose(2999)).is_some());
+        assert!(found >= 500, "{found}");
+        // Growth moves poses: the poses held at 64 slots are all held after two growths,
+        // unless a later pose took the slot.
+        let mut small = PoseCache::default();
+        for k in 0..128 {
+            small.slot(&arm, &world, 1e-9, &pose(k), m).value[0] = k as f64;
+        }
+        assert_eq!(small.size, CACHE_MIN_POSES);
+        let kept: Vec<usize> = (0..128).filter(|&k| small.peek(&pose(k)).is_some()).collect();
+        assert!(kept.len() > 30, "{}", kept.len());
+        // 128 stored: the next store grows the table to 256.
+        for k in 128..140 {
+            small.slot(&arm, &world, 1e-9, &pose(k), m).value[0] = k as f64;
+        }
+        assert_eq!(small.size, 4 * CACHE_MIN_POSES);
+        let later: Vec<usize> = (128..140).collect();
+        for &k in &kept {
+            let taken = later.iter().any(|&l| cache_hash(&pose(l)) % 256 == cache_hash(&pose(k)) % 256);
+            assert_eq!(small.peek(&pose(k)).map(|v| v[0]), if taken { None } else { Some(k as f64) }, "pose {k}");
+        }
+        let other = World2::builder([-5.0, -5.0, 5.0, 5.0]).build().unwrap();
+        assert!(small.slot(&arm, &other, 1e-9, &pose(kept[0]), m).value[0].is_nan());
+        assert_eq!(small.size, CACHE_MIN_POSES);
     }
 
     #[test]
