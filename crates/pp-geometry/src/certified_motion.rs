@@ -290,24 +290,14 @@ impl PoseCache {
     fn slot(&mut self, arm: &PlanarArm, world: &World2, margin: f64, q: &[f64], m: usize) -> CachedPose<'_> {
         let n = q.len();
         let stride = 2 + 3 * n + 2 * m;
-        if self.n != n || self.m != m || self.data.is_empty() {
-            (self.n, self.m) = (n, m);
-            // Generation 0 is never current. Zeroed memory: pages are touched only when used.
-            self.data = vec![0.0; CACHE_MAX_POSES * stride];
-            self.current = 0;
-            self.arm = None;
-        }
-        if self.world != world.id || self.margin.to_bits() != margin.to_bits() || self.arm.as_ref() != Some(arm) {
-            self.arm = Some(arm.clone());
-            (self.world, self.margin) = (world.id, margin);
-            self.current = self.current.wrapping_add(1);
-            if self.current == 0 {
-                for slot in self.data.chunks_exact_mut(stride) {
-                    slot[0] = 0.0;
-                }
-                self.current = 1;
-            }
-            (self.size, self.stored) = (CACHE_MIN_POSES, 0);
+        if self.n != n
+            || self.m != m
+            || self.data.is_empty()
+            || self.world != world.id
+            || self.margin.to_bits() != margin.to_bits()
+            || self.arm.as_ref() != Some(arm)
+        {
+            self.reset(arm, world, margin, n, m);
         }
         let current = f64::from(self.current);
         if self.stored >= CACHE_GROW_AFTER * self.size && self.size < CACHE_MAX_POSES {
@@ -338,9 +328,35 @@ impl PoseCache {
         (slot[0] == f64::from(self.current) && &slot[2..2 + self.n] == q).then(|| &slot[2 + self.n..][..self.m])
     }
 
+    /// Starts over for (`arm`, `world`, `margin`) with `n` joints and `m` items: a new table if
+    /// the slot layout changed, else a new generation (the old poses no longer match).
+    #[cold]
+    #[inline(never)]
+    fn reset(&mut self, arm: &PlanarArm, world: &World2, margin: f64, n: usize, m: usize) {
+        let stride = 2 + 3 * n + 2 * m;
+        if self.n != n || self.m != m || self.data.is_empty() {
+            (self.n, self.m) = (n, m);
+            // Generation 0 is never current. Zeroed memory: pages are touched only when used.
+            self.data = vec![0.0; CACHE_MAX_POSES * stride];
+            self.current = 0;
+        }
+        self.arm = Some(arm.clone());
+        (self.world, self.margin) = (world.id, margin);
+        self.current = self.current.wrapping_add(1);
+        if self.current == 0 {
+            for slot in self.data.chunks_exact_mut(stride) {
+                slot[0] = 0.0;
+            }
+            self.current = 1;
+        }
+        (self.size, self.stored) = (CACHE_MIN_POSES, 0);
+    }
+
     /// Quadruples the slots in use, moving each current pose to its slot in the larger table:
     /// that slot is its old one plus a multiple of the old size, so no two poses meet and the
     /// slots beyond the old size hold no current pose before the move.
+    #[cold]
+    #[inline(never)]
     fn grow(&mut self, stride: usize, current: f64) {
         let (old, new) = (self.size, 4 * self.size);
         for i in 0..old {
@@ -501,6 +517,7 @@ impl Run<'_> {
     /// The half-angle factors of level `level` (pieces of length `2^−level`), made if new:
     /// the cosine of the half turn directly where it first drops to π/4 or less, and from the
     /// level above by `cos(x/2) = sqrt((1 + cos x) / 2)` below that.
+    #[inline(never)]
     fn half_factors(&mut self, level: usize) {
         let s = &mut *self.s;
         let n = self.qa.len();

@@ -19,6 +19,11 @@
 //! stops, `none` stops after recording (to subtract); `rrt-certified` or `rrt-resolution` runs
 //! RRT-Connect to its first solution on seeds `0..PP_ARM_SEEDS` with that form.
 //! `PP_ARM_PERSEED=1` prints each seed's RRT-Connect times and iterations for both forms.
+//!
+//! Cold starts (wall-clock, many interleaved rounds in one process): `PP_ARM_FORM=rounds`
+//! runs RRT-Connect on seeds `0..PP_ARM_SEEDS` with both forms `PP_ARM_ROUNDS` times over, and
+//! `PP_ARM_FORM=calls` times every motion check of such runs; `PP_ARM_FLUSH=data` evicts the
+//! CPU caches before each run (see `flush`, `rounds` and `calls`).
 
 #[path = "../tests/common/mod.rs"]
 mod common;
@@ -124,6 +129,14 @@ fn run<const N: usize>(p: &ArmProblem, seeds: u64, passes: u64) {
         }
     }
     assert_eq!(cert_only, 0, "{}: certified accepted a motion the resolution form refused", p.name);
+    if std::env::var("PP_ARM_FORM").as_deref() == Ok("calls") {
+        calls::<N>(p, &start, &goal, &config, seeds);
+        return;
+    }
+    if std::env::var("PP_ARM_FORM").as_deref() == Ok("rounds") {
+        rounds::<N>(p, &start, &goal, &config, seeds);
+        return;
+    }
     // Instruction counts (`PP_ARM_FORM`, see the module docs): counts, unlike times, do not
     // depend on the machine's load.
     if let Ok(form) = std::env::var("PP_ARM_FORM") {
@@ -246,4 +259,157 @@ fn run<const N: usize>(p: &ArmProblem, seeds: u64, passes: u64) {
         solved,
         seeds
     );
+}
+
+/// Between runs in the `rounds` and `calls` modes (`PP_ARM_FLUSH`): `data` writes 8 MB (the
+/// CPU's data and unified caches lose what the last run left, as after other work in a real
+/// program), `oracle` runs the dense oracle on the start-goal segment (other code), anything
+/// else nothing.
+fn flush(p: &ArmProblem, start: &[f64], goal: &[f64]) {
+    match std::env::var("PP_ARM_FLUSH").as_deref() {
+        Ok("data") => {
+            let mut buf = vec![1u8; 8 << 20];
+            for i in (0..buf.len()).step_by(64) {
+                buf[i] = buf[i].wrapping_add(1);
+            }
+            black_box(&buf);
+        }
+        Ok("oracle") => {
+            black_box(p.oracle.motion_free(start, goal, 1e-3));
+        }
+        _ => {}
+    }
+}
+
+/// `run` on a fresh world's space, certified or π/100.
+fn one_run<const N: usize, T>(p: &ArmProblem, certified: bool, run: impl FnOnce(&ArmSpace<'_, N>) -> T) -> T {
+    let (arm, world) = p.oracle.to_pp();
+    let space = if certified {
+        ArmSpace::<N>::new(&arm, &world).unwrap()
+    } else {
+        ArmSpace::<N>::with_resolution(&arm, &world, PI / 100.0).unwrap()
+    };
+    run(&space)
+}
+
+/// `PP_ARM_FORM=rounds`: RRT-Connect on seeds `0..seeds`, `PP_ARM_ROUNDS` times over
+/// (default 20), both forms per seed with the order alternating by seed and round, each on a
+/// fresh world after [`flush`]; prints the medians of the time to first solution over all
+/// runs, and the median of the per-round ratios. `PP_ARM_WARM=1` first runs each form once on
+/// another fresh world (same seed), untimed; `PP_ARM_ONLYFORM=cert|res` runs one form only (for
+/// cache simulation under callgrind).
+fn rounds<const N: usize>(p: &ArmProblem, start: &[f64; N], goal: &[f64; N], config: &RrtConnectConfig, seeds: u64) {
+    let rounds = env("PP_ARM_ROUNDS", 20);
+    let warm = std::env::var("PP_ARM_WARM").is_ok();
+    let only_form = std::env::var("PP_ARM_ONLYFORM").ok();
+    let (mut c_us, mut r_us, mut ratios) = (Vec::new(), Vec::new(), Vec::new());
+    let one = |certified: bool, seed: u64| {
+        one_run::<N, _>(p, certified, |space| rrt_connect(space, *start, *goal, config, seed).unwrap())
+            .stats
+            .first_solution_us
+            .unwrap_or(u64::MAX) as f64
+    };
+    for round in 0..rounds {
+        let (mut rc, mut rr) = (Vec::new(), Vec::new());
+        for seed in 0..seeds {
+            let mut go = |certified: bool| {
+                if only_form.as_deref().is_some_and(|f| (f == "cert") != certified) {
+                    return;
+                }
+                flush(p, start, goal);
+                if warm {
+                    one(certified, seed);
+                }
+                let t = one(certified, seed);
+                if certified { rc.push(t) } else { rr.push(t) }
+            };
+            let first = (seed + round) % 2 == 0;
+            go(first);
+            go(!first);
+        }
+        let ratio = median(rc.clone()) / median(rr.clone());
+        if std::env::var("PP_ARM_PERROUND").is_ok() {
+            println!(
+                "round {round}: cert {:.0} us, res {:.0} us, ratio {ratio:.3}",
+                median(rc.clone()),
+                median(rr.clone())
+            );
+        }
+        ratios.push(ratio);
+        c_us.extend(rc);
+        r_us.extend(rr);
+    }
+    let (mc, mr) = (median(c_us), median(r_us));
+    println!(
+        "{} rounds {rounds} x {seeds} seeds{}: median first solution cert {mc:.0} us, res {mr:.0} us, ratio {:.3}; per-round ratio median {:.3}",
+        p.name,
+        if warm { " (warm)" } else { "" },
+        mc / mr,
+        median(ratios)
+    );
+}
+
+/// Wraps a space and times each `motion_valid` call (ns, in call order).
+struct Timer<'a, S> {
+    space: &'a S,
+    ns: RefCell<Vec<u64>>,
+}
+
+impl<S: StateSpace<N>, const N: usize> StateSpace<N> for Timer<'_, S> {
+    fn bounds(&self) -> ([f64; N], [f64; N]) {
+        self.space.bounds()
+    }
+    fn is_valid(&self, s: &[f64; N]) -> bool {
+        self.space.is_valid(s)
+    }
+    fn motion_valid(&self, a: &[f64; N], b: &[f64; N]) -> bool {
+        let t = Instant::now();
+        let v = self.space.motion_valid(a, b);
+        self.ns.borrow_mut().push(t.elapsed().as_nanos() as u64);
+        v
+    }
+}
+
+/// `PP_ARM_FORM=calls`: where a run's time goes. RRT-Connect on seeds `0..seeds`, both forms
+/// per seed (alternating which runs first), each after [`flush`], every motion check timed:
+/// per form the median over runs of the checks' total and of the rest of the time to a first
+/// solution, and the median time of the k-th check of a run (k = 0, 1, 2, 3, 4–7, 8–15,
+/// 16–63, 64+), which shows what a cold start costs.
+fn calls<const N: usize>(p: &ArmProblem, start: &[f64; N], goal: &[f64; N], config: &RrtConnectConfig, seeds: u64) {
+    let bucket = |k: usize| match k {
+        0..=3 => k,
+        4..=7 => 4,
+        8..=15 => 5,
+        16..=63 => 6,
+        _ => 7,
+    };
+    let mut by_call: [Vec<Vec<f64>>; 2] = [vec![Vec::new(); 8], vec![Vec::new(); 8]];
+    let (mut checks, mut rest) = ([Vec::new(), Vec::new()], [Vec::new(), Vec::new()]);
+    for seed in 0..seeds {
+        for certified in [seed % 2 == 0, seed % 2 == 1] {
+            flush(p, start, goal);
+            let (first, ns) = one_run::<N, _>(p, certified, |space| {
+                let timer = Timer { space, ns: RefCell::new(Vec::new()) };
+                let r = rrt_connect(&timer, *start, *goal, config, seed).unwrap();
+                (r.stats.first_solution_us.unwrap_or(0) as f64, timer.ns.into_inner())
+            });
+            let form = usize::from(!certified);
+            let total = ns.iter().sum::<u64>() as f64 / 1000.0;
+            checks[form].push(total);
+            rest[form].push(first - total);
+            for (k, t) in ns.into_iter().enumerate() {
+                by_call[form][bucket(k)].push(t as f64);
+            }
+        }
+    }
+    for (form, name) in [(0, "cert"), (1, "res")] {
+        let per_call: Vec<String> = by_call[form].iter().map(|v| format!("{:.0}", median(v.clone()))).collect();
+        println!(
+            "{} {name}: median per run: motion checks {:.1} us, rest {:.1} us; median ns of check 0,1,2,3,4-7,8-15,16-63,64+: {}",
+            p.name,
+            median(checks[form].clone()),
+            median(rest[form].clone()),
+            per_call.join(" ")
+        );
+    }
 }
