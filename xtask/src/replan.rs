@@ -9,26 +9,23 @@
 //! "D* Lite expands at least 5 times fewer nodes than repeated A* over the same walks" is
 //! judged on.
 //!
-//! The simulation itself lives in `pp_graph_search::dynamic::simulate`; this module parses
-//! flags, builds the believed map (a seeded ChaCha8 stream hides obstacles, or `--believed`
-//! reads a second map), prints, and draws per planner an animated GIF of the walk and an SVG
-//! of the final walk under `--out` (pp-viz).
+//! The simulation itself lives in `pp_graph_search::dynamic::simulate`, the pictures (per
+//! planner an animated GIF of the walk and an SVG of the final walk under `--out`) and the
+//! summary's peer ratios in `pp_cli::replan_report`; this module parses flags, seeds the
+//! ChaCha8 stream that hides obstacles from the believed map (or reads `--believed`) and
+//! prints.
 
 use std::io::Write as _;
-use std::path::{Path, PathBuf};
+use std::path::PathBuf;
 
 use anyhow::{Context as _, bail};
+use pp_cli::replan_report::{PeerRatios, grid_scene, ratio, write_walk_images};
 use pp_facade::grid::{Cell2, Grid2, movingai};
 use pp_facade::search::SearchState;
-/// `base` with `.ext` appended to its file name (map stems may contain dots, so not
-/// `with_extension`): the library's, also for `chase`.
-pub(crate) use pp_facade::search::dynamic::with_suffix;
 use pp_facade::search::dynamic::{
-    CellChange, MapSummary, ReplanPolicy, ReplanTotals as Totals, Replanner, SimulationConfig, SimulationOutcome,
-    WalkRecord, differences, hide_obstacles, map_scen_pairs, read_believed, scenario_problems, simulate_problems,
-    sum_maps,
+    MapSummary, ReplanPolicy, ReplanTotals as Totals, Replanner, SimulationConfig, SimulationOutcome, differences,
+    hide_obstacles, map_scen_pairs, read_believed, scenario_problems, simulate_problems, sum_maps,
 };
-use pp_viz::{GifOptions, GridScene, Overlay, Scene, SvgOptions, TrajectoryStep};
 use rand::{Rng as _, SeedableRng as _};
 use rand_chacha::ChaCha8Rng;
 
@@ -328,11 +325,6 @@ struct JsonSummary<'a> {
     map_build_us: u64,
 }
 
-/// `a / b`, a `b` of 0 counted as 1.
-fn ratio(a: f64, b: f64) -> f64 {
-    a / b.max(1.0)
-}
-
 /// The summary rows of a set of walks: per planner its sums and its ratios against the
 /// peers that ran in the same run (repeated A*, repeated grid A*, the generic D* Lite).
 struct Summary<'a> {
@@ -352,20 +344,8 @@ impl Summary<'_> {
 
     /// `(same_walk, independent, time_vs_grid, vs_search, vs_lite)` of planner `k`.
     fn ratios(&self, totals: &[Totals], k: usize) -> (f64, Option<f64>, Option<f64>, Option<f64>, Option<f64>) {
-        let t = &totals[k];
-        let time =
-            |p: Replanner, f: fn(&Totals) -> u64| self.position(p).map(|a| ratio(f(t) as f64, f(&totals[a]) as f64));
-        let independent = match self.position(Replanner::AstarReplan) {
-            Some(a) if a != k => Some(ratio(totals[a].expanded as f64, t.expanded as f64)),
-            _ => None,
-        };
-        (
-            t.same_walk_ratio(),
-            independent,
-            time(Replanner::GridAstarReplan, |t| t.planning_us),
-            time(Replanner::GridAstarReplan, Totals::search_us),
-            time(Replanner::DStarLite, |t| t.planning_us),
-        )
+        let r = PeerRatios::of(self.planners, totals, k);
+        (r.same_walk, r.independent, r.time_vs_grid_astar, r.time_vs_grid_astar_search, r.time_vs_dstar_lite)
     }
 
     fn header(&self, out: &mut impl std::io::Write) -> anyhow::Result<()> {
@@ -572,104 +552,11 @@ fn run_many(args: &Args, planners: &[Replanner]) -> anyhow::Result<std::process:
     exit_status(summaries.iter().map(|m| m.failures).sum())
 }
 
-/// The picture of a grid: its blocked cells.
-pub(crate) fn grid_scene(grid: &Grid2) -> anyhow::Result<GridScene> {
-    let blocked = (0..grid.n_cells()).map(|i| grid.is_blocked_index(i)).collect();
-    Ok(GridScene::new(grid.width(), grid.height(), blocked)?)
-}
-
-/// The centre of a cell in picture coordinates.
-pub(crate) fn centre(c: Cell2) -> (f64, f64) {
-    (f64::from(c.x) + 0.5, f64::from(c.y) + 0.5)
-}
-
-/// The steps `pp_viz::trajectory_frames` draws out of `n` when it may draw `frames`: evenly
-/// spread, first and last included (its documented subsampling). Only those steps need
-/// their known cells, which keeps long walks on big maps small in memory.
-pub(crate) fn frame_picks(n: usize, frames: usize) -> Vec<usize> {
-    let k = n.min(frames);
-    if k <= 1 { n.checked_sub(1).into_iter().collect() } else { (0..k).map(|i| i * (n - 1) / (k - 1)).collect() }
-}
-
-/// The animation frames of a recorded walk: frame 0 after the first sensing and plan, then one
-/// per step (subsampled by pp-viz to `opts.frames`), each with the obstacles the robot
-/// believes at that moment drawn as walls over the true map whose other walls are hidden.
-pub(crate) fn walk_steps(believed: &Grid2, record: &WalkRecord, opts: &GifOptions) -> Vec<TrajectoryStep> {
-    let n = record.steps.len() + 1;
-    let picks = frame_picks(n, opts.frames as usize);
-    let mut belief = believed.clone();
-    // As the simulation: the robot knows its start and goal cells are free.
-    belief.set_blocked(record.start, false);
-    if let Some(&goal) = record.initial_plan.last() {
-        belief.set_blocked(goal, false);
-    }
-    let apply = |belief: &mut Grid2, changes: &[(Cell2, CellChange)]| {
-        for &(c, ch) in changes {
-            match ch {
-                CellChange::Block => belief.set_blocked(c, true),
-                CellChange::Free => belief.set_blocked(c, false),
-                CellChange::Cost(_) => {}
-            }
-        }
-    };
-    apply(&mut belief, &record.initial_discovered);
-    let mut next_pick = picks.iter().peekable();
-    let mut steps = Vec::with_capacity(n);
-    for i in 0..n {
-        let position = if i == 0 {
-            record.start
-        } else {
-            let s = &record.steps[i - 1];
-            apply(&mut belief, &s.discovered);
-            s.position
-        };
-        let mut step = TrajectoryStep { robot: centre(position), ..TrajectoryStep::default() };
-        if next_pick.peek() == Some(&&i) {
-            next_pick.next();
-            step.known_cells =
-                (0..belief.n_cells()).filter(|&j| belief.is_blocked_index(j)).map(|j| j as u32).collect();
-            step.plan = record.plan_at(i).iter().map(|&c| centre(c)).collect();
-        }
-        steps.push(step);
-    }
-    steps
-}
-
-/// Writes `<base>.gif` (the walk animated: robot, known walls, hidden walls greyed, current
-/// plan) and `<base>.svg` (the true map with the walked trajectory and the last plan).
-fn write_walk_images(
-    base: &Path,
-    scene: &GridScene,
-    believed: &Grid2,
-    record: &WalkRecord,
-    goal: Cell2,
-    title: &str,
-) -> anyhow::Result<()> {
-    let opts = GifOptions { hide_walls: true, titles: vec![title.to_string()], ..GifOptions::default() };
-    let steps = walk_steps(believed, record, &opts);
-    let scene_any = Scene::Grid(scene.clone());
-    let frames = pp_viz::trajectory_frames(&scene_any, &steps, Some(centre(goal)), &opts)?;
-    let bytes = pp_viz::encode_gif(&scene_any, &frames, &opts)?;
-    pp_viz::save_bytes(&with_suffix(base, "gif"), &bytes)?;
-    let walked: Vec<(f64, f64)> =
-        std::iter::once(record.start).chain(record.steps.iter().map(|s| s.position)).map(centre).collect();
-    let overlay = Overlay {
-        title: title.to_string(),
-        path: record.plan_at(record.steps.len()).iter().map(|&c| centre(c)).collect(),
-        start: Some(centre(record.start)),
-        goal: Some(centre(goal)),
-        trajectory: walked,
-        ..Overlay::default()
-    };
-    pp_viz::write_svg(&with_suffix(base, "svg"), &scene_any, &overlay, &SvgOptions::default())?;
-    Ok(())
-}
-
 #[cfg(test)]
 mod tests {
     use super::*;
     use pp_facade::search::dynamic::{DynamicError, simulate};
-    use pp_viz::Ink;
+    use pp_viz::{GifOptions, Ink};
 
     /// A 20x10 room split by a wall at x = 10 with a gap in the bottom row.
     const ROOM: &str = "\
@@ -757,58 +644,6 @@ mod tests {
         let svg = std::fs::read_to_string(dir.join("out/room_0_dstar-lite.svg")).unwrap();
         let doc = roxmltree::Document::parse(&svg).unwrap();
         assert_eq!(doc.root_element().tag_name().name(), "svg");
-    }
-
-    #[test]
-    fn known_cells_of_the_last_frame_are_the_walls_within_the_sensor_radius_of_the_walk() {
-        let truth = Grid2::from_ascii(ROOM).unwrap();
-        let empty = Grid2::new(20, 10).unwrap();
-        let config = SimulationConfig { sensor_radius: 2.0, record: true, ..SimulationConfig::default() };
-        let o = simulate(&truth, &empty, Cell2::new(2, 5), Cell2::new(17, 5), Replanner::AstarReplan, &config).unwrap();
-        let record = o.record.unwrap();
-        let opts = GifOptions::default();
-        let steps = walk_steps(&empty, &record, &opts);
-        assert_eq!(steps.len(), o.steps + 1);
-        // Oracle: every true wall within 2 cells of a visited cell, found by brute force.
-        let visited: Vec<Cell2> =
-            std::iter::once(record.start).chain(record.steps.iter().map(|s| s.position)).collect();
-        let mut seen: Vec<u32> = (0..truth.n_cells())
-            .filter(|&i| {
-                let c = truth.cell(i);
-                truth.is_blocked_index(i)
-                    && visited.iter().any(|v| {
-                        let (dx, dy) = (f64::from(v.x) - f64::from(c.x), f64::from(v.y) - f64::from(c.y));
-                        dx * dx + dy * dy <= 4.0
-                    })
-            })
-            .map(|i| i as u32)
-            .collect();
-        seen.sort_unstable();
-        let last = steps.last().unwrap();
-        assert!(!seen.is_empty());
-        assert_eq!(last.known_cells, seen);
-        assert!(steps[0].known_cells.is_empty());
-        assert_eq!(last.robot, (17.5, 5.5));
-    }
-
-    #[test]
-    fn frame_picks_are_the_steps_pp_viz_draws() {
-        let scene = Scene::Grid(GridScene::new(200, 1, vec![false; 200]).unwrap());
-        for (n, frames) in [(150usize, 60u32), (10, 60), (60, 60), (61, 60), (1, 60), (7, 1)] {
-            let steps: Vec<TrajectoryStep> =
-                (0..n).map(|x| TrajectoryStep { robot: (x as f64 + 0.5, 0.5), ..TrajectoryStep::default() }).collect();
-            let opts = GifOptions { frames, ..GifOptions::default() };
-            let drawn = pp_viz::trajectory_frames(&scene, &steps, None, &opts).unwrap();
-            let picks = frame_picks(n, frames as usize);
-            assert_eq!(drawn.len(), picks.len(), "n {n}");
-            for (frame, &i) in drawn.iter().zip(&picks) {
-                let robot = frame.ops.iter().find_map(|op| match op {
-                    pp_viz::DrawOp::Disc { centre, ink: Ink::Robot, .. } => Some(*centre),
-                    _ => None,
-                });
-                assert_eq!(robot, Some(steps[i].robot), "n {n} frame of step {i}");
-            }
-        }
     }
 
     #[test]

@@ -10,6 +10,9 @@
 //! | [`input`] | a map or scenario file plus command-line flags into a scenario |
 //! | [`cli`] | the `pp` command line and its exit codes |
 //! | [`ompl_log`] | OMPL's benchmark log format |
+//! | [`bench`] | the timing harness of `cargo xtask bench`: planners against a peer, in rounds |
+//! | [`replan_report`] | pictures and peer ratios of `cargo xtask replan`'s replanning walks |
+//! | [`chase_report`] | trajectory files, target positions and animations of `cargo xtask chase` |
 //!
 //! ```
 //! let map = concat!(env!("CARGO_MANIFEST_DIR"), "/../../fixtures/scenarios/maze.txt");
@@ -19,9 +22,12 @@
 //! assert_eq!((record.algorithm.as_str(), record.solved), ("astar", Some(true)));
 //! ```
 
+pub mod bench;
+pub mod chase_report;
 pub mod cli;
 pub mod compare;
 pub mod images;
 pub mod input;
 pub mod ompl_log;
 pub mod record;
+pub mod replan_report;
