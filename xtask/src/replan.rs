@@ -19,12 +19,12 @@ use std::io::Write as _;
 use std::path::PathBuf;
 
 use anyhow::{Context as _, bail};
-use pp_cli::replan_report::{PeerRatios, grid_scene, ratio, write_walk_images};
+use pp_cli::replan_report::{PeerRatios, RunSettings, SummaryRow, WalkRow, grid_scene, ratio, write_walk_images};
 use pp_facade::grid::{Cell2, Grid2, movingai};
 use pp_facade::search::SearchState;
 use pp_facade::search::dynamic::{
-    MapSummary, ReplanPolicy, ReplanTotals as Totals, Replanner, SimulationConfig, SimulationOutcome, differences,
-    hide_obstacles, map_scen_pairs, read_believed, scenario_problems, simulate_problems, sum_maps,
+    MapSummary, ReplanPolicy, ReplanTotals as Totals, Replanner, SimulationConfig, differences, hide_obstacles,
+    map_scen_pairs, read_believed, scenario_problems, simulate_problems, sum_maps,
 };
 use rand::{Rng as _, SeedableRng as _};
 use rand_chacha::ChaCha8Rng;
@@ -111,26 +111,6 @@ pub(crate) fn parse_cell(text: &str) -> Result<Cell2, String> {
     let (x, y) = text.split_once(',').ok_or_else(|| format!("`{text}`: expected X,Y"))?;
     let p = |v: &str| v.trim().parse::<u32>().map_err(|e| format!("`{text}`: {e}"));
     Ok(Cell2::new(p(x)?, p(y)?))
-}
-
-#[derive(serde::Serialize)]
-struct JsonRow<'a> {
-    map: &'a str,
-    id: usize,
-    from: [u32; 2],
-    to: [u32; 2],
-    unknown: f64,
-    sensor_radius: f64,
-    seed: u64,
-    algorithm: &'static str,
-    reached: bool,
-    steps: usize,
-    cost_walked: f64,
-    replans: usize,
-    expanded_total: usize,
-    planning_us: u64,
-    /// What a fresh A* expands at the same plan and replan points of this same walk.
-    astar_same_walk_expanded: Option<usize>,
 }
 
 /// The planners named on the command line (all when none is).
@@ -237,7 +217,7 @@ pub fn run(args: &Args) -> anyhow::Result<std::process::ExitCode> {
                 o.planning_us
             )?,
             Format::Jsonl => {
-                let row = json_row(&map_name, id, from, to, args, planner, o);
+                let row = WalkRow::new(&map_name, id, from, to, &settings(args), planner, o);
                 writeln!(out, "{}", serde_json::to_string(&row)?)?;
             }
         }
@@ -256,6 +236,16 @@ pub fn run(args: &Args) -> anyhow::Result<std::process::ExitCode> {
     exit_status(failures)
 }
 
+/// The settings every JSON line repeats.
+fn settings(args: &Args) -> RunSettings {
+    RunSettings { unknown: args.unknown, sensor_radius: args.sensor_radius, seed: args.seed, every: args.every }
+}
+
+/// A ratio with two decimals, `-` when its peer did not run.
+fn show(r: Option<f64>) -> String {
+    r.map_or_else(|| "-".to_string(), |r| format!("{r:.2}"))
+}
+
 /// Exit status 1 (with a message) when some walk did not reach a reachable goal.
 fn exit_status(failures: usize) -> anyhow::Result<std::process::ExitCode> {
     if 0 < failures {
@@ -263,66 +253,6 @@ fn exit_status(failures: usize) -> anyhow::Result<std::process::ExitCode> {
         return Ok(std::process::ExitCode::from(1));
     }
     Ok(std::process::ExitCode::SUCCESS)
-}
-
-fn json_row<'a>(
-    map: &'a str,
-    id: usize,
-    from: Cell2,
-    to: Cell2,
-    args: &Args,
-    planner: Replanner,
-    o: &SimulationOutcome,
-) -> JsonRow<'a> {
-    JsonRow {
-        map,
-        id,
-        from: [from.x, from.y],
-        to: [to.x, to.y],
-        unknown: args.unknown,
-        sensor_radius: args.sensor_radius,
-        seed: args.seed,
-        algorithm: planner.name(),
-        reached: o.reached,
-        steps: o.steps,
-        cost_walked: o.cost_walked,
-        replans: o.replans,
-        expanded_total: o.expanded_total,
-        planning_us: o.planning_us,
-        astar_same_walk_expanded: o.baseline_expanded,
-    }
-}
-
-#[derive(serde::Serialize)]
-struct JsonSummary<'a> {
-    /// `total` (one map), `map`, `folder` or `grand_total`.
-    summary: &'static str,
-    name: &'a str,
-    maps: usize,
-    problems: usize,
-    unknown: f64,
-    sensor_radius: f64,
-    seed: u64,
-    every: usize,
-    algorithm: &'static str,
-    reached: usize,
-    runs: usize,
-    steps: usize,
-    replans: usize,
-    expanded_total: usize,
-    planning_us: u64,
-    astar_same_walk_expanded: usize,
-    same_walk_ratio: f64,
-    /// astar-replan's own walks' expansions / this planner's (when astar-replan ran).
-    independent_ratio: Option<f64>,
-    /// This planner's planning time / grid-astar-replan's (when it ran), same run.
-    time_vs_grid_astar: Option<f64>,
-    /// The same, both without the time spent building prepared maps.
-    time_vs_grid_astar_search: Option<f64>,
-    /// This planner's planning time / dstar-lite's (when it ran), same run.
-    time_vs_dstar_lite: Option<f64>,
-    /// The part of `planning_us` spent building prepared maps.
-    map_build_us: u64,
 }
 
 /// The summary rows of a set of walks: per planner its sums and its ratios against the
@@ -340,12 +270,6 @@ impl Summary<'_> {
 
     fn position(&self, p: Replanner) -> Option<usize> {
         self.planners.iter().position(|&q| q == p)
-    }
-
-    /// `(same_walk, independent, time_vs_grid, vs_search, vs_lite)` of planner `k`.
-    fn ratios(&self, totals: &[Totals], k: usize) -> (f64, Option<f64>, Option<f64>, Option<f64>, Option<f64>) {
-        let r = PeerRatios::of(self.planners, totals, k);
-        (r.same_walk, r.independent, r.time_vs_grid_astar, r.time_vs_grid_astar_search, r.time_vs_dstar_lite)
     }
 
     fn header(&self, out: &mut impl std::io::Write) -> anyhow::Result<()> {
@@ -383,11 +307,11 @@ impl Summary<'_> {
         let args = self.args;
         for (k, &p) in self.planners.iter().enumerate() {
             let t = &totals[k];
-            let (same, independent, time, search, lite) = self.ratios(totals, k);
+            let r = PeerRatios::of(self.planners, totals, k);
             match args.format {
                 Format::Table => {
-                    let show = |r: Option<f64>| r.map_or_else(|| "-".to_string(), |r| format!("{r:.2}"));
-                    let same = if p == Replanner::AstarReplan { "-".to_string() } else { format!("{same:.2}") };
+                    let same =
+                        if p == Replanner::AstarReplan { "-".to_string() } else { format!("{:.2}", r.same_walk) };
                     writeln!(
                         out,
                         "{:<28} {:>5} {:<17} {:>5}/{:<5} {:>7} {:>13} {:>13} {:>9} {:>9} {:>11} {:>12} {:>9} {:>8}",
@@ -400,38 +324,15 @@ impl Summary<'_> {
                         t.expanded,
                         t.baseline,
                         same,
-                        show(independent),
+                        show(r.independent),
                         t.planning_us / 1000,
-                        show(time),
-                        show(search),
-                        show(lite)
+                        show(r.time_vs_grid_astar),
+                        show(r.time_vs_grid_astar_search),
+                        show(r.time_vs_dstar_lite)
                     )?;
                 }
                 Format::Jsonl => {
-                    let row = JsonSummary {
-                        summary: kind,
-                        name,
-                        maps,
-                        problems,
-                        unknown: args.unknown,
-                        sensor_radius: args.sensor_radius,
-                        seed: args.seed,
-                        every: args.every,
-                        algorithm: p.name(),
-                        reached: t.reached,
-                        runs: t.runs,
-                        steps: t.steps,
-                        replans: t.replans,
-                        expanded_total: t.expanded,
-                        planning_us: t.planning_us,
-                        astar_same_walk_expanded: t.baseline,
-                        same_walk_ratio: same,
-                        independent_ratio: independent,
-                        time_vs_grid_astar: time,
-                        time_vs_grid_astar_search: search,
-                        time_vs_dstar_lite: lite,
-                        map_build_us: t.map_build_us,
-                    };
+                    let row = SummaryRow::new(kind, name, maps, problems, &settings(args), p, t, &r);
                     writeln!(out, "{}", serde_json::to_string(&row)?)?;
                 }
             }
@@ -448,7 +349,7 @@ impl Summary<'_> {
         }
         if let Some(k) = self.position(Replanner::DStarLite) {
             let t = &totals[k];
-            let independent = self.ratios(totals, k).1;
+            let independent = PeerRatios::of(self.planners, totals, k).independent;
             writeln!(
                 out,
                 "same walks: A* from scratch / dstar-lite = {} / {} = {:.2} (issue 5 target: >= 5){}",
@@ -462,21 +363,21 @@ impl Summary<'_> {
         for p in [Replanner::GridDStarLite, Replanner::GridLpaStar] {
             let Some(k) = self.position(p) else { continue };
             let t = &totals[k];
-            let (same, _, time, search, lite) = self.ratios(totals, k);
-            let show = |r: Option<f64>| r.map_or_else(|| "-".to_string(), |r| format!("{r:.2}"));
+            let r = PeerRatios::of(self.planners, totals, k);
             let expanded =
                 self.position(Replanner::DStarLite).map(|l| ratio(t.expanded as f64, totals[l].expanded as f64));
             writeln!(
                 out,
                 "{}: planning time / grid-astar-replan's searches = {} (issue 20 target: <= 1 on every family, \
                  <= 0.2 on Dragon Age), with its map builds = {}, / dstar-lite = {}; expanded / dstar-lite = {}; \
-                 same walks A* / {} = {same:.2}",
+                 same walks A* / {} = {:.2}",
                 p.name(),
-                show(search),
-                show(time),
-                show(lite),
+                show(r.time_vs_grid_astar_search),
+                show(r.time_vs_grid_astar),
+                show(r.time_vs_dstar_lite),
                 show(expanded),
-                p.name()
+                p.name(),
+                r.same_walk
             )?;
         }
         Ok(())

@@ -1,13 +1,14 @@
 //! The report of `cargo xtask replan`: the pictures of a replanning walk (an animated GIF of
-//! what the robot believed and planned at each step, an SVG of the final walk) and the
-//! ratios its summary rows print against the peers of the same run. The walks themselves are
+//! what the robot believed and planned at each step, an SVG of the final walk), the ratios
+//! its summary rows print against the peers of the same run, and its JSON lines
+//! ([`WalkRow`], [`SummaryRow`]). The walks themselves are
 //! `pp_graph_search::dynamic::simulate`; `cargo xtask chase` draws with the same helpers
 //! ([`grid_scene`], [`cell_centre`], [`frame_picks`]).
 
 use std::path::Path;
 
 use pp_facade::grid::{Cell2, Grid2};
-use pp_facade::search::dynamic::{CellChange, ReplanTotals, Replanner, WalkRecord, with_suffix};
+use pp_facade::search::dynamic::{CellChange, ReplanTotals, Replanner, SimulationOutcome, WalkRecord, with_suffix};
 use pp_viz::{GifOptions, GridScene, Overlay, Scene, SvgOptions, TrajectoryStep};
 
 /// The picture of a grid: its blocked cells.
@@ -231,6 +232,204 @@ impl PeerRatios {
             time_vs_grid_astar: time(Replanner::GridAstarReplan, |t| t.planning_us),
             time_vs_grid_astar_search: time(Replanner::GridAstarReplan, ReplanTotals::search_us),
             time_vs_dstar_lite: time(Replanner::DStarLite, |t| t.planning_us),
+        }
+    }
+}
+
+/// The run's settings that every JSON line of `replan` repeats.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct RunSettings {
+    /// Fraction of the true obstacles hidden from the believed map.
+    pub unknown: f64,
+    /// Sensor radius, cells.
+    pub sensor_radius: f64,
+    /// Seed of the stream that hid the obstacles.
+    pub seed: u64,
+    /// Scenario rows 0, K, 2K, ... were run (K = `every`).
+    pub every: usize,
+}
+
+/// One JSON line of `replan`: one walk of one planner.
+///
+/// ```
+/// use pp_cli::replan_report::{RunSettings, WalkRow};
+/// use pp_facade::grid::{Cell2, Grid2};
+/// use pp_facade::search::dynamic::{Replanner, SimulationConfig, simulate};
+/// let truth = Grid2::from_ascii("...#...\n...#...\n.......\n").unwrap();
+/// let believed = Grid2::new(7, 3).unwrap();
+/// let config = SimulationConfig { sensor_radius: 1.5, ..SimulationConfig::default() };
+/// let (from, to) = (Cell2::new(0, 0), Cell2::new(6, 0));
+/// let walk = simulate(&truth, &believed, from, to, Replanner::DStarLite, &config).unwrap();
+/// let settings = RunSettings { unknown: 1.0, sensor_radius: 1.5, seed: 1, every: 1 };
+/// let row = WalkRow::new("room.map", 0, from, to, &settings, Replanner::DStarLite, &walk);
+/// let json = serde_json::to_string(&row).unwrap();
+/// assert!(json.starts_with(r#"{"map":"room.map","id":0,"from":[0,0],"to":[6,0],"unknown":1.0,"#), "{json}");
+/// assert!(json.contains(r#""algorithm":"dstar-lite","reached":true"#), "{json}");
+/// ```
+#[derive(Debug, Clone, PartialEq, serde::Serialize)]
+pub struct WalkRow<'a> {
+    /// The true map's file name.
+    pub map: &'a str,
+    /// The problem's scenario row (0 for `--from/--to`).
+    pub id: usize,
+    /// Start cell `[x, y]`.
+    pub from: [u32; 2],
+    /// Goal cell `[x, y]`.
+    pub to: [u32; 2],
+    /// [`RunSettings::unknown`].
+    pub unknown: f64,
+    /// [`RunSettings::sensor_radius`].
+    pub sensor_radius: f64,
+    /// [`RunSettings::seed`].
+    pub seed: u64,
+    /// The planner's name.
+    pub algorithm: &'static str,
+    /// Whether the robot reached the goal.
+    pub reached: bool,
+    /// Steps walked.
+    pub steps: usize,
+    /// Cost of the walk, cells.
+    pub cost_walked: f64,
+    /// Searches after the first plan.
+    pub replans: usize,
+    /// Nodes expanded over every plan and replan.
+    pub expanded_total: usize,
+    /// Planning time, microseconds.
+    pub planning_us: u64,
+    /// What a fresh A* expands at the same plan and replan points of this same walk.
+    pub astar_same_walk_expanded: Option<usize>,
+}
+
+impl<'a> WalkRow<'a> {
+    /// The line of `planner`'s walk `o` from `from` to `to` on `map`.
+    #[must_use]
+    pub fn new(
+        map: &'a str,
+        id: usize,
+        from: Cell2,
+        to: Cell2,
+        settings: &RunSettings,
+        planner: Replanner,
+        o: &SimulationOutcome,
+    ) -> WalkRow<'a> {
+        WalkRow {
+            map,
+            id,
+            from: [from.x, from.y],
+            to: [to.x, to.y],
+            unknown: settings.unknown,
+            sensor_radius: settings.sensor_radius,
+            seed: settings.seed,
+            algorithm: planner.name(),
+            reached: o.reached,
+            steps: o.steps,
+            cost_walked: o.cost_walked,
+            replans: o.replans,
+            expanded_total: o.expanded_total,
+            planning_us: o.planning_us,
+            astar_same_walk_expanded: o.baseline_expanded,
+        }
+    }
+}
+
+/// One JSON summary line of `replan`: one planner's sums over a map, a folder or all.
+///
+/// ```
+/// use pp_cli::replan_report::{PeerRatios, RunSettings, SummaryRow};
+/// use pp_facade::search::dynamic::{ReplanTotals, Replanner};
+/// let totals = [ReplanTotals { runs: 2, reached: 2, expanded: 40, baseline: 200, ..ReplanTotals::default() }];
+/// let ratios = PeerRatios::of(&[Replanner::DStarLite], &totals, 0);
+/// let settings = RunSettings { unknown: 0.3, sensor_radius: 5.0, seed: 1, every: 10 };
+/// let row = SummaryRow::new("map", "room.map", 1, 2, &settings, Replanner::DStarLite, &totals[0], &ratios);
+/// let json = serde_json::to_string(&row).unwrap();
+/// assert!(json.starts_with(r#"{"summary":"map","name":"room.map","maps":1,"problems":2,"#), "{json}");
+/// assert!(json.contains(r#""same_walk_ratio":5.0,"independent_ratio":null"#), "{json}");
+/// ```
+#[derive(Debug, Clone, PartialEq, serde::Serialize)]
+pub struct SummaryRow<'a> {
+    /// `total` (one map), `map`, `folder` or `grand_total`.
+    pub summary: &'static str,
+    /// The map, the folder or `GRAND TOTAL`.
+    pub name: &'a str,
+    /// Maps summed.
+    pub maps: usize,
+    /// Problems summed.
+    pub problems: usize,
+    /// [`RunSettings::unknown`].
+    pub unknown: f64,
+    /// [`RunSettings::sensor_radius`].
+    pub sensor_radius: f64,
+    /// [`RunSettings::seed`].
+    pub seed: u64,
+    /// [`RunSettings::every`].
+    pub every: usize,
+    /// The planner's name.
+    pub algorithm: &'static str,
+    /// Walks that reached the goal.
+    pub reached: usize,
+    /// Walks.
+    pub runs: usize,
+    /// Steps walked.
+    pub steps: usize,
+    /// Searches after the first plans.
+    pub replans: usize,
+    /// Nodes expanded.
+    pub expanded_total: usize,
+    /// Planning time, microseconds.
+    pub planning_us: u64,
+    /// What A* from scratch expands at this planner's plan points of the same walks.
+    pub astar_same_walk_expanded: usize,
+    /// [`PeerRatios::same_walk`].
+    pub same_walk_ratio: f64,
+    /// [`PeerRatios::independent`].
+    pub independent_ratio: Option<f64>,
+    /// [`PeerRatios::time_vs_grid_astar`].
+    pub time_vs_grid_astar: Option<f64>,
+    /// [`PeerRatios::time_vs_grid_astar_search`].
+    pub time_vs_grid_astar_search: Option<f64>,
+    /// [`PeerRatios::time_vs_dstar_lite`].
+    pub time_vs_dstar_lite: Option<f64>,
+    /// The part of `planning_us` spent building prepared maps.
+    pub map_build_us: u64,
+}
+
+impl<'a> SummaryRow<'a> {
+    /// The line of `planner`'s sums `t` (with their ratios `r`) under `name`.
+    #[must_use]
+    #[allow(clippy::too_many_arguments, reason = "one value per column group of the line")]
+    pub fn new(
+        summary: &'static str,
+        name: &'a str,
+        maps: usize,
+        problems: usize,
+        settings: &RunSettings,
+        planner: Replanner,
+        t: &ReplanTotals,
+        r: &PeerRatios,
+    ) -> SummaryRow<'a> {
+        SummaryRow {
+            summary,
+            name,
+            maps,
+            problems,
+            unknown: settings.unknown,
+            sensor_radius: settings.sensor_radius,
+            seed: settings.seed,
+            every: settings.every,
+            algorithm: planner.name(),
+            reached: t.reached,
+            runs: t.runs,
+            steps: t.steps,
+            replans: t.replans,
+            expanded_total: t.expanded,
+            planning_us: t.planning_us,
+            astar_same_walk_expanded: t.baseline,
+            same_walk_ratio: r.same_walk,
+            independent_ratio: r.independent,
+            time_vs_grid_astar: r.time_vs_grid_astar,
+            time_vs_grid_astar_search: r.time_vs_grid_astar_search,
+            time_vs_dstar_lite: r.time_vs_dstar_lite,
+            map_build_us: t.map_build_us,
         }
     }
 }
