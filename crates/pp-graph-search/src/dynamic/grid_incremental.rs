@@ -11,9 +11,11 @@
 //!         times the entered cell's multiplier; k ≤ 32 such that every finite g < 2⁶⁰
 //! h       octile (Manhattan for 4-connected) in the same fixed point, unscaled (costs may
 //!         change, every multiplier is ≥ 1): consistent and symmetric, exactly
-//! state   20 bytes per cell: g and rhs (16), the node's slot in the queue (4)
-//! queue   one indexed 4-ary heap (`indexed_heap`) with decrease- and increase-key for the
-//!         under- and overconsistent nodes of the generic planners' two queues, merged
+//! state   25 bytes per cell: !g and !rhs (16: a fresh cell is zeroed memory, so a new
+//!         engine's state is mapped lazily as the search touches it), the node's place
+//!         in the queue (9, zeroed too)
+//! queue   a radix heap on k1 over an indexed 4-ary heap for the least k1 (`radix_queue`,
+//!         `indexed_heap`), with decrease- and increase-key, for the under- and overconsistent nodes of the generic planners' two queues, merged
 //!         into one order that pops what they pop:
 //!           (k1, kind, k2', node) ascending, kind 0 = under (k2' = g), 1 = over
 //!           (k2' = 2⁶² − 1 − rhs: larger rhs first); a node is queued once, with its key
@@ -39,7 +41,8 @@
 //! breaks some `k1`/`k2` ties differently there: the expansions may differ by such ties,
 //! the path costs agree.
 
-use super::indexed_heap::{Entry, IndexedHeap};
+use super::indexed_heap::Entry;
+use super::radix_queue::RadixQueue;
 use super::{CellChange, DynamicError, IncrementalTotals};
 use crate::bucket_queue::BucketQueue;
 use crate::{NodePath, SearchError, SearchStats};
@@ -59,15 +62,17 @@ pub(crate) const KM_LIMIT: u64 = 1 << 61;
 const MOVE_DX: [isize; 8] = [1, -1, 0, 0, 1, -1, 1, -1];
 const MOVE_DY: [isize; 8] = [0, 0, 1, -1, 1, 1, -1, -1];
 
-/// A cell's search values (16 bytes: what the lookahead reads of a neighbour is in one
-/// place, the queued key apart).
+/// A cell's search values, decoded (see [`Engine::node`]).
 #[derive(Debug, Clone, Copy)]
 struct Node {
     g: u64,
     rhs: u64,
 }
 
-const FRESH: Node = Node { g: INF, rhs: INF };
+/// A cell's search values as stored: `[!g, !rhs]` (16 bytes, what the lookahead reads of a
+/// neighbour in one place), so a fresh cell (both ∞) is zeroed memory and a new engine's
+/// state is mapped lazily, page by page, as the search touches it.
+const FRESH: [u64; 2] = [0, 0];
 
 /// LPA* (`FORWARD`) or D* Lite (backward) on a prepared 2D grid.
 #[derive(Debug, Clone)]
@@ -92,9 +97,10 @@ pub(crate) struct Engine<const FORWARD: bool> {
     max_cost: u64,
     /// `⌈2⁶⁴ / stride⌉`: row of a padded index by a multiply.
     row_magic: u64,
-    nodes: Vec<Node>,
+    /// `[!g, !rhs]` per padded cell (see [`FRESH`]).
+    nodes: Vec<[u64; 2]>,
     /// The queued nodes with their keys.
-    heap: IndexedHeap,
+    heap: RadixQueue,
     /// The most queued nodes since the last `compute_path` began.
     max_queued: usize,
     /// The first search's open nodes are still to be queued (see `hand_over`).
@@ -173,7 +179,7 @@ impl<const FORWARD: bool> Engine<FORWARD> {
             max_cost,
             row_magic: u64::MAX / stride as u64 + 1,
             nodes: vec![FRESH; n],
-            heap: IndexedHeap::new(n),
+            heap: RadixQueue::new(n),
             max_queued: 0,
             pending: false,
             root: 0,
@@ -329,7 +335,7 @@ impl<const FORWARD: bool> Engine<FORWARD> {
             let m = moves.trailing_zeros() as usize;
             moves &= moves - 1;
             let t = s.wrapping_add_signed(self.offset[m]);
-            let v = self.look_cost(s, t, m).saturating_add(self.nodes[t].g);
+            let v = self.look_cost(s, t, m).saturating_add(self.g(t));
             if v < best.1 {
                 best = (t, v);
             }
@@ -337,10 +343,37 @@ impl<const FORWARD: bool> Engine<FORWARD> {
         best
     }
 
+    /// The search values of `u`.
+    #[inline(always)]
+    fn node(&self, u: usize) -> Node {
+        let [g, rhs] = self.nodes[u];
+        Node { g: !g, rhs: !rhs }
+    }
+
+    #[inline(always)]
+    fn g(&self, u: usize) -> u64 {
+        !self.nodes[u][0]
+    }
+
+    #[inline(always)]
+    fn rhs(&self, u: usize) -> u64 {
+        !self.nodes[u][1]
+    }
+
+    #[inline(always)]
+    fn set_g(&mut self, u: usize, g: u64) {
+        self.nodes[u][0] = !g;
+    }
+
+    #[inline(always)]
+    fn set_rhs(&mut self, u: usize, rhs: u64) {
+        self.nodes[u][1] = !rhs;
+    }
+
     /// The key of an inconsistent node (see the module doc).
     #[inline(always)]
     fn key(&self, u: usize) -> (u64, u64) {
-        let n = self.nodes[u];
+        let n = self.node(u);
         let m = n.g.min(n.rhs);
         let k1 = m.saturating_add(self.h(u)).saturating_add(self.km);
         let k2 = if n.g < n.rhs { n.g } else { OVER + (OVER - 1 - n.rhs) };
@@ -359,7 +392,7 @@ impl<const FORWARD: bool> Engine<FORWARD> {
     #[inline]
     fn update_vertex(&mut self, u: usize) {
         self.mark(u);
-        let n = self.nodes[u];
+        let n = self.node(u);
         if n.g != n.rhs {
             let (k1, k2) = self.key(u);
             match self.heap.key(u) {
@@ -383,7 +416,7 @@ impl<const FORWARD: bool> Engine<FORWARD> {
 
     /// The queued entry of least key.
     #[inline(always)]
-    fn top(&self) -> Option<Entry> {
+    fn top(&mut self) -> Option<Entry> {
         self.heap.top()
     }
 
@@ -406,7 +439,7 @@ impl<const FORWARD: bool> Engine<FORWARD> {
         self.km = 0;
         self.last = self.target;
         self.searched = false;
-        self.nodes[self.root].rhs = 0;
+        self.set_rhs(self.root, 0);
         self.update_vertex(self.root);
     }
 
@@ -418,8 +451,7 @@ impl<const FORWARD: bool> Engine<FORWARD> {
     /// Moves the root (LPA*'s start) and forgets the search.
     pub(crate) fn restart_at_root(&mut self, r: usize) {
         if r != self.root {
-            self.nodes[self.root].rhs = INF;
-            self.nodes[self.root].g = INF;
+            self.nodes[self.root] = FRESH;
             self.mark(self.root);
             self.root = r;
             self.reset();
@@ -511,13 +543,13 @@ impl<const FORWARD: bool> Engine<FORWARD> {
         for &(u, v, c_old, c_new) in &edges {
             // The node whose lookahead the edge u → v is in, and the neighbour across it.
             let (s, t) = if FORWARD { (v, u) } else { (u, v) };
-            let gt = self.nodes[t].g;
+            let gt = self.g(t);
             if s != self.root {
                 if c_new < c_old {
-                    let rhs = self.nodes[s].rhs.min(c_new.saturating_add(gt));
-                    self.nodes[s].rhs = rhs;
-                } else if self.nodes[s].rhs == c_old.saturating_add(gt) {
-                    self.nodes[s].rhs = self.best(s).1;
+                    let rhs = self.rhs(s).min(c_new.saturating_add(gt));
+                    self.set_rhs(s, rhs);
+                } else if self.rhs(s) == c_old.saturating_add(gt) {
+                    self.set_rhs(s, self.best(s).1);
                 }
             }
             self.update_vertex(s);
@@ -568,7 +600,7 @@ impl<const FORWARD: bool> Engine<FORWARD> {
     /// The generic planners' loop with the two queues merged (see the module doc).
     fn repair(&mut self, stats: &mut SearchStats) {
         loop {
-            let t = self.nodes[self.target];
+            let t = self.node(self.target);
             let kt1 = t.g.min(t.rhs).saturating_add(self.km);
             let top = self.top();
             let need = top.is_some_and(|e| e.k1 < kt1 || (e.k1 == kt1 && e.k2 < OVER));
@@ -583,11 +615,11 @@ impl<const FORWARD: bool> Engine<FORWARD> {
                 continue;
             }
             stats.expanded += 1;
-            let n = self.nodes[u];
+            let n = self.node(u);
             let mut moves = self.moves(u);
             if n.rhs < n.g {
                 let gu = n.rhs;
-                self.nodes[u].g = gu;
+                self.set_g(u, gu);
                 self.dequeue(u);
                 while moves != 0 {
                     let m = moves.trailing_zeros() as usize;
@@ -597,26 +629,26 @@ impl<const FORWARD: bool> Engine<FORWARD> {
                     // queued key, a lower bound re-keyed lazily when popped, which is
                     // where the generic planner would re-key it too.
                     let v = self.offer(u, s, m).saturating_add(gu);
-                    if s != self.root && v < self.nodes[s].rhs {
-                        self.nodes[s].rhs = v;
+                    if s != self.root && v < self.rhs(s) {
+                        self.set_rhs(s, v);
                         self.update_vertex(s);
                     }
                 }
             } else {
                 let g_old = n.g;
-                self.nodes[u].g = INF;
+                self.set_g(u, INF);
                 while moves != 0 {
                     let m = moves.trailing_zeros() as usize;
                     moves &= moves - 1;
                     let s = u.wrapping_add_signed(self.offset[m]);
                     // Only a recomputed rhs can change s's state (see the overconsistent case).
-                    if s != self.root && self.nodes[s].rhs == self.offer(u, s, m).saturating_add(g_old) {
-                        self.nodes[s].rhs = self.best(s).1;
+                    if s != self.root && self.rhs(s) == self.offer(u, s, m).saturating_add(g_old) {
+                        self.set_rhs(s, self.best(s).1);
                         self.update_vertex(s);
                     }
                 }
                 if u != self.root {
-                    self.nodes[u].rhs = self.best(u).1;
+                    self.set_rhs(u, self.best(u).1);
                 }
                 self.update_vertex(u);
             }
@@ -647,16 +679,16 @@ impl<const FORWARD: bool> Engine<FORWARD> {
         let (mut open, mut max_open, mut generated) = (1usize, 1usize, 0usize);
         loop {
             let nodes = &self.nodes;
-            let Some((code, _)) = self.first.pop_live(|c| nodes[!c as usize].g == INF) else { break };
+            let Some((code, _)) = self.first.pop_live(|c| nodes[!c as usize][0] == !INF /* g = ∞ */) else { break };
             let u = !code as usize;
             // Stale: expanded since (with its current, least value).
-            if self.nodes[u].g != INF {
+            if self.g(u) != INF {
                 continue;
             }
             stats.expanded += 1;
             open -= 1;
-            let gu = self.nodes[u].rhs;
-            self.nodes[u].g = gu;
+            let gu = self.rhs(u);
+            self.set_g(u, gu);
             let mut moves = self.moves(u);
             while moves != 0 {
                 let m = moves.trailing_zeros() as usize;
@@ -664,13 +696,14 @@ impl<const FORWARD: bool> Engine<FORWARD> {
                 let s = u.wrapping_add_signed(self.offset[m]);
                 let v = self.offer(u, s, m) + gu;
                 let n = &mut self.nodes[s];
-                if n.g == INF && v < n.rhs {
-                    if n.rhs == INF {
+                // n = [!g, !rhs]: g = ∞ and v below rhs.
+                if n[0] == !INF && v < !n[1] {
+                    if n[1] == !INF {
                         generated += 1;
                         open += 1;
                         open_list.push(s);
                     }
-                    n.rhs = v;
+                    n[1] = !v;
                     let f = v + self.h(s);
                     self.first.push(f, v, !(s as u32));
                 }
@@ -697,20 +730,19 @@ impl<const FORWARD: bool> Engine<FORWARD> {
         let open_list = std::mem::take(&mut self.open_list);
         for &s in &open_list {
             self.mark(s);
-            let n = self.nodes[s];
+            let n = self.node(s);
             if n.g != n.rhs {
                 let (k1, k2) = self.key(s);
-                self.heap.push_unordered(s, k1, k2);
+                self.heap.set(s, k1, k2);
             }
         }
-        self.heap.heapify();
         self.open_list = open_list;
     }
 
     /// The path read off g (start to goal), its cost summed in `f64` along it as the
     /// generic planners sum it; `None` when the target is unreachable.
     fn read_path(&self) -> Option<NodePath> {
-        let t = self.nodes[self.target];
+        let t = self.node(self.target);
         let reachable = if FORWARD { t.g != INF } else { t.rhs != INF };
         if !reachable && self.target != self.root {
             return None;

@@ -125,14 +125,6 @@ impl IndexedHeap {
         self.v.clear();
     }
 
-    /// Recomputes every queued node's key by `key(node)` and restores the heap order.
-    pub(crate) fn rekey(&mut self, mut key: impl FnMut(usize) -> (u64, u64)) {
-        for e in &mut self.v {
-            (e.k1, e.k2) = key(e.node as usize);
-        }
-        self.heapify();
-    }
-
     /// Appends entries in any order; [`IndexedHeap::heapify`] must follow before any other
     /// call. `node` must not be queued.
     #[inline]
@@ -211,7 +203,6 @@ mod tests {
         Set(usize, u64, u64),
         Remove(usize),
         Pop,
-        Rekey(u64),
         Bulk(Vec<(usize, u64, u64)>),
         Clear,
     }
@@ -222,7 +213,6 @@ mod tests {
             6 => (0usize..40, 0u64..6, 0u64..4).prop_map(|(n, a, b)| Op::Set(n, a, b)),
             2 => (0usize..40).prop_map(Op::Remove),
             4 => Just(Op::Pop),
-            1 => (0u64..5).prop_map(Op::Rekey),
             1 => proptest::collection::vec((0usize..40, 0u64..6, 0u64..4), 0..12).prop_map(Op::Bulk),
             1 => Just(Op::Clear),
         ]
@@ -251,13 +241,6 @@ mod tests {
                         prop_assert_eq!(got, least);
                         if let Some((_, _, n)) = least {
                             want.remove(&n);
-                        }
-                    }
-                    Op::Rekey(m) => {
-                        let f = |n: usize| ((n as u64 * 7) % (m + 1), n as u64 % 3);
-                        h.rekey(f);
-                        for (&n, k) in &mut want {
-                            *k = f(n);
                         }
                     }
                     Op::Bulk(items) => {

@@ -43,6 +43,7 @@ pub mod grid_lpa_star;
 mod indexed_heap;
 pub mod lpa_star;
 pub mod moving_target;
+mod radix_queue;
 pub mod simulate;
 pub mod survey;
 
