@@ -307,17 +307,39 @@ pub(crate) fn search<J: Jumper, T: Trace>(
 /// that line; the pruned search ([`crate::jps2()`]) also links a node to a straight jump
 /// point found from a cell of its diagonal, which this path passes through.
 pub(crate) fn expand_segments(corners: &[usize], width: usize) -> Vec<usize> {
-    let mut out = Vec::with_capacity(corners.len());
-    let Some(&first) = corners.first() else { return out };
+    let Some(&first) = corners.first() else { return Vec::new() };
+    let xy = |i: usize| ((i % width) as isize, (i / width) as isize);
+    // Per segment: its diagonal steps, its straight steps and the index offset of each.
+    let segment = |a: usize, b: usize| {
+        let ((ax, ay), (bx, by)) = (xy(a), xy(b));
+        let (dx, dy) = (bx - ax, by - ay);
+        let (sx, sy) = (dx.signum(), dy.signum());
+        let diagonal = dx.abs().min(dy.abs());
+        let w = width as isize;
+        let (straight, step) =
+            if dy.abs() < dx.abs() { (dx.abs() - diagonal, sx) } else { (dy.abs() - diagonal, sy * w) };
+        (diagonal as usize, sx + sy * w, straight as usize, step)
+    };
+    // One allocation of the exact length: the path of a long query has thousands of cells.
+    let len = 1 + corners
+        .windows(2)
+        .map(|p| {
+            let (d, _, s, _) = segment(p[0], p[1]);
+            d + s
+        })
+        .sum::<usize>();
+    let mut out = Vec::with_capacity(len);
     out.push(first);
     for pair in corners.windows(2) {
-        let (mut x, mut y) = ((pair[0] % width) as i64, (pair[0] / width) as i64);
-        let (bx, by) = ((pair[1] % width) as i64, (pair[1] / width) as i64);
-        // Each axis steps while it differs: both at first (diagonal), then the longer one.
-        while (x, y) != (bx, by) {
-            x += (bx - x).signum();
-            y += (by - y).signum();
-            out.push(y as usize * width + x as usize);
+        let (diagonal, diagonal_step, straight, step) = segment(pair[0], pair[1]);
+        let mut i = pair[0] as isize;
+        for _ in 0..diagonal {
+            i += diagonal_step;
+            out.push(i as usize);
+        }
+        for _ in 0..straight {
+            i += step;
+            out.push(i as usize);
         }
     }
     out
@@ -450,5 +472,41 @@ pub(crate) fn search_unit_grid2<T: Trace>(
         Algorithm::ThetaStar => crate::theta_star(grid, start, goal, state, trace),
         Algorithm::LazyThetaStar => crate::lazy_theta_star(grid, start, goal, state, trace),
         _ => jps(grid, start, goal, state, trace),
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::expand_segments;
+
+    /// The cell-by-cell form: both axes step while they differ, then the longer one.
+    fn stepwise(corners: &[usize], width: usize) -> Vec<usize> {
+        let mut out: Vec<usize> = corners.first().copied().into_iter().collect();
+        for pair in corners.windows(2) {
+            let (mut x, mut y) = ((pair[0] % width) as i64, (pair[0] / width) as i64);
+            let (bx, by) = ((pair[1] % width) as i64, (pair[1] / width) as i64);
+            while (x, y) != (bx, by) {
+                x += (bx - x).signum();
+                y += (by - y).signum();
+                out.push(y as usize * width + x as usize);
+            }
+        }
+        out
+    }
+
+    #[test]
+    fn expand_segments_joins_every_octant_by_its_canonical_path() {
+        let w = 9;
+        let centre = 4 * w + 4;
+        // Every cell of a 9×9 grid from the centre and back: all octants, axes, diagonals.
+        for target in 0..w * w {
+            let corners = [centre, target, centre];
+            let out = expand_segments(&corners, w);
+            assert_eq!(out, stepwise(&corners, w), "centre -> {target} -> centre");
+            let steps = (target % w).abs_diff(4).max((target / w).abs_diff(4));
+            assert_eq!(out.len(), 1 + 2 * steps);
+        }
+        assert!(expand_segments(&[], w).is_empty());
+        assert_eq!(expand_segments(&[7], w), vec![7]);
     }
 }

@@ -75,6 +75,32 @@ fn last_move(px: i32, py: i32, x: i32, y: i32) -> (i32, i32) {
     }
 }
 
+/// Division by the grid's width without a divide instruction (Lemire, Kaser and Kurz 2019,
+/// "Faster remainder by direct computation"): with `m = ⌊(2⁶⁴ − 1) / w⌋ + 1`, the quotient
+/// of `i` by `w` is the high word of `m · i`, exact for all `i`, `w` < 2³² (node indices are
+/// below `u32::MAX`, the search state's limit); `w = 1` wraps `m` to 0 and is the
+/// identity. Two of these per expansion replace two 64-bit divisions.
+#[derive(Clone, Copy)]
+struct DivWidth {
+    w: u64,
+    m: u64,
+}
+
+impl DivWidth {
+    fn new(w: usize) -> Self {
+        let w = w as u64;
+        DivWidth { w, m: (u64::MAX / w).wrapping_add(1) }
+    }
+
+    /// `(i % w, i / w)` as cell coordinates.
+    #[inline(always)]
+    fn xy(self, i: usize) -> (i32, i32) {
+        let i = i as u64;
+        let q = if self.m == 0 { i } else { ((u128::from(self.m) * u128::from(i)) >> 64) as u64 };
+        ((i - q * self.w) as i32, q as i32)
+    }
+}
+
 /// The pruned JPS search loop over any [`PrunedJumper`]: A* over the straight jump points
 /// with the octile heuristic, ties toward larger `g`. `start` and `goal` must be free cells
 /// of `jumper.grid()`.
@@ -87,6 +113,7 @@ pub(crate) fn search_pruned<J: PrunedJumper, T: Trace>(
 ) -> (Option<NodePath>, SearchStats) {
     let grid = jumper.grid();
     let w = grid.width() as usize;
+    let div = DivWidth::new(w);
     state.begin(grid.n_cells());
     let mut stats = SearchStats::default();
     let (s, t) = (grid.index(start), grid.index(goal));
@@ -104,9 +131,12 @@ pub(crate) fn search_pruned<J: PrunedJumper, T: Trace>(
             found = true;
             break;
         }
-        let (x, y) = ((node % w) as i32, (node / w) as i32);
+        let (x, y) = div.xy(node);
         let g = state.g(node);
-        let arrival = state.parent(node).map(|p| last_move((p % w) as i32, (p / w) as i32, x, y));
+        let arrival = state.parent(node).map(|p| {
+            let (px, py) = div.xy(p);
+            last_move(px, py, x, y)
+        });
         let mut mask = jumper.successor_dirs(x, y, arrival);
         // The goal's direction: its octant's diagonal, or the axis it lies on.
         let to_goal = dir_index((gx - x).signum(), (gy - y).signum());
@@ -242,4 +272,22 @@ pub fn jps2<T: Trace>(
     let start = grid.check_free("start", i64::from(start.x), i64::from(start.y))?;
     let goal = grid.check_free("goal", i64::from(goal.x), i64::from(goal.y))?;
     Ok(search_pruned(&BlockPruned { map }, start, goal, state, trace))
+}
+
+#[cfg(test)]
+mod tests {
+    use super::DivWidth;
+
+    #[test]
+    fn div_width_is_exact_division() {
+        let widths = [1usize, 2, 3, 7, 512, 768, 1000, 65_535, 65_536, 1 << 30, (1 << 31) - 1];
+        let indices = [0usize, 1, 2, 511, 512, 513, 589_823, 1 << 31, u32::MAX as usize - 2, u32::MAX as usize - 1];
+        for &w in &widths {
+            let d = DivWidth::new(w);
+            for &i in &indices {
+                let (x, y) = ((i % w) as i32, (i / w) as i32);
+                assert_eq!(d.xy(i), (x, y), "{i} / {w}");
+            }
+        }
+    }
 }
