@@ -12,13 +12,18 @@ use std::path::{Path, PathBuf};
 use anyhow::Context as _;
 use pp_facade::grid::{Cell2, Grid2, movingai};
 use pp_facade::search::dynamic::{
-    ChaseConfig, ChaseOutcome, ChasePlanner, DynamicError, chase, random_trajectory, validate_trajectory,
+    ChaseConfig, ChaseOutcome, ChasePlanner, DynamicError, MAX_TRAJECTORY_STEPS, chase, random_trajectory,
+    validate_trajectory,
 };
 use pp_viz::{DrawOp, GifOptions, Ink, Scene, TrajectoryStep};
 use rand::{Rng as _, SeedableRng as _};
 use rand_chacha::ChaCha8Rng;
 
-use crate::replan::{centre, frame_picks, grid_scene, parse_cell, with_suffix};
+use crate::replan::{centre, frame_picks, grid_scene, parse_at_least_one, parse_cell, with_suffix};
+
+/// The longest trajectory file read: [`MAX_TRAJECTORY_STEPS`] lines of two numbers fit in it
+/// many times over; a longer file (or a device such as `/dev/zero`) is refused unread.
+pub const MAX_TRAJECTORY_FILE_BYTES: u64 = 64 << 20;
 
 /// Options of `chase`.
 #[derive(Debug, clap::Args)]
@@ -40,8 +45,9 @@ pub struct Args {
     /// 1 to 1,000,000 (`MAX_TRAJECTORY_STEPS`); 0, or more than that, is refused.
     #[arg(long, value_name = "N", default_value_t = 200)]
     pub random_steps: usize,
-    /// The target advances one cell every K hunter steps (1: as fast as the hunter).
-    #[arg(long, value_name = "K", default_value_t = 2)]
+    /// The target advances one cell every K hunter steps (1: as fast as the hunter; 0 is
+    /// refused).
+    #[arg(long, value_name = "K", default_value_t = 2, value_parser = parse_at_least_one)]
     pub target_period: usize,
     /// Seed of the ChaCha8 stream of the random trajectory.
     #[arg(long, default_value_t = 1)]
@@ -88,6 +94,13 @@ pub enum TrajectoryFileError {
         /// The line's text.
         text: String,
     },
+    /// The file lists more than [`MAX_TRAJECTORY_STEPS`] moves.
+    TooLong {
+        /// The file.
+        file: PathBuf,
+        /// 1-based line of the first move past the limit.
+        line: usize,
+    },
     /// The file lists no cell.
     Empty {
         /// The file.
@@ -111,6 +124,9 @@ impl std::fmt::Display for TrajectoryFileError {
             TrajectoryFileError::Syntax { file, line, text } => {
                 write!(f, "{}:{line}: expected `x y` (two integers), found `{text}`", file.display())
             }
+            TrajectoryFileError::TooLong { file, line } => {
+                write!(f, "{}:{line}: more than {MAX_TRAJECTORY_STEPS} moves (MAX_TRAJECTORY_STEPS)", file.display())
+            }
             TrajectoryFileError::Empty { file } => write!(f, "{}: no cells", file.display()),
             TrajectoryFileError::Invalid { file, line, source } => write!(f, "{}:{line}: {source}", file.display()),
         }
@@ -132,9 +148,34 @@ pub fn read_trajectory(
     config: &ChaseConfig,
     target: Cell2,
 ) -> Result<Vec<[i64; 2]>, TrajectoryFileError> {
-    let text = std::fs::read_to_string(file)
-        .map_err(|e| TrajectoryFileError::Read { file: file.to_path_buf(), reason: e.to_string() })?;
+    let text = read_capped(file, MAX_TRAJECTORY_FILE_BYTES)
+        .map_err(|reason| TrajectoryFileError::Read { file: file.to_path_buf(), reason })?;
     parse_trajectory(&text, file, grid, config, target)
+}
+
+/// A regular file or pipe of at most `cap` bytes of UTF-8 text; never a device, which may
+/// never end.
+fn read_capped(file: &Path, cap: u64) -> Result<String, String> {
+    use std::io::Read as _;
+    let f = std::fs::File::open(file).map_err(|e| e.to_string())?;
+    let kind = f.metadata().map_err(|e| e.to_string())?.file_type();
+    if kind.is_dir() {
+        return Err("is a folder, expected a file".into());
+    }
+    #[cfg(unix)]
+    {
+        use std::os::unix::fs::FileTypeExt as _;
+        if kind.is_char_device() || kind.is_block_device() || kind.is_socket() {
+            return Err("is a device or socket, expected a regular file".into());
+        }
+    }
+    let mut bytes = Vec::new();
+    // One byte past the cap tells a file that is too long from one that fits.
+    f.take(cap.saturating_add(1)).read_to_end(&mut bytes).map_err(|e| e.to_string())?;
+    if cap < bytes.len() as u64 {
+        return Err(format!("longer than {cap} bytes (MAX_TRAJECTORY_FILE_BYTES)"));
+    }
+    String::from_utf8(bytes).map_err(|_| "expected UTF-8 text".into())
 }
 
 /// [`read_trajectory`] on the text of `file`.
@@ -160,6 +201,9 @@ fn parse_trajectory(
         if lines.len() == 1 && cells[0] == [x, y] {
             lines[0] = k + 1;
             continue;
+        }
+        if MAX_TRAJECTORY_STEPS < cells.len() {
+            return Err(TrajectoryFileError::TooLong { file: file.to_path_buf(), line: k + 1 });
         }
         lines.push(k + 1);
         cells.push([x, y]);
@@ -257,7 +301,11 @@ pub fn run(args: &Args) -> anyhow::Result<std::process::ExitCode> {
     };
     let grid = movingai::read_map(&args.map)?;
     let config = ChaseConfig { target_period: args.target_period, ..ChaseConfig::default() };
-    grid.check_free("target", i64::from(args.target.x), i64::from(args.target.y))?;
+    // Both cells checked before anything runs or prints, naming their flags.
+    for (flag, c) in [("--from", args.from), ("--target", args.target)] {
+        grid.check_free("cell", i64::from(c.x), i64::from(c.y))
+            .map_err(|e| anyhow::anyhow!("{flag} {},{}: {e} ({})", c.x, c.y, args.map.display()))?;
+    }
     let trajectory = match &args.trajectory {
         Some(file) => read_trajectory(file, &grid, &config, args.target)?,
         None => {
@@ -513,6 +561,40 @@ mod tests {
             ),
             "{e:?}"
         );
+    }
+
+    /// Issue 17: a device or folder as the trajectory is refused unread, a file of more moves
+    /// than MAX_TRAJECTORY_STEPS at the first line past it; start cells off the map or blocked
+    /// name their flag before anything prints.
+    #[test]
+    fn devices_long_trajectories_and_bad_start_cells_are_refused() {
+        let dir = temp_dir("hostile");
+        let mut a = args(&dir);
+        a.no_images = true;
+        #[cfg(unix)]
+        {
+            a.trajectory = Some(PathBuf::from("/dev/zero"));
+            let e = run(&a).unwrap_err().to_string();
+            assert_eq!(e, "/dev/zero: is a device or socket, expected a regular file");
+        }
+        a.trajectory = Some(dir.clone());
+        assert!(run(&a).unwrap_err().to_string().ends_with("is a folder, expected a file"));
+        a.trajectory = None;
+        let grid = Grid2::from_ascii(ROOM).unwrap();
+        // The target steps back and forth: legal moves, one too many.
+        let text = "11 5\n10 5\n".repeat(MAX_TRAJECTORY_STEPS / 2 + 1);
+        let e = parse_trajectory(&text, Path::new("t.txt"), &grid, &ChaseConfig::default(), Cell2::new(11, 5));
+        assert_eq!(
+            e.unwrap_err(),
+            TrajectoryFileError::TooLong { file: "t.txt".into(), line: MAX_TRAJECTORY_STEPS + 2 }
+        );
+        a.from = Cell2::new(5, 2);
+        let e = run(&a).unwrap_err().to_string();
+        assert!(e.starts_with("--from 5,2: cell [5, 2] is blocked ("), "{e}");
+        a.from = Cell2::new(0, 0);
+        a.target = Cell2::new(12, 0);
+        let e = run(&a).unwrap_err().to_string();
+        assert!(e.starts_with("--target 12,0: cell [12, 0] is outside the grid of size [12, 6] ("), "{e}");
     }
 
     /// Issue 17: `--random-steps 0` and a huge count are errors naming the flag, not a silent

@@ -66,8 +66,73 @@ fn main() -> std::process::ExitCode {
     match result {
         Ok(code) => code,
         Err(e) => {
-            eprintln!("error: {e:#}");
+            eprintln!("error: {}", error_text(&e));
             std::process::ExitCode::from(2)
         }
+    }
+}
+
+/// An error and its causes joined by `: `, each cause left out when the text so far already
+/// ends with it (library errors that quote their source in their own message, such as
+/// `problem 0: ...: {source}`, would otherwise print it twice).
+fn error_text(e: &anyhow::Error) -> String {
+    let mut text = String::new();
+    for cause in e.chain() {
+        let part = cause.to_string();
+        if text.is_empty() {
+            text = part;
+        } else if !text.ends_with(&part) {
+            text.push_str(": ");
+            text.push_str(&part);
+        }
+    }
+    text
+}
+
+#[cfg(test)]
+mod main_tests {
+    use clap::Parser as _;
+
+    /// Issue 17: zero, negative and non-finite flag values are refused by clap (exit 2) with
+    /// the flag and the value, before any file is read.
+    #[test]
+    fn bad_flag_values_name_the_flag_and_the_value() {
+        for (args, needle) in [
+            (&["replan", "m.map", "--sensor-radius", "NaN"][..], "'NaN' for '--sensor-radius"),
+            (&["replan", "m.map", "--sensor-radius", "-1"][..], "'-1' for '--sensor-radius"),
+            (&["replan", "m.map", "--unknown", "-0.5"][..], "'-0.5' for '--unknown"),
+            (&["replan", "m.map", "--every", "0"][..], "'0' for '--every"),
+            (
+                &["chase", "m.map", "--from", "0,0", "--target", "1,1", "--target-period", "0"][..],
+                "'0' for '--target-period",
+            ),
+        ] {
+            let e = super::Cli::try_parse_from([&["xtask"][..], args].concat()).unwrap_err();
+            assert_eq!(e.exit_code(), 2);
+            assert!(e.to_string().contains(needle), "{args:?}: {e}");
+        }
+    }
+
+    #[test]
+    fn a_cause_quoted_by_its_error_is_printed_once() {
+        /// As thiserror's `#[error("problem 0: {source}")]` with a `source` field.
+        #[derive(Debug)]
+        struct Outer {
+            source: std::io::Error,
+        }
+        impl std::fmt::Display for Outer {
+            fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+                write!(f, "problem 0: {}", self.source)
+            }
+        }
+        impl std::error::Error for Outer {
+            fn source(&self) -> Option<&(dyn std::error::Error + 'static)> {
+                Some(&self.source)
+            }
+        }
+        let quoted = anyhow::Error::new(Outer { source: std::io::Error::other("goal is blocked") });
+        assert_eq!(super::error_text(&quoted), "problem 0: goal is blocked");
+        let chained = anyhow::Error::new(std::io::Error::other("no such file")).context("reading a.map");
+        assert_eq!(super::error_text(&chained), "reading a.map: no such file");
     }
 }

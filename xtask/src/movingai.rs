@@ -109,7 +109,8 @@ fn run_map(scen: &Path, root: &Path, algorithms: &[Algorithm], args: &Args) -> a
 ///
 /// # Errors
 /// Bad input: unreadable folder, malformed files, unknown algorithm names, `--every 0`,
-/// `--threads 0`. Exit status 1 also when a scenario file had no row run (all skipped).
+/// `--threads 0`, `--max-cells 0`. Exit status 1 also when a scenario file had no row run
+/// (all skipped) or every map was past `--max-cells`.
 pub fn run(args: &Args) -> anyhow::Result<std::process::ExitCode> {
     if args.every == 0 {
         anyhow::bail!("--every 0: expected a row step of at least 1");
@@ -117,17 +118,22 @@ pub fn run(args: &Args) -> anyhow::Result<std::process::ExitCode> {
     if args.threads == Some(0) {
         anyhow::bail!("--threads 0: expected at least 1 worker thread");
     }
+    if args.max_cells == 0 {
+        anyhow::bail!("--max-cells 0: expected at least 1 (every map would be skipped)");
+    }
     let algorithms = problems::parse_algorithms(&args.algorithms, &problems::optimal_algorithms())?;
     let files = find_scenarios(&args.dir)?;
     if files.is_empty() {
         anyhow::bail!("{}: no *.map.scen or *.3dscen files found", args.dir.display());
     }
-    let threads = args.threads.unwrap_or_else(|| std::thread::available_parallelism().map_or(1, |n| n.get()));
+    // No more workers than files: a huge --threads starts no idle threads.
+    let threads =
+        args.threads.unwrap_or_else(|| std::thread::available_parallelism().map_or(1, |n| n.get())).min(files.len());
     let next = AtomicUsize::new(0);
     let results: Mutex<Vec<(usize, anyhow::Result<MapReport>)>> = Mutex::new(Vec::new());
     let start = Instant::now();
     std::thread::scope(|s| {
-        for _ in 0..threads.min(files.len()) {
+        for _ in 0..threads {
             s.spawn(|| {
                 loop {
                     let i = next.fetch_add(1, Ordering::Relaxed);
@@ -146,11 +152,13 @@ pub fn run(args: &Args) -> anyhow::Result<std::process::ExitCode> {
     );
     let mut total_mismatches = 0;
     let mut nothing_run = Vec::new();
+    let mut skipped_maps = 0usize;
     let mut totals: Vec<(Algorithm, Tally)> = algorithms.iter().map(|&a| (a, Tally::default())).collect();
     for (_, r) in results {
         let r = r?;
         if let Some(note) = &r.note {
             println!("{:<36} {note}", r.name);
+            skipped_maps += 1;
             continue;
         }
         if r.tallies.iter().all(|(_, t)| t.problems == 0) {
@@ -198,10 +206,17 @@ pub fn run(args: &Args) -> anyhow::Result<std::process::ExitCode> {
     for name in &nothing_run {
         eprintln!("{name}: no problem was run (every row skipped: start or goal not passable)");
     }
-    if total_mismatches == 0 && nothing_run.is_empty() {
+    // Every map past --max-cells: nothing was checked, which is not a pass.
+    let none_checked = skipped_maps == files.len();
+    if none_checked {
+        eprintln!("every map has more cells than --max-cells {}: nothing was checked", args.max_cells);
+    }
+    if total_mismatches == 0 && nothing_run.is_empty() && !none_checked {
         Ok(std::process::ExitCode::SUCCESS)
     } else {
-        eprintln!("{total_mismatches} mismatches by optimal planners");
+        if 0 < total_mismatches {
+            eprintln!("{total_mismatches} mismatches by optimal planners");
+        }
         Ok(std::process::ExitCode::from(1))
     }
 }
@@ -233,6 +248,12 @@ mod tests {
         let e = run(&Args { every: 0, ..args(dir.clone()) }).unwrap_err().to_string();
         assert_eq!(e, "--every 0: expected a row step of at least 1");
         assert!(run(&Args { threads: Some(0), ..args(dir.clone()) }).is_err());
+        // Zero cells allowed is refused; every map past the limit is not a pass.
+        let e = run(&Args { max_cells: 0, ..args(dir.clone()) }).unwrap_err().to_string();
+        assert_eq!(e, "--max-cells 0: expected at least 1 (every map would be skipped)");
+        assert_eq!(run(&Args { max_cells: 2, ..args(dir.clone()) }).unwrap(), ExitCode::from(1));
+        // A huge --threads starts no more workers than files.
+        assert_eq!(run(&Args { threads: Some(usize::MAX), ..args(dir.clone()) }).unwrap(), ExitCode::SUCCESS);
         // Every row skipped (start in trees): not a pass.
         std::fs::write(dir.join("sub/t.map"), "type octile\nheight 1\nwidth 3\nmap\nT..\n").unwrap();
         assert_eq!(run(&args(dir.clone())).unwrap(), ExitCode::from(1));

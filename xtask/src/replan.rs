@@ -53,19 +53,20 @@ pub struct Args {
     /// Run the start/goal pairs of this Moving AI scenario file instead of `--from/--to`.
     #[arg(long)]
     pub scen: Option<PathBuf>,
-    /// With `--scen` or `--maps`: run rows 0, K, 2K, ...
-    #[arg(long, default_value_t = 1)]
+    /// With `--scen` or `--maps`: run rows 0, K, 2K, ... (K >= 1).
+    #[arg(long, default_value_t = 1, value_parser = parse_at_least_one)]
     pub every: usize,
     /// Fraction of the true obstacles missing from the robot's map, 0..=1 (ignored with
     /// `--believed`).
-    #[arg(long, default_value_t = 0.3)]
+    #[arg(long, default_value_t = 0.3, value_parser = parse_fraction, allow_negative_numbers = true)]
     pub unknown: f64,
     /// The robot's believed map: a second Moving AI `.map` of the same size as MAP, instead
     /// of hiding `--unknown` of the true obstacles.
     #[arg(long, value_name = "MAP")]
     pub believed: Option<PathBuf>,
-    /// Sensor radius in cells (Euclidean).
-    #[arg(long, default_value_t = 5.0)]
+    /// Sensor radius in cells (Euclidean), finite and >= 0. A radius past the map's larger
+    /// side is clamped to it: each sensing scans at most the whole map once.
+    #[arg(long, default_value_t = 5.0, value_parser = parse_radius, allow_negative_numbers = true)]
     pub sensor_radius: f64,
     /// Seed of the ChaCha8 stream that picks the missing obstacles.
     #[arg(long, default_value_t = 1)]
@@ -107,6 +108,42 @@ pub enum Format {
     Table,
     /// One JSON object per problem and planner.
     Jsonl,
+}
+
+/// Parses a count of at least 1 (`--every`, `--target-period`): 0 is refused, not taken as 1.
+pub(crate) fn parse_at_least_one(text: &str) -> Result<usize, String> {
+    match text.trim().parse::<usize>() {
+        Ok(0) => Err("0: expected an integer >= 1".into()),
+        Ok(n) => Ok(n),
+        Err(e) => Err(format!("`{text}`: {e} (expected an integer >= 1)")),
+    }
+}
+
+/// Parses a fraction in 0..=1 (`--unknown`).
+fn parse_fraction(text: &str) -> Result<f64, String> {
+    match text.trim().parse::<f64>() {
+        Ok(f) if (0.0..=1.0).contains(&f) => Ok(f),
+        Ok(_) => Err(format!("{text}: expected a fraction in 0..=1")),
+        Err(e) => Err(format!("`{text}`: {e} (expected a fraction in 0..=1)")),
+    }
+}
+
+/// Parses a sensor radius: finite and >= 0 (the simulation clamps it to the map).
+fn parse_radius(text: &str) -> Result<f64, String> {
+    match text.trim().parse::<f64>() {
+        Ok(r) if r.is_finite() && 0.0 <= r => Ok(r),
+        Ok(_) => Err(format!("{text}: expected a finite radius >= 0 in cells")),
+        Err(e) => Err(format!("`{text}`: {e} (expected a finite radius >= 0 in cells)")),
+    }
+}
+
+/// `--from`/`--to` (or a scenario row) checked on the true map before anything runs or
+/// prints: `what` names the flag or the file and line.
+fn check_cell(truth: &Grid2, map: &Path, what: &str, cell: Cell2) -> anyhow::Result<()> {
+    truth
+        .check_free("cell", i64::from(cell.x), i64::from(cell.y))
+        .map(|_| ())
+        .map_err(|e| anyhow::anyhow!("{what}: {e} ({})", map.display()))
 }
 
 /// Parses a cell `X,Y` (column, row).
@@ -169,8 +206,20 @@ pub fn run(args: &Args) -> anyhow::Result<std::process::ExitCode> {
     let Some(map) = &args.map else { bail!("give MAP, or --maps DIR") };
     let truth = movingai::read_map(map)?;
     let problems: Vec<(usize, Cell2, Cell2)> = match (&args.scen, args.from, args.to) {
-        (Some(scen), _, _) => scenario_problems(scen, args.every)?,
-        (None, Some(from), Some(to)) => vec![(0, from, to)],
+        (Some(scen), _, _) => {
+            // Every row run, checked with its line before the first walk.
+            let rows = movingai::read_scen(scen)?;
+            for r in rows.iter().step_by(args.every) {
+                check_cell(&truth, map, &format!("{}:{}: start", scen.display(), r.line), r.start)?;
+                check_cell(&truth, map, &format!("{}:{}: goal", scen.display(), r.line), r.goal)?;
+            }
+            scenario_problems(scen, args.every)?
+        }
+        (None, Some(from), Some(to)) => {
+            check_cell(&truth, map, &format!("--from {},{}", from.x, from.y), from)?;
+            check_cell(&truth, map, &format!("--to {},{}", to.x, to.y), to)?;
+            vec![(0, from, to)]
+        }
         _ => bail!("give --from X,Y and --to X,Y, or --scen FILE"),
     };
     let believed = match &args.believed {
@@ -930,6 +979,52 @@ mod tests {
         a.no_images = true;
         assert_eq!(run(&a).unwrap(), std::process::ExitCode::SUCCESS);
         assert!(!dir.join("out").exists());
+    }
+
+    /// Issue 17: cells off the map or blocked are refused before any walk or output, naming
+    /// the flag or the scenario file's line; a sensor radius far past the map is clamped (the
+    /// walk is that of a radius of the map's larger side) and a bad one refused by its flag.
+    #[test]
+    fn bad_cells_name_their_flag_or_line_and_a_huge_sensor_radius_is_clamped() {
+        let dir = temp_dir("hostile");
+        movingai::write_map_file(&Grid2::from_ascii(ROOM).unwrap(), &dir.join("room.map")).unwrap();
+        let mut a = args(dir.join("room.map"), dir.join("out"));
+        a.no_images = true;
+        a.from = Some(Cell2::new(10, 0));
+        let e = run(&a).unwrap_err().to_string();
+        assert!(e.starts_with("--from 10,0: cell [10, 0] is blocked ("), "{e}");
+        a.from = Some(Cell2::new(2, 5));
+        a.to = Some(Cell2::new(20, 5));
+        let e = run(&a).unwrap_err().to_string();
+        assert!(e.starts_with("--to 20,5: cell [20, 5] is outside the grid of size [20, 10] ("), "{e}");
+        let scen = dir.join("room.map.scen");
+        std::fs::write(&scen, "version 1\n0\troom.map\t20\t10\t0\t0\t19\t0\t1\n0\troom.map\t20\t10\t0\t0\t10\t3\t1\n")
+            .unwrap();
+        a.scen = Some(scen.clone());
+        let e = run(&a).unwrap_err().to_string();
+        assert!(e.starts_with(&format!("{}:3: goal: cell [10, 3] is blocked", scen.display())), "{e}");
+        // Rows not run (--every 2 skips the second) are not checked.
+        a.every = 2;
+        assert_eq!(run(&a).unwrap(), std::process::ExitCode::SUCCESS);
+
+        // The robot believes the room empty: what it senses decides its walk.
+        let (truth, empty) = (Grid2::from_ascii(ROOM).unwrap(), Grid2::new(20, 10).unwrap());
+        let walk = |r: f64| {
+            let config = SimulationConfig { sensor_radius: r, ..SimulationConfig::default() };
+            let o =
+                simulate(&truth, &empty, Cell2::new(2, 5), Cell2::new(17, 5), Replanner::DStarLite, &config).unwrap();
+            (o.reached, o.steps, o.expanded_total)
+        };
+        assert_eq!(walk(1e5), walk(20.0));
+        assert_eq!(walk(1e300), walk(20.0));
+        for bad in ["NaN", "inf", "-1", "x"] {
+            assert!(parse_radius(bad).unwrap_err().contains("expected a finite radius >= 0"), "{bad}");
+        }
+        assert_eq!(parse_radius("1e5"), Ok(1e5));
+        assert!(parse_fraction("1.5").unwrap_err().contains("0..=1"));
+        assert!(parse_fraction("NaN").is_err());
+        assert_eq!(parse_at_least_one("0"), Err("0: expected an integer >= 1".into()));
+        assert_eq!(parse_at_least_one("7"), Ok(7));
     }
 
     /// Issue 17: a folder that links to itself (and to its parent) is walked once, each map

@@ -55,7 +55,8 @@ pub struct RunArgs {
     #[arg(long, default_value_t = 0)]
     pub seed: u64,
     /// Runs per planner and query, each its own record (seeded), plus median and mean
-    /// summary records.
+    /// summary records. At least 1; queries × planners × N at most 1,000,000
+    /// (`pp_cli::compare::MAX_RUNS`).
     #[arg(long, default_value_t = 1, value_name = "N")]
     pub repeat: u64,
     /// Output format on standard output (`ompl-log`: OMPL's benchmark log of the runs).
@@ -187,6 +188,10 @@ fn run_comparison(
     out: &mut dyn std::io::Write,
 ) -> anyhow::Result<Comparison> {
     let options = RunOptions { seed: args.seed, record: args.out.is_some(), params: parse_params(&args.params)? };
+    // An output folder that cannot be made fails before any run, not after the table.
+    if let Some(dir) = &args.out {
+        std::fs::create_dir_all(dir).with_context(|| format!("--out {}: creating the folder", dir.display()))?;
+    }
     let mut out = Closable::new(out);
     let c = if matches!(args.format, Format::Jsonl | Format::Csv) {
         let mut stream = RecordStream::new(&mut out, args.format).context("jsonl and csv are streamed")?;

@@ -138,6 +138,18 @@ pub fn compare(
     compare_streaming(scenario, planner_names, options, repeat, progress, |_| Ok(()))
 }
 
+/// The most runs (queries × planners × repeats) one comparison makes: each keeps its record
+/// in memory for the tables and summaries, so a huge `--repeat` is refused before the first
+/// run instead of exhausting memory.
+///
+/// ```
+/// let text = "[map]\nascii_inline = \"..\"\n[[query]]\nstart = [0, 0]\ngoal = [1, 0]\n";
+/// let s = pp_facade::Scenario::parse(text, "t.toml".as_ref()).unwrap();
+/// let e = pp_cli::compare::compare(&s, &["bfs".to_owned()], &Default::default(), pp_cli::compare::MAX_RUNS + 1, |_, _| {});
+/// assert!(e.unwrap_err().to_string().contains("MAX_RUNS"));
+/// ```
+pub const MAX_RUNS: u64 = 1_000_000;
+
 /// [`compare`], handing each record to `sink` as soon as it is known, in the order of
 /// [`Comparison::records`]: each run's record right after the run, a query's summaries after
 /// its last run, the scenario's summaries at the end. So that a run's `ratio_to_optimal` is
@@ -182,7 +194,16 @@ pub fn compare_streaming(
     let reference = all.iter().find(|p| p.optimal && p.applies(&scenario.space)).map(|p| p.name);
     let reference_first = reference.is_some() && names.first().map(String::as_str) == reference;
     let nq = scenario.space.n_queries();
-    let total = nq * names.len() * repeat as usize;
+    // Every run's record is kept (tables, summaries, reports): bounded before anything runs.
+    let total = (nq as u64).saturating_mul(names.len() as u64).saturating_mul(repeat);
+    if MAX_RUNS < total {
+        anyhow::bail!(
+            "--repeat {repeat}: {nq} queries x {} planners x {repeat} runs = {total} runs, above the limit of \
+             {MAX_RUNS} (MAX_RUNS)",
+            names.len()
+        );
+    }
+    let total = total as usize;
     let mut c = Comparison {
         scenario: scenario.name.clone(),
         space: scenario.space.kind(),

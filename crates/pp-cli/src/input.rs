@@ -36,7 +36,7 @@ pub struct Input {
     pub to: Option<String>,
     /// Robot radius, in the frame's unit (cells or metres); the map is inflated by it.
     /// Default: 0, or the scenario's.
-    #[arg(long, value_name = "R")]
+    #[arg(long, value_name = "R", allow_negative_numbers = true)]
     pub radius: Option<f64>,
     /// What `--from`, `--to` and `--radius` are in. Default: `world` for ROS maps, `cells`
     /// otherwise (a scenario: its own `frame`).
@@ -49,7 +49,7 @@ pub struct Input {
     #[arg(long, value_enum)]
     pub movement: Option<MovementArg>,
     /// Metres per cell, for maps without one (Moving AI, ASCII, images).
-    #[arg(long, value_name = "M")]
+    #[arg(long, value_name = "M", allow_negative_numbers = true)]
     pub resolution: Option<f64>,
     /// World position of the map's lower-left corner, `X,Y` or `X,Y,YAW` (metres, radians),
     /// with `--resolution`.
@@ -57,10 +57,10 @@ pub struct Input {
     pub origin: Option<String>,
     /// Distance beyond the robot's radius over which cell costs rise near obstacles (Nav2's
     /// inflation layer), in the frame's unit.
-    #[arg(long, value_name = "D")]
+    #[arg(long, value_name = "D", allow_negative_numbers = true)]
     pub inflation_radius: Option<f64>,
     /// Exponential decay of that cost per unit of distance (Nav2's `cost_scaling_factor`).
-    #[arg(long, value_name = "K")]
+    #[arg(long, value_name = "K", allow_negative_numbers = true)]
     pub cost_scaling_factor: Option<f64>,
 }
 
@@ -159,6 +159,30 @@ fn map_spec(path: &Path) -> MapSpec {
     }
 }
 
+/// The scenario `[map] KIND = "NAME"` of a bare map file (NAME its file name: the facade reads
+/// it from the file's folder), `None` when the name is not UTF-8 text.
+fn map_table(path: &Path) -> Option<toml::Table> {
+    let spec = map_spec(path);
+    let name = path.file_name()?.to_str()?.to_owned();
+    let kind = [
+        ("movingai", spec.movingai.is_some()),
+        ("voxel", spec.voxel.is_some()),
+        ("ros", spec.ros.is_some()),
+        ("image", spec.image.is_some()),
+        ("ascii", spec.ascii.is_some()),
+    ]
+    .into_iter()
+    .find_map(|(k, present)| present.then_some(k))?;
+    let mut map = toml::Table::new();
+    map.insert(kind.into(), toml::Value::String(name));
+    if spec.frame == Some(Frame::World) {
+        map.insert("frame".into(), toml::Value::String("world".into()));
+    }
+    let mut table = toml::Table::new();
+    table.insert("map".into(), toml::Value::Table(map));
+    Some(table)
+}
+
 fn is_scenario(path: &Path) -> bool {
     path.extension().is_some_and(|e| e.eq_ignore_ascii_case("toml"))
 }
@@ -230,44 +254,187 @@ fn has_overrides(input: &Input) -> bool {
         || cost_scaling_factor.is_some()
 }
 
+/// A number as a user would write it: `1e-300`, not three hundred zeros.
+fn number(v: f64) -> String {
+    let plain = v.to_string();
+    if plain.len() <= 12 { plain } else { format!("{v:e}") }
+}
+
+/// The keys of a scenario that command-line flags wrote, each with the flag and its value
+/// (`--radius 0.5`), so that an error at such a key names the flag, not a line of the
+/// rewritten TOML the user never saw.
+#[derive(Debug, Default)]
+struct Written {
+    keys: Vec<(Vec<String>, String)>,
+}
+
+impl Written {
+    fn add(&mut self, path: &[&str], flag: String) {
+        self.keys.push((path.iter().map(|k| (*k).to_owned()).collect(), flag));
+    }
+
+    /// The flag that wrote `path` or the table or array holding it (the deepest such key).
+    fn flag_of(&self, path: &[String]) -> Option<&str> {
+        self.keys
+            .iter()
+            .filter(|(k, _)| path.starts_with(k))
+            .max_by_key(|(k, _)| k.len())
+            .map(|(_, flag)| flag.as_str())
+    }
+}
+
+/// Every key and array element of a TOML text with its 1-based line: a key at the line of
+/// its name, an element at that of its first token (as the facade's locator reports them).
+fn key_lines(text: &str) -> Vec<(usize, Vec<String>)> {
+    use toml::de::{DeTable, DeValue};
+    fn walk(v: &DeValue<'_>, text: &str, path: &mut Vec<String>, out: &mut Vec<(usize, Vec<String>)>) {
+        match v {
+            DeValue::Table(t) => table(t, text, path, out),
+            DeValue::Array(a) => {
+                for (i, e) in a.iter().enumerate() {
+                    path.push(i.to_string());
+                    out.push((line_of(text, e.span().start), path.clone()));
+                    walk(e.get_ref(), text, path, out);
+                    path.pop();
+                }
+            }
+            _ => {}
+        }
+    }
+    fn table(t: &DeTable<'_>, text: &str, path: &mut Vec<String>, out: &mut Vec<(usize, Vec<String>)>) {
+        for (k, v) in t.iter() {
+            path.push(k.get_ref().to_string());
+            out.push((line_of(text, k.span().start), path.clone()));
+            walk(v.get_ref(), text, path, out);
+            path.pop();
+        }
+    }
+    let mut out = Vec::new();
+    if let Ok(root) = DeTable::parse(text) {
+        table(root.get_ref(), text, &mut Vec::new(), &mut out);
+    }
+    out
+}
+
+/// 1-based line of byte `offset` of `text`.
+fn line_of(text: &str, offset: usize) -> usize {
+    1 + text.as_bytes()[..offset.min(text.len())].iter().filter(|&&b| b == b'\n').count()
+}
+
+/// The line of `path` in `text`: of its deepest step that exists there, 0 when none does.
+fn line_in(text: &str, path: &[String]) -> usize {
+    let lines = key_lines(text);
+    (1..=path.len())
+        .rev()
+        .find_map(|n| lines.iter().find(|(_, p)| p.as_slice() == &path[..n]).map(|(l, _)| *l))
+        .unwrap_or(0)
+}
+
 /// A scenario file with the command line's flags written into its TOML: `--from`/`--to`
-/// replace the queries, `--radius` the robot's radius, the map flags the `[map]` keys.
-fn scenario_with_flags(input: &Input) -> anyhow::Result<Scenario> {
+/// replace the queries, `--radius` the robot's radius, the map flags the `[map]` keys. An
+/// error at a key a flag wrote names the flag and its value; any other error the line of the
+/// original file.
+///
+/// A bare map goes the same way, as the scenario `[map] KIND = "FILE"` (`text` `None`): then
+/// an error at a key no flag wrote names the map file without a line.
+fn scenario_with_flags(mut table: toml::Table, text: Option<String>, input: &Input) -> anyhow::Result<Scenario> {
     let path = &input.file;
-    let text = Scenario::read_text(path)?;
-    // Parse errors are the facade's, with their line.
-    let mut table: toml::Table = match toml::from_str(&text) {
-        Ok(t) => t,
-        Err(_) => return Ok(Scenario::parse(&text, path)?),
-    };
+    let mut written = Written::default();
     if let Some(q) = query(input)? {
         let mut one = toml::Table::new();
         one.insert("start".into(), toml::Value::try_from(q.start)?);
         one.insert("goal".into(), toml::Value::try_from(q.goal)?);
         table.insert("query".into(), toml::Value::Array(vec![toml::Value::Table(one)]));
+        let (from, to) = (input.from.as_deref().unwrap_or_default(), input.to.as_deref().unwrap_or_default());
+        written.add(&["query"], format!("--from {from} --to {to}"));
+        written.add(&["query", "0", "start"], format!("--from {from}"));
+        written.add(&["query", "0", "goal"], format!("--to {to}"));
     }
     if let Some(r) = input.radius {
+        let flag = format!("--radius {}", number(r));
+        if !table.contains_key("robot") {
+            written.add(&["robot"], flag.clone());
+        }
         let robot = table.entry("robot").or_insert_with(|| toml::Value::Table(toml::Table::new()));
         robot.as_table_mut().context("`robot` must be a table")?.insert("radius".into(), toml::Value::Float(r));
+        written.add(&["robot", "radius"], flag);
     }
     let mut flags = MapSpec::default();
     refine(&mut flags, input)?;
-    let mut set = |key: &str, value: Option<toml::Value>| -> anyhow::Result<()> {
-        if let Some(v) = value {
-            let map = table.entry("map").or_insert_with(|| toml::Value::Table(toml::Table::new()));
-            map.as_table_mut().context("`map` must be a table")?.insert(key.into(), v);
+    let map_flags: [(&str, &str, Option<toml::Value>, String); 7] = [
+        (
+            "frame",
+            "--frame",
+            flags.frame.map(|f| toml::Value::String(if f == Frame::World { "world" } else { "cells" }.into())),
+            flags.frame.map_or_else(String::new, |f| if f == Frame::World { "world" } else { "cells" }.into()),
+        ),
+        (
+            "unknown_is_blocked",
+            "--unknown-is-blocked",
+            flags.unknown_is_blocked.map(toml::Value::Boolean),
+            String::new(),
+        ),
+        ("movement", "--movement", flags.movement.clone().map(toml::Value::String), flags.movement.unwrap_or_default()),
+        (
+            "resolution",
+            "--resolution",
+            flags.resolution.map(toml::Value::Float),
+            flags.resolution.map(number).unwrap_or_default(),
+        ),
+        (
+            "origin",
+            "--origin",
+            flags.origin.map(|o| toml::Value::Array(o.into_iter().map(toml::Value::Float).collect())),
+            input.origin.clone().unwrap_or_default(),
+        ),
+        (
+            "inflation_radius",
+            "--inflation-radius",
+            flags.inflation_radius.map(toml::Value::Float),
+            flags.inflation_radius.map(number).unwrap_or_default(),
+        ),
+        (
+            "cost_scaling_factor",
+            "--cost-scaling-factor",
+            flags.cost_scaling_factor.map(toml::Value::Float),
+            flags.cost_scaling_factor.map(number).unwrap_or_default(),
+        ),
+    ];
+    for (key, flag, value, shown) in map_flags {
+        let Some(value) = value else { continue };
+        let flag = if shown.is_empty() { flag.to_owned() } else { format!("{flag} {shown}") };
+        // A [world] scenario has no map for the flag to refine: say so, rather than
+        // writing a [map] beside its [world].
+        let Some(map) = table.get_mut("map") else {
+            bail!("{}: {flag}: the scenario has no [map] (map flags refine grid maps)", path.display());
+        };
+        map.as_table_mut().context("`map` must be a table")?.insert(key.into(), value);
+        written.add(&["map", key], flag);
+    }
+    let rewritten = toml::to_string(&table)?;
+    match Scenario::parse(&rewritten, path) {
+        Ok(mut scenario) => {
+            // Errors found later (planner parameters) locate their keys in the file as written.
+            scenario.text = text.unwrap_or_default();
+            Ok(scenario)
         }
-        Ok(())
-    };
-    set("frame", flags.frame.map(|f| toml::Value::String(if f == Frame::World { "world" } else { "cells" }.into())))?;
-    set("unknown_is_blocked", flags.unknown_is_blocked.map(toml::Value::Boolean))?;
-    set("movement", flags.movement.map(toml::Value::String))?;
-    set("resolution", flags.resolution.map(toml::Value::Float))?;
-    set("origin", flags.origin.map(|o| toml::Value::Array(o.into_iter().map(toml::Value::Float).collect())))?;
-    set("inflation_radius", flags.inflation_radius.map(toml::Value::Float))?;
-    set("cost_scaling_factor", flags.cost_scaling_factor.map(toml::Value::Float))?;
-    let text = toml::to_string(&table)?;
-    Ok(Scenario::parse(&text, path)?)
+        Err(pp_facade::FacadeError::Scenario { file, line, message }) if 0 < line => {
+            let at = key_lines(&rewritten)
+                .into_iter()
+                .filter(|(l, _)| *l == line)
+                .min_by_key(|(_, p)| p.len())
+                .map(|(_, p)| p);
+            match (at.as_deref().and_then(|p| written.flag_of(p)), text) {
+                (Some(flag), _) => bail!("{}: {flag}: {message}", file.display()),
+                (None, Some(text)) => {
+                    let line = at.map_or(0, |p| line_in(&text, &p));
+                    Err(pp_facade::FacadeError::Scenario { file, line, message }.into())
+                }
+                (None, None) => bail!("{}: {message}", file.display()),
+            }
+        }
+        Err(e) => Err(e.into()),
+    }
 }
 
 /// Loads the scenario the input describes.
@@ -275,8 +442,8 @@ fn scenario_with_flags(input: &Input) -> anyhow::Result<Scenario> {
 /// # Errors
 /// A bare map without `--from` and `--to`, coordinates that are not numbers, and every
 /// error of the facade's loaders (a malformed map or scenario naming its file and line, a
-/// start or goal off the map or blocked). After flags were written into a scenario file,
-/// line numbers refer to the rewritten file.
+/// start or goal off the map or blocked). When flags rewrite a scenario file, an error at a
+/// key a flag wrote names the flag and its value, any other the line of the file as written.
 ///
 /// ```
 /// use pp_cli::input::{Input, load};
@@ -290,11 +457,19 @@ pub fn load(input: &Input) -> anyhow::Result<Scenario> {
         if !has_overrides(input) {
             return Ok(Scenario::load(path)?);
         }
-        return scenario_with_flags(input);
+        let text = Scenario::read_text(path)?;
+        // Parse errors are the facade's, with their line.
+        return match toml::from_str(&text) {
+            Ok(table) => scenario_with_flags(table, Some(text), input),
+            Err(_) => Ok(Scenario::parse(&text, path)?),
+        };
     }
     let Some(q) = query(input)? else {
         bail!("{}: a map needs a start and a goal: --from X,Y --to X,Y", path.display());
     };
+    if let Some(table) = map_table(path) {
+        return scenario_with_flags(table, None, input);
+    }
     let mut map = map_spec(path);
     refine(&mut map, input)?;
     let robot = RobotSpec { radius: input.radius.unwrap_or(0.0), ..RobotSpec::default() };

@@ -161,5 +161,56 @@ fn a_tiny_resolution_is_refused_with_its_value_as_written() {
     let f = write(&dir, "r.toml", &GRID.replace("[[query]]", "resolution = 1e-300\n[[query]]"));
     refused(&["plan", &f], &["r.toml:3:", "resolution 1e-300 must be"]);
     let g = write(&dir, "g.toml", GRID);
-    refused(&["plan", &g, "--resolution", "1e-300"], &["g.toml", "resolution 1e-300 must be"]);
+    refused(&["plan", &g, "--resolution", "1e-300"], &["g.toml: --resolution 1e-300: resolution 1e-300 must be"]);
+}
+
+/// Issue 17: when flags rewrite a scenario, an error at a key a flag wrote names the flag and
+/// its value (never a line of the rewritten TOML), any other error the line of the file as
+/// written; a bare map's errors name the flag too, not `file:0`. Negative values reach the
+/// check instead of clap's "unexpected argument".
+#[test]
+fn errors_after_flags_name_the_flag_or_the_line_as_written() {
+    let dir = scratch("flags");
+    let text = "# a comment\nname = \"g\"\n[map]\nascii_inline = \"..#.\\n....\\n\"\n\n[[query]]\nstart = [0, 0]\ngoal = [3, 1]\n[params.rrt]\nstep = -1\n";
+    let g = write(&dir, "g.toml", text);
+    for (flags, needle) in [
+        (&["--radius", "-1"][..], "g.toml: --radius -1: robot radius -1 must be finite"),
+        (&["--radius", "NaN"][..], "g.toml: --radius NaN: robot radius NaN"),
+        (&["--inflation-radius", "-2"][..], "g.toml: --inflation-radius -2: inflation_radius -2 must be"),
+        (&["--movement", "six"][..], "g.toml: --movement six: movement \"six\" is not one of"),
+        (&["--from", "0,0", "--to", "99,0"][..], "g.toml: --to 99,0: query 0: goal [99, 0] is outside"),
+        (&["--from", "0,0,0", "--to", "1,1"][..], "g.toml: --from 0,0,0: query 0: start"),
+        (&["--origin", "1,2,3,4", "--resolution", "1"][..], "g.toml: --origin 1,2,3,4: origin"),
+        // Not written by a flag: the line of the file as written (line 10, `step = -1`).
+        (&["--movement", "four"][..], "g.toml:10: parameter `rrt.step`"),
+        // A start blocked once the flag's radius inflates the wall: the query's own line.
+        (&["--radius", "1e308"][..], "g.toml:7: query 0: start [0, 0] is blocked"),
+    ] {
+        refused(&[&["plan", &g][..], flags].concat(), &[needle]);
+    }
+    let world = write(&dir, "w.toml", "[world]\nbounds = [0, 0, 10, 10]\n[[query]]\nstart = [1, 1]\ngoal = [9, 9]\n");
+    refused(&["plan", &world, "--frame", "cells"], &["w.toml: --frame cells: the scenario has no [map]"]);
+    let map = write(&dir, "a.txt", "..#.\n....\n");
+    for (flags, needle) in [
+        (&["--to", "9,1"][..], "a.txt: --to 9,1: query 0: goal [9, 1] is outside"),
+        (&["--to", "2,0"][..], "a.txt: --to 2,0: query 0: goal [2, 0] is blocked"),
+        (&["--to", "3,1", "--radius", "-0.5"][..], "a.txt: --radius -0.5: robot radius"),
+        (&["--to", "3,1", "--frame", "world"][..], "a.txt: --frame world: frame = \"world\" needs"),
+    ] {
+        refused(&[&["plan", &map, "--from", "0,0"][..], flags].concat(), &[needle]);
+    }
+    assert_eq!(pp(&["plan", &map, "--from", "0,0", "--to", "3,1"]).status.code(), Some(0));
+}
+
+/// Issue 17: a huge `--repeat` is refused before the first run (every run's record is kept),
+/// not an allocation abort; an output folder that cannot be made fails before the table.
+#[test]
+fn huge_repeats_and_unwritable_output_folders_fail_before_running() {
+    let dir = scratch("repeat");
+    let g = write(&dir, "g.toml", GRID);
+    for command in ["plan", "compare"] {
+        refused(&[command, &g, "--repeat", "99999999999999"], &["--repeat 99999999999999", "MAX_RUNS"]);
+    }
+    let file = write(&dir, "file", "");
+    refused(&["plan", &g, "--out", &format!("{file}/sub")], &["--out", "creating the folder"]);
 }
