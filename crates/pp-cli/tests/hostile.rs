@@ -61,6 +61,13 @@ fn devices_are_refused_before_reading_as_a_scenario_or_an_ascii_map() {
     }
     let ascii = write(&dir, "ascii.toml", "[map]\nascii = \"zero.txt\"\n[[query]]\nstart = [0, 0]\ngoal = [1, 0]\n");
     refused(&["plan", &ascii], &["zero.txt", "device"]);
+    // A car scenario reads its ASCII map the same way.
+    let car = write(
+        &dir,
+        "car.toml",
+        "[map]\nascii = \"zero.txt\"\n[robot]\nfootprint = [2.0, 1.2, 0.5]\nmin_turning_radius = 2.5\n[[query]]\nstart = [1.5, 1.5, 0.0]\ngoal = [5.5, 1.5, 0.0]\n",
+    );
+    refused(&["plan", &car], &["zero.txt", "device"]);
     let _ = GRID;
 }
 
@@ -162,6 +169,19 @@ fn a_tiny_resolution_is_refused_with_its_value_as_written() {
     refused(&["plan", &f], &["r.toml:3:", "resolution 1e-300 must be"]);
     let g = write(&dir, "g.toml", GRID);
     refused(&["plan", &g, "--resolution", "1e-300"], &["g.toml: --resolution 1e-300: resolution 1e-300 must be"]);
+    // A sampling step below the space's floor: its value as written, at its line or flag.
+    let w = write(&dir, "w.toml", "[world]\nbounds = [0, 0, 10, 10]\n[[query]]\nstart = [1, 1]\ngoal = [9, 9]\n");
+    let e = refused(
+        &["plan", &w, "--algorithm", "rrt-connect", "--param", "rrt-connect.step=1e-300"],
+        &["w.toml: --param rrt-connect.step: step 1e-300 is below 1e-9 x the longest extent"],
+    );
+    assert!(e.len() < 300, "{e}");
+    let ws = write(
+        &dir,
+        "ws.toml",
+        &format!("{}[params.rrt-connect]\nstep = 1e-300\n", std::fs::read_to_string(&w).unwrap()),
+    );
+    refused(&["plan", &ws], &["ws.toml:7: parameter `rrt-connect.step`: step 1e-300 is below"]);
 }
 
 /// Issue 17: when flags rewrite a scenario, an error at a key a flag wrote names the flag and

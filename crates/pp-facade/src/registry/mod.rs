@@ -289,6 +289,20 @@ impl Params<'_> {
     /// A planner crate's error about this planner's input, naming its `[params.NAME]` line
     /// and the parameters the run options (`--param`) set.
     fn planner_error(&self, e: &FacadeError) -> FacadeError {
+        // A step below the space's floor: the key's line or flag, its value as written (the
+        // sampling crate prints the number in full, 300 digits for 1e-300).
+        if let (FacadeError::Sampling(pp_sampling::SamplingError::InvalidStep(_)), Some(v)) =
+            (e, self.table.get("step"))
+        {
+            let v = match v {
+                toml::Value::Float(f) if 12 < f.to_string().len() => format!("{f:e}"),
+                other => other.to_string(),
+            };
+            return self.error(
+                "step",
+                format!("step {v} is below 1e-9 x the longest extent of the bounds (the floor of a finite search)"),
+            );
+        }
         let mut message = e.to_string();
         if !self.from_options.is_empty() {
             let given: Vec<String> = self

@@ -177,9 +177,8 @@ fn read_grid(map: &MapSpec, ctx: &Ctx<'_>) -> Result<(Grid2, Option<RosMapInfo>)
     let grid = if let Some(f) = &map.movingai {
         pp_grid::movingai::read_map(&ctx.dir.join(f))?
     } else if let Some(f) = &map.ascii {
-        let file = ctx.dir.join(f);
-        let text = std::fs::read_to_string(&file).map_err(|e| pp_grid::GridError::io(&file, &e))?;
-        Grid2::from_ascii_named(&text, &file.to_string_lossy(), GridLimits::DEFAULT)?
+        // Capped and device-refusing, as every other map read (`/dev/zero` never ends).
+        Grid2::read_ascii(&ctx.dir.join(f), GridLimits::DEFAULT)?
     } else if let Some(inline) = &map.ascii_inline {
         Grid2::from_ascii_named(inline, &format!("{} [map] ascii_inline", ctx.path.display()), GridLimits::DEFAULT)?
     } else {
