@@ -17,7 +17,7 @@ use pp_viz::GifOptions;
 use rand::{Rng as _, SeedableRng as _};
 use rand_chacha::ChaCha8Rng;
 
-use crate::replan::parse_cell;
+use crate::replan::{parse_at_least_one, parse_cell};
 
 /// Options of `chase`.
 #[derive(Debug, clap::Args)]
@@ -39,8 +39,9 @@ pub struct Args {
     /// 1 to 1,000,000 (`MAX_TRAJECTORY_STEPS`); 0, or more than that, is refused.
     #[arg(long, value_name = "N", default_value_t = 200)]
     pub random_steps: usize,
-    /// The target advances one cell every K hunter steps (1: as fast as the hunter).
-    #[arg(long, value_name = "K", default_value_t = 2)]
+    /// The target advances one cell every K hunter steps (1: as fast as the hunter; 0 is
+    /// refused).
+    #[arg(long, value_name = "K", default_value_t = 2, value_parser = parse_at_least_one)]
     pub target_period: usize,
     /// Seed of the ChaCha8 stream of the random trajectory.
     #[arg(long, default_value_t = 1)]
@@ -96,7 +97,11 @@ pub fn run(args: &Args) -> anyhow::Result<std::process::ExitCode> {
     };
     let grid = movingai::read_map(&args.map)?;
     let config = ChaseConfig { target_period: args.target_period, ..ChaseConfig::default() };
-    grid.check_free("target", i64::from(args.target.x), i64::from(args.target.y))?;
+    // Both cells checked before anything runs or prints, naming their flags.
+    for (flag, c) in [("--from", args.from), ("--target", args.target)] {
+        grid.check_free("cell", i64::from(c.x), i64::from(c.y))
+            .map_err(|e| anyhow::anyhow!("{flag} {},{}: {e} ({})", c.x, c.y, args.map.display()))?;
+    }
     let trajectory = match &args.trajectory {
         Some(file) => read_trajectory(file, &grid, &config, args.target)?,
         None => {
@@ -196,7 +201,7 @@ mod tests {
     use super::*;
     use pp_cli::chase_report::TrajectoryFileError;
     use pp_facade::grid::{Grid2, Movement2};
-    use pp_facade::search::dynamic::{ChaseOutcome, DynamicError};
+    use pp_facade::search::dynamic::{ChaseOutcome, DynamicError, MAX_TRAJECTORY_STEPS};
     use std::path::Path;
 
     /// A 12x6 room with a pillar the target walks around.
@@ -355,6 +360,36 @@ mod tests {
             ),
             "{e:?}"
         );
+    }
+
+    /// Issue 17: a device or folder as the trajectory is refused unread, a file of more moves
+    /// than MAX_TRAJECTORY_STEPS at the first line past it; start cells off the map or blocked
+    /// name their flag before anything prints.
+    #[test]
+    fn devices_long_trajectories_and_bad_start_cells_are_refused() {
+        let dir = temp_dir("hostile");
+        let mut a = args(&dir);
+        a.no_images = true;
+        #[cfg(unix)]
+        {
+            a.trajectory = Some(PathBuf::from("/dev/zero"));
+            let e = run(&a).unwrap_err().to_string();
+            assert_eq!(e, "/dev/zero: is a device or socket, expected a regular file");
+        }
+        a.trajectory = Some(dir.clone());
+        assert!(run(&a).unwrap_err().to_string().ends_with("is a folder, expected a file"));
+        a.trajectory = None;
+        // The target steps back and forth: legal moves, one too many.
+        let text = "11 5\n10 5\n".repeat(MAX_TRAJECTORY_STEPS / 2 + 1);
+        let e = file_error(&text, "long");
+        assert!(matches!(e, TrajectoryFileError::TooLong { line, .. } if line == MAX_TRAJECTORY_STEPS + 2), "{e:?}");
+        a.from = Cell2::new(5, 2);
+        let e = run(&a).unwrap_err().to_string();
+        assert!(e.starts_with("--from 5,2: cell [5, 2] is blocked ("), "{e}");
+        a.from = Cell2::new(0, 0);
+        a.target = Cell2::new(12, 0);
+        let e = run(&a).unwrap_err().to_string();
+        assert!(e.starts_with("--target 12,0: cell [12, 0] is outside the grid of size [12, 6] ("), "{e}");
     }
 
     /// Issue 17: `--random-steps 0` and a huge count are errors naming the flag, not a silent

@@ -5,10 +5,18 @@
 use std::path::{Path, PathBuf};
 
 use pp_facade::grid::{Cell2, Grid2};
-use pp_facade::search::dynamic::{ChaseConfig, ChaseOutcome, DynamicError, validate_trajectory};
+use pp_facade::search::dynamic::{ChaseConfig, ChaseOutcome, DynamicError, MAX_TRAJECTORY_STEPS, validate_trajectory};
 use pp_viz::{DrawOp, GifOptions, Ink, Scene, TrajectoryStep};
 
 use crate::replan_report::{cell_centre, frame_picks, grid_scene};
+
+/// The longest trajectory file read: [`MAX_TRAJECTORY_STEPS`] lines of two numbers fit in it
+/// many times over; a longer file (or a device such as `/dev/zero`) is refused unread.
+///
+/// ```
+/// assert!(pp_cli::chase_report::MAX_TRAJECTORY_FILE_BYTES >= 64 * 1_000_000);
+/// ```
+pub const MAX_TRAJECTORY_FILE_BYTES: u64 = 64 << 20;
 
 /// What is wrong with a trajectory file.
 ///
@@ -35,6 +43,13 @@ pub enum TrajectoryFileError {
         /// The line's text.
         text: String,
     },
+    /// The file lists more than [`MAX_TRAJECTORY_STEPS`] moves.
+    TooLong {
+        /// The file.
+        file: PathBuf,
+        /// 1-based line of the first move past the limit.
+        line: usize,
+    },
     /// The file lists no cell.
     Empty {
         /// The file.
@@ -57,6 +72,9 @@ impl std::fmt::Display for TrajectoryFileError {
             TrajectoryFileError::Read { file, reason } => write!(f, "{}: {reason}", file.display()),
             TrajectoryFileError::Syntax { file, line, text } => {
                 write!(f, "{}:{line}: expected `x y` (two integers), found `{text}`", file.display())
+            }
+            TrajectoryFileError::TooLong { file, line } => {
+                write!(f, "{}:{line}: more than {MAX_TRAJECTORY_STEPS} moves (MAX_TRAJECTORY_STEPS)", file.display())
             }
             TrajectoryFileError::Empty { file } => write!(f, "{}: no cells", file.display()),
             TrajectoryFileError::Invalid { file, line, source } => write!(f, "{}:{line}: {source}", file.display()),
@@ -94,9 +112,34 @@ pub fn read_trajectory(
     config: &ChaseConfig,
     target: Cell2,
 ) -> Result<Vec<[i64; 2]>, TrajectoryFileError> {
-    let text = std::fs::read_to_string(file)
-        .map_err(|e| TrajectoryFileError::Read { file: file.to_path_buf(), reason: e.to_string() })?;
+    let text = read_capped(file, MAX_TRAJECTORY_FILE_BYTES)
+        .map_err(|reason| TrajectoryFileError::Read { file: file.to_path_buf(), reason })?;
     parse_trajectory(&text, file, grid, config, target)
+}
+
+/// A regular file or pipe of at most `cap` bytes of UTF-8 text; never a device, which may
+/// never end.
+fn read_capped(file: &Path, cap: u64) -> Result<String, String> {
+    use std::io::Read as _;
+    let f = std::fs::File::open(file).map_err(|e| e.to_string())?;
+    let kind = f.metadata().map_err(|e| e.to_string())?.file_type();
+    if kind.is_dir() {
+        return Err("is a folder, expected a file".into());
+    }
+    #[cfg(unix)]
+    {
+        use std::os::unix::fs::FileTypeExt as _;
+        if kind.is_char_device() || kind.is_block_device() || kind.is_socket() {
+            return Err("is a device or socket, expected a regular file".into());
+        }
+    }
+    let mut bytes = Vec::new();
+    // One byte past the cap tells a file that is too long from one that fits.
+    f.take(cap.saturating_add(1)).read_to_end(&mut bytes).map_err(|e| e.to_string())?;
+    if cap < bytes.len() as u64 {
+        return Err(format!("longer than {cap} bytes (MAX_TRAJECTORY_FILE_BYTES)"));
+    }
+    String::from_utf8(bytes).map_err(|_| "expected UTF-8 text".into())
 }
 
 /// [`read_trajectory`] on the text of `file`.
@@ -122,6 +165,9 @@ fn parse_trajectory(
         if lines.len() == 1 && cells[0] == [x, y] {
             lines[0] = k + 1;
             continue;
+        }
+        if MAX_TRAJECTORY_STEPS < cells.len() {
+            return Err(TrajectoryFileError::TooLong { file: file.to_path_buf(), line: k + 1 });
         }
         lines.push(k + 1);
         cells.push([x, y]);
