@@ -174,7 +174,7 @@ fn segment_rect_distance(a: [f64; 2], b: [f64; 2], lo: [f64; 2], hi: [f64; 2]) -
 /// Worlds with at most this many obstacles are scanned in a loop (each behind the same box
 /// bound the tree uses) rather than through the BVH, whose traversal costs more than it saves
 /// there (instruction counts of the arm motion benchmark, `benches/arm_motion.rs`).
-const LINEAR_SCAN_MAX: usize = 8;
+pub(crate) const LINEAR_SCAN_MAX: usize = 8;
 
 #[cfg(test)]
 mod tests {

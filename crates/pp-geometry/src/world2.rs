@@ -553,7 +553,18 @@ impl World2 {
 
     /// Broad phase + narrow phase: whether some obstacle satisfies `hit`, visiting only BVH
     /// nodes whose box passes `enter`.
+    ///
+    /// A world of at most `LINEAR_SCAN_MAX` obstacles is scanned in order instead: each
+    /// obstacle's own box takes the place of its leaf's, so the verdict is the same, without
+    /// the tree walk (the arm's pose checks in a four-rectangle world spent most of their
+    /// time there).
     fn any_obstacle(&self, enter: impl Fn([f64; 2], [f64; 2]) -> bool, hit: impl Fn(&Obstacle2) -> bool) -> bool {
+        if self.obstacles.len() <= crate::capsule_clearance::LINEAR_SCAN_MAX {
+            return self.obstacles.iter().any(|o| {
+                let b = o.aabb();
+                enter([b[0], b[1]], [b[2], b[3]]) && hit(o)
+            });
+        }
         let mut found = false;
         self.bvh.traverse(|node: &BvhNode| {
             if !enter(node.mins().to_array(), node.maxs().to_array()) {
