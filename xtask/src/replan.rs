@@ -116,22 +116,23 @@ pub(crate) fn parse_at_least_one(text: &str) -> Result<usize, String> {
     }
 }
 
+/// Parses a number that `ok` accepts; `expected` says what is wanted in the error.
+fn parse_f64_where(text: &str, ok: impl Fn(f64) -> bool, expected: &str) -> Result<f64, String> {
+    match text.trim().parse::<f64>() {
+        Ok(v) if ok(v) => Ok(v),
+        Ok(_) => Err(format!("{text}: expected {expected}")),
+        Err(e) => Err(format!("`{text}`: {e} (expected {expected})")),
+    }
+}
+
 /// Parses a fraction in 0..=1 (`--unknown`).
 fn parse_fraction(text: &str) -> Result<f64, String> {
-    match text.trim().parse::<f64>() {
-        Ok(f) if (0.0..=1.0).contains(&f) => Ok(f),
-        Ok(_) => Err(format!("{text}: expected a fraction in 0..=1")),
-        Err(e) => Err(format!("`{text}`: {e} (expected a fraction in 0..=1)")),
-    }
+    parse_f64_where(text, |f| (0.0..=1.0).contains(&f), "a fraction in 0..=1")
 }
 
 /// Parses a sensor radius: finite and >= 0 (the simulation clamps it to the map).
 fn parse_radius(text: &str) -> Result<f64, String> {
-    match text.trim().parse::<f64>() {
-        Ok(r) if r.is_finite() && 0.0 <= r => Ok(r),
-        Ok(_) => Err(format!("{text}: expected a finite radius >= 0 in cells")),
-        Err(e) => Err(format!("`{text}`: {e} (expected a finite radius >= 0 in cells)")),
-    }
+    parse_f64_where(text, |r| r.is_finite() && 0.0 <= r, "a finite radius >= 0 in cells")
 }
 
 /// `--from`/`--to` (or a scenario row) checked on the true map before anything runs or
