@@ -293,6 +293,34 @@ fn moving_obstacles_with_non_finite_motion_are_refused_at_their_line() {
 }
 
 #[test]
+fn bad_obstacles_are_refused_at_their_own_line() {
+    let query = "[[query]]\nstart = [1.0, 1.0]\ngoal = [9.0, 9.0]\n";
+    let head = "[world]\nbounds = [0.0, 0.0, 10.0, 10.0]\n";
+    // A polygon of more vertices than the limit, after two good rectangles: line 6 holds it.
+    let ring: Vec<String> = (0..5000)
+        .map(|i| {
+            let a = i as f64 * std::f64::consts::TAU / 5000.0;
+            format!("[{}, {}]", 5.0 + 2.0 * a.cos(), 5.0 + 2.0 * a.sin())
+        })
+        .collect();
+    let text = format!(
+        "{head}rects = [\n  [0.5, 0.5, 1.0, 1.0],\n  [8.5, 0.5, 9.0, 1.0],\n]\npolygons = [\n  [{}],\n]\n{query}",
+        ring.join(", ")
+    );
+    let err = parse_err(&text);
+    assert!(err.starts_with("bad.toml:8: world: obstacle 2 (polygon) vertex count is 5000"), "{err}");
+    // An inverted rectangle: its element's line, not `[world]`'s.
+    let err = parse_err(&format!("{head}rects = [\n  [0.5, 0.5, 1.0, 1.0],\n  [3.0, 3.0, 2.0, 4.0],\n]\n{query}"));
+    assert!(err.starts_with("bad.toml:5: world: obstacle 1"), "{err}");
+    // A negative circle radius.
+    let err = parse_err(&format!("{head}circles = [[5.0, 5.0, -1.0]]\n{query}"));
+    assert!(err.starts_with("bad.toml:3: world:") && err.contains("-1"), "{err}");
+    // Bounds that are empty: the bounds' line.
+    let err = parse_err(&format!("[world]\nrects = [[0.5, 0.5, 1.0, 1.0]]\nbounds = [0.0, 0.0, -1.0, 10.0]\n{query}"));
+    assert!(err.starts_with("bad.toml:3: "), "{err}");
+}
+
+#[test]
 fn jps_and_theta_star_name_what_about_the_grid_stops_them() {
     let costs = Scenario::load(&fixture("scenarios/costs_inline.toml")).unwrap();
     for name in ["jps", "theta-star"] {

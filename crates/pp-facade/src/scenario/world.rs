@@ -22,10 +22,31 @@ pub(super) fn world2(world: &WorldSpec, bounds: [f64; 4], ctx: &Ctx<'_>) -> Resu
     }
     b.build().map_err(|e| {
         ctx.error(
-            ctx.at.line(&[Step::Key("world")]),
+            ctx.at.line(&culprit(world, bounds)),
             format!("world: {e} (obstacles are counted rects, then circles, then polygons)"),
         )
     })
+}
+
+/// Where in `[world]` a world that fails to build goes wrong: the first obstacle that fails
+/// on its own within the bounds (its element of `rects`, `circles` or `polygons`), else the
+/// bounds. Only run on the error path, so valid worlds are built once.
+fn culprit(world: &WorldSpec, bounds: [f64; 4]) -> Vec<Step<'static>> {
+    let alone = |add: &dyn Fn(pp_geometry::World2Builder) -> pp_geometry::World2Builder| {
+        add(World2::builder(bounds)).build().is_err()
+    };
+    if World2::builder(bounds).build().is_ok() {
+        if let Some(i) = world.rects.iter().position(|r| alone(&|b| b.rect([r[0], r[1]], [r[2], r[3]]))) {
+            return vec![Step::Key("world"), Step::Key("rects"), Step::Index(i)];
+        }
+        if let Some(i) = world.circles.iter().position(|c| alone(&|b| b.circle([c[0], c[1]], c[2]))) {
+            return vec![Step::Key("world"), Step::Key("circles"), Step::Index(i)];
+        }
+        if let Some(i) = world.polygons.iter().position(|p| alone(&|b| b.polygon(p))) {
+            return vec![Step::Key("world"), Step::Key("polygons"), Step::Index(i)];
+        }
+    }
+    vec![Step::Key("world"), Step::Key("bounds")]
 }
 
 pub(super) fn load_disc(world: &WorldSpec, ctx: &Ctx<'_>) -> Result<ContinuousScenario, FacadeError> {
