@@ -128,6 +128,48 @@ pub(crate) fn boxes_overlap<const D: usize>(a: [f64; D], b: [f64; D], lo: [f64; 
     (0..D).all(|i| a[i].min(b[i]) - r <= hi[i] && a[i].max(b[i]) + r >= lo[i])
 }
 
+/// Conservative broad-phase test: whether the segment `a`–`b` meets the box `[lo, hi]` grown
+/// by `r` on every side with square corners (slab clipping), widened further by a slack of
+/// `1e-9 · (1 + r + max |coordinate|)` so that rounding never turns a true contact into a
+/// miss. The grown box contains every point within `r` of `[lo, hi]`, so
+/// `segment_box_distance(a, b, lo, hi) <= r` implies `true`; near the corners it may say
+/// `true` when the distance is a little above `r` (the exact test decides). About a tenth of
+/// [`segment_box_distance`]'s cost, which sorts breakpoints and evaluates every piece.
+#[inline]
+pub(crate) fn segment_meets_grown_box<const D: usize>(
+    a: [f64; D],
+    b: [f64; D],
+    lo: [f64; D],
+    hi: [f64; D],
+    r: f64,
+) -> bool {
+    let mut scale = 1.0 + r;
+    for i in 0..D {
+        scale = scale.max(a[i].abs()).max(b[i].abs()).max(lo[i].abs()).max(hi[i].abs());
+    }
+    let grow = r + 1e-9 * scale;
+    let (mut t0, mut t1) = (0.0f64, 1.0f64);
+    for i in 0..D {
+        let (l, h) = (lo[i] - grow, hi[i] + grow);
+        let d = b[i] - a[i];
+        if d == 0.0 {
+            if a[i] < l || a[i] > h {
+                return false;
+            }
+            continue;
+        }
+        let inv = 1.0 / d;
+        let (ta, tb) = ((l - a[i]) * inv, (h - a[i]) * inv);
+        let (enter, leave) = if ta <= tb { (ta, tb) } else { (tb, ta) };
+        t0 = t0.max(enter);
+        t1 = t1.min(leave);
+        if t0 > t1 {
+            return false;
+        }
+    }
+    true
+}
+
 /// Twice the signed area of the triangle `a, b, c` (positive when counter-clockwise).
 #[inline]
 pub(crate) fn orient(a: DVec2, b: DVec2, c: DVec2) -> f64 {
@@ -276,6 +318,56 @@ mod tests {
             assert!(exact <= dense + 1e-12, "{exact} > {dense}");
             assert!(dense - exact < 1e-3, "{exact} vs {dense}");
         }
+    }
+
+    proptest::proptest! {
+        /// The broad phase never misses a contact: whenever the exact segment-box distance is
+        /// at most `r` (including segments that graze the grown box, with `r` set to the
+        /// exact distance itself), the grown-box test says the segment meets it.
+        #[test]
+        fn grown_box_test_is_conservative(
+            a in proptest::array::uniform3(-50.0f64..50.0),
+            b in proptest::array::uniform3(-50.0f64..50.0),
+            lo in proptest::array::uniform3(-20.0f64..20.0),
+            size in proptest::array::uniform3(0.0f64..10.0),
+            r in 0.0f64..5.0,
+            axis_aligned in 0usize..4,
+        ) {
+            let hi = [lo[0] + size[0], lo[1] + size[1], lo[2] + size[2]];
+            let mut b = b;
+            if axis_aligned < 3 {
+                b[axis_aligned] = a[axis_aligned]; // a zero component of the direction
+            }
+            let exact = segment_box_distance(a, b, lo, hi);
+            for radius in [r, exact, exact * (1.0 + 1e-15)] {
+                if exact <= radius {
+                    proptest::prop_assert!(segment_meets_grown_box(a, b, lo, hi, radius), "{a:?} {b:?} {lo:?} {hi:?} {radius}");
+                }
+            }
+            let (a2, b2, lo2, hi2) = ([a[0], a[1]], [b[0], b[1]], [lo[0], lo[1]], [hi[0], hi[1]]);
+            let exact2 = segment_box_distance(a2, b2, lo2, hi2);
+            if exact2 <= r {
+                proptest::prop_assert!(segment_meets_grown_box(a2, b2, lo2, hi2, r));
+            }
+            proptest::prop_assert!(segment_meets_grown_box(a2, b2, lo2, hi2, exact2));
+            // Far from the box in every direction: refused.
+            if exact > r * 3.0_f64.sqrt() + 1e-6 {
+                proptest::prop_assert!(!segment_meets_grown_box(a, b, lo, hi, r));
+            }
+        }
+    }
+
+    #[test]
+    fn grown_box_test_cases() {
+        let (lo, hi) = ([0.0, 0.0], [1.0, 1.0]);
+        // Passes 0.5 above the box: meets it grown by 0.5, not by 0.49.
+        assert!(segment_meets_grown_box([-2.0, 1.5], [3.0, 1.5], lo, hi, 0.5));
+        assert!(!segment_meets_grown_box([-2.0, 1.5], [3.0, 1.5], lo, hi, 0.49));
+        // Ends short of the box.
+        assert!(!segment_meets_grown_box([-3.0, 0.5], [-1.0, 0.5], lo, hi, 0.9));
+        // A corner: distance sqrt(2) * 0.3 = 0.42 > 0.4, yet inside the square-cornered grown box.
+        assert!(segment_box_distance([1.3, 1.3], [1.3, 1.3], lo, hi) > 0.4);
+        assert!(segment_meets_grown_box([1.3, 1.3], [1.3, 1.3], lo, hi, 0.4));
     }
 
     #[test]

@@ -41,7 +41,9 @@ pub const MAX_COORDINATE: f64 = 1e12;
 /// polygon from a file would make planning crawl; it is refused before any of that.
 pub const MAX_POLYGON_VERTICES: usize = 4096;
 use crate::polygon::Polygon;
-use crate::primitives::{boxes_overlap, point_box_distance, point_segment_distance, segment_box_distance};
+use crate::primitives::{
+    boxes_overlap, point_box_distance, point_segment_distance, segment_box_distance, segment_meets_grown_box,
+};
 
 /// One obstacle of a [`World2`]. Interiors are solid.
 #[derive(Debug, Clone, PartialEq)]
@@ -458,7 +460,7 @@ impl World2 {
             return false;
         }
         !self.any_obstacle(
-            |lo, hi| boxes_overlap(a, b, lo, hi, r) && segment_box_distance(a, b, lo, hi) <= r,
+            |lo, hi| boxes_overlap(a, b, lo, hi, r) && segment_meets_grown_box(a, b, lo, hi, r),
             |o| o.segment_within(a, b, r),
         )
     }
@@ -480,7 +482,7 @@ impl World2 {
             return false;
         }
         !self.any_obstacle(
-            |lo, hi| boxes_overlap(a, b, lo, hi, r) && segment_box_distance(a, b, lo, hi) <= r,
+            |lo, hi| boxes_overlap(a, b, lo, hi, r) && segment_meets_grown_box(a, b, lo, hi, r),
             |o| o.segment_within(a, b, r),
         )
     }

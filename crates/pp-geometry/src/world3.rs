@@ -13,7 +13,9 @@ use parry3d_f64::bounding_volume::Aabb;
 use parry3d_f64::partitioning::{Bvh, BvhBuildStrategy, BvhNode, TraversalAction};
 
 use crate::error::{GeometryError, coordinate};
-use crate::primitives::{boxes_overlap, point_box_distance, point_segment_distance, segment_box_distance};
+use crate::primitives::{
+    boxes_overlap, point_box_distance, point_segment_distance, segment_box_distance, segment_meets_grown_box,
+};
 use crate::world2::valid_radius;
 
 /// One obstacle of a [`World3`]. Interiors are solid.
@@ -295,7 +297,7 @@ impl World3 {
             return false;
         }
         !self.any_obstacle(
-            |lo, hi| boxes_overlap(a, b, lo, hi, r) && segment_box_distance(a, b, lo, hi) <= r,
+            |lo, hi| boxes_overlap(a, b, lo, hi, r) && segment_meets_grown_box(a, b, lo, hi, r),
             |o| o.segment_within(a, b, r),
         )
     }
