@@ -96,7 +96,6 @@
 //! piece; the floor bounds the depth by `log2(max_j Δ_j / min_step)`.
 
 use std::cell::RefCell;
-use std::collections::VecDeque;
 use std::f64::consts::{FRAC_PI_2, FRAC_PI_4};
 use std::sync::atomic::{AtomicU64, Ordering};
 
@@ -161,7 +160,6 @@ struct Scratch {
     lambda: Vec<f64>,
     /// Clearance of item `k` at pose `p` is `clear[p * items.len() + k]` (NaN if not evaluated).
     clear: Vec<f64>,
-    q: Vec<f64>,
     joints: Vec<[f64; 2]>,
     /// Link directions `(cos θ_i, sin θ_i)` of pose `p` at `dirs[p * n + i]`, valid when
     /// `has_dirs[p]` (the ends get theirs only when needed; midpoints at once).
@@ -179,7 +177,9 @@ struct Scratch {
     /// Pending-item bitsets of the queued pieces; two children share their parent's.
     bit_arena: Vec<u64>,
     pending: Vec<u64>,
-    queue: VecDeque<Piece>,
+    /// Breadth-first queue: pieces from `head` on are waiting (a plain vector, cleared per
+    /// call, cheaper than a ring buffer here).
+    queue: Vec<Piece>,
     cache: PoseCache,
 }
 
@@ -287,9 +287,16 @@ fn cache_hash(q: &[f64]) -> usize {
 
 impl PoseCache {
     /// The slot for pose `q` of (`arm`, `world`, `margin`) with `m` items, found or made.
+    #[cfg(test)]
     fn slot(&mut self, arm: &PlanarArm, world: &World2, margin: f64, q: &[f64], m: usize) -> CachedPose<'_> {
-        let n = q.len();
-        let stride = 2 + 3 * n + 2 * m;
+        self.prepare(arm, world, margin, q.len(), m);
+        self.lookup(q)
+    }
+
+    /// Makes the table hold poses of (`arm`, `world`, `margin`) with `n` joints and `m` items
+    /// (a new generation if any of them changed). Once per motion: [`PoseCache::lookup`] then
+    /// assumes it.
+    fn prepare(&mut self, arm: &PlanarArm, world: &World2, margin: f64, n: usize, m: usize) {
         if self.n != n
             || self.m != m
             || self.data.is_empty()
@@ -299,6 +306,13 @@ impl PoseCache {
         {
             self.reset(arm, world, margin, n, m);
         }
+    }
+
+    /// The slot for pose `q`, found or made, in the table [`PoseCache::prepare`] set up.
+    fn lookup(&mut self, q: &[f64]) -> CachedPose<'_> {
+        let (n, m) = (self.n, self.m);
+        debug_assert_eq!(q.len(), n);
+        let stride = 2 + 3 * n + 2 * m;
         let current = f64::from(self.current);
         if self.stored >= CACHE_GROW_AFTER * self.size && self.size < CACHE_MAX_POSES {
             self.grow(stride, current);
@@ -548,8 +562,10 @@ impl Run<'_> {
     }
 
     /// Evaluates the items whose bit is set in `s.pending` at the midpoint `t` of the piece
-    /// from pose `a` to pose `b` at `level`, each capped at `h · Λ + CAP_SLACK` (what pieces of
-    /// length `h` need). Returns the new pose's index, or the collision.
+    /// from pose `a` to pose `b` at `level`, each capped at `max(h · Λ − min(c(a), c(b)), 0) +
+    /// CAP_SLACK` (what the two pieces of length `h` need, given their other ends' clearances;
+    /// a capped value is a lower bound, so it stays sound deeper down). Returns the new pose's
+    /// index, or the collision.
     fn midpoint(&mut self, t: f64, h: f64, a: usize, b: usize, level: usize) -> Result<usize, MotionVerdict> {
         self.budget()?;
         // Directions: the bisector of the ends' (half-angle identity) where the piece turns the
@@ -589,7 +605,7 @@ impl Run<'_> {
         self.counts.poses += 1;
         let start = s.clear.len();
         s.clear.resize(start + m, f64::NAN);
-        let clear = &mut s.clear[start..];
+        let (known, clear) = s.clear.split_at_mut(start);
         let (r, margin) = (self.arm.link_radius(), self.mid_margin);
         let p = &*joints;
         for (w, &word) in s.pending.iter().enumerate() {
@@ -597,7 +613,10 @@ impl Run<'_> {
             while bits != 0 {
                 let k = w * 64 + bits.trailing_zeros() as usize;
                 bits &= bits - 1;
-                let cap = h * s.lambda[k] + CAP_SLACK;
+                // The children [a, mid] and [mid, b] (length h) pass their test once
+                // c(mid) ≥ h Λ − min(c(a), c(b)): nothing beyond that needs to be exact.
+                let ends = known[a * m + k].min(known[b * m + k]);
+                let cap = (h * s.lambda[k] - ends).max(0.0) + CAP_SLACK;
                 let c = match s.items[k] {
                     Item::Link(i) => {
                         self.counts.link_queries += 1;
@@ -619,26 +638,25 @@ impl Run<'_> {
         Ok(index)
     }
 
-    /// Evaluates the items whose bit is set in `s.pending` at the end `t` (0 or 1), each
-    /// capped at `Λ + CAP_SLACK`, with the pose cache. Returns the new pose's index, or the
-    /// collision.
-    fn end_pose(&mut self, t: f64) -> Result<usize, MotionVerdict> {
+    /// Evaluates the items whose bit is set in `s.pending` at end `index` (0: `qa`, `t = 0`;
+    /// 1: `qb`, `t = 1`; its clearance and direction slots already made), each capped at
+    /// `Λ + CAP_SLACK`, with the pose cache. Returns the collision, if any.
+    fn end_pose(&mut self, index: usize) -> Result<(), MotionVerdict> {
         self.budget()?;
         let h = 1.0;
+        let t = if index == 0 { 0.0 } else { 1.0 };
         let m = self.s.items.len();
         let n = self.qa.len();
         // The end's angles key the cache.
-        self.s.q.copy_from_slice(if t == 0.0 { self.qa } else { self.qb });
-        let index = self.s.has_dirs.len();
-        self.s.clear.resize(self.s.clear.len() + m, f64::NAN);
-        self.s.dirs.resize(self.s.dirs.len() + n, [f64::NAN; 2]);
-        self.s.has_dirs.push(false);
-        let margin = self.config.margin + end_kinematics_error(self.arm, &self.s.q);
+        let q = if index == 0 { self.qa } else { self.qb };
+        // Computed with the first query (a pose whose values are all remembered needs none).
+        let mut margin = f64::NAN;
         let s = &mut *self.s;
         let r = self.arm.link_radius();
         // The ends may be known from earlier calls. (The cache is keyed by `config.margin`; the end's kinematics bound depends on the
-        // pose alone, so a remembered value was computed with the same total margin.)
-        let slot = s.cache.slot(self.arm, self.world, self.config.margin, &s.q, m);
+        // pose alone, so a remembered value was computed with the same total margin.) `certify`
+        // prepared the table for this arm, world and margin.
+        let slot = s.cache.lookup(q);
         if *slot.has_dirs != 0.0 {
             for (d, c) in s.dirs[index * n..][..n].iter_mut().zip(slot.dirs.chunks_exact(2)) {
                 *d = [c[0], c[1]];
@@ -663,9 +681,10 @@ impl Run<'_> {
                     continue;
                 }
                 if !kinematics {
+                    margin = self.config.margin + end_kinematics_error(self.arm, q);
                     let dirs = &mut s.dirs[index * n..][..n];
                     if !s.has_dirs[index] {
-                        sincos_dirs(&s.q, dirs);
+                        sincos_dirs(q, dirs);
                         s.has_dirs[index] = true;
                         for (c, d) in slot.dirs.chunks_exact_mut(2).zip(dirs.iter()) {
                             c.copy_from_slice(d);
@@ -699,7 +718,7 @@ impl Run<'_> {
                 s.clear[index * m + k] = c;
             }
         }
-        Ok(index)
+        Ok(())
     }
 }
 
@@ -772,7 +791,6 @@ fn certify(run: &mut Run<'_>) -> MotionVerdict {
         return MotionVerdict::OutOfLimits;
     }
     let s = &mut *run.s;
-    s.q.resize(n, 0.0);
     s.joints.resize(n + 1, [0.0; 2]);
     s.delta.extend(qa.iter().zip(qb).map(|(a, b)| (b - a).abs()));
     let max_delta = s.delta.iter().copied().fold(0.0, f64::max);
@@ -824,13 +842,21 @@ fn certify(run: &mut Run<'_>) -> MotionVerdict {
     } else {
         run.mid_margin = config.margin + end_kinematics_error_bound(arm, a_max);
     }
-    let ends = run.end_pose(0.0).and_then(|a| Ok((a, run.end_pose(1.0)?)));
-    let (a, b) = match ends {
-        Ok(ab) => ab,
-        Err(v) => return v,
-    };
-    run.s.queue.push_back(Piece { a, b, t0: 0.0, t1: 1.0, level: 0, bits: 0 });
-    while let Some(piece) = run.s.queue.pop_front() {
+    run.s.cache.prepare(arm, run.world, config.margin, n, run.s.items.len());
+    // Pose 0 is `qa`, pose 1 is `qb`. The far end first: a planner's new state is where most
+    // motions collide, and the near end (a tree vertex) is usually remembered anyway.
+    let s = &mut *run.s;
+    s.clear.resize(2 * s.items.len(), f64::NAN);
+    s.dirs.resize(2 * n, [f64::NAN; 2]);
+    s.has_dirs.extend([false, false]);
+    if let Err(v) = run.end_pose(1).and_then(|()| run.end_pose(0)) {
+        return v;
+    }
+    let (a, b) = (0, 1);
+    run.s.queue.push(Piece { a, b, t0: 0.0, t1: 1.0, level: 0, bits: 0 });
+    let mut head = 0;
+    while let Some(&piece) = run.s.queue.get(head) {
+        head += 1;
         let s = &mut *run.s;
         let h = piece.t1 - piece.t0;
         let mut any = false;
@@ -865,8 +891,8 @@ fn certify(run: &mut Run<'_>) -> MotionVerdict {
             s.bit_arena.push(word);
         }
         let level = piece.level + 1;
-        s.queue.push_back(Piece { a: piece.a, b: mid, t0: piece.t0, t1: tm, level, bits });
-        s.queue.push_back(Piece { a: mid, b: piece.b, t0: tm, t1: piece.t1, level, bits });
+        s.queue.push(Piece { a: piece.a, b: mid, t0: piece.t0, t1: tm, level, bits });
+        s.queue.push(Piece { a: mid, b: piece.b, t0: tm, t1: piece.t1, level, bits });
     }
     MotionVerdict::Valid
 }
