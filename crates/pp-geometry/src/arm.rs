@@ -21,7 +21,9 @@
 //!   checks (default [`DEFAULT_RESOLUTION`] = π/100), both ends included. This is
 //!   discretised, not exact: a thin obstacle can slip between two checks when links sweep fast
 //!   (with N links of length L, a base turn of `resolution` moves the tip by about
-//!   N · L · `resolution`). Kept as an explicit option for comparison.
+//!   N · L · `resolution`). Kept as an explicit option for comparison. Between its two ends
+//!   (sin and cos of their angles) the poses' link directions are rotated from the previous
+//!   pose's by the constant per-step turn, not recomputed with sin and cos.
 //!
 //! Both report what they did in an [`ArmCheckCounts`] (poses evaluated, link–obstacle and
 //! link–link queries), so their costs can be compared.
@@ -162,13 +164,27 @@ pub enum JointLimits {
 /// assert!(arm.config_valid(&world, &[FRAC_PI_2, 0.0]));
 /// assert!(!arm.motion_valid(&world, &[FRAC_PI_2, 0.0], &[-FRAC_PI_2, 0.0], None)); // sweeps through it
 /// ```
-#[derive(Debug, Clone, PartialEq)]
+#[derive(Debug, Clone)]
 pub struct PlanarArm {
     base: [f64; 2],
     links: Vec<f64>,
     limits: Vec<[f64; 2]>,
     link_radius: f64,
     self_collision: bool,
+    /// Unique per built arm (clones share it; the fields never change after `new`), so the
+    /// certified check's pose table can recognise its arm without comparing every field.
+    pub(crate) id: u64,
+}
+
+/// Equal arms have equal fields; the identity plays no part.
+impl PartialEq for PlanarArm {
+    fn eq(&self, other: &Self) -> bool {
+        self.base == other.base
+            && self.links == other.links
+            && self.limits == other.limits
+            && self.link_radius == other.link_radius
+            && self.self_collision == other.self_collision
+    }
 }
 
 impl PlanarArm {
@@ -217,7 +233,8 @@ impl PlanarArm {
                 return Err(GeometryError::InvalidArm { reason: format!("joint {i} limits {l:?} have lo > hi") });
             }
         }
-        Ok(PlanarArm { base, links: links.to_vec(), limits, link_radius, self_collision })
+        let id = crate::certified_motion::next_world_id();
+        Ok(PlanarArm { base, links: links.to_vec(), limits, link_radius, self_collision, id })
     }
 
     /// Number of joints (= links).
@@ -302,8 +319,14 @@ impl PlanarArm {
         if !self.within_limits(q) {
             return false;
         }
-        counts.poses += 1;
         self.forward_kinematics_into(q, p);
+        self.pose_free(world, p, counts)
+    }
+
+    /// Whether the pose with joint positions `p` (`n + 1` points) is free of obstacles and,
+    /// with self-collision on, of itself; counts one pose and the queries run.
+    fn pose_free(&self, world: &World2, p: &[[f64; 2]], counts: &mut ArmCheckCounts) -> bool {
+        counts.poses += 1;
         let r = self.link_radius;
         for i in 0..self.links.len() {
             counts.link_queries += 1;
@@ -372,15 +395,47 @@ impl PlanarArm {
             return MotionVerdict::OutOfLimits;
         }
         let n = (max_step / res).ceil().max(1.0) as usize;
-        let mut q = vec![0.0; qa.len()];
-        let mut buf = Vec::with_capacity(self.links.len() + 1);
+        let links = self.links.len();
+        // Link i's direction turns at a constant rate along the segment, θ_i(t) = θ_i(0) +
+        // t D_i with D_i = Σ_{j ≤ i} (qb_j − qa_j), so pose k's directions are pose k − 1's
+        // turned by D_i / n: one rotation (four products) per link and pose instead of a sin
+        // and a cos. The ends take sin and cos of their own angles; in between, the rounding
+        // of the rotations adds a few ulps per pose (below 1e-13 rad after 1000 poses), far
+        // below any resolution. The limits are a box and the segment is straight, so its ends
+        // within limits (checked above) means every pose is.
+        let mut dirs = vec![[0.0; 2]; 2 * links];
+        let (dir, step) = dirs.split_at_mut(links);
+        let (mut theta, mut turn) = (0.0, 0.0);
+        for i in 0..links {
+            theta += qa[i];
+            turn += qb[i] - qa[i];
+            let (s, c) = theta.sin_cos();
+            dir[i] = [c, s];
+            let (s, c) = (turn / n as f64).sin_cos();
+            step[i] = [c, s];
+        }
+        let mut p = vec![self.base; links + 1];
+        let mut q = Vec::new();
         for k in 0..=n {
             let t = k as f64 / n as f64;
-            for ((qi, a), b) in q.iter_mut().zip(qa).zip(qb) {
-                // The last pose is `qb` itself: `a + 1 · (b − a)` can round past a limit.
-                *qi = if k == n { *b } else { a + t * (b - a) };
+            if k == n {
+                // The last pose is `qb` itself (its own sin and cos).
+                q.clear();
+                q.extend_from_slice(qb);
+                self.forward_kinematics_into(&q, &mut p);
+            } else {
+                if k > 0 {
+                    for (u, w) in dir.iter_mut().zip(step.iter()) {
+                        *u = [u[0] * w[0] - u[1] * w[1], u[0] * w[1] + u[1] * w[0]];
+                    }
+                }
+                let mut at = self.base;
+                for ((l, u), o) in self.links.iter().zip(dir.iter()).zip(&mut p[1..]) {
+                    at = [at[0] + l * u[0], at[1] + l * u[1]];
+                    *o = at;
+                }
             }
-            if !self.config_valid_with(world, &q, &mut buf, counts) {
+            if !self.pose_free(world, &p, counts) {
                 return MotionVerdict::Collision { t };
             }
         }

@@ -136,7 +136,7 @@ impl World2 {
 /// 2D: 0 if the segment meets the rectangle (slab test), otherwise the least of the two
 /// endpoint-to-rectangle and four corner-to-segment distances (two disjoint convex polygons in
 /// the plane have a closest pair with a vertex of one of them).
-fn segment_rect_distance(a: [f64; 2], b: [f64; 2], lo: [f64; 2], hi: [f64; 2]) -> f64 {
+pub(crate) fn segment_rect_distance(a: [f64; 2], b: [f64; 2], lo: [f64; 2], hi: [f64; 2]) -> f64 {
     // Slab test of the closed segment against the closed box.
     let (mut t0, mut t1) = (0.0f64, 1.0f64);
     let mut meets = true;

@@ -27,7 +27,11 @@
 //!     c(t0) + c(t1) > (t1 − t0) · Λ
 //! because c(t) ≥ max(c(t0) − (t − t0) Λ, c(t1) − (t1 − t) Λ) ≥ (c(t0) + c(t1) − (t1 − t0) Λ) / 2 > 0.
 //! ```
-//! Both ends are evaluated first (a clearance ≤ 0 there is a collision). Sub-segments whose
+//! Both ends are evaluated first, the far end `qb` before `qa` (a clearance ≤ 0 there is a
+//! collision; a planner's new state is where most motions collide). For an arm of at most 8
+//! joints without self-collision this runs on stack arrays and returns at once when the ends
+//! decide the motion (a collision, or every link certified on the whole segment); the
+//! bisection below then starts only for the rest, from the ends' values. Sub-segments whose
 //! items are not all certified are split at their midpoint, breadth first, and only the
 //! uncertified items are evaluated at the midpoint (a clearance ≤ 0 there is a collision). A
 //! sub-segment is never split below [`CertifiedConfig::min_step`] (its largest joint change);
@@ -38,8 +42,10 @@
 //! valid only when every item is certified on every piece of the segment.
 //!
 //! Clearances are exact ([`World2::segment_distance`], closed-form segment–segment distance),
-//! each query capped at what the test on the pieces still to come can use (a far obstacle is
-//! never visited), and every clearance is reduced by [`CertifiedConfig::margin`], which covers
+//! each query capped at what the test on the pieces still to come can use (an end's at
+//! `Λ`; a midpoint's at `h Λ − min(c(t0), c(t1))` for children of length `h`, since with its
+//! piece's other end each child then passes; a capped value is a lower bound, so it stays
+//! sound further down; a far obstacle is never visited), and every clearance is reduced by [`CertifiedConfig::margin`], which covers
 //! floating-point rounding of the distances, plus a proven bound of the kinematics' error at
 //! that pose (below).
 //!
@@ -79,8 +85,8 @@
 //! Planners check many motions out of the same vertex (RRT-Connect's CONNECT steps each start
 //! where the previous one ended, and every tree vertex was once the far end of an accepted
 //! motion), so each thread remembers the item clearances and link directions of end poses in
-//! a direct-mapped table keyed by the pose's bits (64 slots for a new arm, world or margin, growing to 1024 as it fills), for one arm (compared by
-//! value), one world (by an identity no other world gets) and one margin. A remembered value is used only when it is exact or a lower bound at least
+//! a direct-mapped table keyed by the pose's bits (64 slots for a new arm, world or margin, growing to 1024 as it fills), for one arm (by an identity only its
+//! clones share), one world (by an identity no other world gets) and one margin. A remembered value is used only when it is exact or a lower bound at least
 //! as large as the query's cap; a remembered collision is a collision again. Remembered values
 //! are not counted as queries.
 //!
@@ -212,7 +218,7 @@ pub(crate) fn next_world_id() -> u64 {
     NEXT_WORLD_ID.fetch_add(1, Ordering::Relaxed)
 }
 
-/// Poses remembered between calls on one thread, for one arm (compared by value), one world
+/// Poses remembered between calls on one thread, for one arm (by an identity only its clones share), one world
 /// (by identity) and one margin: planners check many motions out of the same vertex, and every
 /// tree vertex was once the far end of an accepted motion, so an end's clearances are often
 /// known. A direct-mapped table keyed by the pose's bits: a pose evicts only the one in its slot.
@@ -224,7 +230,8 @@ pub(crate) fn next_world_id() -> u64 {
 /// (thousands of tree vertices) keeps most of them.
 #[derive(Debug, Default)]
 struct PoseCache {
-    arm: Option<PlanarArm>,
+    /// The arm's identity ([`PlanarArm`]'s `id`: the same identity means the same fields).
+    arm: u64,
     world: u64,
     margin: f64,
     /// Joints and items per slot.
@@ -302,7 +309,7 @@ impl PoseCache {
             || self.data.is_empty()
             || self.world != world.id
             || self.margin.to_bits() != margin.to_bits()
-            || self.arm.as_ref() != Some(arm)
+            || self.arm != arm.id
         {
             self.reset(arm, world, margin, n, m);
         }
@@ -354,8 +361,7 @@ impl PoseCache {
             self.data = vec![0.0; CACHE_MAX_POSES * stride];
             self.current = 0;
         }
-        self.arm = Some(arm.clone());
-        (self.world, self.margin) = (world.id, margin);
+        (self.arm, self.world, self.margin) = (arm.id, world.id, margin);
         self.current = self.current.wrapping_add(1);
         if self.current == 0 {
             for slot in self.data.chunks_exact_mut(stride) {
@@ -566,6 +572,7 @@ impl Run<'_> {
     /// CAP_SLACK` (what the two pieces of length `h` need, given their other ends' clearances;
     /// a capped value is a lower bound, so it stays sound deeper down). Returns the new pose's
     /// index, or the collision.
+    #[inline(never)]
     fn midpoint(&mut self, t: f64, h: f64, a: usize, b: usize, level: usize) -> Result<usize, MotionVerdict> {
         self.budget()?;
         // Directions: the bisector of the ends' (half-angle identity) where the piece turns the
@@ -641,6 +648,7 @@ impl Run<'_> {
     /// Evaluates the items whose bit is set in `s.pending` at end `index` (0: `qa`, `t = 0`;
     /// 1: `qb`, `t = 1`; its clearance and direction slots already made), each capped at
     /// `Λ + CAP_SLACK`, with the pose cache. Returns the collision, if any.
+    #[inline(never)]
     fn end_pose(&mut self, index: usize) -> Result<(), MotionVerdict> {
         self.budget()?;
         let h = 1.0;
@@ -790,6 +798,13 @@ fn certify(run: &mut Run<'_>) -> MotionVerdict {
     if !arm.within_limits(qa) || !arm.within_limits(qb) {
         return MotionVerdict::OutOfLimits;
     }
+    let mut known =
+        KnownEnds { clear: [[0.0; ENDS_JOINTS]; 2], dirs: [[[0.0; 2]; ENDS_JOINTS]; 2], has_dirs: [false; 2] };
+    let ends = match certify_by_ends(run, &mut known) {
+        Ends::Decided(verdict) => return verdict,
+        Ends::Bisect => Some(&known),
+        Ends::General => None,
+    };
     let s = &mut *run.s;
     s.joints.resize(n + 1, [0.0; 2]);
     s.delta.extend(qa.iter().zip(qb).map(|(a, b)| (b - a).abs()));
@@ -849,7 +864,16 @@ fn certify(run: &mut Run<'_>) -> MotionVerdict {
     s.clear.resize(2 * s.items.len(), f64::NAN);
     s.dirs.resize(2 * n, [f64::NAN; 2]);
     s.has_dirs.extend([false, false]);
-    if let Err(v) = run.end_pose(1).and_then(|()| run.end_pose(0)) {
+    if let Some(known) = ends {
+        // `certify_by_ends` evaluated both ends (every item: links only, so m = n).
+        for e in 0..2 {
+            s.clear[e * m..][..m].copy_from_slice(&known.clear[e][..m]);
+            if known.has_dirs[e] {
+                s.dirs[e * n..][..n].copy_from_slice(&known.dirs[e][..n]);
+                s.has_dirs[e] = true;
+            }
+        }
+    } else if let Err(v) = run.end_pose(1).and_then(|()| run.end_pose(0)) {
         return v;
     }
     let (a, b) = (0, 1);
@@ -895,6 +919,113 @@ fn certify(run: &mut Run<'_>) -> MotionVerdict {
         s.queue.push(Piece { a: mid, b: piece.b, t0: tm, t1: piece.t1, level, bits });
     }
     MotionVerdict::Valid
+}
+
+/// Most joints of [`certify_by_ends`].
+const ENDS_JOINTS: usize = 8;
+
+/// What [`certify_by_ends`] found.
+enum Ends {
+    /// The ends decide the motion.
+    Decided(MotionVerdict),
+    /// Both ends are free, some link is not certified on the whole segment: bisect, from
+    /// the ends it wrote.
+    Bisect,
+    /// Not this arm's case (too many joints, self-collision, a tiny budget).
+    General,
+}
+
+/// Both ends' clearances (index 0: `qa`, 1: `qb`) and, where known, their link directions.
+struct KnownEnds {
+    clear: [[f64; ENDS_JOINTS]; 2],
+    dirs: [[[f64; 2]; ENDS_JOINTS]; 2],
+    has_dirs: [bool; 2],
+}
+
+/// The common case without the bisection's buffers: an arm of at most [`ENDS_JOINTS`] joints
+/// without self-collision whose motion is decided by its two ends, a collision at one of them
+/// or every link certified on the whole segment (`c_k(0) + c_k(1) > Λ_k`). The same queries,
+/// caps, margins and pose table as `end_pose`, on stack arrays. [`Ends::Bisect`] when the
+/// motion must be bisected: `certify`'s general path then starts from the ends' values in
+/// `known`. Inputs already validated by `certify`.
+#[inline(never)]
+fn certify_by_ends(run: &mut Run<'_>, known: &mut KnownEnds) -> Ends {
+    let arm = run.arm;
+    let n = arm.n_joints();
+    if n > ENDS_JOINTS || arm.self_collision() || run.config.max_queries < 2 * n as u64 {
+        return Ends::General;
+    }
+    let (qa, qb, links) = (run.qa, run.qb, arm.links());
+    // Λ_i = Σ_{j ≤ i} Δ_j S(j, i), as `certify` computes it.
+    let mut prefix = [0.0; ENDS_JOINTS + 1];
+    for (i, l) in links.iter().enumerate() {
+        prefix[i + 1] = prefix[i] + l;
+    }
+    let mut lambda = [0.0; ENDS_JOINTS];
+    for (i, lam) in lambda[..n].iter_mut().enumerate() {
+        *lam = (0..=i).map(|j| (qb[j] - qa[j]).abs() * (prefix[i + 1] - prefix[j])).sum();
+    }
+    let r = arm.link_radius();
+    let base_margin = run.config.margin;
+    let cache = &mut run.s.cache;
+    cache.prepare(arm, run.world, base_margin, n, n);
+    // The far end first, as in `certify`.
+    for (e, q, t) in [(1, qb, 1.0), (0, qa, 0.0)] {
+        let slot = cache.lookup(q);
+        let mut p = [[0.0; 2]; ENDS_JOINTS + 1];
+        let mut kinematics = false;
+        let dirs = &mut known.dirs[e];
+        let mut margin = f64::NAN;
+        for k in 0..n {
+            let cap = lambda[k] + CAP_SLACK;
+            let remembered = slot.value[k];
+            let c = if remembered.is_finite() && (slot.capped[k] == 0.0 || remembered >= cap) {
+                remembered
+            } else {
+                if !kinematics {
+                    margin = base_margin + end_kinematics_error(arm, q);
+                    if *slot.has_dirs != 0.0 {
+                        for (d, c) in dirs.iter_mut().zip(slot.dirs.chunks_exact(2)) {
+                            *d = [c[0], c[1]];
+                        }
+                    } else {
+                        sincos_dirs(q, &mut dirs[..n]);
+                        for (c, d) in slot.dirs.chunks_exact_mut(2).zip(&dirs[..n]) {
+                            c.copy_from_slice(d);
+                        }
+                        *slot.has_dirs = 1.0;
+                    }
+                    joints_from_dirs(arm, &dirs[..n], &mut p[..=n]);
+                    run.counts.poses += 1;
+                    kinematics = true;
+                    known.has_dirs[e] = true;
+                }
+                run.counts.link_queries += 1;
+                let max = r + margin + cap;
+                let d = run.world.segment_distance(p[k], p[k + 1], max);
+                let c = d - r - margin;
+                slot.value[k] = c;
+                slot.capped[k] = if d >= max { 1.0 } else { 0.0 };
+                c
+            };
+            // NaN counts as a collision too.
+            if c.is_nan() || c <= 0.0 {
+                return Ends::Decided(MotionVerdict::Collision { t });
+            }
+            known.clear[e][k] = c;
+        }
+        if !kinematics && *slot.has_dirs != 0.0 {
+            for (d, c) in dirs.iter_mut().zip(slot.dirs.chunks_exact(2)) {
+                *d = [c[0], c[1]];
+            }
+            known.has_dirs[e] = true;
+        }
+    }
+    if (0..n).all(|k| known.clear[0][k] + known.clear[1][k] > lambda[k]) {
+        Ends::Decided(MotionVerdict::Valid)
+    } else {
+        Ends::Bisect
+    }
 }
 
 #[cfg(test)]

@@ -76,6 +76,21 @@ impl Obstacle2 {
         }
     }
 
+    /// [`Obstacle2::segment_within`] behind the obstacle's bounding box grown by `r` (a
+    /// conservative early exit: outside it on an axis, the segment is farther than `r`); a
+    /// rectangle by its 2D closed-form distance.
+    #[inline]
+    fn capsule_touches(&self, a: [f64; 2], b: [f64; 2], r: f64) -> bool {
+        let [x0, y0, x1, y1] = self.aabb();
+        if !boxes_overlap(a, b, [x0, y0], [x1, y1], r) {
+            return false;
+        }
+        match self {
+            Obstacle2::Rect { min, max } => crate::capsule_clearance::segment_rect_distance(a, b, *min, *max) <= r,
+            _ => self.segment_within(a, b, r),
+        }
+    }
+
     /// Distance from `p` to the solid obstacle (0 inside or on the boundary).
     ///
     /// # Examples
@@ -478,6 +493,12 @@ impl World2 {
         self.checks.fetch_add(1, Ordering::Relaxed);
         if !valid_radius(r) || !a.iter().chain(&b).all(|v| v.is_finite()) {
             return false;
+        }
+        if self.obstacles.len() <= crate::capsule_clearance::LINEAR_SCAN_MAX {
+            // A few obstacles (an arm's pose checks): each obstacle's box grown by `r`, then one
+            // exact test per kind, without computing a rectangle's distance twice (once for
+            // its box, once for itself, as the tree's node test and leaf test would).
+            return !self.obstacles.iter().any(|o| o.capsule_touches(a, b, r));
         }
         !self.any_obstacle(
             |lo, hi| boxes_overlap(a, b, lo, hi, r) && segment_box_distance(a, b, lo, hi) <= r,
