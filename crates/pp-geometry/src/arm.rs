@@ -156,6 +156,8 @@ pub enum JointLimits {
 /// use pp_geometry::{JointLimits, PlanarArm, World2};
 /// use std::f64::consts::{FRAC_PI_2, PI};
 /// let arm = PlanarArm::new([0.0, 0.0], &[1.0, 1.0], JointLimits::All([-PI, PI]), 0.05, true).unwrap();
+/// // Arms built alike are equal (their identities, used by the certified check's pose table, differ).
+/// assert_eq!(arm, PlanarArm::new([0.0, 0.0], &[1.0, 1.0], JointLimits::All([-PI, PI]), 0.05, true).unwrap());
 /// let p = arm.forward_kinematics(&[FRAC_PI_2, -FRAC_PI_2]);
 /// assert!((p[1][0] - 0.0).abs() < 1e-12 && (p[1][1] - 1.0).abs() < 1e-12);
 /// assert!((p[2][0] - 1.0).abs() < 1e-12 && (p[2][1] - 1.0).abs() < 1e-12);

@@ -112,8 +112,7 @@ impl World2 {
         if obstacles.len() <= LINEAR_SCAN_MAX {
             // A few obstacles: the same bound and the same exact distances, without the tree.
             let mut best = cap;
-            for o in obstacles {
-                let [x0, y0, x1, y1] = o.aabb();
+            for (o, &[x0, y0, x1, y1]) in obstacles.iter().zip(&self.boxes) {
                 if gap(DVec2::new(x0, y0), DVec2::new(x1, y1)) < best {
                     best = best.min(o.segment_distance_below(a, b, best));
                 }

@@ -76,15 +76,10 @@ impl Obstacle2 {
         }
     }
 
-    /// [`Obstacle2::segment_within`] behind the obstacle's bounding box grown by `r` (a
-    /// conservative early exit: outside it on an axis, the segment is farther than `r`); a
-    /// rectangle by its 2D closed-form distance.
+    /// [`Obstacle2::segment_within`], a rectangle by its 2D closed-form distance (callers
+    /// test the bounding boxes first).
     #[inline]
     fn capsule_touches(&self, a: [f64; 2], b: [f64; 2], r: f64) -> bool {
-        let [x0, y0, x1, y1] = self.aabb();
-        if !boxes_overlap(a, b, [x0, y0], [x1, y1], r) {
-            return false;
-        }
         match self {
             Obstacle2::Rect { min, max } => crate::capsule_clearance::segment_rect_distance(a, b, *min, *max) <= r,
             _ => self.segment_within(a, b, r),
@@ -365,6 +360,8 @@ impl World2Builder {
 pub struct World2 {
     bounds: [f64; 4],
     obstacles: Vec<Obstacle2>,
+    /// `obstacles[i].aabb()`, kept for the linear scans of small worlds.
+    pub(crate) boxes: Vec<[f64; 4]>,
     /// Read by the capsule clearance query (`capsule_clearance.rs`).
     pub(crate) bvh: Bvh,
     checks: AtomicU64,
@@ -377,6 +374,7 @@ impl Clone for World2 {
         World2 {
             bounds: self.bounds,
             obstacles: self.obstacles.clone(),
+            boxes: self.boxes.clone(),
             bvh: self.bvh.clone(),
             checks: AtomicU64::new(self.checks.load(Ordering::Relaxed)),
             id: self.id,
@@ -407,7 +405,15 @@ impl World2 {
             })
             .collect();
         let bvh = Bvh::from_leaves(BvhBuildStrategy::default(), &aabbs);
-        World2 { bounds, obstacles, bvh, checks: AtomicU64::new(0), id: crate::certified_motion::next_world_id() }
+        let boxes = obstacles.iter().map(Obstacle2::aabb).collect();
+        World2 {
+            bounds,
+            obstacles,
+            boxes,
+            bvh,
+            checks: AtomicU64::new(0),
+            id: crate::certified_motion::next_world_id(),
+        }
     }
 
     /// The bounds `[xmin, ymin, xmax, ymax]` of the robot's centre.
@@ -495,10 +501,17 @@ impl World2 {
             return false;
         }
         if self.obstacles.len() <= crate::capsule_clearance::LINEAR_SCAN_MAX {
-            // A few obstacles (an arm's pose checks): each obstacle's box grown by `r`, then one
-            // exact test per kind, without computing a rectangle's distance twice (once for
-            // its box, once for itself, as the tree's node test and leaf test would).
-            return !self.obstacles.iter().any(|o| o.capsule_touches(a, b, r));
+            // A few obstacles (an arm's pose checks): the segment's box grown by `r` against
+            // each obstacle's box (outside it on an axis, the segment is farther than `r`),
+            // then one exact test per kind, without computing a rectangle's distance twice
+            // (once for its box, once for itself, as the tree's node and leaf tests would).
+            let (x0, x1) = (a[0].min(b[0]) - r, a[0].max(b[0]) + r);
+            let (y0, y1) = (a[1].min(b[1]) - r, a[1].max(b[1]) + r);
+            return !self
+                .obstacles
+                .iter()
+                .zip(&self.boxes)
+                .any(|(o, q)| x0 <= q[2] && x1 >= q[0] && y0 <= q[3] && y1 >= q[1] && o.capsule_touches(a, b, r));
         }
         !self.any_obstacle(
             |lo, hi| boxes_overlap(a, b, lo, hi, r) && segment_box_distance(a, b, lo, hi) <= r,

@@ -154,6 +154,45 @@ proptest! {
     }
 }
 
+/// The π/100 form (directions rotated from pose to pose between the ends, boxes kept per
+/// world) against the oracle at the same poses `qa + (k / n)(qb − qa)`, `k = 0..=n`: the same
+/// verdict and the same first colliding pose, unless a pose's clearance is within 1e-9 of 0
+/// (where rounding may go either way).
+fn check_resolution(p: &Problem) -> Result<(), TestCaseError> {
+    let (arm, world, oracle) = p.build();
+    let res = PI / 100.0;
+    let check = arm.motion_at_resolution(&world, &p.qa, &p.qb, res);
+    let max_step = p.qa.iter().zip(&p.qb).map(|(a, b)| (b - a).abs()).fold(0.0, f64::max);
+    let n = (max_step / res).ceil().max(1.0) as usize;
+    let mut first = None;
+    for k in 0..=n {
+        let t = k as f64 / n as f64;
+        let q: Vec<f64> = p.qa.iter().zip(&p.qb).map(|(a, b)| if k == n { *b } else { a + t * (b - a) }).collect();
+        let c = oracle.pose_clearance(&q);
+        if c.abs() < 1e-9 {
+            return Ok(()); // a tie: either verdict is right
+        }
+        if c <= 0.0 {
+            first = Some(t);
+            break;
+        }
+    }
+    match first {
+        None => prop_assert!(check.is_valid(), "oracle free at every pose, form says {:?}: {p:?}", check.verdict),
+        Some(t) => prop_assert_eq!(check.verdict, MotionVerdict::Collision { t }, "{:?}", p),
+    }
+    Ok(())
+}
+
+proptest! {
+    #![proptest_config(ProptestConfig::with_cases(cases(64)))]
+
+    #[test]
+    fn resolution_form_matches_the_oracle_pose_by_pose(p in problem(0.3)) {
+        check_resolution(&p)?;
+    }
+}
+
 fn heavy_cases() -> u32 {
     std::env::var("PP_ARM_HEAVY_CASES").ok().and_then(|s| s.parse().ok()).unwrap_or(16)
 }
