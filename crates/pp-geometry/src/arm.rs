@@ -402,9 +402,10 @@ impl PlanarArm {
         // t D_i with D_i = Σ_{j ≤ i} (qb_j − qa_j), so pose k's directions are pose k − 1's
         // turned by D_i / n: one rotation (four products) per link and pose instead of a sin
         // and a cos. The ends take sin and cos of their own angles; in between, the rounding
-        // of the rotations adds a few ulps per pose (below 1e-13 rad after 1000 poses), far
-        // below any resolution. The limits are a box and the segment is straight, so its ends
-        // within limits (checked above) means every pose is.
+        // of the rotations adds a few ulps per pose (about 1e-12 rad, and a relative 1e-12 of
+        // the link lengths, after 1000 poses), far below any resolution. The limits are a box
+        // and the segment is straight, so its ends within limits (checked above) means every
+        // pose is.
         let mut dirs = vec![[0.0; 2]; 2 * links];
         let (dir, step) = dirs.split_at_mut(links);
         let (mut theta, mut turn) = (0.0, 0.0);
