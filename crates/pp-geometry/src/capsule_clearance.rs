@@ -112,8 +112,7 @@ impl World2 {
         if obstacles.len() <= LINEAR_SCAN_MAX {
             // A few obstacles: the same bound and the same exact distances, without the tree.
             let mut best = cap;
-            for o in obstacles {
-                let [x0, y0, x1, y1] = o.aabb();
+            for (o, &[x0, y0, x1, y1]) in obstacles.iter().zip(&self.boxes) {
                 if gap(DVec2::new(x0, y0), DVec2::new(x1, y1)) < best {
                     best = best.min(o.segment_distance_below(a, b, best));
                 }
@@ -136,7 +135,7 @@ impl World2 {
 /// 2D: 0 if the segment meets the rectangle (slab test), otherwise the least of the two
 /// endpoint-to-rectangle and four corner-to-segment distances (two disjoint convex polygons in
 /// the plane have a closest pair with a vertex of one of them).
-fn segment_rect_distance(a: [f64; 2], b: [f64; 2], lo: [f64; 2], hi: [f64; 2]) -> f64 {
+pub(crate) fn segment_rect_distance(a: [f64; 2], b: [f64; 2], lo: [f64; 2], hi: [f64; 2]) -> f64 {
     // Slab test of the closed segment against the closed box.
     let (mut t0, mut t1) = (0.0f64, 1.0f64);
     let mut meets = true;

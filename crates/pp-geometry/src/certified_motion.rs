@@ -27,7 +27,11 @@
 //!     c(t0) + c(t1) > (t1 − t0) · Λ
 //! because c(t) ≥ max(c(t0) − (t − t0) Λ, c(t1) − (t1 − t) Λ) ≥ (c(t0) + c(t1) − (t1 − t0) Λ) / 2 > 0.
 //! ```
-//! Both ends are evaluated first (a clearance ≤ 0 there is a collision). Sub-segments whose
+//! Both ends are evaluated first, the far end `qb` before `qa` (a clearance ≤ 0 there is a
+//! collision; a planner's new state is where most motions collide). For an arm of at most 8
+//! joints without self-collision this runs on stack arrays and returns at once when the ends
+//! decide the motion (a collision, or every link certified on the whole segment); the
+//! bisection below then starts only for the rest, from the ends' values. Sub-segments whose
 //! items are not all certified are split at their midpoint, breadth first, and only the
 //! uncertified items are evaluated at the midpoint (a clearance ≤ 0 there is a collision). A
 //! sub-segment is never split below [`CertifiedConfig::min_step`] (its largest joint change);
@@ -38,8 +42,10 @@
 //! valid only when every item is certified on every piece of the segment.
 //!
 //! Clearances are exact ([`World2::segment_distance`], closed-form segment–segment distance),
-//! each query capped at what the test on the pieces still to come can use (a far obstacle is
-//! never visited), and every clearance is reduced by [`CertifiedConfig::margin`], which covers
+//! each query capped at what the test on the pieces still to come can use (an end's at
+//! `Λ`; a midpoint's at `h Λ − min(c(t0), c(t1))` for children of length `h`, since with its
+//! piece's other end each child then passes; a capped value is a lower bound, so it stays
+//! sound further down; a far obstacle is never visited), and every clearance is reduced by [`CertifiedConfig::margin`], which covers
 //! floating-point rounding of the distances, plus a proven bound of the kinematics' error at
 //! that pose (below).
 //!
@@ -79,8 +85,8 @@
 //! Planners check many motions out of the same vertex (RRT-Connect's CONNECT steps each start
 //! where the previous one ended, and every tree vertex was once the far end of an accepted
 //! motion), so each thread remembers the item clearances and link directions of end poses in
-//! a direct-mapped table keyed by the pose's bits (64 slots for a new arm, world or margin, growing to 1024 as it fills), for one arm (compared by
-//! value), one world (by an identity no other world gets) and one margin. A remembered value is used only when it is exact or a lower bound at least
+//! a direct-mapped table keyed by the pose's bits (64 slots for a new arm, world or margin, growing to 1024 as it fills), for one arm (by an identity only its
+//! clones share), one world (by an identity no other world gets) and one margin. A remembered value is used only when it is exact or a lower bound at least
 //! as large as the query's cap; a remembered collision is a collision again. Remembered values
 //! are not counted as queries.
 //!
@@ -96,7 +102,6 @@
 //! piece; the floor bounds the depth by `log2(max_j Δ_j / min_step)`.
 
 use std::cell::RefCell;
-use std::collections::VecDeque;
 use std::f64::consts::{FRAC_PI_2, FRAC_PI_4};
 use std::sync::atomic::{AtomicU64, Ordering};
 
@@ -161,7 +166,6 @@ struct Scratch {
     lambda: Vec<f64>,
     /// Clearance of item `k` at pose `p` is `clear[p * items.len() + k]` (NaN if not evaluated).
     clear: Vec<f64>,
-    q: Vec<f64>,
     joints: Vec<[f64; 2]>,
     /// Link directions `(cos θ_i, sin θ_i)` of pose `p` at `dirs[p * n + i]`, valid when
     /// `has_dirs[p]` (the ends get theirs only when needed; midpoints at once).
@@ -179,7 +183,9 @@ struct Scratch {
     /// Pending-item bitsets of the queued pieces; two children share their parent's.
     bit_arena: Vec<u64>,
     pending: Vec<u64>,
-    queue: VecDeque<Piece>,
+    /// Breadth-first queue: pieces from `head` on are waiting (a plain vector, cleared per
+    /// call, cheaper than a ring buffer here).
+    queue: Vec<Piece>,
     cache: PoseCache,
 }
 
@@ -212,7 +218,7 @@ pub(crate) fn next_world_id() -> u64 {
     NEXT_WORLD_ID.fetch_add(1, Ordering::Relaxed)
 }
 
-/// Poses remembered between calls on one thread, for one arm (compared by value), one world
+/// Poses remembered between calls on one thread, for one arm (by an identity only its clones share), one world
 /// (by identity) and one margin: planners check many motions out of the same vertex, and every
 /// tree vertex was once the far end of an accepted motion, so an end's clearances are often
 /// known. A direct-mapped table keyed by the pose's bits: a pose evicts only the one in its slot.
@@ -224,7 +230,8 @@ pub(crate) fn next_world_id() -> u64 {
 /// (thousands of tree vertices) keeps most of them.
 #[derive(Debug, Default)]
 struct PoseCache {
-    arm: Option<PlanarArm>,
+    /// The arm's identity ([`PlanarArm`]'s `id`: the same identity means the same fields).
+    arm: u64,
     world: u64,
     margin: f64,
     /// Joints and items per slot.
@@ -287,18 +294,32 @@ fn cache_hash(q: &[f64]) -> usize {
 
 impl PoseCache {
     /// The slot for pose `q` of (`arm`, `world`, `margin`) with `m` items, found or made.
+    #[cfg(test)]
     fn slot(&mut self, arm: &PlanarArm, world: &World2, margin: f64, q: &[f64], m: usize) -> CachedPose<'_> {
-        let n = q.len();
-        let stride = 2 + 3 * n + 2 * m;
+        self.prepare(arm, world, margin, q.len(), m);
+        self.lookup(q)
+    }
+
+    /// Makes the table hold poses of (`arm`, `world`, `margin`) with `n` joints and `m` items
+    /// (a new generation if any of them changed). Once per motion: [`PoseCache::lookup`] then
+    /// assumes it.
+    fn prepare(&mut self, arm: &PlanarArm, world: &World2, margin: f64, n: usize, m: usize) {
         if self.n != n
             || self.m != m
             || self.data.is_empty()
             || self.world != world.id
             || self.margin.to_bits() != margin.to_bits()
-            || self.arm.as_ref() != Some(arm)
+            || self.arm != arm.id
         {
             self.reset(arm, world, margin, n, m);
         }
+    }
+
+    /// The slot for pose `q`, found or made, in the table [`PoseCache::prepare`] set up.
+    fn lookup(&mut self, q: &[f64]) -> CachedPose<'_> {
+        let (n, m) = (self.n, self.m);
+        debug_assert_eq!(q.len(), n);
+        let stride = 2 + 3 * n + 2 * m;
         let current = f64::from(self.current);
         if self.stored >= CACHE_GROW_AFTER * self.size && self.size < CACHE_MAX_POSES {
             self.grow(stride, current);
@@ -340,8 +361,7 @@ impl PoseCache {
             self.data = vec![0.0; CACHE_MAX_POSES * stride];
             self.current = 0;
         }
-        self.arm = Some(arm.clone());
-        (self.world, self.margin) = (world.id, margin);
+        (self.arm, self.world, self.margin) = (arm.id, world.id, margin);
         self.current = self.current.wrapping_add(1);
         if self.current == 0 {
             for slot in self.data.chunks_exact_mut(stride) {
@@ -548,8 +568,11 @@ impl Run<'_> {
     }
 
     /// Evaluates the items whose bit is set in `s.pending` at the midpoint `t` of the piece
-    /// from pose `a` to pose `b` at `level`, each capped at `h · Λ + CAP_SLACK` (what pieces of
-    /// length `h` need). Returns the new pose's index, or the collision.
+    /// from pose `a` to pose `b` at `level`, each capped at `max(h · Λ − min(c(a), c(b)), 0) +
+    /// CAP_SLACK` (what the two pieces of length `h` need, given their other ends' clearances;
+    /// a capped value is a lower bound, so it stays sound deeper down). Returns the new pose's
+    /// index, or the collision.
+    #[inline(never)]
     fn midpoint(&mut self, t: f64, h: f64, a: usize, b: usize, level: usize) -> Result<usize, MotionVerdict> {
         self.budget()?;
         // Directions: the bisector of the ends' (half-angle identity) where the piece turns the
@@ -589,7 +612,7 @@ impl Run<'_> {
         self.counts.poses += 1;
         let start = s.clear.len();
         s.clear.resize(start + m, f64::NAN);
-        let clear = &mut s.clear[start..];
+        let (known, clear) = s.clear.split_at_mut(start);
         let (r, margin) = (self.arm.link_radius(), self.mid_margin);
         let p = &*joints;
         for (w, &word) in s.pending.iter().enumerate() {
@@ -597,7 +620,10 @@ impl Run<'_> {
             while bits != 0 {
                 let k = w * 64 + bits.trailing_zeros() as usize;
                 bits &= bits - 1;
-                let cap = h * s.lambda[k] + CAP_SLACK;
+                // The children [a, mid] and [mid, b] (length h) pass their test once
+                // c(mid) ≥ h Λ − min(c(a), c(b)): nothing beyond that needs to be exact.
+                let ends = known[a * m + k].min(known[b * m + k]);
+                let cap = (h * s.lambda[k] - ends).max(0.0) + CAP_SLACK;
                 let c = match s.items[k] {
                     Item::Link(i) => {
                         self.counts.link_queries += 1;
@@ -619,26 +645,26 @@ impl Run<'_> {
         Ok(index)
     }
 
-    /// Evaluates the items whose bit is set in `s.pending` at the end `t` (0 or 1), each
-    /// capped at `Λ + CAP_SLACK`, with the pose cache. Returns the new pose's index, or the
-    /// collision.
-    fn end_pose(&mut self, t: f64) -> Result<usize, MotionVerdict> {
+    /// Evaluates the items whose bit is set in `s.pending` at end `index` (0: `qa`, `t = 0`;
+    /// 1: `qb`, `t = 1`; its clearance and direction slots already made), each capped at
+    /// `Λ + CAP_SLACK`, with the pose cache. Returns the collision, if any.
+    #[inline(never)]
+    fn end_pose(&mut self, index: usize) -> Result<(), MotionVerdict> {
         self.budget()?;
         let h = 1.0;
+        let t = if index == 0 { 0.0 } else { 1.0 };
         let m = self.s.items.len();
         let n = self.qa.len();
         // The end's angles key the cache.
-        self.s.q.copy_from_slice(if t == 0.0 { self.qa } else { self.qb });
-        let index = self.s.has_dirs.len();
-        self.s.clear.resize(self.s.clear.len() + m, f64::NAN);
-        self.s.dirs.resize(self.s.dirs.len() + n, [f64::NAN; 2]);
-        self.s.has_dirs.push(false);
-        let margin = self.config.margin + end_kinematics_error(self.arm, &self.s.q);
+        let q = if index == 0 { self.qa } else { self.qb };
+        // Computed with the first query (a pose whose values are all remembered needs none).
+        let mut margin = f64::NAN;
         let s = &mut *self.s;
         let r = self.arm.link_radius();
         // The ends may be known from earlier calls. (The cache is keyed by `config.margin`; the end's kinematics bound depends on the
-        // pose alone, so a remembered value was computed with the same total margin.)
-        let slot = s.cache.slot(self.arm, self.world, self.config.margin, &s.q, m);
+        // pose alone, so a remembered value was computed with the same total margin.) `certify`
+        // prepared the table for this arm, world and margin.
+        let slot = s.cache.lookup(q);
         if *slot.has_dirs != 0.0 {
             for (d, c) in s.dirs[index * n..][..n].iter_mut().zip(slot.dirs.chunks_exact(2)) {
                 *d = [c[0], c[1]];
@@ -663,9 +689,10 @@ impl Run<'_> {
                     continue;
                 }
                 if !kinematics {
+                    margin = self.config.margin + end_kinematics_error(self.arm, q);
                     let dirs = &mut s.dirs[index * n..][..n];
                     if !s.has_dirs[index] {
-                        sincos_dirs(&s.q, dirs);
+                        sincos_dirs(q, dirs);
                         s.has_dirs[index] = true;
                         for (c, d) in slot.dirs.chunks_exact_mut(2).zip(dirs.iter()) {
                             c.copy_from_slice(d);
@@ -699,7 +726,7 @@ impl Run<'_> {
                 s.clear[index * m + k] = c;
             }
         }
-        Ok(index)
+        Ok(())
     }
 }
 
@@ -771,8 +798,14 @@ fn certify(run: &mut Run<'_>) -> MotionVerdict {
     if !arm.within_limits(qa) || !arm.within_limits(qb) {
         return MotionVerdict::OutOfLimits;
     }
+    let mut known =
+        KnownEnds { clear: [[0.0; ENDS_JOINTS]; 2], dirs: [[[0.0; 2]; ENDS_JOINTS]; 2], has_dirs: [false; 2] };
+    let ends = match certify_by_ends(run, &mut known) {
+        Ends::Decided(verdict) => return verdict,
+        Ends::Bisect => Some(&known),
+        Ends::General => None,
+    };
     let s = &mut *run.s;
-    s.q.resize(n, 0.0);
     s.joints.resize(n + 1, [0.0; 2]);
     s.delta.extend(qa.iter().zip(qb).map(|(a, b)| (b - a).abs()));
     let max_delta = s.delta.iter().copied().fold(0.0, f64::max);
@@ -824,13 +857,30 @@ fn certify(run: &mut Run<'_>) -> MotionVerdict {
     } else {
         run.mid_margin = config.margin + end_kinematics_error_bound(arm, a_max);
     }
-    let ends = run.end_pose(0.0).and_then(|a| Ok((a, run.end_pose(1.0)?)));
-    let (a, b) = match ends {
-        Ok(ab) => ab,
-        Err(v) => return v,
-    };
-    run.s.queue.push_back(Piece { a, b, t0: 0.0, t1: 1.0, level: 0, bits: 0 });
-    while let Some(piece) = run.s.queue.pop_front() {
+    run.s.cache.prepare(arm, run.world, config.margin, n, run.s.items.len());
+    // Pose 0 is `qa`, pose 1 is `qb`. The far end first: a planner's new state is where most
+    // motions collide, and the near end (a tree vertex) is usually remembered anyway.
+    let s = &mut *run.s;
+    s.clear.resize(2 * s.items.len(), f64::NAN);
+    s.dirs.resize(2 * n, [f64::NAN; 2]);
+    s.has_dirs.extend([false, false]);
+    if let Some(known) = ends {
+        // `certify_by_ends` evaluated both ends (every item: links only, so m = n).
+        for e in 0..2 {
+            s.clear[e * m..][..m].copy_from_slice(&known.clear[e][..m]);
+            if known.has_dirs[e] {
+                s.dirs[e * n..][..n].copy_from_slice(&known.dirs[e][..n]);
+                s.has_dirs[e] = true;
+            }
+        }
+    } else if let Err(v) = run.end_pose(1).and_then(|()| run.end_pose(0)) {
+        return v;
+    }
+    let (a, b) = (0, 1);
+    run.s.queue.push(Piece { a, b, t0: 0.0, t1: 1.0, level: 0, bits: 0 });
+    let mut head = 0;
+    while let Some(&piece) = run.s.queue.get(head) {
+        head += 1;
         let s = &mut *run.s;
         let h = piece.t1 - piece.t0;
         let mut any = false;
@@ -865,10 +915,117 @@ fn certify(run: &mut Run<'_>) -> MotionVerdict {
             s.bit_arena.push(word);
         }
         let level = piece.level + 1;
-        s.queue.push_back(Piece { a: piece.a, b: mid, t0: piece.t0, t1: tm, level, bits });
-        s.queue.push_back(Piece { a: mid, b: piece.b, t0: tm, t1: piece.t1, level, bits });
+        s.queue.push(Piece { a: piece.a, b: mid, t0: piece.t0, t1: tm, level, bits });
+        s.queue.push(Piece { a: mid, b: piece.b, t0: tm, t1: piece.t1, level, bits });
     }
     MotionVerdict::Valid
+}
+
+/// Most joints of [`certify_by_ends`].
+const ENDS_JOINTS: usize = 8;
+
+/// What [`certify_by_ends`] found.
+enum Ends {
+    /// The ends decide the motion.
+    Decided(MotionVerdict),
+    /// Both ends are free, some link is not certified on the whole segment: bisect, from
+    /// the ends it wrote.
+    Bisect,
+    /// Not this arm's case (too many joints, self-collision, a tiny budget).
+    General,
+}
+
+/// Both ends' clearances (index 0: `qa`, 1: `qb`) and, where known, their link directions.
+struct KnownEnds {
+    clear: [[f64; ENDS_JOINTS]; 2],
+    dirs: [[[f64; 2]; ENDS_JOINTS]; 2],
+    has_dirs: [bool; 2],
+}
+
+/// The common case without the bisection's buffers: an arm of at most [`ENDS_JOINTS`] joints
+/// without self-collision whose motion is decided by its two ends, a collision at one of them
+/// or every link certified on the whole segment (`c_k(0) + c_k(1) > Λ_k`). The same queries,
+/// caps, margins and pose table as `end_pose`, on stack arrays. [`Ends::Bisect`] when the
+/// motion must be bisected: `certify`'s general path then starts from the ends' values in
+/// `known`. Inputs already validated by `certify`.
+#[inline(never)]
+fn certify_by_ends(run: &mut Run<'_>, known: &mut KnownEnds) -> Ends {
+    let arm = run.arm;
+    let n = arm.n_joints();
+    if n > ENDS_JOINTS || arm.self_collision() || run.config.max_queries < 2 * n as u64 {
+        return Ends::General;
+    }
+    let (qa, qb, links) = (run.qa, run.qb, arm.links());
+    // Λ_i = Σ_{j ≤ i} Δ_j S(j, i), as `certify` computes it.
+    let mut prefix = [0.0; ENDS_JOINTS + 1];
+    for (i, l) in links.iter().enumerate() {
+        prefix[i + 1] = prefix[i] + l;
+    }
+    let mut lambda = [0.0; ENDS_JOINTS];
+    for (i, lam) in lambda[..n].iter_mut().enumerate() {
+        *lam = (0..=i).map(|j| (qb[j] - qa[j]).abs() * (prefix[i + 1] - prefix[j])).sum();
+    }
+    let r = arm.link_radius();
+    let base_margin = run.config.margin;
+    let cache = &mut run.s.cache;
+    cache.prepare(arm, run.world, base_margin, n, n);
+    // The far end first, as in `certify`.
+    for (e, q, t) in [(1, qb, 1.0), (0, qa, 0.0)] {
+        let slot = cache.lookup(q);
+        let mut p = [[0.0; 2]; ENDS_JOINTS + 1];
+        let mut kinematics = false;
+        let dirs = &mut known.dirs[e];
+        let mut margin = f64::NAN;
+        for k in 0..n {
+            let cap = lambda[k] + CAP_SLACK;
+            let remembered = slot.value[k];
+            let c = if remembered.is_finite() && (slot.capped[k] == 0.0 || remembered >= cap) {
+                remembered
+            } else {
+                if !kinematics {
+                    margin = base_margin + end_kinematics_error(arm, q);
+                    if *slot.has_dirs != 0.0 {
+                        for (d, c) in dirs.iter_mut().zip(slot.dirs.chunks_exact(2)) {
+                            *d = [c[0], c[1]];
+                        }
+                    } else {
+                        sincos_dirs(q, &mut dirs[..n]);
+                        for (c, d) in slot.dirs.chunks_exact_mut(2).zip(&dirs[..n]) {
+                            c.copy_from_slice(d);
+                        }
+                        *slot.has_dirs = 1.0;
+                    }
+                    joints_from_dirs(arm, &dirs[..n], &mut p[..=n]);
+                    run.counts.poses += 1;
+                    kinematics = true;
+                    known.has_dirs[e] = true;
+                }
+                run.counts.link_queries += 1;
+                let max = r + margin + cap;
+                let d = run.world.segment_distance(p[k], p[k + 1], max);
+                let c = d - r - margin;
+                slot.value[k] = c;
+                slot.capped[k] = if d >= max { 1.0 } else { 0.0 };
+                c
+            };
+            // NaN counts as a collision too.
+            if c.is_nan() || c <= 0.0 {
+                return Ends::Decided(MotionVerdict::Collision { t });
+            }
+            known.clear[e][k] = c;
+        }
+        if !kinematics && *slot.has_dirs != 0.0 {
+            for (d, c) in dirs.iter_mut().zip(slot.dirs.chunks_exact(2)) {
+                *d = [c[0], c[1]];
+            }
+            known.has_dirs[e] = true;
+        }
+    }
+    if (0..n).all(|k| known.clear[0][k] + known.clear[1][k] > lambda[k]) {
+        Ends::Decided(MotionVerdict::Valid)
+    } else {
+        Ends::Bisect
+    }
 }
 
 #[cfg(test)]
