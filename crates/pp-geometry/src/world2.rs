@@ -16,9 +16,10 @@
 //! inflate `r` by a margin if you need a guaranteed gap.
 //!
 //! # Broad phase
-//! A parry [`Bvh`] over the obstacles' bounding boxes. A node is entered only when the exact
-//! segment–box distance to its box is at most `r`, so long diagonal segments do not visit every
-//! obstacle whose box overlaps the segment's box.
+//! A parry [`Bvh`] over the obstacles' bounding boxes. A node is entered only when the segment
+//! meets its box grown by `r` (a slab test, conservative: it contains every point within `r`
+//! of the box), so long diagonal segments do not visit every obstacle whose box overlaps the
+//! segment's box; the exact narrow phase of each obstacle decides.
 
 use std::sync::atomic::{AtomicU64, Ordering};
 
