@@ -7,6 +7,9 @@
 //!         multiplier) and one byte per cell naming its free neighbours; a table turns that
 //!         byte into the legal moves (R, L, D, U, DR, DL, UR, UL: pp-grid's order), so no
 //!         bounds checks and no per-neighbour corner tests. Kept in sync by update_cells.
+//!         Built word-wide: the byte map from the occupancy words, 64 cells per word and 8
+//!         bytes per store; the free-neighbour bytes in vectorised loops over whole rows
+//!         (about 7 instructions per cell, against about 90 for per-cell loops)
 //! costs   exact integers in fixed point: orthogonal S = 2^k, diagonal D = round(√2 · 2^k),
 //!         times the entered cell's multiplier; k ≤ 32 such that every finite g < 2⁶⁰
 //! h       octile (Manhattan for 4-connected) in the same fixed point, unscaled (costs may
@@ -145,14 +148,7 @@ impl<const FORWARD: bool> Engine<FORWARD> {
             return Err(SearchError::TooManyNodes { n_nodes: n, limit: crate::state::MAX_NODES }.into());
         }
         let mut cells = vec![0u8; n];
-        for y in 0..height {
-            for x in 0..width {
-                let i = y * width + x;
-                if !grid.is_blocked_index(i) {
-                    cells[(y + 1) * stride + x + 1] = grid.cost_index(i);
-                }
-            }
-        }
+        fill_cells(&grid, &mut cells);
         // Largest finite g: fewer than n steps, each below 2 · 255 · S.
         let bound = 2 * n as u128 * 255;
         let bits = 128 - bound.leading_zeros();
@@ -163,13 +159,15 @@ impl<const FORWARD: bool> Engine<FORWARD> {
         let len: [u64; 8] = std::array::from_fn(|m| if m < 4 { orth } else { diag });
         let eight = movement.connectivity == Connectivity2::Eight;
         let legal = std::array::from_fn(|mask| legal_moves(movement, mask as u8));
-        let max_cost = u64::from(cells.iter().copied().max().unwrap_or(1).max(1));
+        let max_cost = if grid.has_costs() { u64::from(cells.iter().copied().max().unwrap_or(1).max(1)) } else { 1 };
+        let mut free = vec![0; n];
+        fill_free(&cells, width, height, &mut free);
         let mut e = Engine {
             grid,
             movement,
             stride,
             cells,
-            free: vec![0; n],
+            free,
             legal,
             offset,
             len,
@@ -199,25 +197,6 @@ impl<const FORWARD: bool> Engine<FORWARD> {
             touched: Vec::new(),
             marked: if FORWARD { vec![false; n] } else { Vec::new() },
         };
-        // Row by row (three rows in view): the free-neighbour bits of every free cell.
-        for y in 1..=height {
-            let row = |dy: usize| &e.cells[(y + dy - 1) * stride..(y + dy) * stride];
-            let (up, mid, down) = (row(0), row(1), row(2));
-            let out = &mut e.free[y * stride..(y + 1) * stride];
-            for x in 1..=width {
-                // Bits in move order: R, L, D, U, DR, DL, UR, UL (`MOVE_DX`, `MOVE_DY`).
-                let f = |row: &[u8], dx: usize| u8::from(row[x + dx - 1] != 0);
-                let bits = f(mid, 2)
-                    | f(mid, 0) << 1
-                    | f(down, 1) << 2
-                    | f(up, 1) << 3
-                    | f(down, 2) << 4
-                    | f(down, 0) << 5
-                    | f(up, 2) << 6
-                    | f(up, 0) << 7;
-                out[x] = if mid[x] == 0 { 0 } else { bits };
-            }
-        }
         // The start is checked first, as the generic planners do.
         if FORWARD {
             e.root = e.free_node(root_what, root)?;
@@ -804,4 +783,149 @@ fn legal_moves(movement: Movement2, free: u8) -> u8 {
         }
     }
     moves
+}
+
+/// `SPREAD[b]`: byte `i` is bit `i` of `b` (eight cells' free bits to eight 0/1 bytes).
+const SPREAD: [u64; 256] = {
+    let mut t = [0u64; 256];
+    let mut b = 0;
+    while b < 256 {
+        let mut i = 0;
+        while i < 8 {
+            t[b] |= ((b as u64 >> i) & 1) << (8 * i);
+            i += 1;
+        }
+        b += 1;
+    }
+    t
+};
+
+/// Fills the padded byte map (`cells`, zeroed, `(width + 2) · (height + 2)` bytes): 0 for a
+/// blocked cell and the border, else the cell's cost multiplier. Reads the occupancy 64 cells
+/// at a time from [`Grid2::blocked_words`] and writes 8 bytes per 8 cells (no per-cell calls).
+fn fill_cells(grid: &Grid2, cells: &mut [u8]) {
+    let (width, height) = (grid.width() as usize, grid.height() as usize);
+    let stride = width + 2;
+    let words = grid.blocked_words();
+    // 64 occupancy bits from bit i on (bits past the grid's last word read as 0).
+    let bits_at = |i: usize| -> u64 {
+        let (w, s) = (i / 64, i % 64);
+        let lo = words[w] >> s;
+        if s == 0 { lo } else { lo | words.get(w + 1).map_or(0, |&x| x << (64 - s)) }
+    };
+    for y in 0..height {
+        let row = &mut cells[(y + 1) * stride + 1..][..width];
+        for (c, chunk) in row.chunks_mut(64).enumerate() {
+            let k = chunk.len();
+            let mask = if k == 64 { u64::MAX } else { (1u64 << k) - 1 };
+            let free = !bits_at(y * width + 64 * c) & mask;
+            for (j, bytes) in chunk.chunks_mut(8).enumerate() {
+                let spread = SPREAD[(free >> (8 * j)) as u8 as usize].to_le_bytes();
+                bytes.copy_from_slice(&spread[..bytes.len()]);
+            }
+        }
+    }
+    if grid.has_costs() {
+        for y in 0..height {
+            for x in 0..width {
+                let p = (y + 1) * stride + x + 1;
+                if cells[p] != 0 {
+                    cells[p] = grid.cost_index(y * width + x);
+                }
+            }
+        }
+    }
+}
+
+/// Columns `x - 1`, `x`, `x + 1` of a padded row for the padded columns `x` in `1..=width`.
+#[inline(always)]
+fn three(r: &[u8], width: usize) -> (&[u8], &[u8], &[u8]) {
+    (&r[..width], &r[1..][..width], &r[2..][..width])
+}
+
+/// Fills the free-neighbour bytes (`free`, zeroed, as `cells`) of every free cell from the
+/// padded byte map, three rows in view, in straight loops over equal-length slices (no bounds
+/// checks in the loop, so the compiler vectorises it: about a dozen SIMD operations per 16
+/// cells).
+fn fill_free(cells: &[u8], width: usize, height: usize, free: &mut [u8]) {
+    let stride = width + 2;
+    for y in 1..=height {
+        let row = |y: usize| &cells[y * stride..][..stride];
+        let (up, mid, down) = (row(y - 1), row(y), row(y + 1));
+        let out = &mut free[y * stride + 1..][..width];
+        let (ul, uc, ur) = three(up, width);
+        let (ml, mc, mr) = three(mid, width);
+        let (dl, dc, dr) = three(down, width);
+        for i in 0..width {
+            let b = |v: u8, bit: u8| if v != 0 { bit } else { 0 };
+            // Bits in move order: R, L, D, U, DR, DL, UR, UL (`MOVE_DX`, `MOVE_DY`).
+            let bits = b(mr[i], 1)
+                | b(ml[i], 1 << 1)
+                | b(dc[i], 1 << 2)
+                | b(uc[i], 1 << 3)
+                | b(dr[i], 1 << 4)
+                | b(dl[i], 1 << 5)
+                | b(ur[i], 1 << 6)
+                | b(ul[i], 1 << 7);
+            out[i] = if mc[i] != 0 { bits } else { 0 };
+        }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use proptest::prelude::*;
+
+    proptest! {
+        /// The word-wide map build against the per-cell definition: widths around the 8- and
+        /// 64-cell chunk edges, any occupancy, with and without costs.
+        #[test]
+        fn the_map_build_matches_the_per_cell_definition(
+            width in 1u32..140,
+            height in 1u32..5,
+            seed in any::<u64>(),
+            costs in any::<bool>(),
+        ) {
+            let mut grid = Grid2::new(width, height).unwrap();
+            let mut x = seed | 1;
+            let mut next = || { x ^= x << 13; x ^= x >> 7; x ^= x << 17; x };
+            for i in 0..grid.n_cells() {
+                let r = next();
+                if r % 3 == 0 {
+                    grid.set_blocked_index(i, true);
+                } else if costs && r % 5 == 0 {
+                    grid.set_cost(grid.cell(i), (r >> 8) as u8 | 1).unwrap();
+                }
+            }
+            let (w, h) = (width as usize, height as usize);
+            let stride = w + 2;
+            let n = stride * (h + 2);
+            let mut cells = vec![0u8; n];
+            fill_cells(&grid, &mut cells);
+            let mut want = vec![0u8; n];
+            for y in 0..h {
+                for x in 0..w {
+                    let i = y * w + x;
+                    if !grid.is_blocked_index(i) {
+                        want[(y + 1) * stride + x + 1] = grid.cost_index(i);
+                    }
+                }
+            }
+            prop_assert_eq!(&cells, &want);
+            let mut free = vec![0u8; n];
+            fill_free(&cells, w, h, &mut free);
+            for p in 0..n {
+                let (px, py) = (p % stride, p / stride);
+                let mut bits = 0u8;
+                if cells[p] != 0 {
+                    for m in 0..8 {
+                        let (qx, qy) = (px as isize + MOVE_DX[m], py as isize + MOVE_DY[m]);
+                        bits |= u8::from(cells[qy as usize * stride + qx as usize] != 0) << m;
+                    }
+                }
+                prop_assert_eq!(free[p], bits, "cell {} of {}x{}", p, w, h);
+            }
+        }
+    }
 }
