@@ -162,7 +162,12 @@ fn run_lpa_star<H: Heuristic>(s: &Scenario, metric: H) -> Counts {
     let mut start = s.start;
     for (round, batch) in std::iter::once(&Vec::new()).chain(&s.batches).enumerate() {
         let batch: Vec<_> = batch.iter().copied().filter(|&(c, _)| c != start).collect();
-        assert_eq!(fast.update_cells(&batch).unwrap(), generic.update_cells(&batch).unwrap(), "round {round}");
+        // In two reports (the simulation reports every step's cells, replanning less often):
+        // the grid planner holds the changed nodes back while its first search is pending.
+        let (a, b) = batch.split_at(batch.len() / 2);
+        for half in [a, b] {
+            assert_eq!(fast.update_cells(half).unwrap(), generic.update_cells(half).unwrap(), "round {round}");
+        }
         let (got, stats) = fast.compute_path();
         let (want, want_stats) = generic.compute_path();
         let best = oracle(fast.grid(), s.movement, start, s.goal);

@@ -25,8 +25,9 @@
 //!         (lazy deletion carried many stale entries: its pops were 40% of the time)
 //! first   the first search is an A* on Dial's bucket queue (the grid fast path's), ties
 //!         toward larger g, then smaller cell index: the generic first search's order; its
-//!         open nodes are queued (all at once, Floyd's heap construction) only when the
-//!         search is next repaired, so LPA* restarted at the robot's cell never queues them
+//!         open nodes are queued only when the search is next repaired (LPA*: with the
+//!         nodes update_cells changed meanwhile, whose keys need no km), so LPA* restarted
+//!         at the robot's cell never queues them
 //! km      D* Lite's key modifier in the same fixed point; past 2⁶¹ every queued key is
 //!         recomputed with km = 0 (exact keys instead of lower bounds: the same expansions)
 //! ```
@@ -465,7 +466,16 @@ impl<const FORWARD: bool> Engine<FORWARD> {
                 return Err(GridError::BadCost { cost: 0.0 }.into());
             }
         }
-        self.hand_over();
+        // LPA* (forward) keys carry no km: a queued key is a function of the node's g and
+        // rhs alone, so the queue after any sequence of updates is the inconsistent nodes
+        // with their current keys, whatever the order. While the first search's open nodes
+        // are still pending, the changed nodes join them and are queued together when the
+        // search is next repaired; LPA* restarted at the robot's next cell never queues them.
+        // D* Lite's keys depend on km when they are set, so it queues now.
+        let defer = FORWARD && self.pending;
+        if !defer {
+            self.hand_over();
+        }
         let mut probe = std::mem::take(&mut self.probe);
         probe.clear();
         for &(c, _) in changes {
@@ -531,7 +541,12 @@ impl<const FORWARD: bool> Engine<FORWARD> {
                     self.set_rhs(s, self.best(s).1);
                 }
             }
-            self.update_vertex(s);
+            if defer {
+                self.mark(s);
+                self.open_list.push(s);
+            } else {
+                self.update_vertex(s);
+            }
         }
         let n = edges.len();
         self.probe = probe;
@@ -577,6 +592,7 @@ impl<const FORWARD: bool> Engine<FORWARD> {
     }
 
     /// The generic planners' loop with the two queues merged (see the module doc).
+    #[inline(never)]
     fn repair(&mut self, stats: &mut SearchStats) {
         loop {
             let t = self.node(self.target);
@@ -645,6 +661,7 @@ impl<const FORWARD: bool> Engine<FORWARD> {
     /// The first search: an A* from the root toward the target on the engine's own g and
     /// rhs, as the generic planners' `first_search` (see [`super::DStarLite`]), on Dial's
     /// bucket queue; every generated node not expanded goes into the queue after it.
+    #[inline(never)]
     fn first_search(&mut self, stats: &mut SearchStats) {
         self.dequeue(self.root);
         self.heap.clear();
@@ -700,8 +717,9 @@ impl<const FORWARD: bool> Engine<FORWARD> {
         stats.max_open = max_open;
     }
 
-    /// Queues the first search's open nodes (every generated node not expanded), all at
-    /// once by Floyd's heap construction. The hand-over is no new generation.
+    /// Queues the first search's open nodes (every generated node not expanded) and, for
+    /// LPA*, the nodes `update_cells` changed since (see there), each inconsistent one
+    /// with its current key. The hand-over is no new generation.
     fn hand_over(&mut self) {
         if !std::mem::take(&mut self.pending) {
             return;
@@ -720,6 +738,7 @@ impl<const FORWARD: bool> Engine<FORWARD> {
 
     /// The path read off g (start to goal), its cost summed in `f64` along it as the
     /// generic planners sum it; `None` when the target is unreachable.
+    #[inline(never)]
     fn read_path(&self) -> Option<NodePath> {
         let t = self.node(self.target);
         let reachable = if FORWARD { t.g != INF } else { t.rhs != INF };
