@@ -187,6 +187,9 @@ struct Scratch {
     /// call, cheaper than a ring buffer here).
     queue: Vec<Piece>,
     cache: PoseCache,
+    /// What [`certify_by_ends`] found at the two ends (kept here so that a motion does not
+    /// zero it: every value read was written by the same motion).
+    ends: KnownEnds,
 }
 
 impl Scratch {
@@ -242,7 +245,7 @@ struct PoseCache {
     /// planner's short runs find the table cold; one slot is then a few misses, not one per
     /// field). A slot holds a pose of the current arm and world only if its generation is
     /// `current` (a new arm or world bumps `current` instead of clearing the table); `value`
-    /// is NaN where unknown, `capped` 1 where the value is only a lower bound (the query hit
+    /// is NaN where unknown, `capped` (read only where `value` is finite) 1 where the value is only a lower bound (the query hit
     /// its cap), `dirs` the link directions when `has_dirs` is 1. Room for
     /// [`CACHE_MAX_POSES`] slots (zeroed pages, touched only when used); the first `size` are
     /// in use.
@@ -334,8 +337,8 @@ impl PoseCache {
             head[0] = current;
             head[1] = 0.0;
             slot_q.copy_from_slice(q);
+            // `capped[k]` is read only where `value[k]` is finite, and written with it.
             value.fill(f64::NAN);
-            capped.fill(0.0);
         }
         let has_dirs = &mut head[1];
         CachedPose { value, capped, dirs, has_dirs }
@@ -594,14 +597,13 @@ impl Run<'_> {
         let joints = &mut s.joints[..=n];
         let mut p = self.arm.base();
         joints[0] = p;
-        let mut theta = 0.0;
         for i in 0..n {
-            // θ_i(t) as sin and cos would see it (only used where the identity is not).
-            theta += qa[i] + t * (qb[i] - qa[i]);
             let k = ks[i];
             let u = if k.is_finite() {
                 bisect_dir(da[i], db[i], k)
             } else {
+                // θ_i(t), the same running sum (the same rounding) as `sincos_dirs` of q(t).
+                let theta = (0..=i).fold(0.0, |th, j| th + (qa[j] + t * (qb[j] - qa[j])));
                 let (sn, cs) = theta.sin_cos();
                 [cs, sn]
             };
@@ -759,7 +761,6 @@ impl PlanarArm {
     /// ```
     pub fn motion_certified(&self, world: &World2, qa: &[f64], qb: &[f64], config: &CertifiedConfig) -> MotionCheck {
         let go = |s: &mut Scratch| {
-            s.clear_all();
             let mut run = Run {
                 arm: self,
                 world,
@@ -798,13 +799,13 @@ fn certify(run: &mut Run<'_>) -> MotionVerdict {
     if !arm.within_limits(qa) || !arm.within_limits(qb) {
         return MotionVerdict::OutOfLimits;
     }
-    let mut known =
-        KnownEnds { clear: [[0.0; ENDS_JOINTS]; 2], dirs: [[[0.0; 2]; ENDS_JOINTS]; 2], has_dirs: [false; 2] };
-    let ends = match certify_by_ends(run, &mut known) {
+    let from_ends = match certify_by_ends(run) {
         Ends::Decided(verdict) => return verdict,
-        Ends::Bisect => Some(&known),
-        Ends::General => None,
+        Ends::Bisect => true,
+        Ends::General => false,
     };
+    // The bisection's buffers, emptied only here (a motion decided by its ends never uses them).
+    run.s.clear_all();
     let s = &mut *run.s;
     s.joints.resize(n + 1, [0.0; 2]);
     s.delta.extend(qa.iter().zip(qb).map(|(a, b)| (b - a).abs()));
@@ -864,8 +865,9 @@ fn certify(run: &mut Run<'_>) -> MotionVerdict {
     s.clear.resize(2 * s.items.len(), f64::NAN);
     s.dirs.resize(2 * n, [f64::NAN; 2]);
     s.has_dirs.extend([false, false]);
-    if let Some(known) = ends {
+    if from_ends {
         // `certify_by_ends` evaluated both ends (every item: links only, so m = n).
+        let known = &s.ends;
         for e in 0..2 {
             s.clear[e * m..][..m].copy_from_slice(&known.clear[e][..m]);
             if known.has_dirs[e] {
@@ -936,6 +938,7 @@ enum Ends {
 }
 
 /// Both ends' clearances (index 0: `qa`, 1: `qb`) and, where known, their link directions.
+#[derive(Debug, Default)]
 struct KnownEnds {
     clear: [[f64; ENDS_JOINTS]; 2],
     dirs: [[[f64; 2]; ENDS_JOINTS]; 2],
@@ -947,32 +950,42 @@ struct KnownEnds {
 /// or every link certified on the whole segment (`c_k(0) + c_k(1) > Λ_k`). The same queries,
 /// caps, margins and pose table as `end_pose`, on stack arrays. [`Ends::Bisect`] when the
 /// motion must be bisected: `certify`'s general path then starts from the ends' values in
-/// `known`. Inputs already validated by `certify`.
+/// `run.s.ends`. Inputs already validated by `certify`.
 #[inline(never)]
-fn certify_by_ends(run: &mut Run<'_>, known: &mut KnownEnds) -> Ends {
+fn certify_by_ends(run: &mut Run<'_>) -> Ends {
     let arm = run.arm;
     let n = arm.n_joints();
     if n > ENDS_JOINTS || arm.self_collision() || run.config.max_queries < 2 * n as u64 {
         return Ends::General;
     }
     let (qa, qb, links) = (run.qa, run.qb, arm.links());
-    // Λ_i = Σ_{j ≤ i} Δ_j S(j, i), as `certify` computes it.
-    let mut prefix = [0.0; ENDS_JOINTS + 1];
-    for (i, l) in links.iter().enumerate() {
-        prefix[i + 1] = prefix[i] + l;
-    }
+    // Λ_i = Σ_{j ≤ i} Δ_j S(j, i) = Λ_{i−1} + L_i Σ_{j ≤ i} Δ_j (S(j, i) = S(j, i − 1) + L_i):
+    // O(n), every term non-negative, so its rounding (a relative `2 n u`) is far inside the
+    // margin, as for `certify`'s sum.
     let mut lambda = [0.0; ENDS_JOINTS];
+    let (mut swept, mut acc) = (0.0, 0.0);
     for (i, lam) in lambda[..n].iter_mut().enumerate() {
-        *lam = (0..=i).map(|j| (qb[j] - qa[j]).abs() * (prefix[i + 1] - prefix[j])).sum();
+        swept += (qb[i] - qa[i]).abs();
+        acc += links[i] * swept;
+        *lam = acc;
     }
     let r = arm.link_radius();
     let base_margin = run.config.margin;
-    let cache = &mut run.s.cache;
+    // The kinematics bound of an end, `end_kinematics_error`, with the arm's scale summed once.
+    let (total, base) = arm_scale(arm);
+    let end_error = |q: &[f64]| {
+        let dir_err = sincos_direction_error(n, q.iter().map(|v| v.abs()).sum::<f64>());
+        2.0 * (total * dir_err + 4.0 * (n as f64 + 1.0) * U * (base + total))
+    };
+    let s = &mut *run.s;
+    let (cache, known) = (&mut s.cache, &mut s.ends);
+    known.has_dirs = [false; 2];
     cache.prepare(arm, run.world, base_margin, n, n);
+    // Joint positions of the end being evaluated (written by `joints_from_dirs` before use).
+    let mut p = [[0.0; 2]; ENDS_JOINTS + 1];
     // The far end first, as in `certify`.
     for (e, q, t) in [(1, qb, 1.0), (0, qa, 0.0)] {
         let slot = cache.lookup(q);
-        let mut p = [[0.0; 2]; ENDS_JOINTS + 1];
         let mut kinematics = false;
         let dirs = &mut known.dirs[e];
         let mut margin = f64::NAN;
@@ -983,7 +996,7 @@ fn certify_by_ends(run: &mut Run<'_>, known: &mut KnownEnds) -> Ends {
                 remembered
             } else {
                 if !kinematics {
-                    margin = base_margin + end_kinematics_error(arm, q);
+                    margin = base_margin + end_error(q);
                     if *slot.has_dirs != 0.0 {
                         for (d, c) in dirs.iter_mut().zip(slot.dirs.chunks_exact(2)) {
                             *d = [c[0], c[1]];
