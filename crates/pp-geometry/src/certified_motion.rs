@@ -30,7 +30,8 @@
 //! Both ends are evaluated first, the far end `qb` before `qa` (a clearance ≤ 0 there is a
 //! collision; a planner's new state is where most motions collide). For an arm of at most 8
 //! joints without self-collision this runs on stack arrays and returns at once when the ends
-//! decide the motion (a collision, or every link certified on the whole segment); the
+//! decide the motion (a collision, or every link certified on the whole segment; links are
+//! evaluated from the tip down, as the distal links sweep and collide the most); the
 //! bisection below then starts only for the rest, from the ends' values. Sub-segments whose
 //! items are not all certified are split at their midpoint, breadth first, and only the
 //! uncertified items are evaluated at the midpoint (a clearance ≤ 0 there is a collision). A
@@ -989,7 +990,9 @@ fn certify_by_ends(run: &mut Run<'_>) -> Ends {
         let mut kinematics = false;
         let dirs = &mut known.dirs[e];
         let mut margin = f64::NAN;
-        for k in 0..n {
+        // From the tip down: the distal links sweep the most and collide the most, so a
+        // colliding end is found sooner (the order changes no verdict).
+        for k in (0..n).rev() {
             let cap = lambda[k] + CAP_SLACK;
             let remembered = slot.value[k];
             let c = if remembered.is_finite() && (slot.capped[k] == 0.0 || remembered >= cap) {
