@@ -811,18 +811,23 @@ fn certify(run: &mut Run<'_>) -> MotionVerdict {
     s.joints.resize(n + 1, [0.0; 2]);
     s.delta.extend(qa.iter().zip(qb).map(|(a, b)| (b - a).abs()));
     let max_delta = s.delta.iter().copied().fold(0.0, f64::max);
-    // prefix[k] = L_0 + … + L_{k−1}, so S(j, i) = prefix[i + 1] − prefix[j].
-    s.prefix.push(0.0);
-    for l in arm.links() {
-        s.prefix.push(s.prefix[s.prefix.len() - 1] + l);
-    }
-    let (prefix, delta) = (&s.prefix, &s.delta);
-    let span = |j: usize, i: usize| prefix[i + 1] - prefix[j];
-    for i in 0..n {
+    let delta = &s.delta;
+    // Λ_i = Λ_{i−1} + L_i Σ_{j ≤ i} Δ_j (as in `certify_by_ends`).
+    let (mut swept, mut acc) = (0.0, 0.0);
+    for (i, (&d, l)) in delta.iter().zip(arm.links()).enumerate() {
+        swept += d;
+        acc += l * swept;
         s.items.push(Item::Link(i));
-        s.lambda.push((0..=i).map(|j| delta[j] * span(j, i)).sum());
+        s.lambda.push(acc);
     }
     if arm.self_collision() {
+        // prefix[k] = L_0 + … + L_{k−1}, so S(j, i) = prefix[i + 1] − prefix[j].
+        s.prefix.push(0.0);
+        for l in arm.links() {
+            s.prefix.push(s.prefix[s.prefix.len() - 1] + l);
+        }
+        let prefix = &s.prefix;
+        let span = |j: usize, i: usize| prefix[i + 1] - prefix[j];
         for i in 0..n {
             for j in i + 2..n {
                 s.items.push(Item::Pair(i, j));
@@ -832,10 +837,8 @@ fn certify(run: &mut Run<'_>) -> MotionVerdict {
     }
     let m = s.items.len();
     let words = m.div_ceil(64);
-    s.bit_arena.resize(words, 0);
-    for k in 0..m {
-        s.bit_arena[k / 64] |= 1 << (k % 64);
-    }
+    // Every item's bit: full words, then the low `m mod 64` bits of the last one.
+    s.bit_arena.extend((0..words).map(|w| if m - 64 * w >= 64 { u64::MAX } else { (1u64 << (m - 64 * w)) - 1 }));
     // The bitset of all items is at offset 0 of the arena, and pending for both ends.
     s.pending.extend_from_slice(&s.bit_arena[..words]);
     // Midpoint kinematics (module docs): how far each link's direction turns, and the bound
