@@ -528,14 +528,23 @@ fn joints_from_dirs(arm: &PlanarArm, dirs: &[[f64; 2]], out: &mut [[f64; 2]]) {
 }
 
 impl Run<'_> {
-    /// Makes sure the end pose `p` (0: `qa`, 1: `qb`) has its link directions.
+    /// Makes sure pose `p` has its link directions (midpoints always do; an end, 0: `qa` or
+    /// 1: `qb`, may not yet).
+    #[inline]
     fn end_dirs(&mut self, p: usize) {
-        let s = &mut *self.s;
-        if !s.has_dirs[p] {
-            let n = self.qa.len();
-            sincos_dirs(if p == 0 { self.qa } else { self.qb }, &mut s.dirs[p * n..][..n]);
-            s.has_dirs[p] = true;
+        if !self.s.has_dirs[p] {
+            self.fill_end_dirs(p);
         }
+    }
+
+    /// The link directions of end `p` from sin and cos.
+    #[cold]
+    #[inline(never)]
+    fn fill_end_dirs(&mut self, p: usize) {
+        let s = &mut *self.s;
+        let n = self.qa.len();
+        sincos_dirs(if p == 0 { self.qa } else { self.qb }, &mut s.dirs[p * n..][..n]);
+        s.has_dirs[p] = true;
     }
 
     /// The half-angle factors of level `level` (pieces of length `2^−level`), made if new:
@@ -789,11 +798,12 @@ fn certify(run: &mut Run<'_>) -> MotionVerdict {
     let arm = run.arm;
     let n = arm.n_joints();
     let (qa, qb, config) = (run.qa, run.qb, run.config);
-    let config_ok = config.margin.is_finite()
-        && config.margin >= 0.0
-        && config.min_step.is_finite()
-        && config.min_step > 0.0
-        && config.max_queries > 0;
+    // Finite and ≥ 0, finite and > 0 (NaN fails every comparison), without short circuits.
+    let config_ok = (config.margin >= 0.0)
+        & (config.margin < f64::INFINITY)
+        & (config.min_step > 0.0)
+        & (config.min_step < f64::INFINITY)
+        & (config.max_queries > 0);
     if qa.len() != n || qb.len() != n || !qa.iter().chain(qb).all(|v| v.is_finite()) || !config_ok {
         return MotionVerdict::BadInput;
     }
