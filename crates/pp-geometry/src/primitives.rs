@@ -102,6 +102,7 @@ pub(crate) fn segment_box_distance<const D: usize>(a: [f64; D], b: [f64; D], lo:
         let tm = 0.5 * (t0 + t1);
         let mut num = 0.0;
         let mut den = 0.0;
+        let mut active = false;
         for i in 0..D {
             let x = a[i] + tm * d[i];
             let c = if x < lo[i] {
@@ -111,8 +112,14 @@ pub(crate) fn segment_box_distance<const D: usize>(a: [f64; D], b: [f64; D], lo:
             } else {
                 continue;
             };
+            active = true;
             num += d[i] * (a[i] - c);
             den += d[i] * d[i];
+        }
+        if !active {
+            // No axis is outside the box at the piece's midpoint: that point is in the box.
+            // (The piece's ends, computed as a + t·d, may round to just outside it.)
+            return 0.0;
         }
         if den > 0.0 {
             let t = (-num / den).clamp(t0, t1);
@@ -355,6 +362,37 @@ mod tests {
                 proptest::prop_assert!(!segment_meets_grown_box(a, b, lo, hi, r));
             }
         }
+    }
+
+    /// A segment that passes through a box is at distance 0 from it, even when both ends of
+    /// the piece inside the box round to points just outside it (a piece with no active axis
+    /// is inside the box). The cases are the lattice of a grid scenario: integer boxes,
+    /// endpoints at cell centres.
+    #[test]
+    fn segments_through_a_box_are_at_distance_zero() {
+        let mut s = 99u64;
+        let mut rnd = |n: u64| {
+            s = s.wrapping_mul(6364136223846793005).wrapping_add(1442695040888963407);
+            (s >> 33) % n
+        };
+        let mut crossing = 0;
+        for _ in 0..200_000 {
+            let lo = [rnd(60) as f64, rnd(60) as f64];
+            let hi = [lo[0] + 1.0 + rnd(20) as f64, lo[1] + 1.0 + rnd(20) as f64];
+            let a = [rnd(64) as f64 + 0.5, rnd(64) as f64 + 0.5];
+            let b = [rnd(64) as f64 + 0.5, rnd(64) as f64 + 0.5];
+            // Independent: some sample of the segment strictly inside the box.
+            let inside = (0..=512).any(|k| {
+                let t = k as f64 / 512.0;
+                let p = [a[0] + t * (b[0] - a[0]), a[1] + t * (b[1] - a[1])];
+                (0..2).all(|i| lo[i] < p[i] && p[i] < hi[i])
+            });
+            if inside {
+                crossing += 1;
+                assert_eq!(segment_box_distance(a, b, lo, hi), 0.0, "{a:?} {b:?} {lo:?} {hi:?}");
+            }
+        }
+        assert!(crossing > 10_000);
     }
 
     #[test]
