@@ -597,10 +597,7 @@ impl World2 {
     /// time there).
     fn any_obstacle(&self, enter: impl Fn([f64; 2], [f64; 2]) -> bool, hit: impl Fn(&Obstacle2) -> bool) -> bool {
         if self.obstacles.len() <= crate::capsule_clearance::LINEAR_SCAN_MAX {
-            return self.obstacles.iter().any(|o| {
-                let b = o.aabb();
-                enter([b[0], b[1]], [b[2], b[3]]) && hit(o)
-            });
+            return self.obstacles.iter().zip(&self.boxes).any(|(o, b)| enter([b[0], b[1]], [b[2], b[3]]) && hit(o));
         }
         let mut found = false;
         self.bvh.traverse(|node: &BvhNode| {
