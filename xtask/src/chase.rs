@@ -17,7 +17,7 @@ use pp_viz::GifOptions;
 use rand::{Rng as _, SeedableRng as _};
 use rand_chacha::ChaCha8Rng;
 
-use crate::replan::{parse_at_least_one, parse_cell};
+use pp_cli::flags;
 
 /// Options of `chase`.
 #[derive(Debug, clap::Args)]
@@ -25,10 +25,10 @@ pub struct Args {
     /// The map (Moving AI `.map`), known to the hunter.
     pub map: PathBuf,
     /// The hunter's start cell `X,Y` (column, row).
-    #[arg(long, value_parser = parse_cell)]
+    #[arg(long, value_parser = flags::cell)]
     pub from: Cell2,
     /// The target's start cell `X,Y`.
-    #[arg(long, value_parser = parse_cell)]
+    #[arg(long, value_parser = flags::cell)]
     pub target: Cell2,
     /// The target's moves: a text file of `x y` lines, one cell per target step, each one
     /// legal move (or a wait) from the previous; the first line may repeat `--target`. Blank
@@ -41,7 +41,7 @@ pub struct Args {
     pub random_steps: usize,
     /// The target advances one cell every K hunter steps (1: as fast as the hunter; 0 is
     /// refused).
-    #[arg(long, value_name = "K", default_value_t = 2, value_parser = parse_at_least_one)]
+    #[arg(long, value_name = "K", default_value_t = 2, value_parser = flags::at_least_one)]
     pub target_period: usize,
     /// Seed of the ChaCha8 stream of the random trajectory.
     #[arg(long, default_value_t = 1)]

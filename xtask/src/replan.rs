@@ -11,7 +11,8 @@
 //!
 //! The simulation itself lives in `pp_graph_search::dynamic::simulate`, the pictures (per
 //! planner an animated GIF of the walk and an SVG of the final walk under `--out`) and the
-//! summary's peer ratios in `pp_cli::replan_report`; this module parses flags, seeds the
+//! summary's peer ratios in `pp_cli::replan_report`, the summary table in
+//! `pp_cli::replan_table`, the flag parsers in `pp_cli::flags`; this module parses flags, seeds the
 //! ChaCha8 stream that hides obstacles from the believed map (or reads `--believed`) and
 //! prints.
 
@@ -19,12 +20,14 @@ use std::io::Write as _;
 use std::path::PathBuf;
 
 use anyhow::{Context as _, bail};
-use pp_cli::replan_report::{PeerRatios, RunSettings, SummaryRow, WalkRow, grid_scene, ratio, write_walk_images};
+use pp_cli::flags;
+use pp_cli::replan_report::{RunSettings, WalkRow, grid_scene, write_walk_images};
+use pp_cli::replan_table::SummaryTable;
 use pp_facade::grid::{Cell2, Grid2, movingai};
 use pp_facade::search::SearchState;
 use pp_facade::search::dynamic::{
-    MapSummary, ReplanPolicy, ReplanTotals as Totals, Replanner, SimulationConfig, differences, hide_obstacles,
-    map_scen_pairs, read_believed, scenario_problems, simulate_problems, sum_maps,
+    MapSummary, ReplanPolicy, Replanner, SimulationConfig, differences, hide_obstacles, map_scen_pairs, read_believed,
+    scenario_problems, simulate_problems, sum_maps,
 };
 use rand::{Rng as _, SeedableRng as _};
 use rand_chacha::ChaCha8Rng;
@@ -42,20 +45,20 @@ pub struct Args {
     #[arg(long, value_name = "DIR", conflicts_with_all = ["map", "from", "to", "scen", "believed"])]
     pub maps: Vec<PathBuf>,
     /// Start cell `X,Y` (column, row). Required unless `--scen` is given.
-    #[arg(long, value_parser = parse_cell)]
+    #[arg(long, value_parser = flags::cell)]
     pub from: Option<Cell2>,
     /// Goal cell `X,Y`. Required unless `--scen` is given.
-    #[arg(long, value_parser = parse_cell)]
+    #[arg(long, value_parser = flags::cell)]
     pub to: Option<Cell2>,
     /// Run the start/goal pairs of this Moving AI scenario file instead of `--from/--to`.
     #[arg(long)]
     pub scen: Option<PathBuf>,
     /// With `--scen` or `--maps`: run rows 0, K, 2K, ... (K >= 1).
-    #[arg(long, default_value_t = 1, value_parser = parse_at_least_one)]
+    #[arg(long, default_value_t = 1, value_parser = flags::at_least_one)]
     pub every: usize,
     /// Fraction of the true obstacles missing from the robot's map, 0..=1 (ignored with
     /// `--believed`).
-    #[arg(long, default_value_t = 0.3, value_parser = parse_fraction, allow_negative_numbers = true)]
+    #[arg(long, default_value_t = 0.3, value_parser = flags::fraction, allow_negative_numbers = true)]
     pub unknown: f64,
     /// The robot's believed map: a second Moving AI `.map` of the same size as MAP, instead
     /// of hiding `--unknown` of the true obstacles.
@@ -63,7 +66,7 @@ pub struct Args {
     pub believed: Option<PathBuf>,
     /// Sensor radius in cells (Euclidean), finite and >= 0. A radius past the map's larger
     /// side is clamped to it: each sensing scans at most the whole map once.
-    #[arg(long, default_value_t = 5.0, value_parser = parse_radius, allow_negative_numbers = true)]
+    #[arg(long, default_value_t = 5.0, value_parser = flags::radius, allow_negative_numbers = true)]
     pub sensor_radius: f64,
     /// Seed of the ChaCha8 stream that picks the missing obstacles.
     #[arg(long, default_value_t = 1)]
@@ -107,34 +110,6 @@ pub enum Format {
     Jsonl,
 }
 
-/// Parses a count of at least 1 (`--every`, `--target-period`): 0 is refused, not taken as 1.
-pub(crate) fn parse_at_least_one(text: &str) -> Result<usize, String> {
-    match text.trim().parse::<usize>() {
-        Ok(0) => Err("0: expected an integer >= 1".into()),
-        Ok(n) => Ok(n),
-        Err(e) => Err(format!("`{text}`: {e} (expected an integer >= 1)")),
-    }
-}
-
-/// Parses a number that `ok` accepts; `expected` says what is wanted in the error.
-fn parse_f64_where(text: &str, ok: impl Fn(f64) -> bool, expected: &str) -> Result<f64, String> {
-    match text.trim().parse::<f64>() {
-        Ok(v) if ok(v) => Ok(v),
-        Ok(_) => Err(format!("{text}: expected {expected}")),
-        Err(e) => Err(format!("`{text}`: {e} (expected {expected})")),
-    }
-}
-
-/// Parses a fraction in 0..=1 (`--unknown`).
-fn parse_fraction(text: &str) -> Result<f64, String> {
-    parse_f64_where(text, |f| (0.0..=1.0).contains(&f), "a fraction in 0..=1")
-}
-
-/// Parses a sensor radius: finite and >= 0 (the simulation clamps it to the map).
-fn parse_radius(text: &str) -> Result<f64, String> {
-    parse_f64_where(text, |r| r.is_finite() && 0.0 <= r, "a finite radius >= 0 in cells")
-}
-
 /// `--from`/`--to` (or a scenario row) checked on the true map before anything runs or
 /// prints: `what` names the flag or the file and line.
 fn check_cell(truth: &Grid2, map: &std::path::Path, what: &str, cell: Cell2) -> anyhow::Result<()> {
@@ -142,13 +117,6 @@ fn check_cell(truth: &Grid2, map: &std::path::Path, what: &str, cell: Cell2) -> 
         .check_free("cell", i64::from(cell.x), i64::from(cell.y))
         .map(|_| ())
         .map_err(|e| anyhow::anyhow!("{what}: {e} ({})", map.display()))
-}
-
-/// Parses a cell `X,Y` (column, row).
-pub(crate) fn parse_cell(text: &str) -> Result<Cell2, String> {
-    let (x, y) = text.split_once(',').ok_or_else(|| format!("`{text}`: expected X,Y"))?;
-    let p = |v: &str| v.trim().parse::<u32>().map_err(|e| format!("`{text}`: {e}"));
-    Ok(Cell2::new(p(x)?, p(y)?))
 }
 
 /// The planners named on the command line (all when none is).
@@ -273,9 +241,9 @@ pub fn run(args: &Args) -> anyhow::Result<std::process::ExitCode> {
         }
         Ok::<(), anyhow::Error>(())
     })?;
-    let summary = Summary { args, planners: &planners };
+    let summary = summary_of(args, &planners);
     if args.format == Format::Table {
-        writeln!(out, "totals over {} problem(s) ({}):", problems.len(), Summary::LEGEND)?;
+        writeln!(out, "totals over {} problem(s) ({}):", problems.len(), SummaryTable::LEGEND)?;
         summary.header(&mut out)?;
     }
     summary.print(&mut out, "total", &map_name, 1, problems.len(), &totals)?;
@@ -291,9 +259,9 @@ fn settings(args: &Args) -> RunSettings {
     RunSettings { unknown: args.unknown, sensor_radius: args.sensor_radius, seed: args.seed, every: args.every }
 }
 
-/// A ratio with two decimals, `-` when its peer did not run.
-fn show(r: Option<f64>) -> String {
-    r.map_or_else(|| "-".to_string(), |r| format!("{r:.2}"))
+/// The summary table of this run's planners in its format.
+fn summary_of<'a>(args: &Args, planners: &'a [Replanner]) -> SummaryTable<'a> {
+    SummaryTable { planners, table: args.format == Format::Table, settings: settings(args) }
 }
 
 /// Exit status 1 (with a message) when some walk did not reach a reachable goal.
@@ -303,135 +271,6 @@ fn exit_status(failures: usize) -> anyhow::Result<std::process::ExitCode> {
         return Ok(std::process::ExitCode::from(1));
     }
     Ok(std::process::ExitCode::SUCCESS)
-}
-
-/// The summary rows of a set of walks: per planner its sums and its ratios against the
-/// peers that ran in the same run (repeated A*, repeated grid A*, the generic D* Lite).
-struct Summary<'a> {
-    args: &'a Args,
-    planners: &'a [Replanner],
-}
-
-impl Summary<'_> {
-    const LEGEND: &'static str = "same_walk = expanded by A* from scratch at this planner's plan points of the same \
-        walks / this planner; indep = astar-replan's own walks / this planner; time_vs_grid = planning time / \
-        grid-astar-replan's planning time (same run); vs_search = the same without the time spent rebuilding prepared \
-        maps after changes; vs_lite = planning time / dstar-lite's (same run)";
-
-    fn position(&self, p: Replanner) -> Option<usize> {
-        self.planners.iter().position(|&q| q == p)
-    }
-
-    fn header(&self, out: &mut impl std::io::Write) -> anyhow::Result<()> {
-        if self.args.format == Format::Table {
-            writeln!(
-                out,
-                "{:<28} {:>5} {:<17} {:>11} {:>7} {:>13} {:>13} {:>9} {:>9} {:>11} {:>12} {:>9} {:>8}",
-                "map",
-                "probs",
-                "algorithm",
-                "reached",
-                "replans",
-                "expanded",
-                "astar_same",
-                "same_walk",
-                "indep",
-                "planning_ms",
-                "time_vs_grid",
-                "vs_search",
-                "vs_lite"
-            )?;
-        }
-        Ok(())
-    }
-
-    fn print(
-        &self,
-        out: &mut impl std::io::Write,
-        kind: &'static str,
-        name: &str,
-        maps: usize,
-        problems: usize,
-        totals: &[Totals],
-    ) -> anyhow::Result<()> {
-        let args = self.args;
-        for (k, &p) in self.planners.iter().enumerate() {
-            let t = &totals[k];
-            let r = PeerRatios::of(self.planners, totals, k);
-            match args.format {
-                Format::Table => {
-                    let same =
-                        if p == Replanner::AstarReplan { "-".to_string() } else { format!("{:.2}", r.same_walk) };
-                    writeln!(
-                        out,
-                        "{:<28} {:>5} {:<17} {:>5}/{:<5} {:>7} {:>13} {:>13} {:>9} {:>9} {:>11} {:>12} {:>9} {:>8}",
-                        name,
-                        problems,
-                        p.name(),
-                        t.reached,
-                        t.runs,
-                        t.replans,
-                        t.expanded,
-                        t.baseline,
-                        same,
-                        show(r.independent),
-                        t.planning_us / 1000,
-                        show(r.time_vs_grid_astar),
-                        show(r.time_vs_grid_astar_search),
-                        show(r.time_vs_dstar_lite)
-                    )?;
-                }
-                Format::Jsonl => {
-                    let row = SummaryRow::new(kind, name, maps, problems, &settings(args), p, t, &r);
-                    writeln!(out, "{}", serde_json::to_string(&row)?)?;
-                }
-            }
-        }
-        Ok(())
-    }
-
-    /// The lines the issues' targets are judged on (table format only): issue 5's same-walk
-    /// ratio for D* Lite, and issue 20's for the grid planners (planning time against repeated
-    /// grid A*'s searches; expansions against A* over the same walks and the generic D* Lite).
-    fn targets(&self, out: &mut impl std::io::Write, totals: &[Totals]) -> anyhow::Result<()> {
-        if self.args.format != Format::Table {
-            return Ok(());
-        }
-        if let Some(k) = self.position(Replanner::DStarLite) {
-            let t = &totals[k];
-            let independent = PeerRatios::of(self.planners, totals, k).independent;
-            writeln!(
-                out,
-                "same walks: A* from scratch / dstar-lite = {} / {} = {:.2} (issue 5 target: >= 5){}",
-                t.baseline,
-                t.expanded,
-                t.same_walk_ratio(),
-                independent
-                    .map_or_else(String::new, |r| format!("; independent walks astar-replan / dstar-lite = {r:.2}"))
-            )?;
-        }
-        for p in [Replanner::GridDStarLite, Replanner::GridLpaStar] {
-            let Some(k) = self.position(p) else { continue };
-            let t = &totals[k];
-            let r = PeerRatios::of(self.planners, totals, k);
-            let expanded =
-                self.position(Replanner::DStarLite).map(|l| ratio(t.expanded as f64, totals[l].expanded as f64));
-            writeln!(
-                out,
-                "{}: planning time / grid-astar-replan's searches = {} (issue 20 target: <= 1 on every family, \
-                 <= 0.2 on Dragon Age), with its map builds = {}, / dstar-lite = {}; expanded / dstar-lite = {}; \
-                 same walks A* / {} = {:.2}",
-                p.name(),
-                show(r.time_vs_grid_astar_search),
-                show(r.time_vs_grid_astar),
-                show(r.time_vs_dstar_lite),
-                show(expanded),
-                p.name(),
-                r.same_walk
-            )?;
-        }
-        Ok(())
-    }
 }
 
 /// [`pp_facade::search::dynamic::survey`] with the flags: rows every `--every`, the belief
@@ -464,7 +303,7 @@ fn run_many(args: &Args, planners: &[Replanner]) -> anyhow::Result<std::process:
         }
     }
     let mut out = std::io::stdout().lock();
-    let summary = Summary { args, planners };
+    let summary = summary_of(args, planners);
     if args.format == Format::Table {
         writeln!(
             out,
@@ -477,7 +316,7 @@ fn run_many(args: &Args, planners: &[Replanner]) -> anyhow::Result<std::process:
             2 * args.every,
             k = args.every
         )?;
-        writeln!(out, "{}", Summary::LEGEND)?;
+        writeln!(out, "{}", SummaryTable::LEGEND)?;
         summary.header(&mut out)?;
     }
     let summaries = survey(&args.maps, args, planners, |i, n, m, time| {
@@ -506,7 +345,7 @@ fn run_many(args: &Args, planners: &[Replanner]) -> anyhow::Result<std::process:
 #[cfg(test)]
 mod tests {
     use super::*;
-    use pp_facade::search::dynamic::{DynamicError, simulate};
+    use pp_facade::search::dynamic::{DynamicError, ReplanTotals as Totals, simulate};
     use pp_viz::{GifOptions, Ink};
 
     /// A 20x10 room split by a wall at x = 10 with a gap in the bottom row.
@@ -720,7 +559,8 @@ mod tests {
 
     /// Issue 17: cells off the map or blocked are refused before any walk or output, naming
     /// the flag or the scenario file's line; a sensor radius far past the map is clamped (the
-    /// walk is that of a radius of the map's larger side) and a bad one refused by its flag.
+    /// walk is that of a radius of the map's larger side). Bad radii are refused by clap
+    /// (`main_tests`, and `pp_cli::flags::radius`'s examples).
     #[test]
     fn bad_cells_name_their_flag_or_line_and_a_huge_sensor_radius_is_clamped() {
         let dir = temp_dir("hostile");
@@ -754,14 +594,6 @@ mod tests {
         };
         assert_eq!(walk(1e5), walk(20.0));
         assert_eq!(walk(1e300), walk(20.0));
-        for bad in ["NaN", "inf", "-1", "x"] {
-            assert!(parse_radius(bad).unwrap_err().contains("expected a finite radius >= 0"), "{bad}");
-        }
-        assert_eq!(parse_radius("1e5"), Ok(1e5));
-        assert!(parse_fraction("1.5").unwrap_err().contains("0..=1"));
-        assert!(parse_fraction("NaN").is_err());
-        assert_eq!(parse_at_least_one("0"), Err("0: expected an integer >= 1".into()));
-        assert_eq!(parse_at_least_one("7"), Ok(7));
     }
 
     /// Issue 17: a folder that links to itself (and to its parent) is walked once, each map

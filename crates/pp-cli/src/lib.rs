@@ -12,6 +12,8 @@
 //! | [`ompl_log`] | OMPL's benchmark log format |
 //! | [`bench`] | the timing harness of `cargo xtask bench`: planners against a peer, in rounds |
 //! | [`replan_report`] | pictures and peer ratios of `cargo xtask replan`'s replanning walks |
+//! | [`replan_table`] | the summary table (or JSON lines) of `cargo xtask replan` and its target lines |
+//! | [`flags`] | value parsers for flags `cargo xtask replan` and `chase` share |
 //! | [`chase_report`] | trajectory files, target positions and animations of `cargo xtask chase` |
 //!
 //! ```
@@ -26,8 +28,10 @@ pub mod bench;
 pub mod chase_report;
 pub mod cli;
 pub mod compare;
+pub mod flags;
 pub mod images;
 pub mod input;
 pub mod ompl_log;
 pub mod record;
 pub mod replan_report;
+pub mod replan_table;
