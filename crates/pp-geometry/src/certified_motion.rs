@@ -32,7 +32,10 @@
 //! joints without self-collision this runs on stack arrays and returns at once when the ends
 //! decide the motion (a collision, or every link certified on the whole segment; links are
 //! evaluated from the tip down, as the distal links sweep and collide the most); the
-//! bisection below then starts only for the rest, from the ends' values. Sub-segments whose
+//! bisection below then starts only for the rest, from the ends' values, on per-pose arrays of
+//! at most 8 link clearances and directions with one level's half-angle factors at a time (the
+//! same pieces, queries and arithmetic as the general path, whose item lists, bitsets and
+//! per-level tables serve self-collision pairs and longer arms). Sub-segments whose
 //! items are not all certified are split at their midpoint, breadth first, and only the
 //! uncertified items are evaluated at the midpoint (a clearance ≤ 0 there is a collision). A
 //! sub-segment is never split below [`CertifiedConfig::min_step`] (its largest joint change);
@@ -188,6 +191,12 @@ struct Scratch {
     /// call, cheaper than a ring buffer here).
     queue: Vec<Piece>,
     cache: PoseCache,
+    /// [`bisect_links`]'s poses (0: `qa`, 1: `qb`, then the midpoints): link clearances (only
+    /// the links still pending on the pose's pieces are written) and directions.
+    link_clear: Vec<[f64; ENDS_JOINTS]>,
+    link_dirs: Vec<[[f64; 2]; ENDS_JOINTS]>,
+    /// [`bisect_links`]'s breadth-first queue.
+    link_queue: Vec<LinkPiece>,
     /// What [`certify_by_ends`] found at the two ends (kept here so that a motion does not
     /// zero it: every value read was written by the same motion).
     ends: KnownEnds,
@@ -810,11 +819,11 @@ fn certify(run: &mut Run<'_>) -> MotionVerdict {
     if !arm.within_limits(qa) || !arm.within_limits(qb) {
         return MotionVerdict::OutOfLimits;
     }
-    let from_ends = match certify_by_ends(run) {
+    match certify_by_ends(run) {
         Ends::Decided(verdict) => return verdict,
-        Ends::Bisect => true,
-        Ends::General => false,
-    };
+        Ends::Bisect(lambda) => return bisect_links(run, &lambda),
+        Ends::General => {}
+    }
     // The bisection's buffers, emptied only here (a motion decided by its ends never uses them).
     run.s.clear_all();
     let s = &mut *run.s;
@@ -879,17 +888,7 @@ fn certify(run: &mut Run<'_>) -> MotionVerdict {
     s.clear.resize(2 * s.items.len(), f64::NAN);
     s.dirs.resize(2 * n, [f64::NAN; 2]);
     s.has_dirs.extend([false, false]);
-    if from_ends {
-        // `certify_by_ends` evaluated both ends (every item: links only, so m = n).
-        let known = &s.ends;
-        for e in 0..2 {
-            s.clear[e * m..][..m].copy_from_slice(&known.clear[e][..m]);
-            if known.has_dirs[e] {
-                s.dirs[e * n..][..n].copy_from_slice(&known.dirs[e][..n]);
-                s.has_dirs[e] = true;
-            }
-        }
-    } else if let Err(v) = run.end_pose(1).and_then(|()| run.end_pose(0)) {
+    if let Err(v) = run.end_pose(1).and_then(|()| run.end_pose(0)) {
         return v;
     }
     let (a, b) = (0, 1);
@@ -944,9 +943,9 @@ const ENDS_JOINTS: usize = 8;
 enum Ends {
     /// The ends decide the motion.
     Decided(MotionVerdict),
-    /// Both ends are free, some link is not certified on the whole segment: bisect, from
-    /// the ends it wrote.
-    Bisect,
+    /// Both ends are free, some link is not certified on the whole segment: bisect
+    /// ([`bisect_links`]) from the ends it wrote, with these link bounds `Λ`.
+    Bisect([f64; ENDS_JOINTS]),
     /// Not this arm's case (too many joints, self-collision, a tiny budget).
     General,
 }
@@ -970,6 +969,10 @@ fn certify_by_ends(run: &mut Run<'_>) -> Ends {
     let arm = run.arm;
     let n = arm.n_joints();
     if n > ENDS_JOINTS || arm.self_collision() || run.config.max_queries < 2 * n as u64 {
+        return Ends::General;
+    }
+    #[cfg(test)]
+    if tests::FORCE_GENERAL.with(std::cell::Cell::get) {
         return Ends::General;
     }
     let (qa, qb, links) = (run.qa, run.qb, arm.links());
@@ -1053,13 +1056,241 @@ fn certify_by_ends(run: &mut Run<'_>) -> Ends {
     if (0..n).all(|k| known.clear[0][k] + known.clear[1][k] > lambda[k]) {
         Ends::Decided(MotionVerdict::Valid)
     } else {
-        Ends::Bisect
+        Ends::Bisect(lambda)
     }
+}
+
+/// A sub-segment of [`bisect_links`]: its end poses (indices into `Scratch::link_clear` and
+/// `link_dirs`), its ends in `t`, its level (`t1 − t0 = 2^−level`) and the links still to
+/// certify on it (bit `k`: link `k`).
+#[derive(Debug, Clone, Copy)]
+struct LinkPiece {
+    a: usize,
+    b: usize,
+    level: u32,
+    links: u32,
+    t0: f64,
+    t1: f64,
+}
+
+/// The bisection of `certify`'s general path for the case of [`certify_by_ends`] (at most
+/// [`ENDS_JOINTS`] joints, links only), from the ends it wrote to `run.s.ends` and its bounds
+/// `lambda`: the same pieces in the same breadth-first order, the same queries with the same
+/// caps and margins, the same midpoint kinematics (the same floating-point operations in the
+/// same order), so the same verdict and counts; without the general path's item list, bitsets,
+/// per-level factor tables and clearance matrix. Pieces are taken level by level (breadth
+/// first), so one level's half-angle factors are kept at a time, on the stack.
+#[inline(never)]
+fn bisect_links(run: &mut Run<'_>, lambda: &[f64; ENDS_JOINTS]) -> MotionVerdict {
+    let arm = run.arm;
+    let n = arm.n_joints();
+    let (qa, qb, config, world) = (run.qa, run.qb, run.config, run.world);
+    let links = arm.links();
+    // As the general path: the largest joint change, how far each link's direction turns,
+    // and the sums of the kinematics bound (the same operations in the same order).
+    let (mut max_delta, mut sd, mut a_max, mut acc) = (0.0f64, 0.0, 0.0, 0.0);
+    let mut turn = [0.0; ENDS_JOINTS];
+    for i in 0..n {
+        let d = (qb[i] - qa[i]).abs();
+        max_delta = max_delta.max(d);
+        sd += d;
+        a_max += qa[i].abs().max(qb[i].abs());
+        acc += qb[i] - qa[i];
+        turn[i] = acc;
+    }
+    let ratio = max_delta / config.min_step;
+    let depth = if ratio >= 1.0 { f64::from(ratio.log2_floor_bound().min(IDENTITY_LEVELS)) + 3.0 } else { 2.0 };
+    let (identity, margin) = match mid_kinematics_error(arm, a_max, sd, depth) {
+        Some(e) => (true, config.margin + e),
+        None => (false, config.margin + end_kinematics_error_bound(arm, a_max)),
+    };
+    let r = arm.link_radius();
+    let s = &mut *run.s;
+    s.link_clear.clear();
+    s.link_dirs.clear();
+    s.link_queue.clear();
+    let known = &s.ends;
+    s.link_clear.extend_from_slice(&known.clear);
+    s.link_dirs.extend_from_slice(&known.dirs);
+    let mut end_dirs = known.has_dirs;
+    // The half-angle factors `1 / (2 cos(φ/2))` of the level being processed (NaN where the
+    // link's direction is taken from sin and cos), and the cosines they came from.
+    let (mut ready, mut cos, mut k) = (None::<u32>, [f64::NAN; ENDS_JOINTS], [f64::NAN; ENDS_JOINTS]);
+    let all = (1u32 << n) - 1;
+    s.link_queue.push(LinkPiece { a: 0, b: 1, level: 0, links: all, t0: 0.0, t1: 1.0 });
+    let mut head = 0;
+    while let Some(&piece) = s.link_queue.get(head) {
+        head += 1;
+        let h = piece.t1 - piece.t0;
+        let (ia, ib) = (piece.a, piece.b);
+        let (ca, cb) = (&s.link_clear[ia], &s.link_clear[ib]);
+        let mut pending = 0u32;
+        let mut bits = piece.links;
+        while bits != 0 {
+            let j = bits.trailing_zeros() as usize;
+            bits &= bits - 1;
+            // Pending unless certified (NaN clearances are never stored; a NaN sum would stay).
+            let certified = ca[j] + cb[j] > h * lambda[j];
+            if !certified {
+                pending |= 1 << j;
+            }
+        }
+        if pending == 0 {
+            continue;
+        }
+        let tm = 0.5 * (piece.t0 + piece.t1);
+        if h * max_delta < config.min_step {
+            return MotionVerdict::Unresolved { t: tm };
+        }
+        if run.counts.queries() + u64::from(pending.count_ones()) > config.max_queries {
+            return MotionVerdict::BudgetExhausted;
+        }
+        // The ends' directions, from sin and cos where `certify_by_ends` did not need them.
+        for e in [ia, ib] {
+            if e < 2 && !end_dirs[e] {
+                sincos_dirs(if e == 0 { qa } else { qb }, &mut s.link_dirs[e][..n]);
+                end_dirs[e] = true;
+            }
+        }
+        // This level's factors (levels never decrease: breadth first), as `half_factors`.
+        while ready != Some(piece.level) {
+            let l = ready.map_or(0, |l| l + 1);
+            // Exact: a power of two.
+            let hl = 0.5f64.powi(i32::try_from(l).unwrap_or(i32::MAX));
+            for i in 0..n {
+                let half = 0.5 * hl * turn[i];
+                let c = if !identity || half.abs() > FRAC_PI_4 || l > IDENTITY_LEVELS {
+                    f64::NAN
+                } else {
+                    half_cos(if l > 0 { cos[i] } else { f64::NAN }, half)
+                };
+                cos[i] = c;
+                k[i] = 0.5 / c;
+            }
+            ready = Some(l);
+        }
+        // The midpoint's directions and joints, up to the last pending link (the pieces below
+        // it certify a subset of these links, so they read no direction past it).
+        let last = (31 - pending.leading_zeros()) as usize;
+        let (da, db) = (&s.link_dirs[ia], &s.link_dirs[ib]);
+        let mut dirs = [[0.0; 2]; ENDS_JOINTS];
+        let mut p = [[0.0; 2]; ENDS_JOINTS + 1];
+        let mut at = arm.base();
+        p[0] = at;
+        for i in 0..=last {
+            let u = if k[i].is_finite() {
+                bisect_dir(da[i], db[i], k[i])
+            } else {
+                let theta = (0..=i).fold(0.0, |th, j| th + (qa[j] + tm * (qb[j] - qa[j])));
+                let (sn, cs) = theta.sin_cos();
+                [cs, sn]
+            };
+            dirs[i] = u;
+            at = [at[0] + links[i] * u[0], at[1] + links[i] * u[1]];
+            p[i + 1] = at;
+        }
+        run.counts.poses += 1;
+        let half_h = 0.5 * h;
+        let mut clear = [0.0; ENDS_JOINTS];
+        let mut bits = pending;
+        while bits != 0 {
+            let j = bits.trailing_zeros() as usize;
+            bits &= bits - 1;
+            // As `midpoint`: the children pass once c(mid) ≥ h Λ − min(c(a), c(b)).
+            let cap = (half_h * lambda[j] - ca[j].min(cb[j])).max(0.0) + CAP_SLACK;
+            run.counts.link_queries += 1;
+            let c = world.segment_distance(p[j], p[j + 1], r + margin + cap) - r - margin;
+            // NaN counts as a collision too.
+            if c.is_nan() || c <= 0.0 {
+                return MotionVerdict::Collision { t: tm };
+            }
+            clear[j] = c;
+        }
+        let mid = s.link_clear.len();
+        s.link_clear.push(clear);
+        s.link_dirs.push(dirs);
+        let level = piece.level + 1;
+        s.link_queue.push(LinkPiece { a: piece.a, b: mid, level, links: pending, t0: piece.t0, t1: tm });
+        s.link_queue.push(LinkPiece { a: mid, b: piece.b, level, links: pending, t0: tm, t1: piece.t1 });
+    }
+    MotionVerdict::Valid
 }
 
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    thread_local! {
+        /// Makes [`certify_by_ends`] leave every motion to the general path (tests only).
+        pub(super) static FORCE_GENERAL: std::cell::Cell<bool> = const { std::cell::Cell::new(false) };
+    }
+
+    /// [`certify_by_ends`] with [`bisect_links`] against the general path (ends by `end_pose`,
+    /// bisection with item bitsets and factor tables), each check with a cold pose table (two
+    /// worlds with the same obstacles, used in turn): random link-only arms of 1 to 8 joints,
+    /// random obstacles near the arm, segments from 0.01 to 3 rad, default and tight configs
+    /// (floor, budget, margin). The verdicts are equal, and so are the counts unless an end
+    /// collides (the ends are then evaluated in another order).
+    #[test]
+    fn link_bisection_matches_the_general_path() {
+        let mut seed = 0x9e37_79b9_7f4a_7c15_u64;
+        let mut next = move || {
+            seed ^= seed << 13;
+            seed ^= seed >> 7;
+            seed ^= seed << 17;
+            (seed >> 11) as f64 / (1u64 << 53) as f64
+        };
+        let configs = [
+            CertifiedConfig::default(),
+            CertifiedConfig { min_step: 0.02, ..CertifiedConfig::default() },
+            CertifiedConfig { max_queries: 40, ..CertifiedConfig::default() },
+            CertifiedConfig { margin: 0.02, ..CertifiedConfig::default() },
+        ];
+        let (mut bisected, mut kinds) = (0, [0usize; 4]);
+        for case in 0..300 {
+            let n = 1 + case % 8;
+            let links: Vec<f64> = (0..n).map(|_| 0.2 + next()).collect();
+            let reach: f64 = links.iter().sum();
+            let arm =
+                PlanarArm::new([0.0, 0.0], &links, crate::JointLimits::All([-7.0, 7.0]), 0.08 * next(), false).unwrap();
+            let mut b = World2::builder([-10.0, -10.0, 10.0, 10.0]);
+            for _ in 0..1 + case % 5 {
+                let (a, d) = (std::f64::consts::TAU * next(), reach * (0.3 + 0.8 * next()));
+                let (x, y) = (d * a.cos(), d * a.sin());
+                let w = 0.02 + 0.3 * next();
+                b = match case % 3 {
+                    0 => b.rect([x - w, y - w], [x + w, y + 0.5 * w]),
+                    1 => b.circle([x, y], w),
+                    _ => b.polygon(&[[x - w, y], [x + w, y - w], [x, y + w]]),
+                };
+            }
+            let (fast_world, general_world) = (b.clone().build().unwrap(), b.build().unwrap());
+            for seg in 0..40 {
+                let size = [0.01, 0.13, 0.4, 1.0, 3.0][seg % 5];
+                let qa: Vec<f64> = (0..n).map(|_| 6.0 * next() - 3.0).collect();
+                let qb: Vec<f64> = qa.iter().map(|q| q + size * (2.0 * next() - 1.0)).collect();
+                let config = &configs[seg % configs.len()];
+                let fast = arm.motion_certified(&fast_world, &qa, &qb, config);
+                FORCE_GENERAL.with(|f| f.set(true));
+                let general = arm.motion_certified(&general_world, &qa, &qb, config);
+                FORCE_GENERAL.with(|f| f.set(false));
+                assert_eq!(fast.verdict, general.verdict, "case {case} seg {seg}: {qa:?} -> {qb:?}");
+                let end_hit = matches!(fast.verdict, MotionVerdict::Collision { t } if t == 0.0 || t == 1.0);
+                if !end_hit {
+                    assert_eq!(fast.counts, general.counts, "case {case} seg {seg}: {:?}", fast.verdict);
+                }
+                bisected += usize::from(fast.counts.poses > 2);
+                kinds[match fast.verdict {
+                    MotionVerdict::Valid => 0,
+                    MotionVerdict::Collision { .. } => 1,
+                    MotionVerdict::Unresolved { .. } => 2,
+                    _ => 3,
+                }] += 1;
+            }
+        }
+        // Not vacuous: many bisections, and every kind of verdict.
+        assert!(bisected > 1000 && kinds.iter().all(|&k| k > 20), "{bisected} bisected, verdicts {kinds:?}");
+    }
 
     /// Walks bisection chains the way the check does (half-angle factors per level, each
     /// midpoint the bisector of its piece's ends) down to level 40, and compares every direction
