@@ -47,7 +47,9 @@
 //!
 //! Clearances are exact ([`World2::segment_distance`], closed-form segment–segment distance),
 //! each query capped at what the test on the pieces still to come can use (an end's at
-//! `Λ`; a midpoint's at `h Λ − min(c(t0), c(t1))` for children of length `h`, since with its
+//! `Λ`, or on the [`certify_by_ends`] path the near end's at `Λ − c(qb)`, given the far end's
+//! value: at that cap the link is certified on the whole segment, and a link left to bisect has
+//! an exact value below it; a midpoint's at `h Λ − min(c(t0), c(t1))` for children of length `h`, since with its
 //! piece's other end each child then passes; a capped value is a lower bound, so it stays
 //! sound further down; a far obstacle is never visited), and every clearance is reduced by [`CertifiedConfig::margin`], which covers
 //! floating-point rounding of the distances, plus a proven bound of the kinematics' error at
@@ -1009,7 +1011,11 @@ fn certify_by_ends(run: &mut Run<'_>) -> Ends {
         // From the tip down: the distal links sweep the most and collide the most, so a
         // colliding end is found sooner (the order changes no verdict).
         for k in (0..n).rev() {
-            let cap = lambda[k] + CAP_SLACK;
+            // The far end's query is capped at Λ; the near end's at what the whole-segment
+            // test still needs given the far end's value, `Λ − c(qb)` (a value at that cap
+            // certifies the link on the whole segment, and a link left to bisect has an exact
+            // value below it, as with the cap Λ).
+            let cap = if e == 1 { lambda[k] } else { (lambda[k] - known.clear[1][k]).max(0.0) } + CAP_SLACK;
             let remembered = slot.value[k];
             let c = if remembered.is_finite() && (slot.capped[k] == 0.0 || remembered >= cap) {
                 remembered
