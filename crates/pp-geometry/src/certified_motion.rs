@@ -47,7 +47,7 @@
 //!
 //! Clearances are exact ([`World2::segment_distance`], closed-form segment–segment distance),
 //! each query capped at what the test on the pieces still to come can use (an end's at
-//! `Λ`, or on the [`certify_by_ends`] path the near end's at `Λ − c(qb)`, given the far end's
+//! `Λ`, or for a link-only arm of at most 8 joints the near end's at `Λ − c(qb)`, given the far end's
 //! value: at that cap the link is certified on the whole segment, and a link left to bisect has
 //! an exact value below it; a midpoint's at `h Λ − min(c(t0), c(t1))` for children of length `h`, since with its
 //! piece's other end each child then passes; a capped value is a lower bound, so it stays
