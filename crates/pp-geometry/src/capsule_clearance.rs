@@ -165,9 +165,33 @@ pub(crate) fn segment_rect_distance(a: [f64; 2], b: [f64; 2], lo: [f64; 2], hi: 
         let e = |k: usize| (lo[k] - p[k]).max(p[k] - hi[k]).max(0.0);
         e(0) * e(0) + e(1) * e(1)
     };
-    let ends = box_sq(a).min(box_sq(b));
-    let corners = [lo, [hi[0], lo[1]], hi, [lo[0], hi[1]]];
-    corners.iter().fold(ends, |m, c| m.min(point_segment_t(*c, a, b).0)).sqrt()
+    let mut best = box_sq(a).min(box_sq(b));
+    // A corner is the box's nearest point only to points of its own closed quadrant (beyond
+    // both of its sides), so only corners whose quadrant the segment's bounding box reaches
+    // can give the least distance: if the nearest pair has a box point inside an edge, the
+    // segment is parallel to that edge there or the pair has an end of the segment, and a
+    // parallel stretch runs on to an end of the segment or to a corner it reaches. Exact
+    // comparisons of the inputs; the kept corners' distances are computed as before.
+    let (x0, x1) = (a[0].min(b[0]), a[0].max(b[0]));
+    let (y0, y1) = (a[1].min(b[1]), a[1].max(b[1]));
+    let mut corner = |c: [f64; 2]| best = best.min(point_segment_t(c, a, b).0);
+    if x0 <= lo[0] {
+        if y0 <= lo[1] {
+            corner(lo);
+        }
+        if y1 >= hi[1] {
+            corner([lo[0], hi[1]]);
+        }
+    }
+    if x1 >= hi[0] {
+        if y0 <= lo[1] {
+            corner([hi[0], lo[1]]);
+        }
+        if y1 >= hi[1] {
+            corner(hi);
+        }
+    }
+    best.sqrt()
 }
 
 /// Worlds with at most this many obstacles are scanned in a loop (each behind the same box
@@ -197,6 +221,47 @@ mod tests {
             let general = segment_box_distance(a, b, lo, hi);
             assert!((fast - general).abs() < 1e-12, "{a:?}-{b:?}: {fast} vs {general}");
         }
+    }
+
+    /// The corners left out by their quadrants never held the least distance: against all
+    /// four corners and both ends, on random segments and boxes (many of them disjoint and
+    /// close, some axis-parallel or degenerate), the same value to rounding, never below.
+    #[test]
+    fn rect_distance_corner_quadrants_lose_nothing() {
+        let mut seed = 0x2545_f491_4f6c_dd1d_u64;
+        let mut next = move || {
+            seed ^= seed << 13;
+            seed ^= seed >> 7;
+            seed ^= seed << 17;
+            (seed >> 11) as f64 / (1u64 << 53) as f64
+        };
+        let mut far = 0;
+        for case in 0..100_000 {
+            let lo = [4.0 * next() - 2.0, 4.0 * next() - 2.0];
+            let hi = [lo[0] + 2.0 * next() * f64::from(u8::from(case % 7 != 0)), lo[1] + 2.0 * next()];
+            let a = [8.0 * next() - 4.0, 8.0 * next() - 4.0];
+            let mut b = [8.0 * next() - 4.0, 8.0 * next() - 4.0];
+            match case % 5 {
+                0 => b[0] = a[0],
+                1 => b[1] = a[1],
+                2 => b = a,
+                _ => {}
+            }
+            let fast = segment_rect_distance(a, b, lo, hi);
+            let full = if fast == 0.0 {
+                0.0
+            } else {
+                let box_sq = |p: [f64; 2]| {
+                    let e = |k: usize| (lo[k] - p[k]).max(p[k] - hi[k]).max(0.0);
+                    e(0) * e(0) + e(1) * e(1)
+                };
+                let corners = [lo, [hi[0], lo[1]], hi, [lo[0], hi[1]]];
+                corners.iter().fold(box_sq(a).min(box_sq(b)), |m, c| m.min(point_segment_t(*c, a, b).0)).sqrt()
+            };
+            assert!(fast >= full && fast - full <= 1e-14, "{a:?}-{b:?} [{lo:?}, {hi:?}]: {fast} vs {full}");
+            far += usize::from(fast > 0.0);
+        }
+        assert!(far > 50_000, "{far}");
     }
 
     #[test]
