@@ -141,7 +141,8 @@ pub(crate) fn boxes_overlap<const D: usize>(a: [f64; D], b: [f64; D], lo: [f64; 
 /// miss. The grown box contains every point within `r` of `[lo, hi]`, so
 /// `segment_box_distance(a, b, lo, hi) <= r` implies `true`; near the corners it may say
 /// `true` when the distance is a little above `r` (the exact test decides). About a tenth of
-/// [`segment_box_distance`]'s cost, which sorts breakpoints and evaluates every piece.
+/// [`segment_box_distance`]'s cost, which sorts breakpoints and evaluates every piece. One
+/// segment against many boxes: [`GrownBoxProbe`].
 #[inline]
 pub(crate) fn segment_meets_grown_box<const D: usize>(
     a: [f64; D],
@@ -150,31 +151,67 @@ pub(crate) fn segment_meets_grown_box<const D: usize>(
     hi: [f64; D],
     r: f64,
 ) -> bool {
-    let mut scale = 1.0 + r;
-    for i in 0..D {
-        scale = scale.max(a[i].abs()).max(b[i].abs()).max(lo[i].abs()).max(hi[i].abs());
+    GrownBoxProbe::new(a, b, r).meets(lo, hi)
+}
+
+/// [`segment_meets_grown_box`] of one segment and radius against many boxes (a broad phase's
+/// nodes): what depends on `a`, `b` and `r` alone, the segment's share of the slack's scale
+/// and the inverse of its direction, is computed once. The same values and operations, so the
+/// same answers (the scale is a maximum, whatever the order).
+#[derive(Debug, Clone, Copy)]
+pub(crate) struct GrownBoxProbe<const D: usize> {
+    a: [f64; D],
+    r: f64,
+    /// `max(1 + r, |a_i|, |b_i|)`.
+    scale: f64,
+    d: [f64; D],
+    /// `1 / d_i` (unused where `d_i = 0`).
+    inv: [f64; D],
+}
+
+impl<const D: usize> GrownBoxProbe<D> {
+    /// The probe of segment `a`–`b` with radius `r`.
+    #[inline]
+    pub(crate) fn new(a: [f64; D], b: [f64; D], r: f64) -> Self {
+        let mut scale = 1.0 + r;
+        let (mut d, mut inv) = ([0.0; D], [0.0; D]);
+        for i in 0..D {
+            scale = scale.max(a[i].abs()).max(b[i].abs());
+            d[i] = b[i] - a[i];
+            inv[i] = 1.0 / d[i];
+        }
+        GrownBoxProbe { a, r, scale, d, inv }
     }
-    let grow = r + 1e-9 * scale;
-    let (mut t0, mut t1) = (0.0f64, 1.0f64);
-    for i in 0..D {
-        let (l, h) = (lo[i] - grow, hi[i] + grow);
-        let d = b[i] - a[i];
-        if d == 0.0 {
-            if a[i] < l || a[i] > h {
+
+    /// Whether the segment meets `[lo, hi]` grown as in [`segment_meets_grown_box`].
+    #[inline]
+    pub(crate) fn meets(&self, lo: [f64; D], hi: [f64; D]) -> bool {
+        let mut scale = self.scale;
+        for i in 0..D {
+            scale = scale.max(lo[i].abs()).max(hi[i].abs());
+        }
+        let grow = self.r + 1e-9 * scale;
+        let (mut t0, mut t1) = (0.0f64, 1.0f64);
+        for i in 0..D {
+            let (l, h) = (lo[i] - grow, hi[i] + grow);
+            let a = self.a[i];
+            if self.d[i] == 0.0 {
+                if a < l || a > h {
+                    return false;
+                }
+                continue;
+            }
+            let inv = self.inv[i];
+            let (ta, tb) = ((l - a) * inv, (h - a) * inv);
+            let (enter, leave) = if ta <= tb { (ta, tb) } else { (tb, ta) };
+            t0 = t0.max(enter);
+            t1 = t1.min(leave);
+            if t0 > t1 {
                 return false;
             }
-            continue;
         }
-        let inv = 1.0 / d;
-        let (ta, tb) = ((l - a[i]) * inv, (h - a[i]) * inv);
-        let (enter, leave) = if ta <= tb { (ta, tb) } else { (tb, ta) };
-        t0 = t0.max(enter);
-        t1 = t1.min(leave);
-        if t0 > t1 {
-            return false;
-        }
+        true
     }
-    true
 }
 
 /// Twice the signed area of the triangle `a, b, c` (positive when counter-clockwise).
@@ -184,6 +221,7 @@ pub(crate) fn orient(a: DVec2, b: DVec2, c: DVec2) -> f64 {
 }
 
 /// Whether the closed segments `p1`–`p2` and `q1`–`q2` share at least one point.
+#[inline]
 pub(crate) fn segments_intersect(p1: DVec2, p2: DVec2, q1: DVec2, q2: DVec2) -> bool {
     let d1 = orient(q1, q2, p1);
     let d2 = orient(q1, q2, p2);

@@ -43,7 +43,8 @@ pub const MAX_COORDINATE: f64 = 1e12;
 pub const MAX_POLYGON_VERTICES: usize = 4096;
 use crate::polygon::Polygon;
 use crate::primitives::{
-    boxes_overlap, point_box_distance, point_segment_distance, segment_box_distance, segment_meets_grown_box,
+    GrownBoxProbe, boxes_overlap, point_box_distance, point_segment_distance, segment_box_distance,
+    segment_meets_grown_box,
 };
 
 /// One obstacle of a [`World2`]. Interiors are solid.
@@ -481,10 +482,17 @@ impl World2 {
         if !valid_radius(r) || !self.in_bounds(a) || !self.in_bounds(b) {
             return false;
         }
-        !self.any_obstacle(
-            |lo, hi| boxes_overlap(a, b, lo, hi, r) && segment_meets_grown_box(a, b, lo, hi, r),
-            |o| o.segment_within(a, b, r),
-        )
+        let hit = |o: &Obstacle2| o.segment_within(a, b, r);
+        if self.obstacles.len() <= crate::capsule_clearance::LINEAR_SCAN_MAX {
+            // A few boxes, most refused by `boxes_overlap`: no probe set up for them.
+            return !self.any_obstacle(
+                |lo, hi| boxes_overlap(a, b, lo, hi, r) && segment_meets_grown_box(a, b, lo, hi, r),
+                hit,
+            );
+        }
+        // The tree's nodes: the segment's part of the grown-box test once per query.
+        let probe = GrownBoxProbe::new(a, b, r);
+        !self.any_obstacle(|lo, hi| boxes_overlap(a, b, lo, hi, r) && probe.meets(lo, hi), hit)
     }
 
     /// Like [`World2::segment_valid`] but ignoring the bounds: whether the capsule of radius `r`
@@ -516,10 +524,9 @@ impl World2 {
                 .zip(&self.boxes)
                 .any(|(o, q)| x0 <= q[2] && x1 >= q[0] && y0 <= q[3] && y1 >= q[1] && o.capsule_touches(a, b, r));
         }
-        !self.any_obstacle(
-            |lo, hi| boxes_overlap(a, b, lo, hi, r) && segment_meets_grown_box(a, b, lo, hi, r),
-            |o| o.segment_within(a, b, r),
-        )
+        let probe = GrownBoxProbe::new(a, b, r);
+        !self
+            .any_obstacle(|lo, hi| boxes_overlap(a, b, lo, hi, r) && probe.meets(lo, hi), |o| o.segment_within(a, b, r))
     }
 
     /// Distance from the segment `a`–`b` to the nearest obstacle (0 if it touches one,
