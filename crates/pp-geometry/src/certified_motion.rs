@@ -815,10 +815,20 @@ fn certify(run: &mut Run<'_>) -> MotionVerdict {
         & (config.min_step > 0.0)
         & (config.min_step < f64::INFINITY)
         & (config.max_queries > 0);
-    if qa.len() != n || qb.len() != n || !qa.iter().chain(qb).all(|v| v.is_finite()) || !config_ok {
+    if qa.len() != n || qb.len() != n {
         return MotionVerdict::BadInput;
     }
-    if !arm.within_limits(qa) || !arm.within_limits(qb) {
+    // Both ends finite, and within the limits (as `PlanarArm::within_limits`), in one pass
+    // without short circuits.
+    let (mut finite, mut within) = (config_ok, true);
+    for ((&a, &b), &[lo, hi]) in qa.iter().zip(qb).zip(arm.limits()) {
+        finite &= a.is_finite() & b.is_finite();
+        within &= (a >= lo) & (a <= hi) & (b >= lo) & (b <= hi);
+    }
+    if !finite {
+        return MotionVerdict::BadInput;
+    }
+    if !within {
         return MotionVerdict::OutOfLimits;
     }
     match certify_by_ends(run) {
