@@ -296,52 +296,83 @@ pub(crate) fn search<J: Jumper, T: Trace>(
     if !found {
         return (None, stats);
     }
-    let nodes = expand_segments(&state.path_to(t), w);
+    let nodes = expand_chain(t, |n| state.parent(n), DivWidth::new(w));
     stats.path_nodes = nodes.len();
     (Some(NodePath { nodes, cost: state.g(t) }), stats)
 }
 
-/// Expands a chain of cell indices into every cell in between (row-major indices, grid
-/// `width`), joining consecutive entries by their canonical octile path: diagonal steps
-/// first, then straight ones. Entries on a common row, column or diagonal are joined by
-/// that line; the pruned search ([`crate::jps2()`]) also links a node to a straight jump
-/// point found from a cell of its diagonal, which this path passes through.
-pub(crate) fn expand_segments(corners: &[usize], width: usize) -> Vec<usize> {
-    let Some(&first) = corners.first() else { return Vec::new() };
-    let xy = |i: usize| ((i % width) as isize, (i / width) as isize);
-    // Per segment: its diagonal steps, its straight steps and the index offset of each.
-    let segment = |a: usize, b: usize| {
-        let ((ax, ay), (bx, by)) = (xy(a), xy(b));
-        let (dx, dy) = (bx - ax, by - ay);
+/// Division by the grid's width without a divide instruction (Lemire, Kaser and Kurz 2019,
+/// "Faster remainder by direct computation"): with `m = ⌊(2⁶⁴ − 1) / w⌋ + 1`, the quotient
+/// of `i` by `w` is the high word of `m · i`, exact for all `i`, `w` < 2³² (node indices are
+/// below `u32::MAX`, the search state's limit); `w = 1` wraps `m` to 0 and is the
+/// identity.
+#[derive(Clone, Copy)]
+pub(crate) struct DivWidth {
+    w: u64,
+    m: u64,
+}
+
+impl DivWidth {
+    pub(crate) fn new(w: usize) -> Self {
+        let w = w as u64;
+        DivWidth { w, m: (u64::MAX / w).wrapping_add(1) }
+    }
+
+    /// `(i % w, i / w)` as cell coordinates.
+    #[inline(always)]
+    pub(crate) fn xy(self, i: usize) -> (i32, i32) {
+        let i = i as u64;
+        let q = if self.m == 0 { i } else { ((u128::from(self.m) * u128::from(i)) >> 64) as u64 };
+        ((i - q * self.w) as i32, q as i32)
+    }
+}
+
+/// Expands the chain of cell indices ending at `last` (each entry's predecessor given by
+/// `parent`, `None` at the first) into every cell in between, first entry first (row-major
+/// indices, grid width `div`), joining consecutive entries by their canonical octile path:
+/// diagonal steps first, then straight ones. Entries on a common row, column or diagonal are
+/// joined by that line; the pruned search ([`crate::jps2()`]) also links a node to a
+/// straight jump point found from a cell of its diagonal, which this path passes through.
+///
+/// Two walks of the chain: one counts the cells (a segment of `(Δx, Δy)` adds
+/// `max(|Δx|, |Δy|)`), the other fills one allocation of that length from its end, so no
+/// intermediate list of the chain is built and nothing is reversed.
+pub(crate) fn expand_chain(last: usize, parent: impl Fn(usize) -> Option<usize>, div: DivWidth) -> Vec<usize> {
+    let w = div.w as isize;
+    let mut len = 1;
+    let (mut at, mut xy) = (last, div.xy(last));
+    while let Some(p) = parent(at) {
+        let pxy = div.xy(p);
+        len += (xy.0 - pxy.0).unsigned_abs().max((xy.1 - pxy.1).unsigned_abs()) as usize;
+        (at, xy) = (p, pxy);
+    }
+    let mut out = vec![0; len];
+    let mut k = len - 1;
+    out[k] = last;
+    let (mut at, mut xy) = (last, div.xy(last));
+    while let Some(p) = parent(at) {
+        let pxy = div.xy(p);
+        let (dx, dy) = ((xy.0 - pxy.0) as isize, (xy.1 - pxy.1) as isize);
         let (sx, sy) = (dx.signum(), dy.signum());
         let diagonal = dx.abs().min(dy.abs());
-        let w = width as isize;
         let (straight, step) =
             if dy.abs() < dx.abs() { (dx.abs() - diagonal, sx) } else { (dy.abs() - diagonal, sy * w) };
-        (diagonal as usize, sx + sy * w, straight as usize, step)
-    };
-    // One allocation of the exact length: the path of a long query has thousands of cells.
-    let len = 1 + corners
-        .windows(2)
-        .map(|p| {
-            let (d, _, s, _) = segment(p[0], p[1]);
-            d + s
-        })
-        .sum::<usize>();
-    let mut out = Vec::with_capacity(len);
-    out.push(first);
-    for pair in corners.windows(2) {
-        let (diagonal, diagonal_step, straight, step) = segment(pair[0], pair[1]);
-        let mut i = pair[0] as isize;
-        for _ in 0..diagonal {
-            i += diagonal_step;
-            out.push(i as usize);
-        }
+        // Backwards from `at`: the straight steps (the segment's last), then the diagonal
+        // ones, down to `p` inclusive.
+        let mut i = at as isize;
         for _ in 0..straight {
-            i += step;
-            out.push(i as usize);
+            i -= step;
+            k -= 1;
+            out[k] = i as usize;
         }
+        for _ in 0..diagonal {
+            i -= sx + sy * w;
+            k -= 1;
+            out[k] = i as usize;
+        }
+        (at, xy) = (p, pxy);
     }
+    debug_assert_eq!(k, 0, "the chain's first entry lands at the path's start");
     out
 }
 
@@ -477,7 +508,26 @@ pub(crate) fn search_unit_grid2<T: Trace>(
 
 #[cfg(test)]
 mod tests {
-    use super::expand_segments;
+    use super::{DivWidth, expand_chain};
+
+    /// [`expand_chain`] over a list of corners, first first. Corners may repeat (centre,
+    /// target, centre), so the predecessor goes by position: each walk of the chain starts
+    /// at the last corner, and reaching the first one (`None`) rewinds for the next walk.
+    fn expand_segments(corners: &[usize], width: usize) -> Vec<usize> {
+        let Some(&last) = corners.last() else { return Vec::new() };
+        let at = std::cell::Cell::new(corners.len() - 1);
+        let parent = |n: usize| {
+            let i = at.get();
+            assert_eq!(corners[i], n, "walked in chain order");
+            if i == 0 {
+                at.set(corners.len() - 1);
+                return None;
+            }
+            at.set(i - 1);
+            Some(corners[i - 1])
+        };
+        expand_chain(last, parent, DivWidth::new(width))
+    }
 
     /// The cell-by-cell form: both axes step while they differ, then the longer one.
     fn stepwise(corners: &[usize], width: usize) -> Vec<usize> {
@@ -495,7 +545,7 @@ mod tests {
     }
 
     #[test]
-    fn expand_segments_joins_every_octant_by_its_canonical_path() {
+    fn expand_chain_joins_every_octant_by_its_canonical_path() {
         let w = 9;
         let centre = 4 * w + 4;
         // Every cell of a 9×9 grid from the centre and back: all octants, axes, diagonals.

@@ -27,7 +27,7 @@
 //! the open list holds roughly half the nodes on game maps (no diagonal jump points), at the
 //! price of scanning a diagonal past the first turning cell in one expansion.
 
-use crate::jps::{DIRS, check_grid, dir_index, expand_segments, octile, successor_dirs_with};
+use crate::jps::{DIRS, DivWidth, check_grid, dir_index, expand_chain, octile, successor_dirs_with};
 use crate::{JpsBlockMap, NodePath, SearchError, SearchState, SearchStats, Trace};
 use pp_grid::{Cell2, Grid2};
 
@@ -43,8 +43,11 @@ pub(crate) trait PrunedJumper {
     fn grid(&self) -> &Grid2;
 
     /// The successor directions of the free cell `(x, y)` reached by the move `arrival`
-    /// (`None`: the start), a mask over [`DIRS`] ([`successor_dirs_with`]).
-    fn successor_dirs(&self, x: i32, y: i32, arrival: Option<(i32, i32)>) -> u8;
+    /// (`None`: the start), a mask over [`DIRS`] ([`successor_dirs_with`]), and the subset
+    /// of them whose scans can find a jump point (a jumper that knows, from what it reads
+    /// anyway, that a direction ends before any jump point may leave it out; the goal test
+    /// uses the whole mask).
+    fn successor_dirs(&self, x: i32, y: i32, arrival: Option<(i32, i32)>) -> (u8, u8);
 
     /// The straight jump from `(x, y)` along the axis direction `(dx, dy)`: the first jump
     /// point, `None` at an obstacle.
@@ -72,32 +75,6 @@ fn last_move(px: i32, py: i32, x: i32, y: i32) -> (i32, i32) {
         (sx, 0)
     } else {
         (0, sy)
-    }
-}
-
-/// Division by the grid's width without a divide instruction (Lemire, Kaser and Kurz 2019,
-/// "Faster remainder by direct computation"): with `m = ⌊(2⁶⁴ − 1) / w⌋ + 1`, the quotient
-/// of `i` by `w` is the high word of `m · i`, exact for all `i`, `w` < 2³² (node indices are
-/// below `u32::MAX`, the search state's limit); `w = 1` wraps `m` to 0 and is the
-/// identity. Two of these per expansion replace two 64-bit divisions.
-#[derive(Clone, Copy)]
-struct DivWidth {
-    w: u64,
-    m: u64,
-}
-
-impl DivWidth {
-    fn new(w: usize) -> Self {
-        let w = w as u64;
-        DivWidth { w, m: (u64::MAX / w).wrapping_add(1) }
-    }
-
-    /// `(i % w, i / w)` as cell coordinates.
-    #[inline(always)]
-    fn xy(self, i: usize) -> (i32, i32) {
-        let i = i as u64;
-        let q = if self.m == 0 { i } else { ((u128::from(self.m) * u128::from(i)) >> 64) as u64 };
-        ((i - q * self.w) as i32, q as i32)
     }
 }
 
@@ -137,7 +114,7 @@ pub(crate) fn search_pruned<J: PrunedJumper, T: Trace>(
             let (px, py) = div.xy(p);
             last_move(px, py, x, y)
         });
-        let mut mask = jumper.successor_dirs(x, y, arrival);
+        let (mask, mut live) = jumper.successor_dirs(x, y, arrival);
         // The goal's direction: its octant's diagonal, or the axis it lies on.
         let to_goal = dir_index((gx - x).signum(), (gy - y).signum());
         let mut relax = |jx: i32, jy: i32| {
@@ -155,9 +132,9 @@ pub(crate) fn search_pruned<J: PrunedJumper, T: Trace>(
             relax(gx, gy);
             continue;
         }
-        while mask != 0 {
-            let (dx, dy) = DIRS[mask.trailing_zeros() as usize];
-            mask &= mask - 1;
+        while live != 0 {
+            let (dx, dy) = DIRS[live.trailing_zeros() as usize];
+            live &= live - 1;
             if dx == 0 || dy == 0 {
                 if let Some((jx, jy)) = jumper.straight(x, y, dx, dy) {
                     relax(jx, jy);
@@ -171,7 +148,7 @@ pub(crate) fn search_pruned<J: PrunedJumper, T: Trace>(
     if !found {
         return (None, stats);
     }
-    let nodes = expand_segments(&state.path_to(t), w);
+    let nodes = expand_chain(t, |n| state.parent(n), div);
     stats.path_nodes = nodes.len();
     (Some(NodePath { nodes, cost: state.g(t) }), stats)
 }
@@ -188,8 +165,9 @@ impl PrunedJumper for BlockPruned<'_> {
     }
 
     #[inline(always)]
-    fn successor_dirs(&self, x: i32, y: i32, arrival: Option<(i32, i32)>) -> u8 {
-        successor_dirs_with(|x, y| self.map.free(x, y), x, y, arrival)
+    fn successor_dirs(&self, x: i32, y: i32, arrival: Option<(i32, i32)>) -> (u8, u8) {
+        let mask = successor_dirs_with(|x, y| self.map.free(x, y), x, y, arrival);
+        (mask, mask)
     }
 
     #[inline(always)]
@@ -276,7 +254,7 @@ pub fn jps2<T: Trace>(
 
 #[cfg(test)]
 mod tests {
-    use super::DivWidth;
+    use crate::jps::DivWidth;
 
     #[test]
     fn div_width_is_exact_division() {

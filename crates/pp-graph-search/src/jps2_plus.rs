@@ -16,10 +16,54 @@
 //! Every successor is the one the online scans of [`crate::jps2()`] find, so both expand the
 //! same nodes; only the scanning is replaced by table reads.
 
-use crate::jps::{Occupancy, check_grid, dir_index};
+use crate::jps::{DIRS, Occupancy, check_grid, dir_index};
 use crate::jps2::{PrunedJumper, search_pruned};
 use crate::{JpsPlusMap, NodePath, SearchError, SearchState, SearchStats, Trace};
 use pp_grid::{Cell2, Grid2};
+
+/// The successor directions ([`crate::jps::successor_dirs_with`]) of a cell entered by the
+/// move `DIRS[k]`, by the bits of its legal first steps (bit `i`: the distance along
+/// `DIRS[i]` is not 0), as `SUCCESSORS[k][legal]`.
+///
+/// A side cell `(x, y + s)` of a straight arrival `(dx, 0)` is free when the step toward it
+/// is legal, and the cell behind it, `(x − dx, y + s)`, is blocked when, in addition, the
+/// diagonal step `(−dx, s)` is illegal: that step needs `(x − dx, y)` (the cell the node was
+/// entered from, free), `(x, y + s)` and `(x − dx, y + s)`. Vertical arrivals mirror it; a
+/// diagonal arrival has its three natural directions only.
+static SUCCESSORS: [[u8; 256]; 8] = successor_table();
+
+const fn successor_table() -> [[u8; 256]; 8] {
+    const fn bit(dx: i32, dy: i32) -> u8 {
+        const INDEX: [u8; 9] = [7, 3, 6, 1, 0, 0, 5, 2, 4];
+        1 << INDEX[(3 * (dy + 1) + (dx + 1)) as usize]
+    }
+    let mut table = [[0u8; 256]; 8];
+    let mut k = 0;
+    while k < 8 {
+        let (dx, dy) = DIRS[k];
+        let mut legal = 0;
+        while legal < 256 {
+            table[k][legal] = if dx != 0 && dy != 0 {
+                bit(dx, 0) | bit(0, dy) | bit(dx, dy)
+            } else {
+                let mut mask = bit(dx, dy);
+                let mut s = -1;
+                while s <= 1 {
+                    // (sx, sy): the side offset; (bx, by): the cell behind on that side.
+                    let (sx, sy, bx, by) = if dy == 0 { (0, s, -dx, s) } else { (s, 0, s, -dy) };
+                    if legal as u8 & bit(sx, sy) != 0 && legal as u8 & bit(bx, by) == 0 {
+                        mask |= bit(sx, sy) | bit(dx + sx, dy + sy);
+                    }
+                    s += 2;
+                }
+                mask
+            };
+            legal += 1;
+        }
+        k += 1;
+    }
+    table
+}
 
 struct PlusPruned<'a> {
     map: &'a JpsPlusMap,
@@ -31,9 +75,18 @@ impl PrunedJumper for PlusPruned<'_> {
         self.map.grid()
     }
 
+    /// The pruning rules read off the cell's own row of distances ([`SUCCESSORS`]), and the
+    /// directions whose distance is ≤ 0 (they end before a jump point) left out of the live
+    /// set.
     #[inline(always)]
-    fn successor_dirs(&self, x: i32, y: i32, arrival: Option<(i32, i32)>) -> u8 {
-        self.occ.successor_dirs(x, y, arrival)
+    fn successor_dirs(&self, x: i32, y: i32, arrival: Option<(i32, i32)>) -> (u8, u8) {
+        let (legal, ahead) = self.map.step_bits(x, y);
+        let mask = match arrival {
+            None => 0xff,
+            Some((dx, dy)) => SUCCESSORS[dir_index(dx, dy)][legal as usize],
+        };
+        debug_assert_eq!(mask, self.occ.successor_dirs(x, y, arrival), "pruning at ({x}, {y}) after {arrival:?}");
+        (mask, mask & ahead)
     }
 
     #[inline(always)]

@@ -123,6 +123,22 @@ impl JpsPlusMap {
         if d == CHAIN { self.chained(x, y, k) } else { i32::from(d) }
     }
 
+    /// The free cell `(x, y)`'s eight stored distances (indexed as [`DIRS`]), as bits: which
+    /// are not 0 (the first step along that direction is legal) and which may give a jump
+    /// point (> 0, or [`CHAIN`], whose sign is only known further on). One read of the
+    /// cell's 16-byte row, the one its jumps read next.
+    #[inline(always)]
+    pub(crate) fn step_bits(&self, x: i32, y: i32) -> (u8, u8) {
+        let row = &self.dist[y as usize * self.grid.width() as usize + x as usize];
+        let (mut legal, mut ahead) = (0u8, 0u8);
+        for (k, &d) in row.iter().enumerate() {
+            legal |= u8::from(d != 0) << k;
+            // d > 0 or d = CHAIN (i16::MIN): exactly those with d − 1 ≥ 0 in wrapping i16.
+            ahead |= u8::from(0 <= d.wrapping_sub(1)) << k;
+        }
+        (legal, ahead)
+    }
+
     /// [`JpsPlusMap::distance`] through [`CHAIN`] entries (lines over 32767 cells only).
     #[cold]
     fn chained(&self, mut x: i32, mut y: i32, k: usize) -> i32 {
