@@ -11,7 +11,7 @@
 use divan::{Bencher, black_box};
 use pp_graph_search::{
     GridAstarMap, GridGraph2, GridHeuristic, GridSearchState, JpsBlockMap, JpsPlusMap, NoTrace, Octile, SearchState,
-    astar, grid_astar, jps, jps_block, jps_plus,
+    astar, grid_astar, jps, jps_block, jps_plus, jps2, jps2_plus,
 };
 use pp_grid::{Cell2, Grid2, Movement2};
 use std::collections::HashMap;
@@ -130,6 +130,30 @@ fn pp_jps_plus(bencher: Bencher, map: &'static str) {
     bencher.bench_local(|| {
         for &(s, t) in &m.queries {
             black_box(jps_plus(&m.plus, s, t, &mut state, &mut NoTrace).expect("valid query").0.map(|p| p.cost));
+        }
+    });
+}
+
+/// JPS (B+P): block JPS with intermediate-node pruning, pp's fastest online planner.
+#[divan::bench(args = MAPS)]
+fn pp_jps2(bencher: Bencher, map: &'static str) {
+    let m = load(map);
+    let mut state = SearchState::with_capacity(m.grid.n_cells());
+    bencher.bench_local(|| {
+        for &(s, t) in &m.queries {
+            black_box(jps2(&m.block, s, t, &mut state, &mut NoTrace).expect("valid query").0.map(|p| p.cost));
+        }
+    });
+}
+
+/// JPS+ (P): the pruned search over precomputed jump distances, pp's fastest on game maps.
+#[divan::bench(args = MAPS)]
+fn pp_jps2_plus(bencher: Bencher, map: &'static str) {
+    let m = load(map);
+    let mut state = SearchState::with_capacity(m.grid.n_cells());
+    bencher.bench_local(|| {
+        for &(s, t) in &m.queries {
+            black_box(jps2_plus(&m.plus, s, t, &mut state, &mut NoTrace).expect("valid query").0.map(|p| p.cost));
         }
     });
 }

@@ -56,7 +56,7 @@ pub(crate) trait PrunedJumper {
     /// Walks the diagonal `(dx, dy)` from `(x, y)` while the step is legal and calls `found`
     /// with every straight jump point reached from a diagonal cell along `(dx, 0)` or
     /// `(0, dy)`.
-    fn diagonal(&self, x: i32, y: i32, dx: i32, dy: i32, found: &mut impl FnMut(i32, i32));
+    fn diagonal(&self, x: i32, y: i32, dx: i32, dy: i32, found: &mut impl JumpPoints);
 
     /// Whether the canonical octile path from `(x, y)` to `goal` (its diagonal steps first,
     /// all legal, then its straight cells, all free) is clear; `goal` ≠ `(x, y)`.
@@ -75,6 +75,42 @@ fn last_move(px: i32, py: i32, x: i32, y: i32) -> (i32, i32) {
         (sx, 0)
     } else {
         (0, sy)
+    }
+}
+
+/// Where a diagonal walk reports the jump points it finds ([`PrunedJumper::diagonal`]).
+pub(crate) trait JumpPoints {
+    /// The jump point `(x, y)` is a successor of the node being expanded.
+    fn found(&mut self, x: i32, y: i32);
+}
+
+/// What relaxing a successor of the node being expanded needs, with the relaxation forced
+/// inline, so each scan that finds a jump point runs it in place (as a closure it stayed a
+/// call, with its captures read through a pointer, at each of the scans' call sites).
+struct Successor<'a, T: Trace> {
+    state: &'a mut SearchState,
+    stats: &'a mut SearchStats,
+    trace: &'a mut T,
+    w: usize,
+    node: usize,
+    g: f64,
+    x: i32,
+    y: i32,
+    gx: i32,
+    gy: i32,
+}
+
+impl<T: Trace> JumpPoints for Successor<'_, T> {
+    /// Reaches `(jx, jy)` from the node at `g + octile`; pushes it when that is better.
+    #[inline(always)]
+    fn found(&mut self, jx: i32, jy: i32) {
+        let j = jy as usize * self.w + jx as usize;
+        let ng = self.g + octile(self.x, self.y, jx, jy);
+        if self.state.relax(j, ng, self.node) {
+            self.state.push(j, ng + octile(jx, jy, self.gx, self.gy), ng);
+            self.stats.generated += 1;
+            self.trace.generated(j);
+        }
     }
 }
 
@@ -117,19 +153,12 @@ pub(crate) fn search_pruned<J: PrunedJumper, T: Trace>(
         let (mask, mut live) = jumper.successor_dirs(x, y, arrival);
         // The goal's direction: its octant's diagonal, or the axis it lies on.
         let to_goal = dir_index((gx - x).signum(), (gy - y).signum());
-        let mut relax = |jx: i32, jy: i32| {
-            let j = jy as usize * w + jx as usize;
-            let ng = g + octile(x, y, jx, jy);
-            if state.relax(j, ng, node) {
-                state.push(j, ng + octile(jx, jy, gx, gy), ng);
-                stats.generated += 1;
-                trace.generated(j);
-            }
-        };
+        let mut successor =
+            Successor { state: &mut *state, stats: &mut stats, trace: &mut *trace, w, node, g, x, y, gx, gy };
         if (mask >> to_goal) & 1 == 1 && jumper.visible(x, y, (gx, gy)) {
             // The goal is reached at f = f(node), the least f open: it is popped next
             // and no other successor of this node can matter.
-            relax(gx, gy);
+            successor.found(gx, gy);
             continue;
         }
         while live != 0 {
@@ -137,10 +166,10 @@ pub(crate) fn search_pruned<J: PrunedJumper, T: Trace>(
             live &= live - 1;
             if dx == 0 || dy == 0 {
                 if let Some((jx, jy)) = jumper.straight(x, y, dx, dy) {
-                    relax(jx, jy);
+                    successor.found(jx, jy);
                 }
             } else {
-                jumper.diagonal(x, y, dx, dy, &mut relax);
+                jumper.diagonal(x, y, dx, dy, &mut successor);
             }
         }
     }
@@ -176,7 +205,7 @@ impl PrunedJumper for BlockPruned<'_> {
     }
 
     #[inline]
-    fn diagonal(&self, x: i32, y: i32, dx: i32, dy: i32, found: &mut impl FnMut(i32, i32)) {
+    fn diagonal(&self, x: i32, y: i32, dx: i32, dy: i32, found: &mut impl JumpPoints) {
         match (dx, dy) {
             (1, 1) => self.map.diagonal_scans::<1, 1>(x, y, found),
             (-1, 1) => self.map.diagonal_scans::<-1, 1>(x, y, found),

@@ -17,7 +17,7 @@
 //! same nodes; only the scanning is replaced by table reads.
 
 use crate::jps::{DIRS, Occupancy, check_grid, dir_index};
-use crate::jps2::{PrunedJumper, search_pruned};
+use crate::jps2::{JumpPoints, PrunedJumper, search_pruned};
 use crate::{JpsPlusMap, NodePath, SearchError, SearchState, SearchStats, Trace};
 use pp_grid::{Cell2, Grid2};
 
@@ -96,21 +96,27 @@ impl PrunedJumper for PlusPruned<'_> {
     }
 
     #[inline]
-    fn diagonal(&self, mut x: i32, mut y: i32, dx: i32, dy: i32, found: &mut impl FnMut(i32, i32)) {
+    fn diagonal(&self, mut x: i32, mut y: i32, dx: i32, dy: i32, found: &mut impl JumpPoints) {
         let (k, kx, ky) = (dir_index(dx, dy), dir_index(dx, 0), dir_index(0, dy));
+        // The cell's index moves with it (by `step` per diagonal step), so each hop reads
+        // the rows without recomputing an index from the coordinates.
+        let w = self.map.grid().width() as isize;
+        let step = dy as isize * w + dx as isize;
+        let mut i = y as usize * w as usize + x as usize;
         loop {
-            let d = self.map.distance(x, y, k);
+            let d = self.map.distance_at(i, x, y, k);
             if d <= 0 {
                 return;
             }
             x += d * dx;
             y += d * dy;
-            let (sx, sy) = (self.map.distance(x, y, kx), self.map.distance(x, y, ky));
+            i = i.wrapping_add_signed(d as isize * step);
+            let (sx, sy) = (self.map.distance_at(i, x, y, kx), self.map.distance_at(i, x, y, ky));
             if 0 < sx {
-                found(x + sx * dx, y);
+                found.found(x + sx * dx, y);
             }
             if 0 < sy {
-                found(x, y + sy * dy);
+                found.found(x, y + sy * dy);
             }
         }
     }

@@ -17,6 +17,7 @@
 //! straight scans at every cell, as in the paper.
 
 use crate::jps::{Jumper, Occupancy, check_grid, jump_with, search};
+use crate::jps2::JumpPoints;
 use crate::{NodePath, SearchError, SearchState, SearchStats, Trace};
 use pp_grid::{Cell2, Grid2};
 
@@ -273,7 +274,7 @@ impl JpsBlockMap {
         &self,
         mut x: i32,
         mut y: i32,
-        found: &mut impl FnMut(i32, i32),
+        found: &mut impl JumpPoints,
     ) {
         let (rows, cols) = (&self.rows, &self.cols);
         let (row_bits, col_bits) = ((rows.stride * 8) as isize, (cols.stride * 8) as isize);
@@ -293,11 +294,11 @@ impl JpsBlockMap {
             qc = qc.wrapping_add_signed(step_c);
             let along_x = if 0 < DX { rows.scan_forward_at(qr, x, None) } else { rows.scan_backward_at(qr, x, None) };
             if let Some(c) = along_x {
-                found(c, y);
+                found.found(c, y);
             }
             let along_y = if 0 < DY { cols.scan_forward_at(qc, y, None) } else { cols.scan_backward_at(qc, y, None) };
             if let Some(c) = along_y {
-                found(x, c);
+                found.found(x, c);
             }
         }
     }

@@ -139,6 +139,14 @@ impl JpsPlusMap {
         (legal, ahead)
     }
 
+    /// [`JpsPlusMap::distance`] of the cell `(x, y)` whose row-major index `i` the caller
+    /// already has.
+    #[inline(always)]
+    pub(crate) fn distance_at(&self, i: usize, x: i32, y: i32, k: usize) -> i32 {
+        let d = self.dist[i][k];
+        if d == CHAIN { self.chained(x, y, k) } else { i32::from(d) }
+    }
+
     /// [`JpsPlusMap::distance`] through [`CHAIN`] entries (lines over 32767 cells only).
     #[cold]
     fn chained(&self, mut x: i32, mut y: i32, k: usize) -> i32 {
