@@ -13,9 +13,9 @@ use pp_grid::{Cell2, Grid2, Movement2};
 ///         of free neighbours: legal moves by one table lookup, no bounds checks
 /// costs   exact fixed point (S = 2^k, D = round(√2 · S)), keys [k1, k2] exact integers:
 ///         ties are exact, no tolerance, no rounding of keys
-/// state   25 bytes per cell (g, rhs, place in the queue), zeroed memory mapped as the
-///         search touches it; one queue (a radix heap on k1 over an indexed heap,
-///         decrease- and increase-key, each node queued once) that pops in the order of
+/// state   20 bytes per cell (g, rhs, queue stamp), zeroed memory mapped as the
+///         search touches it; one queue (a radix heap on k1 with lazy deletion, the
+///         current k1's ties in a binary heap: a key change is one push) that pops in the order of
 ///         the generic planner's two queues; the first search on a bucket queue
 /// memory  no hashing; after construction nothing is allocated but the returned path and
 ///         the amortised growth of the heap and of update_cells' scratch
@@ -37,7 +37,8 @@ use pp_grid::{Cell2, Grid2, Movement2};
 ///
 /// # Complexity
 /// As [`super::DStarLite`]: the first search is an A*; repairs expand the nodes whose
-/// cost-to-goal changed and matter for the start. Memory: 27 bytes per cell (padded), and 24 per queued node.
+/// cost-to-goal changed and matter for the start. Memory: 22 bytes per cell (padded), and 24 per queue entry (at most twice the queued
+/// nodes plus 4096: stale entries are compacted away).
 ///
 /// # Errors
 /// Construction and `set_start` refuse cells outside the map or blocked; `update_cells`

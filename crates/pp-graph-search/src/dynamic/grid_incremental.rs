@@ -14,15 +14,15 @@
 //!         times the entered cell's multiplier; k ≤ 32 such that every finite g < 2⁶⁰
 //! h       octile (Manhattan for 4-connected) in the same fixed point, unscaled (costs may
 //!         change, every multiplier is ≥ 1): consistent and symmetric, exactly
-//! state   25 bytes per cell: !g and !rhs (16: a fresh cell is zeroed memory, so a new
-//!         engine's state is mapped lazily as the search touches it), the node's place
-//!         in the queue (9, zeroed too)
-//! queue   a radix heap on k1 over an indexed 4-ary heap for the least k1 (`radix_queue`,
-//!         `indexed_heap`), with decrease- and increase-key, for the under- and overconsistent nodes of the generic planners' two queues, merged
-//!         into one order that pops what they pop:
+//! state   20 bytes per cell: !g and !rhs (16: a fresh cell is zeroed memory, so a new
+//!         engine's state is mapped lazily as the search touches it), the node's queue
+//!         stamp (4, zeroed too)
+//! queue   a radix heap on k1 with lazy deletion, the current k1's ties in a binary heap
+//!         (`lazy_radix`): a key change is one push, stale entries are dropped when met.
+//!         It holds the under- and overconsistent nodes of the generic planners' two
+//!         queues, merged into one order that pops what they pop:
 //!           (k1, kind, k2', node) ascending, kind 0 = under (k2' = g), 1 = over
-//!           (k2' = 2⁶² − 1 − rhs: larger rhs first); a node is queued once, with its key
-//!         (lazy deletion carried many stale entries: its pops were 40% of the time)
+//!           (k2' = 2⁶² − 1 − rhs: larger rhs first)
 //! first   the first search is an A* on Dial's bucket queue (the grid fast path's), ties
 //!         toward larger g, then smaller cell index: the generic first search's order; its
 //!         open nodes are queued only when the search is next repaired (LPA*: with the
@@ -45,8 +45,7 @@
 //! breaks some `k1`/`k2` ties differently there: the expansions may differ by such ties,
 //! the path costs agree.
 
-use super::indexed_heap::Entry;
-use super::radix_queue::RadixQueue;
+use super::lazy_radix::{Entry, LazyRadix};
 use super::{CellChange, DynamicError, IncrementalTotals};
 use crate::bucket_queue::BucketQueue;
 use crate::{NodePath, SearchError, SearchStats};
@@ -104,7 +103,7 @@ pub(crate) struct Engine<const FORWARD: bool> {
     /// `[!g, !rhs]` per padded cell (see [`FRESH`]).
     nodes: Vec<[u64; 2]>,
     /// The queued nodes with their keys.
-    heap: RadixQueue,
+    heap: LazyRadix,
     /// The most queued nodes since the last `compute_path` began.
     max_queued: usize,
     /// The first search's open nodes are still to be queued (see `hand_over`).
@@ -178,7 +177,7 @@ impl<const FORWARD: bool> Engine<FORWARD> {
             max_cost,
             row_magic: u64::MAX / stride as u64 + 1,
             nodes: vec![FRESH; n],
-            heap: RadixQueue::new(n),
+            heap: LazyRadix::new(n),
             max_queued: 0,
             pending: false,
             root: 0,
@@ -375,13 +374,9 @@ impl<const FORWARD: bool> Engine<FORWARD> {
         let n = self.node(u);
         if n.g != n.rhs {
             let (k1, k2) = self.key(u);
-            match self.heap.key(u) {
-                None => {
-                    self.generated += 1;
-                    self.max_queued = self.max_queued.max(self.heap.len() + 1);
-                }
-                Some(k) if k == (k1, k2) => return,
-                Some(_) => {}
+            if !self.heap.contains(u) {
+                self.generated += 1;
+                self.max_queued = self.max_queued.max(self.heap.len() + 1);
             }
             self.heap.set(u, k1, k2);
         } else {

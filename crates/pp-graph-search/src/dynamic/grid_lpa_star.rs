@@ -9,9 +9,9 @@ use pp_grid::{Cell2, Grid2, Movement2};
 /// metric, Manhattan when 4-connected) with the grid fast path's ideas, the same answers.
 ///
 /// The same engine as [`super::GridDStarLite`] searching forward (see its table): a padded
-/// byte map with a free-neighbour byte per cell, exact fixed-point keys, 26 bytes of state
-/// per cell (zeroed memory, mapped as the search touches it), one queue (a radix heap over
-/// an indexed heap) in the order of the generic planner's two queues,
+/// byte map with a free-neighbour byte per cell, exact fixed-point keys, 21 bytes of state
+/// per cell (zeroed memory, mapped as the search touches it), one queue (a radix heap on k1
+/// with lazy deletion) in the order of the generic planner's two queues,
 /// the first search on a bucket queue, no hashing and no allocation after construction but
 /// the returned path's and amortised growth. On 4-connected grids it expands exactly what
 /// the generic planner (with [`crate::Manhattan`]) expands; on 8-connected ones expansions
@@ -24,7 +24,8 @@ use pp_grid::{Cell2, Grid2, Movement2};
 /// Intelligence 155 (2004).
 ///
 /// # Complexity
-/// As [`super::LpaStar`]. Memory: 28 bytes per cell (padded), and 24 per queued node.
+/// As [`super::LpaStar`]. Memory: 23 bytes per cell (padded), and 24 per queue entry (at most twice the queued
+/// nodes plus 4096).
 ///
 /// # Errors
 /// Construction and `set_start` refuse cells outside the map or blocked; `update_cells`

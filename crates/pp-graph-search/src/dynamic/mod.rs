@@ -40,10 +40,9 @@ pub mod dstar_lite;
 pub mod grid_dstar_lite;
 mod grid_incremental;
 pub mod grid_lpa_star;
-mod indexed_heap;
+mod lazy_radix;
 pub mod lpa_star;
 pub mod moving_target;
-mod radix_queue;
 pub mod simulate;
 pub mod survey;
 

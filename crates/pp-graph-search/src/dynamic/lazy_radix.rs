@@ -1,0 +1,450 @@
+//! The queue of [`super::GridDStarLite`] and [`super::GridLpaStar`] (see `grid_incremental`):
+//! a radix heap on `k1` with lazy deletion, the current `k1`'s ties in a binary heap on
+//! `(k2, node)`, popping in exactly `(k1, k2, node)` order.
+//!
+//! ```text
+//! stamp   one u32 per node: odd = queued, by the one entry that carries this stamp; even =
+//!         not queued (so a new queue is zeroed memory, mapped lazily). Setting a key pushes
+//!         a new entry with a new stamp, removing bumps the stamp: older entries are stale
+//!         and dropped when met (no decrease-key, no positions to keep up to date)
+//! floor   `last`, a lower bound of every held k1 (the least k1 refilled or rebased to)
+//! level   the entries with k1 = last in a binary max-heap of !(k2, node, stamp) as a u128
+//! radix   the entries with k1 > last, in bucket b = 64 − lzcnt(k1 ⊕ last) (1..=64):
+//!         unordered vectors, O(1) push; a bit map of the non-empty ones
+//! below   entries pushed with k1 < last (D* Lite's re-keyed nodes near the robot between
+//!         two repairs), unordered; the next `top` lowers `last` to their least k1 and
+//!         re-files only the level and the buckets below the highest bit where the old and
+//!         the new floor differ (a rebase)
+//! top     the level's top when live (stale ones are popped); else the least non-empty
+//!         bucket holds the least k1s: `last` becomes the least live one, its entries go to
+//!         the level (heapified at once), the rest to lower buckets, stale ones are dropped
+//! compact when the entries outnumber twice the queued nodes (plus a slack), the stale ones
+//!         are dropped everywhere: memory stays O(queued), and no stale entry lives long
+//!         enough for its node's stamp to wrap around to its own
+//! ```
+//! Against the radix heap over an indexed 4-ary heap it replaces (same pop order): a key
+//! change is one push instead of a removal from a bucket vector or the heap (with the
+//! positions of the entries moved) plus an insertion.
+
+use std::collections::BinaryHeap;
+
+/// A queue entry: the node's key `(k1, k2)`, the node, and the stamp it was queued with.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub(crate) struct Entry {
+    pub(crate) k1: u64,
+    pub(crate) k2: u64,
+    pub(crate) node: u32,
+    stamp: u32,
+}
+
+/// A level entry (the current `k1`'s): `!(k2, node, stamp)` as one `u128`, so the largest
+/// (popped first by the max-heap) is the least `(k2, node)`.
+#[inline(always)]
+fn tie(e: &Entry) -> u128 {
+    !(u128::from(e.k2) << 64 | u128::from(e.node) << 32 | u128::from(e.stamp))
+}
+
+/// Buckets 1..=64 (index 0 unused).
+const BUCKETS: usize = 65;
+
+/// Stale entries tolerated beyond twice the queued nodes before a compaction.
+const SLACK: usize = 4096;
+
+/// The queue over nodes `0..n`.
+#[derive(Debug, Clone)]
+pub(crate) struct LazyRadix {
+    stamp: Vec<u32>,
+    /// Queued nodes (live entries).
+    live: usize,
+    /// Entries held (live and stale), in the level, the buckets and `below`.
+    held: usize,
+    /// Pushes since the last compaction (bounded below 2³¹, so stamps cannot wrap around
+    /// to a stale entry's).
+    pushes: usize,
+    /// The floor: every held entry's `k1` is at least this (`below`'s excepted).
+    last: u64,
+    /// The entries with `k1 = last`, by [`tie`].
+    level: BinaryHeap<u128>,
+    buckets: Vec<Vec<Entry>>,
+    /// Bit `b − 1` set when bucket `b` may be non-empty.
+    nonempty: u64,
+    below: Vec<Entry>,
+    scratch: Vec<Entry>,
+}
+
+impl Default for LazyRadix {
+    fn default() -> Self {
+        LazyRadix::new(0)
+    }
+}
+
+impl LazyRadix {
+    /// An empty queue over nodes `0..n` (zeroed memory: mapped as it is used).
+    pub(crate) fn new(n: usize) -> Self {
+        LazyRadix {
+            stamp: vec![0; n],
+            live: 0,
+            held: 0,
+            pushes: 0,
+            last: 0,
+            level: BinaryHeap::new(),
+            buckets: vec![Vec::new(); BUCKETS],
+            nonempty: 0,
+            below: Vec::new(),
+            scratch: Vec::new(),
+        }
+    }
+
+    /// Queued nodes.
+    #[inline(always)]
+    pub(crate) fn len(&self) -> usize {
+        self.live
+    }
+
+    /// `true` when `node` is queued.
+    #[inline(always)]
+    pub(crate) fn contains(&self, node: usize) -> bool {
+        self.stamp[node] & 1 == 1
+    }
+
+    #[inline(always)]
+    fn bucket_of(&self, k1: u64) -> usize {
+        64 - (k1 ^ self.last).leading_zeros() as usize
+    }
+
+    /// Files `e` (`k1 ≥ last`) in the level or its bucket.
+    #[inline(always)]
+    fn file(&mut self, e: Entry) {
+        if e.k1 == self.last {
+            self.level.push(tie(&e));
+        } else {
+            let b = self.bucket_of(e.k1);
+            self.buckets[b].push(e);
+            self.nonempty |= 1 << (b - 1);
+        }
+    }
+
+    /// Queues `node` with key `(k1, k2)`, or changes its key.
+    #[inline]
+    pub(crate) fn set(&mut self, node: usize, k1: u64, k2: u64) {
+        let s = self.stamp[node];
+        // Odd after: +2 from a queued (odd) stamp, +1 from an unqueued (even) one.
+        let stamp = s.wrapping_add(1 + (s & 1));
+        self.stamp[node] = stamp;
+        self.live += usize::from(s & 1 == 0);
+        let e = Entry { k1, k2, node: node as u32, stamp };
+        if k1 < self.last {
+            self.below.push(e);
+        } else {
+            self.file(e);
+        }
+        self.held += 1;
+        self.pushes += 1;
+        if 2 * self.live + SLACK < self.held || 1 << 31 <= self.pushes {
+            self.compact();
+        }
+    }
+
+    /// Removes `node` when queued.
+    #[inline]
+    pub(crate) fn remove(&mut self, node: usize) {
+        let s = self.stamp[node];
+        if s & 1 == 1 {
+            self.stamp[node] = s.wrapping_add(1);
+            self.live -= 1;
+            if 2 * self.live + SLACK < self.held {
+                self.compact();
+            }
+        }
+    }
+
+    /// The live entry of least key (drops stale entries and moves entries between buckets,
+    /// hence `&mut`).
+    #[inline]
+    pub(crate) fn top(&mut self) -> Option<Entry> {
+        if !self.below.is_empty() {
+            self.rebase();
+        }
+        loop {
+            while let Some(&t) = self.level.peek() {
+                let t = !t;
+                let (node, stamp) = ((t >> 32) as u32, t as u32);
+                if self.stamp[node as usize] == stamp {
+                    return Some(Entry { k1: self.last, k2: (t >> 64) as u64, node, stamp });
+                }
+                self.level.pop();
+                self.held -= 1;
+            }
+            if !self.refill() {
+                return None;
+            }
+        }
+    }
+
+    /// Moves the least live `k1`'s entries into the (empty) level, raising `last` to that
+    /// `k1`; `false` when no live entry is left.
+    #[cold]
+    fn refill(&mut self) -> bool {
+        while self.nonempty != 0 {
+            let b = self.nonempty.trailing_zeros() as usize + 1;
+            self.nonempty &= !(1 << (b - 1));
+            let mut v = std::mem::take(&mut self.buckets[b]);
+            let before = v.len();
+            let stamp = &self.stamp;
+            v.retain(|e| stamp[e.node as usize] == e.stamp);
+            self.held -= before - v.len();
+            if let Some(least) = v.iter().map(|e| e.k1).min() {
+                self.last = least;
+                let mut level = std::mem::take(&mut self.level).into_vec();
+                for e in v.drain(..) {
+                    if e.k1 == least {
+                        level.push(tie(&e));
+                    } else {
+                        let b = self.bucket_of(e.k1);
+                        self.buckets[b].push(e);
+                        self.nonempty |= 1 << (b - 1);
+                    }
+                }
+                self.level = BinaryHeap::from(level);
+            }
+            // Keep the emptied bucket's allocation.
+            self.buckets[b] = v;
+            if !self.level.is_empty() {
+                return true;
+            }
+        }
+        false
+    }
+
+    /// Lowers `last` to the least live `k1` pushed below it and files those entries: only
+    /// the level and the buckets below the highest bit where the old and new floor differ
+    /// move (the higher buckets' entries differ from both floors first at the same bit).
+    #[cold]
+    fn rebase(&mut self) {
+        let mut below = std::mem::take(&mut self.below);
+        let before = below.len();
+        let stamp = &self.stamp;
+        below.retain(|e| stamp[e.node as usize] == e.stamp);
+        self.held -= before - below.len();
+        if let Some(least) = below.iter().map(|e| e.k1).min() {
+            let p = 64 - (least ^ self.last).leading_zeros() as usize;
+            let mut moved = std::mem::take(&mut self.scratch);
+            let last = self.last;
+            moved.extend(self.level.drain().map(|t| {
+                let t = !t;
+                Entry { k1: last, k2: (t >> 64) as u64, node: (t >> 32) as u32, stamp: t as u32 }
+            }));
+            for b in 1..=p {
+                if self.nonempty >> (b - 1) & 1 == 1 {
+                    moved.append(&mut self.buckets[b]);
+                }
+            }
+            self.nonempty &= if p < 64 { !0u64 << p } else { 0 };
+            self.last = least;
+            for e in moved.drain(..).chain(below.drain(..)) {
+                if self.stamp[e.node as usize] == e.stamp {
+                    self.file(e);
+                } else {
+                    self.held -= 1;
+                }
+            }
+            self.scratch = moved;
+        }
+        // Keep the allocation.
+        self.below = below;
+    }
+
+    /// Drops every stale entry.
+    #[cold]
+    fn compact(&mut self) {
+        let stamp = &self.stamp;
+        let live = |e: &Entry| stamp[e.node as usize] == e.stamp;
+        self.level.retain(|&t| {
+            let t = !t;
+            stamp[(t >> 32) as u32 as usize] == t as u32
+        });
+        self.below.retain(live);
+        let mut bits = self.nonempty;
+        while bits != 0 {
+            let b = bits.trailing_zeros() as usize + 1;
+            bits &= bits - 1;
+            self.buckets[b].retain(live);
+            if self.buckets[b].is_empty() {
+                self.nonempty &= !(1 << (b - 1));
+            }
+        }
+        self.held = self.live;
+        self.pushes = 0;
+    }
+
+    /// Takes every held entry out, stale ones included.
+    fn drain_all(&mut self) -> Vec<Entry> {
+        let mut all = std::mem::take(&mut self.scratch);
+        let last = self.last;
+        all.extend(self.level.drain().map(|t| {
+            let t = !t;
+            Entry { k1: last, k2: (t >> 64) as u64, node: (t >> 32) as u32, stamp: t as u32 }
+        }));
+        all.append(&mut self.below);
+        while self.nonempty != 0 {
+            let b = self.nonempty.trailing_zeros() as usize + 1;
+            self.nonempty &= self.nonempty - 1;
+            all.append(&mut self.buckets[b]);
+        }
+        all
+    }
+
+    /// Empties the queue.
+    pub(crate) fn clear(&mut self) {
+        let mut all = self.drain_all();
+        for e in all.drain(..) {
+            if self.stamp[e.node as usize] == e.stamp {
+                self.stamp[e.node as usize] = e.stamp.wrapping_add(1);
+            }
+        }
+        self.scratch = all;
+        self.live = 0;
+        self.held = 0;
+        self.pushes = 0;
+        self.last = 0;
+    }
+
+    /// Recomputes every queued node's key by `key(node)`.
+    pub(crate) fn rekey(&mut self, mut key: impl FnMut(usize) -> (u64, u64)) {
+        let mut all = self.drain_all();
+        let stamp = &self.stamp;
+        all.retain(|e| stamp[e.node as usize] == e.stamp);
+        for e in &all {
+            self.stamp[e.node as usize] = e.stamp.wrapping_add(1);
+        }
+        self.live = 0;
+        self.held = 0;
+        self.pushes = 0;
+        self.last = 0;
+        for e in &all {
+            let (k1, k2) = key(e.node as usize);
+            self.set(e.node as usize, k1, k2);
+        }
+        all.clear();
+        self.scratch = all;
+    }
+
+    /// Removes and returns the entry of least key.
+    #[cfg(test)]
+    pub(crate) fn pop(&mut self) -> Option<Entry> {
+        let top = self.top()?;
+        self.remove(top.node as usize);
+        Some(top)
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use proptest::prelude::*;
+    use std::collections::BTreeMap;
+
+    #[derive(Debug, Clone)]
+    enum Op {
+        Set(usize, u64, u64),
+        Remove(usize),
+        Pop,
+        Top,
+        Rekey(u64),
+        Clear,
+    }
+
+    fn op() -> impl Strategy<Value = Op> {
+        // Keys near each other (many k1 and k2 ties, many buckets) and far apart (high
+        // buckets of both halves).
+        let k1 = prop_oneof![0u64..40, any::<u64>()];
+        let k2 = prop_oneof![0u64..4, any::<u64>()];
+        prop_oneof![
+            6 => (0usize..40, k1, k2).prop_map(|(n, a, b)| Op::Set(n, a, b)),
+            2 => (0usize..40).prop_map(Op::Remove),
+            4 => Just(Op::Pop),
+            1 => Just(Op::Top),
+            1 => (0u64..5).prop_map(Op::Rekey),
+            1 => Just(Op::Clear),
+        ]
+    }
+
+    proptest! {
+        /// Against a brute-force map of node → key: the same membership and length after
+        /// every operation, and pops in (k1, k2, node) order, whatever the keys do (below
+        /// the last popped one included).
+        #[test]
+        fn matches_a_brute_force_queue(ops in proptest::collection::vec(op(), 1..300)) {
+            let mut h = LazyRadix::new(40);
+            let mut want: BTreeMap<usize, (u64, u64)> = BTreeMap::new();
+            for op in ops {
+                let least = || want.iter().map(|(&n, &(a, b))| (a, b, n)).min();
+                match op {
+                    Op::Set(n, a, b) => {
+                        h.set(n, a, b);
+                        want.insert(n, (a, b));
+                    }
+                    Op::Remove(n) => {
+                        h.remove(n);
+                        want.remove(&n);
+                    }
+                    Op::Pop => {
+                        let l = least();
+                        let got = h.pop().map(|e| (e.k1, e.k2, e.node as usize));
+                        prop_assert_eq!(got, l);
+                        if let Some((_, _, n)) = l {
+                            want.remove(&n);
+                        }
+                    }
+                    Op::Top => {
+                        let l = least();
+                        prop_assert_eq!(h.top().map(|e| (e.k1, e.k2, e.node as usize)), l);
+                    }
+                    Op::Rekey(m) => {
+                        let f = |n: usize| ((n as u64 * 7) % (m + 1), n as u64 % 3);
+                        h.rekey(f);
+                        for (&n, k) in &mut want {
+                            *k = f(n);
+                        }
+                    }
+                    Op::Clear => {
+                        h.clear();
+                        want.clear();
+                    }
+                }
+                prop_assert_eq!(h.len(), want.len());
+                prop_assert!(h.held <= 2 * h.live + SLACK);
+                for n in 0..40 {
+                    prop_assert_eq!(h.contains(n), want.contains_key(&n));
+                }
+            }
+            let mut rest: Vec<_> = want.iter().map(|(&n, &(a, b))| (a, b, n)).collect();
+            rest.sort_unstable();
+            let drained: Vec<_> = std::iter::from_fn(|| h.pop().map(|e| (e.k1, e.k2, e.node as usize))).collect();
+            prop_assert_eq!(drained, rest);
+        }
+
+        /// Compaction keeps the order: many re-keys of few nodes (far more stale entries
+        /// than the slack) between pops.
+        #[test]
+        fn compaction_keeps_the_order(keys in proptest::collection::vec((0usize..8, 0u64..1000, 0u64..3), 1..20)) {
+            let mut h = LazyRadix::new(8);
+            let mut want: BTreeMap<usize, (u64, u64)> = BTreeMap::new();
+            for round in 0..(3 * SLACK) {
+                let (n, a, b) = keys[round % keys.len()];
+                let k = (a + round as u64 % 7, b);
+                h.set(n, k.0, k.1);
+                want.insert(n, k);
+                prop_assert!(h.held <= 2 * h.live + SLACK);
+                if round % 97 == 0 {
+                    let l = want.iter().map(|(&n, &(a, b))| (a, b, n)).min();
+                    let got = h.pop().map(|e| (e.k1, e.k2, e.node as usize));
+                    prop_assert_eq!(got, l);
+                    if let Some((_, _, n)) = l {
+                        want.remove(&n);
+                    }
+                }
+            }
+        }
+    }
+}
