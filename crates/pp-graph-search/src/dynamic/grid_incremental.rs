@@ -106,6 +106,8 @@ pub(crate) struct Engine<const FORWARD: bool> {
     heap: LazyRadix,
     /// The most queued nodes since the last `compute_path` began.
     max_queued: usize,
+    /// Capacity for the next path: the last path's length and some.
+    path_hint: usize,
     /// The first search's open nodes are still to be queued (see `hand_over`).
     pending: bool,
     /// The node with rhs = 0: the goal backward, the start forward.
@@ -179,6 +181,7 @@ impl<const FORWARD: bool> Engine<FORWARD> {
             nodes: vec![FRESH; n],
             heap: LazyRadix::new(n),
             max_queued: 0,
+            path_hint: 64,
             pending: false,
             root: 0,
             target: 0,
@@ -301,14 +304,29 @@ impl<const FORWARD: bool> Engine<FORWARD> {
     #[inline(always)]
     fn look_cost(&self, s: usize, t: usize, m: usize) -> u64 {
         let head = if FORWARD { s } else { t };
-        self.len[m] * u64::from(self.cells[head])
+        self.step(head, m)
+    }
+
+    /// The fixed-point cost of move `m` entering `head`. Every free cell's multiplier is 1
+    /// while `max_cost` is (it only grows), and a legal move enters a free cell: then the
+    /// length alone, without loading the entered cell.
+    #[inline(always)]
+    fn step(&self, head: usize, m: usize) -> u64 {
+        if self.max_cost == 1 { self.len[m] } else { self.len[m] * u64::from(self.cells[head]) }
     }
 
     /// `rhs` from scratch: the least lookahead cost + g over the neighbours, and the
     /// neighbour (first listed on ties).
     #[inline]
     fn best(&self, s: usize) -> (usize, u64) {
-        let mut best = (usize::MAX, INF);
+        let (m, v) = self.best_move(s);
+        if v == INF { (usize::MAX, INF) } else { (s.wrapping_add_signed(self.offset[m]), v) }
+    }
+
+    /// [`Engine::best`] as the move to the neighbour (8 when none is finite).
+    #[inline]
+    fn best_move(&self, s: usize) -> (usize, u64) {
+        let mut best = (8, INF);
         let mut moves = self.moves(s);
         while moves != 0 {
             let m = moves.trailing_zeros() as usize;
@@ -316,7 +334,7 @@ impl<const FORWARD: bool> Engine<FORWARD> {
             let t = s.wrapping_add_signed(self.offset[m]);
             let v = self.look_cost(s, t, m).saturating_add(self.g(t));
             if v < best.1 {
-                best = (t, v);
+                best = (m, v);
             }
         }
         best
@@ -499,6 +517,8 @@ impl<const FORWARD: bool> Engine<FORWARD> {
                 }
             }
             self.cells[p] = if self.grid.is_blocked_index(i) { 0 } else { self.grid.cost_index(i) };
+            // A freed cell brings back its cost (a blocked cell's is not in the initial max).
+            self.max_cost = self.max_cost.max(u64::from(self.cells[p]));
         }
         for &(c, _) in changes {
             let p = (c.y as usize + 1) * self.stride + c.x as usize + 1;
@@ -650,7 +670,7 @@ impl<const FORWARD: bool> Engine<FORWARD> {
     #[inline(always)]
     fn offer(&self, u: usize, s: usize, m: usize) -> u64 {
         let head = if FORWARD { s } else { u };
-        self.len[m] * u64::from(self.cells[head])
+        self.step(head, m)
     }
 
     /// The first search: an A* from the root toward the target on the engine's own g and
@@ -734,13 +754,17 @@ impl<const FORWARD: bool> Engine<FORWARD> {
     /// The path read off g (start to goal), its cost summed in `f64` along it as the
     /// generic planners sum it; `None` when the target is unreachable.
     #[inline(never)]
-    fn read_path(&self) -> Option<NodePath> {
+    fn read_path(&mut self) -> Option<NodePath> {
         let t = self.node(self.target);
         let reachable = if FORWARD { t.g != INF } else { t.rhs != INF };
         if !reachable && self.target != self.root {
             return None;
         }
-        let mut nodes = vec![self.grid_index(self.target)];
+        // The grid index follows the moves (no division per node); room for the last path.
+        let w = self.stride as isize - 2;
+        let mut index = self.grid_index(self.target);
+        let mut nodes = Vec::with_capacity(self.path_hint);
+        nodes.push(index);
         let mut at = self.target;
         let limit = self.grid.n_cells();
         let mut cost = 0.0;
@@ -748,16 +772,20 @@ impl<const FORWARD: bool> Engine<FORWARD> {
             if limit < nodes.len() {
                 return None;
             }
-            let (next, v) = self.best(at);
+            let (m, v) = self.best_move(at);
             if v == INF {
                 return None;
             }
+            let next = at.wrapping_add_signed(self.offset[m]);
             if !FORWARD {
-                cost += self.step_cost(at, next);
+                let c = f64::from(self.cells[next]);
+                cost += if m < 4 { c } else { std::f64::consts::SQRT_2 * c };
             }
-            nodes.push(self.grid_index(next));
+            index = index.wrapping_add_signed(MOVE_DY[m] * w + MOVE_DX[m]);
+            nodes.push(index);
             at = next;
         }
+        self.path_hint = nodes.len() + 16;
         if FORWARD {
             nodes.reverse();
             cost = self.path_cost(&nodes);

@@ -7,14 +7,14 @@
 //!         not queued (so a new queue is zeroed memory, mapped lazily). Setting a key pushes
 //!         a new entry with a new stamp, removing bumps the stamp: older entries are stale
 //!         and dropped when met (no decrease-key, no positions to keep up to date)
-//! floor   `last`, a lower bound of every held k1 (the least k1 refilled or rebased to)
+//! floor   `last`, a lower bound of every held k1 (the least k1 refilled)
 //! level   the entries with k1 = last in a binary max-heap of !(k2, node, stamp) as a u128
 //! radix   the entries with k1 > last, in bucket b = 64 − lzcnt(k1 ⊕ last) (1..=64):
 //!         unordered vectors, O(1) push; a bit map of the non-empty ones
 //! below   entries pushed with k1 < last (D* Lite's re-keyed nodes near the robot between
-//!         two repairs), unordered; the next `top` lowers `last` to their least k1 and
-//!         re-files only the level and the buckets below the highest bit where the old and
-//!         the new floor differ (a rebase)
+//!         two repairs, and the repair's wave from them until it passes `last`) in a binary
+//!         heap on (k1, k2, node): they pop first. (Lowering `last` to them instead re-filed
+//!         the open frontier near the floor at every replan: 1–10% more instructions.)
 //! top     the level's top when live (stale ones are popped); else the least non-empty
 //!         bucket holds the least k1s: `last` becomes the least live one, its entries go to
 //!         the level (heapified at once), the rest to lower buckets, stale ones are dropped
@@ -26,6 +26,7 @@
 //! change is one push instead of a removal from a bucket vector or the heap (with the
 //! positions of the entries moved) plus an insertion.
 
+use std::cmp::Reverse;
 use std::collections::BinaryHeap;
 
 /// A queue entry: the node's key `(k1, k2)`, the node, and the stamp it was queued with.
@@ -68,7 +69,8 @@ pub(crate) struct LazyRadix {
     buckets: Vec<Vec<Entry>>,
     /// Bit `b − 1` set when bucket `b` may be non-empty.
     nonempty: u64,
-    below: Vec<Entry>,
+    /// Entries pushed with `k1 < last`, by `(k1, k2, node)`.
+    below: BinaryHeap<Reverse<(u64, u64, u32, u32)>>,
     scratch: Vec<Entry>,
 }
 
@@ -90,7 +92,7 @@ impl LazyRadix {
             level: BinaryHeap::new(),
             buckets: vec![Vec::new(); BUCKETS],
             nonempty: 0,
-            below: Vec::new(),
+            below: BinaryHeap::new(),
             scratch: Vec::new(),
         }
     }
@@ -134,7 +136,7 @@ impl LazyRadix {
         self.live += usize::from(s & 1 == 0);
         let e = Entry { k1, k2, node: node as u32, stamp };
         if k1 < self.last {
-            self.below.push(e);
+            self.below.push(Reverse((k1, k2, e.node, stamp)));
         } else {
             self.file(e);
         }
@@ -162,8 +164,13 @@ impl LazyRadix {
     /// hence `&mut`).
     #[inline]
     pub(crate) fn top(&mut self) -> Option<Entry> {
-        if !self.below.is_empty() {
-            self.rebase();
+        // `below`'s keys are under `last`, so under every other entry's.
+        while let Some(&Reverse((k1, k2, node, stamp))) = self.below.peek() {
+            if self.stamp[node as usize] == stamp {
+                return Some(Entry { k1, k2, node, stamp });
+            }
+            self.below.pop();
+            self.held -= 1;
         }
         loop {
             while let Some(&t) = self.level.peek() {
@@ -216,44 +223,6 @@ impl LazyRadix {
         false
     }
 
-    /// Lowers `last` to the least live `k1` pushed below it and files those entries: only
-    /// the level and the buckets below the highest bit where the old and new floor differ
-    /// move (the higher buckets' entries differ from both floors first at the same bit).
-    #[cold]
-    fn rebase(&mut self) {
-        let mut below = std::mem::take(&mut self.below);
-        let before = below.len();
-        let stamp = &self.stamp;
-        below.retain(|e| stamp[e.node as usize] == e.stamp);
-        self.held -= before - below.len();
-        if let Some(least) = below.iter().map(|e| e.k1).min() {
-            let p = 64 - (least ^ self.last).leading_zeros() as usize;
-            let mut moved = std::mem::take(&mut self.scratch);
-            let last = self.last;
-            moved.extend(self.level.drain().map(|t| {
-                let t = !t;
-                Entry { k1: last, k2: (t >> 64) as u64, node: (t >> 32) as u32, stamp: t as u32 }
-            }));
-            for b in 1..=p {
-                if self.nonempty >> (b - 1) & 1 == 1 {
-                    moved.append(&mut self.buckets[b]);
-                }
-            }
-            self.nonempty &= if p < 64 { !0u64 << p } else { 0 };
-            self.last = least;
-            for e in moved.drain(..).chain(below.drain(..)) {
-                if self.stamp[e.node as usize] == e.stamp {
-                    self.file(e);
-                } else {
-                    self.held -= 1;
-                }
-            }
-            self.scratch = moved;
-        }
-        // Keep the allocation.
-        self.below = below;
-    }
-
     /// Drops every stale entry.
     #[cold]
     fn compact(&mut self) {
@@ -263,7 +232,7 @@ impl LazyRadix {
             let t = !t;
             stamp[(t >> 32) as u32 as usize] == t as u32
         });
-        self.below.retain(live);
+        self.below.retain(|&Reverse((_, _, node, s))| stamp[node as usize] == s);
         let mut bits = self.nonempty;
         while bits != 0 {
             let b = bits.trailing_zeros() as usize + 1;
@@ -285,7 +254,7 @@ impl LazyRadix {
             let t = !t;
             Entry { k1: last, k2: (t >> 64) as u64, node: (t >> 32) as u32, stamp: t as u32 }
         }));
-        all.append(&mut self.below);
+        all.extend(self.below.drain().map(|Reverse((k1, k2, node, stamp))| Entry { k1, k2, node, stamp }));
         while self.nonempty != 0 {
             let b = self.nonempty.trailing_zeros() as usize + 1;
             self.nonempty &= self.nonempty - 1;
