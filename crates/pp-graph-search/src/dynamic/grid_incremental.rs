@@ -288,6 +288,12 @@ impl<const FORWARD: bool> Engine<FORWARD> {
     #[inline(always)]
     fn h(&self, p: usize) -> u64 {
         let (x, y) = self.xy(p);
+        self.h_xy(x, y)
+    }
+
+    /// h between the target and the padded cell `(x, y)`.
+    #[inline(always)]
+    fn h_xy(&self, x: usize, y: usize) -> u64 {
         let (dx, dy) = (x.abs_diff(self.target_xy.0) as u64, y.abs_diff(self.target_xy.1) as u64);
         if self.eight { dx.abs_diff(dy) * self.orth + dx.min(dy) * self.diag } else { (dx + dy) * self.orth }
     }
@@ -416,9 +422,9 @@ impl<const FORWARD: bool> Engine<FORWARD> {
     /// Forgets the search: every g and rhs ∞ but the root's rhs, 0.
     fn reset(&mut self) {
         if std::mem::take(&mut self.pending) && FORWARD {
-            // The open nodes were never queued: forget their values too.
-            for i in 0..self.open_list.len() {
-                self.mark(self.open_list[i]);
+            // The open nodes were never queued (nor marked): forget their values too.
+            for &s in &self.open_list {
+                self.nodes[s] = FRESH;
             }
         }
         if FORWARD {
