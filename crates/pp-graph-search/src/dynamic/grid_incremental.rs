@@ -14,15 +14,15 @@
 //!         times the entered cell's multiplier; k ≤ 32 such that every finite g < 2⁶⁰
 //! h       octile (Manhattan for 4-connected) in the same fixed point, unscaled (costs may
 //!         change, every multiplier is ≥ 1): consistent and symmetric, exactly
-//! state   25 bytes per cell: !g and !rhs (16: a fresh cell is zeroed memory, so a new
-//!         engine's state is mapped lazily as the search touches it), the node's place
-//!         in the queue (9, zeroed too)
-//! queue   a radix heap on k1 over an indexed 4-ary heap for the least k1 (`radix_queue`,
-//!         `indexed_heap`), with decrease- and increase-key, for the under- and overconsistent nodes of the generic planners' two queues, merged
-//!         into one order that pops what they pop:
+//! state   20 bytes per cell: !g and !rhs (16: a fresh cell is zeroed memory, so a new
+//!         engine's state is mapped lazily as the search touches it), the node's queue
+//!         stamp (4, zeroed too)
+//! queue   a radix heap on k1 with lazy deletion, the current k1's ties in a binary heap
+//!         (`lazy_radix`): a key change is one push, stale entries are dropped when met.
+//!         It holds the under- and overconsistent nodes of the generic planners' two
+//!         queues, merged into one order that pops what they pop:
 //!           (k1, kind, k2', node) ascending, kind 0 = under (k2' = g), 1 = over
-//!           (k2' = 2⁶² − 1 − rhs: larger rhs first); a node is queued once, with its key
-//!         (lazy deletion carried many stale entries: its pops were 40% of the time)
+//!           (k2' = 2⁶² − 1 − rhs: larger rhs first)
 //! first   the first search is an A* on Dial's bucket queue (the grid fast path's), ties
 //!         toward larger g, then smaller cell index: the generic first search's order; its
 //!         open nodes are queued only when the search is next repaired (LPA*: with the
@@ -45,8 +45,7 @@
 //! breaks some `k1`/`k2` ties differently there: the expansions may differ by such ties,
 //! the path costs agree.
 
-use super::indexed_heap::Entry;
-use super::radix_queue::RadixQueue;
+use super::lazy_radix::{Entry, LazyRadix};
 use super::{CellChange, DynamicError, IncrementalTotals};
 use crate::bucket_queue::BucketQueue;
 use crate::{NodePath, SearchError, SearchStats};
@@ -104,9 +103,11 @@ pub(crate) struct Engine<const FORWARD: bool> {
     /// `[!g, !rhs]` per padded cell (see [`FRESH`]).
     nodes: Vec<[u64; 2]>,
     /// The queued nodes with their keys.
-    heap: RadixQueue,
+    heap: LazyRadix,
     /// The most queued nodes since the last `compute_path` began.
     max_queued: usize,
+    /// Capacity for the next path: the last path's length and some.
+    path_hint: usize,
     /// The first search's open nodes are still to be queued (see `hand_over`).
     pending: bool,
     /// The node with rhs = 0: the goal backward, the start forward.
@@ -178,8 +179,9 @@ impl<const FORWARD: bool> Engine<FORWARD> {
             max_cost,
             row_magic: u64::MAX / stride as u64 + 1,
             nodes: vec![FRESH; n],
-            heap: RadixQueue::new(n),
+            heap: LazyRadix::new(n),
             max_queued: 0,
+            path_hint: 64,
             pending: false,
             root: 0,
             target: 0,
@@ -286,6 +288,12 @@ impl<const FORWARD: bool> Engine<FORWARD> {
     #[inline(always)]
     fn h(&self, p: usize) -> u64 {
         let (x, y) = self.xy(p);
+        self.h_xy(x, y)
+    }
+
+    /// h between the target and the padded cell `(x, y)`.
+    #[inline(always)]
+    fn h_xy(&self, x: usize, y: usize) -> u64 {
         let (dx, dy) = (x.abs_diff(self.target_xy.0) as u64, y.abs_diff(self.target_xy.1) as u64);
         if self.eight { dx.abs_diff(dy) * self.orth + dx.min(dy) * self.diag } else { (dx + dy) * self.orth }
     }
@@ -302,14 +310,29 @@ impl<const FORWARD: bool> Engine<FORWARD> {
     #[inline(always)]
     fn look_cost(&self, s: usize, t: usize, m: usize) -> u64 {
         let head = if FORWARD { s } else { t };
-        self.len[m] * u64::from(self.cells[head])
+        self.step(head, m)
+    }
+
+    /// The fixed-point cost of move `m` entering `head`. Every free cell's multiplier is 1
+    /// while `max_cost` is (it only grows), and a legal move enters a free cell: then the
+    /// length alone, without loading the entered cell.
+    #[inline(always)]
+    fn step(&self, head: usize, m: usize) -> u64 {
+        if self.max_cost == 1 { self.len[m] } else { self.len[m] * u64::from(self.cells[head]) }
     }
 
     /// `rhs` from scratch: the least lookahead cost + g over the neighbours, and the
     /// neighbour (first listed on ties).
     #[inline]
     fn best(&self, s: usize) -> (usize, u64) {
-        let mut best = (usize::MAX, INF);
+        let (m, v) = self.best_move(s);
+        if v == INF { (usize::MAX, INF) } else { (s.wrapping_add_signed(self.offset[m]), v) }
+    }
+
+    /// [`Engine::best`] as the move to the neighbour (8 when none is finite).
+    #[inline]
+    fn best_move(&self, s: usize) -> (usize, u64) {
+        let mut best = (8, INF);
         let mut moves = self.moves(s);
         while moves != 0 {
             let m = moves.trailing_zeros() as usize;
@@ -317,7 +340,7 @@ impl<const FORWARD: bool> Engine<FORWARD> {
             let t = s.wrapping_add_signed(self.offset[m]);
             let v = self.look_cost(s, t, m).saturating_add(self.g(t));
             if v < best.1 {
-                best = (t, v);
+                best = (m, v);
             }
         }
         best
@@ -375,13 +398,9 @@ impl<const FORWARD: bool> Engine<FORWARD> {
         let n = self.node(u);
         if n.g != n.rhs {
             let (k1, k2) = self.key(u);
-            match self.heap.key(u) {
-                None => {
-                    self.generated += 1;
-                    self.max_queued = self.max_queued.max(self.heap.len() + 1);
-                }
-                Some(k) if k == (k1, k2) => return,
-                Some(_) => {}
+            if !self.heap.contains(u) {
+                self.generated += 1;
+                self.max_queued = self.max_queued.max(self.heap.len() + 1);
             }
             self.heap.set(u, k1, k2);
         } else {
@@ -403,9 +422,9 @@ impl<const FORWARD: bool> Engine<FORWARD> {
     /// Forgets the search: every g and rhs ∞ but the root's rhs, 0.
     fn reset(&mut self) {
         if std::mem::take(&mut self.pending) && FORWARD {
-            // The open nodes were never queued: forget their values too.
-            for i in 0..self.open_list.len() {
-                self.mark(self.open_list[i]);
+            // The open nodes were never queued (nor marked): forget their values too.
+            for &s in &self.open_list {
+                self.nodes[s] = FRESH;
             }
         }
         if FORWARD {
@@ -504,6 +523,8 @@ impl<const FORWARD: bool> Engine<FORWARD> {
                 }
             }
             self.cells[p] = if self.grid.is_blocked_index(i) { 0 } else { self.grid.cost_index(i) };
+            // A freed cell brings back its cost (a blocked cell's is not in the initial max).
+            self.max_cost = self.max_cost.max(u64::from(self.cells[p]));
         }
         for &(c, _) in changes {
             let p = (c.y as usize + 1) * self.stride + c.x as usize + 1;
@@ -655,7 +676,7 @@ impl<const FORWARD: bool> Engine<FORWARD> {
     #[inline(always)]
     fn offer(&self, u: usize, s: usize, m: usize) -> u64 {
         let head = if FORWARD { s } else { u };
-        self.len[m] * u64::from(self.cells[head])
+        self.step(head, m)
     }
 
     /// The first search: an A* from the root toward the target on the engine's own g and
@@ -739,13 +760,17 @@ impl<const FORWARD: bool> Engine<FORWARD> {
     /// The path read off g (start to goal), its cost summed in `f64` along it as the
     /// generic planners sum it; `None` when the target is unreachable.
     #[inline(never)]
-    fn read_path(&self) -> Option<NodePath> {
+    fn read_path(&mut self) -> Option<NodePath> {
         let t = self.node(self.target);
         let reachable = if FORWARD { t.g != INF } else { t.rhs != INF };
         if !reachable && self.target != self.root {
             return None;
         }
-        let mut nodes = vec![self.grid_index(self.target)];
+        // The grid index follows the moves (no division per node); room for the last path.
+        let w = self.stride as isize - 2;
+        let mut index = self.grid_index(self.target);
+        let mut nodes = Vec::with_capacity(self.path_hint);
+        nodes.push(index);
         let mut at = self.target;
         let limit = self.grid.n_cells();
         let mut cost = 0.0;
@@ -753,16 +778,20 @@ impl<const FORWARD: bool> Engine<FORWARD> {
             if limit < nodes.len() {
                 return None;
             }
-            let (next, v) = self.best(at);
+            let (m, v) = self.best_move(at);
             if v == INF {
                 return None;
             }
+            let next = at.wrapping_add_signed(self.offset[m]);
             if !FORWARD {
-                cost += self.step_cost(at, next);
+                let c = f64::from(self.cells[next]);
+                cost += if m < 4 { c } else { std::f64::consts::SQRT_2 * c };
             }
-            nodes.push(self.grid_index(next));
+            index = index.wrapping_add_signed(MOVE_DY[m] * w + MOVE_DX[m]);
+            nodes.push(index);
             at = next;
         }
+        self.path_hint = nodes.len() + 16;
         if FORWARD {
             nodes.reverse();
             cost = self.path_cost(&nodes);
