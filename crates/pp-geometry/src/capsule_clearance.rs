@@ -228,13 +228,7 @@ mod tests {
     /// close, some axis-parallel or degenerate), the same value to rounding, never below.
     #[test]
     fn rect_distance_corner_quadrants_lose_nothing() {
-        let mut seed = 0x2545_f491_4f6c_dd1d_u64;
-        let mut next = move || {
-            seed ^= seed << 13;
-            seed ^= seed >> 7;
-            seed ^= seed << 17;
-            (seed >> 11) as f64 / (1u64 << 53) as f64
-        };
+        let mut next = crate::unit_stream(0x2545_f491_4f6c_dd1d);
         let mut far = 0;
         for case in 0..100_000 {
             let lo = [4.0 * next() - 2.0, 4.0 * next() - 2.0];

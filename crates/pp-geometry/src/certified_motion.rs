@@ -528,6 +528,21 @@ fn bisect_dir(ua: [f64; 2], ub: [f64; 2], k: f64) -> [f64; 2] {
     [(ua[0] + ub[0]) * k, (ua[1] + ub[1]) * k]
 }
 
+/// Link `i`'s direction at `q(t)` of the piece whose ends' directions are `ua`, `ub`: their
+/// bisector when the piece's half-angle factor `k` is finite, else sin and cos of `θ_i(t)`,
+/// the same running sum (the same rounding) as `sincos_dirs` of `q(t)`. The general and the
+/// link-only bisections both take their midpoints here, so they give the same directions.
+#[inline(always)]
+fn mid_dir(ua: [f64; 2], ub: [f64; 2], k: f64, qa: &[f64], qb: &[f64], t: f64, i: usize) -> [f64; 2] {
+    if k.is_finite() {
+        bisect_dir(ua, ub, k)
+    } else {
+        let theta = (0..=i).fold(0.0, |th, j| th + (qa[j] + t * (qb[j] - qa[j])));
+        let (sn, cs) = theta.sin_cos();
+        [cs, sn]
+    }
+}
+
 /// `out` holds `n + 1` points.
 fn joints_from_dirs(arm: &PlanarArm, dirs: &[[f64; 2]], out: &mut [[f64; 2]]) {
     let mut p = arm.base();
@@ -619,15 +634,7 @@ impl Run<'_> {
         let mut p = self.arm.base();
         joints[0] = p;
         for i in 0..n {
-            let k = ks[i];
-            let u = if k.is_finite() {
-                bisect_dir(da[i], db[i], k)
-            } else {
-                // θ_i(t), the same running sum (the same rounding) as `sincos_dirs` of q(t).
-                let theta = (0..=i).fold(0.0, |th, j| th + (qa[j] + t * (qb[j] - qa[j])));
-                let (sn, cs) = theta.sin_cos();
-                [cs, sn]
-            };
+            let u = mid_dir(da[i], db[i], ks[i], qa, qb, t, i);
             mid[i] = u;
             p = [p[0] + links[i] * u[0], p[1] + links[i] * u[1]];
             joints[i + 1] = p;
@@ -1194,13 +1201,7 @@ fn bisect_links(run: &mut Run<'_>, lambda: &[f64; ENDS_JOINTS]) -> MotionVerdict
         let mut at = arm.base();
         p[0] = at;
         for i in 0..=last {
-            let u = if k[i].is_finite() {
-                bisect_dir(da[i], db[i], k[i])
-            } else {
-                let theta = (0..=i).fold(0.0, |th, j| th + (qa[j] + tm * (qb[j] - qa[j])));
-                let (sn, cs) = theta.sin_cos();
-                [cs, sn]
-            };
+            let u = mid_dir(da[i], db[i], k[i], qa, qb, tm, i);
             dirs[i] = u;
             at = [at[0] + links[i] * u[0], at[1] + links[i] * u[1]];
             p[i + 1] = at;
@@ -1249,13 +1250,7 @@ mod tests {
     /// collides (the ends are then evaluated in another order).
     #[test]
     fn link_bisection_matches_the_general_path() {
-        let mut seed = 0x9e37_79b9_7f4a_7c15_u64;
-        let mut next = move || {
-            seed ^= seed << 13;
-            seed ^= seed >> 7;
-            seed ^= seed << 17;
-            (seed >> 11) as f64 / (1u64 << 53) as f64
-        };
+        let mut next = crate::unit_stream(0x9e37_79b9_7f4a_7c15);
         let configs = [
             CertifiedConfig::default(),
             CertifiedConfig { min_step: 0.02, ..CertifiedConfig::default() },
@@ -1313,13 +1308,7 @@ mod tests {
     /// with sin and cos of its angle: within the proven bound `E_mid`, which is itself tiny.
     #[test]
     fn midpoint_directions_stay_within_the_bound() {
-        let mut seed = 0x2545_f491_4f6c_dd1d_u64;
-        let mut next = move || {
-            seed ^= seed << 13;
-            seed ^= seed >> 7;
-            seed ^= seed << 17;
-            (seed >> 11) as f64 / (1u64 << 53) as f64
-        };
+        let mut next = crate::unit_stream(0x2545_f491_4f6c_dd1d);
         let mut worst = 0.0f64;
         for _ in 0..200 {
             // One link whose angle runs from θ0 to θ0 + D, |D| ≤ π/2 (the identity's range at

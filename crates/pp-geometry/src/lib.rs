@@ -55,6 +55,18 @@ pub mod voxel_world;
 pub mod world2;
 pub mod world3;
 
+/// Tests' uniform numbers in `[0, 1)`: a xorshift64 stream from `seed` (nonzero), the same
+/// sequence for the same seed, with no dependency on an RNG crate.
+#[cfg(test)]
+pub(crate) fn unit_stream(mut seed: u64) -> impl FnMut() -> f64 {
+    move || {
+        seed ^= seed << 13;
+        seed ^= seed >> 7;
+        seed ^= seed << 17;
+        (seed >> 11) as f64 / (1u64 << 53) as f64
+    }
+}
+
 pub use arm::{ArmCheckCounts, DEFAULT_RESOLUTION, JointLimits, MotionCheck, MotionVerdict, PlanarArm};
 pub use certified_motion::CertifiedConfig;
 pub use dubins::{DubinsWord, dubins_candidates, dubins_length, dubins_path};
