@@ -10,8 +10,8 @@
 
 use divan::{Bencher, black_box};
 use pp_graph_search::{
-    GridAstarMap, GridGraph2, GridHeuristic, GridSearchState, JpsBlockMap, JpsPlusMap, NoTrace, Octile, SearchState,
-    astar, grid_astar, jps, jps_block, jps_plus, jps2, jps2_plus,
+    GridAstarMap, GridGraph2, GridHeuristic, GridSearchState, JpsBlockMap, JpsPlusMap, NoTrace, NodePath, Octile,
+    SearchError, SearchState, SearchStats, astar, grid_astar, jps, jps_block, jps_plus, jps2, jps2_plus,
 };
 use pp_grid::{Cell2, Grid2, Movement2};
 use std::collections::HashMap;
@@ -101,59 +101,44 @@ fn pp_grid_astar(bencher: Bencher, map: &'static str) {
     });
 }
 
-#[divan::bench(args = MAPS)]
-fn pp_jps(bencher: Bencher, map: &'static str) {
+/// One JPS form over the map's query sample per iteration (a fresh `SearchState` per map).
+fn bench_jps(
+    bencher: Bencher,
+    map: &'static str,
+    search: impl Fn(&Loaded, Cell2, Cell2, &mut SearchState) -> Result<(Option<NodePath>, SearchStats), SearchError>,
+) {
     let m = load(map);
     let mut state = SearchState::with_capacity(m.grid.n_cells());
     bencher.bench_local(|| {
         for &(s, t) in &m.queries {
-            black_box(jps(&m.grid, s, t, &mut state, &mut NoTrace).expect("valid query").0.map(|p| p.cost));
+            black_box(search(m, s, t, &mut state).expect("valid query").0.map(|p| p.cost));
         }
     });
+}
+
+#[divan::bench(args = MAPS)]
+fn pp_jps(bencher: Bencher, map: &'static str) {
+    bench_jps(bencher, map, |m, s, t, state| jps(&m.grid, s, t, state, &mut NoTrace));
 }
 
 #[divan::bench(args = MAPS)]
 fn pp_jps_block(bencher: Bencher, map: &'static str) {
-    let m = load(map);
-    let mut state = SearchState::with_capacity(m.grid.n_cells());
-    bencher.bench_local(|| {
-        for &(s, t) in &m.queries {
-            black_box(jps_block(&m.block, s, t, &mut state, &mut NoTrace).expect("valid query").0.map(|p| p.cost));
-        }
-    });
+    bench_jps(bencher, map, |m, s, t, state| jps_block(&m.block, s, t, state, &mut NoTrace));
 }
 
 #[divan::bench(args = MAPS)]
 fn pp_jps_plus(bencher: Bencher, map: &'static str) {
-    let m = load(map);
-    let mut state = SearchState::with_capacity(m.grid.n_cells());
-    bencher.bench_local(|| {
-        for &(s, t) in &m.queries {
-            black_box(jps_plus(&m.plus, s, t, &mut state, &mut NoTrace).expect("valid query").0.map(|p| p.cost));
-        }
-    });
+    bench_jps(bencher, map, |m, s, t, state| jps_plus(&m.plus, s, t, state, &mut NoTrace));
 }
 
 /// JPS (B+P): block JPS with intermediate-node pruning, pp's fastest online planner.
 #[divan::bench(args = MAPS)]
 fn pp_jps2(bencher: Bencher, map: &'static str) {
-    let m = load(map);
-    let mut state = SearchState::with_capacity(m.grid.n_cells());
-    bencher.bench_local(|| {
-        for &(s, t) in &m.queries {
-            black_box(jps2(&m.block, s, t, &mut state, &mut NoTrace).expect("valid query").0.map(|p| p.cost));
-        }
-    });
+    bench_jps(bencher, map, |m, s, t, state| jps2(&m.block, s, t, state, &mut NoTrace));
 }
 
 /// JPS+ (P): the pruned search over precomputed jump distances, pp's fastest on game maps.
 #[divan::bench(args = MAPS)]
 fn pp_jps2_plus(bencher: Bencher, map: &'static str) {
-    let m = load(map);
-    let mut state = SearchState::with_capacity(m.grid.n_cells());
-    bencher.bench_local(|| {
-        for &(s, t) in &m.queries {
-            black_box(jps2_plus(&m.plus, s, t, &mut state, &mut NoTrace).expect("valid query").0.map(|p| p.cost));
-        }
-    });
+    bench_jps(bencher, map, |m, s, t, state| jps2_plus(&m.plus, s, t, state, &mut NoTrace));
 }
