@@ -23,7 +23,7 @@ use anyhow::{Context as _, bail};
 use pp_cli::flags;
 use pp_cli::replan_report::{RunSettings, WalkRow, grid_scene, write_walk_images};
 use pp_cli::replan_table::SummaryTable;
-use pp_facade::grid::{Cell2, Grid2, movingai};
+use pp_facade::grid::{Cell2, Grid2, GridError, movingai};
 use pp_facade::search::SearchState;
 use pp_facade::search::dynamic::{
     MapSummary, ReplanPolicy, Replanner, SimulationConfig, differences, hide_obstacles, map_scen_pairs, read_believed,
@@ -135,6 +135,23 @@ fn policy_of(p: Policy) -> ReplanPolicy {
     }
 }
 
+/// The simulation the flags ask for (sensor, policy, the same-walk A* shadow), no recording.
+fn config_of(args: &Args) -> SimulationConfig {
+    SimulationConfig {
+        sensor_radius: args.sensor_radius,
+        policy: policy_of(args.replan_on),
+        same_walk_baseline: true,
+        ..SimulationConfig::default()
+    }
+}
+
+/// The believed map: `truth` without `--unknown` of its obstacles, picked by a ChaCha8 stream
+/// seeded with `--seed` (the same picks for the same map and flags).
+fn hidden(args: &Args, truth: &Grid2) -> Result<Grid2, GridError> {
+    let mut rng = ChaCha8Rng::seed_from_u64(args.seed);
+    hide_obstacles(truth, args.unknown, &mut || rng.next_u64())
+}
+
 /// Runs `replan`. Exit status 1 when a planner fails to reach a goal that the true map
 /// connects to the start.
 ///
@@ -170,19 +187,10 @@ pub fn run(args: &Args) -> anyhow::Result<std::process::ExitCode> {
     };
     let believed = match &args.believed {
         Some(file) => read_believed(file, map, &truth)?,
-        None => {
-            let mut rng = ChaCha8Rng::seed_from_u64(args.seed);
-            hide_obstacles(&truth, args.unknown, &mut || rng.next_u64())?
-        }
+        None => hidden(args, &truth)?,
     };
     let map_name = map.file_name().map(|n| n.to_string_lossy().into_owned()).unwrap_or_default();
-    let config = SimulationConfig {
-        sensor_radius: args.sensor_radius,
-        policy: policy_of(args.replan_on),
-        record: !args.no_images,
-        same_walk_baseline: true,
-        ..SimulationConfig::default()
-    };
+    let config = SimulationConfig { record: !args.no_images, ..config_of(args) };
     let scene = if args.no_images {
         None
     } else {
@@ -281,17 +289,8 @@ pub(crate) fn survey(
     planners: &[Replanner],
     progress: impl FnMut(usize, usize, &MapSummary, std::time::Duration) -> anyhow::Result<()>,
 ) -> anyhow::Result<Vec<MapSummary>> {
-    let config = SimulationConfig {
-        sensor_radius: args.sensor_radius,
-        policy: policy_of(args.replan_on),
-        same_walk_baseline: true,
-        ..SimulationConfig::default()
-    };
-    let believe = |truth: &Grid2| {
-        let mut rng = ChaCha8Rng::seed_from_u64(args.seed);
-        Ok(hide_obstacles(truth, args.unknown, &mut || rng.next_u64())?)
-    };
-    pp_facade::search::dynamic::survey(dirs, args.every, planners, &config, believe, progress)
+    let believe = |truth: &Grid2| Ok(hidden(args, truth)?);
+    pp_facade::search::dynamic::survey(dirs, args.every, planners, &config_of(args), believe, progress)
 }
 
 /// Multi-map mode (`--maps`).
