@@ -231,6 +231,66 @@ proptest! {
     }
 }
 
+/// A generic D* Lite walled in at the start, searched (no path), the wall freed, searched.
+fn generic_unwalled<H: Heuristic>(
+    walled: &Grid2,
+    movement: Movement2,
+    metric: H,
+    ends: (Cell2, Cell2),
+    gone: &[(Cell2, CellChange)],
+) -> Option<NodePath> {
+    let mut p = DStarLite::new(DynamicGrid2::new(walled.clone(), movement, metric).unwrap(), ends.0, ends.1).unwrap();
+    assert_eq!(p.compute_path().0, None);
+    p.update_cells(gone).unwrap();
+    p.compute_path().0
+}
+
+/// D* Lite's path heads for the goal among equally cheap ones (each step the move pointing
+/// most directly at it), 4-connected in both planners alike: 8-connected across open ground every node
+/// lies within one cell of the straight line from the start to the goal, 4-connected the
+/// path goes right until the offsets to the goal balance, then alternates (the first listed
+/// successor would go all the way right, then down); the cost stays Dijkstra's. The start is
+/// walled in at first, so the first search computes g everywhere (alone it would expand
+/// little more than one path, leaving no ties to break); then the wall goes.
+#[test]
+fn dstar_lite_paths_head_for_the_goal() {
+    let (start, goal) = (Cell2::new(0, 0), Cell2::new(12, 5));
+    let grid = Grid2::new(13, 8).unwrap();
+    let mut walled = grid.clone();
+    let wall = [Cell2::new(1, 0), Cell2::new(0, 1), Cell2::new(1, 1)];
+    for &c in &wall {
+        walled.set_blocked(c, true);
+    }
+    let gone: Vec<_> = wall.iter().map(|&c| (c, CellChange::Free)).collect();
+    for movement in [Movement2::FOUR, Movement2::EIGHT] {
+        let mut fast = GridDStarLite::new(walled.clone(), movement, start, goal).unwrap();
+        assert_eq!(fast.compute_path().0, None);
+        fast.update_cells(&gone).unwrap();
+        let got = fast.compute_path().0.unwrap();
+        check_path(&grid, movement, &got, start, goal);
+        same_cost("open ground", Some(&got), oracle(&grid, movement, start, goal));
+        let cells: Vec<Cell2> = got.nodes.iter().map(|&i| grid.cell(i)).collect();
+        let generic = if movement == Movement2::FOUR {
+            let moves: String = cells.windows(2).map(|w| if w[1].x == w[0].x + 1 { 'R' } else { 'D' }).collect();
+            assert_eq!(moves, "RRRRRRRRDRDRDRDRD");
+            generic_unwalled(&walled, movement, Manhattan, (start, goal), &gone)
+        } else {
+            for c in &cells {
+                // 13 · the distance to the line through the start and the goal (length 13).
+                let cross = (i64::from(c.x) * 5 - i64::from(c.y) * 12).abs();
+                assert!(cross <= 13, "{c:?} is {} cells off the line", cross as f64 / 13.0);
+            }
+            generic_unwalled(&walled, movement, Octile, (start, goal), &gone)
+        };
+        if movement == Movement2::FOUR {
+            assert_eq!(generic, Some(got), "the generic planner's path");
+        } else {
+            // Its f64 sums of √2 in another order tie less often: the cost alone.
+            same_cost("the generic planner", generic.as_ref(), Some(got.cost));
+        }
+    }
+}
+
 #[test]
 fn bad_changes_are_typed_errors_and_apply_nothing() {
     let grid = Grid2::new(4, 3).unwrap();

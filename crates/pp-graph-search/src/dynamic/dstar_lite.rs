@@ -200,7 +200,9 @@ impl<G: DynamicGraph> DStarLite<G> {
     ///    or  the least overconsistent rounded k1 < k1(start) rounded
     /// ```
     ///
-    /// Why the path read off `g` is then a cheapest one (all costs > 0, h consistent):
+    /// Why the path read off `g` (from each node an `argmin` of `c(s, s') + g(s')`,
+    /// whichever: the tie rule of [`DStarLite::path_successor`] picks among them) is then a
+    /// cheapest one (all costs > 0, h consistent):
     /// ```text
     /// call s stale when g(s) < g*(s). A stale s of least g is underconsistent: were it
     ///   consistent or overconsistent, its best successor t would satisfy
@@ -234,10 +236,8 @@ impl<G: DynamicGraph> DStarLite<G> {
         stats.generated = self.generated;
         stats.max_open = stats.max_open.max(self.over.max_len() + self.under.max_len());
         let path = if self.rhs[self.start].is_finite() || self.start == self.goal {
-            follow(&self.graph, self.start, self.goal, |s| {
-                let (best, cost) = self.best_successor(s);
-                cost.is_finite().then_some(best)
-            })
+            let goal = G::coords(self.graph.cell(self.goal));
+            follow(&self.graph, self.start, self.goal, |s| self.path_successor(s, &goal))
         } else {
             None
         };
@@ -414,6 +414,42 @@ impl<G: DynamicGraph> DStarLite<G> {
             self.over.remove(u);
             self.under.remove(u);
         }
+    }
+
+    /// The node the path takes after `s` (`None` when no successor has a finite
+    /// `c(s, s') + g(s')`): an `argmin` of `c(s, s') + g(s')`, ties broken toward the step
+    /// pointing most directly at the goal (`goal`: its cell's coordinates), the largest
+    /// cosine between the step and the direction from `s` to the goal, then the first
+    /// listed. Any `argmin` keeps the path a cheapest one (see [`DStarLite::compute_path`]);
+    /// this one makes a walking robot head for its goal across open ground (on a grid
+    /// with every cell believed free, fewer of its plans meet the obstacles it discovers,
+    /// so it replans less). [`super::GridDStarLite`] reads its path by the same rule.
+    ///
+    /// Cosines compared exactly: `cos(a) > cos(b)` ⇔ `sign(a·d)(a·d)²|b|² > sign(b·d)(b·d)²|a|²`.
+    fn path_successor(&self, s: usize, goal: &[i64]) -> Option<usize> {
+        let at = G::coords(self.graph.cell(s));
+        let g = &self.g;
+        // (node, value, sign(dot) · dot², |step|²)
+        let mut best: Option<(usize, f64, i128, i128)> = None;
+        self.graph.for_each_successor(s, |t, c| {
+            let v = c + g[t];
+            if !v.is_finite() {
+                return;
+            }
+            let to = G::coords(self.graph.cell(t));
+            let (mut dot, mut len2) = (0i128, 0i128);
+            for ((&a, &b), &z) in at.iter().zip(&to).zip(goal) {
+                let (step, dir) = (i128::from(b - a), i128::from(z - a));
+                dot += step * dir;
+                len2 += step * step;
+            }
+            let cos = dot.signum() * dot * dot;
+            let better = best.is_none_or(|(_, bv, bcos, blen2)| v < bv || (v == bv && bcos * len2 < cos * blen2));
+            if better {
+                best = Some((t, v, cos, len2));
+            }
+        });
+        best.map(|b| b.0)
     }
 
     /// `argmin` and `min` over successors `s'` of `c(s, s') + g(s')` (ties: first listed).

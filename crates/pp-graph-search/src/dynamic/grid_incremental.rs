@@ -346,6 +346,34 @@ impl<const FORWARD: bool> Engine<FORWARD> {
         best
     }
 
+    /// D* Lite's path step from `s`: the least lookahead value, as [`Engine::best_move`], ties
+    /// broken toward the move pointing most directly at the root `(rx, ry)` (the goal): the
+    /// largest cosine between the move and the direction from `s` to the root, then the
+    /// first listed. The cosine is compared exactly as `sign(dot) · dot² / |move|²` (the
+    /// common `|direction|²` dropped), doubled so that it is an integer: `|move|²` is 1 or 2.
+    /// [`super::DStarLite`] reads its path by the same rule.
+    #[inline]
+    fn path_move(&self, s: usize, (rx, ry): (i64, i64)) -> (usize, u64) {
+        let (x, y) = self.xy(s);
+        let (dx, dy) = (rx - x as i64, ry - y as i64);
+        let mut best = (8, INF, i128::MIN);
+        let mut moves = self.moves(s);
+        while moves != 0 {
+            let m = moves.trailing_zeros() as usize;
+            moves &= moves - 1;
+            let t = s.wrapping_add_signed(self.offset[m]);
+            let v = self.look_cost(s, t, m).saturating_add(self.g(t));
+            if v != INF && v <= best.1 {
+                let dot = i128::from(MOVE_DX[m] as i64 * dx + MOVE_DY[m] as i64 * dy);
+                let cos = dot.signum() * dot * dot * if m < 4 { 2 } else { 1 };
+                if v < best.1 || best.2 < cos {
+                    best = (m, v, cos);
+                }
+            }
+        }
+        (best.0, best.1)
+    }
+
     /// The search values of `u`.
     #[inline(always)]
     fn node(&self, u: usize) -> Node {
@@ -774,11 +802,15 @@ impl<const FORWARD: bool> Engine<FORWARD> {
         let mut at = self.target;
         let limit = self.grid.n_cells();
         let mut cost = 0.0;
+        let root_xy = self.xy(self.root);
+        let root_xy = (root_xy.0 as i64, root_xy.1 as i64);
         while at != self.root {
             if limit < nodes.len() {
                 return None;
             }
-            let (m, v) = self.best_move(at);
+            // LPA* reads its path back from the goal, first listed on ties (its walks are
+            // kept as they were); D* Lite's from the robot, toward the goal.
+            let (m, v) = if FORWARD { self.best_move(at) } else { self.path_move(at, root_xy) };
             if v == INF {
                 return None;
             }
