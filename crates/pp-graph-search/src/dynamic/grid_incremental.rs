@@ -132,15 +132,6 @@ pub(crate) struct Engine<const FORWARD: bool> {
     open_list: Vec<usize>,
     touched: Vec<usize>,
     marked: Vec<bool>,
-    /// D* Lite (backward only): the last path read, start to goal, as (padded, grid)
-    /// indices; each node's position in it + 1 (0 = not on it); the nodes whose g or
-    /// out-edges changed since it was read; whether nothing of it can be reused (no path
-    /// read since the last first search). See [`Engine::read_path_toward`].
-    last_path: Vec<(usize, usize)>,
-    path_scratch: Vec<(usize, usize)>,
-    on_path: Vec<u32>,
-    dirty: Vec<usize>,
-    path_stale: bool,
 }
 
 impl<const FORWARD: bool> Engine<FORWARD> {
@@ -208,11 +199,6 @@ impl<const FORWARD: bool> Engine<FORWARD> {
             open_list: Vec::new(),
             touched: Vec::new(),
             marked: if FORWARD { vec![false; n] } else { Vec::new() },
-            last_path: Vec::new(),
-            path_scratch: Vec::new(),
-            on_path: if FORWARD { Vec::new() } else { vec![0; n] },
-            dirty: Vec::new(),
-            path_stale: true,
         };
         // The start is checked first, as the generic planners do.
         if FORWARD {
@@ -387,14 +373,16 @@ impl<const FORWARD: bool> Engine<FORWARD> {
     /// Of move `first` and the later-listed moves `ties` out of `s`, the one pointing most
     /// directly at `(rx, ry)`, the first listed on equal cosines. The cosine is compared
     /// exactly as `sign(dot) · dot² / |move|²` (the common `|direction|²` dropped), doubled
-    /// so that it is an integer: `|move|²` is 1 or 2.
+    /// so that it is an integer: `|move|²` is 1 or 2 (`|dot| < 2³⁵`: one widening multiply).
     #[inline(never)]
     fn toward(&self, s: usize, (rx, ry): (i64, i64), first: usize, mut ties: u32) -> usize {
         let (x, y) = self.xy(s);
         let (dx, dy) = (rx - x as i64, ry - y as i64);
         let cos = |m: usize| {
-            let dot = i128::from(MOVE_DX[m] as i64 * dx + MOVE_DY[m] as i64 * dy);
-            dot.signum() * dot * dot * if m < 4 { 2 } else { 1 }
+            let dot = MOVE_DX[m] as i64 * dx + MOVE_DY[m] as i64 * dy;
+            let a = u128::from(dot.unsigned_abs());
+            let sq = ((a * a) << u32::from(m < 4)) as i128;
+            if dot < 0 { -sq } else { sq }
         };
         let mut best = (first, cos(first));
         while ties != 0 {
@@ -624,7 +612,6 @@ impl<const FORWARD: bool> Engine<FORWARD> {
                     self.set_rhs(s, self.best(s).1);
                 }
             }
-            self.note(s);
             if defer {
                 self.mark(s);
                 self.open_list.push(s);
@@ -664,11 +651,10 @@ impl<const FORWARD: bool> Engine<FORWARD> {
         } else {
             self.searched = true;
             self.first_search(&mut stats);
-            self.path_stale = true;
         }
         stats.generated = self.generated;
         stats.max_open = stats.max_open.max(self.max_queued);
-        let path = if FORWARD { self.read_path() } else { self.read_path_toward() };
+        let path = self.read_path();
         stats.path_nodes = path.as_ref().map_or(0, NodePath::len);
         self.totals.computes += 1;
         self.totals.expanded += stats.expanded;
@@ -700,7 +686,6 @@ impl<const FORWARD: bool> Engine<FORWARD> {
             if n.rhs < n.g {
                 let gu = n.rhs;
                 self.set_g(u, gu);
-                self.note(u);
                 self.dequeue(u);
                 while moves != 0 {
                     let m = moves.trailing_zeros() as usize;
@@ -718,7 +703,6 @@ impl<const FORWARD: bool> Engine<FORWARD> {
             } else {
                 let g_old = n.g;
                 self.set_g(u, INF);
-                self.note(u);
                 while moves != 0 {
                     let m = moves.trailing_zeros() as usize;
                     moves &= moves - 1;
@@ -840,11 +824,15 @@ impl<const FORWARD: bool> Engine<FORWARD> {
         let mut at = self.target;
         let limit = self.grid.n_cells();
         let mut cost = 0.0;
+        let root_xy = self.xy(self.root);
+        let root_xy = (root_xy.0 as i64, root_xy.1 as i64);
         while at != self.root {
             if limit < nodes.len() {
                 return None;
             }
-            let (m, v) = self.best_move(at);
+            // LPA* reads its path back from the goal, first listed on ties (its walks are
+            // kept as they were); D* Lite's from the robot, toward the goal.
+            let (m, v) = if FORWARD { self.best_move(at) } else { self.path_move(at, root_xy) };
             if v == INF {
                 return None;
             }
@@ -863,116 +851,6 @@ impl<const FORWARD: bool> Engine<FORWARD> {
             cost = self.path_cost(&nodes);
         }
         Some(NodePath { nodes, cost })
-    }
-
-    /// D* Lite (backward): notes that `u`'s g or out-edges changed, so the steps of the path
-    /// read off g from `u` and its neighbours may have.
-    #[inline(always)]
-    fn note(&mut self, u: usize) {
-        if !FORWARD {
-            self.dirty.push(u);
-        }
-    }
-
-    /// D* Lite's path (start to goal), each step by [`Engine::path_move`], its cost summed
-    /// in `f64` along it as the generic planner sums it; `None` when the start is unreachable.
-    ///
-    /// The last path read is reused from where the new one meets it: a node's step depends
-    /// on its out-edges and its neighbours' g alone (and the goal, fixed), so from a node of
-    /// the last path past every one whose own or a neighbour's g or out-edges changed since
-    /// (the noted nodes; after a first search none is reused), the path is the last one's
-    /// rest. Repairs change g near the robot, so a replanned path mostly rejoins the last
-    /// one and only its new part is read neighbour by neighbour.
-    #[inline(never)]
-    fn read_path_toward(&mut self) -> Option<NodePath> {
-        if self.rhs(self.target) == INF && self.target != self.root {
-            self.forget_path();
-            return None;
-        }
-        let mut old = std::mem::take(&mut self.last_path);
-        // Positions (+ 1) in `old` up to which a step may have changed: reuse past them.
-        let mut clean = 0u32;
-        if self.path_stale {
-            clean = u32::MAX;
-        } else {
-            for &d in &self.dirty {
-                clean = clean.max(self.on_path[d]);
-                for m in 0..8 {
-                    clean = clean.max(self.on_path[d.wrapping_add_signed(self.offset[m])]);
-                }
-            }
-        }
-        self.dirty.clear();
-        let w = self.stride as isize - 2;
-        let mut index = self.grid_index(self.target);
-        let mut nodes = Vec::with_capacity(self.path_hint);
-        nodes.push(index);
-        let mut fresh = std::mem::take(&mut self.path_scratch);
-        fresh.clear();
-        let mut at = self.target;
-        fresh.push((at, index));
-        let limit = self.grid.n_cells();
-        let root_xy = self.xy(self.root);
-        let root_xy = (root_xy.0 as i64, root_xy.1 as i64);
-        let mut cost = 0.0;
-        let mut found = true;
-        while at != self.root {
-            let p = self.on_path[at];
-            if clean < p {
-                // `at` is old[p − 1], past every changed step: the rest is old[p..].
-                for &(next, i) in &old[p as usize..] {
-                    let c = f64::from(self.cells[next]);
-                    let d = next.abs_diff(at);
-                    cost += if d == 1 || d == self.stride { c } else { std::f64::consts::SQRT_2 * c };
-                    nodes.push(i);
-                    fresh.push((next, i));
-                    at = next;
-                }
-                break;
-            }
-            if limit < nodes.len() {
-                found = false;
-                break;
-            }
-            let (m, v) = self.path_move(at, root_xy);
-            if v == INF {
-                found = false;
-                break;
-            }
-            let next = at.wrapping_add_signed(self.offset[m]);
-            let c = f64::from(self.cells[next]);
-            cost += if m < 4 { c } else { std::f64::consts::SQRT_2 * c };
-            index = index.wrapping_add_signed(MOVE_DY[m] * w + MOVE_DX[m]);
-            nodes.push(index);
-            fresh.push((next, index));
-            at = next;
-        }
-        for &(p, _) in &old {
-            self.on_path[p] = 0;
-        }
-        old.clear();
-        self.path_scratch = old;
-        self.last_path = fresh;
-        if !found {
-            self.forget_path();
-            return None;
-        }
-        for (k, &(p, _)) in self.last_path.iter().enumerate() {
-            self.on_path[p] = k as u32 + 1;
-        }
-        self.path_stale = false;
-        self.path_hint = nodes.len() + 16;
-        Some(NodePath { nodes, cost })
-    }
-
-    /// Forgets the last path read (nothing of it is reused).
-    fn forget_path(&mut self) {
-        for &(p, _) in &self.last_path {
-            self.on_path[p] = 0;
-        }
-        self.last_path.clear();
-        self.dirty.clear();
-        self.path_stale = true;
     }
 
     /// Step cost in `f64`, as the generic planners' graphs charge it.
