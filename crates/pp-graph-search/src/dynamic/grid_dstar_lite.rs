@@ -31,7 +31,10 @@ use pp_grid::{Cell2, Grid2, Movement2};
 /// (see `grid_incremental`). Fixed point orders two costs right unless they differ by less
 /// than `steps · 2^-k` of a step; `k` is 32 on grids up to about 2²⁶ cells.
 ///
-/// Path nodes are the grid's row-major cell indices.
+/// Path nodes are the grid's row-major cell indices. Among equally cheap next cells the path
+/// takes the move pointing most directly at the goal (the largest cosine between the move
+/// and the direction to the goal, then the first listed), as [`super::DStarLite`] does: a
+/// robot walking it heads across open ground for its goal.
 ///
 /// Source: S. Koenig and M. Likhachev, "D* Lite", AAAI 2002 (Figure 4, optimised version).
 ///
