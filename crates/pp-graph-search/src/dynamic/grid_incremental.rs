@@ -332,28 +332,14 @@ impl<const FORWARD: bool> Engine<FORWARD> {
     /// [`Engine::best`] as the move to the neighbour (8 when none is finite).
     #[inline]
     fn best_move(&self, s: usize) -> (usize, u64) {
-        let mut best = (8, INF);
-        let mut moves = self.moves(s);
-        while moves != 0 {
-            let m = moves.trailing_zeros() as usize;
-            moves &= moves - 1;
-            let t = s.wrapping_add_signed(self.offset[m]);
-            let v = self.look_cost(s, t, m).saturating_add(self.g(t));
-            if v < best.1 {
-                best = (m, v);
-            }
-        }
-        best
+        self.least_moves(s).0
     }
 
-    /// D* Lite's path step from `s`: the least lookahead value, as [`Engine::best_move`], ties
-    /// broken toward the move pointing most directly at the root `(rx, ry)` (the goal): the
-    /// largest cosine between the move and the direction from `s` to the root, then the
-    /// first listed ([`Engine::toward`]). [`super::DStarLite`] reads its path by the same
-    /// rule. The loop only notes the tied moves; the cosines are compared when there are
-    /// ties.
-    #[inline]
-    fn path_move(&self, s: usize, root: (i64, i64)) -> (usize, u64) {
+    /// The least lookahead value out of `s` with its first listed move (8 when none is
+    /// finite), and the later-listed moves that tie with it, as bits (the compiler drops
+    /// them where they are not read).
+    #[inline(always)]
+    fn least_moves(&self, s: usize) -> ((usize, u64), u32) {
         let (mut best, mut ties) = ((8, INF), 0u32);
         let mut moves = self.moves(s);
         while moves != 0 {
@@ -367,6 +353,17 @@ impl<const FORWARD: bool> Engine<FORWARD> {
                 ties |= 1 << m;
             }
         }
+        (best, ties)
+    }
+
+    /// D* Lite's path step from `s`: the least lookahead value, as [`Engine::best_move`], ties
+    /// broken toward the move pointing most directly at the root `(rx, ry)` (the goal): the
+    /// largest cosine between the move and the direction from `s` to the root, then the
+    /// first listed ([`Engine::toward`]). [`super::DStarLite`] reads its path by the same
+    /// rule. The cosines are compared only when there are ties.
+    #[inline]
+    fn path_move(&self, s: usize, root: (i64, i64)) -> (usize, u64) {
+        let (best, ties) = self.least_moves(s);
         if ties == 0 || best.1 == INF { best } else { (self.toward(s, root, best.0, ties), best.1) }
     }
 
