@@ -330,6 +330,18 @@ const fn variant(moves: u8, costs: bool) -> usize {
     moves as usize * 2 + costs as usize
 }
 
+/// The relax table (`RELAX`) of `movement`, with (`costs`) or without cost multipliers other
+/// than 1: by arrival move (8 for the start) and free-neighbour bits, the moves to relax.
+/// Shared with LPA*'s first search on grids (`dynamic::grid_incremental`).
+pub(crate) fn relax_table_of(movement: Movement2, costs: bool) -> &'static [[u8; 256]; 16] {
+    let moves = match (movement.connectivity, movement.corner_cutting) {
+        (Connectivity2::Four, _) => FOUR,
+        (Connectivity2::Eight, false) => EIGHT,
+        (Connectivity2::Eight, true) => EIGHT_CUTTING,
+    };
+    &RELAX[variant(moves, costs)]
+}
+
 /// Reusable state of [`grid_astar`] and [`grid_dijkstra`]: 8 bytes per padded cell, reset in
 /// O(1) per query (a generation stamp), and the open list. Keep one per thread and map.
 ///

@@ -12,11 +12,12 @@
 //!         (about 7 instructions per cell, against about 90 for per-cell loops)
 //! costs   exact integers in fixed point: orthogonal S = 2^k, diagonal D = round(√2 · 2^k),
 //!         times the entered cell's multiplier; k ≤ 32 such that every finite g < 2⁶⁰
+//!         (forward < 2⁵⁸, to fit the first search's words)
 //! h       octile (Manhattan for 4-connected) in the same fixed point, unscaled (costs may
 //!         change, every multiplier is ≥ 1): consistent and symmetric, exactly
-//! state   20 bytes per cell: !g and !rhs (16: a fresh cell is zeroed memory, so a new
+//! state   20 bytes per cell (forward 28): !g and !rhs (16: a fresh cell is zeroed memory, so a new
 //!         engine's state is mapped lazily as the search touches it), the node's queue
-//!         stamp (4, zeroed too)
+//!         stamp (4, zeroed too); forward also a word (8, zeroed) for the first search
 //! queue   a radix heap on k1 with lazy deletion, the current k1's ties in a binary heap
 //!         (`lazy_radix`): a key change is one push, stale entries are dropped when met.
 //!         It holds the under- and overconsistent nodes of the generic planners' two
@@ -27,7 +28,10 @@
 //!         toward larger g, then smaller cell index: the generic first search's order; its
 //!         open nodes are queued only when the search is next repaired (LPA*: with the
 //!         nodes update_cells changed meanwhile, whose keys need no km), so LPA* restarted
-//!         at the robot's cell never queues them
+//!         at the robot's cell never queues them. LPA*'s runs on one word per cell (state,
+//!         g and arrival move) with the grid fast path's pruned relaxations, at its cost
+//!         per expansion; its values move to g and rhs (`materialize`) only when the
+//!         search is next repaired or changed, and its path is read off the words
 //! km      D* Lite's key modifier in the same fixed point; past 2⁶¹ every queued key is
 //!         recomputed with km = 0 (exact keys instead of lower bounds: the same expansions)
 //! ```
@@ -59,6 +63,20 @@ const OVER: u64 = 1 << 62;
 const G_BITS: u32 = 60;
 /// When `km` passes this, every queued key is recomputed with `km = 0`.
 pub(crate) const KM_LIMIT: u64 = 1 << 61;
+
+/// LPA*'s first search keeps a cell's state in one word (`Engine::words`), as the grid fast
+/// path does (`GridSearchState`), but without a generation (the generated cells are cleared
+/// one by one when the search is discarded):
+/// `0` unseen; open at g reached by move m: `W_OPEN | (W_G_MAX − g) << 4 | m` (m = 8 for the
+/// root); closed: that word `| W_CLOSED`. A successor's word at g improves on the stored one
+/// exactly when the stored word is below it: one load and one comparison.
+const W_CLOSED: u64 = 1 << 63;
+const W_OPEN: u64 = 1 << 62;
+/// Every finite g is below `2^W_G_BITS` forward (the scale is chosen so).
+const W_G_BITS: u32 = 58;
+const W_G_MAX: u64 = (1 << W_G_BITS) - 1;
+/// The root's arrival move in its word: none.
+const W_ROOT: u64 = 8;
 
 /// Moves by bit, pp-grid's neighbour order: right, left, down, up, down-right, down-left,
 /// up-right, up-left.
@@ -132,6 +150,11 @@ pub(crate) struct Engine<const FORWARD: bool> {
     open_list: Vec<usize>,
     touched: Vec<usize>,
     marked: Vec<bool>,
+    /// Forward only: LPA*'s first search's state, one word per padded cell (see `W_OPEN`),
+    /// all zero but while `compact`.
+    words: Vec<u64>,
+    /// The last first search's state is in `words` only, not yet in `nodes` (forward).
+    compact: bool,
 }
 
 impl<const FORWARD: bool> Engine<FORWARD> {
@@ -151,10 +174,11 @@ impl<const FORWARD: bool> Engine<FORWARD> {
         }
         let mut cells = vec![0u8; n];
         fill_cells(&grid, &mut cells);
-        // Largest finite g: fewer than n steps, each below 2 · 255 · S.
+        // Largest finite g: fewer than n steps, each below 2 · 255 · S; forward it must fit
+        // the first search's words.
         let bound = 2 * n as u128 * 255;
         let bits = 128 - bound.leading_zeros();
-        let k = 32.min(G_BITS - bits);
+        let k = 32.min(if FORWARD { W_G_BITS } else { G_BITS } - bits);
         let orth = 1u64 << k;
         let diag = (std::f64::consts::SQRT_2 * orth as f64).round() as u64;
         let offset: [isize; 8] = std::array::from_fn(|m| MOVE_DY[m] * stride as isize + MOVE_DX[m]);
@@ -199,6 +223,8 @@ impl<const FORWARD: bool> Engine<FORWARD> {
             open_list: Vec::new(),
             touched: Vec::new(),
             marked: if FORWARD { vec![false; n] } else { Vec::new() },
+            words: if FORWARD { vec![0; n] } else { Vec::new() },
+            compact: false,
         };
         // The start is checked first, as the generic planners do.
         if FORWARD {
@@ -421,6 +447,14 @@ impl<const FORWARD: bool> Engine<FORWARD> {
 
     /// Forgets the search: every g and rhs ∞ but the root's rhs, 0.
     fn reset(&mut self) {
+        if std::mem::take(&mut self.compact) {
+            // The first search's state never left its words (the generated cells and the
+            // root, all in the open list).
+            self.pending = false;
+            for &s in &self.open_list {
+                self.words[s] = 0;
+            }
+        }
         if std::mem::take(&mut self.pending) && FORWARD {
             // The open nodes were never queued (nor marked): forget their values too.
             for &s in &self.open_list {
@@ -491,6 +525,8 @@ impl<const FORWARD: bool> Engine<FORWARD> {
         // are still pending, the changed nodes join them and are queued together when the
         // search is next repaired; LPA* restarted at the robot's next cell never queues them.
         // D* Lite's keys depend on km when they are set, so it queues now.
+        // LPA*'s first search's values move from its words to g and rhs before they change.
+        self.materialize();
         let defer = FORWARD && self.pending;
         if !defer {
             self.hand_over();
@@ -550,7 +586,11 @@ impl<const FORWARD: bool> Engine<FORWARD> {
         if !edges.is_empty() {
             self.sync_target();
         }
-        for &(u, v, c_old, c_new) in &edges {
+        // LPA* before its first search (after `new`, or `set_start`, which discards the
+        // search): every g is ∞ and every rhs but the root's, which no edge changes, so the
+        // updates below would change no value, and the first search clears the queue.
+        let discarded = FORWARD && !self.searched;
+        for &(u, v, c_old, c_new) in edges.iter().filter(|_| !discarded) {
             // The node whose lookahead the edge u → v is in, and the neighbour across it.
             let (s, t) = if FORWARD { (v, u) } else { (u, v) };
             let gt = self.g(t);
@@ -604,7 +644,7 @@ impl<const FORWARD: bool> Engine<FORWARD> {
         }
         stats.generated = self.generated;
         stats.max_open = stats.max_open.max(self.max_queued);
-        let path = self.read_path();
+        let path = if self.compact { self.read_compact_path() } else { self.read_path() };
         stats.path_nodes = path.as_ref().map_or(0, NodePath::len);
         self.totals.computes += 1;
         self.totals.expanded += stats.expanded;
@@ -682,8 +722,14 @@ impl<const FORWARD: bool> Engine<FORWARD> {
     /// The first search: an A* from the root toward the target on the engine's own g and
     /// rhs, as the generic planners' `first_search` (see [`super::DStarLite`]), on Dial's
     /// bucket queue; every generated node not expanded goes into the queue after it.
-    #[inline(never)]
     fn first_search(&mut self, stats: &mut SearchStats) {
+        if FORWARD { self.first_search_compact(stats) } else { self.first_search_nodes(stats) }
+    }
+
+    /// [`Engine::first_search`] on g and rhs (D* Lite's; LPA*'s runs on words, see
+    /// [`Engine::first_search_compact`]).
+    #[inline(never)]
+    fn first_search_nodes(&mut self, stats: &mut SearchStats) {
         self.dequeue(self.root);
         self.heap.clear();
         let f0 = self.h(self.root);
@@ -742,6 +788,7 @@ impl<const FORWARD: bool> Engine<FORWARD> {
     /// LPA*, the nodes `update_cells` changed since (see there), each inconsistent one
     /// with its current key. The hand-over is no new generation.
     fn hand_over(&mut self) {
+        self.materialize();
         if !std::mem::take(&mut self.pending) {
             return;
         }
@@ -755,6 +802,170 @@ impl<const FORWARD: bool> Engine<FORWARD> {
             }
         }
         self.open_list = open_list;
+    }
+
+    /// LPA*'s first search: [`Engine::first_search_nodes`]'s A* (the same order: f, then
+    /// larger g, then smaller cell index; the same expansions, open nodes and values) on one
+    /// word per cell (see [`W_OPEN`]) instead of the 16-byte g and rhs, relaxing the moves of
+    /// the grid fast path's table: legal, and not one that the expanded cell's parent side
+    /// provably reaches at most as cheaply (`grid_astar`'s `SKIP_ORTH_FROM_PARENT` and
+    /// `DOMINATED`, which skip exactly relaxations that cannot lower a value, so every
+    /// value stays what the plain relaxation gives). The words move to g and rhs only when
+    /// the search is repaired or changed ([`Engine::materialize`]); LPA* restarted at the
+    /// robot's cell discards them first.
+    #[inline(never)]
+    fn first_search_compact(&mut self, stats: &mut SearchStats) {
+        debug_assert!(FORWARD && !self.compact);
+        self.dequeue(self.root);
+        self.heap.clear();
+        let f0 = self.h(self.root);
+        // Open priorities lie within two of the longest steps above the least.
+        let span = 2 * self.diag * self.max_cost;
+        self.first.clear(self.orth.trailing_zeros().saturating_sub(6), span, f0);
+        let table = crate::grid_astar::relax_table_of(self.movement, self.max_cost != 1);
+        let mut open_list = std::mem::take(&mut self.open_list);
+        let mut words = std::mem::take(&mut self.words);
+        open_list.clear();
+        // The word of an open cell at g is `base - (g << 4)` plus its move.
+        let base = W_OPEN | W_G_MAX << 4;
+        let root = self.root;
+        words[root] = base | W_ROOT;
+        open_list.push(root);
+        self.first.push(f0, 0, !(root as u32));
+        let (mut open, mut max_open, mut generated) = (1usize, 1usize, 0usize);
+        let n = words.len();
+        while let Some((code, gu)) = self.first.pop_live(|c| words[!c as usize] < W_CLOSED) {
+            let u = !code as usize;
+            let word = words[u];
+            // Stale: expanded since (with its current, least value).
+            if W_CLOSED <= word {
+                continue;
+            }
+            words[u] = word | W_CLOSED;
+            stats.expanded += 1;
+            open -= 1;
+            // Interior cell of the padded map: its neighbours are in bounds.
+            assert!(self.stride < u && u + self.stride + 1 < n);
+            let mut moves = u32::from(table[(word & 15) as usize][usize::from(self.free[u])]);
+            while moves != 0 {
+                let m = moves.trailing_zeros() as usize;
+                moves &= moves - 1;
+                let s = u.wrapping_add_signed(self.offset[m]);
+                let v = self.offer(u, s, m) + gu;
+                let new = base - (v << 4);
+                let old = words[s];
+                if old < new {
+                    if old == 0 {
+                        generated += 1;
+                        open += 1;
+                        open_list.push(s);
+                    }
+                    words[s] = new | m as u64;
+                    self.first.push(v + self.h(s), v, !(s as u32));
+                }
+            }
+            max_open = max_open.max(open);
+            if u == self.target {
+                break;
+            }
+        }
+        self.pending = true;
+        self.compact = true;
+        self.open_list = open_list;
+        self.words = words;
+        self.generated += generated;
+        stats.max_open = max_open;
+    }
+
+    /// g of a cell after [`Engine::first_search_compact`]: its value when closed, else ∞.
+    #[inline(always)]
+    fn word_g(&self, u: usize) -> u64 {
+        let w = self.words[u];
+        if w < W_CLOSED { INF } else { W_G_MAX - (w >> 4 & W_G_MAX) }
+    }
+
+    /// Moves the compact first search's values into g and rhs (closed: g = rhs = its value;
+    /// open: rhs = its value), clearing the words; the search is then as
+    /// [`Engine::first_search_nodes`] leaves it. A no-op unless `compact`.
+    ///
+    /// The skipped relaxations are relaxed first: each offers at most what a cheaper way
+    /// offers, but that way may run through a cell the search stopped before expanding (a
+    /// diagonal arrival's cell two steps on, reached more cheaply through the arrival's
+    /// orthogonal neighbour), so an open cell's rhs could still be above the least
+    /// `g + c` over its expanded neighbours, or the cell unseen. After them every expanded
+    /// cell has offered every legal move, as in the plain search, so every rhs is its least
+    /// offer there too.
+    fn materialize(&mut self) {
+        if !std::mem::take(&mut self.compact) {
+            return;
+        }
+        let table = crate::grid_astar::relax_table_of(self.movement, self.max_cost != 1);
+        let base = W_OPEN | W_G_MAX << 4;
+        for i in 0..self.open_list.len() {
+            let u = self.open_list[i];
+            let word = self.words[u];
+            if word < W_CLOSED {
+                continue;
+            }
+            let gu = W_G_MAX - (word >> 4 & W_G_MAX);
+            let relaxed = u32::from(table[(word & 15) as usize][usize::from(self.free[u])]);
+            let mut skipped = self.moves(u) & !relaxed;
+            while skipped != 0 {
+                let m = skipped.trailing_zeros() as usize;
+                skipped &= skipped - 1;
+                let s = u.wrapping_add_signed(self.offset[m]);
+                let new = base - ((self.offer(u, s, m) + gu) << 4);
+                let old = self.words[s];
+                if old < new {
+                    if old == 0 {
+                        self.open_list.push(s);
+                    }
+                    self.words[s] = new | m as u64;
+                }
+            }
+        }
+        for &s in &self.open_list {
+            let w = std::mem::take(&mut self.words[s]);
+            let v = !(W_G_MAX - (w >> 4 & W_G_MAX));
+            self.nodes[s] = if W_CLOSED <= w { [v, v] } else { [FRESH[0], v] };
+        }
+    }
+
+    /// [`Engine::read_path`] (forward) on the compact first search's words: from the goal,
+    /// the neighbour of least `g + c` (first listed on ties), reversed; the same path.
+    #[inline(never)]
+    fn read_compact_path(&mut self) -> Option<NodePath> {
+        if self.word_g(self.target) == INF {
+            return None;
+        }
+        let mut nodes = Vec::with_capacity(self.path_hint);
+        nodes.push(self.grid_index(self.target));
+        let mut at = self.target;
+        while at != self.root {
+            if self.grid.n_cells() < nodes.len() {
+                return None;
+            }
+            let (mut next, mut least) = (usize::MAX, INF);
+            let mut moves = self.moves(at);
+            while moves != 0 {
+                let m = moves.trailing_zeros() as usize;
+                moves &= moves - 1;
+                let t = at.wrapping_add_signed(self.offset[m]);
+                let v = self.look_cost(at, t, m).saturating_add(self.word_g(t));
+                if v < least {
+                    (next, least) = (t, v);
+                }
+            }
+            if least == INF {
+                return None;
+            }
+            nodes.push(self.grid_index(next));
+            at = next;
+        }
+        self.path_hint = nodes.len() + 16;
+        nodes.reverse();
+        let cost = self.path_cost(&nodes);
+        Some(NodePath { nodes, cost })
     }
 
     /// The path read off g (start to goal), its cost summed in `f64` along it as the
@@ -926,6 +1137,64 @@ mod tests {
     use proptest::prelude::*;
 
     proptest! {
+        /// LPA*'s first search on words with the fast path's pruned relaxations against the
+        /// first search on g and rhs: the same expansions and path, and
+        /// after the hand-over the same g and rhs in every cell and the same queue (so every
+        /// later repair is the same too), on any movement, with and without costs.
+        #[test]
+        fn the_compact_first_search_equals_the_plain_one(
+            width in 1u32..24,
+            height in 1u32..24,
+            seed in any::<u64>(),
+            costs in any::<bool>(),
+            movement in 0usize..3,
+        ) {
+            let movement = [Movement2::FOUR, Movement2::EIGHT, Movement2::EIGHT_CUTTING][movement];
+            let mut grid = Grid2::new(width, height).unwrap();
+            let mut x = seed | 1;
+            let mut next = || { x ^= x << 13; x ^= x >> 7; x ^= x << 17; x };
+            for i in 0..grid.n_cells() {
+                let r = next();
+                if r % 4 == 0 {
+                    grid.set_blocked_index(i, true);
+                } else if costs && r % 3 == 0 {
+                    grid.set_cost(grid.cell(i), (r >> 8) as u8 % 6 + 1).unwrap();
+                }
+            }
+            let (start, goal) = (grid.cell((next() % grid.n_cells() as u64) as usize), grid.cell((next() % grid.n_cells() as u64) as usize));
+            grid.set_blocked(start, false);
+            grid.set_blocked(goal, false);
+            let mut words = Engine::<true>::new(grid.clone(), movement, (start, "start"), (goal, "goal")).unwrap();
+            let mut plain = words.clone();
+            let (got, got_stats) = words.compute_path();
+            prop_assert!(words.compact);
+            let mut want_stats = SearchStats::default();
+            plain.generated = 0;
+            plain.searched = true;
+            plain.first_search_nodes(&mut want_stats);
+            let want = plain.read_path();
+            prop_assert_eq!(got, want);
+            prop_assert_eq!(got_stats.expanded, want_stats.expanded);
+            // The skipped relaxations are never generated (cells only they reach are
+            // generated by the hand-over, see `materialize`).
+            prop_assert!(words.generated <= plain.generated);
+            words.hand_over();
+            plain.hand_over();
+            prop_assert!(words.words.iter().all(|&w| w == 0));
+            prop_assert_eq!(&words.nodes, &plain.nodes);
+            let mut a = Vec::new();
+            while let Some(e) = words.top() {
+                a.push((e.node, e.k1, e.k2));
+                words.dequeue(e.node as usize);
+            }
+            let mut b = Vec::new();
+            while let Some(e) = plain.top() {
+                b.push((e.node, e.k1, e.k2));
+                plain.dequeue(e.node as usize);
+            }
+            prop_assert_eq!(a, b);
+        }
+
         /// The word-wide map build against the per-cell definition: widths around the 8- and
         /// 64-cell chunk edges, any occupancy, with and without costs.
         #[test]

@@ -9,10 +9,12 @@ use pp_grid::{Cell2, Grid2, Movement2};
 /// metric, Manhattan when 4-connected) with the grid fast path's ideas, the same answers.
 ///
 /// The same engine as [`super::GridDStarLite`] searching forward (see its table): a padded
-/// byte map with a free-neighbour byte per cell, exact fixed-point keys, 21 bytes of state
+/// byte map with a free-neighbour byte per cell, exact fixed-point keys, 29 bytes of state
 /// per cell (zeroed memory, mapped as the search touches it), one queue (a radix heap on k1
 /// with lazy deletion) in the order of the generic planner's two queues,
-/// the first search on a bucket queue, no hashing and no allocation after construction but
+/// the first search on a bucket queue and one word per cell with the grid fast path's
+/// pruned relaxations ([`crate::grid_astar()`]'s cost per expansion; its values become g and
+/// rhs only when the search is repaired or changed), no hashing and no allocation after construction but
 /// the returned path's and amortised growth. On 4-connected grids it expands exactly what
 /// the generic planner (with [`crate::Manhattan`]) expands; on 8-connected ones expansions
 /// may differ by `k1`/`k2` ties that `f64` sums break differently; path costs agree.
@@ -24,7 +26,7 @@ use pp_grid::{Cell2, Grid2, Movement2};
 /// Intelligence 155 (2004).
 ///
 /// # Complexity
-/// As [`super::LpaStar`]. Memory: 23 bytes per cell (padded), and 24 per queue entry (at most twice the queued
+/// As [`super::LpaStar`]. Memory: 31 bytes per cell (padded), and 24 per queue entry (at most twice the queued
 /// nodes plus 4096).
 ///
 /// # Errors

@@ -302,8 +302,11 @@ impl Live {
             Live::DStar(p) => p.set_start(at),
             Live::Lite(p) => p.set_start(at),
             Live::GridLite(p) => p.set_start(at),
+            // Grid LPA* is told at once (set_start discards its search), so the corrections
+            // of this step edit only its map, not a search the next plan would discard.
+            Live::GridLpa(p) => p.set_start(at),
             // LPA* restarts at the replan (set_start discards its search).
-            Live::Lpa(_) | Live::GridLpa(_) | Live::Astar { .. } | Live::GridAstar { .. } => Ok(()),
+            Live::Lpa(_) | Live::Astar { .. } | Live::GridAstar { .. } => Ok(()),
         }
     }
 
