@@ -34,8 +34,8 @@ use std::rc::Rc;
 
 /// A [`Grid2`] prepared for [`grid_astar`] and [`grid_dijkstra`]: its cells with a blocked
 /// border, one byte each (0 = blocked, else the cost multiplier), a byte per cell of which
-/// neighbours are free, and the fixed-point step costs. Built in O(cells); rebuild it after
-/// the grid changes.
+/// neighbours are free, and the fixed-point step costs. Built in O(cells); after the grid
+/// changes, [`GridAstarMap::update`] brings it up to date in O(changes).
 ///
 /// ```
 /// use pp_graph_search::GridAstarMap;
@@ -67,6 +67,9 @@ pub struct GridAstarMap {
     h_diag: u64,
     /// `⌈2⁶⁴ / stride⌉`: row of a padded index by a multiply.
     row_magic: u64,
+    /// Once the grid has costs (and `update` ran): per multiplier, how many cells have it
+    /// (`[0]`) and how many free cells (`[1]`), for the least and largest in O(256).
+    counts: Option<Box<[[u32; 256]; 2]>>,
 }
 
 impl GridAstarMap {
@@ -116,29 +119,154 @@ impl GridAstarMap {
                     | free(up, 0) << 7;
             }
         }
-        let max_cost = u64::from(cells.iter().copied().max().unwrap_or(1).max(1));
+        let max_cost = cells.iter().copied().max().unwrap_or(1).max(1);
+        let mut map = GridAstarMap {
+            grid: grid.clone(),
+            stride,
+            cells,
+            neighbours,
+            movement,
+            max_cost: 0,
+            orth: 0,
+            diag: 0,
+            h_orth: 0,
+            h_diag: 0,
+            row_magic: u64::MAX / stride as u64 + 1,
+            counts: None,
+        };
+        map.set_scale(max_cost, grid.min_cost().max(1));
+        Ok(map)
+    }
+
+    /// The fixed-point step lengths for the largest and least multipliers.
+    fn set_scale(&mut self, max_cost: u8, min_cost: u8) {
+        let n = self.cells.len();
         // Largest possible g or h: every cell entered diagonally at the largest multiplier
         // (< 2 · cells · max_cost in units of S); keep it below 2^G_BITS so g fits a cell's
         // word in `GridSearchState` (and g + h fits 64 bits).
         let bound = 2 * n as u128 * u128::from(max_cost);
         let bits = 128 - bound.leading_zeros();
         let k = 32.min(G_BITS.saturating_sub(bits));
-        let orth = 1u64 << k;
-        let diag = (std::f64::consts::SQRT_2 * orth as f64).round() as u64;
-        let min_cost = u64::from(grid.min_cost().max(1));
-        Ok(GridAstarMap {
-            grid: grid.clone(),
-            stride,
-            cells,
-            neighbours,
-            movement,
-            max_cost,
-            orth,
-            diag,
-            h_orth: orth * min_cost,
-            h_diag: diag * min_cost,
-            row_magic: u64::MAX / stride as u64 + 1,
-        })
+        self.max_cost = u64::from(max_cost);
+        self.orth = 1u64 << k;
+        self.diag = (std::f64::consts::SQRT_2 * self.orth as f64).round() as u64;
+        self.h_orth = self.orth * u64::from(min_cost);
+        self.h_diag = self.diag * u64::from(min_cost);
+    }
+
+    /// Applies changed cells, as if the map were rebuilt from the changed grid (the same
+    /// cells, neighbour bytes, step lengths and heuristic scale, so the same searches), in
+    /// O(changes): each change rewrites its cell and the neighbour bytes around it. The
+    /// fixed-point scale follows the largest multiplier and the heuristic's the least, kept
+    /// exact by per-multiplier counts once the grid has costs (counted once, O(cells), when
+    /// the first cost change meets a grid without costs). Returns the number of changes.
+    ///
+    /// # Errors
+    /// [`SearchError::Grid`] with [`GridError::OutOfBounds`] for a cell outside the map or
+    /// [`GridError::BadCost`] for `CellChange::Cost(0)`; nothing is applied then.
+    ///
+    /// ```
+    /// use pp_graph_search::dynamic::CellChange;
+    /// use pp_graph_search::{GridAstarMap, GridSearchState, NoTrace, grid_astar};
+    /// use pp_grid::{Cell2, Grid2, Movement2};
+    /// let mut grid = Grid2::from_ascii(".....\n.....\n").unwrap();
+    /// let mut map = GridAstarMap::new(&grid, Movement2::FOUR).unwrap();
+    /// let changes = [(Cell2::new(2, 0), CellChange::Block), (Cell2::new(2, 1), CellChange::Cost(4))];
+    /// map.update(&changes).unwrap();
+    /// grid.set_blocked(Cell2::new(2, 0), true);
+    /// grid.set_cost(Cell2::new(2, 1), 4).unwrap();
+    /// assert_eq!(map.grid(), &grid);
+    /// let (path, _) = grid_astar(&map, Cell2::new(0, 0), Cell2::new(4, 0), &mut GridSearchState::new(), &mut NoTrace).unwrap();
+    /// assert_eq!(path.unwrap().cost, 1.0 + 1.0 + 4.0 + 1.0 + 1.0 + 1.0);
+    /// ```
+    pub fn update(&mut self, changes: &[(Cell2, crate::dynamic::CellChange)]) -> Result<usize, SearchError> {
+        use crate::dynamic::CellChange;
+        for &(c, ch) in changes {
+            if self.width() <= c.x || self.height() <= c.y {
+                return Err(GridError::OutOfBounds {
+                    what: "changed cell",
+                    cell: vec![i64::from(c.x), i64::from(c.y)],
+                    dims: vec![u64::from(self.width()), u64::from(self.height())],
+                }
+                .into());
+            }
+            if ch == CellChange::Cost(0) {
+                return Err(GridError::BadCost { cost: 0.0 }.into());
+            }
+        }
+        if self.grid.has_costs() && self.counts.is_none() {
+            self.count_costs();
+        }
+        for &(c, ch) in changes {
+            let i = self.grid.index(c);
+            let (was_blocked, was_cost) = (self.grid.is_blocked_index(i), self.grid.cost_index(i));
+            match ch {
+                CellChange::Block => self.grid.set_blocked(c, true),
+                CellChange::Free => self.grid.set_blocked(c, false),
+                // Checked above: 1..=255.
+                CellChange::Cost(v) => {
+                    let _ = self.grid.set_cost(c, v);
+                }
+            }
+            let (blocked, cost) = (self.grid.is_blocked_index(i), self.grid.cost_index(i));
+            if self.grid.has_costs() && self.counts.is_none() {
+                // Counted after this change: nothing to move.
+                self.count_costs();
+            } else if let Some(counts) = &mut self.counts
+                && (blocked, cost) != (was_blocked, was_cost)
+            {
+                counts[0][usize::from(was_cost)] -= 1;
+                counts[0][usize::from(cost)] += 1;
+                counts[1][usize::from(was_cost)] -= u32::from(!was_blocked);
+                counts[1][usize::from(cost)] += u32::from(!blocked);
+            }
+            let p = (c.y as usize + 1) * self.stride + c.x as usize + 1;
+            self.cells[p] = if blocked { 0 } else { cost };
+        }
+        for &(c, _) in changes {
+            let p = (c.y as usize + 1) * self.stride + c.x as usize + 1;
+            for q in [p - self.stride - 1, p - 1, p + self.stride - 1] {
+                for q in q..q + 3 {
+                    self.neighbours[q] = self.neighbour_bits(q);
+                }
+            }
+        }
+        let (max_cost, min_cost) = match &self.counts {
+            // As `new`: the largest free multiplier (1 when none), the least of all cells'.
+            Some(counts) => (
+                (1..256).rev().find(|&m| counts[1][m] != 0).unwrap_or(1) as u8,
+                (1..256).find(|&m| counts[0][m] != 0).unwrap_or(1) as u8,
+            ),
+            None => (1, 1),
+        };
+        self.set_scale(max_cost, min_cost);
+        Ok(changes.len())
+    }
+
+    /// Counts the grid's cells by cost multiplier (all, and the free ones), O(cells).
+    fn count_costs(&mut self) {
+        let mut counts = Box::new([[0u32; 256]; 2]);
+        for i in 0..self.grid.n_cells() {
+            let c = usize::from(self.grid.cost_index(i));
+            counts[0][c] += 1;
+            counts[1][c] += u32::from(!self.grid.is_blocked_index(i));
+        }
+        self.counts = Some(counts);
+    }
+
+    /// The neighbour byte of padded cell `p` (as `new` builds it; 0 for the padding, whose
+    /// byte no search reads, as `new` leaves it).
+    fn neighbour_bits(&self, p: usize) -> u8 {
+        let (x, y) = (p % self.stride, p / self.stride);
+        if x == 0 || x == self.stride - 1 || y == 0 || y == self.height() as usize + 1 {
+            return 0;
+        }
+        let mut bits = 0;
+        for k in 0..8 {
+            let q = (p + MOVE_DX[k] + MOVE_DY[k] * self.stride) - self.stride - 1;
+            bits |= u8::from(self.cells[q] != 0) << k;
+        }
+        bits
     }
 
     /// Columns of the grid.
@@ -645,6 +773,76 @@ fn run<const HEURISTIC: bool, const MOVES: u8, const COSTS: bool, T: Trace>(
 mod tests {
     use super::*;
     use crate::NoTrace;
+    use crate::dynamic::CellChange;
+    use proptest::prelude::*;
+
+    proptest! {
+        /// A map updated change by change equals one rebuilt from the changed grid (cells,
+        /// neighbour bytes, scale, heuristic scale, the grid), and searches on it give the
+        /// same path and stats; from grids with and without costs, under every movement.
+        #[test]
+        fn an_updated_map_equals_a_rebuilt_one(
+            width in 1u32..20,
+            height in 1u32..20,
+            seed in any::<u64>(),
+            costs in any::<bool>(),
+            movement in 0usize..3,
+            rounds in 1usize..6,
+        ) {
+            let movement = [Movement2::FOUR, Movement2::EIGHT, Movement2::EIGHT_CUTTING][movement];
+            let mut x = seed | 1;
+            let mut next = move || { x ^= x << 13; x ^= x >> 7; x ^= x << 17; x };
+            let mut grid = Grid2::new(width, height).unwrap();
+            for i in 0..grid.n_cells() {
+                let r = next();
+                if r % 4 == 0 {
+                    grid.set_blocked_index(i, true);
+                } else if costs && r % 3 == 0 {
+                    grid.set_cost(grid.cell(i), (r >> 8) as u8 % 9 + 1).unwrap();
+                }
+            }
+            let mut map = GridAstarMap::new(&grid, movement).unwrap();
+            let mut state = GridSearchState::new();
+            for _ in 0..rounds {
+                let k = next() % 6;
+                let changes: Vec<_> = (0..k)
+                    .map(|_| {
+                        let c = grid.cell((next() % grid.n_cells() as u64) as usize);
+                        let ch = match next() % 5 {
+                            0 | 1 => CellChange::Block,
+                            2 | 3 => CellChange::Free,
+                            _ => CellChange::Cost((next() % 7 + 1) as u8),
+                        };
+                        (c, ch)
+                    })
+                    .collect();
+                prop_assert_eq!(map.update(&changes).unwrap(), changes.len());
+                for &(c, ch) in &changes {
+                    match ch {
+                        CellChange::Block => grid.set_blocked(c, true),
+                        CellChange::Free => grid.set_blocked(c, false),
+                        CellChange::Cost(v) => grid.set_cost(c, v).unwrap(),
+                    }
+                }
+                let rebuilt = GridAstarMap::new(&grid, movement).unwrap();
+                prop_assert_eq!(&map.grid, &rebuilt.grid);
+                prop_assert_eq!(&map.cells, &rebuilt.cells);
+                prop_assert_eq!(&map.neighbours, &rebuilt.neighbours);
+                prop_assert_eq!(
+                    (map.max_cost, map.orth, map.diag, map.h_orth, map.h_diag),
+                    (rebuilt.max_cost, rebuilt.orth, rebuilt.diag, rebuilt.h_orth, rebuilt.h_diag)
+                );
+                let (s, t) = (grid.cell((next() % grid.n_cells() as u64) as usize), grid.cell((next() % grid.n_cells() as u64) as usize));
+                let got = grid_astar(&map, s, t, &mut state, &mut NoTrace);
+                let want = grid_astar(&rebuilt, s, t, &mut state, &mut NoTrace);
+                prop_assert_eq!(got, want);
+            }
+            let bad = [(Cell2::new(width, 0), CellChange::Block)];
+            prop_assert!(map.update(&bad).is_err());
+            prop_assert!(map.update(&[(Cell2::new(0, 0), CellChange::Cost(0))]).is_err());
+            prop_assert_eq!(&map.grid, &grid);
+        }
+    }
 
     /// One state serves maps of different sizes: after a big map, a small one (its arrays are
     /// then longer than the map) and back.

@@ -29,9 +29,10 @@ pub enum Replanner {
     /// A* from scratch from the robot's position at every replan (the baseline).
     AstarReplan,
     /// The grid fast path's A* ([`crate::grid_astar()`]) from scratch at every replan: its
-    /// prepared map is rebuilt (O(cells)) whenever the belief changed since the last search;
-    /// that time counts as planning and is also reported alone
-    /// ([`SimulationOutcome::map_build_us`]).
+    /// prepared map is built once (O(cells); that time counts as planning and is also
+    /// reported alone, [`SimulationOutcome::map_build_us`]) and brought up to date with each
+    /// step's corrections ([`crate::GridAstarMap::update`], O(changes), planning time as the
+    /// incremental planners' updates).
     GridAstarReplan,
     /// [`GridDStarLite`]: D* Lite on the grid's flat per-cell state, the search kept and
     /// repaired.
@@ -215,7 +216,7 @@ pub struct SimulationOutcome {
     /// Wall time spent in the planner (change updates and searches), microseconds.
     pub planning_us: u64,
     /// The part of `planning_us` spent building prepared maps ([`Replanner::GridAstarReplan`]
-    /// rebuilds its map after each change); 0 for the others.
+    /// builds its map once per walk and updates it after); 0 for the others.
     pub map_build_us: u64,
     /// The walk, when [`SimulationConfig::record`] was set.
     pub record: Option<WalkRecord>,
@@ -277,7 +278,7 @@ enum Live {
         graph: Box<DynamicGrid2<Octile>>,
         state: Box<GridSearchState>,
         goal: Cell2,
-        /// The prepared map of the current belief; `None` after a change.
+        /// The prepared map of the current belief; `None` until the first search.
         map: Option<Box<GridAstarMap>>,
         /// Time spent building maps.
         build: std::time::Duration,
@@ -319,7 +320,9 @@ impl Live {
             Live::GridLpa(p) => p.update_cells(changes).map(drop),
             Live::Astar { graph, .. } => super::apply_changes(graph.as_mut(), changes).map(drop),
             Live::GridAstar { graph, map, .. } => {
-                *map = None;
+                if let Some(map) = map {
+                    map.update(changes)?;
+                }
                 super::apply_changes(graph.as_mut(), changes).map(drop)
             }
         }
