@@ -195,6 +195,57 @@ fn run_lpa_star<H: Heuristic>(s: &Scenario, metric: H) -> Counts {
     counts
 }
 
+/// The calls [`drive`] makes, on either grid planner.
+trait Planner {
+    fn update(&mut self, changes: &[(Cell2, CellChange)]);
+    fn compute(&mut self) -> (Option<NodePath>, pp_graph_search::SearchStats);
+    fn start_at(&mut self, c: Cell2);
+}
+
+impl Planner for GridLpaStar {
+    fn update(&mut self, changes: &[(Cell2, CellChange)]) {
+        self.update_cells(changes).unwrap();
+    }
+    fn compute(&mut self) -> (Option<NodePath>, pp_graph_search::SearchStats) {
+        self.compute_path()
+    }
+    fn start_at(&mut self, c: Cell2) {
+        self.set_start(c).unwrap();
+    }
+}
+
+impl Planner for GridDStarLite {
+    fn update(&mut self, changes: &[(Cell2, CellChange)]) {
+        self.update_cells(changes).unwrap();
+    }
+    fn compute(&mut self) -> (Option<NodePath>, pp_graph_search::SearchStats) {
+        self.compute_path()
+    }
+    fn start_at(&mut self, c: Cell2) {
+        self.set_start(c).unwrap();
+    }
+}
+
+/// Runs a scenario's batches and moves on one planner, returning every answer.
+fn drive(s: &Scenario, p: &mut impl Planner) -> Vec<(Option<NodePath>, pp_graph_search::SearchStats)> {
+    let mut out = Vec::new();
+    let mut start = s.start;
+    for (round, batch) in std::iter::once(&Vec::new()).chain(&s.batches).enumerate() {
+        let batch: Vec<_> = batch.iter().copied().filter(|&(c, _)| c != start).collect();
+        p.update(&batch);
+        let (path, stats) = p.compute();
+        if s.moves.get(round).copied().unwrap_or(false)
+            && let Some(path) = &path
+            && 1 < path.nodes.len()
+        {
+            start = s.grid.cell(path.nodes[1]);
+            p.start_at(start);
+        }
+        out.push((path, stats));
+    }
+    out
+}
+
 /// On 8-connected grids the expansions may differ by ties: the totals stay close.
 fn close(what: &str, c: &Counts) {
     assert!(c.grid <= 2 * c.generic + 8 && c.generic <= 2 * c.grid + 8, "{what}: expansions {c:?}");
@@ -217,6 +268,37 @@ proptest! {
     fn grid_lpa_star_equals_dijkstra_and_the_generic_planner(s in scenario()) {
         let c = if s.movement == Movement2::FOUR { run_lpa_star(&s, Manhattan) } else { run_lpa_star(&s, Octile) };
         close("LPA*", &c);
+    }
+
+    /// A planner renewed for another problem (after a scenario's changes, moves and
+    /// repairs) is the planner `new` makes: the same paths, stats and totals through the
+    /// same scenario again, for both grid planners.
+    #[test]
+    fn a_renewed_planner_is_a_new_one(s in scenario(), other in 0usize..169) {
+        let cells = s.grid.n_cells();
+        // The second problem: the scenario's first grid, the goal and another start.
+        let start = s.grid.cell(other % cells);
+        let mut grid = s.grid.clone();
+        grid.set_blocked(start, false);
+        let mut lpa = GridLpaStar::new(s.grid.clone(), s.movement, s.start, s.goal).unwrap();
+        let mut lite = GridDStarLite::new(s.grid.clone(), s.movement, s.start, s.goal).unwrap();
+        drive(&s, &mut lpa);
+        drive(&s, &mut lite);
+        lpa.renew(&grid, start, s.goal).unwrap();
+        lite.renew(&grid, start, s.goal).unwrap();
+        prop_assert_eq!(lpa.grid(), &grid);
+        prop_assert_eq!(lite.grid(), &grid);
+        let mut fresh_lpa = GridLpaStar::new(grid.clone(), s.movement, start, s.goal).unwrap();
+        let mut fresh_lite = GridDStarLite::new(grid.clone(), s.movement, start, s.goal).unwrap();
+        let s2 = Scenario { grid, start, ..s };
+        let got = drive(&s2, &mut lpa);
+        let want = drive(&s2, &mut fresh_lpa);
+        prop_assert_eq!(got, want);
+        prop_assert_eq!(lpa.totals(), fresh_lpa.totals());
+        let got = drive(&s2, &mut lite);
+        let want = drive(&s2, &mut fresh_lite);
+        prop_assert_eq!(got, want);
+        prop_assert_eq!(lite.totals(), fresh_lite.totals());
     }
 
     /// With a km limit of one step every robot move re-keys the whole queue: the answers

@@ -86,6 +86,31 @@ impl GridDStarLite {
         Ok(GridDStarLite { engine: Engine::new(grid, movement, (goal, "goal"), (start, "start"))? })
     }
 
+    /// Makes this planner the one [`GridDStarLite::new`]`(grid.clone(), self.movement(),
+    /// start, goal)` would make, reusing its memory (for the next walk on the same map): the
+    /// cells where `grid` differs are found a word at a time (cell by cell when either has
+    /// costs) and rewritten, and the state is cleared (one pass of stores, no allocation),
+    /// instead of `new`'s build.
+    ///
+    /// # Errors
+    /// As [`GridDStarLite::new`] for the start and goal, [`DynamicError::SizeMismatch`] for
+    /// a grid of another size; the planner is unchanged then.
+    ///
+    /// ```
+    /// use pp_graph_search::dynamic::{CellChange, GridDStarLite};
+    /// use pp_grid::{Cell2, Grid2, Movement2};
+    /// let grid = Grid2::from_ascii("....\n.#..\n....\n").unwrap();
+    /// let mut p = GridDStarLite::new(grid.clone(), Movement2::EIGHT, Cell2::new(0, 0), Cell2::new(3, 2)).unwrap();
+    /// p.compute_path();
+    /// p.update_cells(&[(Cell2::new(2, 1), CellChange::Block)]).unwrap();
+    /// p.renew(&grid, Cell2::new(3, 0), Cell2::new(0, 2)).unwrap();
+    /// let mut fresh = GridDStarLite::new(grid.clone(), Movement2::EIGHT, Cell2::new(3, 0), Cell2::new(0, 2)).unwrap();
+    /// assert_eq!(p.compute_path(), fresh.compute_path());
+    /// ```
+    pub fn renew(&mut self, grid: &Grid2, start: Cell2, goal: Cell2) -> Result<(), DynamicError> {
+        self.engine.renew(grid, (goal, "goal"), (start, "start"))
+    }
+
     /// The grid as the planner knows it (every reported change applied).
     ///
     /// ```

@@ -240,6 +240,86 @@ impl<const FORWARD: bool> Engine<FORWARD> {
         Ok(e)
     }
 
+    /// The engine [`Engine::new`] would make on `grid` (the same size) with the same
+    /// movement, reusing this one's memory: the cells that differ from the engine's grid
+    /// (found a word of 64 cells at a time, or cell by cell when either grid has costs) are
+    /// rewritten with the neighbour bytes around them, and the search is forgotten from
+    /// the cells it touched (LPA*) or by clearing the state (D* Lite, whose state has no
+    /// list of touched cells). The same checks and errors as `new` (nothing changes on an
+    /// error), and a grid of another size is a [`DynamicError::SizeMismatch`].
+    pub(crate) fn renew(
+        &mut self,
+        grid: &Grid2,
+        (root, root_what): (Cell2, &'static str),
+        (target, target_what): (Cell2, &'static str),
+    ) -> Result<(), DynamicError> {
+        let dims = |g: &Grid2| vec![u64::from(g.width()), u64::from(g.height())];
+        if dims(grid) != dims(&self.grid) {
+            return Err(DynamicError::SizeMismatch { first: dims(&self.grid), second: dims(grid) });
+        }
+        // The start is checked first, as `new` does.
+        let check = |(c, what): (Cell2, &'static str)| grid.check_free(what, i64::from(c.x), i64::from(c.y));
+        if FORWARD {
+            check((root, root_what))?;
+            check((target, target_what))?;
+        } else {
+            check((target, target_what))?;
+            check((root, root_what))?;
+        }
+        let mut changed = std::mem::take(&mut self.probe);
+        changed.clear();
+        if grid.has_costs() || self.grid.has_costs() {
+            for i in 0..grid.n_cells() {
+                let state = |g: &Grid2| (g.is_blocked_index(i), g.cost_index(i));
+                if state(grid) != state(&self.grid) {
+                    changed.push(i);
+                }
+            }
+        } else {
+            for (w, (a, b)) in self.grid.blocked_words().iter().zip(grid.blocked_words()).enumerate() {
+                let mut x = a ^ b;
+                while x != 0 {
+                    changed.push(w * 64 + x.trailing_zeros() as usize);
+                    x &= x - 1;
+                }
+            }
+        }
+        self.grid.clone_from(grid);
+        let width = self.stride - 2;
+        let pad = |i: usize| (i / width + 1) * self.stride + i % width + 1;
+        for &i in &changed {
+            self.cells[pad(i)] = if grid.is_blocked_index(i) { 0 } else { grid.cost_index(i) };
+        }
+        for &i in &changed {
+            let p = pad(i);
+            for q in [p - self.stride - 1, p - 1, p + self.stride - 1] {
+                for q in q..q + 3 {
+                    self.free[q] = self.free_bits(q);
+                }
+            }
+        }
+        self.probe = changed;
+        self.max_cost =
+            if grid.has_costs() { u64::from(self.cells.iter().copied().max().unwrap_or(1).max(1)) } else { 1 };
+        // Forget the search: LPA*'s touched cells (the root's among them), D* Lite's all.
+        if FORWARD {
+            self.nodes[self.root] = FRESH;
+            self.mark(self.root);
+        } else {
+            self.nodes.fill(FRESH);
+        }
+        self.root = self.padded(root_what, root)?;
+        self.target = self.padded(target_what, target)?;
+        self.target_xy = self.xy(self.target);
+        self.km_limit = KM_LIMIT;
+        self.totals = IncrementalTotals::default();
+        self.path_hint = 64;
+        self.max_queued = 0;
+        self.generated = 0;
+        self.reset();
+        Ok(())
+    }
+
     /// The grid with every reported change applied.
     pub(crate) fn grid(&self) -> &Grid2 {
         &self.grid

@@ -75,6 +75,33 @@ impl GridLpaStar {
         Ok(GridLpaStar { engine: Engine::new(grid, movement, (start, "start"), (goal, "goal"))? })
     }
 
+    /// Makes this planner the one [`GridLpaStar::new`]`(grid.clone(), self.movement(), start,
+    /// goal)` would make, reusing its memory (for the next walk on the same map): O(cells /
+    /// 64) to find the cells where `grid` differs from the planner's (O(cells) when either
+    /// has costs), then O(those cells + the cells the last search touched), against `new`'s
+    /// O(cells) build.
+    ///
+    /// # Errors
+    /// As [`GridLpaStar::new`] for the start and goal, [`DynamicError::SizeMismatch`] for a
+    /// grid of another size; the planner is unchanged then.
+    ///
+    /// ```
+    /// use pp_graph_search::dynamic::{CellChange, GridLpaStar};
+    /// use pp_grid::{Cell2, Grid2, Movement2};
+    /// let grid = Grid2::from_ascii("....\n.#..\n....\n").unwrap();
+    /// let mut p = GridLpaStar::new(grid.clone(), Movement2::EIGHT, Cell2::new(0, 0), Cell2::new(3, 2)).unwrap();
+    /// p.compute_path();
+    /// p.update_cells(&[(Cell2::new(2, 1), CellChange::Block)]).unwrap();
+    /// p.renew(&grid, Cell2::new(3, 0), Cell2::new(0, 2)).unwrap();
+    /// let mut fresh = GridLpaStar::new(grid.clone(), Movement2::EIGHT, Cell2::new(3, 0), Cell2::new(0, 2)).unwrap();
+    /// assert_eq!(p.grid(), &grid);
+    /// assert_eq!(p.compute_path(), fresh.compute_path());
+    /// assert!(p.renew(&Grid2::new(2, 2).unwrap(), Cell2::new(0, 0), Cell2::new(1, 1)).is_err());
+    /// ```
+    pub fn renew(&mut self, grid: &Grid2, start: Cell2, goal: Cell2) -> Result<(), DynamicError> {
+        self.engine.renew(grid, (start, "start"), (goal, "goal"))
+    }
+
     /// The grid as the planner knows it (every reported change applied).
     ///
     /// ```

@@ -56,7 +56,8 @@ pub use moving_target::{
     validate_trajectory,
 };
 pub use simulate::{
-    ReplanPolicy, Replanner, SimulationConfig, SimulationOutcome, WalkRecord, WalkStep, hide_obstacles, simulate,
+    ReplanPolicy, Replanner, SimulationConfig, SimulationOutcome, WalkPlanners, WalkRecord, WalkStep, hide_obstacles,
+    simulate, simulate_reusing,
 };
 pub use survey::{
     MapSummary, Problem, ReplanTotals, WalkRow, connected, differences, map_scen_pairs, read_believed,

@@ -452,6 +452,62 @@ pub fn simulate(
     planner: Replanner,
     config: &SimulationConfig,
 ) -> Result<SimulationOutcome, DynamicError> {
+    simulate_reusing(truth, believed, start, goal, planner, config, &mut WalkPlanners::default())
+}
+
+/// Grid planners kept from one walk for the next (see [`simulate_reusing`]): the next walk
+/// of the same planner on a map of the same size and movement renews the kept one
+/// ([`GridLpaStar::renew`], [`GridDStarLite::renew`]) instead of building a new one.
+///
+/// ```
+/// let kept = pp_graph_search::dynamic::WalkPlanners::default();
+/// assert!(kept.is_empty());
+/// ```
+#[derive(Debug, Default)]
+pub struct WalkPlanners {
+    lpa: Option<Box<GridLpaStar>>,
+    lite: Option<Box<GridDStarLite>>,
+}
+
+impl WalkPlanners {
+    /// Whether no planner is kept.
+    #[must_use]
+    pub fn is_empty(&self) -> bool {
+        self.lpa.is_none() && self.lite.is_none()
+    }
+}
+
+/// [`simulate`], the grid planners ([`Replanner::GridLpaStar`], [`Replanner::GridDStarLite`])
+/// taken from `kept` when it holds one of the same size and movement (renewed for this walk,
+/// inside the planning clock as `new` is) and left there after the walk. The walk and its
+/// counts are [`simulate`]'s; only the construction is cheaper.
+///
+/// # Errors
+/// As [`simulate`].
+///
+/// ```
+/// use pp_graph_search::dynamic::{simulate, simulate_reusing, Replanner, SimulationConfig, WalkPlanners};
+/// use pp_grid::{Cell2, Grid2};
+/// let truth = Grid2::from_ascii("......\n..##..\n......\n").unwrap();
+/// let believed = Grid2::new(6, 3).unwrap();
+/// let config = SimulationConfig { sensor_radius: 1.5, ..SimulationConfig::default() };
+/// let mut kept = WalkPlanners::default();
+/// for (from, to) in [(Cell2::new(0, 1), Cell2::new(5, 1)), (Cell2::new(5, 0), Cell2::new(0, 2))] {
+///     let reused = simulate_reusing(&truth, &believed, from, to, Replanner::GridLpaStar, &config, &mut kept).unwrap();
+///     let fresh = simulate(&truth, &believed, from, to, Replanner::GridLpaStar, &config).unwrap();
+///     assert_eq!((reused.steps, reused.expanded_total), (fresh.steps, fresh.expanded_total));
+/// }
+/// assert!(!kept.is_empty());
+/// ```
+pub fn simulate_reusing(
+    truth: &Grid2,
+    believed: &Grid2,
+    start: Cell2,
+    goal: Cell2,
+    planner: Replanner,
+    config: &SimulationConfig,
+    kept: &mut WalkPlanners,
+) -> Result<SimulationOutcome, DynamicError> {
     if (truth.width(), truth.height()) != (believed.width(), believed.height()) {
         return Err(DynamicError::SizeMismatch {
             first: vec![u64::from(truth.width()), u64::from(truth.height())],
@@ -482,15 +538,27 @@ pub fn simulate(
     let shadow_graph = config.same_walk_baseline.then(|| graph.clone());
     // The grid planners' copy of the belief, made before the clock as the generic ones' is.
     let grid_belief = belief.clone();
+    let reusable =
+        |g: &Grid2, m: Movement2| (g.width(), g.height(), m) == (belief.width(), belief.height(), config.movement);
     let clock = Instant::now();
     let mut live = match planner {
         Replanner::DStar => Live::DStar(Box::new(DStar::new(graph, start, goal)?)),
         Replanner::DStarLite => Live::Lite(Box::new(DStarLite::new(graph, start, goal)?)),
         Replanner::LpaStar => Live::Lpa(Box::new(LpaStar::new(graph, start, goal)?)),
-        Replanner::GridDStarLite => {
-            Live::GridLite(Box::new(GridDStarLite::new(grid_belief, config.movement, start, goal)?))
-        }
-        Replanner::GridLpaStar => Live::GridLpa(Box::new(GridLpaStar::new(grid_belief, config.movement, start, goal)?)),
+        Replanner::GridDStarLite => Live::GridLite(match kept.lite.take() {
+            Some(mut p) if reusable(p.grid(), p.movement()) => {
+                p.renew(&grid_belief, start, goal)?;
+                p
+            }
+            _ => Box::new(GridDStarLite::new(grid_belief, config.movement, start, goal)?),
+        }),
+        Replanner::GridLpaStar => Live::GridLpa(match kept.lpa.take() {
+            Some(mut p) if reusable(p.grid(), p.movement()) => {
+                p.renew(&grid_belief, start, goal)?;
+                p
+            }
+            _ => Box::new(GridLpaStar::new(grid_belief, config.movement, start, goal)?),
+        }),
         Replanner::AstarReplan => Live::Astar { graph: Box::new(graph), state: SearchState::new(), goal },
         Replanner::GridAstarReplan => Live::GridAstar {
             graph: Box::new(graph),
@@ -580,6 +648,15 @@ pub fn simulate(
             r.steps.push(WalkStep { position: at, discovered: discovered.clone(), plan: new_plan });
         }
     }
+    let map_build_us = match &live {
+        Live::GridAstar { build, .. } => build.as_micros() as u64,
+        _ => 0,
+    };
+    match live {
+        Live::GridLpa(p) => kept.lpa = Some(p),
+        Live::GridLite(p) => kept.lite = Some(p),
+        _ => {}
+    }
     Ok(SimulationOutcome {
         planner,
         reached: at == goal,
@@ -588,10 +665,7 @@ pub fn simulate(
         replans,
         expanded_total,
         planning_us: planning.as_micros() as u64,
-        map_build_us: match &live {
-            Live::GridAstar { build, .. } => build.as_micros() as u64,
-            _ => 0,
-        },
+        map_build_us,
         record,
         baseline_expanded: shadow.is_some().then_some(baseline),
     })

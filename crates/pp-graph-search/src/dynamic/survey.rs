@@ -3,7 +3,7 @@
 //! map of the true map's size), and the walks of every planner on every row with their sums.
 //! `cargo xtask replan` is flags, these calls and printing.
 
-use super::{DynamicError, Replanner, SimulationConfig, SimulationOutcome, simulate};
+use super::{DynamicError, Replanner, SimulationConfig, SimulationOutcome, WalkPlanners, simulate_reusing};
 use crate::{GridGraph2, GridHeuristic, NoTrace, Octile, SearchState, astar};
 use pp_grid::{Cell2, Grid2, GridError, Movement2, movingai};
 use std::collections::HashSet;
@@ -222,7 +222,7 @@ pub type WalkRow<'a> = (usize, Cell2, Cell2, Replanner, &'a SimulationOutcome);
 /// the true map connects to the start.
 ///
 /// # Errors
-/// [`DynamicError::Problem`] naming the row, around [`simulate`]'s and [`connected`]'s
+/// [`DynamicError::Problem`] naming the row, around [`super::simulate`]'s and [`connected`]'s
 /// errors; whatever `on_row` returns.
 pub fn simulate_problems<E: From<DynamicError>>(
     truth: &Grid2,
@@ -235,11 +235,13 @@ pub fn simulate_problems<E: From<DynamicError>>(
 ) -> Result<(Vec<ReplanTotals>, usize), E> {
     let mut totals = vec![ReplanTotals::default(); planners.len()];
     let mut failures = 0usize;
+    // The grid planners of one walk are renewed for the next (same map and movement).
+    let mut kept = WalkPlanners::default();
     for &(id, from, to) in problems {
         let in_problem = |e: DynamicError| DynamicError::Problem { row: id, from, to, source: Box::new(e) };
         let reachable = connected(truth, from, to, state).map_err(in_problem)?;
         for (k, &planner) in planners.iter().enumerate() {
-            let o = simulate(truth, believed, from, to, planner, config).map_err(in_problem)?;
+            let o = simulate_reusing(truth, believed, from, to, planner, config, &mut kept).map_err(in_problem)?;
             if reachable && !o.reached {
                 failures += 1;
             }
