@@ -1012,35 +1012,39 @@ impl<const FORWARD: bool> Engine<FORWARD> {
     }
 
     /// [`Engine::read_path`] (forward) on the compact first search's words: from the goal,
-    /// the neighbour of least `g + c` (first listed on ties), reversed; the same path.
+    /// the neighbour of least `g + c` (first listed on ties), reversed; the same path. That
+    /// least is the cell's own g (an expanded cell's g is exact, and its parent, one step
+    /// back along its arrival move, gives it), so only the moves listed before the one to
+    /// the parent are tried, for a tie.
     #[inline(never)]
     fn read_compact_path(&mut self) -> Option<NodePath> {
+        /// The move back along each move.
+        const BACK: [usize; 8] = [1, 0, 3, 2, 7, 6, 5, 4];
         if self.word_g(self.target) == INF {
             return None;
         }
+        let w = self.stride as isize - 2;
+        let mut index = self.grid_index(self.target);
         let mut nodes = Vec::with_capacity(self.path_hint);
-        nodes.push(self.grid_index(self.target));
+        nodes.push(index);
         let mut at = self.target;
         while at != self.root {
-            if self.grid.n_cells() < nodes.len() {
-                return None;
-            }
-            let (mut next, mut least) = (usize::MAX, INF);
-            let mut moves = self.moves(at);
-            while moves != 0 {
-                let m = moves.trailing_zeros() as usize;
-                moves &= moves - 1;
-                let t = at.wrapping_add_signed(self.offset[m]);
-                let v = self.look_cost(at, t, m).saturating_add(self.word_g(t));
-                if v < least {
-                    (next, least) = (t, v);
+            let word = self.words[at];
+            let g = W_G_MAX - (word >> 4 & W_G_MAX);
+            let mut m = BACK[(word & 15) as usize];
+            let mut earlier = self.moves(at) & ((1 << m) - 1);
+            while earlier != 0 {
+                let e = earlier.trailing_zeros() as usize;
+                earlier &= earlier - 1;
+                let t = at.wrapping_add_signed(self.offset[e]);
+                if self.look_cost(at, t, e).saturating_add(self.word_g(t)) == g {
+                    m = e;
+                    break;
                 }
             }
-            if least == INF {
-                return None;
-            }
-            nodes.push(self.grid_index(next));
-            at = next;
+            at = at.wrapping_add_signed(self.offset[m]);
+            index = index.wrapping_add_signed(MOVE_DY[m] * w + MOVE_DX[m]);
+            nodes.push(index);
         }
         self.path_hint = nodes.len() + 16;
         nodes.reverse();
