@@ -90,6 +90,11 @@ pub struct Args {
     /// Write no pictures.
     #[arg(long)]
     pub no_images: bool,
+    /// Run no same-walk A* (the `astar_same` and `same_walk` columns then read 0): to
+    /// measure the planners alone, e.g. under callgrind on maps where the shadow's generic
+    /// A* would take most of the run.
+    #[arg(long)]
+    pub no_same_walk: bool,
 }
 
 /// Replanning policies of `replan`.
@@ -135,12 +140,13 @@ fn policy_of(p: Policy) -> ReplanPolicy {
     }
 }
 
-/// The simulation the flags ask for (sensor, policy, the same-walk A* shadow), no recording.
+/// The simulation the flags ask for (sensor, policy, the same-walk A* shadow unless
+/// `--no-same-walk`), no recording.
 fn config_of(args: &Args) -> SimulationConfig {
     SimulationConfig {
         sensor_radius: args.sensor_radius,
         policy: policy_of(args.replan_on),
-        same_walk_baseline: true,
+        same_walk_baseline: !args.no_same_walk,
         ..SimulationConfig::default()
     }
 }
@@ -385,7 +391,16 @@ mod tests {
             format: Format::Jsonl,
             out,
             no_images: false,
+            no_same_walk: false,
         }
+    }
+
+    /// `--no-same-walk` turns the shadow off; it is on by default.
+    #[test]
+    fn no_same_walk_turns_the_shadow_off() {
+        let a = args(PathBuf::from("m.map"), PathBuf::from("out"));
+        assert!(config_of(&a).same_walk_baseline);
+        assert!(!config_of(&Args { no_same_walk: true, ..a }).same_walk_baseline);
     }
 
     #[test]
