@@ -769,6 +769,38 @@ fn run<const HEURISTIC: bool, const MOVES: u8, const COSTS: bool, T: Trace>(
     (Some(NodePath { nodes, cost }), stats)
 }
 
+/// A random grid for the crate's tests, and the xorshift stream that drew it (for more
+/// draws): cell `i` is blocked when its draw `r` has `r % block == 0`, else, with
+/// `Some((every, max))`, gets cost `(r >> 8) % max + 1` when `r % every == 0`.
+#[cfg(test)]
+pub(crate) fn random_grid(
+    width: u32,
+    height: u32,
+    seed: u64,
+    block: u64,
+    costs: Option<(u64, u64)>,
+) -> (Grid2, impl FnMut() -> u64) {
+    let mut x = seed | 1;
+    let mut next = move || {
+        x ^= x << 13;
+        x ^= x >> 7;
+        x ^= x << 17;
+        x
+    };
+    let mut grid = Grid2::new(width, height).unwrap();
+    for i in 0..grid.n_cells() {
+        let r = next();
+        if r % block == 0 {
+            grid.set_blocked_index(i, true);
+        } else if let Some((every, max)) = costs
+            && r % every == 0
+        {
+            grid.set_cost(grid.cell(i), ((r >> 8) % max + 1) as u8).unwrap();
+        }
+    }
+    (grid, next)
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -790,17 +822,7 @@ mod tests {
             rounds in 1usize..6,
         ) {
             let movement = [Movement2::FOUR, Movement2::EIGHT, Movement2::EIGHT_CUTTING][movement];
-            let mut x = seed | 1;
-            let mut next = move || { x ^= x << 13; x ^= x >> 7; x ^= x << 17; x };
-            let mut grid = Grid2::new(width, height).unwrap();
-            for i in 0..grid.n_cells() {
-                let r = next();
-                if r % 4 == 0 {
-                    grid.set_blocked_index(i, true);
-                } else if costs && r % 3 == 0 {
-                    grid.set_cost(grid.cell(i), (r >> 8) as u8 % 9 + 1).unwrap();
-                }
-            }
+            let (mut grid, mut next) = random_grid(width, height, seed, 4, costs.then_some((3, 9)));
             let mut map = GridAstarMap::new(&grid, movement).unwrap();
             let mut state = GridSearchState::new();
             for _ in 0..rounds {

@@ -202,29 +202,24 @@ trait Planner {
     fn start_at(&mut self, c: Cell2);
 }
 
-impl Planner for GridLpaStar {
-    fn update(&mut self, changes: &[(Cell2, CellChange)]) {
-        self.update_cells(changes).unwrap();
-    }
-    fn compute(&mut self) -> (Option<NodePath>, pp_graph_search::SearchStats) {
-        self.compute_path()
-    }
-    fn start_at(&mut self, c: Cell2) {
-        self.set_start(c).unwrap();
-    }
+/// The same three calls on each grid planner.
+macro_rules! planner {
+    ($t:ty) => {
+        impl Planner for $t {
+            fn update(&mut self, changes: &[(Cell2, CellChange)]) {
+                self.update_cells(changes).unwrap();
+            }
+            fn compute(&mut self) -> (Option<NodePath>, pp_graph_search::SearchStats) {
+                self.compute_path()
+            }
+            fn start_at(&mut self, c: Cell2) {
+                self.set_start(c).unwrap();
+            }
+        }
+    };
 }
-
-impl Planner for GridDStarLite {
-    fn update(&mut self, changes: &[(Cell2, CellChange)]) {
-        self.update_cells(changes).unwrap();
-    }
-    fn compute(&mut self) -> (Option<NodePath>, pp_graph_search::SearchStats) {
-        self.compute_path()
-    }
-    fn start_at(&mut self, c: Cell2) {
-        self.set_start(c).unwrap();
-    }
-}
+planner!(GridLpaStar);
+planner!(GridDStarLite);
 
 /// Runs a scenario's batches and moves on one planner, returning every answer.
 fn drive(s: &Scenario, p: &mut impl Planner) -> Vec<(Option<NodePath>, pp_graph_search::SearchStats)> {

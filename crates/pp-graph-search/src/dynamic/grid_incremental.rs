@@ -1234,17 +1234,7 @@ mod tests {
             movement in 0usize..3,
         ) {
             let movement = [Movement2::FOUR, Movement2::EIGHT, Movement2::EIGHT_CUTTING][movement];
-            let mut grid = Grid2::new(width, height).unwrap();
-            let mut x = seed | 1;
-            let mut next = || { x ^= x << 13; x ^= x >> 7; x ^= x << 17; x };
-            for i in 0..grid.n_cells() {
-                let r = next();
-                if r % 4 == 0 {
-                    grid.set_blocked_index(i, true);
-                } else if costs && r % 3 == 0 {
-                    grid.set_cost(grid.cell(i), (r >> 8) as u8 % 6 + 1).unwrap();
-                }
-            }
+            let (mut grid, mut next) = crate::grid_astar::random_grid(width, height, seed, 4, costs.then_some((3, 6)));
             let (start, goal) = (grid.cell((next() % grid.n_cells() as u64) as usize), grid.cell((next() % grid.n_cells() as u64) as usize));
             grid.set_blocked(start, false);
             grid.set_blocked(goal, false);
@@ -1288,17 +1278,7 @@ mod tests {
             seed in any::<u64>(),
             costs in any::<bool>(),
         ) {
-            let mut grid = Grid2::new(width, height).unwrap();
-            let mut x = seed | 1;
-            let mut next = || { x ^= x << 13; x ^= x >> 7; x ^= x << 17; x };
-            for i in 0..grid.n_cells() {
-                let r = next();
-                if r % 3 == 0 {
-                    grid.set_blocked_index(i, true);
-                } else if costs && r % 5 == 0 {
-                    grid.set_cost(grid.cell(i), (r >> 8) as u8 | 1).unwrap();
-                }
-            }
+            let (grid, _) = crate::grid_astar::random_grid(width, height, seed, 3, costs.then_some((5, 255)));
             let (w, h) = (width as usize, height as usize);
             let stride = w + 2;
             let n = stride * (h + 2);
