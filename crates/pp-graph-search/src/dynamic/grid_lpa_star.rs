@@ -9,10 +9,12 @@ use pp_grid::{Cell2, Grid2, Movement2};
 /// metric, Manhattan when 4-connected) with the grid fast path's ideas, the same answers.
 ///
 /// The same engine as [`super::GridDStarLite`] searching forward (see its table): a padded
-/// byte map with a free-neighbour byte per cell, exact fixed-point keys, 21 bytes of state
+/// byte map with a free-neighbour byte per cell, exact fixed-point keys, 29 bytes of state
 /// per cell (zeroed memory, mapped as the search touches it), one queue (a radix heap on k1
 /// with lazy deletion) in the order of the generic planner's two queues,
-/// the first search on a bucket queue, no hashing and no allocation after construction but
+/// the first search on a bucket queue and one word per cell with the grid fast path's
+/// pruned relaxations ([`crate::grid_astar()`]'s cost per expansion; its values become g and
+/// rhs only when the search is repaired or changed), no hashing and no allocation after construction but
 /// the returned path's and amortised growth. On 4-connected grids it expands exactly what
 /// the generic planner (with [`crate::Manhattan`]) expands; on 8-connected ones expansions
 /// may differ by `k1`/`k2` ties that `f64` sums break differently; path costs agree.
@@ -24,7 +26,7 @@ use pp_grid::{Cell2, Grid2, Movement2};
 /// Intelligence 155 (2004).
 ///
 /// # Complexity
-/// As [`super::LpaStar`]. Memory: 23 bytes per cell (padded), and 24 per queue entry (at most twice the queued
+/// As [`super::LpaStar`]. Memory: 31 bytes per cell (padded), and 24 per queue entry (at most twice the queued
 /// nodes plus 4096).
 ///
 /// # Errors
@@ -71,6 +73,33 @@ impl GridLpaStar {
     /// ```
     pub fn new(grid: Grid2, movement: Movement2, start: Cell2, goal: Cell2) -> Result<Self, DynamicError> {
         Ok(GridLpaStar { engine: Engine::new(grid, movement, (start, "start"), (goal, "goal"))? })
+    }
+
+    /// Makes this planner the one [`GridLpaStar::new`]`(grid.clone(), self.movement(), start,
+    /// goal)` would make, reusing its memory (for the next walk on the same map): O(cells /
+    /// 64) to find the cells where `grid` differs from the planner's (O(cells) when either
+    /// has costs), then O(those cells + the cells the last search touched), against `new`'s
+    /// O(cells) build.
+    ///
+    /// # Errors
+    /// As [`GridLpaStar::new`] for the start and goal, [`DynamicError::SizeMismatch`] for a
+    /// grid of another size; the planner is unchanged then.
+    ///
+    /// ```
+    /// use pp_graph_search::dynamic::{CellChange, GridLpaStar};
+    /// use pp_grid::{Cell2, Grid2, Movement2};
+    /// let grid = Grid2::from_ascii("....\n.#..\n....\n").unwrap();
+    /// let mut p = GridLpaStar::new(grid.clone(), Movement2::EIGHT, Cell2::new(0, 0), Cell2::new(3, 2)).unwrap();
+    /// p.compute_path();
+    /// p.update_cells(&[(Cell2::new(2, 1), CellChange::Block)]).unwrap();
+    /// p.renew(&grid, Cell2::new(3, 0), Cell2::new(0, 2)).unwrap();
+    /// let mut fresh = GridLpaStar::new(grid.clone(), Movement2::EIGHT, Cell2::new(3, 0), Cell2::new(0, 2)).unwrap();
+    /// assert_eq!(p.grid(), &grid);
+    /// assert_eq!(p.compute_path(), fresh.compute_path());
+    /// assert!(p.renew(&Grid2::new(2, 2).unwrap(), Cell2::new(0, 0), Cell2::new(1, 1)).is_err());
+    /// ```
+    pub fn renew(&mut self, grid: &Grid2, start: Cell2, goal: Cell2) -> Result<(), DynamicError> {
+        self.engine.renew(grid, (start, "start"), (goal, "goal"))
     }
 
     /// The grid as the planner knows it (every reported change applied).

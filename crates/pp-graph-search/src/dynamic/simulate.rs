@@ -29,9 +29,10 @@ pub enum Replanner {
     /// A* from scratch from the robot's position at every replan (the baseline).
     AstarReplan,
     /// The grid fast path's A* ([`crate::grid_astar()`]) from scratch at every replan: its
-    /// prepared map is rebuilt (O(cells)) whenever the belief changed since the last search;
-    /// that time counts as planning and is also reported alone
-    /// ([`SimulationOutcome::map_build_us`]).
+    /// prepared map is built once (O(cells); that time counts as planning and is also
+    /// reported alone, [`SimulationOutcome::map_build_us`]) and brought up to date with each
+    /// step's corrections ([`crate::GridAstarMap::update`], O(changes), planning time as the
+    /// incremental planners' updates).
     GridAstarReplan,
     /// [`GridDStarLite`]: D* Lite on the grid's flat per-cell state, the search kept and
     /// repaired.
@@ -215,7 +216,7 @@ pub struct SimulationOutcome {
     /// Wall time spent in the planner (change updates and searches), microseconds.
     pub planning_us: u64,
     /// The part of `planning_us` spent building prepared maps ([`Replanner::GridAstarReplan`]
-    /// rebuilds its map after each change); 0 for the others.
+    /// builds its map once per walk and updates it after); 0 for the others.
     pub map_build_us: u64,
     /// The walk, when [`SimulationConfig::record`] was set.
     pub record: Option<WalkRecord>,
@@ -277,7 +278,7 @@ enum Live {
         graph: Box<DynamicGrid2<Octile>>,
         state: Box<GridSearchState>,
         goal: Cell2,
-        /// The prepared map of the current belief; `None` after a change.
+        /// The prepared map of the current belief; `None` until the first search.
         map: Option<Box<GridAstarMap>>,
         /// Time spent building maps.
         build: std::time::Duration,
@@ -302,8 +303,11 @@ impl Live {
             Live::DStar(p) => p.set_start(at),
             Live::Lite(p) => p.set_start(at),
             Live::GridLite(p) => p.set_start(at),
+            // Grid LPA* is told at once (set_start discards its search), so the corrections
+            // of this step edit only its map, not a search the next plan would discard.
+            Live::GridLpa(p) => p.set_start(at),
             // LPA* restarts at the replan (set_start discards its search).
-            Live::Lpa(_) | Live::GridLpa(_) | Live::Astar { .. } | Live::GridAstar { .. } => Ok(()),
+            Live::Lpa(_) | Live::Astar { .. } | Live::GridAstar { .. } => Ok(()),
         }
     }
 
@@ -316,7 +320,9 @@ impl Live {
             Live::GridLpa(p) => p.update_cells(changes).map(drop),
             Live::Astar { graph, .. } => super::apply_changes(graph.as_mut(), changes).map(drop),
             Live::GridAstar { graph, map, .. } => {
-                *map = None;
+                if let Some(map) = map {
+                    map.update(changes)?;
+                }
                 super::apply_changes(graph.as_mut(), changes).map(drop)
             }
         }
@@ -446,6 +452,62 @@ pub fn simulate(
     planner: Replanner,
     config: &SimulationConfig,
 ) -> Result<SimulationOutcome, DynamicError> {
+    simulate_reusing(truth, believed, start, goal, planner, config, &mut WalkPlanners::default())
+}
+
+/// Grid planners kept from one walk for the next (see [`simulate_reusing`]): the next walk
+/// of the same planner on a map of the same size and movement renews the kept one
+/// ([`GridLpaStar::renew`], [`GridDStarLite::renew`]) instead of building a new one.
+///
+/// ```
+/// let kept = pp_graph_search::dynamic::WalkPlanners::default();
+/// assert!(kept.is_empty());
+/// ```
+#[derive(Debug, Default)]
+pub struct WalkPlanners {
+    lpa: Option<Box<GridLpaStar>>,
+    lite: Option<Box<GridDStarLite>>,
+}
+
+impl WalkPlanners {
+    /// Whether no planner is kept.
+    #[must_use]
+    pub fn is_empty(&self) -> bool {
+        self.lpa.is_none() && self.lite.is_none()
+    }
+}
+
+/// [`simulate`], the grid planners ([`Replanner::GridLpaStar`], [`Replanner::GridDStarLite`])
+/// taken from `kept` when it holds one of the same size and movement (renewed for this walk,
+/// inside the planning clock as `new` is) and left there after the walk. The walk and its
+/// counts are [`simulate`]'s; only the construction is cheaper.
+///
+/// # Errors
+/// As [`simulate`].
+///
+/// ```
+/// use pp_graph_search::dynamic::{simulate, simulate_reusing, Replanner, SimulationConfig, WalkPlanners};
+/// use pp_grid::{Cell2, Grid2};
+/// let truth = Grid2::from_ascii("......\n..##..\n......\n").unwrap();
+/// let believed = Grid2::new(6, 3).unwrap();
+/// let config = SimulationConfig { sensor_radius: 1.5, ..SimulationConfig::default() };
+/// let mut kept = WalkPlanners::default();
+/// for (from, to) in [(Cell2::new(0, 1), Cell2::new(5, 1)), (Cell2::new(5, 0), Cell2::new(0, 2))] {
+///     let reused = simulate_reusing(&truth, &believed, from, to, Replanner::GridLpaStar, &config, &mut kept).unwrap();
+///     let fresh = simulate(&truth, &believed, from, to, Replanner::GridLpaStar, &config).unwrap();
+///     assert_eq!((reused.steps, reused.expanded_total), (fresh.steps, fresh.expanded_total));
+/// }
+/// assert!(!kept.is_empty());
+/// ```
+pub fn simulate_reusing(
+    truth: &Grid2,
+    believed: &Grid2,
+    start: Cell2,
+    goal: Cell2,
+    planner: Replanner,
+    config: &SimulationConfig,
+    kept: &mut WalkPlanners,
+) -> Result<SimulationOutcome, DynamicError> {
     if (truth.width(), truth.height()) != (believed.width(), believed.height()) {
         return Err(DynamicError::SizeMismatch {
             first: vec![u64::from(truth.width()), u64::from(truth.height())],
@@ -476,15 +538,27 @@ pub fn simulate(
     let shadow_graph = config.same_walk_baseline.then(|| graph.clone());
     // The grid planners' copy of the belief, made before the clock as the generic ones' is.
     let grid_belief = belief.clone();
+    let reusable =
+        |g: &Grid2, m: Movement2| (g.width(), g.height(), m) == (belief.width(), belief.height(), config.movement);
     let clock = Instant::now();
     let mut live = match planner {
         Replanner::DStar => Live::DStar(Box::new(DStar::new(graph, start, goal)?)),
         Replanner::DStarLite => Live::Lite(Box::new(DStarLite::new(graph, start, goal)?)),
         Replanner::LpaStar => Live::Lpa(Box::new(LpaStar::new(graph, start, goal)?)),
-        Replanner::GridDStarLite => {
-            Live::GridLite(Box::new(GridDStarLite::new(grid_belief, config.movement, start, goal)?))
-        }
-        Replanner::GridLpaStar => Live::GridLpa(Box::new(GridLpaStar::new(grid_belief, config.movement, start, goal)?)),
+        Replanner::GridDStarLite => Live::GridLite(match kept.lite.take() {
+            Some(mut p) if reusable(p.grid(), p.movement()) => {
+                p.renew(&grid_belief, start, goal)?;
+                p
+            }
+            _ => Box::new(GridDStarLite::new(grid_belief, config.movement, start, goal)?),
+        }),
+        Replanner::GridLpaStar => Live::GridLpa(match kept.lpa.take() {
+            Some(mut p) if reusable(p.grid(), p.movement()) => {
+                p.renew(&grid_belief, start, goal)?;
+                p
+            }
+            _ => Box::new(GridLpaStar::new(grid_belief, config.movement, start, goal)?),
+        }),
         Replanner::AstarReplan => Live::Astar { graph: Box::new(graph), state: SearchState::new(), goal },
         Replanner::GridAstarReplan => Live::GridAstar {
             graph: Box::new(graph),
@@ -574,6 +648,15 @@ pub fn simulate(
             r.steps.push(WalkStep { position: at, discovered: discovered.clone(), plan: new_plan });
         }
     }
+    let map_build_us = match &live {
+        Live::GridAstar { build, .. } => build.as_micros() as u64,
+        _ => 0,
+    };
+    match live {
+        Live::GridLpa(p) => kept.lpa = Some(p),
+        Live::GridLite(p) => kept.lite = Some(p),
+        _ => {}
+    }
     Ok(SimulationOutcome {
         planner,
         reached: at == goal,
@@ -582,10 +665,7 @@ pub fn simulate(
         replans,
         expanded_total,
         planning_us: planning.as_micros() as u64,
-        map_build_us: match &live {
-            Live::GridAstar { build, .. } => build.as_micros() as u64,
-            _ => 0,
-        },
+        map_build_us,
         record,
         baseline_expanded: shadow.is_some().then_some(baseline),
     })
