@@ -136,27 +136,21 @@ impl World2 {
 /// endpoint-to-rectangle and four corner-to-segment distances (two disjoint convex polygons in
 /// the plane have a closest pair with a vertex of one of them).
 pub(crate) fn segment_rect_distance(a: [f64; 2], b: [f64; 2], lo: [f64; 2], hi: [f64; 2]) -> f64 {
-    // Slab test of the closed segment against the closed box.
-    let (mut t0, mut t1) = (0.0f64, 1.0f64);
-    let mut meets = true;
-    for k in 0..2 {
+    // Slab test of the closed segment against the closed box, without divisions: per axis
+    // `k` the segment is within the slab for `t` in `[nlo_k, nhi_k] / D_k`, `D_k = |b_k − a_k|`
+    // (numerators taken for the increasing direction), and the segment meets the box when these
+    // two intervals and `[0, 1]` share a point, that is when each lower end is at most each
+    // upper end: `0 ≤ nhi_k`, `nlo_k ≤ D_k` and the two cross-multiplied comparisons (every
+    // `D_k ≥ 0`). A constant axis (`D_k = 0`) reduces them to `lo_k ≤ a_k ≤ hi_k`. The
+    // products round like the quotients they replace (a few ulps of the coordinates): only a
+    // segment within rounding of the box's boundary can be decided either way, and then the
+    // distances below measure it at a rounding's length.
+    let slab = |k: usize| {
         let d = b[k] - a[k];
-        if d == 0.0 {
-            if a[k] < lo[k] || a[k] > hi[k] {
-                meets = false;
-                break;
-            }
-        } else {
-            let (u, v) = ((lo[k] - a[k]) / d, (hi[k] - a[k]) / d);
-            let (u, v) = if u <= v { (u, v) } else { (v, u) };
-            t0 = t0.max(u);
-            t1 = t1.min(v);
-            if t0 > t1 {
-                meets = false;
-                break;
-            }
-        }
-    }
+        if d >= 0.0 { (lo[k] - a[k], hi[k] - a[k], d) } else { (a[k] - hi[k], a[k] - lo[k], -d) }
+    };
+    let ((lx, hx, dx), (ly, hy, dy)) = (slab(0), slab(1));
+    let meets = (hx >= 0.0) & (hy >= 0.0) & (lx <= dx) & (ly <= dy) & (lx * dy <= hy * dx) & (ly * dx <= hx * dy);
     if meets {
         return 0.0;
     }
@@ -223,6 +217,38 @@ mod tests {
         }
     }
 
+    /// The division-free slab test with the distances after it against the piecewise
+    /// quadratic of `segment_box_distance`, on random segments and boxes, half of them on a
+    /// grid of quarters (so that segments touch corners and edges exactly, run along edges or
+    /// are axis-parallel or single points): equal to rounding, and zero exactly where the
+    /// general form is zero.
+    #[test]
+    fn rect_distance_slab_test_matches_the_general_form() {
+        let mut next = crate::unit_stream(0xbb67_ae85_84ca_a73b);
+        let (mut met, mut missed) = (0, 0);
+        for case in 0..200_000 {
+            let grid = case % 2 == 0;
+            let mut v = || if grid { (16.0 * next()).floor() / 4.0 - 2.0 } else { 4.0 * next() - 2.0 };
+            let (x0, x1, y0, y1) = (v(), v(), v(), v());
+            let (lo, hi) = ([x0.min(x1), y0.min(y1)], [x0.max(x1), y0.max(y1)]);
+            let a = [v(), v()];
+            let mut b = [v(), v()];
+            match case % 7 {
+                0 => b[0] = a[0],
+                1 => b[1] = a[1],
+                2 => b = a,
+                _ => {}
+            }
+            let fast = segment_rect_distance(a, b, lo, hi);
+            let general = segment_box_distance(a, b, lo, hi);
+            assert!((fast - general).abs() <= 1e-12, "{a:?}-{b:?} [{lo:?}, {hi:?}]: {fast} vs {general}");
+            assert_eq!(fast == 0.0, general == 0.0, "{a:?}-{b:?} [{lo:?}, {hi:?}]: {fast} vs {general}");
+            met += usize::from(fast == 0.0);
+            missed += usize::from(fast > 0.0 && fast < 0.1);
+        }
+        assert!(met > 20_000 && missed > 5_000, "{met} meeting, {missed} near");
+    }
+
     /// The corners left out by their quadrants never held the least distance: against all
     /// four corners and both ends, on random segments and boxes (many of them disjoint and
     /// close, some axis-parallel or degenerate), the same value to rounding, never below.
@@ -256,6 +282,39 @@ mod tests {
             far += usize::from(fast > 0.0);
         }
         assert!(far > 50_000, "{far}");
+    }
+
+    /// The linear scan of small worlds (each obstacle behind its box gap) gives exactly the
+    /// least of the obstacles' own distances, or the cap: random segments among up to 8 random
+    /// rectangles, circles and polygons (many of them close to the segment), random caps.
+    #[test]
+    fn linear_scan_gives_the_least_obstacle_distance() {
+        let mut next = crate::unit_stream(0x6a09_e667_f3bc_c909);
+        let (mut capped, mut exact, mut zero) = (0, 0, 0);
+        for case in 0..20_000 {
+            let mut b = World2::builder([-10.0, -10.0, 10.0, 10.0]);
+            for k in 0..1 + case % LINEAR_SCAN_MAX {
+                let (x, y, w) = (6.0 * next() - 3.0, 6.0 * next() - 3.0, 0.05 + next());
+                b = match (case + k) % 4 {
+                    0 | 1 => b.rect([x - w, y - 0.5 * w], [x + w, y + w]),
+                    2 => b.circle([x, y], 0.5 * w),
+                    _ => b.polygon(&[[x - w, y], [x + w, y - w], [x, y + w]]),
+                };
+            }
+            let world = b.build().unwrap();
+            assert!(world.obstacles().len() <= LINEAR_SCAN_MAX);
+            let a = [8.0 * next() - 4.0, 8.0 * next() - 4.0];
+            let e = [a[0] + 2.0 * next() - 1.0, a[1] + 2.0 * next() - 1.0];
+            let cap = [f64::INFINITY, 3.0 * next(), 0.3 * next()][case % 3];
+            let least = world.obstacles().iter().map(|o| o.segment_distance(a, e)).fold(f64::INFINITY, f64::min);
+            let want = if least < cap { least } else { cap };
+            let got = world.segment_distance(a, e, cap);
+            assert_eq!(got.to_bits(), want.to_bits(), "case {case}: {a:?}-{e:?} cap {cap}: {got} vs {want}");
+            capped += usize::from(least >= cap);
+            exact += usize::from(least < cap && least > 0.0);
+            zero += usize::from(least == 0.0);
+        }
+        assert!(capped > 2000 && exact > 5000 && zero > 1000, "{capped} capped, {exact} exact, {zero} zero");
     }
 
     #[test]
