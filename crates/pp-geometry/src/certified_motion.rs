@@ -94,10 +94,7 @@
 //! a direct-mapped table keyed by the pose's bits (64 slots for a new arm, world or margin, growing to 1024 as it fills), for one arm (by an identity only its
 //! clones share), one world (by an identity no other world gets) and one margin. A remembered value is used only when it is exact or a lower bound at least
 //! as large as the query's cap; a remembered collision is a collision again. Remembered values
-//! are not counted as queries. For a link-only arm of at most 8 joints a far end is looked up
-//! only when the table's per-slot tags (4 KB) say it may be there (a far end is almost always a
-//! new pose, and reading its slot was a cache miss), and a new far end is stored only once both
-//! ends are found free (the far end of a refused motion never becomes a tree vertex).
+//! are not counted as queries.
 //!
 //! # Joint limits
 //! The limits are a box (one `[lo, hi]` interval per joint) and the segment is straight in
@@ -270,11 +267,6 @@ struct PoseCache {
     size: usize,
     /// Poses stored since the current arm, world and margin were set.
     stored: usize,
-    /// Per slot, the tag ([`cache_key`]) of the current pose it holds, 0 if none: a pose whose
-    /// tag differs from its slot's is not in the table, which [`PoseCache::probe`] tells from
-    /// this array of 4 KB (kept in the CPU's first-level cache by its use) without reading the
-    /// slot, a cache miss for most far ends (new poses, almost never in the table).
-    tags: Vec<u32>,
 }
 
 /// The remembered clearances of one pose, in its slot.
@@ -305,21 +297,14 @@ const CACHE_GROW_AFTER: usize = 2;
 /// A 10-bit hash of pose `q`'s coordinates' bits (multiplicative); the slot is its low bits,
 /// so a pose's slot in a table of `4 s` slots is its slot in a table of `s` plus a multiple
 /// of `s`.
-fn cache_hash(q: &[f64]) -> usize {
-    cache_key(q).0
-}
-
-/// [`cache_hash`] and a nonzero 32-bit tag of the pose from other bits of the same product
-/// (equal poses have equal tags; different poses in one slot rarely do).
-// Truncation to 10 and 32 bits is the point.
+// Truncation to 10 bits is the point.
 #[allow(clippy::cast_possible_truncation)]
-fn cache_key(q: &[f64]) -> (usize, u32) {
+fn cache_hash(q: &[f64]) -> usize {
     let mut h: u64 = 0x9e37_79b9_7f4a_7c15;
     for v in q {
         h = (h ^ v.to_bits()).wrapping_mul(0x0100_0000_01b3).rotate_left(29);
     }
-    let h = h.wrapping_mul(0x9e37_79b9_7f4a_7c15);
-    ((h >> 54) as usize, (h >> 16) as u32 | 1)
+    (h.wrapping_mul(0x9e37_79b9_7f4a_7c15) >> 54) as usize
 }
 
 impl PoseCache {
@@ -345,14 +330,6 @@ impl PoseCache {
         }
     }
 
-    /// Whether pose `q` may be in the table [`PoseCache::prepare`] set up: `false` means it is
-    /// not (its slot's tag differs), read from the tags alone.
-    #[inline]
-    fn probe(&self, q: &[f64]) -> bool {
-        let (hash, tag) = cache_key(q);
-        self.tags[hash & (self.size - 1)] == tag
-    }
-
     /// The slot for pose `q`, found or made, in the table [`PoseCache::prepare`] set up.
     fn lookup(&mut self, q: &[f64]) -> CachedPose<'_> {
         let (n, m) = (self.n, self.m);
@@ -362,16 +339,13 @@ impl PoseCache {
         if self.stored >= CACHE_GROW_AFTER * self.size && self.size < CACHE_MAX_POSES {
             self.grow(stride, current);
         }
-        let (hash, tag) = cache_key(q);
-        let index = hash & (self.size - 1);
-        let slot = &mut self.data[index * stride..][..stride];
+        let slot = &mut self.data[(cache_hash(q) & (self.size - 1)) * stride..][..stride];
         let (head, rest) = slot.split_at_mut(2);
         let (slot_q, rest) = rest.split_at_mut(n);
         let (value, rest) = rest.split_at_mut(m);
         let (capped, dirs) = rest.split_at_mut(m);
         if head[0] != current || slot_q != q {
             self.stored += 1;
-            self.tags[index] = tag;
             head[0] = current;
             head[1] = 0.0;
             slot_q.copy_from_slice(q);
@@ -402,9 +376,6 @@ impl PoseCache {
             self.data = vec![0.0; CACHE_MAX_POSES * stride];
             self.current = 0;
         }
-        // No slot holds a current pose any more.
-        self.tags.clear();
-        self.tags.resize(CACHE_MAX_POSES, 0);
         (self.arm, self.world, self.margin) = (arm.id, world.id, margin);
         self.current = self.current.wrapping_add(1);
         if self.current == 0 {
@@ -433,7 +404,6 @@ impl PoseCache {
                 let (lo, hi) = self.data.split_at_mut(j * stride);
                 hi[..stride].copy_from_slice(&lo[i * stride..][..stride]);
                 lo[i * stride] = 0.0;
-                (self.tags[j], self.tags[i]) = (self.tags[i], 0);
             }
         }
         self.size = new;
@@ -1049,24 +1019,9 @@ fn certify_by_ends(run: &mut Run<'_>) -> Ends {
     cache.prepare(arm, run.world, base_margin, n, n);
     // Joint positions of the end being evaluated (written by `joints_from_dirs` before use).
     let mut p = [[0.0; 2]; ENDS_JOINTS + 1];
-    // A far end not in the table (most are new poses; a refused motion's far end never
-    // becomes a tree vertex) is evaluated into these, and stored only once both ends are
-    // free, without reading its slot before.
-    let (mut far_value, mut far_capped) = ([f64::NAN; ENDS_JOINTS], [0.0; ENDS_JOINTS]);
-    let (mut far_dirs, mut far_has_dirs) = ([0.0; 2 * ENDS_JOINTS], 0.0);
-    let far_in_table = cache.probe(qb);
     // The far end first, as in `certify`.
     for (e, q, t) in [(1, qb, 1.0), (0, qa, 0.0)] {
-        let slot = if e == 0 || far_in_table {
-            cache.lookup(q)
-        } else {
-            CachedPose {
-                value: &mut far_value[..n],
-                capped: &mut far_capped[..n],
-                dirs: &mut far_dirs[..2 * n],
-                has_dirs: &mut far_has_dirs,
-            }
-        };
+        let slot = cache.lookup(q);
         let mut kinematics = false;
         let dirs = &mut known.dirs[e];
         let mut margin = f64::NAN;
@@ -1120,15 +1075,6 @@ fn certify_by_ends(run: &mut Run<'_>) -> Ends {
             }
             known.has_dirs[e] = true;
         }
-    }
-    if !far_in_table {
-        // Both ends free: every far-end value was computed (none remembered), so all are
-        // stored, as `lookup` would have kept them.
-        let slot = cache.lookup(qb);
-        slot.value.copy_from_slice(&far_value[..n]);
-        slot.capped.copy_from_slice(&far_capped[..n]);
-        slot.dirs.copy_from_slice(&far_dirs[..2 * n]);
-        *slot.has_dirs = far_has_dirs;
     }
     if (0..n).all(|k| known.clear[0][k] + known.clear[1][k] > lambda[k]) {
         Ends::Decided(MotionVerdict::Valid)
@@ -1422,8 +1368,6 @@ mod tests {
         for k in 0..3000 {
             if let Some(v) = cache.peek(&pose(k)) {
                 assert_eq!((v[0], v[1].is_nan(), v[2]), (k as f64, true, -(k as f64)));
-                // The tags moved with their slots.
-                assert!(cache.probe(&pose(k)), "pose {k}");
                 found += 1;
             }
         }
@@ -1451,33 +1395,6 @@ mod tests {
         let other = World2::builder([-5.0, -5.0, 5.0, 5.0]).build().unwrap();
         assert!(small.slot(&arm, &other, 1e-9, &pose(kept[0]), m).value[0].is_nan());
         assert_eq!(small.size, CACHE_MIN_POSES);
-    }
-
-    /// A far end not in the table is stored only once both ends are free: a motion refused at
-    /// its far end leaves that pose out (tags and slot), an accepted one stores every link of
-    /// it, and the next motion out of it then queries its far end only.
-    #[test]
-    fn far_ends_are_stored_only_when_both_ends_are_free() {
-        use std::f64::consts::PI;
-        let arm =
-            PlanarArm::new([0.0, 0.0], &[1.0, 1.0, 1.0], crate::JointLimits::All([-PI, PI]), 0.05, false).unwrap();
-        // A post in the way of the arm pointing along +y.
-        let world = World2::builder([-5.0, -5.0, 5.0, 5.0]).rect([-0.2, 1.5], [0.2, 2.0]).build().unwrap();
-        let config = CertifiedConfig::default();
-        let (start, hit, free, next) = ([0.0; 3], [PI / 2.0, 0.0, 0.0], [0.1, 0.0, 0.0], [0.2, 0.0, 0.0]);
-        let peek = |q: &[f64]| SCRATCH.with(|c| c.borrow().cache.peek(q).map(<[f64]>::to_vec));
-        let probe = |q: &[f64]| SCRATCH.with(|c| c.borrow().cache.probe(q));
-        let refused = arm.motion_certified(&world, &start, &hit, &config);
-        assert_eq!(refused.verdict, MotionVerdict::Collision { t: 1.0 });
-        assert!(peek(&hit).is_none() && !probe(&hit));
-        let accepted = arm.motion_certified(&world, &start, &free, &config);
-        assert!(accepted.is_valid(), "{accepted:?}");
-        let stored = peek(&free).expect("an accepted far end is stored");
-        assert!(stored.iter().all(|c| c.is_finite() && *c > 0.0), "{stored:?}");
-        assert!(probe(&free));
-        let onward = arm.motion_certified(&world, &free, &next, &config);
-        assert!(onward.is_valid(), "{onward:?}");
-        assert_eq!((onward.counts.poses, onward.counts.link_queries), (1, 3));
     }
 
     #[test]
