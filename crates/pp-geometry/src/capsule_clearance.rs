@@ -136,21 +136,27 @@ impl World2 {
 /// endpoint-to-rectangle and four corner-to-segment distances (two disjoint convex polygons in
 /// the plane have a closest pair with a vertex of one of them).
 pub(crate) fn segment_rect_distance(a: [f64; 2], b: [f64; 2], lo: [f64; 2], hi: [f64; 2]) -> f64 {
-    // Slab test of the closed segment against the closed box, without divisions: per axis
-    // `k` the segment is within the slab for `t` in `[nlo_k, nhi_k] / D_k`, `D_k = |b_k − a_k|`
-    // (numerators taken for the increasing direction), and the segment meets the box when these
-    // two intervals and `[0, 1]` share a point, that is when each lower end is at most each
-    // upper end: `0 ≤ nhi_k`, `nlo_k ≤ D_k` and the two cross-multiplied comparisons (every
-    // `D_k ≥ 0`). A constant axis (`D_k = 0`) reduces them to `lo_k ≤ a_k ≤ hi_k`. The
-    // products round like the quotients they replace (a few ulps of the coordinates): only a
-    // segment within rounding of the box's boundary can be decided either way, and then the
-    // distances below measure it at a rounding's length.
-    let slab = |k: usize| {
+    // Slab test of the closed segment against the closed box.
+    let (mut t0, mut t1) = (0.0f64, 1.0f64);
+    let mut meets = true;
+    for k in 0..2 {
         let d = b[k] - a[k];
-        if d >= 0.0 { (lo[k] - a[k], hi[k] - a[k], d) } else { (a[k] - hi[k], a[k] - lo[k], -d) }
-    };
-    let ((lx, hx, dx), (ly, hy, dy)) = (slab(0), slab(1));
-    let meets = (hx >= 0.0) & (hy >= 0.0) & (lx <= dx) & (ly <= dy) & (lx * dy <= hy * dx) & (ly * dx <= hx * dy);
+        if d == 0.0 {
+            if a[k] < lo[k] || a[k] > hi[k] {
+                meets = false;
+                break;
+            }
+        } else {
+            let (u, v) = ((lo[k] - a[k]) / d, (hi[k] - a[k]) / d);
+            let (u, v) = if u <= v { (u, v) } else { (v, u) };
+            t0 = t0.max(u);
+            t1 = t1.min(v);
+            if t0 > t1 {
+                meets = false;
+                break;
+            }
+        }
+    }
     if meets {
         return 0.0;
     }
@@ -217,8 +223,8 @@ mod tests {
         }
     }
 
-    /// The division-free slab test with the distances after it against the piecewise
-    /// quadratic of `segment_box_distance`, on random segments and boxes, half of them on a
+    /// The slab test with the distances after it against the piecewise quadratic of
+    /// `segment_box_distance`, on random segments and boxes, half of them on a
     /// grid of quarters (so that segments touch corners and edges exactly, run along edges or
     /// are axis-parallel or single points): equal to rounding, and zero exactly where the
     /// general form is zero.
