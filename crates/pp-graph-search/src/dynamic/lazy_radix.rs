@@ -9,8 +9,14 @@
 //!         and dropped when met (no decrease-key, no positions to keep up to date)
 //! floor   `last`, a lower bound of every held k1 (the least k1 refilled)
 //! level   the entries with k1 = last in a binary max-heap of !(k2, node, stamp) as a u128
-//! radix   the entries with k1 > last, in bucket b = 64 − lzcnt(k1 ⊕ last) (1..=64):
-//!         unordered vectors, O(1) push; a bit map of the non-empty ones
+//! radix   the entries with k1 > last, by base-256 digits (bytes): in bucket (j, v) where j
+//!         is the highest byte in which k1 differs from last and v is k1's byte there
+//!         (256 · j + v, 2048 buckets, in k1 order): unordered vectors, O(1) push; a bit map
+//!         of the non-empty ones. Refilling from bucket (j, v) leaves every other bucket's
+//!         entries where they are (the new last still has byte v at j) and files the
+//!         bucket's own at bytes below j: an entry moves at most 8 times, not 64 (the
+//!         binary radix heap's 1 to 2 bits per move on D* Lite's keys were most of the
+//!         refills' instructions)
 //! below   entries pushed with k1 < last (D* Lite's re-keyed nodes near the robot between
 //!         two repairs, and the repair's wave from them until it passes `last`) in a binary
 //!         heap on (k1, k2, node): they pop first. (Lowering `last` to them instead re-filed
@@ -45,8 +51,14 @@ fn tie(e: &Entry) -> u128 {
     !(u128::from(e.k2) << 64 | u128::from(e.node) << 32 | u128::from(e.stamp))
 }
 
-/// Buckets 1..=64 (index 0 unused).
-const BUCKETS: usize = 65;
+/// Bits per digit of the radix buckets.
+const DIGIT: u32 = 8;
+/// Values of a digit.
+const VALUES: usize = 1 << DIGIT;
+/// Buckets: 8 digits of 256 values.
+const BUCKETS: usize = 64 / DIGIT as usize * VALUES;
+/// Words of the non-empty buckets' bit map.
+const WORDS: usize = BUCKETS / 64;
 
 /// Stale entries tolerated beyond twice the queued nodes before a compaction.
 const SLACK: usize = 4096;
@@ -67,8 +79,8 @@ pub(crate) struct LazyRadix {
     /// The entries with `k1 = last`, by [`tie`].
     level: BinaryHeap<u128>,
     buckets: Vec<Vec<Entry>>,
-    /// Bit `b − 1` set when bucket `b` may be non-empty.
-    nonempty: u64,
+    /// Bit `b % 64` of word `b / 64` set when bucket `b` may be non-empty.
+    nonempty: [u64; WORDS],
     /// Entries pushed with `k1 < last`, by `(k1, k2, node)`.
     below: BinaryHeap<Reverse<(u64, u64, u32, u32)>>,
     scratch: Vec<Entry>,
@@ -91,7 +103,7 @@ impl LazyRadix {
             last: 0,
             level: BinaryHeap::new(),
             buckets: vec![Vec::new(); BUCKETS],
-            nonempty: 0,
+            nonempty: [0; WORDS],
             below: BinaryHeap::new(),
             scratch: Vec::new(),
         }
@@ -109,9 +121,25 @@ impl LazyRadix {
         self.stamp[node] & 1 == 1
     }
 
+    /// The bucket of `k1 > last` (see the module doc).
     #[inline(always)]
     fn bucket_of(&self, k1: u64) -> usize {
-        64 - (k1 ^ self.last).leading_zeros() as usize
+        let j = (63 - (k1 ^ self.last).leading_zeros()) / DIGIT;
+        j as usize * VALUES + ((k1 >> (j * DIGIT)) as usize & (VALUES - 1))
+    }
+
+    #[inline(always)]
+    fn mark(&mut self, b: usize) {
+        self.nonempty[b / 64] |= 1 << (b % 64);
+    }
+
+    /// The least bucket that may be non-empty, its bit cleared.
+    #[inline(always)]
+    fn take_least(&mut self) -> Option<usize> {
+        let w = self.nonempty.iter().position(|&w| w != 0)?;
+        let b = self.nonempty[w].trailing_zeros() as usize;
+        self.nonempty[w] &= self.nonempty[w] - 1;
+        Some(w * 64 + b)
     }
 
     /// Files `e` (`k1 ≥ last`) in the level or its bucket.
@@ -122,7 +150,7 @@ impl LazyRadix {
         } else {
             let b = self.bucket_of(e.k1);
             self.buckets[b].push(e);
-            self.nonempty |= 1 << (b - 1);
+            self.mark(b);
         }
     }
 
@@ -192,9 +220,7 @@ impl LazyRadix {
     /// `k1`; `false` when no live entry is left.
     #[cold]
     fn refill(&mut self) -> bool {
-        while self.nonempty != 0 {
-            let b = self.nonempty.trailing_zeros() as usize + 1;
-            self.nonempty &= !(1 << (b - 1));
+        while let Some(b) = self.take_least() {
             let mut v = std::mem::take(&mut self.buckets[b]);
             let before = v.len();
             let stamp = &self.stamp;
@@ -207,9 +233,10 @@ impl LazyRadix {
                     if e.k1 == least {
                         level.push(tie(&e));
                     } else {
+                        // Below `b`: the entry shares b's digits with the new last.
                         let b = self.bucket_of(e.k1);
                         self.buckets[b].push(e);
-                        self.nonempty |= 1 << (b - 1);
+                        self.mark(b);
                     }
                 }
                 self.level = BinaryHeap::from(level);
@@ -233,13 +260,15 @@ impl LazyRadix {
             stamp[(t >> 32) as u32 as usize] == t as u32
         });
         self.below.retain(|&Reverse((_, _, node, s))| stamp[node as usize] == s);
-        let mut bits = self.nonempty;
-        while bits != 0 {
-            let b = bits.trailing_zeros() as usize + 1;
-            bits &= bits - 1;
-            self.buckets[b].retain(live);
-            if self.buckets[b].is_empty() {
-                self.nonempty &= !(1 << (b - 1));
+        for w in 0..WORDS {
+            let mut bits = self.nonempty[w];
+            while bits != 0 {
+                let b = w * 64 + bits.trailing_zeros() as usize;
+                bits &= bits - 1;
+                self.buckets[b].retain(live);
+                if self.buckets[b].is_empty() {
+                    self.nonempty[w] &= !(1 << (b % 64));
+                }
             }
         }
         self.held = self.live;
@@ -255,9 +284,7 @@ impl LazyRadix {
             Entry { k1: last, k2: (t >> 64) as u64, node: (t >> 32) as u32, stamp: t as u32 }
         }));
         all.extend(self.below.drain().map(|Reverse((k1, k2, node, stamp))| Entry { k1, k2, node, stamp }));
-        while self.nonempty != 0 {
-            let b = self.nonempty.trailing_zeros() as usize + 1;
-            self.nonempty &= self.nonempty - 1;
+        while let Some(b) = self.take_least() {
             all.append(&mut self.buckets[b]);
         }
         all
