@@ -438,15 +438,7 @@ impl<const FORWARD: bool> Engine<FORWARD> {
     /// [`Engine::best`] as the move to the neighbour (8 when none is finite).
     #[inline]
     fn best_move(&self, s: usize) -> (usize, u64) {
-        self.least_moves(s).0
-    }
-
-    /// The least lookahead value out of `s` with its first listed move (8 when none is
-    /// finite), and the later-listed moves that tie with it, as bits (the compiler drops
-    /// them where they are not read).
-    #[inline(always)]
-    fn least_moves(&self, s: usize) -> ((usize, u64), u32) {
-        let (mut best, mut ties) = ((8, INF), 0u32);
+        let mut best = (8, INF);
         let mut moves = self.moves(s);
         while moves != 0 {
             let m = moves.trailing_zeros() as usize;
@@ -454,23 +446,45 @@ impl<const FORWARD: bool> Engine<FORWARD> {
             let t = s.wrapping_add_signed(self.offset[m]);
             let v = self.look_cost(s, t, m).saturating_add(self.g(t));
             if v < best.1 {
-                (best, ties) = ((m, v), 0);
-            } else if v == best.1 {
-                ties |= 1 << m;
+                best = (m, v);
             }
         }
-        (best, ties)
+        best
     }
 
-    /// D* Lite's path step from `s`: the least lookahead value, as [`Engine::best_move`], ties
-    /// broken toward the move pointing most directly at the root `(rx, ry)` (the goal): the
-    /// largest cosine between the move and the direction from `s` to the root, then the
-    /// first listed ([`Engine::toward`]). [`super::DStarLite`] reads its path by the same
-    /// rule. The cosines are compared only when there are ties.
-    #[inline]
-    fn path_move(&self, s: usize, root: (i64, i64)) -> (usize, u64) {
-        let (best, ties) = self.least_moves(s);
-        if ties == 0 || best.1 == INF { best } else { (self.toward(s, root, best.0, ties), best.1) }
+    /// [`Engine::best_move`] for the path reads, branch-free: the least lookahead value
+    /// out of the free cell `s` and every move that reaches it, as bits (none when the least
+    /// is ∞). The eight neighbours' g are loaded from the 3 × 3 block around `s` (three
+    /// fixed-size rows, no bounds check per move) and every move is scored whether legal or
+    /// not (an illegal one as ∞): about half the instructions of the loop over the legal
+    /// moves, whose branches and checks cost about 20 instructions a move.
+    #[inline(always)]
+    fn least_moves_around(&self, s: usize) -> (u64, u32) {
+        let st = self.stride;
+        let row = |a: usize| -> &[[u64; 2]; 3] { self.nodes[a..a + 3].try_into().expect("3 cells") };
+        let (up, mid, down) = (row(s - st - 1), row(s - 1), row(s + st - 1));
+        // By move: R, L, D, U, DR, DL, UR, UL (`MOVE_DX`, `MOVE_DY`).
+        let g = [mid[2], mid[0], down[1], up[1], down[2], down[0], up[2], up[0]].map(|n| !n[0]);
+        let legal = self.moves(s);
+        let mut v = [INF; 8];
+        if self.max_cost == 1 {
+            for m in 0..8 {
+                let x = self.len[m].saturating_add(g[m]);
+                v[m] = if legal >> m & 1 == 1 { x } else { INF };
+            }
+        } else {
+            for m in 0..8 {
+                let t = s.wrapping_add_signed(self.offset[m]);
+                let x = self.look_cost(s, t, m).saturating_add(g[m]);
+                v[m] = if legal >> m & 1 == 1 { x } else { INF };
+            }
+        }
+        let least = v.iter().copied().fold(INF, u64::min);
+        let mut hits = 0u32;
+        for (m, &x) in v.iter().enumerate() {
+            hits |= u32::from(x == least) << m;
+        }
+        (least, if least == INF { 0 } else { hits })
     }
 
     /// Of move `first` and the later-listed moves `ties` out of `s`, the one pointing most
@@ -547,10 +561,19 @@ impl<const FORWARD: bool> Engine<FORWARD> {
     /// Queues an inconsistent node with its current key, removes a consistent one.
     #[inline]
     fn update_vertex(&mut self, u: usize) {
-        self.mark(u);
         let n = self.node(u);
+        self.update_vertex_with(u, n);
+    }
+
+    /// [`Engine::update_vertex`] given `u`'s current values `n` (the repair's hot loop has
+    /// them in registers: no reload, no call).
+    #[inline(always)]
+    fn update_vertex_with(&mut self, u: usize, n: Node) {
+        self.mark(u);
         if n.g != n.rhs {
-            let (k1, k2) = self.key(u);
+            let m = n.g.min(n.rhs);
+            let k1 = m.saturating_add(self.h(u)).saturating_add(self.km);
+            let k2 = if n.g < n.rhs { n.g } else { OVER + (OVER - 1 - n.rhs) };
             if !self.heap.contains(u) {
                 self.generated += 1;
                 self.max_queued = self.max_queued.max(self.heap.len() + 1);
@@ -814,7 +837,7 @@ impl<const FORWARD: bool> Engine<FORWARD> {
                     let v = self.offer(u, s, m).saturating_add(gu);
                     if s != self.root && v < self.rhs(s) {
                         self.set_rhs(s, v);
-                        self.update_vertex(s);
+                        self.update_vertex_with(s, Node { g: self.g(s), rhs: v });
                     }
                 }
             } else {
@@ -1123,11 +1146,17 @@ impl<const FORWARD: bool> Engine<FORWARD> {
                 return None;
             }
             // LPA* reads its path back from the goal, first listed on ties (its walks are
-            // kept as they were); D* Lite's from the robot, toward the goal.
-            let (m, v) = if FORWARD { self.best_move(at) } else { self.path_move(at, root_xy) };
-            if v == INF {
+            // kept as they were); D* Lite's from the robot, ties broken toward the move
+            // pointing most directly at the root (the goal): the largest cosine between the
+            // move and the direction from the cell to the root, then the first listed
+            // (`toward`). [`super::DStarLite`] reads its path by the same rule. The cosines
+            // are compared only when there are ties.
+            let (least, moves) = self.least_moves_around(at);
+            if least == INF {
                 return None;
             }
+            let (first, ties) = (moves.trailing_zeros() as usize, moves & (moves - 1));
+            let m = if FORWARD || ties == 0 { first } else { self.toward(at, root_xy, first, ties) };
             let next = at.wrapping_add_signed(self.offset[m]);
             if !FORWARD {
                 let c = f64::from(self.cells[next]);
@@ -1318,6 +1347,58 @@ mod tests {
                 plain.dequeue(e.node as usize);
             }
             prop_assert_eq!(a, b);
+        }
+
+        /// The path reads' branch-free least lookahead against the loop over the legal moves
+        /// (`best_move`): at every free cell, after a first search and after a repair of both
+        /// engines (g partly finite, partly ∞), on any movement, with and without costs, the
+        /// same least value, and the moves reaching it are exactly those of that value (the
+        /// first of them `best_move`'s).
+        #[test]
+        fn the_path_reads_least_moves_equal_the_loops(
+            width in 1u32..20,
+            height in 1u32..20,
+            seed in any::<u64>(),
+            costs in any::<bool>(),
+            movement in 0usize..3,
+        ) {
+            let movement = [Movement2::FOUR, Movement2::EIGHT, Movement2::EIGHT_CUTTING][movement];
+            let (mut grid, mut next) = crate::grid_astar::random_grid(width, height, seed, 4, costs.then_some((3, 6)));
+            let (a, b) = (grid.cell((next() % grid.n_cells() as u64) as usize), grid.cell((next() % grid.n_cells() as u64) as usize));
+            grid.set_blocked(a, false);
+            grid.set_blocked(b, false);
+            let block = grid.cell((next() % grid.n_cells() as u64) as usize);
+            let changes = if block == a || block == b { vec![] } else { vec![(block, CellChange::Block)] };
+            fn check<const F: bool>(e: &Engine<F>) -> Result<(), TestCaseError> {
+                for s in 0..e.cells.len() {
+                    if e.cells[s] == 0 {
+                        continue;
+                    }
+                    let (least, moves) = e.least_moves_around(s);
+                    let (m, v) = e.best_move(s);
+                    prop_assert_eq!(least, v);
+                    if v != INF {
+                        prop_assert_eq!(moves.trailing_zeros() as usize, m);
+                    }
+                    for k in 0..8 {
+                        let t = s.wrapping_add_signed(e.offset[k]);
+                        let hit = e.moves(s) >> k & 1 == 1 && v != INF && e.look_cost(s, t, k).saturating_add(e.g(t)) == v;
+                        prop_assert_eq!(moves >> k & 1 == 1, hit);
+                    }
+                }
+                Ok(())
+            }
+            let mut back = Engine::<false>::new(grid.clone(), movement, (b, "goal"), (a, "start")).unwrap();
+            back.compute_path();
+            check(&back)?;
+            back.update_cells(&changes).unwrap();
+            back.compute_path();
+            check(&back)?;
+            let mut fwd = Engine::<true>::new(grid, movement, (a, "start"), (b, "goal")).unwrap();
+            fwd.compute_path();
+            fwd.update_cells(&changes).unwrap();
+            fwd.compute_path();
+            check(&fwd)?;
         }
 
         /// The word-wide map build against the per-cell definition: widths around the 8- and
