@@ -8,7 +8,11 @@
 //!         a new entry with a new stamp, removing bumps the stamp: older entries are stale
 //!         and dropped when met (no decrease-key, no positions to keep up to date)
 //! floor   `last`, a lower bound of every held k1 (the least k1 refilled)
-//! level   the entries with k1 = last in a binary max-heap of !(k2, node, stamp) as a u128
+//! level   the entries with k1 = last as !(k2, node, stamp) in a u128, the largest first:
+//!         those a refill brought in a vector sorted once (popped from its end), those
+//!         pushed since in a binary max-heap (`extra`); the top is the larger of the two
+//!         tops (sorting the refilled ones costs about half of heapifying them and popping
+//!         them one by one through the heap)
 //! radix   the entries with k1 > last, by base-256 digits (bytes): in bucket (j, v) where j
 //!         is the highest byte in which k1 differs from last and v is k1's byte there
 //!         (256 · j + v, 2048 buckets, in k1 order): unordered vectors, O(1) push; a bit map
@@ -23,7 +27,7 @@
 //!         the open frontier near the floor at every replan: 1–10% more instructions.)
 //! top     the level's top when live (stale ones are popped); else the least non-empty
 //!         bucket holds the least k1s: `last` becomes the least live one, its entries go to
-//!         the level (heapified at once), the rest to lower buckets, stale ones are dropped
+//!         the level (sorted at once), the rest to lower buckets, stale ones are dropped
 //! compact when the entries outnumber twice the queued nodes (plus a slack), the stale ones
 //!         are dropped everywhere: memory stays O(queued), and no stale entry lives long
 //!         enough for its node's stamp to wrap around to its own
@@ -77,7 +81,9 @@ pub(crate) struct LazyRadix {
     /// The floor: every held entry's `k1` is at least this (`below`'s excepted).
     last: u64,
     /// The entries with `k1 = last`, by [`tie`].
-    level: BinaryHeap<u128>,
+    level: Vec<u128>,
+    /// The entries with `k1 = last` pushed since the last refill, by [`tie`].
+    extra: BinaryHeap<u128>,
     buckets: Vec<Vec<Entry>>,
     /// Bit `b % 64` of word `b / 64` set when bucket `b` may be non-empty.
     nonempty: [u64; WORDS],
@@ -101,7 +107,8 @@ impl LazyRadix {
             held: 0,
             pushes: 0,
             last: 0,
-            level: BinaryHeap::new(),
+            level: Vec::new(),
+            extra: BinaryHeap::new(),
             buckets: vec![Vec::new(); BUCKETS],
             nonempty: [0; WORDS],
             below: BinaryHeap::new(),
@@ -146,7 +153,7 @@ impl LazyRadix {
     #[inline(always)]
     fn file(&mut self, e: Entry) {
         if e.k1 == self.last {
-            self.level.push(tie(&e));
+            self.extra.push(tie(&e));
         } else {
             let b = self.bucket_of(e.k1);
             self.buckets[b].push(e);
@@ -201,13 +208,24 @@ impl LazyRadix {
             self.held -= 1;
         }
         loop {
-            while let Some(&t) = self.level.peek() {
+            loop {
+                // The larger tie of the two tops (never equal: stamps differ).
+                let (t, sorted) = match (self.level.last(), self.extra.peek()) {
+                    (Some(&a), Some(&b)) => (a.max(b), b < a),
+                    (Some(&a), None) => (a, true),
+                    (None, Some(&b)) => (b, false),
+                    (None, None) => break,
+                };
                 let t = !t;
                 let (node, stamp) = ((t >> 32) as u32, t as u32);
                 if self.stamp[node as usize] == stamp {
                     return Some(Entry { k1: self.last, k2: (t >> 64) as u64, node, stamp });
                 }
-                self.level.pop();
+                if sorted {
+                    self.level.pop();
+                } else {
+                    self.extra.pop();
+                }
                 self.held -= 1;
             }
             if !self.refill() {
@@ -228,7 +246,7 @@ impl LazyRadix {
             self.held -= before - v.len();
             if let Some(least) = v.iter().map(|e| e.k1).min() {
                 self.last = least;
-                let mut level = std::mem::take(&mut self.level).into_vec();
+                let mut level = std::mem::take(&mut self.level);
                 for e in v.drain(..) {
                     if e.k1 == least {
                         level.push(tie(&e));
@@ -239,7 +257,8 @@ impl LazyRadix {
                         self.mark(b);
                     }
                 }
-                self.level = BinaryHeap::from(level);
+                level.sort_unstable();
+                self.level = level;
             }
             // Keep the emptied bucket's allocation.
             self.buckets[b] = v;
@@ -255,10 +274,13 @@ impl LazyRadix {
     fn compact(&mut self) {
         let stamp = &self.stamp;
         let live = |e: &Entry| stamp[e.node as usize] == e.stamp;
-        self.level.retain(|&t| {
+        let tie_live = |&t: &u128| {
             let t = !t;
             stamp[(t >> 32) as u32 as usize] == t as u32
-        });
+        };
+        // `retain` keeps the sorted order.
+        self.level.retain(tie_live);
+        self.extra.retain(tie_live);
         self.below.retain(|&Reverse((_, _, node, s))| stamp[node as usize] == s);
         for w in 0..WORDS {
             let mut bits = self.nonempty[w];
@@ -279,7 +301,7 @@ impl LazyRadix {
     fn drain_all(&mut self) -> Vec<Entry> {
         let mut all = std::mem::take(&mut self.scratch);
         let last = self.last;
-        all.extend(self.level.drain().map(|t| {
+        all.extend(self.level.drain(..).chain(self.extra.drain()).map(|t| {
             let t = !t;
             Entry { k1: last, k2: (t >> 64) as u64, node: (t >> 32) as u32, stamp: t as u32 }
         }));
