@@ -490,27 +490,28 @@ impl<const FORWARD: bool> Engine<FORWARD> {
     /// Of move `first` and the later-listed moves `ties` out of `s`, the one pointing most
     /// directly at `(rx, ry)`, the first listed on equal cosines. The cosine is compared
     /// exactly as `sign(dot) · dot² / |move|²` (the common `|direction|²` dropped), doubled
-    /// so that it is an integer: `|move|²` is 1 or 2 (`|dot| < 2³⁵`: one widening multiply).
-    #[inline(never)]
-    fn toward(&self, s: usize, (rx, ry): (i64, i64), first: usize, mut ties: u32) -> usize {
+    /// so that it is an integer: `|move|²` is 1 or 2. In `i64` when `|dx| + |dy| < 2³¹`
+    /// (then `|dot| < 2³¹` and the doubled square below 2⁶³: every grid of fewer than 2³¹
+    /// cells a side), else in `i128` (`|dot| < 2³⁵`: one widening multiply).
+    #[inline]
+    fn toward(&self, s: usize, (rx, ry): (i64, i64), first: usize, ties: u32) -> usize {
         let (x, y) = self.xy(s);
         let (dx, dy) = (rx - x as i64, ry - y as i64);
-        let cos = |m: usize| {
-            let dot = MOVE_DX[m] as i64 * dx + MOVE_DY[m] as i64 * dy;
-            let a = u128::from(dot.unsigned_abs());
-            let sq = ((a * a) << u32::from(m < 4)) as i128;
-            if dot < 0 { -sq } else { sq }
-        };
-        let mut best = (first, cos(first));
-        while ties != 0 {
-            let m = ties.trailing_zeros() as usize;
-            ties &= ties - 1;
-            let c = cos(m);
-            if best.1 < c {
-                best = (m, c);
-            }
+        let dot = |m: usize| MOVE_DX[m] as i64 * dx + MOVE_DY[m] as i64 * dy;
+        if dx.unsigned_abs() + dy.unsigned_abs() < 1 << 31 {
+            most(first, ties, |m| {
+                let d = dot(m);
+                let sq = (d * d) << u32::from(m < 4);
+                if d < 0 { -sq } else { sq }
+            })
+        } else {
+            most(first, ties, |m| {
+                let d = dot(m);
+                let a = u128::from(d.unsigned_abs());
+                let sq = ((a * a) << u32::from(m < 4)) as i128;
+                if d < 0 { -sq } else { sq }
+            })
         }
-        best.0
     }
 
     /// The search values of `u`.
@@ -1187,6 +1188,22 @@ impl<const FORWARD: bool> Engine<FORWARD> {
         let pad = |i: usize| (i / w + 1) * self.stride + i % w + 1;
         nodes.windows(2).map(|s| self.step_cost(pad(s[0]), pad(s[1]))).sum()
     }
+}
+
+/// Of move `first` and the later-listed moves `ties`, the one of largest `score`, the first
+/// listed on equal scores.
+#[inline(always)]
+fn most<T: Ord>(first: usize, mut ties: u32, score: impl Fn(usize) -> T) -> usize {
+    let mut best = (first, score(first));
+    while ties != 0 {
+        let m = ties.trailing_zeros() as usize;
+        ties &= ties - 1;
+        let c = score(m);
+        if best.1 < c {
+            best = (m, c);
+        }
+    }
+    best.0
 }
 
 /// The legal moves out of a free cell whose free neighbours are `free` (move bits): an

@@ -161,8 +161,9 @@ impl LazyRadix {
         }
     }
 
-    /// Queues `node` with key `(k1, k2)`, or changes its key.
-    #[inline]
+    /// Queues `node` with key `(k1, k2)`, or changes its key (inlined: the repair's hot
+    /// loop calls it for every lowered rhs).
+    #[inline(always)]
     pub(crate) fn set(&mut self, node: usize, k1: u64, k2: u64) {
         let s = self.stamp[node];
         // Odd after: +2 from a queued (odd) stamp, +1 from an unqueued (even) one.
