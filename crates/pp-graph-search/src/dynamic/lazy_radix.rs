@@ -8,16 +8,26 @@
 //!         a new entry with a new stamp, removing bumps the stamp: older entries are stale
 //!         and dropped when met (no decrease-key, no positions to keep up to date)
 //! floor   `last`, a lower bound of every held k1 (the least k1 refilled)
-//! level   the entries with k1 = last in a binary max-heap of !(k2, node, stamp) as a u128
-//! radix   the entries with k1 > last, in bucket b = 64 − lzcnt(k1 ⊕ last) (1..=64):
-//!         unordered vectors, O(1) push; a bit map of the non-empty ones
+//! level   the entries with k1 = last as !(k2, node, stamp) in a u128, the largest first:
+//!         those a refill brought in a vector sorted once (popped from its end), those
+//!         pushed since in a binary max-heap (`extra`); the top is the larger of the two
+//!         tops (sorting the refilled ones costs about half of heapifying them and popping
+//!         them one by one through the heap)
+//! radix   the entries with k1 > last, by base-256 digits (bytes): in bucket (j, v) where j
+//!         is the highest byte in which k1 differs from last and v is k1's byte there
+//!         (256 · j + v, 2048 buckets, in k1 order): unordered vectors, O(1) push; a bit map
+//!         of the non-empty ones. Refilling from bucket (j, v) leaves every other bucket's
+//!         entries where they are (the new last still has byte v at j) and files the
+//!         bucket's own at bytes below j: an entry moves at most 8 times, not 64 (the
+//!         binary radix heap's 1 to 2 bits per move on D* Lite's keys were most of the
+//!         refills' instructions)
 //! below   entries pushed with k1 < last (D* Lite's re-keyed nodes near the robot between
 //!         two repairs, and the repair's wave from them until it passes `last`) in a binary
 //!         heap on (k1, k2, node): they pop first. (Lowering `last` to them instead re-filed
 //!         the open frontier near the floor at every replan: 1–10% more instructions.)
 //! top     the level's top when live (stale ones are popped); else the least non-empty
 //!         bucket holds the least k1s: `last` becomes the least live one, its entries go to
-//!         the level (heapified at once), the rest to lower buckets, stale ones are dropped
+//!         the level (sorted at once), the rest to lower buckets, stale ones are dropped
 //! compact when the entries outnumber twice the queued nodes (plus a slack), the stale ones
 //!         are dropped everywhere: memory stays O(queued), and no stale entry lives long
 //!         enough for its node's stamp to wrap around to its own
@@ -45,8 +55,14 @@ fn tie(e: &Entry) -> u128 {
     !(u128::from(e.k2) << 64 | u128::from(e.node) << 32 | u128::from(e.stamp))
 }
 
-/// Buckets 1..=64 (index 0 unused).
-const BUCKETS: usize = 65;
+/// Bits per digit of the radix buckets.
+const DIGIT: u32 = 8;
+/// Values of a digit.
+const VALUES: usize = 1 << DIGIT;
+/// Buckets: 8 digits of 256 values.
+const BUCKETS: usize = 64 / DIGIT as usize * VALUES;
+/// Words of the non-empty buckets' bit map.
+const WORDS: usize = BUCKETS / 64;
 
 /// Stale entries tolerated beyond twice the queued nodes before a compaction.
 const SLACK: usize = 4096;
@@ -65,10 +81,12 @@ pub(crate) struct LazyRadix {
     /// The floor: every held entry's `k1` is at least this (`below`'s excepted).
     last: u64,
     /// The entries with `k1 = last`, by [`tie`].
-    level: BinaryHeap<u128>,
+    level: Vec<u128>,
+    /// The entries with `k1 = last` pushed since the last refill, by [`tie`].
+    extra: BinaryHeap<u128>,
     buckets: Vec<Vec<Entry>>,
-    /// Bit `b − 1` set when bucket `b` may be non-empty.
-    nonempty: u64,
+    /// Bit `b % 64` of word `b / 64` set when bucket `b` may be non-empty.
+    nonempty: [u64; WORDS],
     /// Entries pushed with `k1 < last`, by `(k1, k2, node)`.
     below: BinaryHeap<Reverse<(u64, u64, u32, u32)>>,
     scratch: Vec<Entry>,
@@ -89,9 +107,10 @@ impl LazyRadix {
             held: 0,
             pushes: 0,
             last: 0,
-            level: BinaryHeap::new(),
+            level: Vec::new(),
+            extra: BinaryHeap::new(),
             buckets: vec![Vec::new(); BUCKETS],
-            nonempty: 0,
+            nonempty: [0; WORDS],
             below: BinaryHeap::new(),
             scratch: Vec::new(),
         }
@@ -109,25 +128,42 @@ impl LazyRadix {
         self.stamp[node] & 1 == 1
     }
 
+    /// The bucket of `k1 > last` (see the module doc).
     #[inline(always)]
     fn bucket_of(&self, k1: u64) -> usize {
-        64 - (k1 ^ self.last).leading_zeros() as usize
+        let j = (63 - (k1 ^ self.last).leading_zeros()) / DIGIT;
+        j as usize * VALUES + ((k1 >> (j * DIGIT)) as usize & (VALUES - 1))
+    }
+
+    #[inline(always)]
+    fn mark(&mut self, b: usize) {
+        self.nonempty[b / 64] |= 1 << (b % 64);
+    }
+
+    /// The least bucket that may be non-empty, its bit cleared.
+    #[inline(always)]
+    fn take_least(&mut self) -> Option<usize> {
+        let w = self.nonempty.iter().position(|&w| w != 0)?;
+        let b = self.nonempty[w].trailing_zeros() as usize;
+        self.nonempty[w] &= self.nonempty[w] - 1;
+        Some(w * 64 + b)
     }
 
     /// Files `e` (`k1 ≥ last`) in the level or its bucket.
     #[inline(always)]
     fn file(&mut self, e: Entry) {
         if e.k1 == self.last {
-            self.level.push(tie(&e));
+            self.extra.push(tie(&e));
         } else {
             let b = self.bucket_of(e.k1);
             self.buckets[b].push(e);
-            self.nonempty |= 1 << (b - 1);
+            self.mark(b);
         }
     }
 
-    /// Queues `node` with key `(k1, k2)`, or changes its key.
-    #[inline]
+    /// Queues `node` with key `(k1, k2)`, or changes its key (inlined: the repair's hot
+    /// loop calls it for every lowered rhs).
+    #[inline(always)]
     pub(crate) fn set(&mut self, node: usize, k1: u64, k2: u64) {
         let s = self.stamp[node];
         // Odd after: +2 from a queued (odd) stamp, +1 from an unqueued (even) one.
@@ -173,13 +209,24 @@ impl LazyRadix {
             self.held -= 1;
         }
         loop {
-            while let Some(&t) = self.level.peek() {
+            loop {
+                // The larger tie of the two tops (never equal: stamps differ).
+                let (t, sorted) = match (self.level.last(), self.extra.peek()) {
+                    (Some(&a), Some(&b)) => (a.max(b), b < a),
+                    (Some(&a), None) => (a, true),
+                    (None, Some(&b)) => (b, false),
+                    (None, None) => break,
+                };
                 let t = !t;
                 let (node, stamp) = ((t >> 32) as u32, t as u32);
                 if self.stamp[node as usize] == stamp {
                     return Some(Entry { k1: self.last, k2: (t >> 64) as u64, node, stamp });
                 }
-                self.level.pop();
+                if sorted {
+                    self.level.pop();
+                } else {
+                    self.extra.pop();
+                }
                 self.held -= 1;
             }
             if !self.refill() {
@@ -192,9 +239,7 @@ impl LazyRadix {
     /// `k1`; `false` when no live entry is left.
     #[cold]
     fn refill(&mut self) -> bool {
-        while self.nonempty != 0 {
-            let b = self.nonempty.trailing_zeros() as usize + 1;
-            self.nonempty &= !(1 << (b - 1));
+        while let Some(b) = self.take_least() {
             let mut v = std::mem::take(&mut self.buckets[b]);
             let before = v.len();
             let stamp = &self.stamp;
@@ -202,17 +247,19 @@ impl LazyRadix {
             self.held -= before - v.len();
             if let Some(least) = v.iter().map(|e| e.k1).min() {
                 self.last = least;
-                let mut level = std::mem::take(&mut self.level).into_vec();
+                let mut level = std::mem::take(&mut self.level);
                 for e in v.drain(..) {
                     if e.k1 == least {
                         level.push(tie(&e));
                     } else {
+                        // Below `b`: the entry shares b's digits with the new last.
                         let b = self.bucket_of(e.k1);
                         self.buckets[b].push(e);
-                        self.nonempty |= 1 << (b - 1);
+                        self.mark(b);
                     }
                 }
-                self.level = BinaryHeap::from(level);
+                level.sort_unstable();
+                self.level = level;
             }
             // Keep the emptied bucket's allocation.
             self.buckets[b] = v;
@@ -228,18 +275,23 @@ impl LazyRadix {
     fn compact(&mut self) {
         let stamp = &self.stamp;
         let live = |e: &Entry| stamp[e.node as usize] == e.stamp;
-        self.level.retain(|&t| {
+        let tie_live = |&t: &u128| {
             let t = !t;
             stamp[(t >> 32) as u32 as usize] == t as u32
-        });
+        };
+        // `retain` keeps the sorted order.
+        self.level.retain(tie_live);
+        self.extra.retain(tie_live);
         self.below.retain(|&Reverse((_, _, node, s))| stamp[node as usize] == s);
-        let mut bits = self.nonempty;
-        while bits != 0 {
-            let b = bits.trailing_zeros() as usize + 1;
-            bits &= bits - 1;
-            self.buckets[b].retain(live);
-            if self.buckets[b].is_empty() {
-                self.nonempty &= !(1 << (b - 1));
+        for w in 0..WORDS {
+            let mut bits = self.nonempty[w];
+            while bits != 0 {
+                let b = w * 64 + bits.trailing_zeros() as usize;
+                bits &= bits - 1;
+                self.buckets[b].retain(live);
+                if self.buckets[b].is_empty() {
+                    self.nonempty[w] &= !(1 << (b % 64));
+                }
             }
         }
         self.held = self.live;
@@ -250,14 +302,12 @@ impl LazyRadix {
     fn drain_all(&mut self) -> Vec<Entry> {
         let mut all = std::mem::take(&mut self.scratch);
         let last = self.last;
-        all.extend(self.level.drain().map(|t| {
+        all.extend(self.level.drain(..).chain(self.extra.drain()).map(|t| {
             let t = !t;
             Entry { k1: last, k2: (t >> 64) as u64, node: (t >> 32) as u32, stamp: t as u32 }
         }));
         all.extend(self.below.drain().map(|Reverse((k1, k2, node, stamp))| Entry { k1, k2, node, stamp }));
-        while self.nonempty != 0 {
-            let b = self.nonempty.trailing_zeros() as usize + 1;
-            self.nonempty &= self.nonempty - 1;
+        while let Some(b) = self.take_least() {
             all.append(&mut self.buckets[b]);
         }
         all
