@@ -1420,6 +1420,39 @@ mod tests {
 
         /// The word-wide map build against the per-cell definition: widths around the 8- and
         /// 64-cell chunk edges, any occupancy, with and without costs.
+        /// `toward`'s two exact forms agree: a root far enough away that the cosines are
+        /// compared in `i128` (`|dx| + |dy| ≥ 2³¹`) in the same direction as a near one (the
+        /// `i64` form) gives the same move, and that move has the largest cosine by a direct
+        /// floating-point computation (to a margin: exact ties pick the first listed).
+        #[test]
+        fn toward_picks_the_same_move_near_and_far(
+            dx in -40i64..40,
+            dy in -40i64..40,
+            ties in 1u32..256,
+        ) {
+            prop_assume!(dx != 0 || dy != 0);
+            let grid = Grid2::new(5, 5).unwrap();
+            let e = Engine::<false>::new(grid, Movement2::EIGHT, (Cell2::new(0, 0), "goal"), (Cell2::new(4, 4), "start")).unwrap();
+            let s = e.stride * 3 + 3;
+            let (x, y) = e.xy(s);
+            let (x, y) = (x as i64, y as i64);
+            let first = ties.trailing_zeros() as usize;
+            let rest = ties & (ties - 1);
+            let scale = (1i64 << 31) / (dx.abs() + dy.abs()) + 1;
+            let near = e.toward(s, (x + dx, y + dy), first, rest);
+            let far = e.toward(s, (x + dx * scale, y + dy * scale), first, rest);
+            prop_assert_eq!(near, far);
+            let cos = |m: usize| {
+                let (mx, my) = (MOVE_DX[m] as f64, MOVE_DY[m] as f64);
+                (mx * dx as f64 + my * dy as f64) / (mx.hypot(my) * (dx as f64).hypot(dy as f64))
+            };
+            for m in 0..8 {
+                if ties >> m & 1 == 1 {
+                    prop_assert!(cos(m) <= cos(near) + 1e-12, "move {} beats {}", m, near);
+                }
+            }
+        }
+
         #[test]
         fn the_map_build_matches_the_per_cell_definition(
             width in 1u32..140,
