@@ -65,16 +65,25 @@ const G_BITS: u32 = 60;
 pub(crate) const KM_LIMIT: u64 = 1 << 61;
 
 /// LPA*'s first search keeps a cell's state in one word (`Engine::words`), as the grid fast
-/// path does (`GridSearchState`), but without a generation (the generated cells are cleared
-/// one by one when the search is discarded):
-/// `0` unseen; open at g reached by move m: `W_OPEN | (W_G_MAX − g) << 4 | m` (m = 8 for the
-/// root); closed: that word `| W_CLOSED`. A successor's word at g improves on the stored one
-/// exactly when the stored word is below it: one load and one comparison.
-const W_CLOSED: u64 = 1 << 63;
-const W_OPEN: u64 = 1 << 62;
-/// Every finite g is below `2^W_G_BITS` forward (the scale is chosen so).
+/// path does (`GridSearchState`), with a generation folded into the stored value, so a
+/// discarded search is forgotten in O(1): each search has a top `T` (`Engine::word_top`)
+/// and stores `(T − g) << W_SHIFT | m` for a cell open at g reached by move m (m = 8 for the
+/// root), closed: that word `| W_CLOSED`. A search's tops lie more than any of its g
+/// (`span`: n cells times the longest step) above the last search's, so every word of an
+/// earlier search (or never written, 0) is below `Engine::word_floor` and every word of
+/// this one at or above it; when the next top would not fit in 59 bits, the words are
+/// cleared and the tops start again. A successor's word at g improves on the stored one
+/// exactly when the stored word is below it: one load and one comparison (a closed cell's
+/// g is exact, at most any later offer: the heuristic is consistent, exactly, so an equal
+/// offer leaves it, by the closed bit, and no offer is below it).
+const W_CLOSED: u64 = 1 << 4;
+/// The stored value's shift (below it the closed bit and the move).
+const W_SHIFT: u32 = 5;
+/// The largest top: the stored value's 59 bits.
+const W_TOP_MAX: u64 = (1 << (64 - W_SHIFT)) - 1;
+/// Every finite g is below `2^W_G_BITS` forward (the scale is chosen so): a search's
+/// `span` is below 2⁵⁸, so at least two searches fit between clears.
 const W_G_BITS: u32 = 58;
-const W_G_MAX: u64 = (1 << W_G_BITS) - 1;
 /// The root's arrival move in its word: none.
 const W_ROOT: u64 = 8;
 
@@ -150,9 +159,12 @@ pub(crate) struct Engine<const FORWARD: bool> {
     open_list: Vec<usize>,
     touched: Vec<usize>,
     marked: Vec<bool>,
-    /// Forward only: LPA*'s first search's state, one word per padded cell (see `W_OPEN`),
-    /// all zero but while `compact`.
+    /// Forward only: LPA*'s first search's state, one word per padded cell (see
+    /// `W_CLOSED`); a word is the last search's when at least `word_floor`, else unseen.
     words: Vec<u64>,
+    /// The last first search's top and its words' least value (see `W_CLOSED`).
+    word_top: u64,
+    word_floor: u64,
     /// The last first search's state is in `words` only, not yet in `nodes` (forward).
     compact: bool,
 }
@@ -224,6 +236,8 @@ impl<const FORWARD: bool> Engine<FORWARD> {
             touched: Vec::new(),
             marked: if FORWARD { vec![false; n] } else { Vec::new() },
             words: if FORWARD { vec![0; n] } else { Vec::new() },
+            word_top: 0,
+            word_floor: 0,
             compact: false,
         };
         // The start is checked first, as the generic planners do.
@@ -599,12 +613,9 @@ impl<const FORWARD: bool> Engine<FORWARD> {
     /// Forgets the search: every g and rhs ∞ but the root's rhs, 0.
     fn reset(&mut self) {
         if std::mem::take(&mut self.compact) {
-            // The first search's state never left its words (the generated cells and the
-            // root, all in the open list).
+            // The first search's state never left its words, which the next search's
+            // generation makes unseen.
             self.pending = false;
-            for &s in &self.open_list {
-                self.words[s] = 0;
-            }
         }
         if std::mem::take(&mut self.pending) && FORWARD {
             // The open nodes were never queued (nor marked): forget their values too.
@@ -957,7 +968,7 @@ impl<const FORWARD: bool> Engine<FORWARD> {
 
     /// LPA*'s first search: [`Engine::first_search_nodes`]'s A* (the same order: f, then
     /// larger g, then smaller cell index; the same expansions, open nodes and values) on one
-    /// word per cell (see [`W_OPEN`]) instead of the 16-byte g and rhs, relaxing the moves of
+    /// word per cell (see [`W_CLOSED`]) instead of the 16-byte g and rhs, relaxing the moves of
     /// the grid fast path's table: legal, and not one that the expanded cell's parent side
     /// provably reaches at most as cheaply (`grid_astar`'s `SKIP_ORTH_FROM_PARENT` and
     /// `DOMINATED`, which skip exactly relaxations that cannot lower a value, so every
@@ -977,19 +988,28 @@ impl<const FORWARD: bool> Engine<FORWARD> {
         let mut open_list = std::mem::take(&mut self.open_list);
         let mut words = std::mem::take(&mut self.words);
         open_list.clear();
-        // The word of an open cell at g is `base - (g << 4)` plus its move.
-        let base = W_OPEN | W_G_MAX << 4;
+        // A new generation: every g of this search is below `span` (fewer than n steps).
+        let n = words.len();
+        let span = n as u64 * self.diag * self.max_cost;
+        if W_TOP_MAX - self.word_top < span {
+            words.fill(0);
+            self.word_top = 0;
+        }
+        let floor = (self.word_top + 1) << W_SHIFT;
+        self.word_top += span;
+        self.word_floor = floor;
+        // The word of an open cell at g is `base - (g << W_SHIFT)` plus its move.
+        let base = self.word_top << W_SHIFT;
         let root = self.root;
         words[root] = base | W_ROOT;
         open_list.push(root);
         self.first.push(f0, 0, !(root as u32));
         let (mut open, mut max_open, mut generated) = (1usize, 1usize, 0usize);
-        let n = words.len();
-        while let Some((code, gu)) = self.first.pop_live(|c| words[!c as usize] < W_CLOSED) {
+        while let Some((code, gu)) = self.first.pop_live(|c| words[!c as usize] & W_CLOSED == 0) {
             let u = !code as usize;
             let word = words[u];
             // Stale: expanded since (with its current, least value).
-            if W_CLOSED <= word {
+            if word & W_CLOSED != 0 {
                 continue;
             }
             words[u] = word | W_CLOSED;
@@ -1003,10 +1023,10 @@ impl<const FORWARD: bool> Engine<FORWARD> {
                 moves &= moves - 1;
                 let s = u.wrapping_add_signed(self.offset[m]);
                 let v = self.offer(u, s, m) + gu;
-                let new = base - (v << 4);
+                let new = base - (v << W_SHIFT);
                 let old = words[s];
                 if old < new {
-                    if old == 0 {
+                    if old < floor {
                         generated += 1;
                         open += 1;
                         open_list.push(s);
@@ -1032,11 +1052,11 @@ impl<const FORWARD: bool> Engine<FORWARD> {
     #[inline(always)]
     fn word_g(&self, u: usize) -> u64 {
         let w = self.words[u];
-        if w < W_CLOSED { INF } else { W_G_MAX - (w >> 4 & W_G_MAX) }
+        if w < self.word_floor || w & W_CLOSED == 0 { INF } else { self.word_top - (w >> W_SHIFT) }
     }
 
     /// Moves the compact first search's values into g and rhs (closed: g = rhs = its value;
-    /// open: rhs = its value), clearing the words; the search is then as
+    /// open: rhs = its value); the search is then as
     /// [`Engine::first_search_nodes`] leaves it. A no-op unless `compact`.
     ///
     /// The skipped relaxations are relaxed first: each offers at most what a cheaper way
@@ -1051,24 +1071,26 @@ impl<const FORWARD: bool> Engine<FORWARD> {
             return;
         }
         let table = crate::grid_astar::relax_table_of(self.movement, self.max_cost != 1);
-        let base = W_OPEN | W_G_MAX << 4;
+        let (top, floor) = (self.word_top, self.word_floor);
+        let base = top << W_SHIFT;
         for i in 0..self.open_list.len() {
+            // Every listed cell is this search's.
             let u = self.open_list[i];
             let word = self.words[u];
-            if word < W_CLOSED {
+            if word & W_CLOSED == 0 {
                 continue;
             }
-            let gu = W_G_MAX - (word >> 4 & W_G_MAX);
+            let gu = top - (word >> W_SHIFT);
             let relaxed = u32::from(table[(word & 15) as usize][usize::from(self.free[u])]);
             let mut skipped = self.moves(u) & !relaxed;
             while skipped != 0 {
                 let m = skipped.trailing_zeros() as usize;
                 skipped &= skipped - 1;
                 let s = u.wrapping_add_signed(self.offset[m]);
-                let new = base - ((self.offer(u, s, m) + gu) << 4);
+                let new = base - ((self.offer(u, s, m) + gu) << W_SHIFT);
                 let old = self.words[s];
                 if old < new {
-                    if old == 0 {
+                    if old < floor {
                         self.open_list.push(s);
                     }
                     self.words[s] = new | m as u64;
@@ -1076,9 +1098,9 @@ impl<const FORWARD: bool> Engine<FORWARD> {
             }
         }
         for &s in &self.open_list {
-            let w = std::mem::take(&mut self.words[s]);
-            let v = !(W_G_MAX - (w >> 4 & W_G_MAX));
-            self.nodes[s] = if W_CLOSED <= w { [v, v] } else { [FRESH[0], v] };
+            let w = self.words[s];
+            let v = !(top - (w >> W_SHIFT));
+            self.nodes[s] = if w & W_CLOSED != 0 { [v, v] } else { [FRESH[0], v] };
         }
     }
 
@@ -1101,7 +1123,7 @@ impl<const FORWARD: bool> Engine<FORWARD> {
         let mut at = self.target;
         while at != self.root {
             let word = self.words[at];
-            let g = W_G_MAX - (word >> 4 & W_G_MAX);
+            let g = self.word_top - (word >> W_SHIFT);
             let mut m = BACK[(word & 15) as usize];
             let mut earlier = self.moves(at) & ((1 << m) - 1);
             while earlier != 0 {
@@ -1351,7 +1373,6 @@ mod tests {
             prop_assert!(words.generated <= plain.generated);
             words.hand_over();
             plain.hand_over();
-            prop_assert!(words.words.iter().all(|&w| w == 0));
             prop_assert_eq!(&words.nodes, &plain.nodes);
             let mut a = Vec::new();
             while let Some(e) = words.top() {
@@ -1364,6 +1385,62 @@ mod tests {
                 plain.dequeue(e.node as usize);
             }
             prop_assert_eq!(a, b);
+        }
+
+        /// LPA*'s first searches one after another on the same words (the robot moving, cells
+        /// changing in between), the tops starting near the largest so that the words are
+        /// cleared and the tops start again on the way: each search the same path and
+        /// expansions as a new engine's on the same grid.
+        #[test]
+        fn restarted_first_searches_forget_the_earlier_ones(
+            width in 1u32..20,
+            height in 1u32..20,
+            seed in any::<u64>(),
+            costs in any::<bool>(),
+            movement in 0usize..3,
+            before_wrap in 0u64..4,
+        ) {
+            let movement = [Movement2::FOUR, Movement2::EIGHT, Movement2::EIGHT_CUTTING][movement];
+            let (mut grid, mut next) = crate::grid_astar::random_grid(width, height, seed, 4, costs.then_some((3, 6)));
+            let goal = grid.cell((next() % grid.n_cells() as u64) as usize);
+            grid.set_blocked(goal, false);
+            let mut start = grid.cell((next() % grid.n_cells() as u64) as usize);
+            grid.set_blocked(start, false);
+            let mut e = Engine::<true>::new(grid, movement, (start, "start"), (goal, "goal")).unwrap();
+            let span = e.words.len() as u64 * e.diag * e.max_cost;
+            e.word_top = W_TOP_MAX - before_wrap * span - next() % span;
+            for _ in 0..8 {
+                if next() % 2 == 0 {
+                    let c = e.grid().cell((next() % e.grid().n_cells() as u64) as usize);
+                    if c != goal && c != start {
+                        let change = if e.grid().is_blocked(c) { CellChange::Free } else { CellChange::Block };
+                        e.update_cells(&[(c, change)]).unwrap();
+                    }
+                }
+                // Restart at another free cell; else the search is repaired (the same cost).
+                let c = e.grid().cell((next() % e.grid().n_cells() as u64) as usize);
+                let restarted = match e.free_node("start", c) {
+                    Ok(r) if r != e.root => {
+                        start = c;
+                        e.restart_at_root(r);
+                        true
+                    }
+                    _ => false,
+                };
+                let mut fresh = Engine::<true>::new(e.grid().clone(), movement, (start, "start"), (goal, "goal")).unwrap();
+                let (got, got_stats) = e.compute_path();
+                let (want, want_stats) = fresh.compute_path();
+                if restarted {
+                    prop_assert_eq!(got, want);
+                    prop_assert_eq!(got_stats.expanded, want_stats.expanded);
+                } else {
+                    let cost = |p: &Option<NodePath>| p.as_ref().map(|p| p.cost);
+                    match (cost(&got), cost(&want)) {
+                        (Some(a), Some(b)) => prop_assert!((a - b).abs() <= 1e-9 * b.max(1.0)),
+                        (a, b) => prop_assert_eq!(a, b),
+                    }
+                }
+            }
         }
 
         /// The path reads' branch-free least lookahead against the loop over the legal moves
