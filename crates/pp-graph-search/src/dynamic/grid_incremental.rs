@@ -1130,7 +1130,12 @@ impl<const FORWARD: bool> Engine<FORWARD> {
                 let e = earlier.trailing_zeros() as usize;
                 earlier &= earlier - 1;
                 let t = at.wrapping_add_signed(self.offset[e]);
-                if self.look_cost(at, t, e).saturating_add(self.word_g(t)) == g {
+                // `word_g` without the generation test: an earlier search's closed word
+                // decodes to at least `span` above any g of this one (a field of at most
+                // the last top, and no top is below a field), so it never ties.
+                let wt = self.words[t];
+                let gt = if wt & W_CLOSED != 0 { self.word_top - (wt >> W_SHIFT) } else { INF };
+                if self.look_cost(at, t, e).saturating_add(gt) == g {
                     m = e;
                     break;
                 }
