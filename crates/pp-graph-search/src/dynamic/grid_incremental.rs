@@ -806,10 +806,10 @@ impl<const FORWARD: bool> Engine<FORWARD> {
     /// The generic planners' loop with the two queues merged (see the module doc).
     #[inline(never)]
     fn repair(&mut self, stats: &mut SearchStats) {
+        let mut top = self.top();
         loop {
             let t = self.node(self.target);
             let kt1 = t.g.min(t.rhs).saturating_add(self.km);
-            let top = self.top();
             let need = top.is_some_and(|e| e.k1 < kt1 || (e.k1 == kt1 && e.k2 < OVER));
             if !(need || t.g != t.rhs) {
                 break;
@@ -817,9 +817,26 @@ impl<const FORWARD: bool> Engine<FORWARD> {
             let Some(e) = top else { break };
             let u = e.node as usize;
             let k_new = self.key(u);
+            // The entry leaves the queue now (u stays queued, without an entry, until it is
+            // re-keyed or expanded), not as a stale entry at a later `top`.
+            self.heap.pop_top();
             if (e.k1, e.k2) < k_new {
-                self.heap.set(u, k_new.0, k_new.1);
-                continue;
+                // The generic loop pushes the new key and pops again: u comes back at once,
+                // and is expanded, exactly when its new key is below the next entry's (one
+                // live entry per node, popped in (k1, k2, node) order). Then u is expanded
+                // here without the push and the later pop, after the same stopping test.
+                let next = self.top();
+                if next.is_some_and(|n| (n.k1, n.k2, n.node) < (k_new.0, k_new.1, e.node)) {
+                    // `next` stays the top: u's key is above it.
+                    self.heap.set(u, k_new.0, k_new.1);
+                    top = next;
+                    continue;
+                }
+                let need = k_new.0 < kt1 || (k_new.0 == kt1 && k_new.1 < OVER);
+                if !(need || t.g != t.rhs) {
+                    self.heap.set(u, k_new.0, k_new.1);
+                    break;
+                }
             }
             stats.expanded += 1;
             let n = self.node(u);
@@ -859,6 +876,7 @@ impl<const FORWARD: bool> Engine<FORWARD> {
                 }
                 self.update_vertex(u);
             }
+            top = self.top();
         }
     }
 

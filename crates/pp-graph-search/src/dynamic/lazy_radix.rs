@@ -235,6 +235,31 @@ impl LazyRadix {
         }
     }
 
+    /// Takes out of the queue the entry [`LazyRadix::top`] just returned, its node left
+    /// queued without an entry (its stamp unchanged): the caller then gives it a key with
+    /// [`LazyRadix::set`] or removes it, before any `clear` or `rekey`. Only `set` calls
+    /// (of other nodes, with keys above it) may come between that `top` and this call: the
+    /// entry is still the top of `below` when `below` is non-empty (its top is live), else
+    /// the larger of the level's two tops. The repair takes each entry it expands or
+    /// re-keys out this way rather than leaving it to be dropped as stale by a later `top`.
+    #[inline(always)]
+    pub(crate) fn pop_top(&mut self) {
+        if self.below.pop().is_none() {
+            match (self.level.last(), self.extra.peek()) {
+                (Some(&a), Some(&b)) if b > a => {
+                    self.extra.pop();
+                }
+                (Some(_), _) => {
+                    self.level.pop();
+                }
+                _ => {
+                    self.extra.pop();
+                }
+            }
+        }
+        self.held -= 1;
+    }
+
     /// Moves the least live `k1`'s entries into the (empty) level, raising `last` to that
     /// `k1`; `false` when no live entry is left.
     #[cold]
@@ -294,7 +319,9 @@ impl LazyRadix {
                 }
             }
         }
-        self.held = self.live;
+        // Not `live`: a node taken out by `pop_top` is queued without an entry.
+        self.held =
+            self.level.len() + self.extra.len() + self.below.len() + self.buckets.iter().map(Vec::len).sum::<usize>();
         self.pushes = 0;
     }
 
@@ -369,6 +396,8 @@ mod tests {
         Remove(usize),
         Pop,
         Top,
+        TakeTopSet(u64, u64),
+        TakeTopRemove,
         Rekey(u64),
         Clear,
     }
@@ -379,10 +408,12 @@ mod tests {
         let k1 = prop_oneof![0u64..40, any::<u64>()];
         let k2 = prop_oneof![0u64..4, any::<u64>()];
         prop_oneof![
-            6 => (0usize..40, k1, k2).prop_map(|(n, a, b)| Op::Set(n, a, b)),
+            6 => (0usize..40, k1.clone(), k2.clone()).prop_map(|(n, a, b)| Op::Set(n, a, b)),
             2 => (0usize..40).prop_map(Op::Remove),
             4 => Just(Op::Pop),
             1 => Just(Op::Top),
+            2 => (k1, k2).prop_map(|(a, b)| Op::TakeTopSet(a, b)),
+            1 => Just(Op::TakeTopRemove),
             1 => (0u64..5).prop_map(Op::Rekey),
             1 => Just(Op::Clear),
         ]
@@ -418,6 +449,27 @@ mod tests {
                     Op::Top => {
                         let l = least();
                         prop_assert_eq!(h.top().map(|e| (e.k1, e.k2, e.node as usize)), l);
+                    }
+                    Op::TakeTopSet(a, b) => {
+                        let l = least();
+                        let got = h.top().map(|e| (e.k1, e.k2, e.node as usize));
+                        prop_assert_eq!(got, l);
+                        if let Some((_, _, n)) = l {
+                            h.pop_top();
+                            prop_assert!(h.contains(n));
+                            h.set(n, a, b);
+                            want.insert(n, (a, b));
+                        }
+                    }
+                    Op::TakeTopRemove => {
+                        let l = least();
+                        let got = h.top().map(|e| (e.k1, e.k2, e.node as usize));
+                        prop_assert_eq!(got, l);
+                        if let Some((_, _, n)) = l {
+                            h.pop_top();
+                            h.remove(n);
+                            want.remove(&n);
+                        }
                     }
                     Op::Rekey(m) => {
                         let f = |n: usize| ((n as u64 * 7) % (m + 1), n as u64 % 3);
