@@ -1362,6 +1362,23 @@ mod tests {
     use super::*;
     use proptest::prelude::*;
 
+    const MOVEMENTS: [Movement2; 3] = [Movement2::FOUR, Movement2::EIGHT, Movement2::EIGHT_CUTTING];
+
+    /// A cell drawn from `next`.
+    fn random_cell(grid: &Grid2, next: &mut impl FnMut() -> u64) -> Cell2 {
+        grid.cell((next() % grid.n_cells() as u64) as usize)
+    }
+
+    /// A random grid (a quarter blocked; with `costs`, a third of the rest costing 1–6) with
+    /// two cells drawn from it and freed, in draw order, and the generator for later draws.
+    fn random_problem(width: u32, height: u32, seed: u64, costs: bool) -> (Grid2, Cell2, Cell2, impl FnMut() -> u64) {
+        let (mut grid, mut next) = crate::grid_astar::random_grid(width, height, seed, 4, costs.then_some((3, 6)));
+        let (a, b) = (random_cell(&grid, &mut next), random_cell(&grid, &mut next));
+        grid.set_blocked(a, false);
+        grid.set_blocked(b, false);
+        (grid, a, b, next)
+    }
+
     proptest! {
         /// LPA*'s first search on words with the fast path's pruned relaxations against the
         /// first search on g and rhs: the same expansions and path, and
@@ -1375,11 +1392,8 @@ mod tests {
             costs in any::<bool>(),
             movement in 0usize..3,
         ) {
-            let movement = [Movement2::FOUR, Movement2::EIGHT, Movement2::EIGHT_CUTTING][movement];
-            let (mut grid, mut next) = crate::grid_astar::random_grid(width, height, seed, 4, costs.then_some((3, 6)));
-            let (start, goal) = (grid.cell((next() % grid.n_cells() as u64) as usize), grid.cell((next() % grid.n_cells() as u64) as usize));
-            grid.set_blocked(start, false);
-            grid.set_blocked(goal, false);
+            let movement = MOVEMENTS[movement];
+            let (grid, start, goal, _) = random_problem(width, height, seed, costs);
             let mut words = Engine::<true>::new(grid.clone(), movement, (start, "start"), (goal, "goal")).unwrap();
             let mut plain = words.clone();
             let (got, got_stats) = words.compute_path();
@@ -1423,25 +1437,21 @@ mod tests {
             movement in 0usize..3,
             before_wrap in 0u64..4,
         ) {
-            let movement = [Movement2::FOUR, Movement2::EIGHT, Movement2::EIGHT_CUTTING][movement];
-            let (mut grid, mut next) = crate::grid_astar::random_grid(width, height, seed, 4, costs.then_some((3, 6)));
-            let goal = grid.cell((next() % grid.n_cells() as u64) as usize);
-            grid.set_blocked(goal, false);
-            let mut start = grid.cell((next() % grid.n_cells() as u64) as usize);
-            grid.set_blocked(start, false);
+            let movement = MOVEMENTS[movement];
+            let (grid, goal, mut start, mut next) = random_problem(width, height, seed, costs);
             let mut e = Engine::<true>::new(grid, movement, (start, "start"), (goal, "goal")).unwrap();
             let span = e.words.len() as u64 * e.diag * e.max_cost;
             e.word_top = W_TOP_MAX - before_wrap * span - next() % span;
             for _ in 0..8 {
                 if next() % 2 == 0 {
-                    let c = e.grid().cell((next() % e.grid().n_cells() as u64) as usize);
+                    let c = random_cell(e.grid(), &mut next);
                     if c != goal && c != start {
                         let change = if e.grid().is_blocked(c) { CellChange::Free } else { CellChange::Block };
                         e.update_cells(&[(c, change)]).unwrap();
                     }
                 }
                 // Restart at another free cell; else the search is repaired (the same cost).
-                let c = e.grid().cell((next() % e.grid().n_cells() as u64) as usize);
+                let c = random_cell(e.grid(), &mut next);
                 let restarted = match e.free_node("start", c) {
                     Ok(r) if r != e.root => {
                         start = c;
@@ -1479,12 +1489,9 @@ mod tests {
             costs in any::<bool>(),
             movement in 0usize..3,
         ) {
-            let movement = [Movement2::FOUR, Movement2::EIGHT, Movement2::EIGHT_CUTTING][movement];
-            let (mut grid, mut next) = crate::grid_astar::random_grid(width, height, seed, 4, costs.then_some((3, 6)));
-            let (a, b) = (grid.cell((next() % grid.n_cells() as u64) as usize), grid.cell((next() % grid.n_cells() as u64) as usize));
-            grid.set_blocked(a, false);
-            grid.set_blocked(b, false);
-            let block = grid.cell((next() % grid.n_cells() as u64) as usize);
+            let movement = MOVEMENTS[movement];
+            let (grid, a, b, mut next) = random_problem(width, height, seed, costs);
+            let block = random_cell(&grid, &mut next);
             let changes = if block == a || block == b { vec![] } else { vec![(block, CellChange::Block)] };
             fn check<const F: bool>(e: &Engine<F>) -> Result<(), TestCaseError> {
                 for s in 0..e.cells.len() {
