@@ -769,6 +769,10 @@ fn run<const HEURISTIC: bool, const MOVES: u8, const COSTS: bool, T: Trace>(
     (Some(NodePath { nodes, cost }), stats)
 }
 
+/// The three movements, for the crate's tests to pick from by index.
+#[cfg(test)]
+pub(crate) const MOVEMENTS: [Movement2; 3] = [Movement2::FOUR, Movement2::EIGHT, Movement2::EIGHT_CUTTING];
+
 /// A random grid for the crate's tests, and the xorshift stream that drew it (for more
 /// draws): cell `i` is blocked when its draw `r` has `r % block == 0`, else, with
 /// `Some((every, max))`, gets cost `(r >> 8) % max + 1` when `r % every == 0`.
@@ -821,7 +825,7 @@ mod tests {
             movement in 0usize..3,
             rounds in 1usize..6,
         ) {
-            let movement = [Movement2::FOUR, Movement2::EIGHT, Movement2::EIGHT_CUTTING][movement];
+            let movement = MOVEMENTS[movement];
             let (mut grid, mut next) = random_grid(width, height, seed, 4, costs.then_some((3, 9)));
             let mut map = GridAstarMap::new(&grid, movement).unwrap();
             let mut state = GridSearchState::new();

@@ -532,7 +532,7 @@ mod tests {
             batches in proptest::collection::vec(
                 (proptest::collection::vec((0usize..144, 0u8..4), 1..5), any::<bool>()), 0..6),
         ) {
-            let movement = [Movement2::FOUR, Movement2::EIGHT, Movement2::EIGHT_CUTTING][m];
+            let movement = crate::grid_astar::MOVEMENTS[m];
             let n = (w * h) as usize;
             let mut grid = Grid2::new(w, h).unwrap();
             for (i, &v) in cells.iter().enumerate().take(n) {

@@ -1362,7 +1362,7 @@ mod tests {
     use super::*;
     use proptest::prelude::*;
 
-    const MOVEMENTS: [Movement2; 3] = [Movement2::FOUR, Movement2::EIGHT, Movement2::EIGHT_CUTTING];
+    use crate::grid_astar::MOVEMENTS;
 
     /// A cell drawn from `next`.
     fn random_cell(grid: &Grid2, next: &mut impl FnMut() -> u64) -> Cell2 {

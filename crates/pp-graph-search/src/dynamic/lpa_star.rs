@@ -579,7 +579,7 @@ mod tests {
         ends: (usize, usize),
         batches: &[Batch],
     ) -> Result<(), TestCaseError> {
-        let movement = [Movement2::FOUR, Movement2::EIGHT, Movement2::EIGHT_CUTTING][m];
+        let movement = crate::grid_astar::MOVEMENTS[m];
         let n = (w * h) as usize;
         let mut grid = Grid2::new(w, h).unwrap();
         for (i, &v) in cells.iter().enumerate().take(n) {
