@@ -209,24 +209,13 @@ impl LazyRadix {
             self.held -= 1;
         }
         loop {
-            loop {
-                // The larger tie of the two tops (never equal: stamps differ).
-                let (t, sorted) = match (self.level.last(), self.extra.peek()) {
-                    (Some(&a), Some(&b)) => (a.max(b), b < a),
-                    (Some(&a), None) => (a, true),
-                    (None, Some(&b)) => (b, false),
-                    (None, None) => break,
-                };
+            while let Some((t, sorted)) = self.level_top() {
                 let t = !t;
                 let (node, stamp) = ((t >> 32) as u32, t as u32);
                 if self.stamp[node as usize] == stamp {
                     return Some(Entry { k1: self.last, k2: (t >> 64) as u64, node, stamp });
                 }
-                if sorted {
-                    self.level.pop();
-                } else {
-                    self.extra.pop();
-                }
+                self.pop_level(sorted);
                 self.held -= 1;
             }
             if !self.refill() {
@@ -244,20 +233,35 @@ impl LazyRadix {
     /// re-keys out this way rather than leaving it to be dropped as stale by a later `top`.
     #[inline(always)]
     pub(crate) fn pop_top(&mut self) {
-        if self.below.pop().is_none() {
-            match (self.level.last(), self.extra.peek()) {
-                (Some(&a), Some(&b)) if b > a => {
-                    self.extra.pop();
-                }
-                (Some(_), _) => {
-                    self.level.pop();
-                }
-                _ => {
-                    self.extra.pop();
-                }
-            }
+        if self.below.pop().is_none()
+            && let Some((_, sorted)) = self.level_top()
+        {
+            self.pop_level(sorted);
         }
         self.held -= 1;
+    }
+
+    /// The level's top tie: the larger of the sorted vector's last and `extra`'s top (never
+    /// equal: stamps differ), and whether it is the sorted vector's.
+    #[inline(always)]
+    fn level_top(&self) -> Option<(u128, bool)> {
+        match (self.level.last(), self.extra.peek()) {
+            (Some(&a), Some(&b)) => Some((a.max(b), b < a)),
+            (Some(&a), None) => Some((a, true)),
+            (None, Some(&b)) => Some((b, false)),
+            (None, None) => None,
+        }
+    }
+
+    /// Drops the level's top tie, from the sorted vector or from `extra` (see
+    /// [`LazyRadix::level_top`]).
+    #[inline(always)]
+    fn pop_level(&mut self, sorted: bool) {
+        if sorted {
+            self.level.pop();
+        } else {
+            self.extra.pop();
+        }
     }
 
     /// Moves the least live `k1`'s entries into the (empty) level, raising `last` to that
