@@ -540,6 +540,7 @@ pub fn simulate_reusing(
     let grid_belief = belief.clone();
     let reusable =
         |g: &Grid2, m: Movement2| (g.width(), g.height(), m) == (belief.width(), belief.height(), config.movement);
+    let mut plan_cells = PlanCells::new(truth.n_cells());
     let clock = Instant::now();
     let mut live = match planner {
         Replanner::DStar => Live::DStar(Box::new(DStar::new(graph, start, goal)?)),
@@ -586,6 +587,9 @@ pub fn simulate_reusing(
         steps: Vec::new(),
     });
 
+    if let Some(p) = &plan {
+        plan_cells.build(truth, p);
+    }
     let mut at = start;
     let mut index = 0; // position of `at` in the current plan
     let (mut steps, mut replans, mut cost_walked) = (0, 0, 0.0);
@@ -616,19 +620,27 @@ pub fn simulate_reusing(
         let t = Instant::now();
         live.set_start(at)?;
         if !discovered.is_empty() {
-            let old_rest = rest_cost(live.grid(), config.movement, path, index);
-            apply_to(&mut belief, &discovered);
-            live.update(&discovered)?;
             // Conservative: any freed cell or new cost may open a cheaper way.
             let cheaper = discovered.iter().any(|&(_, ch)| ch != CellChange::Block);
-            let new_rest = rest_cost(live.grid(), config.movement, path, index);
-            let dearer = !new_rest.is_finite() || old_rest + 1e-9 * old_rest.max(1.0) < new_rest;
-            if config.policy == ReplanPolicy::AnyChange || cheaper || dearer {
+            // Only blocks: the rest of the plan costs more only if a move of it became
+            // illegal, which needs a blocked cell among those of a remaining move (see
+            // `PlanCells`); then its cost on the corrected belief decides.
+            let decide = config.policy == ReplanPolicy::PathChanged && !cheaper;
+            // The plan was legal on the belief before (else it was replanned), so with
+            // blocks only its rest either costs what it did or is impassable.
+            let touched = decide && plan_cells.touches(truth, &discovered, index);
+            apply_to(&mut belief, &discovered);
+            live.update(&discovered)?;
+            let dearer = touched && rest_cost(live.grid(), config.movement, path, index).is_infinite();
+            if !decide || dearer {
                 let (p, e) = live.plan(at)?;
                 expanded_total += e;
                 replans += 1;
                 index = 0;
                 new_plan = Some(cells(&p));
+                if let Some(p) = &p {
+                    plan_cells.build(truth, p);
+                }
                 plan = p;
             }
         }
@@ -685,6 +697,54 @@ fn apply_to(grid: &mut Grid2, changes: &[(Cell2, CellChange)]) {
     }
 }
 
+/// The cells whose state a move of the plan depends on, each with the last move that does:
+/// move `k` (from node `k` to node `k + 1`) is legal on a grid while the cell it enters is
+/// free and, for a diagonal, its two corner cells allow it ([`Grid2::can_step`]), and its cost
+/// is the entered cell's. So when sensing only blocks cells, the rest of the plan from node
+/// `index` costs what it did unless a blocked cell is one of these with its last move at
+/// `index` or later: a look-up per sensed cell instead of the plan's cost summed.
+#[derive(Debug)]
+struct PlanCells {
+    /// Per grid cell: the plan's number (from 1) in the high 32 bits and its last move in the
+    /// low ones, or an older plan's number (0 for none): no clearing between plans.
+    last: Vec<u64>,
+    plan: u64,
+}
+
+impl PlanCells {
+    /// For a grid of `n` cells (zeroed memory: pages are touched only along plans).
+    fn new(n: usize) -> Self {
+        PlanCells { last: vec![0; n], plan: 0 }
+    }
+
+    /// The cells of `path` (a plan on a grid of `grid`'s size), forgetting the last plan's.
+    fn build(&mut self, grid: &Grid2, path: &NodePath) {
+        self.plan += 1;
+        let tag = self.plan << 32;
+        // Moves in order: a cell's entry ends at its last move.
+        for (k, w) in path.nodes.windows(2).enumerate() {
+            let at = tag | k as u64;
+            self.last[w[1]] = at;
+            let (a, b) = (grid.cell(w[0]), grid.cell(w[1]));
+            if a.x != b.x && a.y != b.y {
+                self.last[grid.index(Cell2::new(b.x, a.y))] = at;
+                self.last[grid.index(Cell2::new(a.x, b.y))] = at;
+            }
+        }
+    }
+
+    /// The last move of the current plan that depends on cell `i`, if any.
+    fn last_move(&self, i: usize) -> Option<usize> {
+        let e = self.last[i];
+        (e >> 32 == self.plan && self.plan != 0).then_some((e & u64::from(u32::MAX)) as usize)
+    }
+
+    /// Whether a cell of `changes` is one that a move from node `index` on depends on.
+    fn touches(&self, grid: &Grid2, changes: &[(Cell2, CellChange)], index: usize) -> bool {
+        changes.iter().any(|&(c, _)| self.last_move(grid.index(c)).is_some_and(|k| index <= k))
+    }
+}
+
 /// The cost of the plan from position `index` to its end on the belief `grid` (∞ when a
 /// step is no longer legal): what [`DynamicGrid2`]'s edge costs sum to.
 fn rest_cost(grid: &Grid2, movement: Movement2, path: &NodePath, index: usize) -> f64 {
@@ -700,4 +760,73 @@ fn rest_cost(grid: &Grid2, movement: Movement2, path: &NodePath, index: usize) -
             len * f64::from(grid.cost(b))
         })
         .sum()
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::grid_astar::{MOVEMENTS, random_grid};
+    use proptest::prelude::*;
+
+    proptest! {
+        /// The plan-cell filter against summing the plan's cost: on random grids under every
+        /// movement, an optimal plan, a robot position along it and a few random cells other
+        /// than the robot's blocked: each cell's entry is the last move that depends on it,
+        /// the rest of the plan costs exactly what it did whenever no blocked cell is one the
+        /// filter names for a remaining move, and a blocked cell of the rest of the plan is
+        /// named (and makes the rest impassable).
+        #[test]
+        fn plan_cells_name_every_block_that_can_change_the_rest_of_the_plan(
+            width in 2u32..16,
+            height in 2u32..16,
+            seed in any::<u64>(),
+            costs in any::<bool>(),
+            movement in 0usize..3,
+            blocks in 1usize..6,
+        ) {
+            let movement = MOVEMENTS[movement];
+            let (mut grid, mut next) = random_grid(width, height, seed, 5, costs.then_some((3, 6)));
+            let pick = |g: &Grid2, next: &mut dyn FnMut() -> u64| g.cell((next() % g.n_cells() as u64) as usize);
+            let (a, b) = (pick(&grid, &mut next), pick(&grid, &mut next));
+            grid.set_blocked(a, false);
+            grid.set_blocked(b, false);
+            let map = GridAstarMap::new(&grid, movement).unwrap();
+            let (path, _) = crate::grid_astar(&map, a, b, &mut GridSearchState::default(), &mut NoTrace).unwrap();
+            let Some(path) = path else { return Ok(()) };
+            let mut cells = PlanCells::new(grid.n_cells());
+            // A plan before, forgotten by the build.
+            cells.build(&grid, &NodePath { nodes: (0..grid.n_cells()).collect(), cost: 0.0 });
+            cells.build(&grid, &path);
+            // Each cell's entry is the last move that enters it or cuts its corner.
+            for i in 0..grid.n_cells() {
+                let last = path.nodes.windows(2).enumerate().filter(|(_, w)| {
+                    let (p, q) = (grid.cell(w[0]), grid.cell(w[1]));
+                    let corners = p.x != q.x && p.y != q.y;
+                    w[1] == i || (corners && [grid.index(Cell2::new(q.x, p.y)), grid.index(Cell2::new(p.x, q.y))].contains(&i))
+                }).map(|(k, _)| k).max();
+                prop_assert_eq!(cells.last_move(i), last, "cell {}", i);
+            }
+            let index = (next() % path.nodes.len() as u64) as usize;
+            let changes: Vec<_> = (0..blocks)
+                .map(|_| pick(&grid, &mut next))
+                // The robot's cell is free (it stands there).
+                .filter(|&c| grid.index(c) != path.nodes[index] && !grid.is_blocked(c))
+                .map(|c| (c, CellChange::Block))
+                .collect();
+            let old = rest_cost(&grid, movement, &path, index);
+            prop_assert!(old.is_finite());
+            let mut after = grid.clone();
+            apply_to(&mut after, &changes);
+            let new = rest_cost(&after, movement, &path, index);
+            if !cells.touches(&grid, &changes, index) {
+                prop_assert_eq!(old.to_bits(), new.to_bits());
+            }
+            for &(c, _) in &changes {
+                if path.nodes[index + 1..].contains(&grid.index(c)) {
+                    prop_assert!(cells.touches(&grid, &changes, index));
+                    prop_assert!(new.is_infinite());
+                }
+            }
+        }
+    }
 }
