@@ -275,7 +275,9 @@ enum Live {
         goal: Cell2,
     },
     GridAstar {
-        graph: Box<DynamicGrid2<Octile>>,
+        /// The belief (the map's own copy is updated with it).
+        grid: Box<Grid2>,
+        movement: Movement2,
         state: Box<GridSearchState>,
         goal: Cell2,
         /// The prepared map of the current belief; `None` until the first search.
@@ -294,7 +296,8 @@ impl Live {
             Live::Lpa(p) => p.graph().grid(),
             Live::GridLite(p) => p.grid(),
             Live::GridLpa(p) => p.grid(),
-            Live::Astar { graph, .. } | Live::GridAstar { graph, .. } => graph.grid(),
+            Live::Astar { graph, .. } => graph.grid(),
+            Live::GridAstar { grid, .. } => grid,
         }
     }
 
@@ -319,11 +322,12 @@ impl Live {
             Live::GridLite(p) => p.update_cells(changes).map(drop),
             Live::GridLpa(p) => p.update_cells(changes).map(drop),
             Live::Astar { graph, .. } => super::apply_changes(graph.as_mut(), changes).map(drop),
-            Live::GridAstar { graph, map, .. } => {
+            Live::GridAstar { grid, map, .. } => {
                 if let Some(map) = map {
                     map.update(changes)?;
                 }
-                super::apply_changes(graph.as_mut(), changes).map(drop)
+                apply_to(grid, changes);
+                Ok(())
             }
         }
     }
@@ -360,12 +364,12 @@ impl Live {
                 let (path, s) = astar(&g, grid.index(at), &grid.index(*goal), &h, state, &mut NoTrace);
                 (path, s.expanded)
             }
-            Live::GridAstar { graph, state, goal, map, build } => {
+            Live::GridAstar { grid, movement, state, goal, map, build } => {
                 let map = match map {
                     Some(m) => m,
                     None => {
                         let t = Instant::now();
-                        let built = Box::new(GridAstarMap::new(graph.grid(), graph.movement())?);
+                        let built = Box::new(GridAstarMap::new(grid, *movement)?);
                         *build += t.elapsed();
                         map.insert(built)
                     }
@@ -562,7 +566,8 @@ pub fn simulate_reusing(
         }),
         Replanner::AstarReplan => Live::Astar { graph: Box::new(graph), state: SearchState::new(), goal },
         Replanner::GridAstarReplan => Live::GridAstar {
-            graph: Box::new(graph),
+            grid: Box::new(grid_belief),
+            movement: config.movement,
             state: Box::default(),
             goal,
             map: None,
