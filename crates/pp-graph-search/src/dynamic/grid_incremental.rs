@@ -1362,22 +1362,7 @@ mod tests {
     use super::*;
     use proptest::prelude::*;
 
-    use crate::grid_astar::MOVEMENTS;
-
-    /// A cell drawn from `next`.
-    fn random_cell(grid: &Grid2, next: &mut impl FnMut() -> u64) -> Cell2 {
-        grid.cell((next() % grid.n_cells() as u64) as usize)
-    }
-
-    /// A random grid (a quarter blocked; with `costs`, a third of the rest costing 1–6) with
-    /// two cells drawn from it and freed, in draw order, and the generator for later draws.
-    fn random_problem(width: u32, height: u32, seed: u64, costs: bool) -> (Grid2, Cell2, Cell2, impl FnMut() -> u64) {
-        let (mut grid, mut next) = crate::grid_astar::random_grid(width, height, seed, 4, costs.then_some((3, 6)));
-        let (a, b) = (random_cell(&grid, &mut next), random_cell(&grid, &mut next));
-        grid.set_blocked(a, false);
-        grid.set_blocked(b, false);
-        (grid, a, b, next)
-    }
+    use crate::grid_astar::{MOVEMENTS, random_cell, random_problem};
 
     proptest! {
         /// LPA*'s first search on words with the fast path's pruned relaxations against the

@@ -770,7 +770,7 @@ fn rest_cost(grid: &Grid2, movement: Movement2, path: &NodePath, index: usize) -
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::grid_astar::{MOVEMENTS, random_grid};
+    use crate::grid_astar::{MOVEMENTS, random_cell, random_problem};
     use proptest::prelude::*;
 
     proptest! {
@@ -790,11 +790,7 @@ mod tests {
             blocks in 1usize..6,
         ) {
             let movement = MOVEMENTS[movement];
-            let (mut grid, mut next) = random_grid(width, height, seed, 5, costs.then_some((3, 6)));
-            let pick = |g: &Grid2, next: &mut dyn FnMut() -> u64| g.cell((next() % g.n_cells() as u64) as usize);
-            let (a, b) = (pick(&grid, &mut next), pick(&grid, &mut next));
-            grid.set_blocked(a, false);
-            grid.set_blocked(b, false);
+            let (grid, a, b, mut next) = random_problem(width, height, seed, costs);
             let map = GridAstarMap::new(&grid, movement).unwrap();
             let (path, _) = crate::grid_astar(&map, a, b, &mut GridSearchState::default(), &mut NoTrace).unwrap();
             let Some(path) = path else { return Ok(()) };
@@ -813,7 +809,7 @@ mod tests {
             }
             let index = (next() % path.nodes.len() as u64) as usize;
             let changes: Vec<_> = (0..blocks)
-                .map(|_| pick(&grid, &mut next))
+                .map(|_| random_cell(&grid, &mut next))
                 // The robot's cell is free (it stands there).
                 .filter(|&c| grid.index(c) != path.nodes[index] && !grid.is_blocked(c))
                 .map(|c| (c, CellChange::Block))
