@@ -821,7 +821,9 @@ impl<const FORWARD: bool> Engine<FORWARD> {
         loop {
             let t = self.node(self.target);
             let kt1 = t.g.min(t.rhs).saturating_add(self.km);
-            let need = top.is_some_and(|e| e.k1 < kt1 || (e.k1 == kt1 && e.k2 < OVER));
+            // The generic loop's test of a key against the target's.
+            let below_target = |k1: u64, k2: u64| k1 < kt1 || (k1 == kt1 && k2 < OVER);
+            let need = top.is_some_and(|e| below_target(e.k1, e.k2));
             if !(need || t.g != t.rhs) {
                 break;
             }
@@ -843,8 +845,7 @@ impl<const FORWARD: bool> Engine<FORWARD> {
                     top = next;
                     continue;
                 }
-                let need = k_new.0 < kt1 || (k_new.0 == kt1 && k_new.1 < OVER);
-                if !(need || t.g != t.rhs) {
+                if !(below_target(k_new.0, k_new.1) || t.g != t.rhs) {
                     self.heap.set(u, k_new.0, k_new.1);
                     break;
                 }
@@ -1066,11 +1067,17 @@ impl<const FORWARD: bool> Engine<FORWARD> {
         stats.max_open = max_open;
     }
 
+    /// The g a word of the last first search stores (see [`W_CLOSED`]).
+    #[inline(always)]
+    fn word_value(&self, w: u64) -> u64 {
+        self.word_top - (w >> W_SHIFT)
+    }
+
     /// g of a cell after [`Engine::first_search_compact`]: its value when closed, else ∞.
     #[inline(always)]
     fn word_g(&self, u: usize) -> u64 {
         let w = self.words[u];
-        if w < self.word_floor || w & W_CLOSED == 0 { INF } else { self.word_top - (w >> W_SHIFT) }
+        if w < self.word_floor || w & W_CLOSED == 0 { INF } else { self.word_value(w) }
     }
 
     /// Moves the compact first search's values into g and rhs (closed: g = rhs = its value;
@@ -1098,7 +1105,7 @@ impl<const FORWARD: bool> Engine<FORWARD> {
             if word & W_CLOSED == 0 {
                 continue;
             }
-            let gu = top - (word >> W_SHIFT);
+            let gu = self.word_value(word);
             let relaxed = u32::from(table[(word & 15) as usize][usize::from(self.free[u])]);
             let mut skipped = self.moves(u) & !relaxed;
             while skipped != 0 {
@@ -1117,7 +1124,7 @@ impl<const FORWARD: bool> Engine<FORWARD> {
         }
         for &s in &self.open_list {
             let w = self.words[s];
-            let v = !(top - (w >> W_SHIFT));
+            let v = !self.word_value(w);
             self.nodes[s] = if w & W_CLOSED != 0 { [v, v] } else { [FRESH[0], v] };
         }
     }
@@ -1141,7 +1148,7 @@ impl<const FORWARD: bool> Engine<FORWARD> {
         let mut at = self.target;
         while at != self.root {
             let word = self.words[at];
-            let g = self.word_top - (word >> W_SHIFT);
+            let g = self.word_value(word);
             let mut m = BACK[(word & 15) as usize];
             let mut earlier = self.moves(at) & ((1 << m) - 1);
             while earlier != 0 {
@@ -1152,7 +1159,7 @@ impl<const FORWARD: bool> Engine<FORWARD> {
                 // decodes to at least `span` above any g of this one (a field of at most
                 // the last top, and no top is below a field), so it never ties.
                 let wt = self.words[t];
-                let gt = if wt & W_CLOSED != 0 { self.word_top - (wt >> W_SHIFT) } else { INF };
+                let gt = if wt & W_CLOSED != 0 { self.word_value(wt) } else { INF };
                 if self.look_cost(at, t, e).saturating_add(gt) == g {
                     m = e;
                     break;
