@@ -11,8 +11,8 @@
 //!
 //! The simulation itself lives in `pp_graph_search::dynamic::simulate`, the pictures (per
 //! planner an animated GIF of the walk and an SVG of the final walk under `--out`) and the
-//! summary's peer ratios in `pp_cli::replan_report`, the summary table in
-//! `pp_cli::replan_table`, the flag parsers in `pp_cli::flags`; this module parses flags, seeds the
+//! summary's peer ratios in `pp_cli::replan_report`, the summary table and the per-walk lines
+//! in `pp_cli::replan_table`, the flag parsers in `pp_cli::flags`; this module parses flags, seeds the
 //! ChaCha8 stream that hides obstacles from the believed map (or reads `--believed`) and
 //! prints.
 
@@ -22,7 +22,7 @@ use std::path::PathBuf;
 use anyhow::{Context as _, bail};
 use pp_cli::flags;
 use pp_cli::replan_report::{RunSettings, WalkRow, grid_scene, write_walk_images};
-use pp_cli::replan_table::SummaryTable;
+use pp_cli::replan_table::{SummaryTable, walk_header, walk_row};
 use pp_facade::grid::{Cell2, Grid2, GridError, movingai};
 use pp_facade::search::SearchState;
 use pp_facade::search::dynamic::{
@@ -221,11 +221,7 @@ pub fn run(args: &Args) -> anyhow::Result<std::process::ExitCode> {
             args.sensor_radius,
             args.replan_on
         )?;
-        writeln!(
-            out,
-            "{:>5} {:<17} {:>7} {:>6} {:>11} {:>7} {:>14} {:>12}",
-            "id", "algorithm", "reached", "steps", "cost_walked", "replans", "expanded_total", "planning_us"
-        )?;
+        walk_header(&mut out)?;
     }
     let mut state = SearchState::new();
     let (totals, failures) = simulate_problems(&truth, &believed, &problems, &planners, &config, &mut state, |row| {
@@ -236,18 +232,7 @@ pub fn run(args: &Args) -> anyhow::Result<std::process::ExitCode> {
             written += 2;
         }
         match args.format {
-            Format::Table => writeln!(
-                out,
-                "{:>5} {:<17} {:>7} {:>6} {:>11.3} {:>7} {:>14} {:>12}",
-                id,
-                planner.name(),
-                o.reached,
-                o.steps,
-                o.cost_walked,
-                o.replans,
-                o.expanded_total,
-                o.planning_us
-            )?,
+            Format::Table => walk_row(&mut out, id, planner, o)?,
             Format::Jsonl => {
                 let row = WalkRow::new(&map_name, id, from, to, &settings(args), planner, o);
                 writeln!(out, "{}", serde_json::to_string(&row)?)?;

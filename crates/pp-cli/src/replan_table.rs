@@ -5,7 +5,7 @@
 
 use std::io::Write;
 
-use pp_facade::search::dynamic::{ReplanTotals, Replanner};
+use pp_facade::search::dynamic::{ReplanTotals, Replanner, SimulationOutcome};
 
 use crate::replan_report::{PeerRatios, RunSettings, SummaryRow, ratio};
 
@@ -15,7 +15,7 @@ use crate::replan_report::{PeerRatios, RunSettings, SummaryRow, ratio};
 /// ```
 /// use pp_cli::replan_report::RunSettings;
 /// use pp_cli::replan_table::SummaryTable;
-/// use pp_facade::search::dynamic::{ReplanTotals, Replanner};
+/// use pp_facade::search::dynamic::{ReplanTotals, Replanner, SimulationOutcome};
 /// let planners = [Replanner::DStarLite, Replanner::AstarReplan];
 /// let settings = RunSettings { unknown: 0.3, sensor_radius: 5.0, seed: 1, every: 10 };
 /// let lite = ReplanTotals { runs: 2, reached: 2, expanded: 40, baseline: 200, ..ReplanTotals::default() };
@@ -45,8 +45,8 @@ impl SummaryTable<'_> {
     /// What the ratio columns mean, printed above the table.
     pub const LEGEND: &'static str = "same_walk = expanded by A* from scratch at this planner's plan points of the \
         same walks / this planner; indep = astar-replan's own walks / this planner; time_vs_grid = planning time / \
-        grid-astar-replan's planning time (same run); vs_search = the same without the time spent rebuilding prepared \
-        maps after changes; vs_lite = planning time / dstar-lite's (same run)";
+        grid-astar-replan's planning time (same run); vs_search = the same without the time grid-astar-replan spends \
+        building its prepared map (once per walk); vs_lite = planning time / dstar-lite's (same run)";
 
     fn position(&self, p: Replanner) -> Option<usize> {
         self.planners.iter().position(|&q| q == p)
@@ -95,7 +95,7 @@ impl SummaryTable<'_> {
     /// ```
     /// use pp_cli::replan_report::RunSettings;
     /// use pp_cli::replan_table::SummaryTable;
-    /// use pp_facade::search::dynamic::{ReplanTotals, Replanner};
+    /// use pp_facade::search::dynamic::{ReplanTotals, Replanner, SimulationOutcome};
     /// let settings = RunSettings { unknown: 0.3, sensor_radius: 5.0, seed: 1, every: 1 };
     /// let t = ReplanTotals { runs: 1, reached: 1, expanded: 10, baseline: 30, ..ReplanTotals::default() };
     /// let mut out = Vec::new();
@@ -158,7 +158,7 @@ impl SummaryTable<'_> {
     /// ```
     /// use pp_cli::replan_report::RunSettings;
     /// use pp_cli::replan_table::SummaryTable;
-    /// use pp_facade::search::dynamic::{ReplanTotals, Replanner};
+    /// use pp_facade::search::dynamic::{ReplanTotals, Replanner, SimulationOutcome};
     /// let settings = RunSettings { unknown: 0.3, sensor_radius: 5.0, seed: 1, every: 1 };
     /// let planners = [Replanner::GridDStarLite, Replanner::GridAstarReplan];
     /// let lite = ReplanTotals { expanded: 10, baseline: 50, planning_us: 200, ..ReplanTotals::default() };
@@ -214,6 +214,58 @@ impl SummaryTable<'_> {
         }
         Ok(())
     }
+}
+
+/// The column names of `replan`'s per-walk table (one map, table format).
+///
+/// ```
+/// use pp_cli::replan_table::{walk_header, walk_row};
+/// use pp_facade::grid::{Cell2, Grid2};
+/// use pp_facade::search::dynamic::{simulate, Replanner, SimulationConfig};
+/// let truth = Grid2::from_ascii(".....\n.###.\n.....\n").unwrap();
+/// let o = simulate(&truth, &Grid2::new(5, 3).unwrap(), Cell2::new(0, 1), Cell2::new(4, 1),
+///     Replanner::DStarLite, &SimulationConfig::default()).unwrap();
+/// let mut out = Vec::new();
+/// walk_header(&mut out).unwrap();
+/// walk_row(&mut out, 7, Replanner::DStarLite, &o).unwrap();
+/// let text = String::from_utf8(out).unwrap();
+/// let lines: Vec<&str> = text.lines().collect();
+/// assert!(lines[0].contains("expanded_total") && lines[0].ends_with("planning_us"), "{text}");
+/// let row: Vec<&str> = lines[1].split_whitespace().collect();
+/// assert_eq!(&row[..3], ["7", "dstar-lite", "true"], "{text}");
+/// assert_eq!(row[5], o.replans.to_string());
+/// ```
+///
+/// # Errors
+/// Writing to `out` failed.
+pub fn walk_header(out: &mut impl Write) -> anyhow::Result<()> {
+    writeln!(
+        out,
+        "{:>5} {:<17} {:>7} {:>6} {:>11} {:>7} {:>14} {:>12}",
+        "id", "algorithm", "reached", "steps", "cost_walked", "replans", "expanded_total", "planning_us"
+    )?;
+    Ok(())
+}
+
+/// One walk's line of `replan`'s per-walk table: problem `id`, the planner and its outcome
+/// (columns of [`walk_header`]).
+///
+/// # Errors
+/// Writing to `out` failed.
+pub fn walk_row(out: &mut impl Write, id: usize, planner: Replanner, o: &SimulationOutcome) -> anyhow::Result<()> {
+    writeln!(
+        out,
+        "{:>5} {:<17} {:>7} {:>6} {:>11.3} {:>7} {:>14} {:>12}",
+        id,
+        planner.name(),
+        o.reached,
+        o.steps,
+        o.cost_walked,
+        o.replans,
+        o.expanded_total,
+        o.planning_us
+    )?;
+    Ok(())
 }
 
 /// A ratio with two decimals, `-` when its peer did not run.
