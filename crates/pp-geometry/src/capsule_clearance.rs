@@ -110,11 +110,27 @@ impl World2 {
         let (lo, hi) = (DVec2::from_array(a).min(DVec2::from_array(b)), DVec2::from_array(a).max(DVec2::from_array(b)));
         let gap = |min: DVec2, max: DVec2| (min - hi).max(lo - max).max(DVec2::ZERO).length();
         if obstacles.len() <= LINEAR_SCAN_MAX {
-            // A few obstacles: the same bound and the same exact distances, without the tree.
-            let mut best = cap;
+            // A few obstacles: the same bound and the same exact distances, without the tree;
+            // the bound's axis gaps first (two comparisons reject most far obstacles), then
+            // squared (no square root per obstacle). A rectangle whose box the segment's box
+            // does not meet is not met by the segment, so its slab test is skipped.
+            let (mut best, mut best_sq) = (cap, cap * cap);
             for (o, &[x0, y0, x1, y1]) in obstacles.iter().zip(&self.boxes) {
-                if gap(DVec2::new(x0, y0), DVec2::new(x1, y1)) < best {
-                    best = best.min(o.segment_distance_below(a, b, best));
+                let gx = (x0 - hi.x).max(lo.x - x1).max(0.0);
+                let gy = (y0 - hi.y).max(lo.y - y1).max(0.0);
+                if gx >= best || gy >= best {
+                    continue;
+                }
+                let gap_sq = gx * gx + gy * gy;
+                if gap_sq >= best_sq {
+                    continue;
+                }
+                let d = match o {
+                    Obstacle2::Rect { min, max } => rect_distance_sq(a, b, *min, *max, gap_sq > 0.0, best_sq).sqrt(),
+                    _ => o.segment_distance_below(a, b, best),
+                };
+                if d < best {
+                    (best, best_sq) = (d, d * d);
                 }
             }
             return if best < cap { best } else { max_distance };
@@ -136,7 +152,64 @@ impl World2 {
 /// endpoint-to-rectangle and four corner-to-segment distances (two disjoint convex polygons in
 /// the plane have a closest pair with a vertex of one of them).
 pub(crate) fn segment_rect_distance(a: [f64; 2], b: [f64; 2], lo: [f64; 2], hi: [f64; 2]) -> f64 {
-    // Slab test of the closed segment against the closed box.
+    rect_distance_sq(a, b, lo, hi, false, f64::INFINITY).sqrt()
+}
+
+/// The square of [`segment_rect_distance`] when it is below `best_sq`, else some value at
+/// least `best_sq`: a corner is measured only when its squared distance to the segment's
+/// line could beat the best so far. `apart` (the segment's bounding box misses the
+/// rectangle, so the segment does) skips the slab test.
+#[inline]
+fn rect_distance_sq(a: [f64; 2], b: [f64; 2], lo: [f64; 2], hi: [f64; 2], apart: bool, best_sq: f64) -> f64 {
+    if !apart && segment_meets_rect(a, b, lo, hi) {
+        return 0.0;
+    }
+    // Squared distances, one square root at the end.
+    let box_sq = |p: [f64; 2]| {
+        let e = |k: usize| (lo[k] - p[k]).max(p[k] - hi[k]).max(0.0);
+        e(0) * e(0) + e(1) * e(1)
+    };
+    let mut best = box_sq(a).min(box_sq(b)).min(best_sq);
+    // A corner is the box's nearest point only to points of its own closed quadrant (beyond
+    // both of its sides), so only corners whose quadrant the segment's bounding box reaches
+    // can give the least distance: if the nearest pair has a box point inside an edge, the
+    // segment is parallel to that edge there or the pair has an end of the segment, and a
+    // parallel stretch runs on to an end of the segment or to a corner it reaches. Exact
+    // comparisons of the inputs. A corner's distance to the segment is at least its distance
+    // to the segment's line, `|cross(c − a, b − a)| / |b − a|`, and at least an end's to the
+    // box when the nearest point is an end: measured only when the first is below the best.
+    let (x0, x1) = (a[0].min(b[0]), a[0].max(b[0]));
+    let (y0, y1) = (a[1].min(b[1]), a[1].max(b[1]));
+    let (dx, dy) = (b[0] - a[0], b[1] - a[1]);
+    let dd = dx * dx + dy * dy;
+    let mut corner = |c: [f64; 2]| {
+        let cross = (c[0] - a[0]) * dy - (c[1] - a[1]) * dx;
+        if cross * cross < best * dd || dd == 0.0 {
+            best = best.min(point_segment_t(c, a, b).0);
+        }
+    };
+    if x0 <= lo[0] {
+        if y0 <= lo[1] {
+            corner(lo);
+        }
+        if y1 >= hi[1] {
+            corner([lo[0], hi[1]]);
+        }
+    }
+    if x1 >= hi[0] {
+        if y0 <= lo[1] {
+            corner([hi[0], lo[1]]);
+        }
+        if y1 >= hi[1] {
+            corner(hi);
+        }
+    }
+    best
+}
+
+/// Slab test of the closed segment `a`–`b` against the closed box `[lo, hi]`.
+#[inline]
+fn segment_meets_rect(a: [f64; 2], b: [f64; 2], lo: [f64; 2], hi: [f64; 2]) -> bool {
     let (mut t0, mut t1) = (0.0f64, 1.0f64);
     let mut meets = true;
     for k in 0..2 {
@@ -157,41 +230,7 @@ pub(crate) fn segment_rect_distance(a: [f64; 2], b: [f64; 2], lo: [f64; 2], hi: 
             }
         }
     }
-    if meets {
-        return 0.0;
-    }
-    // Squared distances, one square root at the end.
-    let box_sq = |p: [f64; 2]| {
-        let e = |k: usize| (lo[k] - p[k]).max(p[k] - hi[k]).max(0.0);
-        e(0) * e(0) + e(1) * e(1)
-    };
-    let mut best = box_sq(a).min(box_sq(b));
-    // A corner is the box's nearest point only to points of its own closed quadrant (beyond
-    // both of its sides), so only corners whose quadrant the segment's bounding box reaches
-    // can give the least distance: if the nearest pair has a box point inside an edge, the
-    // segment is parallel to that edge there or the pair has an end of the segment, and a
-    // parallel stretch runs on to an end of the segment or to a corner it reaches. Exact
-    // comparisons of the inputs; the kept corners' distances are computed as before.
-    let (x0, x1) = (a[0].min(b[0]), a[0].max(b[0]));
-    let (y0, y1) = (a[1].min(b[1]), a[1].max(b[1]));
-    let mut corner = |c: [f64; 2]| best = best.min(point_segment_t(c, a, b).0);
-    if x0 <= lo[0] {
-        if y0 <= lo[1] {
-            corner(lo);
-        }
-        if y1 >= hi[1] {
-            corner([lo[0], hi[1]]);
-        }
-    }
-    if x1 >= hi[0] {
-        if y0 <= lo[1] {
-            corner([hi[0], lo[1]]);
-        }
-        if y1 >= hi[1] {
-            corner(hi);
-        }
-    }
-    best.sqrt()
+    meets
 }
 
 /// Worlds with at most this many obstacles are scanned in a loop (each behind the same box
