@@ -69,8 +69,8 @@
 //!
 //! Error bound (`u = 2^−53`, `a = Σ_j max(|qa_j|, |qb_j|)`, `sd = Σ_j |qb_j − qa_j|`):
 //! - an end's (or a `sin`/`cos` midpoint's) directions are within
-//!   `E0 = 2 ((n + 10) u a + 3 u)` of the exact ones (rounding of `q_j(t)` and of the running
-//!   sum, an ulp each for `sin` and `cos`, doubled);
+//!   `E0 = 2 ((n + 10) u a + 7.5 u)` of the exact ones (rounding of `q_j(t)` and of the
+//!   running sum, and `sin` and `cos` from `sincos::sin_cos`, within 5 u each, doubled);
 //! - the computed `k` is within a relative `η = (n + 4) u sd + 16 u` of the exact factor
 //!   (`D_i`'s rounding moves `φ / 2` by at most `(n + 1) u sd / 2`, which `tan(φ/2) ≤ 1` passes
 //!   on; `cos`, the recurrence and the division add a few `u`);
@@ -115,6 +115,7 @@ use glam::DVec2;
 
 use crate::arm::{ArmCheckCounts, MotionCheck, MotionVerdict, PlanarArm};
 use crate::primitives::segment_segment_distance;
+use crate::sincos::{SINCOS_ERROR, sin_cos};
 use crate::world2::World2;
 
 /// Parameters of [`PlanarArm::motion_certified`].
@@ -466,10 +467,11 @@ fn position_error(arm: &PlanarArm, dir_err: f64) -> f64 {
 /// Direction error of a pose whose link directions are `sin` and `cos` of the rounded
 /// cumulative angles `θ_i = q_0 + … + q_i`, with `a = Σ |q_j|` (or a bound of it over the
 /// segment): each `q_j(t) = qa_j + t (qb_j − qa_j)` is within `9 u max(|qa_j|, |qb_j|)`, the
-/// running sum adds at most `n u a`, a direction moves by at most its angle's error, and `sin`,
-/// `cos` are within an ulp each (`≤ 3 u` together). Doubled for safety.
+/// running sum adds at most `n u a`, a direction moves by at most its angle's error, and
+/// [`sin_cos`]'s values are within [`SINCOS_ERROR`] each (`≤ √2 SINCOS_ERROR < 1.5
+/// SINCOS_ERROR` together). Doubled for safety.
 fn sincos_direction_error(n: usize, a: f64) -> f64 {
-    2.0 * ((n as f64 + 10.0) * U * a + 3.0 * U)
+    2.0 * ((n as f64 + 10.0) * U * a + 1.5 * SINCOS_ERROR)
 }
 
 /// Bound on the clearance error at an end pose `q` (its directions from `sin` and `cos`):
@@ -505,13 +507,14 @@ fn mid_kinematics_error(arm: &PlanarArm, a: f64, sd: f64, depth: f64) -> Option<
     Some(2.0 * position_error(arm, dir))
 }
 
-/// Link directions `(cos θ_i, sin θ_i)` of pose `q`, as [`PlanarArm::forward_kinematics_into`]
-/// computes them.
+/// Link directions `(cos θ_i, sin θ_i)` of pose `q`: the running sum of
+/// [`PlanarArm::forward_kinematics_into`], with [`sin_cos`] (within [`SINCOS_ERROR`] of each
+/// value).
 fn sincos_dirs(q: &[f64], out: &mut [[f64; 2]]) {
     let mut theta = 0.0;
     for (o, &v) in out.iter_mut().zip(q) {
         theta += v;
-        let (s, c) = theta.sin_cos();
+        let (s, c) = sin_cos(theta);
         *o = [c, s];
     }
 }
@@ -538,7 +541,7 @@ fn mid_dir(ua: [f64; 2], ub: [f64; 2], k: f64, qa: &[f64], qb: &[f64], t: f64, i
         bisect_dir(ua, ub, k)
     } else {
         let theta = (0..=i).fold(0.0, |th, j| th + (qa[j] + t * (qb[j] - qa[j])));
-        let (sn, cs) = theta.sin_cos();
+        let (sn, cs) = sin_cos(theta);
         [cs, sn]
     }
 }

@@ -50,6 +50,7 @@ mod primitives;
 pub mod reeds_shepp;
 pub mod se2;
 pub mod shortcut;
+mod sincos;
 pub mod visibility;
 pub mod voxel_world;
 pub mod world2;
