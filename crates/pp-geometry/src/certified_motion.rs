@@ -253,15 +253,17 @@ struct PoseCache {
     /// Joints and items per slot.
     n: usize,
     m: usize,
-    /// The slots, one after the other, each `[generation, has_dirs, q (n), value (m),
-    /// capped (m), dirs (2 n)]` in f64s: one pose's data in a few adjacent cache lines (a
-    /// planner's short runs find the table cold; one slot is then a few misses, not one per
-    /// field). A slot holds a pose of the current arm and world only if its generation is
-    /// `current` (a new arm or world bumps `current` instead of clearing the table); `value`
-    /// is NaN where unknown, `capped` (read only where `value` is finite) 1 where the value is only a lower bound (the query hit
-    /// its cap), `dirs` the link directions when `has_dirs` is 1. Room for
-    /// [`CACHE_MAX_POSES`] slots (zeroed pages, touched only when used); the first `size` are
-    /// in use.
+    /// The slots, one after the other, each `[generation, capped, q (n), value (m)]` in
+    /// f64s: one pose's data in one or two adjacent cache lines (a planner's short runs find
+    /// the table cold, and a larger slot evicted more of the nearest-neighbour tree). A slot
+    /// holds a pose of the current arm and world only if its generation is `current` (a new
+    /// arm or world bumps `current` instead of clearing the table); `value` is NaN where
+    /// unknown; `capped`'s bits (an f64's bits) mark the values that are only lower bounds
+    /// (the query hit its cap), bit `k` for item `k` (read only where `value[k]` is finite;
+    /// items from 64 on count as capped, see [`CachedPose::capped`]). No link directions:
+    /// recomputing them ([`sin_cos`]) when a remembered pose needs its kinematics cost less
+    /// than the slot room. Room for [`CACHE_MAX_POSES`] slots (zeroed pages, touched only
+    /// when used); the first `size` are in use.
     data: Vec<f64>,
     current: u32,
     /// Slots in use (a power of two, [`CACHE_MIN_POSES`] to [`CACHE_MAX_POSES`]).
@@ -273,14 +275,31 @@ struct PoseCache {
 /// The remembered clearances of one pose, in its slot.
 struct CachedPose<'a> {
     value: &'a mut [f64],
-    capped: &'a mut [f64],
-    /// `(cos θ_i, sin θ_i)` pairs, flat.
-    dirs: &'a mut [f64],
-    has_dirs: &'a mut f64,
+    /// The capped bits (see [`PoseCache::data`]).
+    capped: &'a mut f64,
+}
+
+impl CachedPose<'_> {
+    /// Whether `value[k]` may be only a lower bound: its bit, or `k ≥ 64` (no bit; such a
+    /// value is then reused only where a lower bound serves).
+    #[inline(always)]
+    fn capped(&self, k: usize) -> bool {
+        k >= 64 || (self.capped.to_bits() >> k) & 1 == 1
+    }
+
+    /// Remembers `value[k] = c`, a lower bound only when `capped`.
+    #[inline(always)]
+    fn store(&mut self, k: usize, c: f64, capped: bool) {
+        self.value[k] = c;
+        if k < 64 {
+            let bits = self.capped.to_bits() & !(1 << k) | u64::from(capped) << k;
+            *self.capped = f64::from_bits(bits);
+        }
+    }
 }
 
 /// Slots in use when a new arm, world or margin is set. With 7 joints and 7 items a slot holds
-/// 296 bytes, so 64 slots are 19 KB. A planner's run of a few hundred µs finds the table cold
+/// 128 bytes, so 64 slots are 8 KB. A planner's run of a few hundred µs finds the table cold
 /// in the CPU's caches, and each slot it touches costs a few misses: with a fixed table of
 /// 1024 slots RRT-Connect's median time to a first solution on the arm bench was 10–20 %
 /// longer than with 256, and with 256 longer than with 64 when the caches were cold
@@ -335,32 +354,28 @@ impl PoseCache {
     fn lookup(&mut self, q: &[f64]) -> CachedPose<'_> {
         let (n, m) = (self.n, self.m);
         debug_assert_eq!(q.len(), n);
-        let stride = 2 + 3 * n + 2 * m;
+        let stride = 2 + n + m;
         let current = f64::from(self.current);
         if self.stored >= CACHE_GROW_AFTER * self.size && self.size < CACHE_MAX_POSES {
             self.grow(stride, current);
         }
         let slot = &mut self.data[(cache_hash(q) & (self.size - 1)) * stride..][..stride];
         let (head, rest) = slot.split_at_mut(2);
-        let (slot_q, rest) = rest.split_at_mut(n);
-        let (value, rest) = rest.split_at_mut(m);
-        let (capped, dirs) = rest.split_at_mut(m);
+        let (slot_q, value) = rest.split_at_mut(n);
         if head[0] != current || slot_q != q {
             self.stored += 1;
             head[0] = current;
-            head[1] = 0.0;
             slot_q.copy_from_slice(q);
-            // `capped[k]` is read only where `value[k]` is finite, and written with it.
+            // A capped bit is read only where its value is finite, and written with it.
             value.fill(f64::NAN);
         }
-        let has_dirs = &mut head[1];
-        CachedPose { value, capped, dirs, has_dirs }
+        CachedPose { value, capped: &mut head[1] }
     }
 
     /// The remembered values of pose `q`, if its slot holds it (tests; changes nothing).
     #[cfg(test)]
     fn peek(&self, q: &[f64]) -> Option<&[f64]> {
-        let stride = 2 + 3 * self.n + 2 * self.m;
+        let stride = 2 + self.n + self.m;
         let slot = &self.data[(cache_hash(q) & (self.size - 1)) * stride..][..stride];
         (slot[0] == f64::from(self.current) && &slot[2..2 + self.n] == q).then(|| &slot[2 + self.n..][..self.m])
     }
@@ -370,7 +385,7 @@ impl PoseCache {
     #[cold]
     #[inline(never)]
     fn reset(&mut self, arm: &PlanarArm, world: &World2, margin: f64, n: usize, m: usize) {
-        let stride = 2 + 3 * n + 2 * m;
+        let stride = 2 + n + m;
         if self.n != n || self.m != m || self.data.is_empty() {
             (self.n, self.m) = (n, m);
             // Generation 0 is never current. Zeroed memory: pages are touched only when used.
@@ -697,13 +712,7 @@ impl Run<'_> {
         // The ends may be known from earlier calls. (The cache is keyed by `config.margin`; the end's kinematics bound depends on the
         // pose alone, so a remembered value was computed with the same total margin.) `certify`
         // prepared the table for this arm, world and margin.
-        let slot = s.cache.lookup(q);
-        if *slot.has_dirs != 0.0 {
-            for (d, c) in s.dirs[index * n..][..n].iter_mut().zip(slot.dirs.chunks_exact(2)) {
-                *d = [c[0], c[1]];
-            }
-            s.has_dirs[index] = true;
-        }
+        let mut slot = s.cache.lookup(q);
         let mut kinematics = false;
         for (w, &word) in s.pending.iter().enumerate() {
             let mut bits = word;
@@ -711,7 +720,7 @@ impl Run<'_> {
                 let k = w * 64 + bits.trailing_zeros() as usize;
                 bits &= bits - 1;
                 let cap = h * s.lambda[k] + CAP_SLACK;
-                if slot.value[k].is_finite() && (slot.capped[k] == 0.0 || slot.value[k] >= cap) {
+                if slot.value[k].is_finite() && (!slot.capped(k) || slot.value[k] >= cap) {
                     // A lower bound at least as good as the query would give (a cached
                     // collision is exact, so it is found again here).
                     let c = slot.value[k];
@@ -727,10 +736,6 @@ impl Run<'_> {
                     if !s.has_dirs[index] {
                         sincos_dirs(q, dirs);
                         s.has_dirs[index] = true;
-                        for (c, d) in slot.dirs.chunks_exact_mut(2).zip(dirs.iter()) {
-                            c.copy_from_slice(d);
-                        }
-                        *slot.has_dirs = 1.0;
                     }
                     joints_from_dirs(self.arm, dirs, &mut s.joints);
                     self.counts.poses += 1;
@@ -750,8 +755,7 @@ impl Run<'_> {
                         (segment_segment_distance(v(i), v(i + 1), v(j), v(j + 1)) - 2.0 * r - margin, false)
                     }
                 };
-                slot.value[k] = c;
-                slot.capped[k] = if capped { 1.0 } else { 0.0 };
+                slot.store(k, c, capped);
                 // NaN counts as a collision too.
                 if c.is_nan() || c <= 0.0 {
                     return Err(MotionVerdict::Collision { t });
@@ -1024,7 +1028,7 @@ fn certify_by_ends(run: &mut Run<'_>) -> Ends {
     let mut p = [[0.0; 2]; ENDS_JOINTS + 1];
     // The far end first, as in `certify`.
     for (e, q, t) in [(1, qb, 1.0), (0, qa, 0.0)] {
-        let slot = cache.lookup(q);
+        let mut slot = cache.lookup(q);
         let mut kinematics = false;
         let dirs = &mut known.dirs[e];
         let mut margin = f64::NAN;
@@ -1037,22 +1041,12 @@ fn certify_by_ends(run: &mut Run<'_>) -> Ends {
             // value below it, as with the cap Λ).
             let cap = if e == 1 { lambda[k] } else { (lambda[k] - known.clear[1][k]).max(0.0) } + CAP_SLACK;
             let remembered = slot.value[k];
-            let c = if remembered.is_finite() && (slot.capped[k] == 0.0 || remembered >= cap) {
+            let c = if remembered.is_finite() && (!slot.capped(k) || remembered >= cap) {
                 remembered
             } else {
                 if !kinematics {
                     margin = base_margin + end_error(q);
-                    if *slot.has_dirs != 0.0 {
-                        for (d, c) in dirs.iter_mut().zip(slot.dirs.chunks_exact(2)) {
-                            *d = [c[0], c[1]];
-                        }
-                    } else {
-                        sincos_dirs(q, &mut dirs[..n]);
-                        for (c, d) in slot.dirs.chunks_exact_mut(2).zip(&dirs[..n]) {
-                            c.copy_from_slice(d);
-                        }
-                        *slot.has_dirs = 1.0;
-                    }
+                    sincos_dirs(q, &mut dirs[..n]);
                     joints_from_dirs(arm, &dirs[..n], &mut p[..=n]);
                     run.counts.poses += 1;
                     kinematics = true;
@@ -1062,8 +1056,7 @@ fn certify_by_ends(run: &mut Run<'_>) -> Ends {
                 let max = r + margin + cap;
                 let d = run.world.segment_distance(p[k], p[k + 1], max);
                 let c = d - r - margin;
-                slot.value[k] = c;
-                slot.capped[k] = if d >= max { 1.0 } else { 0.0 };
+                slot.store(k, c, d >= max);
                 c
             };
             // NaN counts as a collision too.
@@ -1071,12 +1064,6 @@ fn certify_by_ends(run: &mut Run<'_>) -> Ends {
                 return Ends::Decided(MotionVerdict::Collision { t });
             }
             known.clear[e][k] = c;
-        }
-        if !kinematics && *slot.has_dirs != 0.0 {
-            for (d, c) in dirs.iter_mut().zip(slot.dirs.chunks_exact(2)) {
-                *d = [c[0], c[1]];
-            }
-            known.has_dirs[e] = true;
         }
     }
     if (0..n).all(|k| known.clear[0][k] + known.clear[1][k] > lambda[k]) {
