@@ -90,9 +90,11 @@
 //! # Cache of end poses
 //! Planners check many motions out of the same vertex (RRT-Connect's CONNECT steps each start
 //! where the previous one ended, and every tree vertex was once the far end of an accepted
-//! motion), so each thread remembers the item clearances and link directions of end poses in
-//! a direct-mapped table keyed by the pose's bits (64 slots for a new arm, world or margin, growing to 1024 as it fills), for one arm (by an identity only its
-//! clones share), one world (by an identity no other world gets) and one margin. A remembered value is used only when it is exact or a lower bound at least
+//! motion), so each thread remembers the item clearances of end poses (not their link
+//! directions: recomputing them costs less than the room) in a direct-mapped table keyed by
+//! the pose's bits (64 slots for a new arm, world or margin, growing to 256 as it fills), for
+//! one arm (by an identity only its clones share), one world (by an identity no other world
+//! gets) and one margin. A remembered value is used only when it is exact or a lower bound at least
 //! as large as the query's cap; a remembered collision is a collision again. Remembered values
 //! are not counted as queries.
 //!
@@ -306,9 +308,14 @@ impl CachedPose<'_> {
 /// (`benches/arm_motion.rs`, `PP_ARM_FORM=rounds`).
 const CACHE_MIN_POSES: usize = 64;
 
-/// Most slots (a power of two, at most 1024: the index has 10 bits). Long runs (the arm
-/// bench's replay of 14 000–20 000 motions) find more of their poses in a larger table.
-const CACHE_MAX_POSES: usize = 1024;
+/// Most slots (a power of two, `CACHE_MIN_POSES` times a power of 4, at most 1024: the index
+/// has 10 bits). Long runs (the arm bench's replay of 14 000–20 000 motions) find more of
+/// their poses in a larger table, but a planner's run to its first solution is faster with a
+/// small one that leaves the nearest-neighbour tree in the CPU's caches: with 80-byte slots,
+/// RRT-Connect's certified ÷ π/100 first-solution time on narrow_slot was 0.97–0.99 with 256
+/// slots (20 KB) and 1.01–1.03 with 1024 (three alternating runs each), arm5 about the same,
+/// while per check (the replay) both stay below π/100.
+const CACHE_MAX_POSES: usize = 256;
 
 /// The table grows four-fold once the poses stored since the start reach this many times its
 /// size (so a run that stores fewer than 128 poses never leaves 64 slots).
@@ -1336,7 +1343,7 @@ mod tests {
         assert!(worst > 0.0 && worst < 1e-13, "{worst}");
     }
 
-    /// The pose table grows from 64 to 1024 slots as poses are stored, keeping them: a found
+    /// The pose table grows from 64 to its most slots as poses are stored, keeping them: a found
     /// pose always carries its own values (never another pose's), the poses of the last
     /// stores are all found, and a new world starts small and empty again.
     #[test]
@@ -1362,8 +1369,8 @@ mod tests {
             }
         }
         assert!(cache.peek(&pose(2999)).is_some());
-        assert!(found >= 500, "{found}");
-        // Growth moves poses: the poses held at 64 slots are all held after two growths,
+        assert!(found >= CACHE_MAX_POSES / 2, "{found}");
+        // Growth moves poses: the poses held at 64 slots are all held after a growth,
         // unless a later pose took the slot.
         let mut small = PoseCache::default();
         for k in 0..128 {
