@@ -207,30 +207,20 @@ fn rect_distance_sq(a: [f64; 2], b: [f64; 2], lo: [f64; 2], hi: [f64; 2], apart:
     best
 }
 
-/// Slab test of the closed segment `a`–`b` against the closed box `[lo, hi]`.
+/// Whether the closed segment `a`–`b` meets the closed box `[lo, hi]`, without divisions (a
+/// slab test takes two): the bounding boxes must meet, and the box's corners must not lie all
+/// strictly on one side of the segment's line (the separating axes of a segment and a box in
+/// the plane are the box's two and the segment's normal). A point segment meets the box when
+/// it lies in it.
 #[inline]
 fn segment_meets_rect(a: [f64; 2], b: [f64; 2], lo: [f64; 2], hi: [f64; 2]) -> bool {
-    let (mut t0, mut t1) = (0.0f64, 1.0f64);
-    let mut meets = true;
-    for k in 0..2 {
-        let d = b[k] - a[k];
-        if d == 0.0 {
-            if a[k] < lo[k] || a[k] > hi[k] {
-                meets = false;
-                break;
-            }
-        } else {
-            let (u, v) = ((lo[k] - a[k]) / d, (hi[k] - a[k]) / d);
-            let (u, v) = if u <= v { (u, v) } else { (v, u) };
-            t0 = t0.max(u);
-            t1 = t1.min(v);
-            if t0 > t1 {
-                meets = false;
-                break;
-            }
-        }
+    if a[0].min(b[0]) > hi[0] || a[0].max(b[0]) < lo[0] || a[1].min(b[1]) > hi[1] || a[1].max(b[1]) < lo[1] {
+        return false;
     }
-    meets
+    let (dx, dy) = (b[0] - a[0], b[1] - a[1]);
+    let side = |x: f64, y: f64| dx * (y - a[1]) - dy * (x - a[0]);
+    let s = [side(lo[0], lo[1]), side(hi[0], lo[1]), side(lo[0], hi[1]), side(hi[0], hi[1])];
+    !(s.iter().all(|&v| v > 0.0) || s.iter().all(|&v| v < 0.0))
 }
 
 /// Worlds with at most this many obstacles are scanned in a loop (each behind the same box
