@@ -113,7 +113,7 @@ impl World2 {
             // A few obstacles: the same bound and the same exact distances, without the tree;
             // the bound's axis gaps first (two comparisons reject most far obstacles), then
             // squared (no square root per obstacle). A rectangle whose box the segment's box
-            // does not meet is not met by the segment, so its slab test is skipped.
+            // does not meet is not met by the segment, so its meeting test is skipped.
             let (mut best, mut best_sq) = (cap, cap * cap);
             for (o, &[x0, y0, x1, y1]) in obstacles.iter().zip(&self.boxes) {
                 let gx = (x0 - hi.x).max(lo.x - x1).max(0.0);
@@ -148,7 +148,7 @@ impl World2 {
 }
 
 /// Exact distance from the segment `a`–`b` to the closed rectangle `[lo, hi]`, specialised to
-/// 2D: 0 if the segment meets the rectangle (slab test), otherwise the least of the two
+/// 2D: 0 if the segment meets the rectangle ([`segment_meets_rect`]), otherwise the least of the two
 /// endpoint-to-rectangle and four corner-to-segment distances (two disjoint convex polygons in
 /// the plane have a closest pair with a vertex of one of them).
 pub(crate) fn segment_rect_distance(a: [f64; 2], b: [f64; 2], lo: [f64; 2], hi: [f64; 2]) -> f64 {
@@ -158,7 +158,7 @@ pub(crate) fn segment_rect_distance(a: [f64; 2], b: [f64; 2], lo: [f64; 2], hi: 
 /// The square of [`segment_rect_distance`] when it is below `best_sq`, else some value at
 /// least `best_sq`: a corner is measured only when its squared distance to the segment's
 /// line could beat the best so far. `apart` (the segment's bounding box misses the
-/// rectangle, so the segment does) skips the slab test.
+/// rectangle, so the segment does) skips the meeting test.
 #[inline]
 fn rect_distance_sq(a: [f64; 2], b: [f64; 2], lo: [f64; 2], hi: [f64; 2], apart: bool, best_sq: f64) -> f64 {
     if !apart && segment_meets_rect(a, b, lo, hi) {
@@ -252,13 +252,13 @@ mod tests {
         }
     }
 
-    /// The slab test with the distances after it against the piecewise quadratic of
+    /// The meeting test with the distances after it against the piecewise quadratic of
     /// `segment_box_distance`, on random segments and boxes, half of them on a
     /// grid of quarters (so that segments touch corners and edges exactly, run along edges or
     /// are axis-parallel or single points): equal to rounding, and zero exactly where the
     /// general form is zero.
     #[test]
-    fn rect_distance_slab_test_matches_the_general_form() {
+    fn rect_distance_meeting_test_matches_the_general_form() {
         let mut next = crate::unit_stream(0xbb67_ae85_84ca_a73b);
         let (mut met, mut missed) = (0, 0);
         for case in 0..200_000 {
