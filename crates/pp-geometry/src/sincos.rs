@@ -6,14 +6,16 @@
 //! reduce   k = nearest integer to x · 2/π (by adding and subtracting 1.5 · 2⁵²);
 //!          r = ((x − k C1) − k C2) − k C3 with π/2 = C1 + C2 + C3 + ε, C1 and C2 of 33
 //!          significant bits (so k C1 and k C2 are exact for |k| < 2²⁰), |ε| < 2⁻¹²²;
-//!          x − k C1 is exact (Sterbenz: k C1 is within a factor 2 of x when k ≠ 0), the two
-//!          other subtractions round once each: |r − (x − k π/2)| ≤ 2 u |r| + 2⁻⁹⁰
+//!          x − k C1 is exact when x is within a factor 2 of k C1 (Sterbenz: every k ≠ 0
+//!          but at |x| ≈ π/4, where it may round once), the two other subtractions round
+//!          once each: |r − (x − k π/2)| ≤ 3 u |r| + 2⁻⁹⁰
 //! kernel   |r| ≤ π/4 + 2⁻³¹: Taylor polynomials, sin to r¹⁷ (remainder ≤ r¹⁹/19! < 2⁻⁶²),
-//!          cos to r¹⁶ (remainder ≤ r¹⁸/18! < 2⁻⁵⁸); Horner in z = r², the leading terms
-//!          added last: sin = r + r z S(z) (the correction is at most 0.09 |r|, so its few
-//!          roundings count 0.3 u), cos = (1 − z/2) + z² C(z) (z/2 exact, ≥ 0.69 result):
-//!          ≤ 1.5 u from the kernel's roundings, ≤ 2 u |r| ≤ 1.6 u from r's error (the
-//!          derivatives are at most 1 in size): under 4 u each, stated as 5 u
+//!          cos to r¹⁶ (remainder ≤ r¹⁸/18! < 2⁻⁵⁸), evaluated in z = r² by Estrin's
+//!          scheme with the leading terms added last: sin = r + r z S(z) (the correction is
+//!          at most 0.09 |r|, so its few roundings count 0.3 u), cos = (1 − z/2) + z² C(z)
+//!          (z/2 exact, ≥ 0.69 result): ≤ 1.5 u from the kernel's roundings, ≤ 3 u |r| ≤
+//!          2.4 u from r's error (the derivatives are at most 1 in size): under 4 u each,
+//!          stated as 5 u
 //! quadrant k mod 4 swaps and negates the pair, exactly
 //! beyond    |x| > 2¹⁹ (never an arm's angles): the standard library's `sin_cos` (within an ulp,
 //!           2 u, of each value)
@@ -72,7 +74,7 @@ pub(crate) fn sin_cos(x: f64) -> (f64, f64) {
     let r = ((x - k * C1) - k * C2) - k * C3;
     let (z, z2) = (r * r, r * r * (r * r));
     let z4 = z2 * z2;
-    // Estrin's scheme (short dependency chains; the correction terms' roundings count little).
+    // Estrin's scheme: short dependency chains (module docs for the rounding).
     let s =
         (SIN[0] + SIN[1] * z) + z2 * (SIN[2] + SIN[3] * z) + z4 * ((SIN[4] + SIN[5] * z) + z2 * (SIN[6] + SIN[7] * z));
     let sin = r + r * z * s;
