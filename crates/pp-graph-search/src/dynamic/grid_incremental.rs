@@ -18,8 +18,9 @@
 //! state   20 bytes per cell (forward 28): !g and !rhs (16: a fresh cell is zeroed memory, so a new
 //!         engine's state is mapped lazily as the search touches it), the node's queue
 //!         stamp (4, zeroed too); forward also a word (8, zeroed) for the first search
-//! queue   a radix heap on k1 with lazy deletion, the current k1's ties in a binary heap
-//!         (`lazy_radix`): a key change is one push, stale entries are dropped when met.
+//! queue   a bucket window over quantised k1 (1/64 of a step) in front of a radix heap on k1,
+//!         with lazy deletion (`lazy_radix`): a key change is one push, stale entries are
+//!         dropped when met.
 //!         It holds the under- and overconsistent nodes of the generic planners' two
 //!         queues, merged into one order that pops what they pop:
 //!           (k1, kind, k2', node) ascending, kind 0 = under (k2' = g), 1 = over
@@ -49,7 +50,7 @@
 //! breaks some `k1`/`k2` ties differently there: the expansions may differ by such ties,
 //! the path costs agree.
 
-use super::lazy_radix::{Entry, LazyRadix};
+use super::lazy_radix::{Entry, LazyRadix, MAX_SHIFT};
 use super::{CellChange, DynamicError, IncrementalTotals};
 use crate::bucket_queue::BucketQueue;
 use crate::{NodePath, SearchError, SearchStats};
@@ -63,6 +64,13 @@ const OVER: u64 = 1 << 62;
 const G_BITS: u32 = 60;
 /// When `km` passes this, every queued key is recomputed with `km = 0`.
 pub(crate) const KM_LIMIT: u64 = 1 << 61;
+/// Quanta in the repair queue's window (see [`Engine::queue_window`]): 16 orthogonal steps
+/// of 64 quanta at unit cost (4096 quanta covering 16 rises: 0.4–0.9% more instructions
+/// in `compute_path` on street and wc3maps512; quanta of 1/256 or 1/1024 of a step: no
+/// fewer, the levels are mostly exact ties of k1).
+const QUEUE_RING: usize = 1024;
+/// The repair queue's window covers this many of the largest rises of a pushed key.
+const QUEUE_SPANS: u64 = 4;
 
 /// LPA*'s first search keeps a cell's state in one word (`Engine::words`), as the grid fast
 /// path does (`GridSearchState`), with a generation folded into the stored value, so a
@@ -793,6 +801,8 @@ impl<const FORWARD: bool> Engine<FORWARD> {
     /// Repairs the search and returns the path (root to target forward, target to root
     /// backward: start to goal either way) with this call's stats.
     pub(crate) fn compute_path(&mut self) -> (Option<NodePath>, SearchStats) {
+        let (shift, ring) = self.queue_window();
+        self.heap.set_window(shift, ring);
         self.hand_over();
         self.sync_target();
         self.max_queued = self.heap.len();
@@ -812,6 +822,20 @@ impl<const FORWARD: bool> Engine<FORWARD> {
         self.totals.expanded += stats.expanded;
         self.totals.generated += stats.generated;
         (path, stats)
+    }
+
+    /// The repair queue's window (see `lazy_radix`): quanta of 1/64 of an orthogonal step
+    /// (`2^(k − 6)`), coarser where the costs are high, so that [`QUEUE_RING`] quanta cover
+    /// [`QUEUE_SPANS`] times the most a pushed key rises above the popped one (a step's cost
+    /// plus the heuristic's change, each at most the longest step: `2 · diag · max_cost`).
+    /// It changes no pop, only how many entries go through the radix heap beyond it.
+    fn queue_window(&self) -> (u32, usize) {
+        let span = 2 * self.diag * self.max_cost;
+        let mut shift = self.orth.trailing_zeros().saturating_sub(6);
+        while (QUEUE_RING as u64) / QUEUE_SPANS < span >> shift {
+            shift += 1;
+        }
+        (shift.min(MAX_SHIFT), QUEUE_RING)
     }
 
     /// The generic planners' loop with the two queues merged (see the module doc).

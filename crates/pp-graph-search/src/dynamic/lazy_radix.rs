@@ -1,40 +1,48 @@
 //! The queue of [`super::GridDStarLite`] and [`super::GridLpaStar`] (see `grid_incremental`):
-//! a radix heap on `k1` with lazy deletion, the current `k1`'s ties in a binary heap on
-//! `(k2, node)`, popping in exactly `(k1, k2, node)` order.
+//! a bucket window over quantised `k1` in front of a radix heap on `k1`, with lazy deletion,
+//! popping in exactly `(k1, k2, node)` order.
 //!
 //! ```text
 //! stamp   one u32 per node: odd = queued, by the one entry that carries this stamp; even =
 //!         not queued (so a new queue is zeroed memory, mapped lazily). Setting a key pushes
 //!         a new entry with a new stamp, removing bumps the stamp: older entries are stale
 //!         and dropped when met (no decrease-key, no positions to keep up to date)
-//! floor   `last`, a lower bound of every held k1 (the least k1 refilled)
-//! level   the entries with k1 = last as !(k2, node, stamp) in a u128, the largest first:
-//!         those a refill brought in a vector sorted once (popped from its end), those
-//!         pushed since in a binary max-heap (`extra`); the top is the larger of the two
-//!         tops (sorting the refilled ones costs about half of heapifying them and popping
-//!         them one by one through the heap)
-//! radix   the entries with k1 > last, by base-256 digits (bytes): in bucket (j, v) where j
-//!         is the highest byte in which k1 differs from last and v is k1's byte there
-//!         (256 · j + v, 2048 buckets, in k1 order): unordered vectors, O(1) push; a bit map
-//!         of the non-empty ones. Refilling from bucket (j, v) leaves every other bucket's
-//!         entries where they are (the new last still has byte v at j) and files the
-//!         bucket's own at bytes below j: an entry moves at most 8 times, not 64 (the
-//!         binary radix heap's 1 to 2 bits per move on D* Lite's keys were most of the
-//!         refills' instructions)
-//! below   entries pushed with k1 < last (D* Lite's re-keyed nodes near the robot between
-//!         two repairs, and the repair's wave from them until it passes `last`) in a binary
-//!         heap on (k1, k2, node): they pop first. (Lowering `last` to them instead re-filed
-//!         the open frontier near the floor at every replan: 1–10% more instructions.)
-//! top     the level's top when live (stale ones are popped); else the least non-empty
-//!         bucket holds the least k1s: `last` becomes the least live one, its entries go to
-//!         the level (sorted at once), the rest to lower buckets, stale ones are dropped
+//! window  Dial's bucket queue over quanta q = k1 >> shift: R buckets (a power of two, a
+//!         multiple of 64) for the quanta base, base + 1, …, base + R − 1, fixed when the
+//!         window is (re)filled; bucket i holds the entries of quantum base + i, unordered
+//!         (O(1) push), a bit map marks the non-empty ones. `cur` is the current bucket:
+//!         every entry outside `below` has k1 ≥ floor = (base + cur) << shift
+//! level   the current quantum's entries (k1 in [floor, floor + 2^shift)), sorted by
+//!         (k1, k2, node) descending, popped from the end: a bucket becomes the level when
+//!         the level is empty (its stale entries dropped, then sorted once, from the
+//!         bucket's reversed arrival order, by a stable sort that merges its runs); an entry pushed
+//!         into the current quantum is inserted in place (D* Lite's successor at the same k1
+//!         has the least k2 there, so it goes on top, no move)
+//! far     entries with k1 beyond the window's last quantum, in the radix heap on k1: by
+//!         base-256 digits (bytes), in bucket (j, v) where j is the highest byte in which k1
+//!         differs from `last` (a lower bound of them) and v is k1's byte there (256 · j + v,
+//!         2048 buckets, in k1 order): unordered vectors, O(1) push; a bit map of the
+//!         non-empty ones. When the window is empty, `last` becomes the least live far k1
+//!         and the window is refilled from there: base = last >> shift, every far entry
+//!         within the new window moves into its bucket (the radix buckets below the window's
+//!         end, in k1 order, and the first that reaches past it split), the rest stays
+//!         (an entry moves at most 8 times within the radix part, then once to the window)
+//! below   entries pushed with k1 < floor (D* Lite's re-keyed nodes near the robot between
+//!         two repairs, and the repair's wave from them until it passes the floor) in a
+//!         binary heap on (k1, k2, node): they pop first
+//! top     below's top when live (stale ones are popped); else the level's last when live
+//!         (stale ones are popped); else the next non-empty bucket of the window becomes the
+//!         level (found through the bit map); else the window is refilled from far
 //! compact when the entries outnumber twice the queued nodes (plus a slack), the stale ones
 //!         are dropped everywhere: memory stays O(queued), and no stale entry lives long
 //!         enough for its node's stamp to wrap around to its own
 //! ```
-//! Against the radix heap over an indexed 4-ary heap it replaces (same pop order): a key
-//! change is one push instead of a removal from a bucket vector or the heap (with the
-//! positions of the entries moved) plus an insertion.
+//! Within one repair D* Lite's popped keys rise and a pushed key lands at most a step's cost
+//! plus the heuristic's change above the popped one (`grid_incremental` chooses `shift` and
+//! `R` so that the window spans many such rises): most entries are pushed into a bucket and
+//! popped from a level in O(1), and only the pushes past the window's end, and keys re-keyed
+//! far up, go through the radix heap. The window's parameters change no pop: the order is
+//! exactly (k1, k2, node) for any `shift` and `R` (the tests use tiny windows).
 
 use std::cmp::Reverse;
 use std::collections::BinaryHeap;
@@ -48,13 +56,6 @@ pub(crate) struct Entry {
     stamp: u32,
 }
 
-/// A level entry (the current `k1`'s): `!(k2, node, stamp)` as one `u128`, so the largest
-/// (popped first by the max-heap) is the least `(k2, node)`.
-#[inline(always)]
-fn tie(e: &Entry) -> u128 {
-    !(u128::from(e.k2) << 64 | u128::from(e.node) << 32 | u128::from(e.stamp))
-}
-
 /// Bits per digit of the radix buckets.
 const DIGIT: u32 = 8;
 /// Values of a digit.
@@ -63,6 +64,25 @@ const VALUES: usize = 1 << DIGIT;
 const BUCKETS: usize = 64 / DIGIT as usize * VALUES;
 /// Words of the non-empty buckets' bit map.
 const WORDS: usize = BUCKETS / 64;
+
+/// Largest `shift` of the window (a level entry's rank keeps `k1`'s low `shift` bits, see
+/// [`Slot`]).
+pub(crate) const MAX_SHIFT: u32 = 32;
+
+/// A level entry: its rank, (k1, k2, node) as one `u128` for entries of one quantum of
+/// `2^shift` (their `k1` differ in the low `shift ≤ 32` bits only), and its stamp.
+#[derive(Debug, Clone, Copy)]
+struct Slot {
+    rank: u128,
+    stamp: u32,
+}
+
+/// `e`'s slot in a level of quanta of `2^shift`.
+#[inline(always)]
+fn slot(shift: u32, e: &Entry) -> Slot {
+    let rank = u128::from(e.k1 & ((1u64 << shift) - 1)) << 96 | u128::from(e.k2) << 32 | u128::from(e.node);
+    Slot { rank, stamp: e.stamp }
+}
 
 /// Stale entries tolerated beyond twice the queued nodes before a compaction.
 const SLACK: usize = 4096;
@@ -73,21 +93,41 @@ pub(crate) struct LazyRadix {
     stamp: Vec<u32>,
     /// Queued nodes (live entries).
     live: usize,
-    /// Entries held (live and stale), in the level, the buckets and `below`.
+    /// Entries held (live and stale), in the level, the window, the radix buckets and
+    /// `below`.
     held: usize,
     /// Pushes since the last compaction (bounded below 2³¹, so stamps cannot wrap around
     /// to a stale entry's).
     pushes: usize,
-    /// The floor: every held entry's `k1` is at least this (`below`'s excepted).
+    /// Bits of `k1` below its quantum.
+    shift: u32,
+    /// The window's first quantum.
+    base: u64,
+    /// The current bucket (the level's quantum is `base + cur`).
+    cur: usize,
+    /// `(base + cur) << shift`: every held entry's `k1` is at least this (`below`'s
+    /// excepted).
+    floor: u64,
+    /// The current quantum's largest `k1`: `floor + 2^shift − 1`.
+    level_max: u64,
+    /// The window's largest `k1` (its last quantum's last value): larger ones go to the
+    /// radix buckets.
+    window_max: u64,
+    /// The current quantum's entries, by rank descending (the last is popped next).
+    level: Vec<Slot>,
+    /// The current quantum's entries pushed since it was loaded that rank above the
+    /// level's last 8, as `Reverse((rank, stamp))`: the least rank first.
+    extra: BinaryHeap<Reverse<(u128, u32)>>,
+    /// The window: `ring[i]` holds the entries of quantum `base + i`.
+    ring: Vec<Vec<Entry>>,
+    /// Bit `i % 64` of word `i / 64` set exactly when `ring[i]` holds entries.
+    ring_bits: Vec<u64>,
+    /// The radix part's lower bound: every entry in `buckets` has a larger `k1`.
     last: u64,
-    /// The entries with `k1 = last`, by [`tie`].
-    level: Vec<u128>,
-    /// The entries with `k1 = last` pushed since the last refill, by [`tie`].
-    extra: BinaryHeap<u128>,
     buckets: Vec<Vec<Entry>>,
     /// Bit `b % 64` of word `b / 64` set when bucket `b` may be non-empty.
     nonempty: [u64; WORDS],
-    /// Entries pushed with `k1 < last`, by `(k1, k2, node)`.
+    /// Entries pushed with `k1 < floor`, by `(k1, k2, node)`.
     below: BinaryHeap<Reverse<(u64, u64, u32, u32)>>,
     scratch: Vec<Entry>,
 }
@@ -99,21 +139,55 @@ impl Default for LazyRadix {
 }
 
 impl LazyRadix {
-    /// An empty queue over nodes `0..n` (zeroed memory: mapped as it is used).
+    /// An empty queue over nodes `0..n` (zeroed memory: mapped as it is used), with a window
+    /// of 64 quanta of one (see [`LazyRadix::set_window`]).
     pub(crate) fn new(n: usize) -> Self {
-        LazyRadix {
+        let mut q = LazyRadix {
             stamp: vec![0; n],
             live: 0,
             held: 0,
             pushes: 0,
-            last: 0,
+            shift: 0,
+            base: 0,
+            cur: 0,
+            floor: 0,
+            level_max: 0,
+            window_max: 0,
             level: Vec::new(),
             extra: BinaryHeap::new(),
+            ring: vec![Vec::new(); 64],
+            ring_bits: vec![0; 1],
+            last: 0,
             buckets: vec![Vec::new(); BUCKETS],
             nonempty: [0; WORDS],
             below: BinaryHeap::new(),
             scratch: Vec::new(),
+        };
+        q.reset_window(0);
+        q
+    }
+
+    /// Sets the window to `ring` quanta (a power of two, at least 64) of `2^shift` values of
+    /// `k1` each (`shift ≤` [`MAX_SHIFT`]), re-filing the held entries when it changes: the
+    /// pop order is the same whatever the window.
+    pub(crate) fn set_window(&mut self, shift: u32, ring: usize) {
+        assert!(shift <= MAX_SHIFT && ring.is_power_of_two() && 64 <= ring, "bad window {shift}, {ring}");
+        if shift == self.shift && ring == self.ring.len() {
+            return;
         }
+        let mut all = self.drain_all();
+        let stamp = &self.stamp;
+        all.retain(|e| stamp[e.node as usize] == e.stamp);
+        self.shift = shift;
+        self.ring.resize_with(ring, Vec::new);
+        self.ring_bits = vec![0; ring / 64];
+        self.reset_window(0);
+        // Entries keep their stamps: a node taken out by `pop_top` stays queued without one.
+        self.held = all.len();
+        for e in all.drain(..) {
+            self.file(e);
+        }
+        self.scratch = all;
     }
 
     /// Queued nodes.
@@ -128,11 +202,30 @@ impl LazyRadix {
         self.stamp[node] & 1 == 1
     }
 
-    /// The bucket of `k1 > last` (see the module doc).
+    /// Places the (empty) window at the quantum of `k1` with that quantum current.
+    fn reset_window(&mut self, k1: u64) {
+        self.base = k1 >> self.shift;
+        self.cur = 0;
+        self.floor = self.base << self.shift;
+        self.level_max = self.floor | ((1u64 << self.shift) - 1);
+        // The window's last quantum, capped at the last one of u64.
+        let last_q = self.base.saturating_add(self.ring.len() as u64 - 1).min(u64::MAX >> self.shift);
+        self.window_max = last_q << self.shift | ((1u64 << self.shift) - 1);
+    }
+
+    /// The radix bucket of `k1 > last` (see the module doc).
     #[inline(always)]
     fn bucket_of(&self, k1: u64) -> usize {
         let j = (63 - (k1 ^ self.last).leading_zeros()) / DIGIT;
         j as usize * VALUES + ((k1 >> (j * DIGIT)) as usize & (VALUES - 1))
+    }
+
+    /// The least `k1` radix bucket `b` can hold (given `last`).
+    fn bucket_floor(&self, b: usize) -> u64 {
+        let (j, v) = ((b / VALUES) as u32, (b % VALUES) as u64);
+        let above = (j + 1) * DIGIT;
+        let high = if above < 64 { self.last >> above << above } else { 0 };
+        high | v << (j * DIGIT)
     }
 
     #[inline(always)]
@@ -140,7 +233,7 @@ impl LazyRadix {
         self.nonempty[b / 64] |= 1 << (b % 64);
     }
 
-    /// The least bucket that may be non-empty, its bit cleared.
+    /// The least radix bucket that may be non-empty, its bit cleared.
     #[inline(always)]
     fn take_least(&mut self) -> Option<usize> {
         let w = self.nonempty.iter().position(|&w| w != 0)?;
@@ -149,11 +242,53 @@ impl LazyRadix {
         Some(w * 64 + b)
     }
 
-    /// Files `e` (`k1 ≥ last`) in the level or its bucket.
+    /// Puts `e` (`floor + 2^shift ≤ k1 ≤ window_max`, or any quantum of the window when
+    /// the level is empty) in its window bucket.
+    #[inline(always)]
+    fn ring_push(&mut self, e: Entry) {
+        let i = ((e.k1 >> self.shift) - self.base) as usize;
+        let bucket = &mut self.ring[i];
+        if bucket.is_empty() {
+            self.ring_bits[i / 64] |= 1 << (i % 64);
+        }
+        bucket.push(e);
+    }
+
+    /// Inserts `e` (of the current quantum) in the sorted level: on top in O(1) when it
+    /// ranks first (D* Lite's successor at the same `k1`: the largest rhs), in place when
+    /// it ranks among the last 8, else into `extra` (a level of thousands of ties of `k1`,
+    /// as on orz900d, made that insertion quadratic).
+    #[inline(always)]
+    fn level_insert(&mut self, e: Entry) {
+        let s = slot(self.shift, &e);
+        let mut i = self.level.len();
+        if 8 < i && self.level[i - 8].rank < s.rank {
+            self.extra.push(Reverse((s.rank, s.stamp)));
+            return;
+        }
+        self.level.push(s);
+        while 0 < i && self.level[i - 1].rank < s.rank {
+            self.level[i] = self.level[i - 1];
+            i -= 1;
+        }
+        self.level[i] = s;
+    }
+
+    /// The entry of level slot `s`.
+    #[inline(always)]
+    fn entry(&self, s: Slot) -> Entry {
+        Entry { k1: self.floor | (s.rank >> 96) as u64, k2: (s.rank >> 32) as u64, node: s.rank as u32, stamp: s.stamp }
+    }
+
+    /// Files `e` in `below`, the level, the window or the radix buckets, by its `k1`.
     #[inline(always)]
     fn file(&mut self, e: Entry) {
-        if e.k1 == self.last {
-            self.extra.push(tie(&e));
+        if e.k1 < self.floor {
+            self.below.push(Reverse((e.k1, e.k2, e.node, e.stamp)));
+        } else if e.k1 <= self.level_max {
+            self.level_insert(e);
+        } else if e.k1 <= self.window_max {
+            self.ring_push(e);
         } else {
             let b = self.bucket_of(e.k1);
             self.buckets[b].push(e);
@@ -170,12 +305,7 @@ impl LazyRadix {
         let stamp = s.wrapping_add(1 + (s & 1));
         self.stamp[node] = stamp;
         self.live += usize::from(s & 1 == 0);
-        let e = Entry { k1, k2, node: node as u32, stamp };
-        if k1 < self.last {
-            self.below.push(Reverse((k1, k2, e.node, stamp)));
-        } else {
-            self.file(e);
-        }
+        self.file(Entry { k1, k2, node: node as u32, stamp });
         self.held += 1;
         self.pushes += 1;
         if 2 * self.live + SLACK < self.held || 1 << 31 <= self.pushes {
@@ -197,10 +327,24 @@ impl LazyRadix {
     }
 
     /// The live entry of least key (drops stale entries and moves entries between buckets,
-    /// hence `&mut`).
-    #[inline]
+    /// hence `&mut`). Inlined where the level's last is the top (`below` empty, the last
+    /// live), the rest in [`LazyRadix::top_slow`].
+    #[inline(always)]
     pub(crate) fn top(&mut self) -> Option<Entry> {
-        // `below`'s keys are under `last`, so under every other entry's.
+        if self.below.is_empty()
+            && self.extra.is_empty()
+            && let Some(&s) = self.level.last()
+            && self.stamp[s.rank as u32 as usize] == s.stamp
+        {
+            return Some(self.entry(s));
+        }
+        self.top_slow()
+    }
+
+    /// [`LazyRadix::top`] past its first test.
+    #[inline(never)]
+    fn top_slow(&mut self) -> Option<Entry> {
+        // `below`'s keys are under the floor, so under every other entry's.
         while let Some(&Reverse((k1, k2, node, stamp))) = self.below.peek() {
             if self.stamp[node as usize] == stamp {
                 return Some(Entry { k1, k2, node, stamp });
@@ -209,16 +353,14 @@ impl LazyRadix {
             self.held -= 1;
         }
         loop {
-            while let Some((t, sorted)) = self.level_top() {
-                let t = !t;
-                let (node, stamp) = ((t >> 32) as u32, t as u32);
-                if self.stamp[node as usize] == stamp {
-                    return Some(Entry { k1: self.last, k2: (t >> 64) as u64, node, stamp });
+            while let Some((s, in_extra)) = self.level_top() {
+                if self.stamp[s.rank as u32 as usize] == s.stamp {
+                    return Some(self.entry(s));
                 }
-                self.pop_level(sorted);
+                self.pop_level(in_extra);
                 self.held -= 1;
             }
-            if !self.refill() {
+            if !self.next_level() {
                 return None;
             }
         }
@@ -229,74 +371,175 @@ impl LazyRadix {
     /// [`LazyRadix::set`] or removes it, before any `clear` or `rekey`. Only `set` calls
     /// (of other nodes, with keys above it) may come between that `top` and this call: the
     /// entry is still the top of `below` when `below` is non-empty (its top is live), else
-    /// the larger of the level's two tops. The repair takes each entry it expands or
-    /// re-keys out this way rather than leaving it to be dropped as stale by a later `top`.
+    /// the level's last (an entry inserted above it ranks below it). The repair takes each
+    /// entry it expands or re-keys out this way rather than leaving it to be dropped as
+    /// stale by a later `top`.
     #[inline(always)]
     pub(crate) fn pop_top(&mut self) {
-        if self.below.pop().is_none()
-            && let Some((_, sorted)) = self.level_top()
-        {
-            self.pop_level(sorted);
+        if !self.below.is_empty() {
+            self.below.pop();
+        } else if self.extra.is_empty() {
+            self.level.pop();
+        } else if let Some((_, in_extra)) = self.level_top() {
+            self.pop_level(in_extra);
         }
         self.held -= 1;
     }
 
-    /// The level's top tie: the larger of the sorted vector's last and `extra`'s top (never
-    /// equal: stamps differ), and whether it is the sorted vector's.
-    #[inline(always)]
-    fn level_top(&self) -> Option<(u128, bool)> {
-        match (self.level.last(), self.extra.peek()) {
-            (Some(&a), Some(&b)) => Some((a.max(b), b < a)),
-            (Some(&a), None) => Some((a, true)),
-            (None, Some(&b)) => Some((b, false)),
+    /// The current quantum's least-ranked slot: the level's last or `extra`'s top (never
+    /// equal: stamps differ, and so do ranks of live entries), and whether it is `extra`'s.
+    #[inline]
+    fn level_top(&self) -> Option<(Slot, bool)> {
+        let e = self.extra.peek().map(|&Reverse((rank, stamp))| Slot { rank, stamp });
+        match (self.level.last(), e) {
+            (Some(&a), Some(b)) => {
+                Some(if b.rank < a.rank || (b.rank == a.rank && b.stamp < a.stamp) { (b, true) } else { (a, false) })
+            }
+            (Some(&a), None) => Some((a, false)),
+            (None, Some(b)) => Some((b, true)),
             (None, None) => None,
         }
     }
 
-    /// Drops the level's top tie, from the sorted vector or from `extra` (see
-    /// [`LazyRadix::level_top`]).
-    #[inline(always)]
-    fn pop_level(&mut self, sorted: bool) {
-        if sorted {
-            self.level.pop();
-        } else {
+    /// Drops the current quantum's least-ranked slot (see [`LazyRadix::level_top`]).
+    #[inline]
+    fn pop_level(&mut self, in_extra: bool) {
+        if in_extra {
             self.extra.pop();
+        } else {
+            self.level.pop();
         }
     }
 
-    /// Moves the least live `k1`'s entries into the (empty) level, raising `last` to that
-    /// `k1`; `false` when no live entry is left.
+    /// Makes the next non-empty window bucket the (empty) level, or refills the window from
+    /// the radix buckets when it is empty; `false` when no entry is left there.
+    #[inline]
+    fn next_level(&mut self) -> bool {
+        let Some(i) = self.next_bucket(self.cur + 1) else { return self.refill() };
+        self.load(i);
+        true
+    }
+
+    /// The first non-empty window bucket at `from` or after.
+    #[inline(always)]
+    fn next_bucket(&self, from: usize) -> Option<usize> {
+        let mut w = from / 64;
+        let mut word = *self.ring_bits.get(w)? & (!0u64 << (from % 64));
+        while word == 0 {
+            w += 1;
+            word = *self.ring_bits.get(w)?;
+        }
+        Some(w * 64 + word.trailing_zeros() as usize)
+    }
+
+    /// Makes window bucket `i` (after the current one, or any when the window was just
+    /// refilled) the current quantum and its live entries the (empty) level, sorted.
+    #[inline]
+    fn load(&mut self, i: usize) {
+        self.cur = i;
+        self.floor = (self.base + i as u64) << self.shift;
+        self.level_max = self.floor | ((1u64 << self.shift) - 1);
+        self.ring_bits[i / 64] &= !(1 << (i % 64));
+        let mut v = std::mem::take(&mut self.ring[i]);
+        let before = v.len();
+        let (stamp, shift) = (&self.stamp, self.shift);
+        let level = &mut self.level;
+        // Entries mostly arrive in ascending rank (a repair re-keys and pushes them in the
+        // order it pops them), so in reverse they are long runs of the level's order.
+        if before <= 8 {
+            // One pass keeps the live entries and insertion-sorts them.
+            for e in v.iter().rev() {
+                if stamp[e.node as usize] == e.stamp {
+                    let s = slot(shift, e);
+                    let mut j = level.len();
+                    level.push(s);
+                    while 0 < j && level[j - 1].rank < s.rank {
+                        level[j] = level[j - 1];
+                        j -= 1;
+                    }
+                    level[j] = s;
+                }
+            }
+        } else {
+            level.reserve(before);
+            for e in v.iter().rev() {
+                if stamp[e.node as usize] == e.stamp {
+                    level.push(slot(shift, e));
+                }
+            }
+            // The stable sort merges the runs it finds, where the unstable one finds none
+            // (`top` on street, every 400th row: 291 M instructions with the unstable
+            // sort of the entries in arrival order, 164 M with this).
+            level.sort_by_key(|s| Reverse(s.rank));
+        }
+        self.held -= before - self.level.len();
+        v.clear();
+        self.ring[i] = v;
+    }
+
+    /// Moves the window (empty, as the level) to the least live radix `k1`'s quantum and
+    /// every radix entry within it into its buckets, the least's bucket the level; `false`
+    /// when no live entry is left in the radix buckets.
     #[cold]
     fn refill(&mut self) -> bool {
-        while let Some(b) = self.take_least() {
+        // The least radix bucket with a live entry, and the least live k1 in it.
+        let (b, mut v, least) = loop {
+            let Some(b) = self.take_least() else { return false };
             let mut v = std::mem::take(&mut self.buckets[b]);
             let before = v.len();
             let stamp = &self.stamp;
             v.retain(|e| stamp[e.node as usize] == e.stamp);
             self.held -= before - v.len();
             if let Some(least) = v.iter().map(|e| e.k1).min() {
-                self.last = least;
-                let mut level = std::mem::take(&mut self.level);
-                for e in v.drain(..) {
-                    if e.k1 == least {
-                        level.push(tie(&e));
-                    } else {
-                        // Below `b`: the entry shares b's digits with the new last.
-                        let b = self.bucket_of(e.k1);
-                        self.buckets[b].push(e);
-                        self.mark(b);
-                    }
-                }
-                level.sort_unstable();
-                self.level = level;
+                break (b, v, least);
             }
             // Keep the emptied bucket's allocation.
             self.buckets[b] = v;
-            if !self.level.is_empty() {
-                return true;
+        };
+        self.last = least;
+        self.reset_window(least);
+        for e in v.drain(..) {
+            if e.k1 <= self.window_max {
+                self.ring_push(e);
+            } else {
+                // Below the bucket taken: the entry shares its digits with the new last.
+                let b = self.bucket_of(e.k1);
+                self.buckets[b].push(e);
+                self.mark(b);
             }
         }
-        false
+        self.buckets[b] = v;
+        // The next radix buckets, in k1 order, while they may hold k1 within the window.
+        while let Some(b) = self.take_least() {
+            if self.window_max < self.bucket_floor(b) {
+                self.mark(b);
+                break;
+            }
+            let mut v = std::mem::take(&mut self.buckets[b]);
+            let window_max = self.window_max;
+            let mut kept = 0;
+            for i in 0..v.len() {
+                let e = v[i];
+                if self.stamp[e.node as usize] != e.stamp {
+                    self.held -= 1;
+                } else if e.k1 <= window_max {
+                    self.ring_push(e);
+                } else {
+                    v[kept] = e;
+                    kept += 1;
+                }
+            }
+            v.truncate(kept);
+            self.buckets[b] = v;
+            if kept != 0 {
+                // This bucket reaches past the window: so do all later ones.
+                self.mark(b);
+                break;
+            }
+        }
+        // The least k1's quantum is the window's first.
+        self.load(0);
+        true
     }
 
     /// Drops every stale entry.
@@ -304,14 +547,21 @@ impl LazyRadix {
     fn compact(&mut self) {
         let stamp = &self.stamp;
         let live = |e: &Entry| stamp[e.node as usize] == e.stamp;
-        let tie_live = |&t: &u128| {
-            let t = !t;
-            stamp[(t >> 32) as u32 as usize] == t as u32
-        };
         // `retain` keeps the sorted order.
-        self.level.retain(tie_live);
-        self.extra.retain(tie_live);
+        self.level.retain(|s| stamp[s.rank as u32 as usize] == s.stamp);
+        self.extra.retain(|&Reverse((rank, s))| stamp[rank as u32 as usize] == s);
         self.below.retain(|&Reverse((_, _, node, s))| stamp[node as usize] == s);
+        for w in 0..self.ring_bits.len() {
+            let mut bits = self.ring_bits[w];
+            while bits != 0 {
+                let i = w * 64 + bits.trailing_zeros() as usize;
+                bits &= bits - 1;
+                self.ring[i].retain(live);
+                if self.ring[i].is_empty() {
+                    self.ring_bits[w] &= !(1 << (i % 64));
+                }
+            }
+        }
         for w in 0..WORDS {
             let mut bits = self.nonempty[w];
             while bits != 0 {
@@ -324,23 +574,40 @@ impl LazyRadix {
             }
         }
         // Not `live`: a node taken out by `pop_top` is queued without an entry.
-        self.held =
-            self.level.len() + self.extra.len() + self.below.len() + self.buckets.iter().map(Vec::len).sum::<usize>();
+        self.held = self.level.len()
+            + self.extra.len()
+            + self.below.len()
+            + self.ring.iter().map(Vec::len).sum::<usize>()
+            + self.buckets.iter().map(Vec::len).sum::<usize>();
         self.pushes = 0;
     }
 
-    /// Takes every held entry out, stale ones included.
+    /// Takes every held entry out, stale ones included, and places the empty window at 0.
     fn drain_all(&mut self) -> Vec<Entry> {
         let mut all = std::mem::take(&mut self.scratch);
-        let last = self.last;
-        all.extend(self.level.drain(..).chain(self.extra.drain()).map(|t| {
-            let t = !t;
-            Entry { k1: last, k2: (t >> 64) as u64, node: (t >> 32) as u32, stamp: t as u32 }
+        let floor = self.floor;
+        let extra = self.extra.drain().map(|Reverse((rank, stamp))| Slot { rank, stamp });
+        all.extend(self.level.drain(..).chain(extra).map(|s| Entry {
+            k1: floor | (s.rank >> 96) as u64,
+            k2: (s.rank >> 32) as u64,
+            node: s.rank as u32,
+            stamp: s.stamp,
         }));
         all.extend(self.below.drain().map(|Reverse((k1, k2, node, stamp))| Entry { k1, k2, node, stamp }));
+        for w in 0..self.ring_bits.len() {
+            while self.ring_bits[w] != 0 {
+                let i = w * 64 + self.ring_bits[w].trailing_zeros() as usize;
+                self.ring_bits[w] &= self.ring_bits[w] - 1;
+                all.append(&mut self.ring[i]);
+            }
+        }
         while let Some(b) = self.take_least() {
             all.append(&mut self.buckets[b]);
         }
+        self.held = 0;
+        self.pushes = 0;
+        self.last = 0;
+        self.reset_window(0);
         all
     }
 
@@ -354,9 +621,6 @@ impl LazyRadix {
         }
         self.scratch = all;
         self.live = 0;
-        self.held = 0;
-        self.pushes = 0;
-        self.last = 0;
     }
 
     /// Recomputes every queued node's key by `key(node)`.
@@ -368,9 +632,6 @@ impl LazyRadix {
             self.stamp[e.node as usize] = e.stamp.wrapping_add(1);
         }
         self.live = 0;
-        self.held = 0;
-        self.pushes = 0;
-        self.last = 0;
         for e in &all {
             let (k1, k2) = key(e.node as usize);
             self.set(e.node as usize, k1, k2);
@@ -392,134 +653,269 @@ impl LazyRadix {
 mod tests {
     use super::*;
     use proptest::prelude::*;
-    use std::collections::BTreeMap;
+    use std::collections::{BTreeMap, BTreeSet};
 
     #[derive(Debug, Clone)]
     enum Op {
         Set(usize, u64, u64),
+        /// Set at the last popped `k1` plus an offset (D* Lite's pushes a step above).
+        SetAbove(usize, u64, u64),
         Remove(usize),
         Pop,
         Top,
         TakeTopSet(u64, u64),
+        /// Take the top and set it again at its `k1` plus an offset (a re-key upward).
+        TakeTopSetAbove(u64, u64),
         TakeTopRemove,
         Rekey(u64),
         Clear,
+        Window(u32, usize),
     }
 
-    fn op() -> impl Strategy<Value = Op> {
-        // Keys near each other (many k1 and k2 ties, many buckets) and far apart (high
-        // buckets of both halves).
-        let k1 = prop_oneof![0u64..40, any::<u64>()];
-        let k2 = prop_oneof![0u64..4, any::<u64>()];
+    /// A key's `k1`: near each other (ties and many quanta of the window), beyond the tests'
+    /// windows (up to thousands of quanta), near 2⁶² (the engine's range) and 2⁶⁴ (the last
+    /// quanta of `u64`), and anywhere.
+    fn k1() -> impl Strategy<Value = u64> {
         prop_oneof![
-            6 => (0usize..40, k1.clone(), k2.clone()).prop_map(|(n, a, b)| Op::Set(n, a, b)),
-            2 => (0usize..40).prop_map(Op::Remove),
-            4 => Just(Op::Pop),
-            1 => Just(Op::Top),
-            2 => (k1, k2).prop_map(|(a, b)| Op::TakeTopSet(a, b)),
-            1 => Just(Op::TakeTopRemove),
-            1 => (0u64..5).prop_map(Op::Rekey),
-            1 => Just(Op::Clear),
+            0u64..40,
+            0u64..3000,
+            (1u64 << 62) - 200..(1u64 << 62) + 200,
+            u64::MAX - 300..=u64::MAX,
+            any::<u64>(),
         ]
     }
 
+    fn op() -> impl Strategy<Value = Op> {
+        let k2 = || prop_oneof![0u64..4, any::<u64>()];
+        let above = || prop_oneof![0u64..3, 0u64..300];
+        prop_oneof![
+            6 => (0usize..40, k1(), k2()).prop_map(|(n, a, b)| Op::Set(n, a, b)),
+            6 => (0usize..40, above(), k2()).prop_map(|(n, a, b)| Op::SetAbove(n, a, b)),
+            2 => (0usize..40).prop_map(Op::Remove),
+            4 => Just(Op::Pop),
+            1 => Just(Op::Top),
+            2 => (k1(), k2()).prop_map(|(a, b)| Op::TakeTopSet(a, b)),
+            3 => (above(), k2()).prop_map(|(a, b)| Op::TakeTopSetAbove(a, b)),
+            1 => Just(Op::TakeTopRemove),
+            1 => (0u64..5).prop_map(Op::Rekey),
+            1 => Just(Op::Clear),
+            1 => (0u32..5, prop_oneof![Just(64usize), Just(128)]).prop_map(|(s, r)| Op::Window(s, r)),
+        ]
+    }
+
+    /// The brute-force queue: the queued `(k1, k2, node)` in order, and each node's key.
+    #[derive(Default)]
+    struct Reference {
+        order: BTreeSet<(u64, u64, usize)>,
+        key: BTreeMap<usize, (u64, u64)>,
+    }
+
+    impl Reference {
+        fn set(&mut self, n: usize, k: (u64, u64)) {
+            self.remove(n);
+            self.order.insert((k.0, k.1, n));
+            self.key.insert(n, k);
+        }
+        fn remove(&mut self, n: usize) {
+            if let Some((a, b)) = self.key.remove(&n) {
+                self.order.remove(&(a, b, n));
+            }
+        }
+        fn least(&self) -> Option<(u64, u64, usize)> {
+            self.order.first().copied()
+        }
+    }
+
+    fn key_of(e: Entry) -> (u64, u64, usize) {
+        (e.k1, e.k2, e.node as usize)
+    }
+
     proptest! {
-        /// Against a brute-force map of node → key: the same membership and length after
-        /// every operation, and pops in (k1, k2, node) order, whatever the keys do (below
-        /// the last popped one included).
+        #![proptest_config(ProptestConfig::with_cases(512))]
+        /// Against a brute-force ordered set (with a map of node → key): the same membership
+        /// and length after every operation, and pops in (k1, k2, node) order, whatever the
+        /// keys and the window do (keys below the floor, beyond the window, ties on k1 and
+        /// on (k1, k2), windows changed with entries held included).
         #[test]
-        fn matches_a_brute_force_queue(ops in proptest::collection::vec(op(), 1..300)) {
+        fn matches_a_brute_force_queue(
+            window in (0u32..5, prop_oneof![Just(64usize), Just(128)]),
+            ops in proptest::collection::vec(op(), 1..400),
+        ) {
             let mut h = LazyRadix::new(40);
-            let mut want: BTreeMap<usize, (u64, u64)> = BTreeMap::new();
+            h.set_window(window.0, window.1);
+            let mut want = Reference::default();
+            let mut popped = 0u64;
             for op in ops {
-                let least = || want.iter().map(|(&n, &(a, b))| (a, b, n)).min();
                 match op {
                     Op::Set(n, a, b) => {
                         h.set(n, a, b);
-                        want.insert(n, (a, b));
+                        want.set(n, (a, b));
+                    }
+                    Op::SetAbove(n, d, b) => {
+                        let a = popped.saturating_add(d);
+                        h.set(n, a, b);
+                        want.set(n, (a, b));
                     }
                     Op::Remove(n) => {
                         h.remove(n);
-                        want.remove(&n);
+                        want.remove(n);
                     }
                     Op::Pop => {
-                        let l = least();
-                        let got = h.pop().map(|e| (e.k1, e.k2, e.node as usize));
-                        prop_assert_eq!(got, l);
-                        if let Some((_, _, n)) = l {
-                            want.remove(&n);
+                        let l = want.least();
+                        prop_assert_eq!(h.pop().map(key_of), l);
+                        if let Some((a, _, n)) = l {
+                            want.remove(n);
+                            popped = a;
                         }
                     }
                     Op::Top => {
-                        let l = least();
-                        prop_assert_eq!(h.top().map(|e| (e.k1, e.k2, e.node as usize)), l);
+                        prop_assert_eq!(h.top().map(key_of), want.least());
                     }
-                    Op::TakeTopSet(a, b) => {
-                        let l = least();
-                        let got = h.top().map(|e| (e.k1, e.k2, e.node as usize));
-                        prop_assert_eq!(got, l);
-                        if let Some((_, _, n)) = l {
+                    Op::TakeTopSet(a, b) | Op::TakeTopSetAbove(a, b) => {
+                        let l = want.least();
+                        prop_assert_eq!(h.top().map(key_of), l);
+                        if let Some((k1, _, n)) = l {
                             h.pop_top();
                             prop_assert!(h.contains(n));
+                            let a = if matches!(op, Op::TakeTopSet(..)) { a } else { k1.saturating_add(a) };
                             h.set(n, a, b);
-                            want.insert(n, (a, b));
+                            want.set(n, (a, b));
+                            popped = k1;
                         }
                     }
                     Op::TakeTopRemove => {
-                        let l = least();
-                        let got = h.top().map(|e| (e.k1, e.k2, e.node as usize));
-                        prop_assert_eq!(got, l);
-                        if let Some((_, _, n)) = l {
+                        let l = want.least();
+                        prop_assert_eq!(h.top().map(key_of), l);
+                        if let Some((k1, _, n)) = l {
                             h.pop_top();
                             h.remove(n);
-                            want.remove(&n);
+                            want.remove(n);
+                            popped = k1;
                         }
                     }
                     Op::Rekey(m) => {
-                        let f = |n: usize| ((n as u64 * 7) % (m + 1), n as u64 % 3);
+                        let f = |n: usize| (popped.saturating_add((n as u64 * 7) % (m + 1)), n as u64 % 3);
                         h.rekey(f);
-                        for (&n, k) in &mut want {
-                            *k = f(n);
+                        let nodes: Vec<usize> = want.key.keys().copied().collect();
+                        for n in nodes {
+                            want.set(n, f(n));
                         }
                     }
                     Op::Clear => {
                         h.clear();
-                        want.clear();
+                        want = Reference::default();
                     }
+                    Op::Window(s, r) => h.set_window(s, r),
                 }
-                prop_assert_eq!(h.len(), want.len());
+                prop_assert_eq!(h.len(), want.key.len());
                 prop_assert!(h.held <= 2 * h.live + SLACK);
                 for n in 0..40 {
-                    prop_assert_eq!(h.contains(n), want.contains_key(&n));
+                    prop_assert_eq!(h.contains(n), want.key.contains_key(&n));
                 }
             }
-            let mut rest: Vec<_> = want.iter().map(|(&n, &(a, b))| (a, b, n)).collect();
-            rest.sort_unstable();
-            let drained: Vec<_> = std::iter::from_fn(|| h.pop().map(|e| (e.k1, e.k2, e.node as usize))).collect();
+            let rest: Vec<_> = want.order.iter().copied().collect();
+            let drained: Vec<_> = std::iter::from_fn(|| h.pop().map(key_of)).collect();
             prop_assert_eq!(drained, rest);
         }
 
         /// Compaction keeps the order: many re-keys of few nodes (far more stale entries
-        /// than the slack) between pops.
+        /// than the slack) between pops, across quanta of the window and beyond it.
         #[test]
-        fn compaction_keeps_the_order(keys in proptest::collection::vec((0usize..8, 0u64..1000, 0u64..3), 1..20)) {
+        fn compaction_keeps_the_order(
+            shift in 0u32..4,
+            keys in proptest::collection::vec((0usize..8, 0u64..1000, 0u64..3), 1..20),
+        ) {
             let mut h = LazyRadix::new(8);
-            let mut want: BTreeMap<usize, (u64, u64)> = BTreeMap::new();
+            h.set_window(shift, 64);
+            let mut want = Reference::default();
             for round in 0..(3 * SLACK) {
                 let (n, a, b) = keys[round % keys.len()];
                 let k = (a + round as u64 % 7, b);
                 h.set(n, k.0, k.1);
-                want.insert(n, k);
+                want.set(n, k);
                 prop_assert!(h.held <= 2 * h.live + SLACK);
                 if round % 97 == 0 {
-                    let l = want.iter().map(|(&n, &(a, b))| (a, b, n)).min();
-                    let got = h.pop().map(|e| (e.k1, e.k2, e.node as usize));
-                    prop_assert_eq!(got, l);
+                    let l = want.least();
+                    prop_assert_eq!(h.pop().map(key_of), l);
                     if let Some((_, _, n)) = l {
-                        want.remove(&n);
+                        want.remove(n);
                     }
                 }
             }
         }
+    }
+
+    /// Thousands of entries in one quantum, most of them ties of `k1`, with pushes ranking
+    /// among them (into `extra`, past the level's last 8) between the pops: popped in order.
+    #[test]
+    fn big_levels_with_pushes_among_them_pop_in_order() {
+        let n = 4000;
+        let mut h = LazyRadix::new(n);
+        h.set_window(6, 64);
+        let mut want = Reference::default();
+        for u in 0..3000 {
+            let k = (1000 + u as u64 % 3, (u as u64 * 7919) % 5000);
+            h.set(u, k.0, k.1);
+            want.set(u, k);
+        }
+        let mut next = 3000;
+        while let Some(l) = want.least() {
+            assert_eq!(h.top().map(key_of), Some(l));
+            h.pop_top();
+            h.remove(l.2);
+            want.remove(l.2);
+            if next < n {
+                let k = (l.0 + next as u64 % 2, l.1 + (next as u64 * 31) % 3000);
+                h.set(next, k.0, k.1);
+                want.set(next, k);
+                next += 1;
+            }
+        }
+        assert_eq!(h.top(), None);
+        assert_eq!(h.len(), 0);
+    }
+
+    /// A repair's pattern on a real-sized window: keys popped in order while each pop pushes
+    /// successors a bounded step above it (some past the window's end, some below the floor
+    /// between rounds), against a sort.
+    #[test]
+    fn monotone_waves_pop_in_order() {
+        let n = 5000;
+        let mut h = LazyRadix::new(n);
+        h.set_window(4, 1024);
+        let mut want = Reference::default();
+        let mut rng = 0x9e37_79b9_7f4a_7c15u64;
+        let mut next = move || {
+            rng ^= rng << 13;
+            rng ^= rng >> 7;
+            rng ^= rng << 17;
+            rng
+        };
+        for round in 0..20u64 {
+            // Between repairs: a few keys below everything popped so far.
+            for _ in 0..10 {
+                let (u, k1, k2) = ((next() % n as u64) as usize, round * 1000 + next() % 500, next() % 4);
+                h.set(u, k1, k2);
+                want.set(u, (k1, k2));
+            }
+            for _ in 0..3000 {
+                let Some(l) = want.least() else { break };
+                assert_eq!(h.top().map(key_of), Some(l));
+                h.pop_top();
+                h.remove(l.2);
+                want.remove(l.2);
+                for _ in 0..next() % 4 {
+                    let u = (next() % n as u64) as usize;
+                    // Mostly within a step of 64 above, now and then far above.
+                    let d = if next() % 50 == 0 { next() % 100_000 } else { next() % 64 };
+                    let k = (l.0 + d, next() % 8);
+                    h.set(u, k.0, k.1);
+                    want.set(u, k);
+                }
+            }
+        }
+        let rest: Vec<_> = want.order.iter().copied().collect();
+        let drained: Vec<_> = std::iter::from_fn(|| h.pop().map(key_of)).collect();
+        assert_eq!(drained, rest);
     }
 }
