@@ -12,12 +12,16 @@
 //!         window is (re)filled; bucket i holds the entries of quantum base + i, unordered
 //!         (O(1) push), a bit map marks the non-empty ones. `cur` is the current bucket:
 //!         every entry outside `below` has k1 ≥ floor = (base + cur) << shift
-//! level   the current quantum's entries (k1 in [floor, floor + 2^shift)), sorted by
-//!         (k1, k2, node) descending, popped from the end: a bucket becomes the level when
-//!         the level is empty (its stale entries dropped, then sorted once, from the
-//!         bucket's reversed arrival order, by a stable sort that merges its runs); an entry pushed
-//!         into the current quantum is inserted in place (D* Lite's successor at the same k1
-//!         has the least k2 there, so it goes on top, no move)
+//! level   the current quantum's entries (k1 in [floor, floor + 2^shift)) as (rank, stamp),
+//!         rank = (k1's low `shift` bits, k2, node) in a u128, sorted descending, popped
+//!         from the end: a bucket becomes the level when the level is empty (its stale
+//!         entries dropped, then sorted once; a repair pushes entries in about the order it
+//!         pops them, so the bucket reversed is long runs, which the stable sort merges). An
+//!         entry pushed into the current quantum goes on top when it ranks first (D* Lite's
+//!         successor at the same k1: the least k2), in place when among the last 8
+//! extra   the current quantum's pushes ranking above the level's last 8, in a binary heap
+//!         on (rank, stamp); the quantum's top is the lesser of the two tops (thousands of
+//!         ties of k1 on orz900d made insertion in place quadratic)
 //! far     entries with k1 beyond the window's last quantum, in the radix heap on k1: by
 //!         base-256 digits (bytes), in bucket (j, v) where j is the highest byte in which k1
 //!         differs from `last` (a lower bound of them) and v is k1's byte there (256 · j + v,
@@ -30,9 +34,11 @@
 //! below   entries pushed with k1 < floor (D* Lite's re-keyed nodes near the robot between
 //!         two repairs, and the repair's wave from them until it passes the floor) in a
 //!         binary heap on (k1, k2, node): they pop first
-//! top     below's top when live (stale ones are popped); else the level's last when live
-//!         (stale ones are popped); else the next non-empty bucket of the window becomes the
-//!         level (found through the bit map); else the window is refilled from far
+//! top     below's top when live (stale ones are popped); else the quantum's top (the
+//!         level's last, or extra's top) when live (stale ones are popped); else the next
+//!         non-empty bucket of the window becomes the level (found through the bit map);
+//!         else the window is refilled from far. Inlined where `below` and `extra` are
+//!         empty and the level's last is live, the rest out of line
 //! compact when the entries outnumber twice the queued nodes (plus a slack), the stale ones
 //!         are dropped everywhere: memory stays O(queued), and no stale entry lives long
 //!         enough for its node's stamp to wrap around to its own
