@@ -64,7 +64,7 @@ const OVER: u64 = 1 << 62;
 const G_BITS: u32 = 60;
 /// When `km` passes this, every queued key is recomputed with `km = 0`.
 pub(crate) const KM_LIMIT: u64 = 1 << 61;
-/// Quanta in the repair queue's window (see [`Engine::queue_window`]): 16 orthogonal steps
+/// Quanta in the repair queue's window (see [`Engine::queue_shift`]): 16 orthogonal steps
 /// of 64 quanta at unit cost (4096 quanta covering 16 rises: 0.4–0.9% more instructions
 /// in `compute_path` on street and wc3maps512; quanta of 1/256 or 1/1024 of a step: no
 /// fewer, the levels are mostly exact ties of k1).
@@ -801,8 +801,7 @@ impl<const FORWARD: bool> Engine<FORWARD> {
     /// Repairs the search and returns the path (root to target forward, target to root
     /// backward: start to goal either way) with this call's stats.
     pub(crate) fn compute_path(&mut self) -> (Option<NodePath>, SearchStats) {
-        let (shift, ring) = self.queue_window();
-        self.heap.set_window(shift, ring);
+        self.heap.set_window(self.queue_shift(), QUEUE_RING);
         self.hand_over();
         self.sync_target();
         self.max_queued = self.heap.len();
@@ -824,18 +823,18 @@ impl<const FORWARD: bool> Engine<FORWARD> {
         (path, stats)
     }
 
-    /// The repair queue's window (see `lazy_radix`): quanta of 1/64 of an orthogonal step
+    /// The repair queue's quanta (see `lazy_radix`, `k1 >> shift`): 1/64 of an orthogonal step
     /// (`2^(k − 6)`), coarser where the costs are high, so that [`QUEUE_RING`] quanta cover
     /// [`QUEUE_SPANS`] times the most a pushed key rises above the popped one (a step's cost
     /// plus the heuristic's change, each at most the longest step: `2 · diag · max_cost`).
     /// It changes no pop, only how many entries go through the radix heap beyond it.
-    fn queue_window(&self) -> (u32, usize) {
+    fn queue_shift(&self) -> u32 {
         let span = 2 * self.diag * self.max_cost;
         let mut shift = self.orth.trailing_zeros().saturating_sub(6);
         while (QUEUE_RING as u64) / QUEUE_SPANS < span >> shift {
             shift += 1;
         }
-        (shift.min(MAX_SHIFT), QUEUE_RING)
+        shift.min(MAX_SHIFT)
     }
 
     /// The generic planners' loop with the two queues merged (see the module doc).

@@ -90,6 +90,28 @@ fn slot(shift: u32, e: &Entry) -> Slot {
     Slot { rank, stamp: e.stamp }
 }
 
+/// The entry of level slot `s` of the quantum at `floor` (the inverse of [`slot`]).
+#[inline(always)]
+fn unslot(floor: u64, s: Slot) -> Entry {
+    Entry { k1: floor | (s.rank >> 96) as u64, k2: (s.rank >> 32) as u64, node: s.rank as u32, stamp: s.stamp }
+}
+
+/// Keeps the entries of each bucket whose bit is set in `bits` that `keep` accepts, and
+/// clears the bits of the buckets left empty.
+fn retain_marked(buckets: &mut [Vec<Entry>], bits: &mut [u64], keep: impl Fn(&Entry) -> bool) {
+    for (w, word) in bits.iter_mut().enumerate() {
+        let mut rest = *word;
+        while rest != 0 {
+            let i = w * 64 + rest.trailing_zeros() as usize;
+            rest &= rest - 1;
+            buckets[i].retain(&keep);
+            if buckets[i].is_empty() {
+                *word &= !(1 << (i % 64));
+            }
+        }
+    }
+}
+
 /// Stale entries tolerated beyond twice the queued nodes before a compaction.
 const SLACK: usize = 4096;
 
@@ -283,7 +305,7 @@ impl LazyRadix {
     /// The entry of level slot `s`.
     #[inline(always)]
     fn entry(&self, s: Slot) -> Entry {
-        Entry { k1: self.floor | (s.rank >> 96) as u64, k2: (s.rank >> 32) as u64, node: s.rank as u32, stamp: s.stamp }
+        unslot(self.floor, s)
     }
 
     /// Files `e` in `below`, the level, the window or the radix buckets, by its `k1`.
@@ -557,28 +579,8 @@ impl LazyRadix {
         self.level.retain(|s| stamp[s.rank as u32 as usize] == s.stamp);
         self.extra.retain(|&Reverse((rank, s))| stamp[rank as u32 as usize] == s);
         self.below.retain(|&Reverse((_, _, node, s))| stamp[node as usize] == s);
-        for w in 0..self.ring_bits.len() {
-            let mut bits = self.ring_bits[w];
-            while bits != 0 {
-                let i = w * 64 + bits.trailing_zeros() as usize;
-                bits &= bits - 1;
-                self.ring[i].retain(live);
-                if self.ring[i].is_empty() {
-                    self.ring_bits[w] &= !(1 << (i % 64));
-                }
-            }
-        }
-        for w in 0..WORDS {
-            let mut bits = self.nonempty[w];
-            while bits != 0 {
-                let b = w * 64 + bits.trailing_zeros() as usize;
-                bits &= bits - 1;
-                self.buckets[b].retain(live);
-                if self.buckets[b].is_empty() {
-                    self.nonempty[w] &= !(1 << (b % 64));
-                }
-            }
-        }
+        retain_marked(&mut self.ring, &mut self.ring_bits, live);
+        retain_marked(&mut self.buckets, &mut self.nonempty, live);
         // Not `live`: a node taken out by `pop_top` is queued without an entry.
         self.held = self.level.len()
             + self.extra.len()
@@ -593,12 +595,7 @@ impl LazyRadix {
         let mut all = std::mem::take(&mut self.scratch);
         let floor = self.floor;
         let extra = self.extra.drain().map(|Reverse((rank, stamp))| Slot { rank, stamp });
-        all.extend(self.level.drain(..).chain(extra).map(|s| Entry {
-            k1: floor | (s.rank >> 96) as u64,
-            k2: (s.rank >> 32) as u64,
-            node: s.rank as u32,
-            stamp: s.stamp,
-        }));
+        all.extend(self.level.drain(..).chain(extra).map(|s| unslot(floor, s)));
         all.extend(self.below.drain().map(|Reverse((k1, k2, node, stamp))| Entry { k1, k2, node, stamp }));
         for w in 0..self.ring_bits.len() {
             while self.ring_bits[w] != 0 {
