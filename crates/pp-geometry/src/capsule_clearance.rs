@@ -50,7 +50,7 @@ impl Obstacle2 {
     /// (polygon edges whose boxes lie `best` or more away from the segment's box are skipped).
     fn segment_distance_below(&self, a: [f64; 2], b: [f64; 2], best: f64) -> f64 {
         match self {
-            Obstacle2::Rect { min, max } => segment_rect_distance(a, b, *min, *max),
+            Obstacle2::Rect { min, max } => rect_distance_sq(a, b, *min, *max, best * best).sqrt(),
             Obstacle2::Circle { center, radius } => (point_segment_distance(*center, a, b) - radius).max(0.0),
             Obstacle2::Polygon(poly) => {
                 // A segment that crosses no edge lies wholly inside or wholly outside, so one
@@ -112,8 +112,7 @@ impl World2 {
         if obstacles.len() <= LINEAR_SCAN_MAX {
             // A few obstacles: the same bound and the same exact distances, without the tree;
             // the bound's axis gaps first (two comparisons reject most far obstacles), then
-            // squared (no square root per obstacle). A rectangle whose box the segment's box
-            // does not meet is not met by the segment, so its meeting test is skipped.
+            // squared (no square root per obstacle).
             let (mut best, mut best_sq) = (cap, cap * cap);
             for (o, &[x0, y0, x1, y1]) in obstacles.iter().zip(&self.boxes) {
                 let gx = (x0 - hi.x).max(lo.x - x1).max(0.0);
@@ -125,10 +124,7 @@ impl World2 {
                 if gap_sq >= best_sq {
                     continue;
                 }
-                let d = match o {
-                    Obstacle2::Rect { min, max } => rect_distance_sq(a, b, *min, *max, gap_sq > 0.0, best_sq).sqrt(),
-                    _ => o.segment_distance_below(a, b, best),
-                };
+                let d = o.segment_distance_below(a, b, best);
                 if d < best {
                     (best, best_sq) = (d, d * d);
                 }
@@ -152,16 +148,15 @@ impl World2 {
 /// endpoint-to-rectangle and four corner-to-segment distances (two disjoint convex polygons in
 /// the plane have a closest pair with a vertex of one of them).
 pub(crate) fn segment_rect_distance(a: [f64; 2], b: [f64; 2], lo: [f64; 2], hi: [f64; 2]) -> f64 {
-    rect_distance_sq(a, b, lo, hi, false, f64::INFINITY).sqrt()
+    rect_distance_sq(a, b, lo, hi, f64::INFINITY).sqrt()
 }
 
 /// The square of [`segment_rect_distance`] when it is below `best_sq`, else some value at
 /// least `best_sq`: a corner is measured only when its squared distance to the segment's
-/// line could beat the best so far. `apart` (the segment's bounding box misses the
-/// rectangle, so the segment does) skips the meeting test.
+/// line could beat the best so far.
 #[inline]
-fn rect_distance_sq(a: [f64; 2], b: [f64; 2], lo: [f64; 2], hi: [f64; 2], apart: bool, best_sq: f64) -> f64 {
-    if !apart && segment_meets_rect(a, b, lo, hi) {
+fn rect_distance_sq(a: [f64; 2], b: [f64; 2], lo: [f64; 2], hi: [f64; 2], best_sq: f64) -> f64 {
+    if segment_meets_rect(a, b, lo, hi) {
         return 0.0;
     }
     // Squared distances, one square root at the end.

@@ -289,6 +289,14 @@ impl CachedPose<'_> {
         k >= 64 || (self.capped.to_bits() >> k) & 1 == 1
     }
 
+    /// The remembered `value[k]` when it serves a query capped at `cap`: exact, or a lower
+    /// bound at least `cap` (a remembered collision is exact, so it is found again).
+    #[inline(always)]
+    fn serves(&self, k: usize, cap: f64) -> Option<f64> {
+        let v = self.value[k];
+        (v.is_finite() && (!self.capped(k) || v >= cap)).then_some(v)
+    }
+
     /// Remembers `value[k] = c`, a lower bound only when `capped`.
     #[inline(always)]
     fn store(&mut self, k: usize, c: f64, capped: bool) {
@@ -313,8 +321,8 @@ const CACHE_MIN_POSES: usize = 64;
 /// their poses in a larger table, but a planner's run to its first solution is faster with a
 /// small one that leaves the nearest-neighbour tree in the CPU's caches: with 80-byte slots,
 /// RRT-Connect's certified ÷ π/100 first-solution time on narrow_slot was 0.97–0.99 with 256
-/// slots (20 KB) and 1.01–1.03 with 1024 (three alternating runs each), arm5 about the same,
-/// while per check (the replay) both stay below π/100.
+/// slots (20 KB) and 1.01–1.03 with 1024 (three alternating runs each), arm5 about the same;
+/// per check (the replay) narrow_slot is about at parity with either (0.95–1.05).
 const CACHE_MAX_POSES: usize = 256;
 
 /// The table grows four-fold once the poses stored since the start reach this many times its
@@ -335,6 +343,11 @@ fn cache_hash(q: &[f64]) -> usize {
 }
 
 impl PoseCache {
+    /// f64s per slot: generation, capped bits, `n` angles, `m` values.
+    fn stride(n: usize, m: usize) -> usize {
+        2 + n + m
+    }
+
     /// The slot for pose `q` of (`arm`, `world`, `margin`) with `m` items, found or made.
     #[cfg(test)]
     fn slot(&mut self, arm: &PlanarArm, world: &World2, margin: f64, q: &[f64], m: usize) -> CachedPose<'_> {
@@ -361,7 +374,7 @@ impl PoseCache {
     fn lookup(&mut self, q: &[f64]) -> CachedPose<'_> {
         let (n, m) = (self.n, self.m);
         debug_assert_eq!(q.len(), n);
-        let stride = 2 + n + m;
+        let stride = Self::stride(n, m);
         let current = f64::from(self.current);
         if self.stored >= CACHE_GROW_AFTER * self.size && self.size < CACHE_MAX_POSES {
             self.grow(stride, current);
@@ -382,7 +395,7 @@ impl PoseCache {
     /// The remembered values of pose `q`, if its slot holds it (tests; changes nothing).
     #[cfg(test)]
     fn peek(&self, q: &[f64]) -> Option<&[f64]> {
-        let stride = 2 + self.n + self.m;
+        let stride = Self::stride(self.n, self.m);
         let slot = &self.data[(cache_hash(q) & (self.size - 1)) * stride..][..stride];
         (slot[0] == f64::from(self.current) && &slot[2..2 + self.n] == q).then(|| &slot[2 + self.n..][..self.m])
     }
@@ -392,7 +405,7 @@ impl PoseCache {
     #[cold]
     #[inline(never)]
     fn reset(&mut self, arm: &PlanarArm, world: &World2, margin: f64, n: usize, m: usize) {
-        let stride = 2 + n + m;
+        let stride = Self::stride(n, m);
         if self.n != n || self.m != m || self.data.is_empty() {
             (self.n, self.m) = (n, m);
             // Generation 0 is never current. Zeroed memory: pages are touched only when used.
@@ -727,10 +740,7 @@ impl Run<'_> {
                 let k = w * 64 + bits.trailing_zeros() as usize;
                 bits &= bits - 1;
                 let cap = h * s.lambda[k] + CAP_SLACK;
-                if slot.value[k].is_finite() && (!slot.capped(k) || slot.value[k] >= cap) {
-                    // A lower bound at least as good as the query would give (a cached
-                    // collision is exact, so it is found again here).
-                    let c = slot.value[k];
+                if let Some(c) = slot.serves(k, cap) {
                     if c <= 0.0 {
                         return Err(MotionVerdict::Collision { t });
                     }
@@ -1047,8 +1057,7 @@ fn certify_by_ends(run: &mut Run<'_>) -> Ends {
             // certifies the link on the whole segment, and a link left to bisect has an exact
             // value below it, as with the cap Λ).
             let cap = if e == 1 { lambda[k] } else { (lambda[k] - known.clear[1][k]).max(0.0) } + CAP_SLACK;
-            let remembered = slot.value[k];
-            let c = if remembered.is_finite() && (!slot.capped(k) || remembered >= cap) {
+            let c = if let Some(remembered) = slot.serves(k, cap) {
                 remembered
             } else {
                 if !kinematics {
