@@ -27,7 +27,7 @@ use pp_facade::grid::{Cell2, Grid2, GridError, movingai};
 use pp_facade::search::SearchState;
 use pp_facade::search::dynamic::{
     MapSummary, ReplanPolicy, Replanner, SimulationConfig, differences, hide_obstacles, map_scen_pairs, read_believed,
-    scenario_problems, simulate_problems, sum_maps,
+    row_problems, simulate_problems, sum_maps,
 };
 use rand::{Rng as _, SeedableRng as _};
 use rand_chacha::ChaCha8Rng;
@@ -182,7 +182,7 @@ pub fn run(args: &Args) -> anyhow::Result<std::process::ExitCode> {
                 check_cell(&truth, map, &format!("{}:{}: start", scen.display(), r.line), r.start)?;
                 check_cell(&truth, map, &format!("{}:{}: goal", scen.display(), r.line), r.goal)?;
             }
-            scenario_problems(scen, args.every)?
+            row_problems(&rows, args.every)?
         }
         (None, Some(from), Some(to)) => {
             check_cell(&truth, map, &format!("--from {},{}", from.x, from.y), from)?;

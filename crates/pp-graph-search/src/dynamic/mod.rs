@@ -60,7 +60,7 @@ pub use simulate::{
     simulate, simulate_reusing,
 };
 pub use survey::{
-    MapSummary, Problem, ReplanTotals, WalkRow, connected, differences, map_scen_pairs, read_believed,
+    MapSummary, Problem, ReplanTotals, WalkRow, connected, differences, map_scen_pairs, read_believed, row_problems,
     scenario_problems, simulate_problems, sum_maps, survey, with_suffix,
 };
 

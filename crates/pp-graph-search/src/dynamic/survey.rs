@@ -152,8 +152,26 @@ pub fn with_suffix(path: &Path, suffix: &str) -> PathBuf {
 /// [`GridError::BadParameter`] (wrapped) for `every` = 0; the reader's errors naming the
 /// file and line.
 pub fn scenario_problems(scen: &Path, every: usize) -> Result<Vec<Problem>, DynamicError> {
+    row_problems(&movingai::read_scen(scen)?, every)
+}
+
+/// Rows 0, `every`, 2 · `every`, ... of scenario rows already read, as problems.
+///
+/// ```
+/// use pp_graph_search::dynamic::row_problems;
+/// use pp_grid::{Cell2, movingai};
+/// let text = "version 1\n0\tm.map\t4\t4\t0\t0\t3\t0\t3\n0\tm.map\t4\t4\t1\t1\t2\t2\t1.41421356\n";
+/// let rows = movingai::parse_scen(text, "m.map.scen").unwrap();
+/// assert_eq!(row_problems(&rows, 1).unwrap()[1], (1, Cell2::new(1, 1), Cell2::new(2, 2)));
+/// assert_eq!(row_problems(&rows, 2).unwrap().len(), 1);
+/// assert!(row_problems(&rows, 0).is_err());
+/// ```
+///
+/// # Errors
+/// [`GridError::BadParameter`] (wrapped) for `every` = 0.
+pub fn row_problems(rows: &[movingai::ScenRow], every: usize) -> Result<Vec<Problem>, DynamicError> {
     check_every(every)?;
-    Ok(movingai::read_scen(scen)?.iter().enumerate().step_by(every).map(|(i, r)| (i, r.start, r.goal)).collect())
+    Ok(rows.iter().enumerate().step_by(every).map(|(i, r)| (i, r.start, r.goal)).collect())
 }
 
 fn check_every(every: usize) -> Result<(), DynamicError> {
