@@ -175,6 +175,35 @@ pub(crate) struct Engine<const FORWARD: bool> {
     word_floor: u64,
     /// The last first search's state is in `words` only, not yet in `nodes` (forward).
     compact: bool,
+    /// Backward only: the last path read, kept for the next (see [`KeptPath`]).
+    kept: KeptPath,
+    /// Scratch of the path reads: the cells read afresh with their moves.
+    fresh: Vec<(usize, usize)>,
+}
+
+/// D* Lite's last path, kept so that the next read copies what cannot have changed. A
+/// cell's step on a path read is a function of its out-edges and its neighbours' g alone
+/// (the least lookahead value, ties toward the root: the root stays), so a kept cell none
+/// of whose 3 × 3 block changed its g or its out-edges since the last read (`dirty`) takes
+/// the same step: from the root up to the first kept cell whose block changed, the kept
+/// path is still the path, and a read from the robot's cell stops at the first such cell it
+/// meets. Stored from the root: an entry's index is its steps to the root, which a read
+/// through it keeps.
+#[derive(Debug, Clone, Default)]
+struct KeptPath {
+    /// Padded cells from the root (the root first); empty when none is kept.
+    cells: Vec<usize>,
+    /// Their grid indices.
+    index: Vec<usize>,
+    /// Per entry: the multipliers of the cells entered on its way to the root, summed over
+    /// the orthogonal steps and over the diagonal ones (the cost, exactly).
+    sums: Vec<(u64, u64)>,
+    /// Per padded cell: its entry's index, when `cells[at[p]] == p` (stale otherwise).
+    at: Vec<u32>,
+    /// Per padded cell: 1 when its g or its out-edges changed since the last read.
+    dirty: Vec<u8>,
+    /// The cells flagged in `dirty`.
+    dirtied: Vec<usize>,
 }
 
 impl<const FORWARD: bool> Engine<FORWARD> {
@@ -247,6 +276,12 @@ impl<const FORWARD: bool> Engine<FORWARD> {
             word_top: 0,
             word_floor: 0,
             compact: false,
+            kept: if FORWARD {
+                KeptPath::default()
+            } else {
+                KeptPath { at: vec![0; n], dirty: vec![0; n], ..KeptPath::default() }
+            },
+            fresh: Vec::new(),
         };
         // The start is checked first, as the generic planners do.
         if FORWARD {
@@ -581,6 +616,27 @@ impl<const FORWARD: bool> Engine<FORWARD> {
         }
     }
 
+    /// Flags a change of `u`'s g or out-edges for the next path read (backward).
+    #[inline(always)]
+    fn touch(&mut self, u: usize) {
+        if !FORWARD && self.kept.dirty[u] == 0 {
+            self.kept.dirty[u] = 1;
+            self.kept.dirtied.push(u);
+        }
+    }
+
+    /// Drops the kept path (the next read starts afresh) and the change flags.
+    fn forget_path(&mut self) {
+        let kept = &mut self.kept;
+        for &u in &kept.dirtied {
+            kept.dirty[u] = 0;
+        }
+        kept.dirtied.clear();
+        kept.cells.clear();
+        kept.index.clear();
+        kept.sums.clear();
+    }
+
     /// Queues an inconsistent node with its current key, removes a consistent one.
     #[inline]
     fn update_vertex(&mut self, u: usize) {
@@ -639,6 +695,7 @@ impl<const FORWARD: bool> Engine<FORWARD> {
             self.touched.clear();
         }
         self.heap.clear();
+        self.forget_path();
         self.km = 0;
         self.last = self.target;
         self.searched = false;
@@ -763,6 +820,7 @@ impl<const FORWARD: bool> Engine<FORWARD> {
         for &(u, v, c_old, c_new) in edges.iter().filter(|_| !discarded) {
             // The node whose lookahead the edge u → v is in, and the neighbour across it.
             let (s, t) = if FORWARD { (v, u) } else { (u, v) };
+            self.touch(s);
             let gt = self.g(t);
             if s != self.root {
                 if c_new < c_old {
@@ -879,6 +937,7 @@ impl<const FORWARD: bool> Engine<FORWARD> {
             if n.rhs < n.g {
                 let gu = n.rhs;
                 self.set_g(u, gu);
+                self.touch(u);
                 self.dequeue(u);
                 while moves != 0 {
                     let m = moves.trailing_zeros() as usize;
@@ -896,6 +955,7 @@ impl<const FORWARD: bool> Engine<FORWARD> {
             } else {
                 let g_old = n.g;
                 self.set_g(u, INF);
+                self.touch(u);
                 while moves != 0 {
                     let m = moves.trailing_zeros() as usize;
                     moves &= moves - 1;
@@ -1198,13 +1258,16 @@ impl<const FORWARD: bool> Engine<FORWARD> {
         Some(NodePath { nodes, cost })
     }
 
-    /// The path read off g (start to goal), its cost summed in `f64` along it as the
-    /// generic planners sum it; `None` when the target is unreachable.
+    /// The path read off g (start to goal); `None` when the target is unreachable. Forward
+    /// (LPA*) from the goal, the neighbour of least `g + c`, first listed on ties, reversed,
+    /// its cost summed in `f64` along it as the generic planners sum it; backward (D* Lite)
+    /// see [`Engine::read_kept_path`].
     #[inline(never)]
     fn read_path(&mut self) -> Option<NodePath> {
-        let t = self.node(self.target);
-        let reachable = if FORWARD { t.g != INF } else { t.rhs != INF };
-        if !reachable && self.target != self.root {
+        if !FORWARD {
+            return self.read_kept_path();
+        }
+        if self.node(self.target).g == INF && self.target != self.root {
             return None;
         }
         // The grid index follows the moves (no division per node); room for the last path.
@@ -1214,40 +1277,121 @@ impl<const FORWARD: bool> Engine<FORWARD> {
         nodes.push(index);
         let mut at = self.target;
         let limit = self.grid.n_cells();
-        let mut cost = 0.0;
-        let root_xy = self.xy(self.root);
-        let root_xy = (root_xy.0 as i64, root_xy.1 as i64);
         while at != self.root {
             if limit < nodes.len() {
                 return None;
             }
             // LPA* reads its path back from the goal, first listed on ties (its walks are
-            // kept as they were); D* Lite's from the robot, ties broken toward the move
-            // pointing most directly at the root (the goal): the largest cosine between the
-            // move and the direction from the cell to the root, then the first listed
-            // (`toward`). [`super::DStarLite`] reads its path by the same rule. The cosines
-            // are compared only when there are ties.
+            // kept as they were).
             let (least, moves) = self.least_moves_around(at);
             if least == INF {
                 return None;
             }
-            let (first, ties) = (moves.trailing_zeros() as usize, moves & (moves - 1));
-            let m = if FORWARD || ties == 0 { first } else { self.toward(at, root_xy, first, ties) };
-            let next = at.wrapping_add_signed(self.offset[m]);
-            if !FORWARD {
-                let c = f64::from(self.cells[next]);
-                cost += if m < 4 { c } else { std::f64::consts::SQRT_2 * c };
-            }
+            let m = moves.trailing_zeros() as usize;
+            at = at.wrapping_add_signed(self.offset[m]);
             index = index.wrapping_add_signed(MOVE_DY[m] * w + MOVE_DX[m]);
             nodes.push(index);
-            at = next;
         }
         self.path_hint = nodes.len() + 16;
-        if FORWARD {
-            nodes.reverse();
-            cost = self.path_cost(&nodes);
-        }
+        nodes.reverse();
+        let cost = self.path_cost(&nodes);
         Some(NodePath { nodes, cost })
+    }
+
+    /// D* Lite's path read, from the robot (the target): the step of least lookahead value,
+    /// ties broken toward the move pointing most directly at the root (the goal): the
+    /// largest cosine between the move and the direction from the cell to the root, then
+    /// the first listed (`toward`; [`super::DStarLite`] reads its path by the same rule, the
+    /// cosines compared only when there are ties). The read stops at the first cell of the
+    /// kept path from which the kept path cannot have changed (see [`KeptPath`]) and copies
+    /// the rest; the cost is the exact sums of the entered cells' multipliers, orthogonal
+    /// plus √2 times diagonal.
+    #[inline(never)]
+    fn read_kept_path(&mut self) -> Option<NodePath> {
+        let mut kept = std::mem::take(&mut self.kept);
+        let path = self.read_through(&mut kept);
+        for &u in &kept.dirtied {
+            kept.dirty[u] = 0;
+        }
+        kept.dirtied.clear();
+        if path.is_none() {
+            kept.cells.clear();
+            kept.index.clear();
+            kept.sums.clear();
+        }
+        self.kept = kept;
+        path
+    }
+
+    /// [`Engine::read_kept_path`] on the kept path taken out of the engine.
+    #[inline(always)]
+    fn read_through(&mut self, kept: &mut KeptPath) -> Option<NodePath> {
+        if self.node(self.target).rhs == INF && self.target != self.root {
+            return None;
+        }
+        if kept.cells.is_empty() {
+            kept.cells.push(self.root);
+            kept.index.push(self.grid_index(self.root));
+            kept.sums.push((0, 0));
+            kept.at[self.root] = 0;
+        }
+        // The kept entries before the first whose 3 × 3 block changed still step as kept.
+        let st = self.stride;
+        let dirty = &kept.dirty;
+        let row = |a: usize| -> u8 {
+            let r: &[u8; 3] = dirty[a..a + 3].try_into().expect("3 cells");
+            r[0] | r[1] | r[2]
+        };
+        let clean = |q: usize| row(q - st - 1) | row(q - 1) | row(q + st - 1) == 0;
+        let mut keep = 1;
+        while keep < kept.cells.len() && clean(kept.cells[keep]) {
+            keep += 1;
+        }
+        let mut fresh = std::mem::take(&mut self.fresh);
+        fresh.clear();
+        let root_xy = self.xy(self.root);
+        let root_xy = (root_xy.0 as i64, root_xy.1 as i64);
+        let limit = self.grid.n_cells();
+        let mut at = self.target;
+        let join = loop {
+            let k = kept.at[at] as usize;
+            if k < keep && kept.cells[k] == at {
+                break Some(k);
+            }
+            if limit < fresh.len() {
+                break None;
+            }
+            let (least, moves) = self.least_moves_around(at);
+            if least == INF {
+                break None;
+            }
+            let (first, ties) = (moves.trailing_zeros() as usize, moves & (moves - 1));
+            let m = if ties == 0 { first } else { self.toward(at, root_xy, first, ties) };
+            fresh.push((at, m));
+            at = at.wrapping_add_signed(self.offset[m]);
+        };
+        let path = join.map(|k| {
+            kept.cells.truncate(k + 1);
+            kept.index.truncate(k + 1);
+            kept.sums.truncate(k + 1);
+            // The cells read afresh join from the root's side: each steps by its move into
+            // the entry before it.
+            let w = self.stride as isize - 2;
+            for &(c, m) in fresh.iter().rev() {
+                let last = kept.cells.len() - 1;
+                let (into, (orth, diag)) = (kept.cells[last], kept.sums[last]);
+                let mult = u64::from(self.cells[into]);
+                kept.at[c] = kept.cells.len() as u32;
+                kept.cells.push(c);
+                kept.index.push(kept.index[last].wrapping_add_signed(-(MOVE_DY[m] * w + MOVE_DX[m])));
+                kept.sums.push(if m < 4 { (orth + mult, diag) } else { (orth, diag + mult) });
+            }
+            let (orth, diag) = kept.sums[kept.sums.len() - 1];
+            let cost = orth as f64 + std::f64::consts::SQRT_2 * diag as f64;
+            NodePath { nodes: kept.index.iter().rev().copied().collect(), cost }
+        });
+        self.fresh = fresh;
+        path
     }
 
     /// Step cost in `f64`, as the generic planners' graphs charge it.
@@ -1488,6 +1632,61 @@ mod tests {
                         (a, b) => prop_assert_eq!(a, b),
                     }
                 }
+            }
+        }
+
+        /// D* Lite's path reads through the kept path against reads with nothing kept: the
+        /// robot stepping along its path or jumping elsewhere, cells blocked, freed and
+        /// (with costs) re-costed between the reads, on any movement: every read the same
+        /// path and cost.
+        #[test]
+        fn the_kept_path_reads_equal_fresh_reads(
+            width in 1u32..24,
+            height in 1u32..24,
+            seed in any::<u64>(),
+            costs in any::<bool>(),
+            movement in 0usize..3,
+        ) {
+            let movement = MOVEMENTS[movement];
+            let (grid, goal, start, mut next) = random_problem(width, height, seed, costs);
+            let mut e = Engine::<false>::new(grid, movement, (goal, "goal"), (start, "start")).unwrap();
+            let mut robot = start;
+            for _ in 0..24 {
+                let (got, _) = e.compute_path();
+                let mut fresh = e.clone();
+                fresh.forget_path();
+                prop_assert_eq!(&got, &fresh.read_path());
+                // Two times in three a step or a few along the path, else a jump.
+                let along = got.as_ref().filter(|p| 1 < p.nodes.len() && next() % 3 != 0);
+                let to = match along {
+                    Some(p) => e.grid().cell(p.nodes[1 + (next() % 3) as usize % (p.nodes.len() - 1)]),
+                    None => random_cell(e.grid(), &mut next),
+                };
+                if let Ok(t) = e.free_node("start", to) {
+                    robot = to;
+                    e.set_target(t);
+                }
+                // Half of the changed cells next to the last path (where they change it).
+                let mut changes = Vec::new();
+                for _ in 0..next() % 4 {
+                    let near = got.as_ref().filter(|_| next() % 2 == 0).and_then(|p| {
+                        let c = e.grid().cell(p.nodes[(next() % p.nodes.len() as u64) as usize]);
+                        let (dx, dy) = ((next() % 3) as i64 - 1, (next() % 3) as i64 - 1);
+                        let (x, y) = (i64::from(c.x) + dx, i64::from(c.y) + dy);
+                        e.grid().contains(x, y).then(|| Cell2::new(x as u32, y as u32))
+                    });
+                    let c = near.unwrap_or_else(|| random_cell(e.grid(), &mut next));
+                    if c == goal || c == robot || changes.iter().any(|&(d, _)| d == c) {
+                        continue;
+                    }
+                    let change = match next() % 3 {
+                        0 if costs => CellChange::Cost((next() % 6 + 1) as u8),
+                        _ if e.grid().is_blocked(c) => CellChange::Free,
+                        _ => CellChange::Block,
+                    };
+                    changes.push((c, change));
+                }
+                e.update_cells(&changes).unwrap();
             }
         }
 
