@@ -213,7 +213,9 @@ pub struct SimulationOutcome {
     pub replans: usize,
     /// Nodes expanded over the first plan and every replan.
     pub expanded_total: usize,
-    /// Wall time spent in the planner (change updates and searches), microseconds.
+    /// Wall time spent inside the planner's calls (its construction, start moves, change
+    /// updates and searches), microseconds; the walk's own work (sensing, the replanning
+    /// policy's checks, the belief's update, the plan's cells) is not counted.
     pub planning_us: u64,
     /// The part of `planning_us` spent building prepared maps ([`Replanner::GridAstarReplan`]
     /// builds its map once per walk and updates it after); 0 for the others.
@@ -621,9 +623,12 @@ pub fn simulate_reusing(
             discovered = Vec::new();
             sense(truth, &belief, at, config.sensor_radius, &mut discovered);
         }
-        let mut new_plan = None;
+        // The clock runs inside the planner's calls only (`planning_us`): the replanning
+        // policy's checks, the belief's update and the plan's cells are the walk's.
+        let (mut new_plan, mut replanned) = (None, false);
         let t = Instant::now();
         live.set_start(at)?;
+        planning += t.elapsed();
         if !discovered.is_empty() {
             // Conservative: any freed cell or new cost may open a cheaper way.
             let cheaper = discovered.iter().any(|&(_, ch)| ch != CellChange::Block);
@@ -635,21 +640,27 @@ pub fn simulate_reusing(
             // blocks only its rest either costs what it did or is impassable.
             let touched = decide && plan_cells.touches(truth, &discovered, index);
             apply_to(&mut belief, &discovered);
+            let t = Instant::now();
             live.update(&discovered)?;
+            planning += t.elapsed();
             let dearer = touched && rest_cost(live.grid(), config.movement, path, index).is_infinite();
             if !decide || dearer {
+                let t = Instant::now();
                 let (p, e) = live.plan(at)?;
+                planning += t.elapsed();
                 expanded_total += e;
                 replans += 1;
                 index = 0;
-                new_plan = Some(cells(&p));
+                replanned = true;
+                if record.is_some() {
+                    new_plan = Some(cells(&p));
+                }
                 if let Some(p) = &p {
                     plan_cells.build(truth, p);
                 }
                 plan = p;
             }
         }
-        planning += t.elapsed();
         if let Some(sh) = &mut shadow {
             // The same walk: the baseline sees the same corrections and replans at the
             // same points, from scratch.
@@ -657,7 +668,7 @@ pub fn simulate_reusing(
             if !discovered.is_empty() {
                 sh.update(&discovered)?;
             }
-            if new_plan.is_some() {
+            if replanned {
                 baseline += sh.plan(at)?.1;
             }
         }
