@@ -817,16 +817,35 @@ impl<const FORWARD: bool> Engine<FORWARD> {
         // search): every g is ∞ and every rhs but the root's, which no edge changes, so the
         // updates below would change no value, and the first search clears the queue.
         let discarded = FORWARD && !self.searched;
-        for &(u, v, c_old, c_new) in edges.iter().filter(|_| !discarded) {
-            // The node whose lookahead the edge u → v is in, and the neighbour across it.
-            let (s, t) = if FORWARD { (v, u) } else { (u, v) };
-            self.touch(s);
-            let gt = self.g(t);
-            if s != self.root {
+        // The node whose lookahead an edge u → v is in (`s`), and the neighbour across it.
+        let sides = |&(u, v, _, _): &(usize, usize, u64, u64)| if FORWARD { (v, u) } else { (u, v) };
+        if FORWARD {
+            // Backward the edges of one node are already together (its probe's moves).
+            edges.sort_unstable_by_key(|e| sides(e).0);
+        }
+        // Once per node: its rhs falls to the least of its cheaper edges when that is below
+        // it, else it is recomputed when an edge that gave it got dearer (rhs is the least
+        // lookahead value, so an edge by edge update ends the same), and it is updated once.
+        let mut i = if discarded { edges.len() } else { 0 };
+        while i < edges.len() {
+            let s = sides(&edges[i]).0;
+            let rhs = self.rhs(s);
+            let (mut cheaper, mut lost) = (INF, false);
+            while let Some(e) = edges.get(i).filter(|e| sides(e).0 == s) {
+                let (_, t) = sides(e);
+                let (c_old, c_new) = (e.2, e.3);
                 if c_new < c_old {
-                    let rhs = self.rhs(s).min(c_new.saturating_add(gt));
-                    self.set_rhs(s, rhs);
-                } else if self.rhs(s) == c_old.saturating_add(gt) {
+                    cheaper = cheaper.min(c_new.saturating_add(self.g(t)));
+                } else if rhs == c_old.saturating_add(self.g(t)) {
+                    lost = true;
+                }
+                i += 1;
+            }
+            self.touch(s);
+            if s != self.root {
+                if cheaper < rhs {
+                    self.set_rhs(s, cheaper);
+                } else if lost {
                     self.set_rhs(s, self.best(s).1);
                 }
             }
