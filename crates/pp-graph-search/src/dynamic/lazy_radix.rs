@@ -75,30 +75,67 @@ const WORDS: usize = BUCKETS / 64;
 /// [`Slot`]).
 pub(crate) const MAX_SHIFT: u32 = 32;
 
-/// A level entry: its rank, (k1, k2, node) as one `u128` for entries of one quantum of
-/// `2^shift` (their `k1` differ in the low `shift ≤ 32` bits only), and its stamp.
+/// An entry of one quantum of `2^shift` (their `k1` differ in the low `shift ≤ 32` bits
+/// only), in a window bucket or the level: its rank, (k1's low bits, k2, node) as 128 bits
+/// in two words (`hi` = k1's low bits and k2's high half, `lo` = k2's low half and the
+/// node), and its stamp: 24 bytes (a `u128` rank, aligned to 16, made it 32).
 #[derive(Debug, Clone, Copy)]
 struct Slot {
-    rank: u128,
+    hi: u64,
+    lo: u64,
     stamp: u32,
 }
 
-/// `e`'s slot in a level of quanta of `2^shift`.
-#[inline(always)]
-fn slot(shift: u32, e: &Entry) -> Slot {
-    let rank = u128::from(e.k1 & ((1u64 << shift) - 1)) << 96 | u128::from(e.k2) << 32 | u128::from(e.node);
-    Slot { rank, stamp: e.stamp }
+impl Slot {
+    /// The rank, (k1's low bits, k2, node), as one number.
+    #[inline(always)]
+    fn rank(&self) -> u128 {
+        u128::from(self.hi) << 64 | u128::from(self.lo)
+    }
+
+    /// The node.
+    #[inline(always)]
+    fn node(&self) -> usize {
+        self.lo as u32 as usize
+    }
 }
 
-/// The entry of level slot `s` of the quantum at `floor` (the inverse of [`slot`]).
+/// `e`'s slot in a quantum of `2^shift`.
+#[inline(always)]
+fn slot(shift: u32, e: &Entry) -> Slot {
+    let hi = (e.k1 & ((1u64 << shift) - 1)) << 32 | e.k2 >> 32;
+    Slot { hi, lo: e.k2 << 32 | u64::from(e.node), stamp: e.stamp }
+}
+
+/// The entry of slot `s` of the quantum at `floor` (the inverse of [`slot`]).
 #[inline(always)]
 fn unslot(floor: u64, s: Slot) -> Entry {
-    Entry { k1: floor | (s.rank >> 96) as u64, k2: (s.rank >> 32) as u64, node: s.rank as u32, stamp: s.stamp }
+    Entry { k1: floor | s.hi >> 32, k2: s.hi << 32 | s.lo >> 32, node: s.lo as u32, stamp: s.stamp }
+}
+
+/// Sorts `v` by rank, ascending (its live entries are distinct ranks): the window's
+/// buckets arrive mostly in ascending rank (a repair pushes entries in about the order it
+/// pops them), in long runs, which the stable sort finds and merges.
+#[inline(always)]
+fn sort_slots(v: &mut [Slot]) {
+    if v.len() <= 8 {
+        for i in 1..v.len() {
+            let s = v[i];
+            let mut j = i;
+            while 0 < j && s.rank() < v[j - 1].rank() {
+                v[j] = v[j - 1];
+                j -= 1;
+            }
+            v[j] = s;
+        }
+    } else {
+        v.sort_by_key(Slot::rank);
+    }
 }
 
 /// Keeps the entries of each bucket whose bit is set in `bits` that `keep` accepts, and
 /// clears the bits of the buckets left empty.
-fn retain_marked(buckets: &mut [Vec<Entry>], bits: &mut [u64], keep: impl Fn(&Entry) -> bool) {
+fn retain_marked<T>(buckets: &mut [Vec<T>], bits: &mut [u64], keep: impl Fn(&T) -> bool) {
     for (w, word) in bits.iter_mut().enumerate() {
         let mut rest = *word;
         while rest != 0 {
@@ -122,11 +159,22 @@ pub(crate) struct LazyRadix {
     /// Queued nodes (live entries).
     live: usize,
     /// Entries held (live and stale), in the level, the window, the radix buckets and
-    /// `below`.
+    /// `below`, at the last count (see [`LazyRadix::held`]).
     held: usize,
+    /// Entries dropped since that count.
+    dropped: usize,
+    /// Removes since that count.
+    removes: usize,
     /// Pushes since the last compaction (bounded below 2³¹, so stamps cannot wrap around
-    /// to a stale entry's).
+    /// to a stale entry's), at the last count.
     pushes: usize,
+    /// The countdown to the next count: a push takes one, a remove two (how much each can
+    /// raise `held − 2 · live`); below zero, the entries are counted and compacted when
+    /// too many, and the countdown starts again from the room left (see
+    /// [`LazyRadix::check`]), so a push does one subtraction and one test.
+    room: isize,
+    /// `room` at the last count.
+    room0: isize,
     /// Bits of `k1` below its quantum.
     shift: u32,
     /// The window's first quantum.
@@ -141,13 +189,15 @@ pub(crate) struct LazyRadix {
     /// The window's largest `k1` (its last quantum's last value): larger ones go to the
     /// radix buckets.
     window_max: u64,
-    /// The current quantum's entries, by rank descending (the last is popped next).
+    /// The current quantum's entries, `level[head..]`, by rank ascending (the first is
+    /// popped next: `head` moves up).
     level: Vec<Slot>,
+    head: usize,
     /// The current quantum's entries pushed since it was loaded that rank above the
     /// level's last 8, as `Reverse((rank, stamp))`: the least rank first.
     extra: BinaryHeap<Reverse<(u128, u32)>>,
-    /// The window: `ring[i]` holds the entries of quantum `base + i`.
-    ring: Vec<Vec<Entry>>,
+    /// The window: `ring[i]` holds the entries of quantum `base + i`, as slots.
+    ring: Vec<Vec<Slot>>,
     /// Bit `i % 64` of word `i / 64` set exactly when `ring[i]` holds entries.
     ring_bits: Vec<u64>,
     /// The radix part's lower bound: every entry in `buckets` has a larger `k1`.
@@ -174,7 +224,11 @@ impl LazyRadix {
             stamp: vec![0; n],
             live: 0,
             held: 0,
+            dropped: 0,
+            removes: 0,
             pushes: 0,
+            room: 0,
+            room0: 0,
             shift: 0,
             base: 0,
             cur: 0,
@@ -182,6 +236,7 @@ impl LazyRadix {
             level_max: 0,
             window_max: 0,
             level: Vec::new(),
+            head: 0,
             extra: BinaryHeap::new(),
             ring: vec![Vec::new(); 64],
             ring_bits: vec![0; 1],
@@ -192,6 +247,7 @@ impl LazyRadix {
             scratch: Vec::new(),
         };
         q.reset_window(0);
+        q.rearm();
         q
     }
 
@@ -216,6 +272,7 @@ impl LazyRadix {
             self.file(e);
         }
         self.scratch = all;
+        self.rearm();
     }
 
     /// Queued nodes.
@@ -275,31 +332,40 @@ impl LazyRadix {
     #[inline(always)]
     fn ring_push(&mut self, e: Entry) {
         let i = ((e.k1 >> self.shift) - self.base) as usize;
+        let s = slot(self.shift, &e);
         let bucket = &mut self.ring[i];
         if bucket.is_empty() {
             self.ring_bits[i / 64] |= 1 << (i % 64);
         }
-        bucket.push(e);
+        bucket.push(s);
     }
 
     /// Inserts `e` (of the current quantum) in the sorted level: on top in O(1) when it
-    /// ranks first (D* Lite's successor at the same `k1`: the largest rhs), in place when
-    /// it ranks among the last 8, else into `extra` (a level of thousands of ties of `k1`,
-    /// as on orz900d, made that insertion quadratic).
+    /// ranks first (D* Lite's successor at the same `k1`: the largest rhs) and the level
+    /// has room before its head, in place when it ranks among the first 8 (the ones before
+    /// it moved down into that room, or without room the ones after it moved up when they
+    /// are at most 8), else into `extra` (a level of thousands of ties of `k1`, as on
+    /// orz900d, made that insertion quadratic).
     #[inline(always)]
     fn level_insert(&mut self, e: Entry) {
         let s = slot(self.shift, &e);
-        let mut i = self.level.len();
-        if 8 < i && self.level[i - 8].rank < s.rank {
-            self.extra.push(Reverse((s.rank, s.stamp)));
-            return;
+        let (h, n) = (self.head, self.level.len());
+        let r = s.rank();
+        let mut i = h;
+        while i < n && i < h + 8 && self.level[i].rank() < r {
+            i += 1;
         }
-        self.level.push(s);
-        while 0 < i && self.level[i - 1].rank < s.rank {
-            self.level[i] = self.level[i - 1];
-            i -= 1;
+        if i < n && self.level[i].rank() < r {
+            self.extra.push(Reverse((r, s.stamp)));
+        } else if 0 < h {
+            self.level.copy_within(h..i, h - 1);
+            self.level[i - 1] = s;
+            self.head = h - 1;
+        } else if n - i <= 8 {
+            self.level.insert(i, s);
+        } else {
+            self.extra.push(Reverse((r, s.stamp)));
         }
-        self.level[i] = s;
     }
 
     /// The entry of level slot `s`.
@@ -311,16 +377,19 @@ impl LazyRadix {
     /// Files `e` in `below`, the level, the window or the radix buckets, by its `k1`.
     #[inline(always)]
     fn file(&mut self, e: Entry) {
-        if e.k1 < self.floor {
-            self.below.push(Reverse((e.k1, e.k2, e.node, e.stamp)));
-        } else if e.k1 <= self.level_max {
+        // Most pushes go to the window.
+        if self.level_max < e.k1 {
+            if e.k1 <= self.window_max {
+                self.ring_push(e);
+            } else {
+                let b = self.bucket_of(e.k1);
+                self.buckets[b].push(e);
+                self.mark(b);
+            }
+        } else if self.floor <= e.k1 {
             self.level_insert(e);
-        } else if e.k1 <= self.window_max {
-            self.ring_push(e);
         } else {
-            let b = self.bucket_of(e.k1);
-            self.buckets[b].push(e);
-            self.mark(b);
+            self.below.push(Reverse((e.k1, e.k2, e.node, e.stamp)));
         }
     }
 
@@ -334,11 +403,44 @@ impl LazyRadix {
         self.stamp[node] = stamp;
         self.live += usize::from(s & 1 == 0);
         self.file(Entry { k1, k2, node: node as u32, stamp });
-        self.held += 1;
-        self.pushes += 1;
+        self.room -= 1;
+        if self.room < 0 {
+            self.check();
+        }
+    }
+
+    /// Entries held, live and stale.
+    #[inline]
+    fn held(&self) -> usize {
+        self.held + self.pushed() - self.dropped
+    }
+
+    /// Pushes since the last count (the countdown's steps less the removes').
+    #[inline]
+    fn pushed(&self) -> usize {
+        (self.room0 - self.room) as usize - 2 * self.removes
+    }
+
+    /// Counts the entries held and the pushes since the last compaction, compacts when
+    /// either is too many, and starts the countdown again.
+    #[cold]
+    #[inline(never)]
+    fn check(&mut self) {
+        self.pushes += self.pushed();
+        self.held = self.held();
         if 2 * self.live + SLACK < self.held || 1 << 31 <= self.pushes {
             self.compact();
         }
+        self.rearm();
+    }
+
+    /// Starts the countdown from the room left (`held` counted, no drop nor remove since).
+    fn rearm(&mut self) {
+        self.dropped = 0;
+        self.removes = 0;
+        let room = (2 * self.live + SLACK).saturating_sub(self.held).min((1 << 31) - 1 - self.pushes);
+        self.room = room as isize;
+        self.room0 = self.room;
     }
 
     /// Removes `node` when queued.
@@ -348,8 +450,10 @@ impl LazyRadix {
         if s & 1 == 1 {
             self.stamp[node] = s.wrapping_add(1);
             self.live -= 1;
-            if 2 * self.live + SLACK < self.held {
-                self.compact();
+            self.removes += 1;
+            self.room -= 2;
+            if self.room < 0 {
+                self.check();
             }
         }
     }
@@ -359,10 +463,9 @@ impl LazyRadix {
     /// live), the rest in [`LazyRadix::top_slow`].
     #[inline(always)]
     pub(crate) fn top(&mut self) -> Option<Entry> {
-        if self.below.is_empty()
-            && self.extra.is_empty()
-            && let Some(&s) = self.level.last()
-            && self.stamp[s.rank as u32 as usize] == s.stamp
+        if self.below.len() | self.extra.len() == 0
+            && let Some(&s) = self.level.get(self.head)
+            && self.stamp[s.node()] == s.stamp
         {
             return Some(self.entry(s));
         }
@@ -378,15 +481,15 @@ impl LazyRadix {
                 return Some(Entry { k1, k2, node, stamp });
             }
             self.below.pop();
-            self.held -= 1;
+            self.dropped += 1;
         }
         loop {
             while let Some((s, in_extra)) = self.level_top() {
-                if self.stamp[s.rank as u32 as usize] == s.stamp {
+                if self.stamp[s.node()] == s.stamp {
                     return Some(self.entry(s));
                 }
                 self.pop_level(in_extra);
-                self.held -= 1;
+                self.dropped += 1;
             }
             if !self.next_level() {
                 return None;
@@ -399,7 +502,7 @@ impl LazyRadix {
     /// [`LazyRadix::set`] or removes it, before any `clear` or `rekey`. Only `set` calls
     /// (of other nodes, with keys above it) may come between that `top` and this call: the
     /// entry is still the top of `below` when `below` is non-empty (its top is live), else
-    /// the level's last (an entry inserted above it ranks below it). The repair takes each
+    /// the level's first (an entry inserted before it ranks below it). The repair takes each
     /// entry it expands or re-keys out this way rather than leaving it to be dropped as
     /// stale by a later `top`.
     #[inline(always)]
@@ -407,22 +510,25 @@ impl LazyRadix {
         if !self.below.is_empty() {
             self.below.pop();
         } else if self.extra.is_empty() {
-            self.level.pop();
+            self.head += 1;
         } else if let Some((_, in_extra)) = self.level_top() {
             self.pop_level(in_extra);
         }
-        self.held -= 1;
+        self.dropped += 1;
     }
 
-    /// The current quantum's least-ranked slot: the level's last or `extra`'s top (never
+    /// The current quantum's least-ranked slot: the level's first or `extra`'s top (never
     /// equal: stamps differ, and so do ranks of live entries), and whether it is `extra`'s.
     #[inline]
     fn level_top(&self) -> Option<(Slot, bool)> {
-        let e = self.extra.peek().map(|&Reverse((rank, stamp))| Slot { rank, stamp });
-        match (self.level.last(), e) {
-            (Some(&a), Some(b)) => {
-                Some(if b.rank < a.rank || (b.rank == a.rank && b.stamp < a.stamp) { (b, true) } else { (a, false) })
-            }
+        let e =
+            self.extra.peek().map(|&Reverse((rank, stamp))| Slot { hi: (rank >> 64) as u64, lo: rank as u64, stamp });
+        match (self.level.get(self.head), e) {
+            (Some(&a), Some(b)) => Some(if b.rank() < a.rank() || (b.rank() == a.rank() && b.stamp < a.stamp) {
+                (b, true)
+            } else {
+                (a, false)
+            }),
             (Some(&a), None) => Some((a, false)),
             (None, Some(b)) => Some((b, true)),
             (None, None) => None,
@@ -435,7 +541,7 @@ impl LazyRadix {
         if in_extra {
             self.extra.pop();
         } else {
-            self.level.pop();
+            self.head += 1;
         }
     }
 
@@ -461,48 +567,32 @@ impl LazyRadix {
     }
 
     /// Makes window bucket `i` (after the current one, or any when the window was just
-    /// refilled) the current quantum and its live entries the (empty) level, sorted.
+    /// refilled) the current quantum and its live entries the (empty) level, sorted: the
+    /// bucket becomes the level in place, the level's storage the bucket's.
     #[inline]
     fn load(&mut self, i: usize) {
         self.cur = i;
         self.floor = (self.base + i as u64) << self.shift;
         self.level_max = self.floor | ((1u64 << self.shift) - 1);
         self.ring_bits[i / 64] &= !(1 << (i % 64));
-        let mut v = std::mem::take(&mut self.ring[i]);
+        let mut old = std::mem::take(&mut self.level);
+        old.clear();
+        let mut v = std::mem::replace(&mut self.ring[i], old);
         let before = v.len();
-        let (stamp, shift) = (&self.stamp, self.shift);
-        let level = &mut self.level;
-        // Entries mostly arrive in ascending rank (a repair re-keys and pushes them in the
-        // order it pops them), so in reverse they are long runs of the level's order.
-        if before <= 8 {
-            // One pass keeps the live entries and insertion-sorts them.
-            for e in v.iter().rev() {
-                if stamp[e.node as usize] == e.stamp {
-                    let s = slot(shift, e);
-                    let mut j = level.len();
-                    level.push(s);
-                    while 0 < j && level[j - 1].rank < s.rank {
-                        level[j] = level[j - 1];
-                        j -= 1;
-                    }
-                    level[j] = s;
-                }
+        let stamp = &self.stamp;
+        let mut kept = 0;
+        for j in 0..before {
+            let s = v[j];
+            if stamp[s.node()] == s.stamp {
+                v[kept] = s;
+                kept += 1;
             }
-        } else {
-            level.reserve(before);
-            for e in v.iter().rev() {
-                if stamp[e.node as usize] == e.stamp {
-                    level.push(slot(shift, e));
-                }
-            }
-            // The stable sort merges the runs it finds, where the unstable one finds none
-            // (`top` on street, every 400th row: 291 M instructions with the unstable
-            // sort of the entries in arrival order, 164 M with this).
-            level.sort_by_key(|s| Reverse(s.rank));
         }
-        self.held -= before - self.level.len();
-        v.clear();
-        self.ring[i] = v;
+        v.truncate(kept);
+        sort_slots(&mut v);
+        self.dropped += before - kept;
+        self.level = v;
+        self.head = 0;
     }
 
     /// Moves the window (empty, as the level) to the least live radix `k1`'s quantum and
@@ -517,7 +607,7 @@ impl LazyRadix {
             let before = v.len();
             let stamp = &self.stamp;
             v.retain(|e| stamp[e.node as usize] == e.stamp);
-            self.held -= before - v.len();
+            self.dropped += before - v.len();
             if let Some(least) = v.iter().map(|e| e.k1).min() {
                 break (b, v, least);
             }
@@ -549,7 +639,7 @@ impl LazyRadix {
             for i in 0..v.len() {
                 let e = v[i];
                 if self.stamp[e.node as usize] != e.stamp {
-                    self.held -= 1;
+                    self.dropped += 1;
                 } else if e.k1 <= window_max {
                     self.ring_push(e);
                 } else {
@@ -576,12 +666,17 @@ impl LazyRadix {
         let stamp = &self.stamp;
         let live = |e: &Entry| stamp[e.node as usize] == e.stamp;
         // `retain` keeps the sorted order.
-        self.level.retain(|s| stamp[s.rank as u32 as usize] == s.stamp);
+        self.level.drain(..self.head);
+        self.head = 0;
+        self.level.retain(|s| stamp[s.node()] == s.stamp);
         self.extra.retain(|&Reverse((rank, s))| stamp[rank as u32 as usize] == s);
         self.below.retain(|&Reverse((_, _, node, s))| stamp[node as usize] == s);
-        retain_marked(&mut self.ring, &mut self.ring_bits, live);
+        retain_marked(&mut self.ring, &mut self.ring_bits, |s: &Slot| stamp[s.node()] == s.stamp);
         retain_marked(&mut self.buckets, &mut self.nonempty, live);
         // Not `live`: a node taken out by `pop_top` is queued without an entry.
+        self.dropped = 0;
+        self.removes = 0;
+        self.room0 = self.room;
         self.held = self.level.len()
             + self.extra.len()
             + self.below.len()
@@ -594,20 +689,27 @@ impl LazyRadix {
     fn drain_all(&mut self) -> Vec<Entry> {
         let mut all = std::mem::take(&mut self.scratch);
         let floor = self.floor;
-        let extra = self.extra.drain().map(|Reverse((rank, stamp))| Slot { rank, stamp });
-        all.extend(self.level.drain(..).chain(extra).map(|s| unslot(floor, s)));
+        let extra =
+            self.extra.drain().map(|Reverse((rank, stamp))| Slot { hi: (rank >> 64) as u64, lo: rank as u64, stamp });
+        all.extend(self.level.drain(self.head..).chain(extra).map(|s| unslot(floor, s)));
+        self.level.clear();
+        self.head = 0;
         all.extend(self.below.drain().map(|Reverse((k1, k2, node, stamp))| Entry { k1, k2, node, stamp }));
         for w in 0..self.ring_bits.len() {
             while self.ring_bits[w] != 0 {
                 let i = w * 64 + self.ring_bits[w].trailing_zeros() as usize;
                 self.ring_bits[w] &= self.ring_bits[w] - 1;
-                all.append(&mut self.ring[i]);
+                let q = (self.base + i as u64) << self.shift;
+                all.extend(self.ring[i].drain(..).map(|s| unslot(q, s)));
             }
         }
         while let Some(b) = self.take_least() {
             all.append(&mut self.buckets[b]);
         }
         self.held = 0;
+        self.dropped = 0;
+        self.removes = 0;
+        self.room0 = self.room;
         self.pushes = 0;
         self.last = 0;
         self.reset_window(0);
@@ -624,6 +726,7 @@ impl LazyRadix {
         }
         self.scratch = all;
         self.live = 0;
+        self.rearm();
     }
 
     /// Recomputes every queued node's key by `key(node)`.
@@ -635,6 +738,7 @@ impl LazyRadix {
             self.stamp[e.node as usize] = e.stamp.wrapping_add(1);
         }
         self.live = 0;
+        self.rearm();
         for e in &all {
             let (k1, k2) = key(e.node as usize);
             self.set(e.node as usize, k1, k2);
@@ -811,7 +915,7 @@ mod tests {
                     Op::Window(s, r) => h.set_window(s, r),
                 }
                 prop_assert_eq!(h.len(), want.key.len());
-                prop_assert!(h.held <= 2 * h.live + SLACK);
+                prop_assert!(h.held() <= 2 * h.live + SLACK);
                 for n in 0..40 {
                     prop_assert_eq!(h.contains(n), want.key.contains_key(&n));
                 }
@@ -836,7 +940,7 @@ mod tests {
                 let k = (a + round as u64 % 7, b);
                 h.set(n, k.0, k.1);
                 want.set(n, k);
-                prop_assert!(h.held <= 2 * h.live + SLACK);
+                prop_assert!(h.held() <= 2 * h.live + SLACK);
                 if round % 97 == 0 {
                     let l = want.least();
                     prop_assert_eq!(h.pop().map(key_of), l);
