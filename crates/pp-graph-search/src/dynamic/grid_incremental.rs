@@ -597,11 +597,10 @@ impl<const FORWARD: bool> Engine<FORWARD> {
             let m = n.g.min(n.rhs);
             let k1 = m.saturating_add(self.h(u)).saturating_add(self.km);
             let k2 = if n.g < n.rhs { n.g } else { OVER + (OVER - 1 - n.rhs) };
-            if !self.heap.contains(u) {
+            if self.heap.set(u, k1, k2) {
                 self.generated += 1;
-                self.max_queued = self.max_queued.max(self.heap.len() + 1);
+                self.max_queued = self.max_queued.max(self.heap.len());
             }
-            self.heap.set(u, k1, k2);
         } else {
             self.heap.remove(u);
         }

@@ -113,22 +113,31 @@ fn unslot(floor: u64, s: Slot) -> Entry {
     Entry { k1: floor | s.hi >> 32, k2: s.hi << 32 | s.lo >> 32, node: s.lo as u32, stamp: s.stamp }
 }
 
-/// Sorts `v` by rank, ascending (its live entries are distinct ranks): the window's
-/// buckets arrive mostly in ascending rank (a repair pushes entries in about the order it
-/// pops them), in long runs, which the stable sort finds and merges.
+/// Keeps the live entries of `v` (by `stamp`) and sorts them by rank, ascending (live
+/// entries have distinct ranks): a few in one pass, by insertion, more by `retain` and the
+/// stable sort, which finds and merges the runs a repair's pushes make (the unstable sort
+/// finds none: 54 M instructions in it on sc1, every 400th row, against 24 M).
 #[inline(always)]
-fn sort_slots(v: &mut [Slot]) {
+fn keep_sorted(v: &mut Vec<Slot>, stamp: &[u32]) {
     if v.len() <= 8 {
-        for i in 1..v.len() {
-            let s = v[i];
-            let mut j = i;
-            while 0 < j && s.rank() < v[j - 1].rank() {
-                v[j] = v[j - 1];
-                j -= 1;
+        let mut kept = 0;
+        for j in 0..v.len() {
+            let s = v[j];
+            if stamp[s.node()] == s.stamp {
+                // `v[..kept]` is sorted, and `kept ≤ j`: the insertion overwrites only
+                // entries already read.
+                let mut k = kept;
+                while 0 < k && s.rank() < v[k - 1].rank() {
+                    v[k] = v[k - 1];
+                    k -= 1;
+                }
+                v[k] = s;
+                kept += 1;
             }
-            v[j] = s;
         }
+        v.truncate(kept);
     } else {
+        v.retain(|s| stamp[s.node()] == s.stamp);
         v.sort_by_key(Slot::rank);
     }
 }
@@ -282,7 +291,7 @@ impl LazyRadix {
     }
 
     /// `true` when `node` is queued.
-    #[inline(always)]
+    #[cfg(test)]
     pub(crate) fn contains(&self, node: usize) -> bool {
         self.stamp[node] & 1 == 1
     }
@@ -394,9 +403,9 @@ impl LazyRadix {
     }
 
     /// Queues `node` with key `(k1, k2)`, or changes its key (inlined: the repair's hot
-    /// loop calls it for every lowered rhs).
+    /// loop calls it for every lowered rhs); `true` when `node` was not queued.
     #[inline(always)]
-    pub(crate) fn set(&mut self, node: usize, k1: u64, k2: u64) {
+    pub(crate) fn set(&mut self, node: usize, k1: u64, k2: u64) -> bool {
         let s = self.stamp[node];
         // Odd after: +2 from a queued (odd) stamp, +1 from an unqueued (even) one.
         let stamp = s.wrapping_add(1 + (s & 1));
@@ -407,6 +416,7 @@ impl LazyRadix {
         if self.room < 0 {
             self.check();
         }
+        s & 1 == 0
     }
 
     /// Entries held, live and stale.
@@ -579,18 +589,8 @@ impl LazyRadix {
         old.clear();
         let mut v = std::mem::replace(&mut self.ring[i], old);
         let before = v.len();
-        let stamp = &self.stamp;
-        let mut kept = 0;
-        for j in 0..before {
-            let s = v[j];
-            if stamp[s.node()] == s.stamp {
-                v[kept] = s;
-                kept += 1;
-            }
-        }
-        v.truncate(kept);
-        sort_slots(&mut v);
-        self.dropped += before - kept;
+        keep_sorted(&mut v, &self.stamp);
+        self.dropped += before - v.len();
         self.level = v;
         self.head = 0;
     }
@@ -855,12 +855,12 @@ mod tests {
             for op in ops {
                 match op {
                     Op::Set(n, a, b) => {
-                        h.set(n, a, b);
+                        prop_assert_eq!(h.set(n, a, b), !want.key.contains_key(&n));
                         want.set(n, (a, b));
                     }
                     Op::SetAbove(n, d, b) => {
                         let a = popped.saturating_add(d);
-                        h.set(n, a, b);
+                        prop_assert_eq!(h.set(n, a, b), !want.key.contains_key(&n));
                         want.set(n, (a, b));
                     }
                     Op::Remove(n) => {
@@ -885,7 +885,8 @@ mod tests {
                             h.pop_top();
                             prop_assert!(h.contains(n));
                             let a = if matches!(op, Op::TakeTopSet(..)) { a } else { k1.saturating_add(a) };
-                            h.set(n, a, b);
+                            // Taken out by `pop_top`, still queued.
+                            prop_assert!(!h.set(n, a, b));
                             want.set(n, (a, b));
                             popped = k1;
                         }
