@@ -10,16 +10,19 @@
 //! window  Dial's bucket queue over quanta q = k1 >> shift: R buckets (a power of two, a
 //!         multiple of 64) for the quanta base, base + 1, …, base + R − 1, fixed when the
 //!         window is (re)filled; bucket i holds the entries of quantum base + i, unordered
-//!         (O(1) push), a bit map marks the non-empty ones. `cur` is the current bucket:
-//!         every entry outside `below` has k1 ≥ floor = (base + cur) << shift
-//! level   the current quantum's entries (k1 in [floor, floor + 2^shift)) as (rank, stamp),
-//!         rank = (k1's low `shift` bits, k2, node) in a u128, sorted descending, popped
-//!         from the end: a bucket becomes the level when the level is empty (its stale
-//!         entries dropped, then sorted once; a repair pushes entries in about the order it
-//!         pops them, so the bucket reversed is long runs, which the stable sort merges). An
-//!         entry pushed into the current quantum goes on top when it ranks first (D* Lite's
-//!         successor at the same k1: the least k2), in place when among the last 8
-//! extra   the current quantum's pushes ranking above the level's last 8, in a binary heap
+//!         (O(1) push), as slots (rank, stamp), rank = (k1's low `shift` bits, k2, node) in
+//!         128 bits, two words (24 bytes a slot); a bit map marks the non-empty ones. `cur`
+//!         is the current bucket: every entry outside `below` has k1 ≥ floor =
+//!         (base + cur) << shift
+//! level   the current quantum's entries (k1 in [floor, floor + 2^shift)), `level[head..]`,
+//!         sorted ascending, popped from the front (`head` moves up): a bucket becomes the
+//!         level in place when the level is empty (its stale entries dropped, then sorted
+//!         once: a few by insertion in the same pass, more by the stable sort, which merges
+//!         the runs that a repair's pushes, in about the order it pops, make). An entry
+//!         pushed into the current quantum goes before the head when it ranks first (D*
+//!         Lite's successor at the same k1: the least k2), in place when among the first 8
+//!         (those before it move down one)
+//! extra   the current quantum's pushes ranking after the level's first 8, in a binary heap
 //!         on (rank, stamp); the quantum's top is the lesser of the two tops (thousands of
 //!         ties of k1 on orz900d made insertion in place quadratic)
 //! far     entries with k1 beyond the window's last quantum, in the radix heap on k1: by
@@ -35,13 +38,14 @@
 //!         two repairs, and the repair's wave from them until it passes the floor) in a
 //!         binary heap on (k1, k2, node): they pop first
 //! top     below's top when live (stale ones are popped); else the quantum's top (the
-//!         level's last, or extra's top) when live (stale ones are popped); else the next
+//!         level's first, or extra's top) when live (stale ones are popped); else the next
 //!         non-empty bucket of the window becomes the level (found through the bit map);
 //!         else the window is refilled from far. Inlined where `below` and `extra` are
-//!         empty and the level's last is live, the rest out of line
+//!         empty and the level's first is live, the rest out of line
 //! compact when the entries outnumber twice the queued nodes (plus a slack), the stale ones
 //!         are dropped everywhere: memory stays O(queued), and no stale entry lives long
-//!         enough for its node's stamp to wrap around to its own
+//!         enough for its node's stamp to wrap around to its own. A push or a remove only
+//!         counts down the room left (`room`); the entries are counted when it runs out
 //! ```
 //! Within one repair D* Lite's popped keys rise and a pushed key lands at most a step's cost
 //! plus the heuristic's change above the popped one (`grid_incremental` chooses `shift` and
@@ -202,8 +206,8 @@ pub(crate) struct LazyRadix {
     /// popped next: `head` moves up).
     level: Vec<Slot>,
     head: usize,
-    /// The current quantum's entries pushed since it was loaded that rank above the
-    /// level's last 8, as `Reverse((rank, stamp))`: the least rank first.
+    /// The current quantum's entries pushed since it was loaded that rank after the
+    /// level's first 8, as `Reverse((rank, stamp))`: the least rank first.
     extra: BinaryHeap<Reverse<(u128, u32)>>,
     /// The window: `ring[i]` holds the entries of quantum `base + i`, as slots.
     ring: Vec<Vec<Slot>>,
@@ -469,8 +473,8 @@ impl LazyRadix {
     }
 
     /// The live entry of least key (drops stale entries and moves entries between buckets,
-    /// hence `&mut`). Inlined where the level's last is the top (`below` empty, the last
-    /// live), the rest in [`LazyRadix::top_slow`].
+    /// hence `&mut`). Inlined where the level's first is the top (`below` and `extra`
+    /// empty, the first live), the rest in [`LazyRadix::top_slow`].
     #[inline(always)]
     pub(crate) fn top(&mut self) -> Option<Entry> {
         if self.below.len() | self.extra.len() == 0
@@ -954,7 +958,7 @@ mod tests {
     }
 
     /// Thousands of entries in one quantum, most of them ties of `k1`, with pushes ranking
-    /// among them (into `extra`, past the level's last 8) between the pops: popped in order.
+    /// among them (into `extra`, past the level's first 8) between the pops: popped in order.
     #[test]
     fn big_levels_with_pushes_among_them_pop_in_order() {
         let n = 4000;
