@@ -340,6 +340,19 @@ impl LazyRadix {
         Some(w * 64 + b)
     }
 
+    /// Files `e`, above the level, in its window bucket or beyond the window in its radix
+    /// bucket.
+    #[inline(always)]
+    fn file_above(&mut self, e: Entry) {
+        if e.k1 <= self.window_max {
+            self.ring_push(e);
+        } else {
+            let b = self.bucket_of(e.k1);
+            self.buckets[b].push(e);
+            self.mark(b);
+        }
+    }
+
     /// Puts `e` (`floor + 2^shift ≤ k1 ≤ window_max`, or any quantum of the window when
     /// the level is empty) in its window bucket.
     #[inline(always)]
@@ -392,13 +405,7 @@ impl LazyRadix {
     fn file(&mut self, e: Entry) {
         // Most pushes go to the window.
         if self.level_max < e.k1 {
-            if e.k1 <= self.window_max {
-                self.ring_push(e);
-            } else {
-                let b = self.bucket_of(e.k1);
-                self.buckets[b].push(e);
-                self.mark(b);
-            }
+            self.file_above(e);
         } else if self.floor <= e.k1 {
             self.level_insert(e);
         } else {
@@ -621,14 +628,8 @@ impl LazyRadix {
         self.last = least;
         self.reset_window(least);
         for e in v.drain(..) {
-            if e.k1 <= self.window_max {
-                self.ring_push(e);
-            } else {
-                // Below the bucket taken: the entry shares its digits with the new last.
-                let b = self.bucket_of(e.k1);
-                self.buckets[b].push(e);
-                self.mark(b);
-            }
+            // Beyond the window, below the bucket taken: it shares its digits with the new last.
+            self.file_above(e);
         }
         self.buckets[b] = v;
         // The next radix buckets, in k1 order, while they may hold k1 within the window.
