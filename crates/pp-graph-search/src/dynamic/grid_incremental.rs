@@ -206,6 +206,23 @@ struct KeptPath {
     dirtied: Vec<usize>,
 }
 
+impl KeptPath {
+    /// Clears the change flags.
+    fn clear_flags(&mut self) {
+        for &u in &self.dirtied {
+            self.dirty[u] = 0;
+        }
+        self.dirtied.clear();
+    }
+
+    /// Drops the path (the flags stay).
+    fn clear(&mut self) {
+        self.cells.clear();
+        self.index.clear();
+        self.sums.clear();
+    }
+}
+
 impl<const FORWARD: bool> Engine<FORWARD> {
     /// An engine on `grid`; `root` and `target` are checked free (`root_what`,
     /// `target_what` name them in errors).
@@ -627,14 +644,8 @@ impl<const FORWARD: bool> Engine<FORWARD> {
 
     /// Drops the kept path (the next read starts afresh) and the change flags.
     fn forget_path(&mut self) {
-        let kept = &mut self.kept;
-        for &u in &kept.dirtied {
-            kept.dirty[u] = 0;
-        }
-        kept.dirtied.clear();
-        kept.cells.clear();
-        kept.index.clear();
-        kept.sums.clear();
+        self.kept.clear_flags();
+        self.kept.clear();
     }
 
     /// Queues an inconsistent node with its current key, removes a consistent one.
@@ -1328,14 +1339,9 @@ impl<const FORWARD: bool> Engine<FORWARD> {
     fn read_kept_path(&mut self) -> Option<NodePath> {
         let mut kept = std::mem::take(&mut self.kept);
         let path = self.read_through(&mut kept);
-        for &u in &kept.dirtied {
-            kept.dirty[u] = 0;
-        }
-        kept.dirtied.clear();
+        kept.clear_flags();
         if path.is_none() {
-            kept.cells.clear();
-            kept.index.clear();
-            kept.sums.clear();
+            kept.clear();
         }
         self.kept = kept;
         path
