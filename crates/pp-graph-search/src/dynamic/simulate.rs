@@ -198,6 +198,14 @@ impl WalkRecord {
     }
 }
 
+/// Runs `f`, adding its wall time to `total`.
+fn timed<T>(total: &mut std::time::Duration, f: impl FnOnce() -> T) -> T {
+    let t = Instant::now();
+    let out = f();
+    *total += t.elapsed();
+    out
+}
+
 /// What one simulated walk did.
 #[derive(Debug, Clone, PartialEq)]
 pub struct SimulationOutcome {
@@ -626,9 +634,7 @@ pub fn simulate_reusing(
         // The clock runs inside the planner's calls only (`planning_us`): the replanning
         // policy's checks, the belief's update and the plan's cells are the walk's.
         let (mut new_plan, mut replanned) = (None, false);
-        let t = Instant::now();
-        live.set_start(at)?;
-        planning += t.elapsed();
+        timed(&mut planning, || live.set_start(at))?;
         if !discovered.is_empty() {
             // Conservative: any freed cell or new cost may open a cheaper way.
             let cheaper = discovered.iter().any(|&(_, ch)| ch != CellChange::Block);
@@ -640,14 +646,10 @@ pub fn simulate_reusing(
             // blocks only its rest either costs what it did or is impassable.
             let touched = decide && plan_cells.touches(truth, &discovered, index);
             apply_to(&mut belief, &discovered);
-            let t = Instant::now();
-            live.update(&discovered)?;
-            planning += t.elapsed();
+            timed(&mut planning, || live.update(&discovered))?;
             let dearer = touched && rest_cost(live.grid(), config.movement, path, index).is_infinite();
             if !decide || dearer {
-                let t = Instant::now();
-                let (p, e) = live.plan(at)?;
-                planning += t.elapsed();
+                let (p, e) = timed(&mut planning, || live.plan(at))?;
                 expanded_total += e;
                 replans += 1;
                 index = 0;
