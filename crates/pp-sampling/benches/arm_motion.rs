@@ -71,14 +71,17 @@ fn main() {
     let full = std::env::args().any(|a| a == "--bench");
     let seeds = if full { env("PP_ARM_SEEDS", 51) } else { 2 };
     let passes = if full { env("PP_ARM_PASSES", 5) } else { 1 };
-    println!("certified vs resolution pi/100; RRT-Connect step pi/25; {seeds} seeds, best of {passes} timing passes");
     println!(
-        "{:<15} {:>7} {:>10} {:>10} {:>6} {:>8} {:>8} {:>9} {:>10} {:>10} {:>6} {:>8} {:>8} {:>8}",
+        "certified vs resolution pi/100; RRT-Connect step pi/25; {seeds} seeds, best of {passes} timing passes (c/r md: median of the passes' ratios)"
+    );
+    println!(
+        "{:<15} {:>7} {:>10} {:>10} {:>6} {:>6} {:>8} {:>8} {:>9} {:>10} {:>10} {:>6} {:>8} {:>8} {:>8}",
         "problem",
         "motions",
         "cert ns",
         "res ns",
         "c/r",
+        "c/r md",
         "cert q",
         "res q",
         "res-only",
@@ -177,16 +180,21 @@ fn run<const N: usize>(p: &ArmProblem, seeds: u64, passes: u64) {
         let (arm, world) = p.oracle.to_pp();
         time(&ArmSpace::<N>::new(&arm, &world).unwrap())
     };
-    let (mut cert_ns, mut res_ns) = (f64::INFINITY, f64::INFINITY);
+    // Best pass of each form, and the median of the passes' ratios (each pass times both
+    // forms back to back, so a change of the machine's speed between passes cancels).
+    let (mut cert_ns, mut res_ns, mut ratios) = (f64::INFINITY, f64::INFINITY, Vec::new());
     for pass in 0..passes {
-        if pass % 2 == 0 {
-            cert_ns = cert_ns.min(time_certified());
-            res_ns = res_ns.min(time(&resolution));
+        let (c, r) = if pass % 2 == 0 {
+            let c = time_certified();
+            (c, time(&resolution))
         } else {
-            res_ns = res_ns.min(time(&resolution));
-            cert_ns = cert_ns.min(time_certified());
-        }
+            let r = time(&resolution);
+            (time_certified(), r)
+        };
+        (cert_ns, res_ns) = (cert_ns.min(c), res_ns.min(r));
+        ratios.push(c / r);
     }
+    let pass_ratio = median(ratios);
     // Queries per motion check (one pass over the motions).
     let per_check = |space: &ArmSpace<'_, N>| {
         space.reset_counts();
@@ -242,12 +250,13 @@ fn run<const N: usize>(p: &ArmProblem, seeds: u64, passes: u64) {
     }
     let (cf, rf) = (median(cert_first), median(res_first));
     println!(
-        "{:<15} {:>7} {:>10.0} {:>10.0} {:>6.2} {:>8.1} {:>8.1} {:>9} {:>10.0} {:>10.0} {:>6.2} {:>8} {:>8} {:>5}/{}",
+        "{:<15} {:>7} {:>10.0} {:>10.0} {:>6.2} {:>6.2} {:>8.1} {:>8.1} {:>9} {:>10.0} {:>10.0} {:>6.2} {:>8} {:>8} {:>5}/{}",
         p.name,
         motions.len(),
         cert_ns,
         res_ns,
         cert_ns / res_ns,
+        pass_ratio,
         cert_q,
         res_q,
         res_only,
