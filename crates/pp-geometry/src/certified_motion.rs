@@ -21,11 +21,34 @@
 //! distance, and `c_ij` (segment distance minus twice the radius) changes by at most
 //! `|t − t'| · Λ_ij`.
 //!
+//! # Speed bounds
+//! `Λ_i` adds the joints' contributions as if they never cancelled. Where a pose's link
+//! directions `u_m` are known, the links' actual speeds bound them more tightly. Along the
+//! segment each link direction turns at the constant rate `D_m = Σ_{j ≤ m} (qb_j − qa_j)`,
+//! so joint `i + 1` (the far end of link `i`) moves with velocity `Σ_{m ≤ i} L_m D_m u_m⊥`, and
+//! a rigid link's velocity field is affine along it, so its fastest point is an end:
+//! ```text
+//! V_i(t) = max(|W_{i−1}|, |W_i|),   W_i = Σ_{m ≤ i} L_m D_m u_m(t),   W_{−1} = 0
+//! A_i    = Σ_{m ≤ i} L_m D_m²        (|dW_i/dt| ≤ A_i: u_m⊥ turns at the rate D_m)
+//! on a piece [t0, t1] of length h whose end poses have speeds V(t0), V(t1):
+//!     B_i = min(Λ_i, min(V_i(t0), V_i(t1)) + h A_i)
+//! ```
+//! Every point of link `i` then moves at most `B_i` per unit of `t` on the piece, so `B_i`
+//! replaces `Λ_i` in the test below (an end without known directions has `V = ∞`, so
+//! `B = Λ`). The computed `V_i` adds a slack (`speed_slack`) that covers the directions' error
+//! (at most 1e-5, or the sin/cos bound `E0` for huge angles) and the rounding of `D`, the
+//! products and the sums. For four equal links and random joint changes of π/25, the tip
+//! link's `B` is about 0.4 of its `Λ` on average; pairs keep `Λ_ij`. On the link-only path
+//! (at most 8 joints) only a motion that `Λ` alone does not certify from its ends computes
+//! speeds: the ends' directions are then at hand, and each midpoint's are computed anyway;
+//! the general path computes them with every pose's directions.
+//!
 //! # Test and bisection
 //! ```text
 //! a sub-segment [t0, t1] is certified for an item (link or link pair) when
-//!     c(t0) + c(t1) > (t1 − t0) · Λ
-//! because c(t) ≥ max(c(t0) − (t − t0) Λ, c(t1) − (t1 − t) Λ) ≥ (c(t0) + c(t1) − (t1 − t0) Λ) / 2 > 0.
+//!     c(t0) + c(t1) > (t1 − t0) · B
+//! because c(t) ≥ max(c(t0) − (t − t0) B, c(t1) − (t1 − t) B) ≥ (c(t0) + c(t1) − (t1 − t0) B) / 2 > 0,
+//! with B the item's bound on the piece (links: `B_i` above; pairs: `Λ_ij`).
 //! ```
 //! Both ends are evaluated first, the far end `qb` before `qa` (a clearance ≤ 0 there is a
 //! collision; a planner's new state is where most motions collide). For an arm of at most 8
@@ -49,8 +72,9 @@
 //! each query capped at what the test on the pieces still to come can use (an end's at
 //! `Λ`, or for a link-only arm of at most 8 joints the near end's at `Λ − c(qb)`, given the far end's
 //! value: at that cap the link is certified on the whole segment, and a link left to bisect has
-//! an exact value below it; a midpoint's at `h Λ − min(c(t0), c(t1))` for children of length `h`, since with its
-//! piece's other end each child then passes; a capped value is a lower bound, so it stays
+//! an exact value below it; a midpoint's at `max(h B_a − c(t0), h B_b − c(t1))` for children of
+//! length `h` with bounds `B_a` and `B_b` (from their own ends' speeds), since with its piece's
+//! other end each child then passes; a capped value is a lower bound, so it stays
 //! sound further down; a far obstacle is never visited), and every clearance is reduced by [`CertifiedConfig::margin`], which covers
 //! floating-point rounding of the distances, plus a proven bound of the kinematics' error at
 //! that pose (below).
@@ -182,6 +206,11 @@ struct Scratch {
     has_dirs: Vec<bool>,
     /// `turn[i] = Σ_{j ≤ i} (qb_j − qa_j)`: how far link `i`'s direction turns over the segment.
     turn: Vec<f64>,
+    /// Link `i`'s acceleration bound ([`link_accels`]).
+    accel: Vec<f64>,
+    /// Link speed bounds of pose `p` at `speed[p * n + i]` (infinite where the pose has no
+    /// directions yet).
+    speed: Vec<f64>,
     /// Per bisection level `ℓ` (pieces of length `2^−ℓ`) and link `i`: `half_cos[ℓ n + i]` is
     /// `cos(2^−ℓ turn[i] / 2)` and `half_k[ℓ n + i] = 1 / (2 half_cos)`, or NaN where the half
     /// turn exceeds π/4 (that link's midpoint direction is then taken from sin and cos).
@@ -200,6 +229,8 @@ struct Scratch {
     /// the links still pending on the pose's pieces are written) and directions.
     link_clear: Vec<[f64; ENDS_JOINTS]>,
     link_dirs: Vec<[[f64; 2]; ENDS_JOINTS]>,
+    /// Their link speed bounds (infinite where unknown).
+    link_speed: Vec<[f64; ENDS_JOINTS]>,
     /// [`bisect_links`]'s breadth-first queue.
     link_queue: Vec<LinkPiece>,
     /// What [`certify_by_ends`] found at the two ends (kept here so that a motion does not
@@ -215,6 +246,8 @@ impl Scratch {
         self.dirs.clear();
         self.has_dirs.clear();
         self.turn.clear();
+        self.accel.clear();
+        self.speed.clear();
         self.half_cos.clear();
         self.half_k.clear();
         self.delta.clear();
@@ -459,6 +492,8 @@ struct Run<'a> {
     identity: bool,
     /// `margin` plus the kinematics bound of midpoint poses ([`mid_kinematics_error`]).
     mid_margin: f64,
+    /// What each pose's link speeds add for rounding ([`speed_slack`]).
+    speed_slack: f64,
 }
 
 /// `floor(log2(x))` for finite `x ≥ 1` from its exponent bits (an upper bound of
@@ -591,6 +626,49 @@ fn joints_from_dirs(arm: &PlanarArm, dirs: &[[f64; 2]], out: &mut [[f64; 2]]) {
     }
 }
 
+/// Link `i`'s accelerations bound `accel[i] = Σ_{m ≤ i} L_m D_m²` (module docs, "Speed
+/// bounds"), `D_m = turn[m]`.
+fn link_accels(links: &[f64], turn: &[f64], out: &mut [f64]) {
+    let mut acc = 0.0;
+    for ((o, &l), &d) in out.iter_mut().zip(links).zip(turn) {
+        acc += l * d * d;
+        *o = acc;
+    }
+}
+
+/// What a pose's computed link speeds add to cover rounding (module docs, "Speed bounds"):
+/// `2 Σ L sd (E + 2 (n + 4) u) + 2 (n + 4) u Σ L sd²`, with `E = max(1e-5, E0(a))` bounding
+/// the direction error of every pose of the motion (ends and midpoints alike), `a = Σ_j
+/// max(|qa_j|, |qb_j|)` and `sd = Σ_j |qb_j − qa_j|`.
+fn speed_slack(arm: &PlanarArm, a: f64, sd: f64) -> f64 {
+    let n = arm.n_joints() as f64;
+    let total: f64 = arm.links().iter().sum();
+    let e = sincos_direction_error(arm.n_joints(), a).max(1e-5);
+    let r = 2.0 * (n + 4.0) * U;
+    2.0 * total * sd * (e + r) + r * total * sd * sd
+}
+
+/// The speed bounds `V_i = max(|W_{i−1}|, |W_i|) + slack` of a pose's links from its link
+/// directions, `W_i = Σ_{m ≤ i} L_m D_m u_m` (the velocity of joint `i + 1`, turned by a
+/// right angle), for the links of `dirs`.
+fn pose_speeds(links: &[f64], turn: &[f64], dirs: &[[f64; 2]], slack: f64, out: &mut [f64]) {
+    let (mut w, mut prev) = ([0.0f64; 2], 0.0f64);
+    for (((o, &l), &d), u) in out.iter_mut().zip(links).zip(turn).zip(dirs) {
+        let ld = l * d;
+        w = [w[0] + ld * u[0], w[1] + ld * u[1]];
+        let here = (w[0] * w[0] + w[1] * w[1]).sqrt();
+        *o = prev.max(here) + slack;
+        prev = here;
+    }
+}
+
+/// The bound on how fast link points move over a piece of length `h` whose end poses have
+/// link speeds `va` and `vb` (infinite where unknown): `min(Λ, min(va, vb) + h A)`.
+#[inline(always)]
+fn link_bound(lambda: f64, va: f64, vb: f64, h: f64, accel: f64) -> f64 {
+    lambda.min(va.min(vb) + h * accel)
+}
+
 impl Run<'_> {
     /// Makes sure pose `p` has its link directions (midpoints always do; an end, 0: `qa` or
     /// 1: `qb`, may not yet).
@@ -608,6 +686,7 @@ impl Run<'_> {
         let s = &mut *self.s;
         let n = self.qa.len();
         sincos_dirs(if p == 0 { self.qa } else { self.qb }, &mut s.dirs[p * n..][..n]);
+        pose_speeds(self.arm.links(), &s.turn, &s.dirs[p * n..][..n], self.speed_slack, &mut s.speed[p * n..][..n]);
         s.has_dirs[p] = true;
     }
 
@@ -677,6 +756,10 @@ impl Run<'_> {
             p = [p[0] + links[i] * u[0], p[1] + links[i] * u[1]];
             joints[i + 1] = p;
         }
+        s.speed.resize((index + 1) * n, f64::INFINITY);
+        let (known_speed, speed) = s.speed.split_at_mut(index * n);
+        pose_speeds(links, &s.turn, mid, self.speed_slack, speed);
+        let (va, vb) = (&known_speed[a * n..][..n], &known_speed[b * n..][..n]);
         self.counts.poses += 1;
         let start = s.clear.len();
         s.clear.resize(start + m, f64::NAN);
@@ -689,9 +772,18 @@ impl Run<'_> {
                 let k = w * 64 + bits.trailing_zeros() as usize;
                 bits &= bits - 1;
                 // The children [a, mid] and [mid, b] (length h) pass their test once
-                // c(mid) ≥ h Λ − min(c(a), c(b)): nothing beyond that needs to be exact.
-                let ends = known[a * m + k].min(known[b * m + k]);
-                let cap = (h * s.lambda[k] - ends).max(0.0) + CAP_SLACK;
+                // c(mid) ≥ h B − c(end) for each child's bound B: nothing beyond that needs to
+                // be exact.
+                let (ca, cb) = (known[a * m + k], known[b * m + k]);
+                let need = match s.items[k] {
+                    Item::Link(i) => {
+                        let below = h * link_bound(s.lambda[k], va[i], speed[i], h, s.accel[i]) - ca;
+                        let above = h * link_bound(s.lambda[k], speed[i], vb[i], h, s.accel[i]) - cb;
+                        below.max(above)
+                    }
+                    Item::Pair(..) => h * s.lambda[k] - ca.min(cb),
+                };
+                let cap = need.max(0.0) + CAP_SLACK;
                 let c = match s.items[k] {
                     Item::Link(i) => {
                         self.counts.link_queries += 1;
@@ -752,6 +844,8 @@ impl Run<'_> {
                     let dirs = &mut s.dirs[index * n..][..n];
                     if !s.has_dirs[index] {
                         sincos_dirs(q, dirs);
+                        let speed = &mut s.speed[index * n..][..n];
+                        pose_speeds(self.arm.links(), &s.turn, dirs, self.speed_slack, speed);
                         s.has_dirs[index] = true;
                     }
                     joints_from_dirs(self.arm, dirs, &mut s.joints);
@@ -823,6 +917,7 @@ impl PlanarArm {
                 counts: ArmCheckCounts::default(),
                 identity: false,
                 mid_margin: config.margin,
+                speed_slack: 0.0,
             };
             let verdict = certify(&mut run);
             MotionCheck { verdict, counts: run.counts }
@@ -913,6 +1008,9 @@ fn certify(run: &mut Run<'_>) -> MotionVerdict {
     }
     let a_max = qa.iter().zip(qb).map(|(a, b)| a.abs().max(b.abs())).sum::<f64>();
     let sd = s.delta.iter().sum::<f64>();
+    s.accel.resize(n, 0.0);
+    link_accels(arm.links(), &s.turn, &mut s.accel);
+    run.speed_slack = speed_slack(arm, a_max, sd);
     // Levels of bisection: a piece of level ℓ is split only while 2^−ℓ max_delta ≥ min_step,
     // so ℓ ≤ log2(max_delta / min_step) < its binary exponent + 1.
     let ratio = max_delta / config.min_step;
@@ -930,6 +1028,7 @@ fn certify(run: &mut Run<'_>) -> MotionVerdict {
     let s = &mut *run.s;
     s.clear.resize(2 * s.items.len(), f64::NAN);
     s.dirs.resize(2 * n, [f64::NAN; 2]);
+    s.speed.resize(2 * n, f64::INFINITY);
     s.has_dirs.extend([false, false]);
     if let Err(v) = run.end_pose(1).and_then(|()| run.end_pose(0)) {
         return v;
@@ -948,7 +1047,13 @@ fn certify(run: &mut Run<'_>) -> MotionVerdict {
             while bits != 0 {
                 let k = w * 64 + bits.trailing_zeros() as usize;
                 bits &= bits - 1;
-                if s.clear[piece.a * m + k] + s.clear[piece.b * m + k] > h * s.lambda[k] {
+                let bound = match s.items[k] {
+                    Item::Link(i) => {
+                        link_bound(s.lambda[k], s.speed[piece.a * n + i], s.speed[piece.b * n + i], h, s.accel[i])
+                    }
+                    Item::Pair(..) => s.lambda[k],
+                };
+                if s.clear[piece.a * m + k] + s.clear[piece.b * m + k] > h * bound {
                     word &= !(1 << (k % 64));
                 }
             }
@@ -999,6 +1104,13 @@ struct KnownEnds {
     clear: [[f64; ENDS_JOINTS]; 2],
     dirs: [[[f64; 2]; ENDS_JOINTS]; 2],
     has_dirs: [bool; 2],
+    /// The ends' link speed bounds (infinite where the end has no directions).
+    speed: [[f64; ENDS_JOINTS]; 2],
+    /// For [`bisect_links`]: how far each link turns, its acceleration bound and the speed
+    /// slack ([`link_accels`], [`speed_slack`]).
+    turn: [f64; ENDS_JOINTS],
+    accel: [f64; ENDS_JOINTS],
+    slack: f64,
 }
 
 /// The common case without the bisection's buffers: an arm of at most [`ENDS_JOINTS`] joints
@@ -1083,10 +1195,32 @@ fn certify_by_ends(run: &mut Run<'_>) -> Ends {
         }
     }
     if (0..n).all(|k| known.clear[0][k] + known.clear[1][k] > lambda[k]) {
-        Ends::Decided(MotionVerdict::Valid)
-    } else {
-        Ends::Bisect(lambda)
+        return Ends::Decided(MotionVerdict::Valid);
     }
+    // Some link is not certified by Λ: the speed bounds (module docs), computed only now,
+    // from the directions of the ends that have them.
+    let (mut turn, mut accel) = ([0.0; ENDS_JOINTS], [0.0; ENDS_JOINTS]);
+    let (mut turned, mut a_max, mut sd) = (0.0, 0.0, 0.0);
+    for i in 0..n {
+        turned += qb[i] - qa[i];
+        turn[i] = turned;
+        a_max += qa[i].abs().max(qb[i].abs());
+        sd += (qb[i] - qa[i]).abs();
+    }
+    link_accels(links, &turn[..n], &mut accel[..n]);
+    let slack = speed_slack(arm, a_max, sd);
+    for e in 0..2 {
+        known.speed[e] = [f64::INFINITY; ENDS_JOINTS];
+        if known.has_dirs[e] {
+            pose_speeds(links, &turn[..n], &known.dirs[e][..n], slack, &mut known.speed[e][..n]);
+        }
+    }
+    (known.turn, known.accel, known.slack) = (turn, accel, slack);
+    let certified = |k: usize| {
+        let bound = link_bound(lambda[k], known.speed[0][k], known.speed[1][k], 1.0, accel[k]);
+        known.clear[0][k] + known.clear[1][k] > bound
+    };
+    if (0..n).all(certified) { Ends::Decided(MotionVerdict::Valid) } else { Ends::Bisect(lambda) }
 }
 
 /// A sub-segment of [`bisect_links`]: its end poses (indices into `Scratch::link_clear` and
@@ -1139,8 +1273,11 @@ fn bisect_links(run: &mut Run<'_>, lambda: &[f64; ENDS_JOINTS]) -> MotionVerdict
     s.link_dirs.clear();
     s.link_queue.clear();
     let known = &s.ends;
+    s.link_speed.clear();
     s.link_clear.extend_from_slice(&known.clear);
     s.link_dirs.extend_from_slice(&known.dirs);
+    s.link_speed.extend_from_slice(&known.speed);
+    let (accel, slack) = (known.accel, known.slack);
     let mut end_dirs = known.has_dirs;
     // The half-angle factors `1 / (2 cos(φ/2))` of the level being processed (NaN where the
     // link's direction is taken from sin and cos), and the cosines they came from.
@@ -1153,13 +1290,14 @@ fn bisect_links(run: &mut Run<'_>, lambda: &[f64; ENDS_JOINTS]) -> MotionVerdict
         let h = piece.t1 - piece.t0;
         let (ia, ib) = (piece.a, piece.b);
         let (ca, cb) = (&s.link_clear[ia], &s.link_clear[ib]);
+        let (va, vb) = (&s.link_speed[ia], &s.link_speed[ib]);
         let mut pending = 0u32;
         let mut bits = piece.links;
         while bits != 0 {
             let j = bits.trailing_zeros() as usize;
             bits &= bits - 1;
             // Pending unless certified (NaN clearances are never stored; a NaN sum would stay).
-            let certified = ca[j] + cb[j] > h * lambda[j];
+            let certified = ca[j] + cb[j] > h * link_bound(lambda[j], va[j], vb[j], h, accel[j]);
             if !certified {
                 pending |= 1 << j;
             }
@@ -1178,6 +1316,7 @@ fn bisect_links(run: &mut Run<'_>, lambda: &[f64; ENDS_JOINTS]) -> MotionVerdict
         for e in [ia, ib] {
             if e < 2 && !end_dirs[e] {
                 sincos_dirs(if e == 0 { qa } else { qb }, &mut s.link_dirs[e][..n]);
+                pose_speeds(links, &turn[..n], &s.link_dirs[e][..n], slack, &mut s.link_speed[e][..n]);
                 end_dirs[e] = true;
             }
         }
@@ -1212,15 +1351,22 @@ fn bisect_links(run: &mut Run<'_>, lambda: &[f64; ENDS_JOINTS]) -> MotionVerdict
             at = [at[0] + links[i] * u[0], at[1] + links[i] * u[1]];
             p[i + 1] = at;
         }
+        let mut speed = [f64::INFINITY; ENDS_JOINTS];
+        pose_speeds(links, &turn[..=last], &dirs[..=last], slack, &mut speed[..=last]);
         run.counts.poses += 1;
         let half_h = 0.5 * h;
+        let (ca, cb) = (&s.link_clear[ia], &s.link_clear[ib]);
+        let (va, vb) = (&s.link_speed[ia], &s.link_speed[ib]);
         let mut clear = [0.0; ENDS_JOINTS];
         let mut bits = pending;
         while bits != 0 {
             let j = bits.trailing_zeros() as usize;
             bits &= bits - 1;
-            // As `midpoint`: the children pass once c(mid) ≥ h Λ − min(c(a), c(b)).
-            let cap = (half_h * lambda[j] - ca[j].min(cb[j])).max(0.0) + CAP_SLACK;
+            // As `midpoint`: the children pass once c(mid) ≥ h B − c(end) for each child's
+            // bound B (length h, its own ends' speeds).
+            let below = half_h * link_bound(lambda[j], va[j], speed[j], half_h, accel[j]) - ca[j];
+            let above = half_h * link_bound(lambda[j], speed[j], vb[j], half_h, accel[j]) - cb[j];
+            let cap = below.max(above).max(0.0) + CAP_SLACK;
             run.counts.link_queries += 1;
             let c = world.segment_distance(p[j], p[j + 1], r + margin + cap) - r - margin;
             // NaN counts as a collision too.
@@ -1232,6 +1378,7 @@ fn bisect_links(run: &mut Run<'_>, lambda: &[f64; ENDS_JOINTS]) -> MotionVerdict
         let mid = s.link_clear.len();
         s.link_clear.push(clear);
         s.link_dirs.push(dirs);
+        s.link_speed.push(speed);
         let level = piece.level + 1;
         s.link_queue.push(LinkPiece { a: piece.a, b: mid, level, links: pending, t0: piece.t0, t1: tm });
         s.link_queue.push(LinkPiece { a: mid, b: piece.b, level, links: pending, t0: tm, t1: piece.t1 });
@@ -1264,7 +1411,7 @@ mod tests {
             CertifiedConfig { margin: 0.02, ..CertifiedConfig::default() },
         ];
         let (mut bisected, mut kinds) = (0, [0usize; 4]);
-        for case in 0..300 {
+        for case in 0..800 {
             let n = 1 + case % 8;
             let links: Vec<f64> = (0..n).map(|_| 0.2 + next()).collect();
             let reach: f64 = links.iter().sum();
@@ -1401,6 +1548,88 @@ mod tests {
         let other = World2::builder([-5.0, -5.0, 5.0, 5.0]).build().unwrap();
         assert!(small.slot(&arm, &other, 1e-9, &pose(kept[0]), m).value[0].is_nan());
         assert_eq!(small.size, CACHE_MIN_POSES);
+    }
+
+    /// The speed bounds (module docs, "Speed bounds") against the motion itself: random arms
+    /// of 1 to 8 links and segments of 0.01 to 3 rad; on pieces `[t0, t1]` of lengths 1 to
+    /// 1e-4, every point of every link (nine per link) moves from `t0` to `t` (a third of the
+    /// way, and `t1`) by at most `(t − t0) B`, `B` the piece's bound from its two ends' speeds
+    /// (exact kinematics of the pieces' ends, as `f64` sin and cos give them). And the bound is
+    /// tight: some displacement reaches 99.9 % of it, so a bound 0.1 % smaller fails.
+    #[test]
+    fn link_speed_bounds_hold_along_segments() {
+        let mut next = crate::unit_stream(0x5851_f42d_4c95_7f2d);
+        let mut tightest = 0.0f64;
+        for case in 0..400 {
+            let n = 1 + case % 8;
+            let links: Vec<f64> = (0..n).map(|_| 0.2 + next()).collect();
+            let arm = PlanarArm::new([0.3, -0.2], &links, crate::JointLimits::All([-7.0, 7.0]), 0.05, false).unwrap();
+            let size = [0.01, 0.1, 0.5, 1.0, 3.0][case % 5];
+            let qa: Vec<f64> = (0..n).map(|_| 6.0 * next() - 3.0).collect();
+            // Some segments move one joint only (a rigid turn of the links beyond it).
+            let only = (case % 3 == 0).then(|| case / 3 % n);
+            let qb: Vec<f64> = qa
+                .iter()
+                .enumerate()
+                .map(|(j, q)| q + if only.is_none_or(|o| o == j) { size * (2.0 * next() - 1.0) } else { 0.0 })
+                .collect();
+            let (mut turn, mut acc, mut a_max, mut sd, mut lambda, mut swept) =
+                (vec![0.0; n], 0.0, 0.0, 0.0, vec![0.0; n], 0.0);
+            for j in 0..n {
+                acc += qb[j] - qa[j];
+                turn[j] = acc;
+                a_max += qa[j].abs().max(qb[j].abs());
+                sd += (qb[j] - qa[j]).abs();
+                swept += (qb[j] - qa[j]).abs();
+                lambda[j] = if j == 0 { 0.0 } else { lambda[j - 1] } + links[j] * swept;
+            }
+            let mut accel = vec![0.0; n];
+            link_accels(&links, &turn, &mut accel);
+            let slack = speed_slack(&arm, a_max, sd);
+            let pose = |t: f64| -> Vec<f64> { qa.iter().zip(&qb).map(|(a, b)| a + t * (b - a)).collect() };
+            let points = |q: &[f64]| {
+                let mut dirs = vec![[0.0; 2]; n];
+                sincos_dirs(q, &mut dirs);
+                let mut joints = vec![[0.0; 2]; n + 1];
+                joints_from_dirs(&arm, &dirs, &mut joints);
+                let pts: Vec<Vec<[f64; 2]>> = (0..n)
+                    .map(|i| {
+                        let (a, b) = (joints[i], joints[i + 1]);
+                        (0..9)
+                            .map(|k| f64::from(k) / 8.0)
+                            .map(|f| [a[0] + f * (b[0] - a[0]), a[1] + f * (b[1] - a[1])])
+                            .collect()
+                    })
+                    .collect();
+                (dirs, pts)
+            };
+            for h in [1.0, 0.5, 0.1, 1e-2, 1e-3, 1e-4] {
+                let t0 = (1.0 - h) * next();
+                let t1 = t0 + h;
+                let ((d0, p0), (d1, _)) = (points(&pose(t0)), points(&pose(t1)));
+                let (mut v0, mut v1) = (vec![0.0; n], vec![0.0; n]);
+                pose_speeds(&links, &turn, &d0, slack, &mut v0);
+                pose_speeds(&links, &turn, &d1, slack, &mut v1);
+                for t in [t0 + h / 3.0, t1] {
+                    let (_, pt) = points(&pose(t));
+                    for i in 0..n {
+                        let bound = link_bound(lambda[i], v0[i], v1[i], h, accel[i]);
+                        for (x, y) in p0[i].iter().zip(&pt[i]) {
+                            let moved = (y[0] - x[0]).hypot(y[1] - x[1]);
+                            let allowed = (t - t0) * bound;
+                            assert!(
+                                moved <= allowed * (1.0 + 1e-9) + 1e-12,
+                                "case {case} h {h} link {i}: {moved} > {allowed}"
+                            );
+                            if allowed > 1e-9 {
+                                tightest = tightest.max(moved / allowed);
+                            }
+                        }
+                    }
+                }
+            }
+        }
+        assert!(tightest > 0.999, "the bound is never approached: {tightest}");
     }
 
     #[test]

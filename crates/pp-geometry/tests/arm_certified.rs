@@ -207,6 +207,62 @@ proptest! {
     }
 }
 
+/// A problem with a disc planted beside the swept links: the point `along` of the way from
+/// link `link`'s joint (modulo the links) passes it at `t` of the segment, its rim `gap` from
+/// the capsule's surface (negative: it cuts in), on side `side` of the point's velocity. The
+/// ends often clear it while the middle does not, which is what an underestimated motion
+/// bound would miss.
+fn grazed(p: Problem, link: usize, t: f64, along: f64, side: bool, radius: f64, gap: f64) -> Problem {
+    let (_, _, oracle) = p.build();
+    let i = link % p.links.len();
+    let point = |t: f64| {
+        let q: Vec<f64> = p.qa.iter().zip(&p.qb).map(|(a, b)| a + t * (b - a)).collect();
+        let mut joints = [[0.0; 2]; 16];
+        oracle.joints(&q, &mut joints);
+        let (a, b) = (joints[i], joints[i + 1]);
+        [a[0] + along * (b[0] - a[0]), a[1] + along * (b[1] - a[1])]
+    };
+    let (x, before, after) = (point(t), point(t - 1e-6), point(t + 1e-6));
+    let v = [after[0] - before[0], after[1] - before[1]];
+    let speed = v[0].hypot(v[1]);
+    let s = if side { 1.0 } else { -1.0 };
+    // Across the point's path (any direction if it does not move).
+    let normal = if speed > 0.0 { [-s * v[1] / speed, s * v[0] / speed] } else { [0.0, s] };
+    let d = p.radius + radius + gap;
+    let mut p = p;
+    p.obstacles = vec![Obstacle::Circle([x[0] + d * normal[0], x[1] + d * normal[1]], radius)];
+    p
+}
+
+prop_compose! {
+    fn grazing(max_delta: f64)(
+        p in problem(max_delta),
+        link in 0..7usize,
+        t in 0.15..0.85f64,
+        along in 0.0..1.0f64,
+        side in any::<bool>(),
+        radius in 0.002..0.1f64,
+        gap in -2e-3..2e-3f64,
+    ) -> Problem {
+        grazed(p, link, t, along, side, radius, gap)
+    }
+}
+
+proptest! {
+    #![proptest_config(ProptestConfig::with_cases(cases(256)))]
+
+    /// Soundness where it is tested hardest: a disc against the swept links in mid-motion.
+    #[test]
+    fn certified_valid_means_dense_free_grazing(p in grazing(0.3)) {
+        check(&p)?;
+    }
+
+    #[test]
+    fn certified_valid_means_dense_free_grazing_long(p in grazing(1.0)) {
+        check(&p)?;
+    }
+}
+
 /// Non-vacuity of the property: over a fixed batch of random cases both verdicts occur often.
 #[test]
 fn the_property_sees_both_verdicts() {
