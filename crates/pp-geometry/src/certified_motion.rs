@@ -657,7 +657,8 @@ fn pose_speeds(links: &[f64], turn: &[f64], dirs: &[[f64; 2]], slack: f64, out: 
         let ld = l * d;
         w = [w[0] + ld * u[0], w[1] + ld * u[1]];
         let here = (w[0] * w[0] + w[1] * w[1]).sqrt();
-        *o = prev.max(here) + slack;
+        // NaN (never for finite poses) would make `max` drop it: unknown instead.
+        *o = if here.is_nan() { f64::INFINITY } else { prev.max(here) + slack };
         prev = here;
     }
 }
@@ -1200,15 +1201,15 @@ fn certify_by_ends(run: &mut Run<'_>) -> Ends {
     // Some link is not certified by Λ: the speed bounds (module docs), computed only now,
     // from the directions of the ends that have them.
     let (mut turn, mut accel) = ([0.0; ENDS_JOINTS], [0.0; ENDS_JOINTS]);
-    let (mut turned, mut a_max, mut sd) = (0.0, 0.0, 0.0);
+    let (mut turned, mut a_max) = (0.0, 0.0);
     for i in 0..n {
         turned += qb[i] - qa[i];
         turn[i] = turned;
         a_max += qa[i].abs().max(qb[i].abs());
-        sd += (qb[i] - qa[i]).abs();
     }
     link_accels(links, &turn[..n], &mut accel[..n]);
-    let slack = speed_slack(arm, a_max, sd);
+    // `swept` is Σ |qb_j − qa_j|.
+    let slack = speed_slack(arm, a_max, swept);
     for e in 0..2 {
         known.speed[e] = [f64::INFINITY; ENDS_JOINTS];
         if known.has_dirs[e] {
@@ -1573,19 +1574,17 @@ mod tests {
                 .enumerate()
                 .map(|(j, q)| q + if only.is_none_or(|o| o == j) { size * (2.0 * next() - 1.0) } else { 0.0 })
                 .collect();
-            let (mut turn, mut acc, mut a_max, mut sd, mut lambda, mut swept) =
-                (vec![0.0; n], 0.0, 0.0, 0.0, vec![0.0; n], 0.0);
+            let (mut turn, mut acc, mut a_max, mut lambda, mut swept) = (vec![0.0; n], 0.0, 0.0, vec![0.0; n], 0.0);
             for j in 0..n {
                 acc += qb[j] - qa[j];
                 turn[j] = acc;
                 a_max += qa[j].abs().max(qb[j].abs());
-                sd += (qb[j] - qa[j]).abs();
                 swept += (qb[j] - qa[j]).abs();
                 lambda[j] = if j == 0 { 0.0 } else { lambda[j - 1] } + links[j] * swept;
             }
             let mut accel = vec![0.0; n];
             link_accels(&links, &turn, &mut accel);
-            let slack = speed_slack(&arm, a_max, sd);
+            let slack = speed_slack(&arm, a_max, swept);
             let pose = |t: f64| -> Vec<f64> { qa.iter().zip(&qb).map(|(a, b)| a + t * (b - a)).collect() };
             let points = |q: &[f64]| {
                 let mut dirs = vec![[0.0; 2]; n];
