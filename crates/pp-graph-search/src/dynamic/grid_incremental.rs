@@ -143,6 +143,8 @@ pub(crate) struct Engine<const FORWARD: bool> {
     max_queued: usize,
     /// Capacity for the next path: the last path's length and some.
     path_hint: usize,
+    /// The forward path reads' step costs, goal first (see [`Engine::read_cost`]).
+    read_steps: Vec<f64>,
     /// The first search's open nodes are still to be queued (see `hand_over`).
     pending: bool,
     /// The node with rhs = 0: the goal backward, the start forward.
@@ -272,6 +274,7 @@ impl<const FORWARD: bool> Engine<FORWARD> {
             heap: LazyRadix::new(n),
             max_queued: 0,
             path_hint: 64,
+            read_steps: Vec::new(),
             pending: false,
             root: 0,
             target: 0,
@@ -1257,6 +1260,7 @@ impl<const FORWARD: bool> Engine<FORWARD> {
         let mut index = self.grid_index(self.target);
         let mut nodes = Vec::with_capacity(self.path_hint);
         nodes.push(index);
+        self.read_steps.clear();
         let mut at = self.target;
         while at != self.root {
             let word = self.words[at];
@@ -1277,14 +1281,14 @@ impl<const FORWARD: bool> Engine<FORWARD> {
                     break;
                 }
             }
+            self.read_steps.push(self.move_cost(m, at));
             at = at.wrapping_add_signed(self.offset[m]);
             index = index.wrapping_add_signed(MOVE_DY[m] * w + MOVE_DX[m]);
             nodes.push(index);
         }
         self.path_hint = nodes.len() + 16;
         nodes.reverse();
-        let cost = self.path_cost(&nodes);
-        Some(NodePath { nodes, cost })
+        Some(NodePath { nodes, cost: self.read_cost() })
     }
 
     /// The path read off g (start to goal); `None` when the target is unreachable. Forward
@@ -1304,6 +1308,7 @@ impl<const FORWARD: bool> Engine<FORWARD> {
         let mut index = self.grid_index(self.target);
         let mut nodes = Vec::with_capacity(self.path_hint);
         nodes.push(index);
+        self.read_steps.clear();
         let mut at = self.target;
         let limit = self.grid.n_cells();
         while at != self.root {
@@ -1317,14 +1322,14 @@ impl<const FORWARD: bool> Engine<FORWARD> {
                 return None;
             }
             let m = moves.trailing_zeros() as usize;
+            self.read_steps.push(self.move_cost(m, at));
             at = at.wrapping_add_signed(self.offset[m]);
             index = index.wrapping_add_signed(MOVE_DY[m] * w + MOVE_DX[m]);
             nodes.push(index);
         }
         self.path_hint = nodes.len() + 16;
         nodes.reverse();
-        let cost = self.path_cost(&nodes);
-        Some(NodePath { nodes, cost })
+        Some(NodePath { nodes, cost: self.read_cost() })
     }
 
     /// D* Lite's path read, from the robot (the target): the step of least lookahead value,
@@ -1418,18 +1423,21 @@ impl<const FORWARD: bool> Engine<FORWARD> {
         path
     }
 
-    /// Step cost in `f64`, as the generic planners' graphs charge it.
-    fn step_cost(&self, from: usize, to: usize) -> f64 {
-        let m = f64::from(self.cells[to]);
-        let d = from.abs_diff(to);
-        if d == 1 || d == self.stride { m } else { std::f64::consts::SQRT_2 * m }
+    /// The `f64` cost of the step into `to` that move `m` takes back from it (a forward
+    /// read walks from the goal), as the generic planners' graphs charge it: the entered
+    /// cell's multiplier, times √2 on a diagonal.
+    #[inline(always)]
+    fn move_cost(&self, m: usize, to: usize) -> f64 {
+        let mult = f64::from(self.cells[to]);
+        if m < 4 { mult } else { std::f64::consts::SQRT_2 * mult }
     }
 
-    /// Cost of a path of grid indices, summed from its first node.
-    fn path_cost(&self, nodes: &[usize]) -> f64 {
-        let w = self.stride - 2;
-        let pad = |i: usize| (i / w + 1) * self.stride + i % w + 1;
-        nodes.windows(2).map(|s| self.step_cost(pad(s[0]), pad(s[1]))).sum()
+    /// The cost of the path a forward read just walked, summed from its first node (the
+    /// start) as the generic planners sum it: `read_steps` were pushed goal first. (It used to
+    /// be summed over the nodes, two divisions per node to pad their indices: about a tenth
+    /// of LPA*'s time on rooms in divisions.)
+    fn read_cost(&self) -> f64 {
+        self.read_steps.iter().rev().sum()
     }
 }
 
