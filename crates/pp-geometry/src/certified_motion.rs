@@ -1107,9 +1107,8 @@ struct KnownEnds {
     has_dirs: [bool; 2],
     /// The ends' link speed bounds (infinite where the end has no directions).
     speed: [[f64; ENDS_JOINTS]; 2],
-    /// For [`bisect_links`]: how far each link turns, its acceleration bound and the speed
-    /// slack ([`link_accels`], [`speed_slack`]).
-    turn: [f64; ENDS_JOINTS],
+    /// For [`bisect_links`]: each link's acceleration bound and the speed slack
+    /// ([`link_accels`], [`speed_slack`]).
     accel: [f64; ENDS_JOINTS],
     slack: f64,
 }
@@ -1216,7 +1215,7 @@ fn certify_by_ends(run: &mut Run<'_>) -> Ends {
             pose_speeds(links, &turn[..n], &known.dirs[e][..n], slack, &mut known.speed[e][..n]);
         }
     }
-    (known.turn, known.accel, known.slack) = (turn, accel, slack);
+    (known.accel, known.slack) = (accel, slack);
     let certified = |k: usize| {
         let bound = link_bound(lambda[k], known.speed[0][k], known.speed[1][k], 1.0, accel[k]);
         known.clear[0][k] + known.clear[1][k] > bound
