@@ -828,6 +828,34 @@ pub(crate) fn random_problem(
     (grid, a, b, next)
 }
 
+/// The draws the crate's random grid proptests share: a size, the seed of the grid's stream,
+/// whether cells get costs, and a movement.
+#[cfg(test)]
+#[derive(Debug, Clone)]
+pub(crate) struct GridCase {
+    pub width: u32,
+    pub height: u32,
+    pub seed: u64,
+    pub costs: bool,
+    pub movement: Movement2,
+}
+
+#[cfg(test)]
+impl GridCase {
+    /// [`random_problem`] of this case.
+    pub(crate) fn problem(&self) -> (Grid2, Cell2, Cell2, impl FnMut() -> u64) {
+        random_problem(self.width, self.height, self.seed, self.costs)
+    }
+}
+
+/// Cases with sides in `sides`, any seed, costs or not, any of [`MOVEMENTS`].
+#[cfg(test)]
+pub(crate) fn grid_case(sides: std::ops::Range<u32>) -> impl proptest::strategy::Strategy<Value = GridCase> {
+    use proptest::prelude::*;
+    (sides.clone(), sides, any::<u64>(), any::<bool>(), 0usize..3)
+        .prop_map(|(width, height, seed, costs, m)| GridCase { width, height, seed, costs, movement: MOVEMENTS[m] })
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -841,15 +869,11 @@ mod tests {
         /// same path and stats; from grids with and without costs, under every movement.
         #[test]
         fn an_updated_map_equals_a_rebuilt_one(
-            width in 1u32..20,
-            height in 1u32..20,
-            seed in any::<u64>(),
-            costs in any::<bool>(),
-            movement in 0usize..3,
+            case in grid_case(1..20),
             rounds in 1usize..6,
         ) {
-            let movement = MOVEMENTS[movement];
-            let (mut grid, mut next) = random_grid(width, height, seed, 4, costs.then_some((3, 9)));
+            let movement = case.movement;
+            let (mut grid, mut next) = random_grid(case.width, case.height, case.seed, 4, case.costs.then_some((3, 9)));
             let mut map = GridAstarMap::new(&grid, movement).unwrap();
             let mut state = GridSearchState::new();
             for _ in 0..rounds {
@@ -886,7 +910,7 @@ mod tests {
                 let want = grid_astar(&rebuilt, s, t, &mut state, &mut NoTrace);
                 prop_assert_eq!(got, want);
             }
-            let bad = [(Cell2::new(width, 0), CellChange::Block)];
+            let bad = [(Cell2::new(case.width, 0), CellChange::Block)];
             prop_assert!(map.update(&bad).is_err());
             prop_assert!(map.update(&[(Cell2::new(0, 0), CellChange::Cost(0))]).is_err());
             prop_assert_eq!(&map.grid, &grid);

@@ -1568,7 +1568,7 @@ mod tests {
     use super::*;
     use proptest::prelude::*;
 
-    use crate::grid_astar::{MOVEMENTS, random_cell, random_problem};
+    use crate::grid_astar::{grid_case, random_cell};
 
     proptest! {
         /// LPA*'s first search on words with the fast path's pruned relaxations against the
@@ -1577,14 +1577,10 @@ mod tests {
         /// later repair is the same too), on any movement, with and without costs.
         #[test]
         fn the_compact_first_search_equals_the_plain_one(
-            width in 1u32..24,
-            height in 1u32..24,
-            seed in any::<u64>(),
-            costs in any::<bool>(),
-            movement in 0usize..3,
+            case in grid_case(1..24),
         ) {
-            let movement = MOVEMENTS[movement];
-            let (grid, start, goal, _) = random_problem(width, height, seed, costs);
+            let movement = case.movement;
+            let (grid, start, goal, _) = case.problem();
             let mut words = Engine::<true>::new(grid.clone(), movement, (start, "start"), (goal, "goal")).unwrap();
             let mut plain = words.clone();
             let (got, got_stats) = words.compute_path();
@@ -1621,15 +1617,11 @@ mod tests {
         /// expansions as a new engine's on the same grid.
         #[test]
         fn restarted_first_searches_forget_the_earlier_ones(
-            width in 1u32..20,
-            height in 1u32..20,
-            seed in any::<u64>(),
-            costs in any::<bool>(),
-            movement in 0usize..3,
+            case in grid_case(1..20),
             before_wrap in 0u64..4,
         ) {
-            let movement = MOVEMENTS[movement];
-            let (grid, goal, mut start, mut next) = random_problem(width, height, seed, costs);
+            let movement = case.movement;
+            let (grid, goal, mut start, mut next) = case.problem();
             let mut e = Engine::<true>::new(grid, movement, (start, "start"), (goal, "goal")).unwrap();
             let span = e.words.len() as u64 * e.diag * e.max_cost;
             e.word_top = W_TOP_MAX - before_wrap * span - next() % span;
@@ -1673,14 +1665,10 @@ mod tests {
         /// path and cost.
         #[test]
         fn the_kept_path_reads_equal_fresh_reads(
-            width in 1u32..24,
-            height in 1u32..24,
-            seed in any::<u64>(),
-            costs in any::<bool>(),
-            movement in 0usize..3,
+            case in grid_case(1..24),
         ) {
-            let movement = MOVEMENTS[movement];
-            let (grid, goal, start, mut next) = random_problem(width, height, seed, costs);
+            let movement = case.movement;
+            let (grid, goal, start, mut next) = case.problem();
             let mut e = Engine::<false>::new(grid, movement, (goal, "goal"), (start, "start")).unwrap();
             let mut robot = start;
             for _ in 0..24 {
@@ -1712,7 +1700,7 @@ mod tests {
                         continue;
                     }
                     let change = match next() % 3 {
-                        0 if costs => CellChange::Cost((next() % 6 + 1) as u8),
+                        0 if case.costs => CellChange::Cost((next() % 6 + 1) as u8),
                         _ if e.grid().is_blocked(c) => CellChange::Free,
                         _ => CellChange::Block,
                     };
@@ -1729,14 +1717,10 @@ mod tests {
         /// first of them `best_move`'s).
         #[test]
         fn the_path_reads_least_moves_equal_the_loops(
-            width in 1u32..20,
-            height in 1u32..20,
-            seed in any::<u64>(),
-            costs in any::<bool>(),
-            movement in 0usize..3,
+            case in grid_case(1..20),
         ) {
-            let movement = MOVEMENTS[movement];
-            let (grid, a, b, mut next) = random_problem(width, height, seed, costs);
+            let movement = case.movement;
+            let (grid, a, b, mut next) = case.problem();
             let block = random_cell(&grid, &mut next);
             let changes = if block == a || block == b { vec![] } else { vec![(block, CellChange::Block)] };
             fn check<const F: bool>(e: &Engine<F>) -> Result<(), TestCaseError> {

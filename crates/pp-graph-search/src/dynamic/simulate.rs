@@ -783,7 +783,7 @@ fn rest_cost(grid: &Grid2, movement: Movement2, path: &NodePath, index: usize) -
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::grid_astar::{MOVEMENTS, random_cell, random_problem};
+    use crate::grid_astar::{grid_case, random_cell};
     use proptest::prelude::*;
 
     proptest! {
@@ -795,15 +795,11 @@ mod tests {
         /// named (and makes the rest impassable).
         #[test]
         fn plan_cells_name_every_block_that_can_change_the_rest_of_the_plan(
-            width in 2u32..16,
-            height in 2u32..16,
-            seed in any::<u64>(),
-            costs in any::<bool>(),
-            movement in 0usize..3,
+            case in grid_case(2..16),
             blocks in 1usize..6,
         ) {
-            let movement = MOVEMENTS[movement];
-            let (grid, a, b, mut next) = random_problem(width, height, seed, costs);
+            let movement = case.movement;
+            let (grid, a, b, mut next) = case.problem();
             let map = GridAstarMap::new(&grid, movement).unwrap();
             let (path, _) = crate::grid_astar(&map, a, b, &mut GridSearchState::default(), &mut NoTrace).unwrap();
             let Some(path) = path else { return Ok(()) };
