@@ -11,23 +11,25 @@
 //!
 //! The simulation itself lives in `pp_graph_search::dynamic::simulate`, the pictures (per
 //! planner an animated GIF of the walk and an SVG of the final walk under `--out`) and the
-//! summary's peer ratios in `pp_cli::replan_report`, the summary table and the per-walk lines
-//! in `pp_cli::replan_table`, the flag parsers in `pp_cli::flags`; this module parses flags, seeds the
-//! ChaCha8 stream that hides obstacles from the believed map (or reads `--believed`) and
-//! prints.
+//! summary's peer ratios in `pp_cli::replan_report`, the summary table, the per-walk lines
+//! and the header lines in `pp_cli::replan_table`, the planners and one map's checked
+//! start/goal pairs in `pp_cli::replan_input`, the flag parsers in `pp_cli::flags`; this
+//! module parses flags, seeds the ChaCha8 stream that hides obstacles from the believed map
+//! (or reads `--believed`) and prints.
 
 use std::io::Write as _;
 use std::path::PathBuf;
 
 use anyhow::{Context as _, bail};
 use pp_cli::flags;
+use pp_cli::replan_input::{map_problems, planners};
 use pp_cli::replan_report::{RunSettings, WalkRow, grid_scene, write_walk_images};
-use pp_cli::replan_table::{SummaryTable, walk_header, walk_row};
+use pp_cli::replan_table::{SummaryTable, map_header, survey_header, walk_header, walk_row};
 use pp_facade::grid::{Cell2, Grid2, GridError, movingai};
 use pp_facade::search::SearchState;
 use pp_facade::search::dynamic::{
     MapSummary, ReplanPolicy, Replanner, SimulationConfig, differences, hide_obstacles, map_scen_pairs, read_believed,
-    row_problems, simulate_problems, sum_maps,
+    simulate_problems, sum_maps,
 };
 use rand::{Rng as _, SeedableRng as _};
 use rand_chacha::ChaCha8Rng;
@@ -115,24 +117,6 @@ pub enum Format {
     Jsonl,
 }
 
-/// `--from`/`--to` (or a scenario row) checked on the true map before anything runs or
-/// prints: `what` names the flag or the file and line.
-fn check_cell(truth: &Grid2, map: &std::path::Path, what: &str, cell: Cell2) -> anyhow::Result<()> {
-    truth
-        .check_free("cell", i64::from(cell.x), i64::from(cell.y))
-        .map(|_| ())
-        .map_err(|e| anyhow::anyhow!("{what}: {e} ({})", map.display()))
-}
-
-/// The planners named on the command line (all when none is).
-fn planners_of(names: &[String]) -> anyhow::Result<Vec<Replanner>> {
-    if names.is_empty() {
-        Ok(Replanner::ALL.to_vec())
-    } else {
-        Ok(names.iter().map(|n| Replanner::from_name(n)).collect::<Result<Vec<_>, _>>()?)
-    }
-}
-
 fn policy_of(p: Policy) -> ReplanPolicy {
     match p {
         Policy::Path => ReplanPolicy::PathChanged,
@@ -165,7 +149,7 @@ fn hidden(args: &Args, truth: &Grid2) -> Result<Grid2, GridError> {
 /// Bad input: unreadable or malformed files, cells outside the map or blocked, unknown
 /// planner names, a fraction outside 0..=1, a `--maps` folder without any map/scenario pair.
 pub fn run(args: &Args) -> anyhow::Result<std::process::ExitCode> {
-    let planners = planners_of(&args.algorithms)?;
+    let planners = planners(&args.algorithms)?;
     if args.every == 0 {
         bail!("--every 0: give an integer >= 1 (rows 0, K, 2K, ...)");
     }
@@ -174,23 +158,7 @@ pub fn run(args: &Args) -> anyhow::Result<std::process::ExitCode> {
     }
     let Some(map) = &args.map else { bail!("give MAP, or --maps DIR") };
     let truth = movingai::read_map(map)?;
-    let problems: Vec<(usize, Cell2, Cell2)> = match (&args.scen, args.from, args.to) {
-        (Some(scen), _, _) => {
-            // Every row run, checked with its line before the first walk.
-            let rows = movingai::read_scen(scen)?;
-            for r in rows.iter().step_by(args.every) {
-                check_cell(&truth, map, &format!("{}:{}: start", scen.display(), r.line), r.start)?;
-                check_cell(&truth, map, &format!("{}:{}: goal", scen.display(), r.line), r.goal)?;
-            }
-            row_problems(&rows, args.every)?
-        }
-        (None, Some(from), Some(to)) => {
-            check_cell(&truth, map, &format!("--from {},{}", from.x, from.y), from)?;
-            check_cell(&truth, map, &format!("--to {},{}", to.x, to.y), to)?;
-            vec![(0, from, to)]
-        }
-        _ => bail!("give --from X,Y and --to X,Y, or --scen FILE"),
-    };
+    let problems = map_problems(&truth, map, args.scen.as_deref(), args.from, args.to, args.every)?;
     let believed = match &args.believed {
         Some(file) => read_believed(file, map, &truth)?,
         None => hidden(args, &truth)?,
@@ -213,14 +181,9 @@ pub fn run(args: &Args) -> anyhow::Result<std::process::ExitCode> {
             Some(file) => format!("believed map {}", file.display()),
             None => format!("seed {}", args.seed),
         };
-        writeln!(
-            out,
-            "map {map_name}: {missing} of {} obstacles unknown, {extra} believed obstacles not there ({source}), \
-             sensor radius {}, replan on {:?}",
-            truth.n_blocked(),
-            args.sensor_radius,
-            args.replan_on
-        )?;
+        let differences = (missing, truth.n_blocked(), extra);
+        let replan_on = format!("{:?}", args.replan_on);
+        map_header(&mut out, &map_name, differences, &source, args.sensor_radius, &replan_on)?;
         walk_header(&mut out)?;
     }
     let mut state = SearchState::new();
@@ -295,17 +258,8 @@ fn run_many(args: &Args, planners: &[Replanner]) -> anyhow::Result<std::process:
     let mut out = std::io::stdout().lock();
     let summary = summary_of(args, planners);
     if args.format == Format::Table {
-        writeln!(
-            out,
-            "replan over Moving AI maps: {}% of obstacles unknown (seed {}), sensor radius {}, replan on {:?}, \
-             scenario rows 0, {k}, {}, ...",
-            args.unknown * 100.0,
-            args.seed,
-            args.sensor_radius,
-            args.replan_on,
-            2 * args.every,
-            k = args.every
-        )?;
+        let replan_on = format!("{:?}", args.replan_on);
+        survey_header(&mut out, args.unknown, args.seed, args.sensor_radius, &replan_on, args.every)?;
         writeln!(out, "{}", SummaryTable::LEGEND)?;
         summary.header(&mut out)?;
     }
@@ -492,7 +446,7 @@ mod tests {
         a.every = 2;
         a.unknown = 0.5;
         a.algorithms = vec!["dstar-lite".into(), "astar-replan".into()];
-        let planners = planners_of(&a.algorithms).unwrap();
+        let planners = planners(&a.algorithms).unwrap();
         let mut seen = Vec::new();
         let summaries = survey(&a.maps, &a, &planners, |i, n, m, _| {
             seen.push((i, n, m.name.clone()));

@@ -11,6 +11,7 @@
 //! | [`cli`] | the `pp` command line and its exit codes |
 //! | [`ompl_log`] | OMPL's benchmark log format |
 //! | [`bench`] | the timing harness of `cargo xtask bench`: planners against a peer, in rounds |
+//! | [`replan_input`] | the planners and one map's start/goal pairs `cargo xtask replan` runs, checked |
 //! | [`replan_report`] | pictures and peer ratios of `cargo xtask replan`'s replanning walks |
 //! | [`replan_table`] | the summary table (or JSON lines) of `cargo xtask replan` and its target lines |
 //! | [`flags`] | value parsers for flags `cargo xtask replan` and `chase` share |
@@ -33,5 +34,6 @@ pub mod images;
 pub mod input;
 pub mod ompl_log;
 pub mod record;
+pub mod replan_input;
 pub mod replan_report;
 pub mod replan_table;

@@ -216,6 +216,66 @@ impl SummaryTable<'_> {
     }
 }
 
+/// The first line of a one-map run: how the robot's map differs from the true one
+/// (`missing` obstacles unknown of the true map's `obstacles`, `extra` believed obstacles not
+/// there), where the belief came from (`source`), the sensor radius and the policy's flag.
+///
+/// ```
+/// let mut out = Vec::new();
+/// pp_cli::replan_table::map_header(&mut out, "room.map", (3, 10, 0), "seed 1", 5.0, "Path").unwrap();
+/// let text = String::from_utf8(out).unwrap();
+/// assert_eq!(text, "map room.map: 3 of 10 obstacles unknown, 0 believed obstacles not there (seed 1), sensor radius 5, replan on Path\n");
+/// ```
+///
+/// # Errors
+/// Writing to `out` failed.
+pub fn map_header(
+    out: &mut impl Write,
+    map_name: &str,
+    (missing, obstacles, extra): (usize, usize, usize),
+    source: &str,
+    sensor_radius: f64,
+    replan_on: &str,
+) -> anyhow::Result<()> {
+    writeln!(
+        out,
+        "map {map_name}: {missing} of {obstacles} obstacles unknown, {extra} believed obstacles not there ({source}), \
+         sensor radius {sensor_radius}, replan on {replan_on}"
+    )?;
+    Ok(())
+}
+
+/// The first line of a multi-map run (`--maps`): the share of obstacles unknown, the seed,
+/// the sensor radius, the policy's flag and the scenario rows run.
+///
+/// ```
+/// let mut out = Vec::new();
+/// pp_cli::replan_table::survey_header(&mut out, 1.0, 1, 5.0, "Path", 400).unwrap();
+/// let text = String::from_utf8(out).unwrap();
+/// assert!(text.starts_with("replan over Moving AI maps: 100% of obstacles unknown (seed 1)"), "{text}");
+/// assert!(text.ends_with("scenario rows 0, 400, 800, ...\n"), "{text}");
+/// ```
+///
+/// # Errors
+/// Writing to `out` failed.
+pub fn survey_header(
+    out: &mut impl Write,
+    unknown: f64,
+    seed: u64,
+    sensor_radius: f64,
+    replan_on: &str,
+    every: usize,
+) -> anyhow::Result<()> {
+    writeln!(
+        out,
+        "replan over Moving AI maps: {}% of obstacles unknown (seed {seed}), sensor radius {sensor_radius}, replan on \
+         {replan_on}, scenario rows 0, {every}, {}, ...",
+        unknown * 100.0,
+        2 * every
+    )?;
+    Ok(())
+}
+
 /// The column names of `replan`'s per-walk table (one map, table format).
 ///
 /// ```
